@@ -1,0 +1,1 @@
+"""spm_vib: vibration analysis of spatial parallel robots on Pinocchio."""

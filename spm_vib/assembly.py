@@ -1,0 +1,262 @@
+"""Closed-loop assembly: from a platform pose (or independent coordinates) to a configuration.
+
+Every chain's joint positions, and for a robot with fewer than six DOFs the dependent platform
+coordinates, are solved by a damped Gauss-Newton iteration on the closure equations (spherical
+point closures: 3 equations, welds: 6) plus the coordinates that fix the pose. Jacobians are
+Pinocchio frame Jacobians; steps go through ``pin.integrate``. The result is checked: closure
+residual below :data:`RESIDUAL_TOLERANCE`, joints inside their URDF limits, equations of full
+rank; otherwise an :class:`~spm_vib.errors.AssemblyError` names the pose and the chain.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .description.mechanism import Mechanism
+from .errors import AssemblyError, PoseOutsideWorkspaceError, SingularPoseError, UnreachablePoseError
+from .pose import ANGLE_NAMES, COORDINATE_NAMES, Pose, format_coordinates, pose_coordinates, wrap_angle
+
+__all__ = ["Configuration", "RESIDUAL_TOLERANCE", "assemble", "check_target", "initial_guess"]
+
+#: Largest closure residual (m or rad) an assembled configuration may have.
+RESIDUAL_TOLERANCE = 1e-10
+_NEWTON_TOLERANCE = 1e-13
+_MAX_ITERATIONS = 60
+_SINGULAR_RATIO = 1e-9
+_LIMIT_SLACK = 1e-12
+
+Target = Pose | Mapping[str, float]
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """An assembled configuration of a mechanism.
+
+    Attributes:
+        q: Pinocchio configuration of the whole tree.
+        pose: platform frame in the world.
+        closure_residuals: per chain, the largest closure error (m for points, m or rad for welds).
+    """
+
+    q: np.ndarray
+    pose: Pose
+    closure_residuals: tuple[float, ...]
+
+    @property
+    def residual(self) -> float:
+        """Largest closure residual over all chains (m or rad)."""
+        return max(self.closure_residuals)
+
+
+def initial_guess(mechanism: Mechanism) -> np.ndarray:
+    """Neutral configuration with every joint clipped into its limits, platform at home."""
+    model = mechanism.model
+    q = pin.neutral(model)
+    lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+    for chain in mechanism.chains:
+        for i in chain.q_indices:
+            q[i] = np.clip(q[i], lower[i], upper[i])
+    _set_platform(mechanism, q, mechanism.spec.home_pose)
+    return q
+
+
+def _set_platform(mechanism: Mechanism, q: np.ndarray, pose: Pose) -> None:
+    i = mechanism.model.idx_qs[mechanism.platform_joint_id]
+    q[i : i + 7] = pin.SE3ToXYZQUAT(pose.placement)
+
+
+def check_target(mechanism: Mechanism, target: Target) -> dict[str, float]:
+    """Validate a target against the robot's DOFs and workspace; return its coordinates.
+
+    A 6-DOF robot takes a :class:`Pose` or a mapping of ``x y z roll pitch yaw``. A robot with
+    fewer DOFs takes a mapping of exactly its independent coordinates, or a :class:`Pose` from
+    which they are read (the rest of that pose is checked after assembly).
+
+    Raises:
+        AssemblyError: wrong coordinates or a value that is not finite.
+        PoseOutsideWorkspaceError: a coordinate outside the spec's workspace box.
+    """
+    spec = mechanism.spec
+    needed = spec.independent_coordinates or COORDINATE_NAMES[:6]
+    if isinstance(target, Pose):
+        values = pose_coordinates(target, spec.tool_point)
+    else:
+        values = {str(k): v for k, v in target.items()}
+        if set(values) != set(needed):
+            raise AssemblyError(f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; got {', '.join(values) or 'none'}")
+        for name, value in values.items():
+            if not isinstance(value, (int, float, np.floating, np.integer)) or not np.isfinite(value):
+                raise AssemblyError(f"{spec.name}: pose coordinate {name}={value!r} is not a finite number")
+    for name, (lower, upper) in (spec.workspace or {}).items():
+        if name in values and not lower - 1e-12 <= values[name] <= upper + 1e-12:
+            raise PoseOutsideWorkspaceError(
+                f"{spec.name}: pose ({format_coordinates({k: values[k] for k in needed if k in values})}) is outside the workspace: "
+                f"{name}={values[name]:.6g} not in [{lower:.6g}, {upper:.6g}]"
+            )
+    return {name: float(values[name]) for name in needed}
+
+
+class _ClosureSystem:
+    """Residual and Jacobian of the assembly equations at a configuration."""
+
+    def __init__(self, mechanism: Mechanism, coordinates: Mapping[str, float], platform_fixed: bool) -> None:
+        self.mechanism = mechanism
+        self.coordinates = coordinates
+        model = mechanism.model
+        chain_columns = [i for c in mechanism.chains for i in c.v_indices]
+        if platform_fixed:
+            self.columns = np.array(chain_columns)
+        else:
+            start = model.idx_vs[mechanism.platform_joint_id]
+            self.columns = np.array(list(range(start, start + 6)) + chain_columns)
+
+    def evaluate(self, q: np.ndarray, with_jacobian: bool = True) -> tuple[np.ndarray, np.ndarray | None, list[float]]:
+        mech = self.mechanism
+        model, data = mech.model, mech.data
+        if with_jacobian:
+            pin.computeJointJacobians(model, data, q)
+        else:
+            pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        rows, jac_rows, chain_errors = [], [], []
+        frame_jacobian = lambda f: pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)  # noqa: E731
+        for chain in mech.chains:
+            M_chain, M_platform = data.oMf[chain.chain_frame_id], data.oMf[chain.platform_frame_id]
+            error = M_chain.translation - M_platform.translation
+            if not chain.is_point_closure:
+                error = np.concatenate([error, pin.log3(M_chain.rotation @ M_platform.rotation.T)])
+            rows.append(error)
+            chain_errors.append(float(np.max(np.abs(error))))
+            if with_jacobian:
+                J = frame_jacobian(chain.chain_frame_id) - frame_jacobian(chain.platform_frame_id)
+                jac_rows.append(J[: chain.closure_dim])
+        if self.coordinates:
+            values, jacobian = self._coordinates(q, with_jacobian, frame_jacobian)
+            rows.append(values)
+            jac_rows.append(jacobian)
+        residual = np.concatenate(rows)
+        jacobian = np.vstack(jac_rows)[:, self.columns] if with_jacobian else None
+        return residual, jacobian, chain_errors
+
+    def _coordinates(self, q, with_jacobian, frame_jacobian) -> tuple[np.ndarray, np.ndarray | None]:
+        mech = self.mechanism
+        platform = mech.data.oMf[mech.platform_frame_id]
+        rpy = pin.rpy.matrixToRpy(platform.rotation)
+        values, rows = [], []
+        J_platform = frame_jacobian(mech.platform_frame_id) if with_jacobian else None
+        J_tool = frame_jacobian(mech.tool_frame_id) if with_jacobian and any(n.startswith("tool") for n in self.coordinates) else None
+        rpy_rates = pin.rpy.computeRpyJacobianInverse(rpy, pin.WORLD) if with_jacobian else None
+        for name, target in self.coordinates.items():
+            if name in ("x", "y", "z"):
+                axis = "xyz".index(name)
+                values.append(platform.translation[axis] - target)
+                rows.append(J_platform[axis] if with_jacobian else None)
+            elif name in ANGLE_NAMES:
+                axis = ("roll", "pitch", "yaw").index(name)
+                values.append(wrap_angle(rpy[axis] - target))
+                rows.append(rpy_rates[axis] @ J_platform[3:6] if with_jacobian else None)
+            else:
+                axis = "xyz".index(name[-1])
+                values.append(mech.data.oMf[mech.tool_frame_id].translation[axis] - target)
+                rows.append(J_tool[axis] if with_jacobian else None)
+        return np.array(values, dtype=float), (np.vstack(rows) if with_jacobian else None)
+
+
+def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.ndarray | None = None) -> Configuration:
+    """Assemble ``mechanism`` at ``target`` (default: its home pose).
+
+    Args:
+        target: a :class:`Pose` or the independent coordinates (see :func:`check_target`).
+        initial_q: warm start, e.g. the configuration of a nearby pose; default the home
+            configuration (or, before home is known, :func:`initial_guess`).
+
+    Raises:
+        PoseOutsideWorkspaceError, UnreachablePoseError, SingularPoseError: naming the pose and,
+        where one is at fault, the chain and joint.
+    """
+    spec = mechanism.spec
+    target = spec.home_pose if target is None else target
+    coordinates = check_target(mechanism, target)
+    label = f"{spec.name} at ({format_coordinates(coordinates)})"
+    q = np.array(initial_q if initial_q is not None else mechanism.warm_start(), dtype=float)
+    six_dof = spec.independent_coordinates is None
+    if six_dof:
+        _set_platform(mechanism, q, Pose.from_vector([coordinates[n] for n in COORDINATE_NAMES[:6]]))
+    system = _ClosureSystem(mechanism, {} if six_dof else coordinates, platform_fixed=six_dof)
+    q, jacobian, chain_errors = _newton(mechanism, system, q, label)
+    _check_rank(mechanism, system, jacobian, label)
+    _check_limits(mechanism, q, label)
+    configuration = Configuration(q=q, pose=Pose.from_placement(mechanism.data.oMf[mechanism.platform_frame_id]), closure_residuals=tuple(chain_errors))
+    if isinstance(target, Pose) and not six_dof:
+        _check_dependent_coordinates(mechanism, target, configuration, label)
+    return configuration
+
+
+def _newton(mechanism: Mechanism, system: _ClosureSystem, q: np.ndarray, label: str) -> tuple[np.ndarray, np.ndarray, list[float]]:
+    model = mechanism.model
+    dv = np.zeros(model.nv)
+    residual, jacobian, chain_errors = system.evaluate(q)
+    for _ in range(_MAX_ITERATIONS):
+        if np.max(np.abs(residual)) < _NEWTON_TOLERANCE:
+            return q, jacobian, chain_errors
+        step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
+        norm, scale = np.linalg.norm(residual), 1.0
+        while scale > 1e-6:
+            dv[:] = 0.0
+            dv[system.columns] = scale * step
+            q_trial = pin.integrate(model, q, dv)
+            trial, _, _ = system.evaluate(q_trial, with_jacobian=False)
+            if np.linalg.norm(trial) < norm or np.max(np.abs(trial)) < _NEWTON_TOLERANCE:
+                break
+            scale *= 0.5
+        else:
+            break
+        q = q_trial
+        residual, jacobian, chain_errors = system.evaluate(q)
+    worst = int(np.argmax(chain_errors))
+    if max(chain_errors) < RESIDUAL_TOLERANCE and np.max(np.abs(residual)) < RESIDUAL_TOLERANCE:
+        return q, jacobian, chain_errors
+    raise UnreachablePoseError(
+        f"{label}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} "
+        f"left with a closure error of {chain_errors[worst]:.3g})"
+    )
+
+
+def _check_rank(mechanism: Mechanism, system: _ClosureSystem, jacobian: np.ndarray, label: str) -> None:
+    singular_values = np.linalg.svd(jacobian, compute_uv=False)
+    if singular_values[-1] < _SINGULAR_RATIO * singular_values[0] or jacobian.shape[0] < jacobian.shape[1]:
+        # Name the chain whose joints carry the lost direction.
+        _, _, vt = np.linalg.svd(jacobian)
+        lost = np.zeros(mechanism.model.nv)
+        lost[system.columns] = vt[-1]
+        chain = max(mechanism.chains, key=lambda c: np.linalg.norm(lost[list(c.v_indices)]))
+        raise SingularPoseError(
+            f"{label}: singular configuration (closure equations lose rank, smallest singular value "
+            f"{singular_values[-1]:.3g}); the lost motion is mostly in chain {chain.name!r}"
+        )
+
+
+def _check_limits(mechanism: Mechanism, q: np.ndarray, label: str) -> None:
+    model = mechanism.model
+    for chain in mechanism.chains:
+        for joint_id, i in zip(chain.joint_ids, chain.q_indices):
+            lower, upper = model.lowerPositionLimit[i], model.upperPositionLimit[i]
+            if not lower - _LIMIT_SLACK <= q[i] <= upper + _LIMIT_SLACK:
+                raise UnreachablePoseError(
+                    f"{label}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[i]:.6g}, "
+                    f"outside its range [{lower:.6g}, {upper:.6g}]"
+                )
+
+
+def _check_dependent_coordinates(mechanism: Mechanism, target: Pose, configuration: Configuration, label: str) -> None:
+    requested, reached = target.vector(), configuration.pose.vector()
+    error = np.abs(np.concatenate([requested[:3] - reached[:3], wrap_angle(requested[3:] - reached[3:])]))
+    if np.max(error) > 1e-9:
+        raise UnreachablePoseError(
+            f"{label}: the requested pose {target} is not reachable; its independent coordinates "
+            f"{', '.join(mechanism.spec.independent_coordinates)} give {configuration.pose}"
+        )

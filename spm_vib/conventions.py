@@ -1,0 +1,90 @@
+"""Conventions shared by every module, and the one boundary to Pinocchio's conventions.
+
+- Units: SI throughout (m, rad, s, kg, N).
+- Twists are in the paper's order, angular first: ``V = [w; v_o]`` with ``v_o`` the velocity of
+  the body point at the world origin (method.md section 1). Wrenches are ``W = [f; m_o]``.
+- Pinocchio's spatial motions are ``[v; w]``: :func:`twist_from_pinocchio` and
+  :func:`twist_to_pinocchio` are the only places where the halves are swapped.
+- Generalised coordinates of the platform (paper Eq. 4): ``q = [rotation about x, y, z;
+  translation of the platform mass centre along x, y, z]``, world axes, so
+  ``q_dot = [w; v_c]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+__all__ = [
+    "DIRECTION_NAMES",
+    "platform_state_from_pinocchio",
+    "platform_twist_map",
+    "platform_velocity_to_pinocchio",
+    "skew",
+    "twist_from_pinocchio",
+    "twist_to_pinocchio",
+]
+
+#: Names of the six platform coordinates, in the order of ``q`` (paper Eq. 4).
+DIRECTION_NAMES: tuple[str, ...] = ("about_x", "about_y", "about_z", "along_x", "along_y", "along_z")
+
+
+def skew(r: np.ndarray) -> np.ndarray:
+    """Return the 3x3 matrix with ``skew(r) @ x == cross(r, x)``."""
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def twist_from_pinocchio(motion: np.ndarray) -> np.ndarray:
+    """Swap Pinocchio's ``[v; w]`` (vector, or rows of a 6 x n matrix) into ``[w; v]``."""
+    return np.concatenate([motion[3:6], motion[0:3]], axis=0)
+
+
+def twist_to_pinocchio(twist: np.ndarray) -> np.ndarray:
+    """Swap the paper's ``[w; v]`` (vector, or rows of a 6 x n matrix) into ``[v; w]``."""
+    return np.concatenate([twist[3:6], twist[0:3]], axis=0)
+
+
+def platform_twist_map(r_com: np.ndarray) -> np.ndarray:
+    """``J_p`` of paper Eq. 5: platform twist ``[w; v_o] = J_p [w; v_c]``.
+
+    Args:
+        r_com: platform mass centre in the world (m).
+    """
+    J_p = np.eye(6)
+    J_p[3:6, 0:3] = skew(r_com)
+    return J_p
+
+
+def platform_velocity_to_pinocchio(
+    placement: pin.SE3, r_com: np.ndarray, q_dot: np.ndarray
+) -> np.ndarray:
+    """Free-flyer velocity (Pinocchio LOCAL ``[v; w]``) of the platform moving at ``q_dot``.
+
+    Args:
+        placement: platform joint frame in the world.
+        r_com: platform mass centre in the world (m).
+        q_dot: ``[w; v_c]`` in world axes (rad/s, m/s).
+    """
+    w, v_c = q_dot[0:3], q_dot[3:6]
+    v_origin = v_c + np.cross(w, placement.translation - r_com)
+    R = placement.rotation
+    return np.concatenate([R.T @ v_origin, R.T @ w])
+
+
+def platform_state_from_pinocchio(
+    placement: pin.SE3, r_com: np.ndarray, v_local: np.ndarray, a_local: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(q_dot, q_ddot)`` of the platform from its free-flyer velocity and acceleration.
+
+    ``q_ddot = [alpha; a_c]``: angular acceleration and classical acceleration of the mass
+    centre, world axes. ``v_local``, ``a_local`` are Pinocchio's LOCAL spatial velocity and
+    (spatial) acceleration of the platform joint.
+    """
+    R = placement.rotation
+    v_o, w = R @ v_local[0:3], R @ v_local[3:6]
+    dv_o, alpha = R @ a_local[0:3], R @ a_local[3:6]
+    a_origin = dv_o + np.cross(w, v_o)  # classical acceleration of the joint origin
+    lever = r_com - placement.translation
+    v_c = v_o + np.cross(w, lever)
+    a_c = a_origin + np.cross(alpha, lever) + np.cross(w, np.cross(w, lever))
+    return np.concatenate([w, v_c]), np.concatenate([alpha, a_c])

@@ -1,0 +1,1 @@
+"""Robot descriptions: spec format, URDF + spec -> :class:`Mechanism`, the parametric builder."""

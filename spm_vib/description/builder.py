@@ -1,0 +1,476 @@
+"""Parametric builder of the four benchmark robots: URDF open tree and loop-closure spec.
+
+The numbers come from ``benchmark_parameters.yaml`` (its header states the geometric
+conventions); the output follows ``docs/robot_format.md``. All lengths are in m, angles in rad
+(the yaml's angles are in degrees), masses in kg, inertias in kg m^2.
+
+Run ``python -m spm_vib.description.builder [--out robots]`` to regenerate the bundled robots.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+__all__ = ["GeneratedRobot", "ROBOT_NAMES", "build_robot", "main", "write_robot"]
+
+ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept")
+
+_DESCRIPTIONS: dict[str, str] = {
+    "a3_head": "A3-type head, 3RPS, 3 DOF (paper application III)",
+    "gough_stewart": "Gough-Stewart platform, 6UPS, 6 DOF (paper application I)",
+    "rps2_ups2": "2RPS+2UPS parallel mechanism, 4 DOF (paper application II)",
+    "tricept": "Tricept-based prototype, 3UPS+1PU, 3 DOF (paper application IV, Table 1)",
+}
+
+_INDEPENDENT_COORDINATES: dict[str, list[str] | None] = {
+    "a3_head": ["z", "roll", "pitch"],
+    "gough_stewart": None,
+    "rps2_ups2": ["x", "z", "roll", "pitch"],
+    "tricept": ["tool_x", "tool_y", "tool_z"],
+}
+
+# Workspace half-widths (m, rad) around the home value of each coordinate; the yaml fixes a
+# workspace only for the tricept.
+_WORKSPACE_HALF_WIDTHS: dict[str, dict[str, float]] = {
+    "a3_head": {"z": 0.05, "roll": 0.1, "pitch": 0.1},
+    "gough_stewart": {"x": 0.05, "y": 0.05, "z": 0.05, "roll": 0.1, "pitch": 0.1, "yaw": 0.1},
+    "rps2_ups2": {"x": 0.03, "z": 0.05, "roll": 0.1, "pitch": 0.1},
+}
+_TRICEPT_TOOL_Z_HALF_WIDTH = 0.05  # m, around the yaml's workspace tool_height
+
+_REVOLUTE_LIMITS = (-math.pi / 2, math.pi / 2)  # rad
+_EFFORT = 1.0e4  # N or N m; URDF requires one, the vibration model does not use it
+_VELOCITY = 1.0  # m/s or rad/s; as above
+
+@dataclass(frozen=True)
+class GeneratedRobot:
+    """A generated robot description.
+
+    Attributes:
+        name: robot name, one of ``ROBOT_NAMES``.
+        urdf_xml: URDF of the open tree (SI units).
+        spec: loop-closure and vibration spec, as described in ``docs/robot_format.md``.
+    """
+
+    name: str
+    urdf_xml: str
+    spec: dict
+
+    def spec_yaml(self) -> str:
+        """Return the spec as deterministic YAML text (keys in spec order)."""
+        return yaml.safe_dump(self.spec, sort_keys=False, default_flow_style=None, width=100)
+
+
+@dataclass(frozen=True)
+class _Leg:
+    """Geometry of one UPS or RPS leg at the home pose (m)."""
+
+    index: int  # chain number, 1-based
+    kind: str  # "UPS" or "RPS"
+    base_point: np.ndarray  # B, base joint centre in the world
+    platform_point: np.ndarray  # S, platform joint centre in the platform frame
+    home_point: np.ndarray  # S in the world at the home pose
+    tangent: np.ndarray  # a1 (UPS) or a (RPS), unit, world
+
+    @property
+    def direction(self) -> np.ndarray:
+        """Unit leg direction d from B to S at home."""
+        return _unit(self.home_point - self.base_point)
+
+    @property
+    def length(self) -> float:
+        """Leg length |S - B| at home (m): the home value of the prismatic joint."""
+        return float(np.linalg.norm(self.home_point - self.base_point))
+
+
+def build_robot(name: str, **overrides: Any) -> GeneratedRobot:
+    """Build one benchmark robot.
+
+    Args:
+        name: one of ``ROBOT_NAMES``.
+        **overrides: top-level parameters of the robot in ``benchmark_parameters.yaml`` to
+            replace, in the yaml's units (e.g. ``platform_radius=0.135`` in m).
+
+    Raises:
+        ValueError: unknown robot name or unknown override key.
+    """
+    if name not in ROBOT_NAMES:
+        raise ValueError(f"unknown robot {name!r}; valid names: {', '.join(ROBOT_NAMES)}")
+    params = dict(_load_parameters()[name])
+    unknown = sorted(set(overrides) - set(params))
+    if unknown:
+        raise ValueError(
+            f"unknown parameter(s) {', '.join(unknown)} for robot {name!r}; "
+            f"valid names: {', '.join(params)}"
+        )
+    params.update(overrides)
+    legs = _legs(params)
+    return GeneratedRobot(name=name, urdf_xml=_urdf(name, params, legs),
+                          spec=_spec(name, params, legs))
+
+
+def write_robot(robot: GeneratedRobot, directory: Path) -> tuple[Path, Path]:
+    """Write ``<directory>/<name>.urdf`` and ``<directory>/<name>.yaml``; return both paths."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    urdf_path = directory / f"{robot.name}.urdf"
+    spec_path = directory / f"{robot.name}.yaml"
+    urdf_path.write_text(robot.urdf_xml, encoding="utf-8")
+    spec_path.write_text(robot.spec_yaml(), encoding="utf-8")
+    return urdf_path, spec_path
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """Regenerate every benchmark robot into ``<out>/<name>/``."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("robots"),
+                        help="output folder (default: robots)")
+    args = parser.parse_args(argv)
+    for name in ROBOT_NAMES:
+        for path in write_robot(build_robot(name), args.out / name):
+            print(path)
+
+
+# --- parameters and geometry -------------------------------------------------------------
+
+
+def _load_parameters() -> dict[str, dict[str, Any]]:
+    """Read ``benchmark_parameters.yaml``."""
+    resource = resources.files("spm_vib.description") / "benchmark_parameters.yaml"
+    return yaml.safe_load(resource.read_text(encoding="utf-8"))
+
+
+def _chain_kinds(params: dict[str, Any]) -> list[str]:
+    """Chain types in order, from ``chains`` written as a list or as ``"UPS x 6"``."""
+    chains = params["chains"]
+    if isinstance(chains, str):
+        kind, count = (token.strip() for token in chains.split("x"))
+        return [kind] * int(count)
+    return list(chains)
+
+
+def _unit(vector: np.ndarray) -> np.ndarray:
+    """Return ``vector`` scaled to unit length."""
+    return vector / np.linalg.norm(vector)
+
+
+def _circle_point(radius: float, angle_deg: float) -> np.ndarray:
+    """Point at ``radius`` (m) and ``angle_deg`` (deg from +x) in the z = 0 plane."""
+    angle = math.radians(angle_deg)
+    return np.array([radius * math.cos(angle), radius * math.sin(angle), 0.0])
+
+
+def _tangent(angle_deg: float) -> np.ndarray:
+    """Horizontal unit tangent (-sin phi, cos phi, 0) at ``angle_deg`` (deg)."""
+    angle = math.radians(angle_deg)
+    return np.array([-math.sin(angle), math.cos(angle), 0.0])
+
+
+def _legs(params: dict[str, Any]) -> list[_Leg]:
+    """Geometry of the UPS and RPS legs (the tricept PU chain is not one of them)."""
+    home = np.array([0.0, 0.0, float(params["home_height"])])
+    legs = []
+    for index, kind in enumerate(_chain_kinds(params), start=1):
+        if kind == "PU":
+            continue
+        platform_point = _circle_point(params["platform_radius"],
+                                       params["platform_angles"][index - 1])
+        base_angle = params["base_angles"][index - 1]
+        legs.append(_Leg(index=index, kind=kind,
+                         base_point=_circle_point(params["base_radius"], base_angle),
+                         platform_point=platform_point, home_point=home + platform_point,
+                         tangent=_tangent(base_angle)))
+    return legs
+
+
+def _lower_link_rotation(leg: _Leg) -> np.ndarray:
+    """Rotation (columns x, y, z in the parent frame) of the link carrying the P joint.
+
+    UPS: z = d, y = unit(d x a1) (the second U axis), x = y x z.
+    RPS: x = a (the R axis), z = d, y = z x x.
+    """
+    d = leg.direction
+    if leg.kind == "UPS":
+        y = _unit(np.cross(d, leg.tangent))
+        return np.column_stack([np.cross(y, d), y, d])
+    if abs(float(d @ leg.tangent)) > 1e-9:
+        raise ValueError(f"RPS leg {leg.index}: its R axis is not perpendicular to the leg")
+    return np.column_stack([leg.tangent, np.cross(d, leg.tangent), d])
+
+
+def _rpy(rotation: np.ndarray) -> np.ndarray:
+    """URDF roll-pitch-yaw (rad) of ``rotation`` = Rz(yaw) Ry(pitch) Rx(roll); pitch != +-pi/2."""
+    return np.array([
+        math.atan2(rotation[2, 1], rotation[2, 2]),
+        math.atan2(-rotation[2, 0], math.hypot(rotation[0, 0], rotation[1, 0])),
+        math.atan2(rotation[1, 0], rotation[0, 0]),
+    ])
+
+
+# --- URDF --------------------------------------------------------------------------------
+
+
+def _fmt(value: float) -> str:
+    """Exact, reproducible float text; round-off residues below 1e-15 are written as 0."""
+    value = float(value)
+    return repr(0.0 if abs(value) < 1e-15 else value)
+
+
+def _vec(values: Sequence[float]) -> str:
+    """Space-separated floats, as URDF writes vectors."""
+    return " ".join(_fmt(v) for v in values)
+
+
+def _add_link(robot: ET.Element, name: str, cylinder: dict[str, float] | None = None,
+              com: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+    """Add a link; with ``cylinder`` (mass kg, length m, radius m) a solid cylinder along z
+    with its mass centre at ``com`` (m, link frame), otherwise a massless link."""
+    link = ET.SubElement(robot, "link", name=name)
+    if cylinder is None:
+        return
+    mass, length, radius = cylinder["mass"], cylinder["length"], cylinder["radius"]
+    transverse = mass * (3.0 * radius**2 + length**2) / 12.0
+    axial = mass * radius**2 / 2.0
+    inertial = ET.SubElement(link, "inertial")
+    ET.SubElement(inertial, "origin", xyz=_vec(com), rpy=_vec((0.0, 0.0, 0.0)))
+    ET.SubElement(inertial, "mass", value=_fmt(mass))
+    ET.SubElement(inertial, "inertia", ixx=_fmt(transverse), ixy=_fmt(0.0), ixz=_fmt(0.0),
+                  iyy=_fmt(transverse), iyz=_fmt(0.0), izz=_fmt(axial))
+
+
+def _add_joint(robot: ET.Element, name: str, joint_type: str, parent: str, child: str, *,
+               xyz: Sequence[float] = (0.0, 0.0, 0.0), rpy: Sequence[float] = (0.0, 0.0, 0.0),
+               axis: Sequence[float] | None = None,
+               limits: Sequence[float] | None = None) -> None:
+    """Add a joint with origin ``xyz`` (m) / ``rpy`` (rad) in the parent link frame, ``axis``
+    in the child frame and ``limits`` [lower, upper] (m or rad)."""
+    joint = ET.SubElement(robot, "joint", name=name, type=joint_type)
+    ET.SubElement(joint, "parent", link=parent)
+    ET.SubElement(joint, "child", link=child)
+    ET.SubElement(joint, "origin", xyz=_vec(xyz), rpy=_vec(rpy))
+    if axis is not None:
+        ET.SubElement(joint, "axis", xyz=_vec(axis))
+    if limits is not None:
+        ET.SubElement(joint, "limit", lower=_fmt(limits[0]), upper=_fmt(limits[1]),
+                      effort=_fmt(_EFFORT), velocity=_fmt(_VELOCITY))
+
+
+def _add_platform(robot: ET.Element, params: dict[str, Any], legs: list[_Leg]) -> None:
+    """Add the floating platform (a disc) and one massless frame per S centre."""
+    platform = params["platform"]
+    disc = {"mass": platform["mass"], "length": platform["thickness"],
+            "radius": platform["radius"]}
+    _add_link(robot, "platform", disc, com=platform["com"])
+    _add_joint(robot, "platform_joint", "floating", "base", "platform")
+    for leg in legs:
+        _add_link(robot, f"platform_s{leg.index}")
+        _add_joint(robot, f"platform_s{leg.index}_joint", "fixed", "platform",
+                   f"platform_s{leg.index}", xyz=leg.platform_point)
+
+
+def _add_leg(robot: ET.Element, params: dict[str, Any], leg: _Leg) -> None:
+    """Add a UPS (U = two revolutes and a cross) or RPS leg up to its upper link."""
+    i = leg.index
+    rpy = _rpy(_lower_link_rotation(leg))
+    if leg.kind == "UPS":
+        _add_link(robot, f"leg{i}_cross")
+        _add_joint(robot, f"leg{i}_u1", "revolute", "base", f"leg{i}_cross",
+                   xyz=leg.base_point, axis=leg.tangent, limits=_REVOLUTE_LIMITS)
+        _add_joint(robot, f"leg{i}_u2", "revolute", f"leg{i}_cross", f"leg{i}_lower",
+                   rpy=rpy, axis=(0.0, 1.0, 0.0), limits=_REVOLUTE_LIMITS)
+    else:
+        _add_joint(robot, f"leg{i}_r", "revolute", "base", f"leg{i}_lower",
+                   xyz=leg.base_point, rpy=rpy, axis=(1.0, 0.0, 0.0), limits=_REVOLUTE_LIMITS)
+    lower, upper = params["lower_link"], params["upper_link"]
+    _add_link(robot, f"leg{i}_lower", lower, com=(0.0, 0.0, lower["com_from_base_joint"]))
+    _add_joint(robot, f"leg{i}_p", "prismatic", f"leg{i}_lower", f"leg{i}_upper",
+               axis=(0.0, 0.0, 1.0), limits=params["stroke"])
+    _add_link(robot, f"leg{i}_upper", upper, com=(0.0, 0.0, -upper["com_from_platform_joint"]))
+
+
+def _add_pu_chain(robot: ET.Element, params: dict[str, Any]) -> None:
+    """Add the tricept passive PU chain (leg 4): fixed guide, slider, U to the platform."""
+    chain = params["passive_chain"]
+    guide, slider = chain["guide_link"], chain["slider_link"]
+    _add_link(robot, "leg4_guide", guide, com=(0.0, 0.0, guide["length"] / 2.0))
+    _add_joint(robot, "leg4_guide_joint", "fixed", "base", "leg4_guide")
+    _add_link(robot, "leg4_slider", slider, com=(0.0, 0.0, -slider["com_below_U"]))
+    _add_joint(robot, "leg4_p", "prismatic", "leg4_guide", "leg4_slider",
+               axis=(0.0, 0.0, 1.0), limits=chain["stroke"])
+    _add_link(robot, "leg4_cross")
+    _add_joint(robot, "leg4_u1", "revolute", "leg4_slider", "leg4_cross",
+               axis=chain["U_axes"]["first"], limits=_REVOLUTE_LIMITS)
+    _add_link(robot, "leg4_tip")
+    _add_joint(robot, "leg4_u2", "revolute", "leg4_cross", "leg4_tip",
+               axis=chain["U_axes"]["second"], limits=_REVOLUTE_LIMITS)
+
+
+def _urdf(name: str, params: dict[str, Any], legs: list[_Leg]) -> str:
+    """URDF text of the open tree."""
+    robot = ET.Element("robot", name=name)
+    _add_link(robot, "base")
+    _add_platform(robot, params, legs)
+    for leg in legs:
+        _add_leg(robot, params, leg)
+    if "PU" in _chain_kinds(params):
+        _add_pu_chain(robot, params)
+    ET.indent(robot)
+    return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
+
+
+# --- spec --------------------------------------------------------------------------------
+
+
+def _first_joint(leg: _Leg) -> str:
+    """Name of the leg's base joint (the U's first revolute or the R)."""
+    return f"leg{leg.index}_u1" if leg.kind == "UPS" else f"leg{leg.index}_r"
+
+
+def _chain(leg: _Leg) -> dict[str, Any]:
+    """Spec entry of a UPS or RPS chain."""
+    i = leg.index
+    joints = [f"leg{i}_u1", f"leg{i}_u2"] if leg.kind == "UPS" else [f"leg{i}_r"]
+    return {
+        "name": f"leg{i}",
+        "joints": joints + [f"leg{i}_p"],
+        "actuated": [f"leg{i}_p"],
+        "closure": {"type": "point", "chain_frame": f"leg{i}_upper",
+                    "platform_frame": f"platform_s{i}"},
+    }
+
+
+def _pu_chain() -> dict[str, Any]:
+    """Spec entry of the tricept passive PU chain; ``leg4_guide`` is fixed to the base."""
+    return {
+        "name": "leg4",
+        "joints": ["leg4_p", "leg4_u1", "leg4_u2"],
+        "actuated": [],
+        "closure": {"type": "weld", "chain_frame": "leg4_tip", "platform_frame": "platform"},
+    }
+
+
+def _gains(source: dict[str, Any], clearance: float) -> dict[str, float]:
+    """Stiffness, damping and clearance of a wrench, as floats (SI)."""
+    return {"stiffness": float(source["stiffness"]), "damping": float(source["damping"]),
+            "clearance": float(clearance)}
+
+
+def _actuation_wrench(leg: _Leg, gains: dict[str, float]) -> dict[str, Any]:
+    """Locked-actuator force along the leg axis through the S centre."""
+    i = leg.index
+    return {"name": f"leg{i}_actuation", "chain": f"leg{i}", "kind": "actuation",
+            "type": "force", "joint": f"leg{i}_p",
+            "direction": {"from": _first_joint(leg), "to": f"leg{i}_upper"},
+            "point": f"leg{i}_upper", **gains}
+
+
+def _rps_constraint_wrench(leg: _Leg, gains: dict[str, float]) -> dict[str, Any]:
+    """RPS constraint force along the R axis through the S centre."""
+    i = leg.index
+    return {"name": f"leg{i}_constraint", "chain": f"leg{i}", "kind": "constraint",
+            "type": "force", "direction": {"along_joint": f"leg{i}_r"},
+            "point": f"leg{i}_upper", "link": f"leg{i}_upper", **gains}
+
+
+def _leg_wrenches(params: dict[str, Any], legs: list[_Leg]) -> list[dict[str, Any]]:
+    """Wrenches from ``wrenches_per_leg``: actuation per leg, then constraint_R for RPS legs."""
+    per_leg = params["wrenches_per_leg"]
+    wrenches = []
+    for leg in legs:
+        actuation = per_leg["actuation"]
+        wrenches.append(_actuation_wrench(leg, _gains(actuation, actuation["clearance"])))
+        if leg.kind == "RPS":
+            constraint = per_leg["constraint_R"]
+            gains = _gains(constraint, constraint["clearance"])
+            wrenches.append(_rps_constraint_wrench(leg, gains))
+    return wrenches
+
+
+def _pu_constraint_wrenches() -> list[dict[str, Any]]:
+    """Tricept PU chain (leg 4) constraint wrenches k4..k6, without gains.
+
+    Both forces pass through the U centre, the origin of joint frame ``leg4_u1``.
+    """
+    common = {"chain": "leg4", "kind": "constraint"}
+    return [
+        {"name": "leg4_force_u1", **common, "type": "force",
+         "direction": {"along_joint": "leg4_u1"}, "point": "leg4_u1", "link": "leg4_slider"},
+        {"name": "leg4_force_u2", **common, "type": "force",
+         "direction": {"along_joint": "leg4_u2"}, "point": "leg4_u1", "link": "leg4_slider"},
+        {"name": "leg4_torque_p", **common, "type": "torque",
+         "direction": {"along_joint": "leg4_p"}, "link": "leg4_slider"},
+    ]
+
+
+def _tricept_wrenches(params: dict[str, Any], legs: list[_Leg]) -> list[dict[str, Any]]:
+    """Wrenches k1..k6 from the yaml's ``wrenches`` list: actuation entries, then the PU ones
+    in the yaml's order (force along U axis 1, force along U axis 2, torque about P)."""
+    clearance = params["clearance_each_wrench"]
+    legs_by_chain = {leg.index: leg for leg in legs}
+    entries = params["wrenches"]
+    wrenches = [_actuation_wrench(legs_by_chain[e["chain"]], _gains(e, clearance))
+                for e in entries if e["kind"] == "actuation"]
+    constraints = [e for e in entries if e["kind"] != "actuation"]
+    wrenches += [{**wrench, **_gains(entry, clearance)}
+                 for wrench, entry in zip(_pu_constraint_wrenches(), constraints, strict=True)]
+    return wrenches
+
+
+def _workspace(name: str, params: dict[str, Any]) -> dict[str, list[float]]:
+    """Workspace box: coordinate name -> [lower, upper] (m, rad)."""
+    if name == "tricept":
+        half_side = params["workspace"]["side"] / 2.0
+        height = params["workspace"]["tool_height"]
+        bounds = {"tool_x": (0.0, half_side), "tool_y": (0.0, half_side),
+                  "tool_z": (height, _TRICEPT_TOOL_Z_HALF_WIDTH)}
+    else:
+        home = {"z": params["home_height"]}
+        bounds = {coordinate: (home.get(coordinate, 0.0), half_width)
+                  for coordinate, half_width in _WORKSPACE_HALF_WIDTHS[name].items()}
+    # Rounded so that e.g. 0.7 - 0.05 is written as 0.65, not 0.6499999999999999.
+    return {coordinate: [round(centre - half, 12), round(centre + half, 12)]
+            for coordinate, (centre, half) in bounds.items()}
+
+
+def _independent_coordinates(name: str) -> list[str] | None:
+    """A fresh copy of the robot's independent coordinates (``None``: 6 DOF)."""
+    coordinates = _INDEPENDENT_COORDINATES[name]
+    return None if coordinates is None else list(coordinates)
+
+
+def _spec(name: str, params: dict[str, Any], legs: list[_Leg]) -> dict[str, Any]:
+    """Loop-closure and vibration spec (``docs/robot_format.md``)."""
+    spec: dict[str, Any] = {
+        "name": name,
+        "description": _DESCRIPTIONS[name],
+        "urdf": f"{name}.urdf",
+        "platform": "platform",
+        "home_pose": {"position": [0.0, 0.0, float(params["home_height"])],
+                      "rpy": [0.0, 0.0, 0.0]},
+        "independent_coordinates": _independent_coordinates(name),
+    }
+    if "tool_point" in params:
+        spec["tool_point"] = [float(v) for v in params["tool_point"]]
+    spec["workspace"] = _workspace(name, params)
+    chains = [_chain(leg) for leg in legs]
+    if "PU" in _chain_kinds(params):
+        spec["chains"] = chains + [_pu_chain()]
+        spec["wrenches"] = _tricept_wrenches(params, legs)
+    else:
+        spec["chains"] = chains
+        spec["wrenches"] = _leg_wrenches(params, legs)
+    return spec
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,278 @@
+"""A robot's Pinocchio model with its chains, closures and wrenches resolved to ids.
+
+:class:`Mechanism` is the description of a parallel robot: the open tree as a Pinocchio model
+(the platform on a free-flyer, each chain a branch from the base), plus the spec. Every name the
+spec uses is checked against the model here; an error names the spec field and lists what the
+model offers.
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import yourdfpy
+
+from ..errors import DescriptionError
+from .spec import ChainSpec, RobotSpec, WrenchSpec
+
+__all__ = ["Chain", "Mechanism", "ResolvedWrench", "TOOL_FRAME"]
+
+#: Name of the frame spm_vib adds to the platform at the spec's tool point.
+TOOL_FRAME = "spm_vib_tool"
+ONE_DOF_JOINTS = ("JointModelR", "JointModelP")
+
+
+@dataclass(frozen=True)
+class Chain:
+    """A chain of the mechanism, resolved to Pinocchio ids.
+
+    Attributes:
+        joint_ids: Pinocchio joint ids, base to platform.
+        v_indices: their indices in the tree velocity vector.
+        actuated: positions (in ``joint_ids``) of the actuated joints.
+        chain_frame_id, platform_frame_id: the closure frames.
+        n_screws: columns of the chain Jacobian ``J_i``: one per joint, plus three for a
+            point closure (the spherical joint's revolute triad).
+    """
+
+    spec: ChainSpec
+    index: int
+    joint_ids: tuple[int, ...]
+    v_indices: tuple[int, ...]
+    q_indices: tuple[int, ...]
+    actuated: tuple[int, ...]
+    chain_frame_id: int
+    platform_frame_id: int
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def is_point_closure(self) -> bool:
+        return self.spec.closure.type == "point"
+
+    @property
+    def closure_dim(self) -> int:
+        return 3 if self.is_point_closure else 6
+
+    @property
+    def n_joints(self) -> int:
+        return len(self.joint_ids)
+
+    @property
+    def n_screws(self) -> int:
+        return self.n_joints + (3 if self.is_point_closure else 0)
+
+
+@dataclass(frozen=True)
+class ResolvedWrench:
+    """A wrench of the spec with its frames and joints resolved.
+
+    Attributes:
+        chain: index of its chain in ``Mechanism.chains``.
+        joint_position: actuation wrenches: position of the locked joint in the chain.
+        link_position: constraint wrenches: position (in the chain) of the joint whose child
+            is the link the wrench acts on.
+        axis_joint_id: the joint whose axis gives the direction, or ``None``.
+        from_frame_id, to_frame_id: frames whose origins give the direction, or ``None``.
+        point_frame_id: forces: the frame whose origin the force line passes through.
+    """
+
+    spec: WrenchSpec
+    chain: int
+    joint_position: int | None
+    link_position: int | None
+    axis_joint_id: int | None
+    from_frame_id: int | None
+    to_frame_id: int | None
+    point_frame_id: int | None
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def is_force(self) -> bool:
+        return self.spec.type == "force"
+
+
+def _load_urdf(urdf_xml: str, source: str) -> pin.Model:
+    try:
+        yourdfpy.URDF.load(io.BytesIO(urdf_xml.encode()), build_scene_graph=False, load_meshes=False)
+        return pin.buildModelFromXML(urdf_xml)
+    except Exception as error:  # the parsers raise bare ValueError/RuntimeError/XMLSyntaxError
+        raise DescriptionError(source, "", f"invalid URDF ({str(error).strip().splitlines()[0]})") from None
+
+
+class Mechanism:
+    """A parallel robot: Pinocchio model and data of its open tree, and its resolved spec.
+
+    Use :func:`spm_vib.load_robot` to get one with its home pose assembled and its wrenches
+    checked; the constructor only resolves names.
+
+    Args:
+        spec: the validated spec.
+        urdf_xml: the URDF text of the open tree.
+        urdf_source: where the URDF came from (for messages).
+    """
+
+    def __init__(self, spec: RobotSpec, urdf_xml: str, urdf_source: str) -> None:
+        self.spec = spec
+        self.urdf_xml = urdf_xml
+        self.model = _load_urdf(urdf_xml, urdf_source)
+        self._source = spec.source
+        self.platform_frame_id = self._frame(spec.platform, "platform", pin.BODY)
+        self.platform_joint_id = self.model.frames[self.platform_frame_id].parentJoint
+        if self.model.joints[self.platform_joint_id].shortname() != "JointModelFreeFlyer":
+            raise DescriptionError(spec.source, "platform", f"link {spec.platform!r} must be attached to the base by a floating joint")
+        self.tool_frame_id = self._add_tool_frame()
+        self.chains = tuple(self._resolve_chain(i, c) for i, c in enumerate(spec.chains))
+        self._check_chains_disjoint()
+        self.wrenches = tuple(self._resolve_wrench(i, w) for i, w in enumerate(spec.wrenches))
+        self._check_every_joint_in_a_chain()
+        self.data = self.model.createData()
+        self._home = None
+
+    @property
+    def home(self):
+        """The configuration at the spec's home pose (assembled once, then cached)."""
+        if self._home is None:
+            from ..assembly import assemble
+
+            self._home = assemble(self, self.spec.home_pose)
+        return self._home
+
+    def warm_start(self) -> np.ndarray:
+        """A configuration to start an assembly from: home if known, else a neutral guess."""
+        from ..assembly import initial_guess
+
+        return (self._home.q if self._home is not None else initial_guess(self)).copy()
+
+    @classmethod
+    def from_spec_file(cls, spec_path: str | Path) -> Mechanism:
+        """Read the spec and its URDF (names resolved, nothing assembled)."""
+        from .spec import load_spec_file
+
+        spec = load_spec_file(spec_path)
+        try:
+            urdf_xml = spec.urdf_path.read_text()
+        except OSError as error:
+            raise DescriptionError(spec.source, "urdf", f"cannot read {spec.urdf_path} ({error.strerror})") from None
+        return cls(spec, urdf_xml, str(spec.urdf_path))
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def actuated_v_indices(self) -> tuple[int, ...]:
+        """Tree velocity indices of every actuated joint, chain by chain."""
+        return tuple(c.v_indices[k] for c in self.chains for k in c.actuated)
+
+    def frame_name(self, frame_id: int) -> str:
+        return self.model.frames[frame_id].name
+
+    def joint_name(self, joint_id: int) -> str:
+        return self.model.names[joint_id]
+
+    def link_name(self, joint_id: int) -> str:
+        """URDF link carried by a joint."""
+        return next(f.name for f in self.model.frames if f.type == pin.BODY and f.parentJoint == joint_id)
+
+    def _valid_frames(self, frame_type: pin.FrameType | None) -> list[str]:
+        return [f.name for f in self.model.frames if frame_type is None or f.type == frame_type]
+
+    def _frame(self, name: str, field: str, frame_type: pin.FrameType | None = None) -> int:
+        candidates = [i for i, f in enumerate(self.model.frames) if f.name == name and (frame_type is None or f.type == frame_type)]
+        if not candidates:
+            raise DescriptionError(self._source, field, f"no frame {name!r} in the URDF; frames: {', '.join(self._valid_frames(frame_type))}")
+        return candidates[0]
+
+    def _joint(self, name: str, field: str) -> int:
+        if not self.model.existJointName(name):
+            raise DescriptionError(self._source, field, f"no joint {name!r} in the URDF; joints: {', '.join(list(self.model.names)[1:])}")
+        joint_id = self.model.getJointId(name)
+        joint = self.model.joints[joint_id]
+        if joint.nq != 1 or joint.nv != 1 or not joint.shortname().startswith(ONE_DOF_JOINTS):
+            raise DescriptionError(self._source, field, f"joint {name!r} must be a revolute or prismatic joint, it is {joint.shortname()}")
+        return joint_id
+
+    def _add_tool_frame(self) -> int:
+        body = self.model.frames[self.platform_frame_id]
+        placement = body.placement * pin.SE3(np.eye(3), np.asarray(self.spec.tool_point, dtype=float))
+        return self.model.addFrame(pin.Frame(TOOL_FRAME, body.parentJoint, self.platform_frame_id, placement, pin.OP_FRAME))
+
+    def _resolve_chain(self, index: int, spec: ChainSpec) -> Chain:
+        field = f"chains[{index}]"
+        joint_ids = []
+        parent = 0
+        for k, joint_name in enumerate(spec.joints):
+            joint_id = self._joint(joint_name, f"{field}.joints[{k}]")
+            if self.model.parents[joint_id] != parent:
+                expected = "the base" if parent == 0 else f"joint {self.joint_name(parent)!r}"
+                actual = "the base" if self.model.parents[joint_id] == 0 else f"joint {self.joint_name(self.model.parents[joint_id])!r}"
+                raise DescriptionError(
+                    self._source, f"{field}.joints[{k}]",
+                    f"chain {spec.name!r} is not a branch of the tree: joint {joint_name!r} hangs from {actual}, not from {expected}",
+                )
+            joint_ids.append(joint_id)
+            parent = joint_id
+        closure_field = f"{field}.closure"
+        chain_frame = self._frame(spec.closure.chain_frame, f"{closure_field}.chain_frame")
+        if self.model.frames[chain_frame].parentJoint != joint_ids[-1]:
+            raise DescriptionError(self._source, f"{closure_field}.chain_frame", f"frame {spec.closure.chain_frame!r} is not on the chain's last link (child of joint {spec.joints[-1]!r})")
+        platform_frame = self._frame(spec.closure.platform_frame, f"{closure_field}.platform_frame")
+        if self.model.frames[platform_frame].parentJoint != self.platform_joint_id:
+            raise DescriptionError(self._source, f"{closure_field}.platform_frame", f"frame {spec.closure.platform_frame!r} is not on the platform {self.spec.platform!r}")
+        return Chain(
+            spec=spec,
+            index=index,
+            joint_ids=tuple(joint_ids),
+            v_indices=tuple(self.model.idx_vs[j] for j in joint_ids),
+            q_indices=tuple(self.model.idx_qs[j] for j in joint_ids),
+            actuated=tuple(spec.joints.index(j) for j in spec.actuated),
+            chain_frame_id=chain_frame,
+            platform_frame_id=platform_frame,
+        )
+
+    def _check_chains_disjoint(self) -> None:
+        seen: dict[int, str] = {}
+        for chain in self.chains:
+            for joint_id in chain.joint_ids:
+                if joint_id in seen:
+                    raise DescriptionError(self._source, f"chains[{chain.index}].joints", f"joint {self.joint_name(joint_id)!r} is also in chain {seen[joint_id]!r}")
+                seen[joint_id] = chain.name
+
+    def _check_every_joint_in_a_chain(self) -> None:
+        in_chains = {j for c in self.chains for j in c.joint_ids} | {self.platform_joint_id}
+        for joint_id in range(1, self.model.njoints):
+            if joint_id not in in_chains:
+                raise DescriptionError(self._source, "chains", f"moving joint {self.joint_name(joint_id)!r} of the URDF is in no chain")
+
+    def _resolve_wrench(self, index: int, spec: WrenchSpec) -> ResolvedWrench:
+        field = f"wrenches[{index}]"
+        chain_index = next(c.index for c in self.chains if c.name == spec.chain)
+        chain = self.chains[chain_index]
+        link_position = None
+        if spec.link is not None:
+            link_frame = self._frame(spec.link, f"{field}.link", pin.BODY)
+            parent = self.model.frames[link_frame].parentJoint
+            if parent not in chain.joint_ids:
+                raise DescriptionError(self._source, f"{field}.link", f"link {spec.link!r} is not a link of chain {spec.chain!r}")
+            link_position = chain.joint_ids.index(parent)
+        direction = spec.direction
+        return ResolvedWrench(
+            spec=spec,
+            chain=chain_index,
+            joint_position=chain.spec.joints.index(spec.joint) if spec.joint is not None else None,
+            link_position=link_position,
+            axis_joint_id=self._joint(direction.along_joint, f"{field}.direction.along_joint") if direction.along_joint else None,
+            from_frame_id=self._frame(direction.from_frame, f"{field}.direction.from") if direction.from_frame else None,
+            to_frame_id=self._frame(direction.to_frame, f"{field}.direction.to") if direction.to_frame else None,
+            point_frame_id=self._frame(spec.point, f"{field}.point") if spec.point else None,
+        )

@@ -1,0 +1,329 @@
+"""The loop-closure and vibration spec of a robot (docs/robot_format.md), as frozen dataclasses.
+
+:func:`parse_spec` validates a YAML mapping field by field: names, types, counts and values
+that do not need the URDF. Names that refer to the URDF (joints, frames, links) are resolved
+and checked against the Pinocchio model in :mod:`spm_vib.description.mechanism`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from ..errors import DescriptionError
+from ..pose import COORDINATE_NAMES, Pose
+
+__all__ = [
+    "ChainSpec",
+    "ClosureSpec",
+    "DirectionSpec",
+    "RobotSpec",
+    "WrenchSpec",
+    "load_spec_file",
+    "parse_spec",
+]
+
+CLOSURE_TYPES = ("point", "weld")
+WRENCH_KINDS = ("actuation", "constraint")
+WRENCH_TYPES = ("force", "torque")
+N_WRENCHES = 6
+
+
+@dataclass(frozen=True)
+class ClosureSpec:
+    """How a chain closes on the platform: ``point`` (spherical joint) or ``weld`` (6D)."""
+
+    type: str
+    chain_frame: str
+    platform_frame: str
+
+
+@dataclass(frozen=True)
+class ChainSpec:
+    """A chain: joints from the base to the platform, its actuated joints and its closure."""
+
+    name: str
+    joints: tuple[str, ...]
+    actuated: tuple[str, ...]
+    closure: ClosureSpec
+
+
+@dataclass(frozen=True)
+class DirectionSpec:
+    """A wrench direction: the axis of ``along_joint``, or the unit vector from frame ``from_frame`` to ``to_frame``."""
+
+    along_joint: str | None = None
+    from_frame: str | None = None
+    to_frame: str | None = None
+
+
+@dataclass(frozen=True)
+class WrenchSpec:
+    """One wrench of the overall vibration model (paper Eq. 27-38).
+
+    Attributes:
+        stiffness: N/m (force) or N m/rad (torque).
+        damping: N s/m or N m s/rad.
+        clearance: equivalent gap, m or rad.
+    """
+
+    name: str
+    chain: str
+    kind: str
+    type: str
+    direction: DirectionSpec
+    stiffness: float
+    damping: float
+    clearance: float
+    joint: str | None = None
+    point: str | None = None
+    link: str | None = None
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """A robot's spec. ``source`` is the file it came from (for messages); ``urdf_path`` is
+    resolved relative to it."""
+
+    source: str
+    name: str
+    urdf: str
+    platform: str
+    home_pose: Pose
+    chains: tuple[ChainSpec, ...]
+    wrenches: tuple[WrenchSpec, ...]
+    independent_coordinates: tuple[str, ...] | None = None
+    tool_point: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    workspace: Mapping[str, tuple[float, float]] | None = None
+    description: str = ""
+
+    @property
+    def urdf_path(self) -> Path:
+        return Path(self.source).parent / self.urdf
+
+    @property
+    def dof(self) -> int:
+        """Degrees of freedom of the platform."""
+        return 6 if self.independent_coordinates is None else len(self.independent_coordinates)
+
+    def chain(self, name: str) -> ChainSpec:
+        return next(c for c in self.chains if c.name == name)
+
+
+class _Fields:
+    """Reads typed fields of one YAML mapping, raising a DescriptionError naming the field."""
+
+    def __init__(self, source: str, path: str, data: Any) -> None:
+        if not isinstance(data, Mapping):
+            raise DescriptionError(source, path or "<top level>", f"must be a mapping, got {type(data).__name__}")
+        self.source, self.path, self.data = source, path, data
+
+    def where(self, key: str) -> str:
+        return f"{self.path}.{key}" if self.path else key
+
+    def fail(self, key: str, problem: str) -> DescriptionError:
+        return DescriptionError(self.source, self.where(key), problem)
+
+    def has(self, key: str) -> bool:
+        return self.data.get(key) is not None
+
+    def raw(self, key: str) -> Any:
+        if key not in self.data:
+            raise self.fail(key, "is missing")
+        return self.data[key]
+
+    def text(self, key: str, optional: bool = False) -> str | None:
+        if optional and not self.has(key):
+            return None
+        value = self.raw(key)
+        if not isinstance(value, str) or not value:
+            raise self.fail(key, f"must be a non-empty string, got {value!r}")
+        return value
+
+    def number(self, key: str, minimum: float | None = None, strict: bool = False, default: float | None = None) -> float:
+        if default is not None and not self.has(key):
+            return default
+        value = self.raw(key)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.fail(key, f"must be a number, got {value!r}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise self.fail(key, f"must be finite, got {value!r}")
+        if minimum is not None and (value <= minimum if strict else value < minimum):
+            relation = ">" if strict else ">="
+            raise self.fail(key, f"must be {relation} {minimum:g}, got {value:g}")
+        return value
+
+    def vector(self, key: str, size: int, default: np.ndarray | None = None) -> np.ndarray:
+        if default is not None and not self.has(key):
+            return default
+        value = self.raw(key)
+        try:
+            array = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise self.fail(key, f"must be a list of {size} numbers, got {value!r}") from None
+        if array.shape != (size,) or not np.all(np.isfinite(array)):
+            raise self.fail(key, f"must be a list of {size} finite numbers, got {value!r}")
+        return array
+
+    def names(self, key: str, optional: bool = False) -> tuple[str, ...] | None:
+        if optional and not self.has(key):
+            return None
+        value = self.raw(key)
+        if value is None:
+            value = []
+        if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+            raise self.fail(key, f"must be a list of names, got {value!r}")
+        return tuple(value)
+
+    def choice(self, key: str, valid: tuple[str, ...]) -> str:
+        value = self.raw(key)
+        if value not in valid:
+            raise self.fail(key, f"must be one of {', '.join(valid)}, got {value!r}")
+        return value
+
+    def items(self, key: str) -> list[Any]:
+        value = self.raw(key)
+        if not isinstance(value, list) or not value:
+            raise self.fail(key, "must be a non-empty list")
+        return value
+
+    def sub(self, key: str) -> _Fields:
+        return _Fields(self.source, self.where(key), self.raw(key))
+
+    def item(self, key: str, index: int) -> _Fields:
+        return _Fields(self.source, f"{self.where(key)}[{index}]", self.data[key][index])
+
+
+def _parse_chain(fields: _Fields) -> ChainSpec:
+    name = fields.text("name")
+    joints = fields.names("joints")
+    if not joints:
+        raise fields.fail("joints", "must list at least one joint")
+    actuated = fields.names("actuated")
+    for joint in actuated:
+        if joint not in joints:
+            raise fields.fail("actuated", f"joint {joint!r} is not in the chain's joints {list(joints)}")
+    closure = fields.sub("closure")
+    return ChainSpec(
+        name=name,
+        joints=joints,
+        actuated=actuated,
+        closure=ClosureSpec(
+            type=closure.choice("type", CLOSURE_TYPES),
+            chain_frame=closure.text("chain_frame"),
+            platform_frame=closure.text("platform_frame"),
+        ),
+    )
+
+
+def _parse_direction(fields: _Fields) -> DirectionSpec:
+    if fields.has("along_joint"):
+        return DirectionSpec(along_joint=fields.text("along_joint"))
+    if fields.has("from") and fields.has("to"):
+        return DirectionSpec(from_frame=fields.text("from"), to_frame=fields.text("to"))
+    raise DescriptionError(fields.source, fields.path, "must be {along_joint: JOINT} or {from: FRAME, to: FRAME}")
+
+
+def _parse_wrench(fields: _Fields, chains: Mapping[str, ChainSpec]) -> WrenchSpec:
+    name = fields.text("name")
+    chain = fields.text("chain")
+    if chain not in chains:
+        raise fields.fail("chain", f"unknown chain {chain!r}; chains: {', '.join(chains)}")
+    kind = fields.choice("kind", WRENCH_KINDS)
+    wrench_type = fields.choice("type", WRENCH_TYPES)
+    joint = fields.text("joint") if kind == "actuation" else None
+    if joint is not None and joint not in chains[chain].actuated:
+        raise fields.fail("joint", f"{joint!r} is not an actuated joint of chain {chain!r}; actuated: {list(chains[chain].actuated)}")
+    return WrenchSpec(
+        name=name,
+        chain=chain,
+        kind=kind,
+        type=wrench_type,
+        direction=_parse_direction(fields.sub("direction")),
+        stiffness=fields.number("stiffness", minimum=0.0, strict=True),
+        damping=fields.number("damping", minimum=0.0),
+        clearance=fields.number("clearance", minimum=0.0, default=0.0),
+        joint=joint,
+        point=fields.text("point") if wrench_type == "force" else None,
+        link=fields.text("link") if kind == "constraint" else None,
+    )
+
+
+def _parse_pose(fields: _Fields) -> Pose:
+    return Pose(fields.vector("position", 3), fields.vector("rpy", 3, default=np.zeros(3)))
+
+
+def _parse_workspace(fields: _Fields) -> dict[str, tuple[float, float]]:
+    box = {}
+    for key, bounds in fields.data.items():
+        if key not in COORDINATE_NAMES:
+            raise fields.fail(str(key), f"unknown coordinate; valid: {', '.join(COORDINATE_NAMES)}")
+        lower, upper = fields.vector(key, 2)
+        if lower > upper:
+            raise fields.fail(key, f"lower bound {lower:g} exceeds upper bound {upper:g}")
+        box[key] = (float(lower), float(upper))
+    return box
+
+
+def parse_spec(data: Any, source: str) -> RobotSpec:
+    """Validate a spec mapping (as read from YAML) and return it as a :class:`RobotSpec`.
+
+    Raises:
+        DescriptionError: naming ``source`` and the field at fault.
+    """
+    top = _Fields(source, "", data)
+    chains = tuple(_parse_chain(top.item("chains", i)) for i in range(len(top.items("chains"))))
+    by_name = {c.name: c for c in chains}
+    if len(by_name) != len(chains):
+        raise top.fail("chains", "chain names must be unique")
+    wrench_items = top.items("wrenches")
+    if len(wrench_items) != N_WRENCHES:
+        raise top.fail("wrenches", f"the overall vibration model needs exactly {N_WRENCHES} wrenches, got {len(wrench_items)}")
+    wrenches = tuple(_parse_wrench(top.item("wrenches", i), by_name) for i in range(len(wrench_items)))
+    if len({w.name for w in wrenches}) != len(wrenches):
+        raise top.fail("wrenches", "wrench names must be unique")
+    independent = top.names("independent_coordinates", optional=True)
+    if independent is not None:
+        for name in independent:
+            if name not in COORDINATE_NAMES:
+                raise top.fail("independent_coordinates", f"unknown coordinate {name!r}; valid: {', '.join(COORDINATE_NAMES)}")
+        if not 0 < len(independent) < 6:
+            raise top.fail("independent_coordinates", "must list 1 to 5 coordinates (omit it for a 6-DOF robot)")
+    return RobotSpec(
+        source=source,
+        name=top.text("name"),
+        urdf=top.text("urdf"),
+        platform=top.text("platform"),
+        home_pose=_parse_pose(top.sub("home_pose")),
+        chains=chains,
+        wrenches=wrenches,
+        independent_coordinates=independent,
+        tool_point=top.vector("tool_point", 3, default=np.zeros(3)),
+        workspace=_parse_workspace(top.sub("workspace")) if top.has("workspace") else None,
+        description=top.text("description", optional=True) or "",
+    )
+
+
+def load_spec_file(path: str | Path) -> RobotSpec:
+    """Read and validate a spec YAML file.
+
+    Raises:
+        DescriptionError: the file is missing, is not YAML, or a field is invalid.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as error:
+        raise DescriptionError(str(path), "", f"cannot read the spec file ({error.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        raise DescriptionError(str(path), "", f"is not valid YAML ({error})") from None
+    return parse_spec(data, str(path))

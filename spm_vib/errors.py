@@ -1,0 +1,93 @@
+"""The exception tree of spm_vib: every error a user can cause is a :class:`SpmVibError`.
+
+Each message names what is at fault (file, field, chain, joint, wrench or pose) and, where
+there is a closed set of valid values, lists them.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "AssemblyError",
+    "DescriptionError",
+    "InvalidArgumentError",
+    "ModelError",
+    "PoseOutsideWorkspaceError",
+    "ResonanceError",
+    "SingularPoseError",
+    "SpmVibError",
+    "UnknownRobotError",
+    "UnreachablePoseError",
+    "UnstableModelError",
+    "check_choice",
+]
+
+
+class SpmVibError(Exception):
+    """Root of every error raised on purpose by spm_vib."""
+
+
+class DescriptionError(SpmVibError):
+    """A robot description (URDF or spec) is missing, malformed or inconsistent.
+
+    Args:
+        source: the file (or other origin) of the description.
+        field: the field at fault, as a dotted path (e.g. ``chains[2].closure.chain_frame``).
+        problem: what is wrong with it.
+    """
+
+    def __init__(self, source: str, field: str, problem: str) -> None:
+        self.source = source
+        self.field = field
+        self.problem = problem
+        where = f"{source}: {field}" if field else source
+        super().__init__(f"{where}: {problem}")
+
+
+class UnknownRobotError(DescriptionError):
+    """A robot name that is neither a bundled robot nor a path to a spec file."""
+
+    def __init__(self, name: str, valid_names: tuple[str, ...]) -> None:
+        super().__init__(
+            name,
+            "",
+            "not a bundled robot nor an existing spec file; bundled robots: " + ", ".join(valid_names),
+        )
+
+
+class AssemblyError(SpmVibError):
+    """A pose at which the mechanism cannot be (or must not be) assembled."""
+
+
+class PoseOutsideWorkspaceError(AssemblyError):
+    """A requested pose lies outside the robot's declared workspace."""
+
+
+class UnreachablePoseError(AssemblyError):
+    """No configuration closes every chain at the pose, or one needs a joint out of its range."""
+
+
+class SingularPoseError(AssemblyError):
+    """The pose is singular: a chain Jacobian or the closure equations lose rank."""
+
+
+class ModelError(SpmVibError):
+    """The dynamic or vibration model cannot give a meaningful answer for this input."""
+
+
+class UnstableModelError(ModelError):
+    """The stiffness matrix leaves a platform motion without stiffness (rank deficient)."""
+
+
+class ResonanceError(ModelError):
+    """An excitation frequency equals a natural frequency of an undamped mode."""
+
+
+class InvalidArgumentError(SpmVibError, ValueError):
+    """An argument of an API call outside its valid set."""
+
+
+def check_choice(name: str, value: str, valid: tuple[str, ...]) -> str:
+    """Return ``value`` if it is one of ``valid``, else raise :class:`InvalidArgumentError`."""
+    if value not in valid:
+        raise InvalidArgumentError(f"{name} must be one of {', '.join(valid)}, got {value!r}")
+    return value

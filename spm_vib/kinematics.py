@@ -1,0 +1,201 @@
+"""Chain-wise kinematics (paper Eq. 5-10, method.md section 2).
+
+At an assembled configuration, every chain's unit screws are read from Pinocchio's joint
+Jacobians in the world frame (converted to ``[w; v_o]``); a point closure adds three unit
+revolute screws through the spherical joint's centre. ``J_i`` (6 x s) is inverted (s = 6) or
+pseudo-inverted (s < 6, full column rank required), and each link's twist, angular-velocity and
+mass-centre-velocity maps onto the platform coordinates ``q_dot = [w; v_c]`` follow.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import pinocchio as pin
+
+from .assembly import Configuration
+from .conventions import platform_twist_map, platform_velocity_to_pinocchio, skew, twist_from_pinocchio
+from .description.mechanism import Chain, Mechanism
+from .errors import SingularPoseError
+from .screws import revolute_screw
+
+__all__ = ["Body", "ChainKinematics", "MechanismKinematics", "mechanism_kinematics"]
+
+_RANK_RATIO = 1e-9
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid body's inertia in the world and its velocity maps onto ``q_dot``.
+
+    Attributes:
+        name: URDF link name.
+        mass: kg.
+        com: mass centre in the world (m).
+        inertia: 3x3 inertia about the mass centre, world axes (kg m^2).
+        twist_map: ``J_ik`` (6x6): body twist ``[w; v_o] = J_ik q_dot``.
+        angular_map: ``J_ik^w`` (3x6).
+        com_velocity_map: ``J_ik^v`` (3x6): mass-centre velocity.
+        chain, position: chain index and joint position (``None`` for the platform).
+    """
+
+    name: str
+    mass: float
+    com: np.ndarray
+    inertia: np.ndarray
+    twist_map: np.ndarray
+    chain: int | None = None
+    position: int | None = None
+
+    @cached_property
+    def angular_map(self) -> np.ndarray:
+        return self.twist_map[0:3]
+
+    @cached_property
+    def com_velocity_map(self) -> np.ndarray:
+        # v_c = v_o + w x r_c (method.md section 2)
+        return self.twist_map[3:6] - skew(self.com) @ self.twist_map[0:3]
+
+
+@dataclass(frozen=True)
+class ChainKinematics:
+    """One chain at one configuration.
+
+    Attributes:
+        screws: ``J_i`` (6 x s), unit screws ``[w; v_o]`` base to platform; the last three are
+            the point closure's revolute triad (world x, y, z through its centre).
+        inverse: ``J_i^-1`` or ``(J_i^T J_i)^-1 J_i^T`` (s x 6).
+        closure_point: centre of the point closure (m), or ``None`` for a weld.
+    """
+
+    chain: Chain
+    screws: np.ndarray
+    inverse: np.ndarray
+    closure_point: np.ndarray | None
+
+    def joint_rates(self, twist: np.ndarray) -> np.ndarray:
+        """Screw rates ``w_i = J_i^+ V`` (rad/s or m/s) for a platform twist ``V = [w; v_o]``."""
+        return self.inverse @ twist
+
+    def follow_error(self, twist: np.ndarray) -> float:
+        """``|J_i J_i^+ V - V|``: zero for a twist the chain can follow."""
+        return float(np.linalg.norm(self.screws @ self.inverse @ twist - twist))
+
+    def partial_twist_map(self, position: int) -> np.ndarray:
+        """``sum_{j <= k} $_ij e_j J_i^+`` (6x6): twist of the link after joint ``position`` per platform twist."""
+        return self.screws[:, : position + 1] @ self.inverse[: position + 1]
+
+
+@dataclass(frozen=True)
+class MechanismKinematics:
+    """Chain-wise kinematics of a whole mechanism at one configuration.
+
+    Attributes:
+        platform: the platform as a :class:`Body` (``twist_map = J_p``).
+        chains: one :class:`ChainKinematics` per chain.
+        links: every chain link with mass, as :class:`Body`.
+        tree_jacobians: Pinocchio's world joint Jacobians (6 x nv, ``[v; w]``), kept for the
+            wrench geometry.
+        platform_placement: the platform joint frame in the world.
+        frame_positions: origin of every Pinocchio frame in the world (nframes x 3, m).
+    """
+
+    mechanism: Mechanism
+    configuration: Configuration
+    platform: Body
+    chains: tuple[ChainKinematics, ...]
+    links: tuple[Body, ...]
+    tree_jacobians: np.ndarray
+    platform_placement: pin.SE3
+    frame_positions: np.ndarray
+
+    @property
+    def J_p(self) -> np.ndarray:
+        """Paper Eq. 5: ``V_p = J_p q_dot``."""
+        return self.platform.twist_map
+
+    @property
+    def bodies(self) -> tuple[Body, ...]:
+        """The platform, then every massive chain link."""
+        return (self.platform, *self.links)
+
+    def joint_rates(self, q_dot: np.ndarray) -> list[np.ndarray]:
+        """Screw rates of every chain for the platform velocity ``q_dot = [w; v_c]``."""
+        twist = self.J_p @ q_dot
+        return [c.joint_rates(twist) for c in self.chains]
+
+    @cached_property
+    def followable_basis(self) -> np.ndarray:
+        """``T`` (6 x d, orthonormal columns): platform velocities ``q_dot`` every chain can follow."""
+        blocks = [(np.eye(6) - c.screws @ c.inverse) @ self.J_p for c in self.chains]
+        _, s, vt = np.linalg.svd(np.vstack(blocks))
+        rank = int(np.sum(s > _RANK_RATIO * max(1.0, s[0])))
+        return vt[rank:].T
+
+    def tree_velocity(self, q_dot: np.ndarray) -> np.ndarray:
+        """Pinocchio tree velocity (nv) driven by a followable ``q_dot``: free-flyer plus chain joint rates."""
+        mech = self.mechanism
+        v = np.zeros(mech.model.nv)
+        i = mech.model.idx_vs[mech.platform_joint_id]
+        v[i : i + 6] = platform_velocity_to_pinocchio(self.platform_placement, self.platform.com, q_dot)
+        for chain, rates in zip(self.chains, self.joint_rates(q_dot)):
+            v[list(chain.chain.v_indices)] = rates[: chain.chain.n_joints]
+        return v
+
+
+def _body(mechanism: Mechanism, joint_id: int, twist_map: np.ndarray, chain: int | None, position: int | None) -> Body:
+    inertia = mechanism.model.inertias[joint_id]
+    placement = mechanism.data.oMi[joint_id]
+    R = placement.rotation
+    return Body(
+        name=mechanism.link_name(joint_id),
+        mass=float(inertia.mass),
+        com=placement.act(inertia.lever),
+        inertia=R @ inertia.inertia @ R.T,
+        twist_map=twist_map,
+        chain=chain,
+        position=position,
+    )
+
+
+def _chain_kinematics(mechanism: Mechanism, chain: Chain, jacobians: np.ndarray, label: str) -> ChainKinematics:
+    columns = [twist_from_pinocchio(jacobians[:, i]) for i in chain.v_indices]
+    closure_point = None
+    if chain.is_point_closure:
+        closure_point = mechanism.data.oMf[chain.platform_frame_id].translation.copy()
+        columns += [revolute_screw(axis, closure_point) for axis in np.eye(3)]
+    screws = np.column_stack(columns)
+    s = np.linalg.svd(screws, compute_uv=False)
+    if s[-1] < _RANK_RATIO * s[0]:
+        raise SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {s[-1]:.3g})")
+    inverse = np.linalg.inv(screws) if screws.shape[1] == 6 else np.linalg.solve(screws.T @ screws, screws.T)
+    return ChainKinematics(chain=chain, screws=screws, inverse=inverse, closure_point=closure_point)
+
+
+def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration) -> MechanismKinematics:
+    """Chain-wise kinematics of ``mechanism`` at an assembled ``configuration``.
+
+    Raises:
+        SingularPoseError: a chain Jacobian ``J_i`` loses rank (naming the chain and pose).
+    """
+    model, data = mechanism.model, mechanism.data
+    pin.computeJointJacobians(model, data, configuration.q)
+    pin.updateFramePlacements(model, data)
+    jacobians = data.J.copy()
+    platform_inertia = model.inertias[mechanism.platform_joint_id]
+    r_p = data.oMi[mechanism.platform_joint_id].act(platform_inertia.lever)
+    J_p = platform_twist_map(r_p)
+    platform = _body(mechanism, mechanism.platform_joint_id, J_p, None, None)
+    label = f"{mechanism.name} at {configuration.pose}"
+    chains = tuple(_chain_kinematics(mechanism, c, jacobians, label) for c in mechanism.chains)
+    links = tuple(
+        _body(mechanism, joint_id, ck.partial_twist_map(k) @ J_p, ck.chain.index, k)
+        for ck in chains
+        for k, joint_id in enumerate(ck.chain.joint_ids)
+        if model.inertias[joint_id].mass > 0.0
+    )
+    placement = data.oMi[mechanism.platform_joint_id].copy()
+    frame_positions = np.array([f.translation for f in data.oMf])
+    return MechanismKinematics(mechanism, configuration, platform, chains, links, jacobians, placement, frame_positions)

@@ -1,0 +1,95 @@
+"""Platform poses and the named coordinates that fix them.
+
+A :class:`Pose` is the platform frame in the world: a position (m) and URDF roll-pitch-yaw
+angles (rad, ``R = Rz(yaw) Ry(pitch) Rx(roll)``). A robot with fewer than six DOFs is placed by
+its independent coordinates, a mapping from names in :data:`COORDINATE_NAMES` to values.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+__all__ = ["COORDINATE_NAMES", "Pose", "format_coordinates", "pose_coordinates", "wrap_angle"]
+
+#: Coordinates of a pose: the platform frame origin (m), its roll-pitch-yaw (rad) and the
+#: tool point in the world (m).
+COORDINATE_NAMES: tuple[str, ...] = ("x", "y", "z", "roll", "pitch", "yaw", "tool_x", "tool_y", "tool_z")
+ANGLE_NAMES = frozenset({"roll", "pitch", "yaw"})
+
+
+@dataclass(frozen=True)
+class Pose:
+    """Platform frame in the world.
+
+    Attributes:
+        position: origin of the platform frame (m), shape (3,).
+        rpy: roll, pitch, yaw (rad), shape (3,).
+    """
+
+    position: np.ndarray
+    rpy: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    def __post_init__(self) -> None:
+        for name in ("position", "rpy"):
+            value = np.asarray(getattr(self, name), dtype=float).reshape(-1)
+            if value.shape != (3,) or not np.all(np.isfinite(value)):
+                raise ValueError(f"Pose.{name} must be three finite numbers, got {getattr(self, name)!r}")
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def from_vector(cls, values: np.ndarray) -> Pose:
+        """Pose from ``[x, y, z, roll, pitch, yaw]`` (m, rad)."""
+        values = np.asarray(values, dtype=float).reshape(-1)
+        if values.shape != (6,):
+            raise ValueError(f"a pose vector has 6 values [x, y, z, roll, pitch, yaw], got {values.size}")
+        return cls(values[0:3], values[3:6])
+
+    @classmethod
+    def from_placement(cls, placement: pin.SE3) -> Pose:
+        """Pose of a Pinocchio placement."""
+        return cls(placement.translation.copy(), pin.rpy.matrixToRpy(placement.rotation))
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """Rotation matrix of the platform frame in the world."""
+        return pin.rpy.rpyToMatrix(self.rpy)
+
+    @property
+    def placement(self) -> pin.SE3:
+        """The pose as a Pinocchio ``SE3``."""
+        return pin.SE3(self.rotation, self.position.copy())
+
+    def vector(self) -> np.ndarray:
+        """``[x, y, z, roll, pitch, yaw]`` (m, rad)."""
+        return np.concatenate([self.position, self.rpy])
+
+    def __repr__(self) -> str:
+        x, y, z = self.position
+        r, p, yw = self.rpy
+        return f"Pose(x={x:.6g}, y={y:.6g}, z={z:.6g}, roll={r:.6g}, pitch={p:.6g}, yaw={yw:.6g})"
+
+
+def pose_coordinates(pose: Pose, tool_point: np.ndarray) -> dict[str, float]:
+    """Every named coordinate of ``pose`` (see :data:`COORDINATE_NAMES`).
+
+    Args:
+        tool_point: tool point in the platform frame (m).
+    """
+    tool = pose.position + pose.rotation @ tool_point
+    values = np.concatenate([pose.position, pose.rpy, tool])
+    return dict(zip(COORDINATE_NAMES, (float(v) for v in values)))
+
+
+def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
+    """Wrap an angle (rad) into ``[-pi, pi)``."""
+    return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def format_coordinates(values: Mapping[str, float]) -> str:
+    """``name=value`` pairs for messages."""
+    return ", ".join(f"{k}={v:.6g}" for k, v in values.items())

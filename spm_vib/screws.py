@@ -1,0 +1,38 @@
+"""Screw algebra in the paper's order (twists ``[w; v_o]``, wrenches ``[f; m_o]``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["force_wrench", "lie_product", "reciprocal_product", "revolute_screw", "torque_wrench", "wrench_row"]
+
+
+def revolute_screw(axis: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """Unit twist of a revolute joint about unit ``axis`` through ``point`` (m): ``[a; r x a]``."""
+    return np.concatenate([axis, np.cross(point, axis)])
+
+
+def force_wrench(direction: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """Unit force along ``direction`` through ``point`` (m): ``[f; r x f]``."""
+    return np.concatenate([direction, np.cross(point, direction)])
+
+
+def torque_wrench(axis: np.ndarray) -> np.ndarray:
+    """Unit pure torque about ``axis``: ``[0; t]``."""
+    return np.concatenate([np.zeros(3), axis])
+
+
+def wrench_row(wrench: np.ndarray) -> np.ndarray:
+    """Row ``r`` with ``r @ V == W o V`` for twists ``V = [w; v_o]``: ``[m_o, f]``."""
+    return np.concatenate([wrench[3:6], wrench[0:3]], axis=0)
+
+
+def reciprocal_product(wrench: np.ndarray, twist: np.ndarray) -> np.ndarray:
+    """``W o V = f . v_o + m_o . w`` (W, power per unit twist); ``twist`` may be 6 x n."""
+    return wrench_row(wrench) @ twist
+
+
+def lie_product(s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
+    """Lie product of two twists (Appendix B): ``[w1 x w2; w1 x v2 - w2 x v1]``."""
+    w1, v1, w2, v2 = s1[0:3], s1[3:6], s2[0:3], s2[3:6]
+    return np.concatenate([np.cross(w1, w2), np.cross(w1, v2) - np.cross(w2, v1)])

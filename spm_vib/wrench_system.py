@@ -1,0 +1,121 @@
+"""The wrench system of the overall vibration model: geometry, checks and deformation rows.
+
+Each of the six wrenches (paper Eq. 27-38) is an actuation wrench (a locked actuator) or a
+constraint wrench of one chain. Here each becomes a unit wrench ``W = [f; m_o]`` at the current
+configuration, is checked for reciprocity with its chain's screws, and gives its row of the
+deformation Jacobian ``J`` (method.md section 5):
+
+- ``"paper"`` rows (default, Eq. 58/64/69/74): the locked joint's rate ``e_j J_i^+ J_p``;
+  the relative velocity at the force's point between the platform and the chain link it acts on,
+  along the force; the relative angular velocity about a torque's axis.
+- ``"reciprocal"`` rows: ``W o V_p`` with ``V_p = J_p q_dot``; frame- and unit-independent. The
+  two agree for constraint wrenches; for actuation wrenches of chains with fewer than six screws
+  they agree only on the twists the chain can follow.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .conventions import skew, twist_from_pinocchio
+from .description.mechanism import Mechanism, ResolvedWrench
+from .errors import DescriptionError, check_choice
+from .kinematics import MechanismKinematics
+from .screws import force_wrench, reciprocal_product, torque_wrench, wrench_row
+
+__all__ = ["ROW_KINDS", "check_wrench_reciprocity", "deformation_jacobian", "unit_wrench", "unit_wrenches"]
+
+#: Ways to form the deformation rows of ``J``.
+ROW_KINDS: tuple[str, ...] = ("paper", "reciprocal")
+RECIPROCITY_TOLERANCE = 1e-9
+
+
+def _direction(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.ndarray:
+    mech = kinematics.mechanism
+    if wrench.axis_joint_id is not None:
+        screw = twist_from_pinocchio(kinematics.tree_jacobians[:, mech.model.idx_vs[wrench.axis_joint_id]])
+        is_prismatic = mech.model.joints[wrench.axis_joint_id].shortname().startswith("JointModelP")
+        axis = screw[3:6] if is_prismatic else screw[0:3]
+    else:
+        axis = kinematics.frame_positions[wrench.to_frame_id] - kinematics.frame_positions[wrench.from_frame_id]
+    norm = np.linalg.norm(axis)
+    if norm < 1e-12:
+        raise DescriptionError(mech.spec.source, f"wrenches[{mech.wrenches.index(wrench)}].direction", f"wrench {wrench.name!r} has no direction (zero-length vector)")
+    return axis / norm
+
+
+def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.ndarray:
+    """The unit wrench ``[f; m_o]`` (world, paper order) of one spec wrench at this configuration."""
+    direction = _direction(kinematics, wrench)
+    if wrench.is_force:
+        return force_wrench(direction, kinematics.frame_positions[wrench.point_frame_id])
+    return torque_wrench(direction)
+
+
+def unit_wrenches(kinematics: MechanismKinematics) -> np.ndarray:
+    """All six unit wrenches as columns (6 x 6)."""
+    return np.column_stack([unit_wrench(kinematics, w) for w in kinematics.mechanism.wrenches])
+
+
+def _screw_names(mechanism: Mechanism, chain_index: int) -> list[str]:
+    chain = mechanism.chains[chain_index]
+    names = [f"joint {j!r}" for j in chain.spec.joints]
+    if chain.is_point_closure:
+        names += [f"the spherical closure at {chain.spec.closure.platform_frame!r} (axis {a})" for a in "xyz"]
+    return names
+
+
+def check_wrench_reciprocity(kinematics: MechanismKinematics) -> None:
+    """Check every wrench against its chain's screws.
+
+    A constraint wrench must be reciprocal to every screw of its chain; an actuation wrench to
+    every screw but its locked joint's, on which it must do work.
+
+    Raises:
+        DescriptionError: naming the wrench and the joint it is not reciprocal to.
+    """
+    mech = kinematics.mechanism
+    for index, wrench in enumerate(mech.wrenches):
+        chain = kinematics.chains[wrench.chain]
+        products = reciprocal_product(unit_wrench(kinematics, wrench), chain.screws)
+        names = _screw_names(mech, wrench.chain)
+        field = f"wrenches[{index}]"
+        for k, (product, name) in enumerate(zip(products, names)):
+            if k == wrench.joint_position:
+                if abs(product) < 1e-6:
+                    raise DescriptionError(mech.spec.source, field, f"actuation wrench {wrench.name!r} does no work on its locked {name} (reciprocal product {product:.3g})")
+            elif abs(product) > RECIPROCITY_TOLERANCE:
+                raise DescriptionError(
+                    mech.spec.source, field,
+                    f"wrench {wrench.name!r} is not reciprocal to {name} of chain {chain.chain.name!r} (reciprocal product {product:.3g})",
+                )
+
+
+def _paper_row(kinematics: MechanismKinematics, wrench: ResolvedWrench, W: np.ndarray) -> np.ndarray:
+    chain = kinematics.chains[wrench.chain]
+    J_p = kinematics.J_p
+    if wrench.spec.kind == "actuation":
+        return chain.inverse[wrench.joint_position] @ J_p
+    relative = J_p - chain.partial_twist_map(wrench.link_position) @ J_p  # platform twist minus link twist
+    if wrench.is_force:
+        r = kinematics.frame_positions[wrench.point_frame_id]
+        velocity_at_r = np.hstack([-skew(r), np.eye(3)])  # v_r = v_o + w x r
+        return W[0:3] @ velocity_at_r @ relative
+    return W[3:6] @ relative[0:3]
+
+
+def deformation_jacobian(kinematics: MechanismKinematics, rows: str = "paper") -> np.ndarray:
+    """The deformation Jacobian ``J`` (6 x 6): wrench deformation rates per ``q_dot`` (Eq. 32).
+
+    Row ``n`` gives the rate (m/s or rad/s) of the deformation of wrench ``n`` per platform
+    velocity ``q_dot = [w; v_c]``.
+
+    Args:
+        rows: ``"paper"`` or ``"reciprocal"`` (see the module docstring).
+    """
+    check_choice("rows", rows, ROW_KINDS)
+    result = []
+    for wrench in kinematics.mechanism.wrenches:
+        W = unit_wrench(kinematics, wrench)
+        result.append(_paper_row(kinematics, wrench, W) if rows == "paper" else wrench_row(W) @ kinematics.J_p)
+    return np.vstack(result)
