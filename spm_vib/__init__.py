@@ -1,1 +1,61 @@
-"""spm_vib: vibration analysis of spatial parallel robots on Pinocchio."""
+"""spm_vib: vibration analysis of spatial parallel robots by screw theory, on Pinocchio.
+
+Typical use::
+
+    import spm_vib
+    robot = spm_vib.load_robot("tricept")
+    model = spm_vib.vibration_model(robot, {"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2})
+    model.modes().frequencies_hz, model.vri()
+
+Conventions (SI units, twists ``[w; v]``, platform coordinates) are in
+:mod:`spm_vib.conventions` and ``docs/conventions.md``.
+"""
+
+from .assembly import Configuration, assemble
+from .conventions import DIRECTION_NAMES
+from .description.catalog import bundled_robot_names, load_description, load_robot
+from .description.mechanism import Mechanism
+from .dynamics import mass_matrix, platform_acceleration, velocity_terms
+from .errors import (
+    AssemblyError,
+    DescriptionError,
+    ModelError,
+    PoseOutsideWorkspaceError,
+    ResonanceError,
+    SingularPoseError,
+    SpmVibError,
+    UnknownRobotError,
+    UnreachablePoseError,
+    UnstableModelError,
+)
+from .kinematics import mechanism_kinematics
+from .pose import Pose
+from .vibration.model import StructuralModel, VibrationModel, vibration_model
+
+__all__ = [
+    "AssemblyError",
+    "Configuration",
+    "DIRECTION_NAMES",
+    "DescriptionError",
+    "Mechanism",
+    "ModelError",
+    "Pose",
+    "PoseOutsideWorkspaceError",
+    "ResonanceError",
+    "SingularPoseError",
+    "SpmVibError",
+    "StructuralModel",
+    "UnknownRobotError",
+    "UnreachablePoseError",
+    "UnstableModelError",
+    "VibrationModel",
+    "assemble",
+    "bundled_robot_names",
+    "load_description",
+    "load_robot",
+    "mass_matrix",
+    "mechanism_kinematics",
+    "platform_acceleration",
+    "velocity_terms",
+    "vibration_model",
+]

@@ -1,0 +1,185 @@
+"""The standard vibration model of a parallel robot at a pose (Eq. 27-38), and its ideal model.
+
+``vibration_model(mechanism, pose)`` assembles the robot, forms the platform mass matrix
+``M`` (Eq. 21-26), the deformation Jacobian ``J`` of the six wrenches, ``K = J^T diag(k) J``,
+``C = J^T diag(c) J`` (Eq. 33) and the static forces of gravity and clearance, in the platform
+coordinates ``q = [rotations about x, y, z; mass-centre translations]`` (rad, m):
+
+    M q'' + C q' + K q = G g + J^T diag(k) l_cle + J_p^T F_load
+
+:meth:`VibrationModel.ideal` gives the ideal model with fewer DOFs (rigid constraints,
+actuation stiffness only): ``T^T M T``, ``T^T K_act T``, ``T^T C_act T``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..assembly import Configuration, Target, assemble
+from ..description.mechanism import Mechanism
+from ..dynamics import GRAVITY, gravity_vector, mass_matrix
+from ..errors import UnstableModelError
+from ..kinematics import MechanismKinematics, mechanism_kinematics
+from ..wrench_system import deformation_jacobian
+from . import response, vri
+from .modes import DampedModes, Modes, damped_modes, undamped_modes
+
+__all__ = ["StructuralModel", "VibrationModel", "vibration_model"]
+
+
+@dataclass(frozen=True)
+class StructuralModel:
+    """``M x'' + C x' + K x = F`` in coordinates ``x`` with platform motion ``q = basis @ x``.
+
+    Attributes:
+        kind: ``"overall"`` (6 coordinates, ``basis = I``) or ``"ideal"``.
+        M, K, C: kg / kg m^2, N/m / N m/rad, N s/m / N m s/rad (mixed as ``q`` is).
+        basis: 6 x n.
+        gravity_force, clearance_force: static generalised forces (N m, N).
+    """
+
+    kind: str
+    M: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+    basis: np.ndarray
+    gravity_force: np.ndarray
+    clearance_force: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return self.M.shape[0]
+
+    def static_force(self, gravity: bool = True, clearance: bool = True) -> np.ndarray:
+        """Gravity and/or clearance generalised force."""
+        return gravity * self.gravity_force + clearance * self.clearance_force
+
+    def modes(self, normalisation: str = "unit") -> Modes:
+        """Undamped modes (see :mod:`spm_vib.vibration.modes`); ``normalisation`` ``"unit"`` or ``"mass"``."""
+        return undamped_modes(self.M, self.K, self.C, normalisation)
+
+    def damped_modes(self) -> DampedModes:
+        """Exact damped modes (state-space), aligned with :meth:`modes`."""
+        return damped_modes(self.M, self.K, self.C, self.modes())
+
+    def platform_shapes(self, normalisation: str = "unit") -> np.ndarray:
+        """Mode shapes as platform motions ``q`` (6 x n)."""
+        return self.basis @ self.modes(normalisation).shapes
+
+    def free_response(self, t: np.ndarray, x0: np.ndarray, v0: np.ndarray | None = None, gravity: bool = True, clearance: bool = True, normalisation: str = "unit") -> response.ModalResponse:
+        """Free vibration by modal superposition (Eq. 42) about the static equilibrium."""
+        return response.free_response(self.modes(normalisation), t, x0, v0, self.static_force(gravity, clearance))
+
+    def forced_response(self, t: np.ndarray, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: str = "unit") -> response.ModalResponse:
+        """Steady response to ``amplitude cos(frequency t)`` (rad/s) plus the static forces (Eq. 43)."""
+        return response.forced_steady_state(self.modes(normalisation), t, amplitude, frequency, self.static_force(gravity, clearance))
+
+    def integrate(self, t: np.ndarray, x0: np.ndarray, v0: np.ndarray | None = None, gravity: bool = True, clearance: bool = True, amplitude: np.ndarray | None = None, frequency: float = 0.0) -> np.ndarray:
+        """Direct time integration of the matrix equation (check of the modal responses)."""
+        return response.integrate_response(self.M, self.C, self.K, t, x0, v0, self.static_force(gravity, clearance), amplitude, frequency)
+
+    def vri(self, c1: float = 1.0, c2: float = 1.0, gravity: bool = True, clearance: bool = True, offset: str = "subtract", normalisation: str = "unit") -> dict[str, float]:
+        """Local free-vibration VRI (Eq. 51-52) per platform direction, named
+        ``about_x about_y about_z along_x along_y along_z``."""
+        modes = self.modes(normalisation)
+        return vri.named(vri.free_vri(modes, self.basis, c1, c2, self.static_force(gravity, clearance), offset))
+
+    def forced_vri(self, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: str = "unit") -> dict[str, float]:
+        """Local forced-vibration VRI (Eq. 54) for a generalised force amplitude at ``frequency`` (rad/s)."""
+        modes = self.modes(normalisation)
+        return vri.named(vri.forced_vri(modes, self.basis, amplitude, frequency, self.static_force(gravity, clearance)))
+
+
+@dataclass(frozen=True)
+class VibrationModel(StructuralModel):
+    """The overall vibration model at one pose, with what it was built from.
+
+    Attributes:
+        J: deformation Jacobian (6 x 6), rows as in ``rows``.
+        stiffness, damping, clearance: per wrench, in the spec's order.
+        is_actuation: per wrench, True for actuation wrenches.
+    """
+
+    mechanism: Mechanism | None = None
+    configuration: Configuration | None = None
+    kinematics: MechanismKinematics | None = None
+    rows: str = "paper"
+    J: np.ndarray | None = None
+    stiffness: np.ndarray | None = None
+    damping: np.ndarray | None = None
+    clearance: np.ndarray | None = None
+    is_actuation: np.ndarray | None = None
+
+    @property
+    def wrench_names(self) -> tuple[str, ...]:
+        return tuple(w.name for w in self.mechanism.wrenches)
+
+    def ideal(self) -> StructuralModel:
+        """Ideal model with fewer DOFs: rigid constraints, actuation stiffness only (section 3)."""
+        T = self.kinematics.followable_basis
+        J_act = self.J[self.is_actuation]
+        K_act = J_act.T @ np.diag(self.stiffness[self.is_actuation]) @ J_act
+        C_act = J_act.T @ np.diag(self.damping[self.is_actuation]) @ J_act
+        clearance_act = J_act.T @ (self.stiffness[self.is_actuation] * self.clearance[self.is_actuation])
+        return StructuralModel("ideal", T.T @ self.M @ T, T.T @ K_act @ T, T.T @ C_act @ T, T, T.T @ self.gravity_force, T.T @ clearance_act)
+
+
+def vibration_model(
+    mechanism: Mechanism,
+    pose: Target | None = None,
+    rows: str = "paper",
+    gravity: np.ndarray = GRAVITY,
+    initial_q: np.ndarray | None = None,
+    constraint_stiffness_scale: float = 1.0,
+    configuration: Configuration | None = None,
+) -> VibrationModel:
+    """Assemble ``mechanism`` at ``pose`` (default home) and form its overall vibration model.
+
+    Args:
+        rows: ``"paper"`` or ``"reciprocal"`` deformation rows (:mod:`spm_vib.wrench_system`).
+        gravity: m/s^2 (zero to switch gravity off).
+        initial_q: warm start for the assembly.
+        constraint_stiffness_scale: factor on every constraint wrench's stiffness (a large
+            value approaches the ideal model).
+        configuration: an already assembled configuration (skips the assembly).
+
+    Raises:
+        AssemblyError: the pose cannot be assembled.
+        UnstableModelError: the six wrenches leave a platform motion without stiffness.
+    """
+    if configuration is None:
+        configuration = assemble(mechanism, pose, initial_q)
+    kinematics = mechanism_kinematics(mechanism, configuration)
+    J = deformation_jacobian(kinematics, rows)
+    specs = [w.spec for w in mechanism.wrenches]
+    is_actuation = np.array([s.kind == "actuation" for s in specs])
+    stiffness = np.array([s.stiffness for s in specs]) * np.where(is_actuation, 1.0, constraint_stiffness_scale)
+    damping = np.array([s.damping for s in specs])
+    clearance = np.array([s.clearance for s in specs])
+    singular_values = np.linalg.svd(J, compute_uv=False)
+    if singular_values[-1] < 1e-9 * singular_values[0]:
+        raise UnstableModelError(
+            f"{mechanism.name} at {configuration.pose}: the six wrenches leave a platform motion without stiffness "
+            f"(deformation Jacobian of rank {int(np.sum(singular_values >= 1e-9 * singular_values[0]))} < 6); the pose is singular"
+        )
+    return VibrationModel(
+        kind="overall",
+        M=mass_matrix(kinematics),
+        K=J.T @ np.diag(stiffness) @ J,
+        C=J.T @ np.diag(damping) @ J,
+        basis=np.eye(6),
+        gravity_force=gravity_vector(kinematics, np.asarray(gravity, dtype=float)),
+        clearance_force=J.T @ (stiffness * clearance),
+        mechanism=mechanism,
+        configuration=configuration,
+        kinematics=kinematics,
+        rows=rows,
+        J=J,
+        stiffness=stiffness,
+        damping=damping,
+        clearance=clearance,
+        is_actuation=is_actuation,
+    )

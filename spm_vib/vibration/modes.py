@@ -1,0 +1,139 @@
+"""Natural frequencies, mode shapes and damped modes of ``M x'' + C x' + K x = F`` (Eq. 39-41).
+
+Mode shapes are the columns of ``Phi``; their scaling is declared by ``normalisation``:
+``"unit"`` (unit 2-norm columns, the default) or ``"mass"`` (``Phi^T M Phi = I``). Each column's
+sign is fixed so that its largest-magnitude entry is positive.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import UnstableModelError, check_choice
+
+__all__ = ["DampedModes", "Modes", "NORMALISATIONS", "damped_modes", "undamped_modes"]
+
+#: Mode-shape normalisations.
+NORMALISATIONS: tuple[str, ...] = ("unit", "mass")
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Undamped modes, ascending.
+
+    Attributes:
+        omega: natural frequencies (rad/s).
+        shapes: ``Phi``, one mode per column.
+        normalisation: ``"unit"`` or ``"mass"``.
+        modal_mass, modal_stiffness, modal_damping: diagonals of ``Phi^T M Phi``,
+            ``Phi^T K Phi``, ``Phi^T C Phi``.
+        damping_coupling: ``||offdiag(Phi^T C Phi)||_F / ||diag(Phi^T C Phi)||`` (0 when ``C``
+            is diagonalised by the modes, as for proportional damping), mass-normalised ``Phi``.
+    """
+
+    omega: np.ndarray
+    shapes: np.ndarray
+    normalisation: str
+    modal_mass: np.ndarray
+    modal_stiffness: np.ndarray
+    modal_damping: np.ndarray
+    damping_coupling: float
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """Natural frequencies (Hz)."""
+        return self.omega / (2.0 * np.pi)
+
+
+@dataclass(frozen=True)
+class DampedModes:
+    """Exact damped modes from the state-space eigenproblem, aligned with the undamped modes.
+
+    Attributes:
+        omega_n: undamped natural frequency of each damped mode (rad/s), ``sqrt(l1 l2)``.
+        damping_ratio: ``zeta`` (>= 1 for a critically or over-damped mode).
+        omega_d: damped frequency (rad/s); 0 for an over-damped mode.
+        eigenvalues: the two state-space eigenvalues of each mode (1/s), shape (n, 2).
+        overdamped: True where both eigenvalues are real.
+    """
+
+    omega_n: np.ndarray
+    damping_ratio: np.ndarray
+    omega_d: np.ndarray
+    eigenvalues: np.ndarray
+    overdamped: np.ndarray
+
+    @property
+    def damped_frequencies_hz(self) -> np.ndarray:
+        return self.omega_d / (2.0 * np.pi)
+
+
+def _fix_signs(shapes: np.ndarray) -> np.ndarray:
+    index = np.argmax(np.abs(shapes), axis=0)
+    return shapes * np.sign(shapes[index, np.arange(shapes.shape[1])])
+
+
+def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: str = "unit") -> Modes:
+    """Solve ``K u = w^2 M u``.
+
+    Raises:
+        UnstableModelError: ``K`` is not positive definite on the coordinates (a motion with
+            no stiffness), naming the weakest direction.
+    """
+    check_choice("normalisation", normalisation, NORMALISATIONS)
+    eigenvalues, shapes = scipy.linalg.eigh(K, M)
+    scale = max(1.0, float(np.max(np.abs(eigenvalues))))
+    if eigenvalues[0] <= 1e-12 * scale:
+        raise UnstableModelError(
+            f"the stiffness matrix leaves a motion without stiffness (K u = {eigenvalues[0]:.3g} M u along "
+            f"u = {np.array2string(shapes[:, 0] / np.linalg.norm(shapes[:, 0]), precision=3)}); the pose is singular"
+        )
+    modal_C = shapes.T @ C @ shapes
+    diagonal = np.linalg.norm(np.diag(modal_C))
+    coupling = float(np.linalg.norm(modal_C - np.diag(np.diag(modal_C))) / diagonal) if diagonal > 0 else 0.0
+    if normalisation == "unit":
+        shapes = shapes / np.linalg.norm(shapes, axis=0)
+    shapes = _fix_signs(shapes)
+    return Modes(
+        omega=np.sqrt(eigenvalues),
+        shapes=shapes,
+        normalisation=normalisation,
+        modal_mass=np.einsum("ij,ik,kj->j", shapes, M, shapes),
+        modal_stiffness=np.einsum("ij,ik,kj->j", shapes, K, shapes),
+        modal_damping=np.einsum("ij,ik,kj->j", shapes, C, shapes),
+        damping_coupling=coupling,
+    )
+
+
+def damped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, modes: Modes) -> DampedModes:
+    """Eigenvalues of ``[[0, I], [-M^-1 K, -M^-1 C]]``, assigned to the undamped modes.
+
+    A complex pair ``-zeta w_n +- i w_d`` is one under-damped mode; two real eigenvalues are one
+    critically or over-damped mode. Each eigenvector is assigned to the undamped mode its
+    displacement part projects on most (in the mass metric), two eigenvalues per mode.
+    """
+    n = M.shape[0]
+    state = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    eigenvalues, vectors = np.linalg.eig(state)
+    phi = modes.shapes / np.sqrt(modes.modal_mass)  # mass-normalised
+    affinity = np.abs(phi.T @ M @ vectors[:n]) / np.linalg.norm(vectors[:n], axis=0)
+    slots = np.zeros(n, dtype=int)
+    assigned: list[list[complex]] = [[] for _ in range(n)]
+    taken = np.zeros(2 * n, dtype=bool)
+    for flat in np.argsort(-affinity, axis=None):
+        mode, k = np.unravel_index(flat, affinity.shape)
+        if taken[k] or slots[mode] == 2:
+            continue
+        taken[k] = True
+        slots[mode] += 1
+        assigned[mode].append(eigenvalues[k])
+    pairs = np.array([sorted(a, key=lambda z: (z.imag, z.real)) for a in assigned])
+    product = np.real(pairs[:, 0] * pairs[:, 1])
+    omega_n = np.sqrt(np.maximum(product, 0.0))
+    zeta = -np.real(pairs.sum(axis=1)) / (2.0 * omega_n)
+    overdamped = np.all(np.abs(pairs.imag) <= 1e-9 * np.abs(pairs), axis=1)
+    omega_d = np.where(overdamped, 0.0, np.abs(pairs.imag).max(axis=1))
+    return DampedModes(omega_n=omega_n, damping_ratio=zeta, omega_d=omega_d, eigenvalues=pairs, overdamped=overdamped)

@@ -1,0 +1,151 @@
+"""Time responses of ``M x'' + C x' + K x = F_static + F cos(Omega t)`` (Eq. 42-43).
+
+Modal superposition treats each mode as a single-DOF oscillator ``(M_ii, C_ii, K_ii)``: it is
+exact when ``Phi^T C Phi`` is diagonal (proportional damping) and an approximation otherwise
+(``Modes.damping_coupling`` says how far). Each oscillator is solved exactly whether it is
+under-, critically or over-damped (where Eq. 42's square root goes imaginary), so no NaN
+arises. :func:`integrate_response` integrates the full matrix equation with scipy as a check.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..errors import ResonanceError
+from .modes import Modes
+
+__all__ = ["ModalResponse", "forced_steady_state", "free_response", "integrate_response", "oscillator_free_response"]
+
+_CRITICAL_BAND = 1e-9
+
+
+def oscillator_free_response(m: float, c: float, k: float, x0: float, v0: float, t: np.ndarray) -> np.ndarray:
+    """Exact free response of ``m x'' + c x' + k x = 0`` (Eq. 42 for ``c^2 < 4 m k``)."""
+    t = np.asarray(t, dtype=float)
+    sigma = c / (2.0 * m)
+    discriminant = 4.0 * m * k - c * c
+    if discriminant > _CRITICAL_BAND * 4.0 * m * k:  # under-damped: Eq. 42
+        omega_d = np.sqrt(discriminant) / (2.0 * m)
+        amplitude = np.hypot(x0, (2.0 * m * v0 + c * x0) / np.sqrt(discriminant))
+        phase = np.arctan2(2.0 * m * v0 + c * x0, x0 * np.sqrt(discriminant))
+        return np.exp(-sigma * t) * amplitude * np.cos(omega_d * t - phase)
+    if discriminant < -_CRITICAL_BAND * 4.0 * m * k:  # over-damped: two real exponents
+        root = np.sqrt(-discriminant) / (2.0 * m)
+        return np.exp(-sigma * t) * (x0 * np.cosh(root * t) + (v0 + sigma * x0) / root * np.sinh(root * t))
+    return np.exp(-sigma * t) * (x0 + (v0 + sigma * x0) * t)  # critically damped
+
+
+@dataclass(frozen=True)
+class ModalResponse:
+    """A response sampled at ``time`` (s).
+
+    Attributes:
+        modal: modal coordinates ``p`` (n_modes x n_times), in the scaling of ``Phi``.
+        coordinates: ``x = x_static + Phi p`` (n x n_times), the model's coordinates.
+        static: the static offset ``K^-1 F_static``.
+    """
+
+    time: np.ndarray
+    modal: np.ndarray
+    coordinates: np.ndarray
+    static: np.ndarray
+
+
+def _static_modal(modes: Modes, static_force: np.ndarray | None) -> np.ndarray:
+    if static_force is None:
+        return np.zeros(modes.omega.size)
+    return modes.shapes.T @ static_force / modes.modal_stiffness
+
+
+def free_response(
+    modes: Modes,
+    t: np.ndarray,
+    x0: np.ndarray,
+    v0: np.ndarray | None = None,
+    static_force: np.ndarray | None = None,
+) -> ModalResponse:
+    """Free vibration from ``x(0) = x0``, ``x'(0) = v0`` about the static equilibrium under
+    ``static_force`` (gravity, clearance), by modal superposition (Eq. 42, ``p_0 = Phi^-1 x_0``)."""
+    t = np.asarray(t, dtype=float)
+    Phi = modes.shapes
+    static_modal = _static_modal(modes, static_force)
+    p0 = np.linalg.solve(Phi, np.asarray(x0, dtype=float)) - static_modal
+    pdot0 = np.linalg.solve(Phi, np.zeros_like(p0) if v0 is None else np.asarray(v0, dtype=float))
+    modal = np.array([
+        oscillator_free_response(m, c, k, a, b, t)
+        for m, c, k, a, b in zip(modes.modal_mass, modes.modal_damping, modes.modal_stiffness, p0, pdot0)
+    ])
+    return ModalResponse(t, modal + static_modal[:, None], Phi @ (modal + static_modal[:, None]), Phi @ static_modal)
+
+
+def _steady_gains(modes: Modes, frequency: float) -> np.ndarray:
+    """Complex modal receptances ``1 / (K_ii - M_ii W^2 + i C_ii W)``."""
+    denominator = modes.modal_stiffness - modes.modal_mass * frequency**2 + 1j * modes.modal_damping * frequency
+    resonant = np.abs(denominator) <= 1e-12 * modes.modal_stiffness
+    if np.any(resonant):
+        i = int(np.argmax(resonant))
+        raise ResonanceError(
+            f"excitation at {frequency:.6g} rad/s ({frequency / (2 * np.pi):.6g} Hz) is at the resonance of undamped mode {i + 1} "
+            f"({modes.omega[i]:.6g} rad/s): the steady amplitude is unbounded"
+        )
+    return 1.0 / denominator
+
+
+def forced_steady_state(
+    modes: Modes,
+    t: np.ndarray,
+    amplitude: np.ndarray,
+    frequency: float,
+    static_force: np.ndarray | None = None,
+) -> ModalResponse:
+    """Steady response to ``amplitude cos(frequency t)`` plus a static force (Eq. 43).
+
+    Mode ``i`` moves as ``|F_i| / sqrt((K_ii - M_ii W^2)^2 + (C_ii W)^2) cos(W t - theta_i)``,
+    ``theta_i = atan2(C_ii W, K_ii - M_ii W^2)``, about ``(Phi^T F_static)_i / K_ii``. (The
+    extraction's extra ``M_ii`` factor in the numerator is not dimensionally consistent.)
+
+    Args:
+        amplitude: generalised force amplitude in the model's coordinates (N m, N).
+        frequency: excitation ``Omega`` (rad/s).
+
+    Raises:
+        ResonanceError: ``Omega`` at the natural frequency of an undamped mode.
+    """
+    t = np.asarray(t, dtype=float)
+    gains = _steady_gains(modes, frequency)
+    modal_force = modes.shapes.T @ np.asarray(amplitude, dtype=float)
+    static_modal = _static_modal(modes, static_force)
+    modal = np.real((gains * modal_force)[:, None] * np.exp(1j * frequency * t)[None, :]) + static_modal[:, None]
+    return ModalResponse(t, modal, modes.shapes @ modal, modes.shapes @ static_modal)
+
+
+def integrate_response(
+    M: np.ndarray,
+    C: np.ndarray,
+    K: np.ndarray,
+    t: np.ndarray,
+    x0: np.ndarray,
+    v0: np.ndarray | None = None,
+    static_force: np.ndarray | None = None,
+    amplitude: np.ndarray | None = None,
+    frequency: float = 0.0,
+    rtol: float = 1e-10,
+) -> np.ndarray:
+    """Direct time integration (scipy DOP853) of the matrix equation; returns ``x`` (n x n_times)."""
+    n = M.shape[0]
+    M_inv = np.linalg.inv(M)
+    static = np.zeros(n) if static_force is None else np.asarray(static_force, dtype=float)
+    harmonic = np.zeros(n) if amplitude is None else np.asarray(amplitude, dtype=float)
+
+    def rhs(time: float, state: np.ndarray) -> np.ndarray:
+        x, v = state[:n], state[n:]
+        force = static + harmonic * np.cos(frequency * time) - C @ v - K @ x
+        return np.concatenate([v, M_inv @ force])
+
+    state0 = np.concatenate([np.asarray(x0, dtype=float), np.zeros(n) if v0 is None else np.asarray(v0, dtype=float)])
+    scale = max(np.max(np.abs(state0)), 1e-300)
+    solution = solve_ivp(rhs, (t[0], t[-1]), state0, t_eval=t, method="DOP853", rtol=rtol, atol=rtol * scale * 1e-3)
+    return solution.y[:n]

@@ -1,0 +1,91 @@
+"""Vibration response index (Eq. 44-55, method.md section 7).
+
+``lam_i = ||row i of Phi||^2`` (platform direction ``i``), ``lam_-j = ||row j of Phi^-1||^2``.
+The VRI depends on the mode-shape scaling (declare it) and on the reference point of ``q``
+(the platform mass centre). With unit initial conditions (``c1 = c2 = 1``) the ``1/w_j^2`` term
+is tiny, so the free-vibration VRI barely depends on stiffness.
+
+Static offsets ``s_j = (Phi^T F_static)_j / K_jj`` (gravity and clearance): Eq. 51 as printed
+subtracts ``|s_j|`` (``offset="subtract"``); the bound that is safe for any phase adds it
+(``offset="add"``). The paper writes the offset as ``(l_j - G_j)/K_jj`` with its own sign for G;
+here ``F_static = G g + J^T diag(k) l`` with both terms as physical generalised forces.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..conventions import DIRECTION_NAMES
+from ..errors import ResonanceError, check_choice
+from .modes import Modes
+
+__all__ = ["OFFSET_MODES", "forced_vri", "free_vri", "named"]
+
+#: How Eq. 51 combines the static offset with the free-vibration amplitude.
+OFFSET_MODES: tuple[str, ...] = ("subtract", "add")
+
+
+def named(values: np.ndarray) -> dict[str, float]:
+    """The six per-direction values keyed by :data:`~spm_vib.conventions.DIRECTION_NAMES`."""
+    return dict(zip(DIRECTION_NAMES, (float(v) for v in values)))
+
+
+def _direction_weights(modes: Modes, basis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    platform_shapes = basis @ modes.shapes
+    return np.sum(platform_shapes**2, axis=1), np.sum(np.linalg.inv(modes.shapes) ** 2, axis=1)
+
+
+def _static_offsets(modes: Modes, static_force: np.ndarray | None) -> np.ndarray:
+    if static_force is None:
+        return np.zeros(modes.omega.size)
+    return np.abs(modes.shapes.T @ static_force / modes.modal_stiffness)
+
+
+def free_vri(
+    modes: Modes,
+    basis: np.ndarray,
+    c1: float = 1.0,
+    c2: float = 1.0,
+    static_force: np.ndarray | None = None,
+    offset: str = "subtract",
+) -> np.ndarray:
+    """Local free-vibration VRI per platform direction (Eq. 51-52).
+
+    Args:
+        basis: 6 x n map from the model's coordinates to the platform's ``q``.
+        c1: size of the initial displacement (m or rad); c2: of the initial velocity.
+        static_force: gravity and clearance generalised force (N m, N), or ``None``.
+        offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
+    """
+    check_choice("offset", offset, OFFSET_MODES)
+    lam, lam_inv = _direction_weights(modes, basis)
+    dynamic = np.sqrt(c1**2 * lam_inv + c2**2 * lam_inv / modes.omega**2)
+    static = _static_offsets(modes, static_force)
+    terms = dynamic - static if offset == "subtract" else dynamic + static
+    return np.sqrt(lam * np.sum(terms**2))
+
+
+def forced_vri(
+    modes: Modes,
+    basis: np.ndarray,
+    amplitude: np.ndarray,
+    frequency: float,
+    static_force: np.ndarray | None = None,
+) -> np.ndarray:
+    """Local forced-vibration VRI per platform direction (Eq. 53-54, without the extraction's
+    dimensionally inconsistent ``M_ii`` factor).
+
+    Args:
+        amplitude: generalised force amplitude in the model's coordinates (N m, N).
+        frequency: excitation ``Omega`` (rad/s).
+
+    Raises:
+        ResonanceError: ``Omega`` equal to a natural frequency (Eq. 54 has no damping).
+    """
+    lam, _ = _direction_weights(modes, basis)
+    detuning = modes.modal_stiffness - modes.modal_mass * frequency**2
+    if np.any(np.abs(detuning) <= 1e-12 * modes.modal_stiffness):
+        i = int(np.argmin(np.abs(detuning)))
+        raise ResonanceError(f"excitation at {frequency:.6g} rad/s is at natural frequency {i + 1} ({modes.omega[i]:.6g} rad/s)")
+    terms = np.abs(modes.shapes.T @ np.asarray(amplitude, dtype=float) / detuning) + _static_offsets(modes, static_force)
+    return np.sqrt(lam * np.sum(terms**2))
