@@ -53,13 +53,15 @@ class Configuration:
 
 
 def initial_guess(mechanism: Mechanism) -> np.ndarray:
-    """Neutral configuration with every joint clipped into its limits, platform at home."""
+    """Starting guess: the spec's ``initial_joint_positions``, else zero, clipped into the
+    joint limits; platform at home."""
     model = mechanism.model
     q = pin.neutral(model)
     lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+    given = mechanism.spec.initial_joint_positions or {}
     for chain in mechanism.chains:
-        for i in chain.q_indices:
-            q[i] = np.clip(q[i], lower[i], upper[i])
+        for name, i in zip(chain.spec.joints, chain.q_indices):
+            q[i] = np.clip(given.get(name, q[i]), lower[i], upper[i])
     _set_platform(mechanism, q, mechanism.spec.home_pose)
     return q
 

@@ -45,7 +45,13 @@ def _direction(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.nd
 
 
 def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.ndarray:
-    """The unit wrench ``[f; m_o]`` (world, paper order) of one spec wrench at this configuration."""
+    """The unit wrench ``[f; m_o]`` (world, paper order) of one spec wrench at this configuration.
+
+    A ``joint`` wrench is row ``j`` of ``J_i^+`` read as a wrench (``W o V = e_j J_i^+ V``).
+    """
+    if wrench.spec.type == "joint":
+        row = kinematics.chains[wrench.chain].inverse[wrench.joint_position]
+        return np.concatenate([row[3:6], row[0:3]])
     direction = _direction(kinematics, wrench)
     if wrench.is_force:
         return force_wrench(direction, kinematics.frame_positions[wrench.point_frame_id])

@@ -135,6 +135,8 @@ class Mechanism:
         self._check_chains_disjoint()
         self.wrenches = tuple(self._resolve_wrench(i, w) for i, w in enumerate(spec.wrenches))
         self._check_every_joint_in_a_chain()
+        for name in spec.initial_joint_positions or {}:
+            self._joint(name, f"initial_joint_positions.{name}")
         self.data = self.model.createData()
         self._home = None
 

@@ -31,7 +31,7 @@ __all__ = [
 
 CLOSURE_TYPES = ("point", "weld")
 WRENCH_KINDS = ("actuation", "constraint")
-WRENCH_TYPES = ("force", "torque")
+WRENCH_TYPES = ("force", "torque", "joint")
 N_WRENCHES = 6
 
 
@@ -56,7 +56,8 @@ class ChainSpec:
 
 @dataclass(frozen=True)
 class DirectionSpec:
-    """A wrench direction: the axis of ``along_joint``, or the unit vector from frame ``from_frame`` to ``to_frame``."""
+    """A wrench direction: the axis of ``along_joint``, or the unit vector from frame ``from_frame`` to ``to_frame``
+    (empty for a ``joint`` wrench)."""
 
     along_joint: str | None = None
     from_frame: str | None = None
@@ -102,6 +103,7 @@ class RobotSpec:
     tool_point: np.ndarray = field(default_factory=lambda: np.zeros(3))
     workspace: Mapping[str, tuple[float, float]] | None = None
     description: str = ""
+    initial_joint_positions: Mapping[str, float] | None = None
 
     @property
     def urdf_path(self) -> Path:
@@ -238,6 +240,8 @@ def _parse_wrench(fields: _Fields, chains: Mapping[str, ChainSpec]) -> WrenchSpe
         raise fields.fail("chain", f"unknown chain {chain!r}; chains: {', '.join(chains)}")
     kind = fields.choice("kind", WRENCH_KINDS)
     wrench_type = fields.choice("type", WRENCH_TYPES)
+    if wrench_type == "joint" and kind != "actuation":
+        raise fields.fail("type", "type 'joint' (the wrench dual to a locked joint) is for actuation wrenches only")
     joint = fields.text("joint") if kind == "actuation" else None
     if joint is not None and joint not in chains[chain].actuated:
         raise fields.fail("joint", f"{joint!r} is not an actuated joint of chain {chain!r}; actuated: {list(chains[chain].actuated)}")
@@ -246,7 +250,7 @@ def _parse_wrench(fields: _Fields, chains: Mapping[str, ChainSpec]) -> WrenchSpe
         chain=chain,
         kind=kind,
         type=wrench_type,
-        direction=_parse_direction(fields.sub("direction")),
+        direction=_parse_direction(fields.sub("direction")) if wrench_type != "joint" else DirectionSpec(),
         stiffness=fields.number("stiffness", minimum=0.0, strict=True),
         damping=fields.number("damping", minimum=0.0),
         clearance=fields.number("clearance", minimum=0.0, default=0.0),
@@ -270,6 +274,10 @@ def _parse_workspace(fields: _Fields) -> dict[str, tuple[float, float]]:
             raise fields.fail(key, f"lower bound {lower:g} exceeds upper bound {upper:g}")
         box[key] = (float(lower), float(upper))
     return box
+
+
+def _parse_joint_positions(fields: _Fields) -> dict[str, float]:
+    return {str(name): fields.number(name) for name in fields.data}
 
 
 def parse_spec(data: Any, source: str) -> RobotSpec:
@@ -308,6 +316,7 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
         tool_point=top.vector("tool_point", 3, default=np.zeros(3)),
         workspace=_parse_workspace(top.sub("workspace")) if top.has("workspace") else None,
         description=top.text("description", optional=True) or "",
+        initial_joint_positions=_parse_joint_positions(top.sub("initial_joint_positions")) if top.has("initial_joint_positions") else None,
     )
 
 
