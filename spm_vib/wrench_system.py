@@ -30,12 +30,19 @@ ROW_KINDS: tuple[str, ...] = ("paper", "reciprocal")
 RECIPROCITY_TOLERANCE = 1e-9
 
 
+def _joint_axis(kinematics: MechanismKinematics, joint_id: int) -> np.ndarray:
+    """World axis of a 1-DOF joint: angular part of its screw (revolute) or linear part (prismatic)."""
+    model = kinematics.mechanism.model
+    screw = twist_from_pinocchio(kinematics.tree_jacobians[:, model.idx_vs[joint_id]])
+    return screw[3:6] if model.joints[joint_id].shortname().startswith("JointModelP") else screw[0:3]
+
+
 def _direction(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.ndarray:
     mech = kinematics.mechanism
     if wrench.axis_joint_id is not None:
-        screw = twist_from_pinocchio(kinematics.tree_jacobians[:, mech.model.idx_vs[wrench.axis_joint_id]])
-        is_prismatic = mech.model.joints[wrench.axis_joint_id].shortname().startswith("JointModelP")
-        axis = screw[3:6] if is_prismatic else screw[0:3]
+        axis = _joint_axis(kinematics, wrench.axis_joint_id)
+    elif wrench.normal_joint_ids is not None:
+        axis = np.cross(*(_joint_axis(kinematics, j) for j in wrench.normal_joint_ids))
     else:
         axis = kinematics.frame_positions[wrench.to_frame_id] - kinematics.frame_positions[wrench.from_frame_id]
     norm = np.linalg.norm(axis)

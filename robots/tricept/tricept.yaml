@@ -73,7 +73,8 @@ wrenches:
   chain: leg4
   kind: constraint
   type: force
-  direction: {along_joint: leg4_u2}
+  direction:
+    normal_to: [leg4_p, leg4_u1]
   point: leg4_u1
   link: leg4_slider
   stiffness: 83100000.0
@@ -83,7 +84,8 @@ wrenches:
   chain: leg4
   kind: constraint
   type: torque
-  direction: {along_joint: leg4_p}
+  direction:
+    normal_to: [leg4_u1, leg4_u2]
   link: leg4_slider
   stiffness: 2540000.0
   damping: 2000.0

@@ -399,16 +399,20 @@ def _leg_wrenches(params: dict[str, Any], legs: list[_Leg]) -> list[dict[str, An
 def _pu_constraint_wrenches() -> list[dict[str, Any]]:
     """Tricept PU chain (leg 4) constraint wrenches k4..k6, without gains.
 
-    Both forces pass through the U centre, the origin of joint frame ``leg4_u1``.
+    Both forces pass through the U centre, the origin of joint frame ``leg4_u1``. The paper
+    puts k5 along the U's second axis and k6 about the P axis; those are reciprocal to the
+    chain only at home (once U1 turns, the second axis leaves the horizontal plane). The
+    wrenches here equal the paper's at home and stay reciprocal everywhere: k5 is the
+    horizontal force normal to P and U1, k6 the torque about the common normal of U1 and U2.
     """
     common = {"chain": "leg4", "kind": "constraint"}
     return [
         {"name": "leg4_force_u1", **common, "type": "force",
          "direction": {"along_joint": "leg4_u1"}, "point": "leg4_u1", "link": "leg4_slider"},
         {"name": "leg4_force_u2", **common, "type": "force",
-         "direction": {"along_joint": "leg4_u2"}, "point": "leg4_u1", "link": "leg4_slider"},
+         "direction": {"normal_to": ["leg4_p", "leg4_u1"]}, "point": "leg4_u1", "link": "leg4_slider"},
         {"name": "leg4_torque_p", **common, "type": "torque",
-         "direction": {"along_joint": "leg4_p"}, "link": "leg4_slider"},
+         "direction": {"normal_to": ["leg4_u1", "leg4_u2"]}, "link": "leg4_slider"},
     ]
 
 

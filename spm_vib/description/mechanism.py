@@ -79,6 +79,7 @@ class ResolvedWrench:
         link_position: constraint wrenches: position (in the chain) of the joint whose child
             is the link the wrench acts on.
         axis_joint_id: the joint whose axis gives the direction, or ``None``.
+        normal_joint_ids: two joints whose axes' cross product gives the direction, or ``None``.
         from_frame_id, to_frame_id: frames whose origins give the direction, or ``None``.
         point_frame_id: forces: the frame whose origin the force line passes through.
     """
@@ -88,6 +89,7 @@ class ResolvedWrench:
     joint_position: int | None
     link_position: int | None
     axis_joint_id: int | None
+    normal_joint_ids: tuple[int, int] | None
     from_frame_id: int | None
     to_frame_id: int | None
     point_frame_id: int | None
@@ -274,6 +276,7 @@ class Mechanism:
             joint_position=chain.spec.joints.index(spec.joint) if spec.joint is not None else None,
             link_position=link_position,
             axis_joint_id=self._joint(direction.along_joint, f"{field}.direction.along_joint") if direction.along_joint else None,
+            normal_joint_ids=tuple(self._joint(j, f"{field}.direction.normal_to") for j in direction.normal_to) if direction.normal_to else None,
             from_frame_id=self._frame(direction.from_frame, f"{field}.direction.from") if direction.from_frame else None,
             to_frame_id=self._frame(direction.to_frame, f"{field}.direction.to") if direction.to_frame else None,
             point_frame_id=self._frame(spec.point, f"{field}.point") if spec.point else None,

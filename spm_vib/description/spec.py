@@ -56,12 +56,14 @@ class ChainSpec:
 
 @dataclass(frozen=True)
 class DirectionSpec:
-    """A wrench direction: the axis of ``along_joint``, or the unit vector from frame ``from_frame`` to ``to_frame``
-    (empty for a ``joint`` wrench)."""
+    """A wrench direction: the axis of ``along_joint``; the unit vector from frame ``from_frame``
+    to ``to_frame``; or ``normal_to`` two joints, ``unit(a1 x a2)`` of their axes (empty for a
+    ``joint`` wrench)."""
 
     along_joint: str | None = None
     from_frame: str | None = None
     to_frame: str | None = None
+    normal_to: tuple[str, str] | None = None
 
 
 @dataclass(frozen=True)
@@ -230,7 +232,12 @@ def _parse_direction(fields: _Fields) -> DirectionSpec:
         return DirectionSpec(along_joint=fields.text("along_joint"))
     if fields.has("from") and fields.has("to"):
         return DirectionSpec(from_frame=fields.text("from"), to_frame=fields.text("to"))
-    raise DescriptionError(fields.source, fields.path, "must be {along_joint: JOINT} or {from: FRAME, to: FRAME}")
+    if fields.has("normal_to"):
+        joints = fields.names("normal_to")
+        if len(joints) != 2:
+            raise fields.fail("normal_to", f"must name two joints, got {list(joints)}")
+        return DirectionSpec(normal_to=joints)
+    raise DescriptionError(fields.source, fields.path, "must be {along_joint: JOINT}, {from: FRAME, to: FRAME} or {normal_to: [JOINT, JOINT]}")
 
 
 def _parse_wrench(fields: _Fields, chains: Mapping[str, ChainSpec]) -> WrenchSpec:
