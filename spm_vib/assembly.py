@@ -67,8 +67,13 @@ def initial_guess(mechanism: Mechanism) -> np.ndarray:
 
 
 def _set_platform(mechanism: Mechanism, q: np.ndarray, pose: Pose) -> None:
-    i = mechanism.model.idx_qs[mechanism.platform_joint_id]
-    q[i : i + 7] = pin.SE3ToXYZQUAT(pose.placement)
+    """Write the free-flyer configuration that puts the platform frame at ``pose``
+    (``oMf = jointPlacement * M(q) * frame placement``)."""
+    model = mechanism.model
+    joint_placement = model.jointPlacements[mechanism.platform_joint_id]
+    frame_placement = model.frames[mechanism.platform_frame_id].placement
+    i = model.idx_qs[mechanism.platform_joint_id]
+    q[i : i + 7] = pin.SE3ToXYZQUAT(joint_placement.inverse() * pose.placement * frame_placement.inverse())
 
 
 def check_target(mechanism: Mechanism, target: Target) -> dict[str, float]:

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from .errors import InvalidArgumentError
+
 __all__ = ["COORDINATE_NAMES", "Pose", "format_coordinates", "pose_coordinates", "wrap_angle"]
 
 #: Coordinates of a pose: the platform frame origin (m), its roll-pitch-yaw (rad) and the
@@ -37,7 +39,7 @@ class Pose:
         for name in ("position", "rpy"):
             value = np.asarray(getattr(self, name), dtype=float).reshape(-1)
             if value.shape != (3,) or not np.all(np.isfinite(value)):
-                raise ValueError(f"Pose.{name} must be three finite numbers, got {getattr(self, name)!r}")
+                raise InvalidArgumentError(f"Pose.{name} must be three finite numbers, got {getattr(self, name)!r}")
             value.setflags(write=False)
             object.__setattr__(self, name, value)
 
@@ -46,7 +48,7 @@ class Pose:
         """Pose from ``[x, y, z, roll, pitch, yaw]`` (m, rad)."""
         values = np.asarray(values, dtype=float).reshape(-1)
         if values.shape != (6,):
-            raise ValueError(f"a pose vector has 6 values [x, y, z, roll, pitch, yaw], got {values.size}")
+            raise InvalidArgumentError(f"a pose vector has 6 values [x, y, z, roll, pitch, yaw], got {values.size}")
         return cls(values[0:3], values[3:6])
 
     @classmethod

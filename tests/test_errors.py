@@ -1,0 +1,247 @@
+"""Error cases: each raises one error of the right class naming the file / field / pose at fault.
+
+Modified copies of a bundled robot's URDF and spec are written to ``tmp_path`` and loaded by path.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from _helpers import ROBOT_NAMES, read_robot, robot, write_robot_copy
+from spm_vib.assembly import assemble
+from spm_vib.description.catalog import load_robot
+from spm_vib.errors import (
+    AssemblyError,
+    DescriptionError,
+    PoseOutsideWorkspaceError,
+    SpmVibError,
+    UnknownRobotError,
+    UnreachablePoseError,
+)
+from spm_vib.pose import Pose
+
+
+def _load_modified(tmp_path, name, mutate=None, urdf=...):
+    """Write a copy of robot ``name`` with ``mutate(spec)`` applied (and ``urdf`` text, or none
+    if ``urdf is None``) and load it by path; return (spec path, the raised error)."""
+    urdf_xml, spec = read_robot(name)
+    if mutate is not None:
+        mutate(spec)
+    spec_path = write_robot_copy(tmp_path / name, name, spec, urdf_xml if urdf is ... else urdf)
+    with pytest.raises(SpmVibError) as excinfo:
+        load_robot(spec_path)
+    return spec_path, excinfo.value
+
+
+def _expect_description_error(error, spec_path, field, *fragments):
+    assert type(error) is DescriptionError, repr(error)
+    assert error.source == str(spec_path)
+    assert error.field == field
+    message = str(error)
+    assert str(spec_path) in message and field in message
+    for fragment in fragments:
+        assert fragment in message, f"{fragment!r} not in {message!r}"
+
+
+# --- files -----------------------------------------------------------------------------------
+
+
+def test_missing_urdf_file(tmp_path):
+    spec_path, error = _load_modified(tmp_path, "a3_head", urdf=None)
+    _expect_description_error(error, spec_path, "urdf", str(tmp_path / "a3_head" / "a3_head.urdf"))
+
+
+def test_missing_spec_file(tmp_path):
+    missing = tmp_path / "nowhere.yaml"
+    with pytest.raises(UnknownRobotError) as excinfo:  # a path that is no file is no robot either
+        load_robot(missing)
+    assert str(missing) in str(excinfo.value)
+
+
+@pytest.mark.parametrize("fraction", [0.5, 0.9])
+def test_truncated_urdf(tmp_path, fraction):
+    urdf_xml, _ = read_robot("gough_stewart")
+    truncated = urdf_xml[: int(len(urdf_xml) * fraction)]
+    spec_path, error = _load_modified(tmp_path, "gough_stewart", urdf=truncated)
+    assert type(error) is DescriptionError
+    urdf_path = spec_path.parent / "gough_stewart.urdf"
+    assert error.source == str(urdf_path)
+    assert str(urdf_path) in str(error) and "invalid URDF" in str(error)
+
+
+def test_spec_that_is_not_yaml(tmp_path):
+    urdf_xml, spec = read_robot("a3_head")
+    spec_path = write_robot_copy(tmp_path, "a3_head", spec, urdf_xml)
+    spec_path.write_text("name: [unclosed\n")
+    with pytest.raises(DescriptionError) as excinfo:
+        load_robot(spec_path)
+    assert excinfo.value.source == str(spec_path) and "YAML" in str(excinfo.value)
+
+
+# --- names the URDF does not have --------------------------------------------------------------
+
+
+@pytest.mark.parametrize("key", ["chain_frame", "platform_frame"])
+def test_closure_frame_that_does_not_exist(tmp_path, key):
+    def mutate(spec):
+        spec["chains"][1]["closure"][key] = "no_such_frame"
+
+    spec_path, error = _load_modified(tmp_path, "a3_head", mutate)
+    _expect_description_error(error, spec_path, f"chains[1].closure.{key}", "'no_such_frame'", "leg2_upper")
+
+
+def test_joint_that_does_not_exist(tmp_path):
+    def mutate(spec):
+        spec["chains"][2]["joints"][0] = "no_such_joint"
+
+    spec_path, error = _load_modified(tmp_path, "rps2_ups2", mutate)
+    # The message lists the joints the URDF has.
+    _expect_description_error(error, spec_path, "chains[2].joints[0]", "'no_such_joint'", "leg3_r, leg3_p")
+
+
+def test_chain_that_is_not_a_branch_of_the_tree(tmp_path):
+    def mutate(spec):
+        spec["chains"][0]["joints"] = ["leg1_u2", "leg1_u1", "leg1_p"]
+
+    spec_path, error = _load_modified(tmp_path, "gough_stewart", mutate)
+    _expect_description_error(error, spec_path, "chains[0].joints[0]", "not a branch", "'leg1_u2'", "'leg1_u1'")
+
+
+def test_chain_skipping_a_joint(tmp_path):
+    def mutate(spec):
+        spec["chains"][0]["joints"] = ["leg1_u1", "leg1_p"]
+
+    spec_path, error = _load_modified(tmp_path, "gough_stewart", mutate)
+    _expect_description_error(error, spec_path, "chains[0].joints[1]", "not a branch", "'leg1_p'")
+
+
+def test_wrench_direction_frame_that_does_not_exist(tmp_path):
+    def mutate(spec):
+        spec["wrenches"][0]["direction"] = {"from": "leg1_u1", "to": "no_such_frame"}
+
+    spec_path, error = _load_modified(tmp_path, "tricept", mutate)
+    _expect_description_error(error, spec_path, "wrenches[0].direction.to", "'no_such_frame'")
+
+
+# --- counts and values ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("count", [5, 7])
+def test_wrench_count(tmp_path, count):
+    def mutate(spec):
+        wrenches = spec["wrenches"]
+        if count < len(wrenches):
+            del wrenches[count:]
+        while len(wrenches) < count:
+            wrenches.append({**wrenches[0], "name": f"extra_{len(wrenches)}"})
+
+    spec_path, error = _load_modified(tmp_path, "gough_stewart", mutate)
+    _expect_description_error(error, spec_path, "wrenches", "exactly 6", f"got {count}")
+
+
+@pytest.mark.parametrize("stiffness", [0.0, -2.0e7])
+def test_stiffness_not_positive(tmp_path, stiffness):
+    def mutate(spec):
+        spec["wrenches"][3]["stiffness"] = stiffness
+
+    spec_path, error = _load_modified(tmp_path, "a3_head", mutate)
+    _expect_description_error(error, spec_path, "wrenches[3].stiffness", "> 0")
+
+
+def test_nan_stiffness(tmp_path):
+    def mutate(spec):
+        spec["wrenches"][2]["stiffness"] = math.nan
+
+    spec_path, error = _load_modified(tmp_path, "tricept", mutate)
+    assert "stiffness: .nan" in spec_path.read_text()  # really a YAML .nan
+    _expect_description_error(error, spec_path, "wrenches[2].stiffness", "finite")
+
+
+def test_nan_in_home_pose(tmp_path):
+    def mutate(spec):
+        spec["home_pose"]["position"][2] = math.nan
+
+    spec_path, error = _load_modified(tmp_path, "gough_stewart", mutate)
+    assert ".nan" in spec_path.read_text()
+    _expect_description_error(error, spec_path, "home_pose.position", "finite")
+
+
+def test_negative_damping(tmp_path):
+    def mutate(spec):
+        spec["wrenches"][0]["damping"] = -1.0
+
+    spec_path, error = _load_modified(tmp_path, "rps2_ups2", mutate)
+    _expect_description_error(error, spec_path, "wrenches[0].damping", ">= 0")
+
+
+# --- poses -----------------------------------------------------------------------------------------
+
+
+def test_pose_outside_workspace_six_dof():
+    mech = robot("gough_stewart")
+    with pytest.raises(PoseOutsideWorkspaceError) as excinfo:
+        assemble(mech, Pose.from_vector([0.0, 0.0, 0.9, 0.0, 0.0, 0.0]))
+    message = str(excinfo.value)
+    assert type(excinfo.value) is PoseOutsideWorkspaceError
+    assert "gough_stewart" in message and "z=0.9" in message and "0.75" in message and "0.85" in message
+
+
+def test_pose_outside_workspace_fewer_dof():
+    mech = robot("tricept")
+    with pytest.raises(PoseOutsideWorkspaceError) as excinfo:
+        assemble(mech, {"tool_x": 0.0, "tool_y": 0.03, "tool_z": 1.2})
+    assert "tricept" in str(excinfo.value) and "tool_y=0.03" in str(excinfo.value)
+
+
+def test_unreachable_pose(tmp_path):
+    """A Gough-Stewart pose needing legs beyond their stroke (workspace check removed)."""
+    urdf_xml, spec = read_robot("gough_stewart")
+    del spec["workspace"]
+    mech = load_robot(write_robot_copy(tmp_path, "gough_stewart", spec, urdf_xml))
+    with pytest.raises(UnreachablePoseError) as excinfo:
+        assemble(mech, Pose.from_vector([0.0, 0.0, 1.2, 0.0, 0.0, 0.0]))
+    message = str(excinfo.value)
+    assert type(excinfo.value) is UnreachablePoseError
+    assert "z=1.2" in message
+    assert "chain 'leg" in message and "joint 'leg" in message and "_p'" in message
+    assert "1.05" in message  # the stroke's upper end
+
+
+def test_unknown_robot_name():
+    with pytest.raises(UnknownRobotError) as excinfo:
+        load_robot("no_such_robot")
+    message = str(excinfo.value)
+    assert "no_such_robot" in message
+    for name in ROBOT_NAMES:
+        assert name in message
+
+
+@pytest.mark.parametrize(
+    "name, target",
+    [
+        ("a3_head", {"z": math.nan, "roll": 0.0, "pitch": 0.0}),
+        ("tricept", {"tool_x": 0.0, "tool_y": math.inf, "tool_z": 1.2}),
+        ("gough_stewart", {"x": 0.0, "y": 0.0, "z": math.nan, "roll": 0.0, "pitch": 0.0, "yaw": 0.0}),
+    ],
+)
+def test_nan_pose_coordinate(name, target):
+    with pytest.raises(AssemblyError) as excinfo:
+        assemble(robot(name), target)
+    assert type(excinfo.value) is AssemblyError
+    bad = next(k for k, v in target.items() if not np.isfinite(v))
+    assert name in str(excinfo.value) and f"{bad}=" in str(excinfo.value)
+
+
+def test_wrong_coordinates_for_robot():
+    with pytest.raises(AssemblyError) as excinfo:
+        assemble(robot("a3_head"), {"z": 0.7, "roll": 0.0})
+    message = str(excinfo.value)
+    assert "z, roll, pitch" in message
+
+
+def test_nan_in_pose_object_is_an_spm_vib_error():
+    with pytest.raises(SpmVibError):
+        Pose.from_vector([0.0, 0.0, math.nan, 0.0, 0.0, 0.0])

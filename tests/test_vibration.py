@@ -1,0 +1,216 @@
+"""Vibration model: structure of M, K, C; modes; limits; simulations; serial arm; bad input."""
+
+from __future__ import annotations
+
+from importlib.metadata import distribution
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import scipy.linalg
+from scipy.optimize import curve_fit
+
+import spm_vib
+from _helpers import ROBOT_NAMES, robot
+from spm_vib.description.builder import build_robot
+from spm_vib.description.serial import serial_arm_description
+from spm_vib.errors import ResonanceError, UnstableModelError
+from spm_vib.pinocchio_reference import ClosedLoopTree
+from spm_vib.vibration.response import oscillator_free_response
+
+IDEAL_DOF = {"gough_stewart": 6, "a3_head": 3, "rps2_ups2": 4, "tricept": 3}
+
+
+@pytest.fixture(scope="module", params=ROBOT_NAMES)
+def model(request):
+    return spm_vib.vibration_model(robot(request.param))
+
+
+def test_matrices_structure(model):
+    M, K, C = model.M, model.K, model.C
+    for A in (M, K, C):
+        assert np.allclose(A, A.T, rtol=0, atol=1e-12 * np.abs(A).max())
+    assert np.linalg.eigvalsh(M)[0] > 0
+    eigenvalues = np.linalg.eigvalsh(K)
+    assert eigenvalues[0] > -1e-9 * eigenvalues[-1]
+    assert np.linalg.matrix_rank(K, tol=1e-9 * eigenvalues[-1]) == 6
+    assert np.allclose(K, model.J.T @ np.diag(model.stiffness) @ model.J)
+
+
+def test_modes_are_mass_orthogonal_and_solve_the_eigenproblem(model):
+    for normalisation in ("unit", "mass"):
+        modes = model.modes(normalisation)
+        Phi = modes.shapes
+        assert modes.normalisation == normalisation
+        modal_M = Phi.T @ model.M @ Phi
+        assert np.abs(modal_M - np.diag(np.diag(modal_M))).max() <= 1e-9 * np.abs(modal_M).max()
+        residual = model.K @ Phi - model.M @ Phi * modes.omega**2
+        assert np.abs(residual).max() <= 1e-9 * np.abs(model.K).max()
+        assert np.all(np.diff(modes.omega) >= 0)
+    assert np.allclose(np.linalg.norm(model.modes("unit").shapes, axis=0), 1.0)
+    assert np.allclose(np.diag(model.modes("mass").shapes.T @ model.M @ model.modes("mass").shapes), 1.0)
+    assert np.allclose(model.modes("unit").omega, model.modes("mass").omega, rtol=1e-12)
+
+
+def test_damped_modes_match_state_space_determinant(model):
+    """Each damped mode's eigenvalues make det(l^2 M + l C + K) vanish, and zeta, omega_n follow."""
+    damped = model.damped_modes()
+    for pair in damped.eigenvalues:
+        for l in pair:
+            s = np.linalg.svd(l * l * model.M + l * model.C + model.K, compute_uv=False)
+            assert s[-1] <= 1e-8 * s[0]
+    assert np.allclose(damped.omega_n, np.sqrt(np.real(damped.eigenvalues[:, 0] * damped.eigenvalues[:, 1])))
+    assert not np.any(np.isnan(damped.damping_ratio))
+
+
+def test_ideal_model_dimension_and_stiff_constraint_limit(model):
+    """Scaling every constraint stiffness by 1e6 brings the lowest n overall frequencies to the ideal model's (0.1 %)."""
+    name = model.mechanism.name
+    ideal = model.ideal()
+    assert ideal.n == IDEAL_DOF[name]
+    stiff = spm_vib.vibration_model(model.mechanism, constraint_stiffness_scale=1e6)
+    n = ideal.n
+    assert np.allclose(stiff.modes().omega[:n], ideal.modes().omega, rtol=1e-3)
+
+
+def test_modal_superposition_equals_time_integration_with_proportional_damping():
+    """With C proportional to K, modal superposition (Eq. 42) equals integration of the matrix equation."""
+    model = spm_vib.vibration_model(robot("gough_stewart"))
+    assert model.modes().damping_coupling < 1e-9  # c/k is the same on every wrench
+    t = np.linspace(0.0, 0.03, 301)
+    x0 = np.array([1e-4, -2e-4, 1e-4, 1e-5, 2e-5, -1e-5])
+    v0 = np.array([0.01, 0.0, -0.02, 0.001, 0.0, 0.002])
+    modal = model.free_response(t, x0, v0).coordinates
+    direct = model.integrate(t, x0, v0)
+    assert np.abs(modal - direct).max() <= 1e-7 * np.abs(direct).max()
+    amplitude = np.array([1.0, 0.5, 0.0, 100.0, 0.0, 50.0])
+    frequency = 2 * np.pi * 50.0
+    steady = model.forced_response(t, amplitude, frequency)
+    start = steady.coordinates[:, 0]
+    start_rate = (model.forced_response(np.array([1e-7]), amplitude, frequency).coordinates[:, 0] - model.forced_response(np.array([-1e-7]), amplitude, frequency).coordinates[:, 0]) / 2e-7
+    direct_forced = model.integrate(t, start, start_rate, amplitude=amplitude, frequency=frequency)
+    assert np.abs(steady.coordinates - direct_forced).max() <= 1e-6 * np.abs(direct_forced).max()
+
+
+def test_oscillator_free_response_all_damping_regimes():
+    """The single-DOF solution satisfies m x'' + c x' + k x = 0 and its initial conditions (finite differences)."""
+    t = np.linspace(0.0, 0.2, 2001)
+    h = t[1] - t[0]
+    for c in (2.0, 20.0, 200.0):  # under-, critically, over-damped for m = 1, k = 100
+        x = oscillator_free_response(1.0, c, 100.0, 0.3, -1.0, t)
+        assert abs(x[0] - 0.3) < 1e-12
+        assert abs((x[1] - x[0]) / h - (-1.0)) < 0.2
+        x_dd = (x[2:] - 2 * x[1:-1] + x[:-2]) / h**2
+        x_d = (x[2:] - x[:-2]) / (2 * h)
+        assert np.abs(x_dd + c * x_d + 100.0 * x[1:-1]).max() < 1e-3 * (100.0 * 0.3)
+
+
+def test_tricept_torsion_mode_is_overdamped_and_its_response_finite():
+    """Table 1's damping 2000 on every wrench over-damps the twist about z (Eq. 42's root is imaginary)."""
+    model = spm_vib.vibration_model(robot("tricept"))
+    damped = model.damped_modes()
+    modes = model.modes()
+    torsion = int(np.argmax(np.abs(modes.shapes[2])))  # the mode dominated by rotation about z
+    assert damped.overdamped[torsion] and damped.damping_ratio[torsion] > 1.0
+    assert np.sum(damped.overdamped) == 1
+    t = np.linspace(0.0, 0.01, 201)
+    x0 = 1e-5 * modes.shapes[:, torsion]
+    response = model.free_response(t, x0, gravity=False, clearance=False)
+    assert np.all(np.isfinite(response.coordinates))
+    p = response.modal[torsion]
+    assert np.all(np.diff(np.sign(p[np.abs(p) > 1e-15])) == 0)  # no oscillation: never changes sign
+    assert np.abs(response.coordinates - model.integrate(t, x0, gravity=False, clearance=False)).max() < 1e-3 * 1e-5
+
+
+def _fit_damped_cosine(t: np.ndarray, x: np.ndarray, omega_guess: float, zeta_guess: float) -> tuple[float, float]:
+    def damped(t, a, sigma, omega, phase):
+        return a * np.exp(-sigma * t) * np.cos(omega * t + phase)
+
+    scale = np.abs(x).max()
+    params, _ = curve_fit(damped, t, x / scale, p0=[1.0, zeta_guess * omega_guess, omega_guess, -np.pi / 2], maxfev=20000)
+    sigma, omega_d = params[1], abs(params[2])
+    omega_n = np.hypot(omega_d, sigma)
+    return omega_d, sigma / omega_n
+
+
+@pytest.mark.parametrize("name", ROBOT_NAMES)
+def test_pinocchio_simulation_oscillates_at_the_ideal_first_frequency(name):
+    """Pinocchio's closed-loop simulation, locked actuators as linear spring-dampers, gravity off,
+    oscillates at the ideal model's lowest damped frequency (0.5 %) with its damping ratio (5 %)."""
+    mechanism = robot(name)
+    model = spm_vib.vibration_model(mechanism, gravity=np.zeros(3))
+    ideal = model.ideal()
+    damped = ideal.damped_modes()
+    shape = ideal.basis @ ideal.modes().shapes[:, 0]
+    omega_d, zeta = damped.omega_d[0], damped.damping_ratio[0]
+    period = 2 * np.pi / omega_d
+    tree = ClosedLoopTree(mechanism)
+    actuation = [w for w in mechanism.wrenches if w.spec.kind == "actuation"]
+    stiffness = np.array([w.spec.stiffness for w in actuation])
+    damping = np.array([w.spec.damping for w in actuation])
+    original_gravity = mechanism.model.gravity.copy()
+    mechanism.model.gravity.setZero()
+    try:
+        result = tree.simulate_locked_actuators(model.configuration, 1e-4 * omega_d * shape, 6 * period, period / 200, stiffness, damping)
+    finally:
+        mechanism.model.gravity = original_gravity
+    signal = result.displacement @ (model.M @ shape)
+    measured_omega, measured_zeta = _fit_damped_cosine(result.time, signal, omega_d, zeta)
+    assert result.closure_residual < 1e-9
+    assert abs(measured_omega / omega_d - 1) < 5e-3
+    assert abs(measured_zeta / zeta - 1) < 5e-2
+
+
+def test_serial_arm_matches_joint_space_modes():
+    """UR5 as a one-chain mechanism: same natural frequencies as eig(K_theta, crba(q)) (1e-8 relative)."""
+    path = distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf")
+    urdf = open(path).read()
+    joints = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"]
+    q_arm = np.array([0.3, -1.0, 1.4, -0.8, 1.2, 0.5])
+    k = np.array([2e5, 3e5, 1.5e5, 5e4, 4e4, 3e4])
+    arm_urdf, spec = serial_arm_description(urdf, joints, q_arm, k)
+    ours = spm_vib.vibration_model(spm_vib.load_description(arm_urdf, spec)).modes().omega
+    arm = pin.buildModelFromXML(urdf)
+    q = pin.neutral(arm)
+    for joint, value in zip(joints, q_arm):
+        q[arm.idx_qs[arm.getJointId(joint)]] = value
+    M_theta = pin.crba(arm, arm.createData(), q)
+    M_theta = np.triu(M_theta) + np.triu(M_theta, 1).T
+    reference = np.sqrt(scipy.linalg.eigh(np.diag(k), M_theta, eigvals_only=True))
+    assert np.allclose(ours, reference, rtol=1e-8, atol=0)
+
+
+def test_actuation_singular_layout_is_reported():
+    """rps2_ups2 with a half-turn symmetric layout leaves one platform twist without stiffness."""
+    generated = build_robot("rps2_ups2", platform_angles=[0, 90, 180, 270])
+    mechanism = spm_vib.load_description(generated.urdf_xml, generated.spec)
+    with pytest.raises(UnstableModelError, match="without stiffness"):
+        spm_vib.vibration_model(mechanism)
+
+
+def test_excitation_at_resonance_is_an_error():
+    model = spm_vib.vibration_model(robot("gough_stewart"))
+    undamped = spm_vib.StructuralModel("overall", model.M, model.K, np.zeros((6, 6)), np.eye(6), model.gravity_force, model.clearance_force)
+    omega = undamped.modes().omega[2]
+    with pytest.raises(ResonanceError):
+        undamped.forced_response(np.linspace(0, 0.01, 5), np.ones(6), omega)
+    with pytest.raises(ResonanceError):
+        undamped.forced_vri(np.ones(6), omega)
+    damped = model.forced_response(np.linspace(0, 0.01, 5), np.ones(6), model.modes().omega[2])
+    assert np.all(np.isfinite(damped.coordinates))
+
+
+def test_vri_closed_form_for_single_mode_directions():
+    """Eq. 51 by hand: lam_i sum_j (sqrt(c1^2 lam_-j + c2^2 lam_-j / w_j^2) -/+ |s_j|)^2, against the API."""
+    model = spm_vib.vibration_model(robot("tricept"))
+    modes = model.modes()
+    Phi, Phi_inv = modes.shapes, np.linalg.inv(modes.shapes)
+    static = np.abs(Phi.T @ (model.gravity_force + model.clearance_force)) / np.diag(Phi.T @ model.K @ Phi)
+    c1, c2 = 0.5, 2.0
+    for offset, sign in (("subtract", -1.0), ("add", 1.0)):
+        by_hand = [
+            np.sqrt(np.sum(Phi[i] ** 2) * sum((np.sqrt(c1**2 * np.sum(Phi_inv[j] ** 2) * (1 + (c2 / c1) ** 2 / modes.omega[j] ** 2)) + sign * static[j]) ** 2 for j in range(6)))
+            for i in range(6)
+        ]
+        assert np.allclose(list(model.vri(c1=c1, c2=c2, offset=offset).values()), by_hand, rtol=1e-12)
+    assert list(model.vri()) == list(spm_vib.DIRECTION_NAMES)
