@@ -226,6 +226,14 @@ def read_robot(name: str) -> tuple[str, dict]:
     return urdf_path.read_text(), yaml.safe_load(spec_path.read_text())
 
 
+def with_floating_joint_origin(urdf_xml: str, xyz: str = "0.02 -0.01 0.1", rpy: str = "0.1 -0.05 0.3") -> str:
+    """The URDF with an origin on the platform's floating joint."""
+    start = urdf_xml.index('<joint name="platform_joint" type="floating">')
+    origin = urdf_xml.index("<origin", start)
+    end = urdf_xml.index("/>", origin)
+    return urdf_xml[:origin] + f'<origin xyz="{xyz}" rpy="{rpy}" ' + urdf_xml[end:]
+
+
 def write_robot_copy(directory: Path, name: str, spec: dict, urdf_xml: str | None) -> Path:
     """Write ``spec`` (and ``urdf_xml`` unless None) into ``directory``; return the spec path."""
     directory.mkdir(parents=True, exist_ok=True)

@@ -12,6 +12,7 @@ from _helpers import (
     coordinates_of,
     forward,
     read_robot,
+    with_floating_joint_origin,
 )
 from spm_vib.assembly import assemble
 from spm_vib.description.catalog import load_description
@@ -100,14 +101,14 @@ def test_pose_target_for_fewer_dof_robot(robot_name, mechanism, poses):
 
 
 def test_six_dof_pose_with_offset_floating_joint():
+    """A floating joint with a URDF origin (translation and rotation): the platform frame still
+    lands on the requested pose (regression: the origin used to be ignored)."""
     urdf, spec = read_robot("gough_stewart")
-    marker = '<joint name="platform_joint" type="floating">'
-    start = urdf.index(marker)
-    origin = urdf.index("<origin", start)
-    end = urdf.index("/>", origin)
-    urdf = urdf[:origin] + '<origin xyz="0.0 0.0 0.1" rpy="0.0 0.0 0.0" ' + urdf[end:]
-    mech = load_description(urdf, spec)
-    target = Pose.from_vector([0.01, -0.02, 0.8, 0.03, 0.0, -0.02])
-    config = assemble(mech, target)
-    placement = forward(mech.model, config.q).oMf[mech.platform_frame_id]
-    np.testing.assert_allclose(placement.translation, target.position, rtol=0, atol=1e-10)
+    mech = load_description(with_floating_joint_origin(urdf), spec)
+    assert not mech.model.jointPlacements[mech.platform_joint_id].isIdentity()
+    for target in (mech.spec.home_pose, Pose.from_vector([0.01, -0.02, 0.8, 0.03, 0.0, -0.02])):
+        config = assemble(mech, target)
+        placement = forward(mech.model, config.q).oMf[mech.platform_frame_id]
+        np.testing.assert_allclose(placement.translation, target.position, rtol=0, atol=1e-10)
+        np.testing.assert_allclose(placement.rotation, target.rotation, rtol=0, atol=1e-10)
+        assert config.residual < RESIDUAL

@@ -16,12 +16,17 @@ from _helpers import (
     finite_differences,
     forward,
     platform_com,
+    read_robot,
     random_followable,
     robot,
     swap,
     urdf_joints,
+    with_floating_joint_origin,
 )
 from spm_vib.assembly import assemble
+from spm_vib.description.catalog import load_description
+from spm_vib.kinematics import mechanism_kinematics
+from spm_vib.pose import Pose
 
 VELOCITY_TOL = 1e-9
 
@@ -159,6 +164,29 @@ def test_tree_velocity_satisfies_closure(robot_name, mechanism, poses):
             v_platform = pin.getFrameVelocity(model, data, chain.platform_frame_id, pin.LOCAL_WORLD_ALIGNED)
             n = 3 if chain.is_point_closure else 6
             np.testing.assert_allclose(v_chain.vector[:n], v_platform.vector[:n], rtol=0, atol=VELOCITY_TOL, err_msg=chain.name)
+
+
+@pytest.mark.parametrize("name", ["gough_stewart", "a3_head"])
+def test_tree_velocity_with_offset_floating_joint(name):
+    """The free-flyer velocity is right when the floating joint has a URDF origin: the platform
+    mass centre moves at v_c and the platform turns at w; the chains stay closed."""
+    urdf, spec = read_robot(name)
+    mech = load_description(with_floating_joint_origin(urdf), spec)
+    target = Pose.from_vector([0.01, -0.02, 0.8, 0.03, 0.0, -0.02]) if name == "gough_stewart" else {"z": 0.72, "roll": 0.05, "pitch": -0.03}
+    config = assemble(mech, target)
+    kin = mechanism_kinematics(mech, config)
+    q_dot = random_followable(kin, np.random.default_rng(5))
+    model = pin.Model(mech.model)
+    joint = mech.platform_joint_id
+    com_frame = model.addFrame(pin.Frame("test_com", joint, mech.platform_frame_id, pin.SE3(np.eye(3), model.inertias[joint].lever), pin.OP_FRAME))
+    data = forward(model, config.q, kin.tree_velocity(q_dot))
+    v = pin.getFrameVelocity(model, data, com_frame, pin.LOCAL_WORLD_ALIGNED)
+    np.testing.assert_allclose(v.angular, q_dot[0:3], rtol=0, atol=VELOCITY_TOL)
+    np.testing.assert_allclose(v.linear, q_dot[3:6], rtol=0, atol=VELOCITY_TOL)
+    for chain in mech.chains:
+        a = pin.getFrameVelocity(model, data, chain.chain_frame_id, pin.LOCAL_WORLD_ALIGNED).linear
+        b = pin.getFrameVelocity(model, data, chain.platform_frame_id, pin.LOCAL_WORLD_ALIGNED).linear
+        np.testing.assert_allclose(a, b, rtol=0, atol=VELOCITY_TOL)
 
 
 # --- finite differences of the assembly ---------------------------------------------------

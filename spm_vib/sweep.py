@@ -1,0 +1,526 @@
+"""Sweeps of the vibration model over many poses and over a design parameter (section 4.3).
+
+:func:`workspace_grid` lays a grid over a robot's workspace box, :func:`sweep_poses` evaluates
+the vibration model (natural frequencies, local VRI) at every target, warm-starting each
+assembly from the previous successful configuration, and :func:`sweep_design` rebuilds a
+benchmark robot for each value of one of its parameters and sweeps it. A pose that cannot be
+evaluated (outside the workspace, unreachable, singular, unstable) is kept, marked
+``ok=False`` with its reason; its numbers are NaN.
+
+Results are :class:`SweepResult` objects: arrays per pose, the global VRI (Eq. 55) and
+``.npz`` / ``.csv`` output.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import sys
+import time
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .assembly import Target
+from .conventions import DIRECTION_NAMES
+from .description.catalog import load_description
+from .description.mechanism import Mechanism
+from .errors import InvalidArgumentError, PoseOutsideWorkspaceError, SpmVibError, check_choice
+from .pose import COORDINATE_NAMES, Pose, pose_coordinates
+from .vibration import vri as vri_module
+from .vibration.model import vibration_model
+from .vibration.modes import NORMALISATIONS
+from .vibration.vri import OFFSET_MODES
+from .wrench_system import ROW_KINDS
+
+__all__ = [
+    "DesignSweep",
+    "MODEL_KINDS",
+    "SweepResult",
+    "grid_coordinates",
+    "sweep_design",
+    "sweep_poses",
+    "workspace_grid",
+]
+
+#: Which model a sweep evaluates: the overall (6-coordinate) model or the ideal one.
+MODEL_KINDS: tuple[str, ...] = ("overall", "ideal")
+_SIX_DOF_COORDINATES: tuple[str, ...] = COORDINATE_NAMES[:6]
+_GRID_AXES = 2  # a workspace grid is a map over two coordinates
+
+
+# --- grids -------------------------------------------------------------------------------
+
+
+def grid_coordinates(mechanism: Mechanism, fixed: Mapping[str, float] | None = None) -> tuple[list[str], dict[str, float]]:
+    """Which coordinates a workspace grid varies, and the values of the others.
+
+    The varied coordinates are the first two independent coordinates of the robot (``x y z
+    roll pitch yaw`` for a 6-DOF robot) that the spec's workspace bounds and ``fixed`` does
+    not name. Every other independent coordinate is held at its ``fixed`` value, else at its
+    home value (the midpoint of its workspace range if home lies outside it).
+
+    Raises:
+        InvalidArgumentError: no workspace, or ``fixed`` names a coordinate that is not an
+            independent coordinate of the robot.
+        PoseOutsideWorkspaceError: a ``fixed`` value outside the workspace.
+    """
+    spec = mechanism.spec
+    names = tuple(spec.independent_coordinates or _SIX_DOF_COORDINATES)
+    workspace = dict(spec.workspace or {})
+    fixed = {str(k): float(v) for k, v in (fixed or {}).items()}
+    unknown = sorted(set(fixed) - set(names))
+    if unknown:
+        raise InvalidArgumentError(f"{spec.name}: cannot fix {', '.join(unknown)}; the independent coordinates are {', '.join(names)}")
+    for name, value in fixed.items():
+        if name in workspace and not workspace[name][0] - 1e-12 <= value <= workspace[name][1] + 1e-12:
+            lower, upper = workspace[name]
+            raise PoseOutsideWorkspaceError(f"{spec.name}: fixed {name}={value:.6g} is outside the workspace [{lower:.6g}, {upper:.6g}]")
+    varied = [n for n in names if n in workspace and n not in fixed][:_GRID_AXES]
+    if not varied:
+        raise InvalidArgumentError(
+            f"{spec.name}: no coordinate to vary (workspace bounds {', '.join(workspace) or 'nothing'}; fixed {', '.join(fixed) or 'nothing'})"
+        )
+    home = pose_coordinates(spec.home_pose, spec.tool_point)
+    held = {}
+    for name in names:
+        if name in varied:
+            continue
+        if name in fixed:
+            held[name] = fixed[name]
+        elif name in workspace and not workspace[name][0] <= home[name] <= workspace[name][1]:
+            held[name] = 0.5 * (workspace[name][0] + workspace[name][1])
+        else:
+            held[name] = home[name]
+    return varied, held
+
+
+def workspace_grid(mechanism: Mechanism, n: int, fixed: Mapping[str, float] | None = None) -> tuple[list[Target], dict[str, np.ndarray]]:
+    """An ``n``-per-axis grid over the robot's workspace box (see :func:`grid_coordinates`).
+
+    For the tricept: ``tool_x``, ``tool_y`` over the 0.05 m square, ``tool_z`` at 1.2 m; for
+    the Gough-Stewart platform: ``x``, ``y``, the rest at home.
+
+    Returns:
+        The targets, row-major (the first varied coordinate slowest): :class:`Pose` objects for
+        a 6-DOF robot, else mappings of the independent coordinates; and the axis values
+        (m, rad) of each varied coordinate, in order. ``n == 1`` gives the midpoint.
+
+    Raises:
+        InvalidArgumentError: ``n < 1`` (and see :func:`grid_coordinates`).
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise InvalidArgumentError(f"n (points per axis) must be a positive integer, got {n!r}")
+    spec = mechanism.spec
+    varied, held = grid_coordinates(mechanism, fixed)
+    axes = {}
+    for name in varied:
+        lower, upper = spec.workspace[name]
+        axes[name] = np.linspace(lower, upper, int(n)) if n > 1 else np.array([0.5 * (lower + upper)])
+    names = tuple(spec.independent_coordinates or _SIX_DOF_COORDINATES)
+    targets: list[Target] = []
+    for values in itertools.product(*(axes[name] for name in varied)):
+        coordinates = {**held, **{name: float(v) for name, v in zip(varied, values)}}
+        coordinates = {name: coordinates[name] for name in names}
+        if spec.independent_coordinates is None:
+            targets.append(Pose.from_vector([coordinates[k] for k in _SIX_DOF_COORDINATES]))
+        else:
+            targets.append(coordinates)
+    return targets, axes
+
+
+# --- results -----------------------------------------------------------------------------
+
+
+def _target_to_json(target: Target) -> str:
+    if isinstance(target, Pose):
+        return json.dumps({"pose": [float(v) for v in target.vector()]})
+    return json.dumps({"coordinates": {str(k): float(v) for k, v in target.items()}})
+
+
+def _target_from_json(text: str) -> Target:
+    data = json.loads(text)
+    return Pose.from_vector(data["pose"]) if "pose" in data else dict(data["coordinates"])
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """The vibration model evaluated at many poses.
+
+    Attributes:
+        targets: what was requested at each pose (as passed to :func:`sweep_poses`).
+        coordinates: every named coordinate (``x y z roll pitch yaw tool_x tool_y tool_z``,
+            m and rad) per pose: the assembled pose where ``ok``, else the requested values
+            (NaN for those the target does not give).
+        ok: per pose, True if the model was evaluated.
+        reasons: per pose, the error message ('' if ok).
+        error_types: per pose, the class name of the error ('' if ok).
+        frequencies_hz: natural frequencies (n_poses x n_modes, Hz, ascending); NaN rows
+            where not ok: always select with ``ok``.
+        vri: local free-vibration VRI per direction (n_poses x 6, columns in
+            :data:`~spm_vib.conventions.DIRECTION_NAMES` order); NaN rows where not ok.
+        mode_shape_normalisation: ``"unit"`` or ``"mass"`` (the VRI depends on it).
+        robot, model, rows, gravity, clearance, offset: how the sweep was run.
+    """
+
+    targets: list
+    coordinates: dict[str, np.ndarray]
+    ok: np.ndarray
+    reasons: list[str]
+    frequencies_hz: np.ndarray
+    vri: np.ndarray
+    mode_shape_normalisation: str
+    error_types: list[str] = field(default_factory=list)
+    robot: str = ""
+    model: str = "overall"
+    rows: str = "paper"
+    gravity: bool = True
+    clearance: bool = True
+    offset: str = "subtract"
+
+    def __post_init__(self) -> None:
+        if not self.error_types:
+            object.__setattr__(self, "error_types", ["" if ok else "SpmVibError" for ok in self.ok])
+
+    @property
+    def n_poses(self) -> int:
+        return len(self.targets)
+
+    @property
+    def first_frequency_hz(self) -> np.ndarray:
+        """Lowest natural frequency per pose (Hz; NaN where not ok)."""
+        return self.frequencies_hz[:, 0]
+
+    @property
+    def n_ok(self) -> int:
+        return int(np.count_nonzero(self.ok))
+
+    def vri_of(self, direction: str) -> np.ndarray:
+        """The VRI column of one direction (``about_x`` ... ``along_z``)."""
+        check_choice("direction", direction, DIRECTION_NAMES)
+        return self.vri[:, DIRECTION_NAMES.index(direction)]
+
+    def global_vri(self) -> dict[str, tuple[float, int]]:
+        """Global VRI (Eq. 55): per direction, the largest local VRI over the ok poses and the
+        index of the pose where it occurs; ``(nan, -1)`` if no pose is ok."""
+        result = {}
+        ok = np.flatnonzero(self.ok)
+        for column, name in enumerate(DIRECTION_NAMES):
+            if ok.size == 0:
+                result[name] = (float("nan"), -1)
+                continue
+            best = int(ok[np.argmax(self.vri[ok, column])])
+            result[name] = (float(self.vri[best, column]), best)
+        return result
+
+    def failures(self) -> list[tuple[int, str]]:
+        """``(pose index, reason)`` of every pose that is not ok."""
+        return [(i, self.reasons[i]) for i in np.flatnonzero(~self.ok)]
+
+    # --- files ---
+
+    def save(self, path: str | Path) -> Path:
+        """Write the result to ``path``: ``.npz`` (every field, see :meth:`load_npz`) or ``.csv``
+        (one row per pose: coordinates, ok, reason, error type, frequencies, VRI).
+
+        Raises:
+            InvalidArgumentError: another suffix.
+        """
+        path = Path(path)
+        suffix = check_choice("file suffix", path.suffix.lower(), (".npz", ".csv"))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if suffix == ".npz":
+            self._save_npz(path)
+        else:
+            self._save_csv(path)
+        return path
+
+    def _save_npz(self, path: Path) -> None:
+        metadata = {
+            "robot": self.robot, "model": self.model, "rows": self.rows, "gravity": bool(self.gravity),
+            "clearance": bool(self.clearance), "offset": self.offset, "mode_shape_normalisation": self.mode_shape_normalisation,
+            "coordinate_names": list(self.coordinates), "direction_names": list(DIRECTION_NAMES),
+        }
+        with path.open("wb") as handle:  # np.savez would append .npz to a name without it
+            np.savez(
+                handle,
+                metadata=np.array(json.dumps(metadata)),
+                targets=np.array([_target_to_json(t) for t in self.targets], dtype=str),
+                coordinates=np.column_stack([self.coordinates[k] for k in self.coordinates]) if self.coordinates else np.zeros((self.n_poses, 0)),
+                ok=np.asarray(self.ok, dtype=bool),
+                reasons=np.array(self.reasons, dtype=str),
+                error_types=np.array(self.error_types, dtype=str),
+                frequencies_hz=self.frequencies_hz,
+                vri=self.vri,
+            )
+
+    def _save_csv(self, path: Path) -> None:
+        n_modes = self.frequencies_hz.shape[1]
+        header = [*self.coordinates, "ok", "reason", "error_type", *(f"f{i + 1}_hz" for i in range(n_modes)), *(f"vri_{d}" for d in DIRECTION_NAMES)]
+        with path.open("w", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(header)
+            for i in range(self.n_poses):
+                writer.writerow([
+                    *(repr(float(self.coordinates[k][i])) for k in self.coordinates),
+                    int(bool(self.ok[i])),
+                    self.reasons[i],
+                    self.error_types[i],
+                    *(repr(float(v)) for v in self.frequencies_hz[i]),
+                    *(repr(float(v)) for v in self.vri[i]),
+                ])
+
+    @classmethod
+    def load_npz(cls, path: str | Path) -> SweepResult:
+        """Read a result written by :meth:`save` to a ``.npz`` file."""
+        with np.load(Path(path), allow_pickle=False) as data:
+            metadata = json.loads(str(data["metadata"]))
+            coordinates = data["coordinates"]
+            n = data["ok"].shape[0]
+            return cls(
+                targets=[_target_from_json(str(t)) for t in data["targets"]],
+                coordinates={name: coordinates[:, k].copy() for k, name in enumerate(metadata["coordinate_names"])},
+                ok=data["ok"].astype(bool),
+                reasons=[str(r) for r in data["reasons"]] if n else [],
+                error_types=[str(r) for r in data["error_types"]] if n else [],
+                frequencies_hz=data["frequencies_hz"].copy(),
+                vri=data["vri"].copy(),
+                mode_shape_normalisation=metadata["mode_shape_normalisation"],
+                robot=metadata["robot"],
+                model=metadata["model"],
+                rows=metadata["rows"],
+                gravity=metadata["gravity"],
+                clearance=metadata["clearance"],
+                offset=metadata["offset"],
+            )
+
+
+# --- sweeping ----------------------------------------------------------------------------
+
+
+class _Progress:
+    """A progress bar: tqdm if installed, else a carriage-return line on stderr."""
+
+    def __init__(self, total: int, label: str, enabled: bool) -> None:
+        self.total, self.label, self.enabled = total, label, enabled
+        self.count, self.failed, self._bar, self._last = 0, 0, None, 0.0
+        if enabled:
+            try:
+                from tqdm import tqdm
+            except ImportError:
+                self._bar = None
+            else:
+                self._bar = tqdm(total=total, desc=label, unit="pose", file=sys.stderr)
+
+    def update(self, ok: bool) -> None:
+        self.count += 1
+        self.failed += not ok
+        if not self.enabled:
+            return
+        if self._bar is not None:
+            self._bar.update(1)
+            return
+        now = time.monotonic()
+        if now - self._last > 0.2 or self.count == self.total:
+            self._last = now
+            sys.stderr.write(f"\r{self.label}: {self.count}/{self.total} poses ({self.failed} failed)")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        if not self.enabled:
+            return
+        if self._bar is not None:
+            self._bar.close()
+        else:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+def _requested_coordinates(mechanism: Mechanism, target: Target) -> dict[str, float]:
+    if isinstance(target, Pose):
+        return pose_coordinates(target, mechanism.spec.tool_point)
+    values = {}
+    for name, value in target.items():
+        try:
+            values[str(name)] = float(value)
+        except (TypeError, ValueError):
+            values[str(name)] = float("nan")
+    return values
+
+
+def sweep_poses(
+    mechanism: Mechanism,
+    targets: Iterable[Target],
+    *,
+    model: str = "overall",
+    rows: str = "paper",
+    normalisation: str = "unit",
+    gravity: bool = True,
+    clearance: bool = True,
+    offset: str = "subtract",
+    c1: float = 1.0,
+    c2: float = 1.0,
+    progress: bool | None = None,
+) -> SweepResult:
+    """Evaluate the vibration model at every target.
+
+    Each assembly is warm-started from the previous successful configuration (the first from
+    home). At each pose: :func:`~spm_vib.vibration.model.vibration_model` (overall model) or
+    its :meth:`~spm_vib.vibration.model.VibrationModel.ideal` model, its modes and its local
+    free-vibration VRI (Eq. 51-52).
+
+    Args:
+        targets: :class:`Pose` objects or mappings of the independent coordinates (as
+            :func:`~spm_vib.assembly.assemble` takes them), e.g. from :func:`workspace_grid`.
+        model: ``"overall"`` or ``"ideal"``.
+        rows: deformation rows, ``"paper"`` or ``"reciprocal"``.
+        normalisation: mode shapes ``"unit"`` or ``"mass"``.
+        gravity, clearance: include the static offset of gravity / clearance in the VRI.
+        offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
+        c1, c2: sizes of the initial displacement and velocity in the VRI.
+        progress: show a progress bar; ``None``: only if stderr is a terminal.
+
+    A pose raising :class:`~spm_vib.errors.SpmVibError` is kept with ``ok=False``, its reason
+    and NaN numbers; no pose is dropped.
+
+    Raises:
+        InvalidArgumentError: an option outside its valid set.
+    """
+    check_choice("model", model, MODEL_KINDS)
+    check_choice("rows", rows, ROW_KINDS)
+    check_choice("normalisation", normalisation, NORMALISATIONS)
+    check_choice("offset", offset, OFFSET_MODES)
+    targets = list(targets)
+    n_poses = len(targets)
+    n_modes = 6 if model == "overall" else mechanism.spec.dof
+    coordinates = {name: np.full(n_poses, np.nan) for name in COORDINATE_NAMES}
+    ok = np.zeros(n_poses, dtype=bool)
+    reasons = [""] * n_poses
+    error_types = [""] * n_poses
+    frequencies = np.full((n_poses, n_modes), np.nan)
+    vri = np.full((n_poses, len(DIRECTION_NAMES)), np.nan)
+    bar = _Progress(n_poses, f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
+    initial_q = None
+    try:
+        for i, target in enumerate(targets):
+            for name, value in _requested_coordinates(mechanism, target).items():
+                if name in coordinates:
+                    coordinates[name][i] = value
+            try:
+                overall = vibration_model(mechanism, target, rows=rows, initial_q=initial_q)
+                structural = overall if model == "overall" else overall.ideal()
+                if structural.n != n_modes:
+                    raise SpmVibError(f"{mechanism.name} at {overall.configuration.pose}: the ideal model has {structural.n} DOFs, not {n_modes}")
+                modes = structural.modes(normalisation)
+                local_vri = vri_module.free_vri(modes, structural.basis, c1, c2, structural.static_force(gravity, clearance), offset)
+            except SpmVibError as error:
+                reasons[i] = str(error) or type(error).__name__
+                error_types[i] = type(error).__name__
+                bar.update(False)
+                continue
+            initial_q = overall.configuration.q
+            ok[i] = True
+            frequencies[i] = modes.frequencies_hz
+            vri[i] = local_vri
+            for name, value in pose_coordinates(overall.configuration.pose, mechanism.spec.tool_point).items():
+                coordinates[name][i] = value
+            bar.update(True)
+    finally:
+        bar.close()
+    return SweepResult(
+        targets=targets,
+        coordinates=coordinates,
+        ok=ok,
+        reasons=reasons,
+        error_types=error_types,
+        frequencies_hz=frequencies,
+        vri=vri,
+        mode_shape_normalisation=normalisation,
+        robot=mechanism.name,
+        model=model,
+        rows=rows,
+        gravity=bool(gravity),
+        clearance=bool(clearance),
+        offset=offset,
+    )
+
+
+# --- design sweeps -----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class DesignSweep:
+    """One :class:`SweepResult` per value of a design parameter.
+
+    Iterating, ``len`` and indexing go over ``results``.
+
+    Attributes:
+        robot: benchmark robot name.
+        parameter: the builder parameter varied (e.g. ``platform_radius``).
+        values: its values, in the builder's units.
+        results: the sweep at each value.
+        mechanisms: the rebuilt robot at each value.
+    """
+
+    robot: str
+    parameter: str
+    values: list
+    results: list[SweepResult]
+    mechanisms: list[Mechanism] = field(repr=False, default_factory=list)
+
+    def __len__(self) -> int:
+        return len(self.results)
+
+    def __iter__(self) -> Iterator[SweepResult]:
+        return iter(self.results)
+
+    def __getitem__(self, index: int) -> SweepResult:
+        return self.results[index]
+
+    def global_vri(self) -> list[dict[str, tuple[float, int]]]:
+        """:meth:`SweepResult.global_vri` at each value."""
+        return [r.global_vri() for r in self.results]
+
+
+def _rebuilt(name: str, parameter: str, value: Any) -> Mechanism:
+    from .description.builder import build_robot
+
+    try:
+        robot = build_robot(name, **{parameter: value})
+    except ValueError as error:  # unknown robot or parameter, from the builder
+        raise InvalidArgumentError(str(error)) from None
+    return load_description(robot.urdf_xml, robot.spec, source=f"{name} ({parameter}={value!r})")
+
+
+def sweep_design(
+    name: str,
+    parameter: str,
+    values: Sequence[Any],
+    targets_fn: Callable[[Mechanism], Iterable[Target]] | None = None,
+    **sweep_kwargs: Any,
+) -> DesignSweep:
+    """Rebuild benchmark robot ``name`` with each value of ``parameter`` and sweep it.
+
+    Args:
+        name: a robot of :func:`spm_vib.description.builder.build_robot`.
+        parameter: a top-level parameter of ``benchmark_parameters.yaml`` (e.g.
+            ``platform_radius`` in m).
+        values: the parameter values.
+        targets_fn: the targets for a rebuilt robot; default its 11 x 11
+            :func:`workspace_grid`.
+        **sweep_kwargs: passed to :func:`sweep_poses`.
+
+    Raises:
+        InvalidArgumentError: unknown robot or parameter.
+        DescriptionError, AssemblyError: a value that gives an invalid robot (as
+            :func:`spm_vib.load_description` raises them).
+    """
+    targets_fn = targets_fn or (lambda mechanism: workspace_grid(mechanism, 11)[0])
+    values = list(values)
+    mechanisms = [_rebuilt(name, parameter, value) for value in values]
+    results = [sweep_poses(mechanism, targets_fn(mechanism), **sweep_kwargs) for mechanism in mechanisms]
+    return DesignSweep(robot=name, parameter=parameter, values=values, results=results, mechanisms=mechanisms)

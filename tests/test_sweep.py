@@ -1,0 +1,272 @@
+"""The sweep API (spm_vib.sweep): grids, per-pose equality, failures kept, files, global VRI.
+
+References are per-pose calls of ``vibration_model`` (the function the sweep loops over), so
+these tests check the sweep's bookkeeping: warm starts, ordering, NaN rows, reasons, files.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import math
+
+import numpy as np
+import pytest
+
+from _helpers import robot
+from spm_vib import (
+    DIRECTION_NAMES,
+    Pose,
+    PoseOutsideWorkspaceError,
+    UnreachablePoseError,
+    UnstableModelError,
+    load_description,
+    vibration_model,
+)
+from spm_vib.description.builder import build_robot
+from spm_vib.errors import InvalidArgumentError
+from spm_vib.pose import COORDINATE_NAMES, pose_coordinates
+from spm_vib.sweep import DesignSweep, SweepResult, sweep_design, sweep_poses, workspace_grid
+
+TIGHT = 1e-12
+
+
+def _per_pose(mech, targets, warm=True, model="overall", **vri_options):
+    """Frequencies and VRI by calling vibration_model pose by pose (warm-started as the sweep
+    says it is, or cold from home)."""
+    frequencies, vri, q = [], [], None
+    for target in targets:
+        m = vibration_model(mech, target, initial_q=q if warm else None)
+        q = m.configuration.q
+        structural = m if model == "overall" else m.ideal()
+        frequencies.append(structural.modes().frequencies_hz)
+        values = structural.vri(**vri_options)
+        vri.append([values[d] for d in DIRECTION_NAMES])
+    return np.array(frequencies), np.array(vri)
+
+
+@pytest.fixture(scope="module")
+def tricept():
+    return robot("tricept")
+
+
+@pytest.fixture(scope="module")
+def gough():
+    return robot("gough_stewart")
+
+
+@pytest.fixture(scope="module")
+def tricept_grid(tricept):
+    targets, axes = workspace_grid(tricept, 4)
+    return targets, axes, sweep_poses(tricept, targets, progress=False)
+
+
+# --- grids -------------------------------------------------------------------------------
+
+
+def test_tricept_grid_covers_the_square_at_mid_height(tricept):
+    targets, axes = workspace_grid(tricept, 3)
+    assert list(axes) == ["tool_x", "tool_y"]
+    lower, upper = tricept.spec.workspace["tool_x"]
+    np.testing.assert_allclose(axes["tool_x"], [lower, 0.5 * (lower + upper), upper], atol=1e-15)
+    assert upper - lower == pytest.approx(0.05)
+    assert len(targets) == 9
+    # row-major: first axis slowest
+    assert [(t["tool_x"], t["tool_y"]) for t in targets[:3]] == [(axes["tool_x"][0], y) for y in axes["tool_y"]]
+    z_lower, z_upper = tricept.spec.workspace["tool_z"]
+    assert all(t["tool_z"] == pytest.approx(0.5 * (z_lower + z_upper)) == pytest.approx(1.2) for t in targets)
+    assert all(set(t) == set(tricept.spec.independent_coordinates) for t in targets)
+
+
+def test_grid_fixed_values_and_errors(tricept, gough):
+    targets, axes = workspace_grid(tricept, 2, fixed={"tool_z": 1.17})
+    assert list(axes) == ["tool_x", "tool_y"] and all(t["tool_z"] == 1.17 for t in targets)
+    targets, axes = workspace_grid(tricept, 2, fixed={"tool_x": 0.01})
+    assert list(axes) == ["tool_y", "tool_z"] and all(t["tool_x"] == 0.01 for t in targets)
+    targets, axes = workspace_grid(gough, 3)
+    assert list(axes) == ["x", "y"] and all(isinstance(t, Pose) for t in targets)
+    for t in targets:
+        assert t.position[2] == pytest.approx(0.8) and np.all(t.rpy == 0.0)
+    assert len(workspace_grid(tricept, 1)[0]) == 1
+    with pytest.raises(InvalidArgumentError):
+        workspace_grid(tricept, 0)
+    with pytest.raises(InvalidArgumentError, match="tool_x, tool_y, tool_z"):
+        workspace_grid(tricept, 3, fixed={"yaw": 0.0})
+    with pytest.raises(PoseOutsideWorkspaceError):
+        workspace_grid(tricept, 3, fixed={"tool_z": 2.0})
+
+
+# --- results equal per-pose models ---------------------------------------------------------
+
+
+def test_sweep_equals_per_pose_models(tricept_grid, tricept):
+    targets, _, result = tricept_grid
+    assert result.ok.all() and result.n_poses == len(targets) == 16
+    frequencies, vri = _per_pose(tricept, targets)
+    np.testing.assert_allclose(result.frequencies_hz, frequencies, rtol=TIGHT, atol=0)
+    np.testing.assert_allclose(result.vri, vri, rtol=TIGHT, atol=0)
+    np.testing.assert_array_equal(result.first_frequency_hz, result.frequencies_hz[:, 0])
+    # Cold starts converge to the same configurations to the Newton tolerance (1e-13).
+    cold_frequencies, cold_vri = _per_pose(tricept, targets, warm=False)
+    np.testing.assert_allclose(result.frequencies_hz, cold_frequencies, rtol=1e-10)
+    np.testing.assert_allclose(result.vri, cold_vri, rtol=1e-10)
+    for i, target in enumerate(targets):
+        for name, value in target.items():
+            assert result.coordinates[name][i] == pytest.approx(value, abs=1e-10)
+    assert set(result.coordinates) == set(COORDINATE_NAMES)
+    assert result.reasons == [""] * 16 and result.mode_shape_normalisation == "unit"
+
+
+def test_sweep_options_are_passed_through(gough):
+    targets = workspace_grid(gough, 2)[0]
+    options = dict(rows="reciprocal", normalisation="mass", gravity=False, clearance=True, offset="add")
+    result = sweep_poses(gough, targets, progress=False, **options)
+    q, expected = None, []
+    for target in targets:
+        m = vibration_model(gough, target, rows="reciprocal", initial_q=q)
+        q = m.configuration.q
+        values = m.vri(gravity=False, clearance=True, offset="add", normalisation="mass")
+        expected.append([values[d] for d in DIRECTION_NAMES])
+    np.testing.assert_allclose(result.vri, expected, rtol=TIGHT)
+    assert result.mode_shape_normalisation == "mass" and result.rows == "reciprocal"
+
+
+def test_ideal_model_sweep(tricept):
+    targets = workspace_grid(tricept, 2)[0]
+    result = sweep_poses(tricept, targets, model="ideal", progress=False)
+    frequencies, vri = _per_pose(tricept, targets, model="ideal")
+    assert result.frequencies_hz.shape == (4, 3)
+    np.testing.assert_allclose(result.frequencies_hz, frequencies, rtol=TIGHT)
+    np.testing.assert_allclose(result.vri, vri, rtol=TIGHT)
+
+
+def test_invalid_options(tricept):
+    for options in ({"model": "rigid"}, {"rows": "other"}, {"normalisation": "max"}, {"offset": "none"}):
+        with pytest.raises(InvalidArgumentError):
+            sweep_poses(tricept, [], **options)
+
+
+# --- failures are kept ---------------------------------------------------------------------
+
+
+def test_failed_poses_are_kept_with_their_reasons(gough):
+    home = gough.spec.home_pose
+    near = Pose([0.01, -0.02, 0.8], [0.02, 0.0, -0.03])
+    outside = Pose([0.0, 0.0, 1.3])
+    result = sweep_poses(gough, [home, outside, near], progress=False)
+    assert result.ok.tolist() == [True, False, True]
+    assert result.error_types[1] == PoseOutsideWorkspaceError.__name__
+    assert "outside the workspace" in result.reasons[1] and "z=1.3" in result.reasons[1]
+    assert result.reasons[0] == result.reasons[2] == ""
+    assert np.all(np.isnan(result.frequencies_hz[1])) and np.all(np.isnan(result.vri[1]))
+    assert result.coordinates["z"][1] == 1.3  # a failed pose keeps its requested coordinates
+    frequencies, vri = _per_pose(gough, [home, near])
+    np.testing.assert_allclose(result.frequencies_hz[[0, 2]], frequencies, rtol=TIGHT)
+    np.testing.assert_allclose(result.vri[[0, 2]], vri, rtol=TIGHT)
+    assert result.failures() == [(1, result.reasons[1])]
+
+    # Without a workspace, z = 1.3 is tried and found unreachable (a leg beyond its stroke).
+    generated = build_robot("gough_stewart")
+    spec = copy.deepcopy(generated.spec)
+    del spec["workspace"]
+    unbounded = load_description(generated.urdf_xml, spec, source="gough_stewart without workspace")
+    result = sweep_poses(unbounded, [home, outside, near], progress=False)
+    assert result.ok.tolist() == [True, False, True]
+    assert result.error_types[1] == UnreachablePoseError.__name__
+    assert "leg1_p" in result.reasons[1] and "outside its range" in result.reasons[1]
+    np.testing.assert_allclose(result.vri[[0, 2]], vri, rtol=TIGHT)
+
+
+def test_singular_robot_fails_every_pose_and_keeps_going():
+    generated = build_robot("rps2_ups2", platform_angles=[0, 90, 180, 270])
+    singular = load_description(generated.urdf_xml, generated.spec, source="symmetric rps2_ups2")
+    targets = [{"x": 0.0, "z": z, "roll": 0.0, "pitch": 0.0} for z in (0.68, 0.7, 0.72)]
+    targets.insert(1, {"x": 0.5, "z": 0.7, "roll": 0.0, "pitch": 0.0})  # outside the workspace
+    result = sweep_poses(singular, targets, progress=False)
+    assert result.n_poses == 4 and not result.ok.any()
+    assert result.error_types == ["UnstableModelError", "PoseOutsideWorkspaceError", "UnstableModelError", "UnstableModelError"]
+    assert all("singular" in result.reasons[i] for i in (0, 2, 3))
+    assert np.all(np.isnan(result.vri)) and np.all(np.isnan(result.frequencies_hz))
+    assert all(math.isnan(value) and index == -1 for value, index in result.global_vri().values())
+    with pytest.raises(UnstableModelError):
+        vibration_model(singular, targets[0])
+
+
+# --- global VRI and files ------------------------------------------------------------------
+
+
+def test_global_vri_is_the_max_over_ok_poses(tricept_grid, tricept):
+    targets, _, result = tricept_grid
+    _, vri = _per_pose(tricept, targets)
+    for column, (name, (value, index)) in enumerate(result.global_vri().items()):
+        assert name == DIRECTION_NAMES[column]
+        assert value == pytest.approx(vri[:, column].max(), rel=TIGHT)
+        assert result.vri[index, column] == value
+    # failed poses are ignored even if their (NaN) row would win
+    mixed = sweep_poses(tricept, [targets[0], {"tool_x": 1.0, "tool_y": 0.0, "tool_z": 1.2}, targets[5]], progress=False)
+    expected = np.nanmax(mixed.vri, axis=0)
+    assert [v for v, _ in mixed.global_vri().values()] == pytest.approx(expected.tolist(), rel=TIGHT)
+    assert all(i in (0, 2) for _, i in mixed.global_vri().values())
+
+
+def test_save_and_load_round_trip(tmp_path, gough):
+    targets = [gough.spec.home_pose, Pose([0.0, 0.0, 1.3]), Pose([0.02, 0.01, 0.79], [0.0, 0.05, 0.0])]
+    result = sweep_poses(gough, targets, progress=False)
+    loaded = SweepResult.load_npz(result.save(tmp_path / "gough.npz"))
+    assert [t.vector().tolist() for t in loaded.targets] == [t.vector().tolist() for t in targets]
+    np.testing.assert_array_equal(loaded.ok, result.ok)
+    np.testing.assert_array_equal(loaded.frequencies_hz, result.frequencies_hz)
+    np.testing.assert_array_equal(loaded.vri, result.vri)
+    assert loaded.reasons == result.reasons and loaded.error_types == result.error_types
+    assert list(loaded.coordinates) == list(result.coordinates)
+    for name in result.coordinates:
+        np.testing.assert_array_equal(loaded.coordinates[name], result.coordinates[name])
+    assert (loaded.robot, loaded.model, loaded.mode_shape_normalisation) == ("gough_stewart", "overall", "unit")
+    assert loaded.global_vri() == result.global_vri()
+
+    tricept = robot("tricept")
+    coordinate_targets = [{"tool_x": 0.01, "tool_y": -0.02, "tool_z": 1.2}]
+    loaded = SweepResult.load_npz(sweep_poses(tricept, coordinate_targets, progress=False).save(tmp_path / "t.npz"))
+    assert loaded.targets == coordinate_targets
+
+    with open(result.save(tmp_path / "gough.csv"), newline="", encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 3
+    for i, row in enumerate(rows):
+        assert row["ok"] == str(int(result.ok[i])) and row["reason"] == result.reasons[i]
+        for name in COORDINATE_NAMES:
+            assert float(row[name]) == result.coordinates[name][i]
+        for k in range(6):
+            np.testing.assert_array_equal(float(row[f"f{k + 1}_hz"]), result.frequencies_hz[i, k])
+            np.testing.assert_array_equal(float(row[f"vri_{DIRECTION_NAMES[k]}"]), result.vri[i, k])
+    with pytest.raises(InvalidArgumentError):
+        result.save(tmp_path / "gough.txt")
+
+
+def test_progress_output(capsys, tricept):
+    target = [{"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}]
+    sweep_poses(tricept, target, progress=False)
+    assert capsys.readouterr().err == ""
+    sweep_poses(tricept, target, progress=True)
+    assert "1/1" in capsys.readouterr().err
+
+
+# --- design sweeps -------------------------------------------------------------------------
+
+
+def test_design_sweep_rebuilds_the_robot():
+    home = {"tool_x": 0.0, "tool_y": 0.01, "tool_z": 1.2}
+    design = sweep_design("tricept", "platform_radius", [0.125, 0.135], targets_fn=lambda m: [home], progress=False)
+    assert isinstance(design, DesignSweep) and len(design) == 2 and design.values == [0.125, 0.135]
+    for value, result in zip(design.values, design):
+        generated = build_robot("tricept", platform_radius=value)
+        mech = load_description(generated.urdf_xml, generated.spec)
+        m = vibration_model(mech, home)
+        np.testing.assert_allclose(result.frequencies_hz[0], m.modes().frequencies_hz, rtol=TIGHT)
+        np.testing.assert_allclose(result.vri[0], list(m.vri().values()), rtol=TIGHT)
+        # the rebuilt platform's joint centres are at the new radius
+        s1 = mech.model.frames[mech.model.getFrameId("platform_s1")].placement.translation
+        assert np.linalg.norm(s1[:2]) == pytest.approx(value)
+    assert design[0].first_frequency_hz[0] != design[1].first_frequency_hz[0]
+    with pytest.raises(InvalidArgumentError, match="platform_radius"):
+        sweep_design("tricept", "platform_radiu", [0.1])
