@@ -1,0 +1,578 @@
+"""The ``spm-vib`` command line: modes, responses, workspace maps, the meshcat viewer and checks.
+
+::
+
+    spm-vib modes ROBOT [--pose x=0.01,z=0.8] [--model overall|ideal] [--rows paper|reciprocal]
+                        [--normalise unit|mass] [--json]
+    spm-vib response ROBOT [--pose ...] (--free X0 | --force F --frequency HZ)
+                           [--duration S] [--samples N] [--csv FILE] [--png FILE]
+    spm-vib map ROBOT [--grid N] [--out FILE.npz|FILE.csv] [--png FILE]
+    spm-vib show ROBOT [--mode K] [--amplitude A] [--html FILE] [--pose ...]
+    spm-vib check ROBOT
+
+ROBOT is a bundled robot name or the path of a spec file. Platform coordinates are
+``q = [rotation about x, y, z (rad); mass-centre translation along x, y, z (m)]``, world axes.
+A user error (unknown robot, bad pose, unreachable pose, bad spec file, bad option) prints one
+line ``spm-vib: error: ...`` on stderr and exits with status 2; ``check`` exits with 1 if a
+check fails.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .conventions import DIRECTION_NAMES
+from .description.catalog import bundled_robot_names, load_robot
+from .description.mechanism import Mechanism
+from .errors import InvalidArgumentError, SpmVibError
+from .pose import COORDINATE_NAMES, Pose, pose_coordinates
+
+__all__ = ["Check", "main", "parse_pose", "pose_target", "run_checks"]
+
+PROG = "spm-vib"
+MODEL_KINDS = ("overall", "ideal")
+ROW_KINDS = ("paper", "reciprocal")
+NORMALISATIONS = ("unit", "mass")
+_SIX_DOF = COORDINATE_NAMES[:6]
+
+
+class UsageError(SpmVibError):
+    """A command line that argparse rejects."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line (``spm-vib: error: ...``), exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+# --- pose arguments ------------------------------------------------------------------------
+
+
+def parse_pose(text: str) -> dict[str, float]:
+    """``"x=0.01,y=0,z=0.8"`` -> ``{"x": 0.01, "y": 0.0, "z": 0.8}`` (names of :data:`COORDINATE_NAMES`).
+
+    Raises:
+        InvalidArgumentError: a malformed item, an unknown or repeated name, a value that is not
+            a finite number.
+    """
+    values: dict[str, float] = {}
+    items = [item.strip() for item in text.split(",")]
+    if not text.strip() or any(not item for item in items):
+        raise InvalidArgumentError(f"bad --pose {text!r}: expected name=value pairs separated by commas, e.g. x=0.01,z=0.8")
+    for item in items:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise InvalidArgumentError(f"bad --pose {text!r}: {item!r} is not name=value")
+        if name not in COORDINATE_NAMES:
+            raise InvalidArgumentError(f"bad --pose {text!r}: unknown coordinate {name!r}; coordinates: {', '.join(COORDINATE_NAMES)}")
+        if name in values:
+            raise InvalidArgumentError(f"bad --pose {text!r}: {name} is given twice")
+        try:
+            number = float(value)
+        except ValueError:
+            number = math.nan
+        if not math.isfinite(number):
+            raise InvalidArgumentError(f"bad --pose {text!r}: {name}={value.strip()!r} is not a finite number")
+        values[name] = number
+    return values
+
+
+def pose_target(mechanism: Mechanism, values: dict[str, float] | None) -> Pose | dict[str, float] | None:
+    """The assembly target of ``--pose`` values; missing coordinates take their home values.
+
+    A 6-DOF robot takes ``x y z roll pitch yaw`` (a :class:`Pose`); a robot with fewer DOFs
+    takes its independent coordinates (a mapping). ``None`` (no ``--pose``) is the home pose.
+
+    Raises:
+        InvalidArgumentError: a coordinate the robot is not placed by.
+    """
+    if values is None:
+        return None
+    spec = mechanism.spec
+    home = pose_coordinates(mechanism.home.pose, spec.tool_point)
+    if spec.independent_coordinates is None:
+        allowed, what = _SIX_DOF, "a 6-DOF robot: --pose takes"
+    else:
+        allowed, what = tuple(spec.independent_coordinates), f"a {len(spec.independent_coordinates)}-DOF robot: --pose takes its independent coordinates"
+    extra = [name for name in values if name not in allowed]
+    if extra:
+        raise InvalidArgumentError(f"{spec.name} is {what} {', '.join(allowed)}; got {', '.join(extra)}")
+    full = {name: values.get(name, home[name]) for name in allowed}
+    if spec.independent_coordinates is None:
+        return Pose.from_vector([full[name] for name in _SIX_DOF])
+    return full
+
+
+def _vector(text: str, option: str, size: int = 6) -> np.ndarray:
+    try:
+        values = np.array([float(v) for v in text.split(",")])
+    except ValueError:
+        raise InvalidArgumentError(f"bad {option} {text!r}: expected {size} numbers separated by commas") from None
+    if values.size != size or not np.all(np.isfinite(values)):
+        raise InvalidArgumentError(f"bad {option} {text!r}: expected {size} finite numbers separated by commas, got {values.size}")
+    return values
+
+
+def _clean(value: float) -> float:
+    """Round-off (|v| < 1e-12, and -0) printed as 0."""
+    return 0.0 if abs(value) < 1e-12 else float(value)
+
+
+def _fmt_coordinates(values: dict[str, float]) -> str:
+    return ", ".join(f"{k}={_clean(v):.6g}" for k, v in values.items())
+
+
+def _pose_dict(mechanism: Mechanism, model) -> dict[str, float]:
+    return pose_coordinates(model.configuration.pose, mechanism.spec.tool_point)
+
+
+def _independent(mechanism: Mechanism, pose: dict[str, float]) -> dict[str, float]:
+    names = mechanism.spec.independent_coordinates or _SIX_DOF
+    return {name: pose[name] for name in names}
+
+
+def _load(args) -> tuple[Mechanism, object]:
+    from .vibration.model import vibration_model
+
+    values = parse_pose(args.pose) if args.pose is not None else None
+    mechanism = load_robot(args.robot)
+    target = pose_target(mechanism, values)
+    model = vibration_model(mechanism, target, rows=getattr(args, "rows", "paper"))
+    return mechanism, model
+
+
+# --- modes ---------------------------------------------------------------------------------
+
+
+def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", normalisation: str = "unit") -> dict:
+    """Everything ``spm-vib modes`` prints, as JSON-ready data."""
+    structural = model if model_kind == "overall" else model.ideal()
+    modes = structural.modes(normalisation)
+    damped = structural.damped_modes()
+    shapes = structural.basis @ modes.shapes
+    dominant = [DIRECTION_NAMES[int(np.argmax(np.abs(shapes[:, k])))] for k in range(shapes.shape[1])]
+    pose = _pose_dict(mechanism, model)
+    report = {
+        "robot": mechanism.name,
+        "model": model_kind,
+        "rows": model.rows,
+        "pose": pose,
+        "independent_coordinates": _independent(mechanism, pose),
+        "coordinates": list(DIRECTION_NAMES),
+        "frequencies_hz": modes.frequencies_hz.tolist(),
+        "damped_frequencies_hz": damped.damped_frequencies_hz.tolist(),
+        "damping_ratios": damped.damping_ratio.tolist(),
+        "overdamped": [bool(v) for v in damped.overdamped],
+        "dominant_directions": dominant,
+        "mode_shapes": shapes.tolist(),
+        "mode_shape_normalisation": normalisation,
+        "vri": structural.vri(normalisation=normalisation),
+        "mass_matrix": structural.M.tolist(),
+        "stiffness_matrix": structural.K.tolist(),
+        "damping_matrix": structural.C.tolist(),
+        "matrix_coordinates": "platform q" if model_kind == "overall" else "ideal x, q = basis @ x",
+    }
+    if model_kind == "ideal":
+        report["basis"] = structural.basis.tolist()
+    return report
+
+
+def _print_modes(report: dict) -> None:
+    norm = {"unit": "unit 2-norm columns", "mass": "mass-normalised, Phi^T M Phi = I"}[report["mode_shape_normalisation"]]
+    print(f"{report['robot']}: {report['model']} model ({report['rows']} deformation rows), {len(report['frequencies_hz'])} modes")
+    print(f"pose: {_fmt_coordinates({k: report['pose'][k] for k in _SIX_DOF})}")
+    tool = {k: report["pose"][k] for k in COORDINATE_NAMES[6:]}
+    print(f"      {_fmt_coordinates(tool)}  (independent: {', '.join(report['independent_coordinates'])})")
+    print(f"mode shapes: {norm}; platform coordinates [rotation about x, y, z (rad); mass-centre translation along x, y, z (m)]")
+    print()
+    print(f"{'mode':>4}  {'frequency (Hz)':>14}  {'damped (Hz)':>12}  {'damping ratio':>13}  {'over-damped':>11}  dominant direction")
+    for k, f in enumerate(report["frequencies_hz"]):
+        print(
+            f"{k + 1:>4}  {f:>14.4f}  {report['damped_frequencies_hz'][k]:>12.4f}  {report['damping_ratios'][k]:>13.6f}  "
+            f"{'yes' if report['overdamped'][k] else 'no':>11}  {report['dominant_directions'][k]}"
+        )
+    print()
+    print("mode shapes (columns = modes):")
+    shapes = np.array(report["mode_shapes"])
+    for name, row in zip(DIRECTION_NAMES, shapes):
+        print(f"  {name:<8}" + "".join(f"{v:>12.5f}" if report["mode_shape_normalisation"] == "unit" else f"{v:>12.4e}" for v in row))
+    print()
+    print("local VRI (free vibration, Eq. 51-52):")
+    for name, value in report["vri"].items():
+        print(f"  {name:<8}  {value:.6e}")
+
+
+def _cmd_modes(args) -> int:
+    mechanism, model = _load(args)
+    report = modes_report(mechanism, model, args.model, args.normalise)
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        _print_modes(report)
+    return 0
+
+
+# --- response ------------------------------------------------------------------------------
+
+
+def _cmd_response(args) -> int:
+    if args.frequency is not None and args.force is None:
+        raise InvalidArgumentError("--frequency is only for a forced response (--force F --frequency HZ)")
+    if args.force is not None and args.frequency is None:
+        raise InvalidArgumentError("--force needs --frequency HZ")
+    if args.samples < 2:
+        raise InvalidArgumentError(f"--samples must be at least 2, got {args.samples}")
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
+        raise InvalidArgumentError(f"--duration must be a positive time (s), got {args.duration}")
+    if args.frequency is not None and not (math.isfinite(args.frequency) and args.frequency >= 0):
+        raise InvalidArgumentError(f"--frequency must be a non-negative frequency (Hz), got {args.frequency}")
+    for option, path in (("--png", args.png),):
+        if path is not None:
+            from .plots import FIGURE_SUFFIXES
+
+            if Path(path).suffix.lower() not in FIGURE_SUFFIXES:
+                raise InvalidArgumentError(f"{option} must end in {' or '.join(FIGURE_SUFFIXES)}, got {path!r}")
+    mechanism, model = _load(args)
+    f1 = float(model.modes().frequencies_hz[0])
+    if args.duration is not None:
+        duration = args.duration
+    elif args.force is not None and args.frequency > 0:
+        duration = max(10.0 / f1, 5.0 / args.frequency)  # 5 excitation periods at least
+    else:
+        duration = 10.0 / f1
+    t = np.linspace(0.0, duration, args.samples)
+    if args.free is not None:
+        x0 = _vector(args.free, "--free")
+        result = model.free_response(t, x0)
+        title = f"{mechanism.name}: free response from x0 = [{', '.join(f'{v:.3g}' for v in x0)}]"
+    else:
+        force = _vector(args.force, "--force")
+        result = model.forced_response(t, force, 2.0 * math.pi * args.frequency)
+        title = f"{mechanism.name}: steady response to F = [{', '.join(f'{v:.3g}' for v in force)}] cos(2 pi {args.frequency:g} Hz t)"
+    q = result.coordinates
+    header = ["time_s", *(f"{d}_{'rad' if d.startswith('about') else 'm'}" for d in DIRECTION_NAMES)]
+    if args.csv:
+        path = Path(args.csv)
+        with path.open("w", encoding="utf-8") as handle:
+            handle.write(",".join(header) + "\n")
+            for i in range(t.size):
+                handle.write(",".join(repr(float(v)) for v in (t[i], *q[:, i])) + "\n")
+        print(f"wrote {path} ({t.size} samples)")
+    if args.png:
+        from .plots import save_response
+
+        print(f"wrote {save_response(args.png, t, q, title)}")
+    pose = _pose_dict(mechanism, model)
+    if args.csv or args.png:
+        print(f"{title}; pose {_fmt_coordinates(_independent(mechanism, pose))}; {duration:.6g} s")
+        print("peak |q|: " + ", ".join(f"{d}={np.max(np.abs(q[k])):.6g}" for k, d in enumerate(DIRECTION_NAMES)))
+        return 0
+    print(f"# {title}")
+    print(f"# pose {_fmt_coordinates(_independent(mechanism, pose))}; platform coordinates (rad, m) about the home of the model")
+    print("".join(f"{h:>16}" for h in header))
+    for i in range(t.size):
+        print(f"{t[i]:>16.8e}" + "".join(f"{v:>16.8e}" for v in q[:, i]))
+    return 0
+
+
+# --- map -----------------------------------------------------------------------------------
+
+
+def _cmd_map(args) -> int:
+    from . import sweep
+
+    if args.out is not None and Path(args.out).suffix.lower() not in (".npz", ".csv"):
+        raise InvalidArgumentError(f"--out must end in .npz or .csv, got {args.out!r}")
+    if args.png is not None:
+        from .plots import FIGURE_SUFFIXES
+
+        if Path(args.png).suffix.lower() not in FIGURE_SUFFIXES:
+            raise InvalidArgumentError(f"--png must end in {' or '.join(FIGURE_SUFFIXES)}, got {args.png!r}")
+    mechanism = load_robot(args.robot)
+    targets, axes = sweep.workspace_grid(mechanism, args.grid)
+    result = sweep.sweep_poses(mechanism, targets, model=args.model, rows=args.rows, normalisation=args.normalise, progress=None)
+    names = list(mechanism.spec.independent_coordinates or _SIX_DOF)
+    shape = " x ".join(str(a.size) for a in axes.values())
+    failures = result.failures()
+    print(f"{mechanism.name}: {result.n_poses} poses on a {shape} grid over {', '.join(axes)} ({args.model} model); {len(failures)} failed")
+    for index, reason in failures[:5]:
+        print(f"  failed pose {index}: {reason}")
+    if len(failures) > 5:
+        print(f"  ... and {len(failures) - 5} more")
+    finite = result.first_frequency_hz[result.ok]
+    if finite.size:
+        print(f"first natural frequency: {np.min(finite):.4f} .. {np.max(finite):.4f} Hz")
+    print("global VRI (Eq. 55): largest local VRI over the workspace, and its pose")
+    for direction, (value, index) in result.global_vri().items():
+        where = _fmt_coordinates({n: float(result.coordinates[n][index]) for n in names}) if index >= 0 else "no pose"
+        print(f"  {direction:<8}  {value:.6e}  at {where}")
+    if args.out:
+        print(f"wrote {result.save(args.out)}")
+    if args.png:
+        from .plots import save_heat_maps
+
+        title = f"{mechanism.name}: {args.model} model over the workspace ({', '.join(f'{k}={v:.4g}' for k, v in sweep.grid_coordinates(mechanism)[1].items())})"
+        print(f"wrote {save_heat_maps(args.png, axes, result.first_frequency_hz, result.vri, title)}")
+    return 0
+
+
+# --- show ----------------------------------------------------------------------------------
+
+
+def _cmd_show(args) -> int:
+    from . import viewer
+
+    if args.html is not None and Path(args.html).suffix.lower() not in (".html", ".htm"):
+        raise InvalidArgumentError(f"--html must end in .html, got {args.html!r}")
+    if args.amplitude is not None and not (math.isfinite(args.amplitude) and args.amplitude > 0):
+        raise InvalidArgumentError(f"--amplitude must be a positive length (m), got {args.amplitude}")
+    mechanism, model = _load(args)
+    if args.html:
+        animation = viewer.write_static_html(args.html, model, args.mode, args.amplitude, args.model)
+        print(
+            f"wrote {args.html}: {mechanism.name}, mode {animation.mode} of the {animation.model_kind} model "
+            f"({animation.frequency_hz:.4f} Hz), largest platform-point displacement {animation.amplitude:.4g} m"
+        )
+        return 0
+    with viewer.MeshcatSession() as session:
+        animation = viewer.show_mode(session, model, args.mode, args.amplitude, args.model)
+        print(f"meshcat: {session.url}", flush=True)
+        print(
+            f"animating {mechanism.name}, mode {animation.mode} of the {animation.model_kind} model "
+            f"({animation.frequency_hz:.4f} Hz, slowed down); press Ctrl-C to stop",
+            flush=True,
+        )
+        try:
+            while session.server_process is None or session.server_process.poll() is None:
+                time.sleep(0.2)
+        except KeyboardInterrupt:
+            pass
+    print("meshcat server stopped", flush=True)
+    return 0
+
+
+# --- check ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Check:
+    """One cross-check: ``value`` compared with ``bound`` by ``relation`` (``<=``, ``>``, ``==``)."""
+
+    name: str
+    value: float
+    bound: float
+    relation: str = "<="
+
+    @property
+    def passed(self) -> bool:
+        if not math.isfinite(self.value):
+            return False
+        if self.relation == "<=":
+            return self.value <= self.bound
+        if self.relation == ">":
+            return self.value > self.bound
+        return self.value == self.bound
+
+    def line(self) -> str:
+        word = {"<=": "error", ">": "value", "==": "value"}[self.relation]
+        what = {"<=": "tolerance", ">": "must be >", "==": "must be"}[self.relation]
+        return f"{'PASS' if self.passed else 'FAIL'}  {self.name}: {word} {self.value:.3g} ({what} {self.bound:.3g})"
+
+
+def run_checks(mechanism: Mechanism) -> list[Check]:
+    """The cross-checks of ``spm-vib check`` at the home pose (and Pinocchio's references when
+    :mod:`spm_vib.pinocchio_reference` provides ``run_checks``)."""
+    from .kinematics import mechanism_kinematics
+    from .vibration.model import vibration_model
+
+    home = mechanism.home
+    kinematics = mechanism_kinematics(mechanism, home)
+    model = vibration_model(mechanism, configuration=home)
+    checks = [Check("closure residual at home (m or rad)", home.residual, 1e-10)]
+    T = kinematics.followable_basis
+    twists = kinematics.J_p @ T
+    follow = max(
+        float(np.linalg.norm(c.screws @ c.joint_rates(twists[:, k]) - twists[:, k]) / max(1.0, np.linalg.norm(twists[:, k])))
+        for c in kinematics.chains
+        for k in range(T.shape[1])
+    )
+    checks.append(Check(f"J_i w_i = V_p on the {T.shape[1]} followable twists, every chain (relative)", follow, 1e-10))
+    for label, matrix in (("M", model.M), ("K", model.K)):
+        checks.append(Check(f"{label} symmetric (relative asymmetry)", float(np.linalg.norm(matrix - matrix.T) / np.linalg.norm(matrix)), 1e-12))
+    eig_M = np.linalg.eigvalsh(0.5 * (model.M + model.M.T))
+    checks.append(Check("M positive definite (smallest / largest eigenvalue)", float(eig_M[0] / eig_M[-1]), 0.0, ">"))
+    eig_K = np.linalg.eigvalsh(0.5 * (model.K + model.K.T))
+    checks.append(Check("K positive semi-definite (negative part of smallest / largest eigenvalue)", float(max(0.0, -eig_K[0] / eig_K[-1])), 1e-12))
+    checks.append(Check("K rank (eigenvalues above 1e-9 x largest)", float(np.sum(eig_K > 1e-9 * eig_K[-1])), 6.0, "=="))
+    try:
+        modes = model.modes("mass")
+    except SpmVibError as error:
+        checks.append(Check(f"modes ({' '.join(str(error).split())})", math.nan, 1e-9))
+    else:
+        Phi = modes.shapes
+        checks.append(Check("modes M-orthogonal: max |Phi^T M Phi - I| (mass-normalised)", float(np.max(np.abs(Phi.T @ model.M @ Phi - np.eye(6)))), 1e-9))
+        checks.append(
+            Check(
+                "modes K-orthogonal: max |Phi^T K Phi - diag(w^2)| / max w^2",
+                float(np.max(np.abs(Phi.T @ model.K @ Phi - np.diag(modes.omega**2))) / np.max(modes.omega**2)),
+                1e-9,
+            )
+        )
+    try:
+        from . import pinocchio_reference
+    except ImportError:
+        pinocchio_reference = None
+    reference = getattr(pinocchio_reference, "run_checks", None)
+    if reference is not None:
+        try:
+            triples = reference(mechanism)
+        except SpmVibError as error:
+            checks.append(Check(f"Pinocchio references ({' '.join(str(error).split())})", math.nan, 0.0))
+        else:
+            checks += [Check(f"Pinocchio reference: {name}", float(error), float(tolerance)) for name, error, tolerance in triples]
+    return checks
+
+
+def _cmd_check(args) -> int:
+    mechanism = load_robot(args.robot)
+    checks = run_checks(mechanism)
+    print(f"{mechanism.name}: cross-checks at the home pose")
+    for check in checks:
+        print("  " + check.line())
+    failed = sum(not c.passed for c in checks)
+    print(f"{len(checks) - failed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+# --- parser --------------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``spm-vib`` argument parser."""
+    parser = _Parser(
+        prog=PROG,
+        description="Vibration analysis of spatial parallel robots (Fan et al. 2023) on Pinocchio.",
+        epilog=f"bundled robots: {', '.join(bundled_robot_names())}. Run '{PROG} COMMAND --help' for a command's options.",
+    )
+    try:
+        from importlib.metadata import version
+
+        parser.add_argument("--version", action="version", version=f"{PROG} {version('spm_vib')}")
+    except Exception:  # pragma: no cover - not installed
+        pass
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    robot_help = f"a bundled robot ({', '.join(bundled_robot_names())}) or the path of a spec file"
+    pose_help = (
+        "the pose, name=value pairs separated by commas: x y z roll pitch yaw (m, rad) for a 6-DOF robot, "
+        "else the robot's independent coordinates (e.g. tool_x,tool_y,tool_z); missing ones take their home values "
+        "(default: home), e.g. x=0.01,y=0,z=0.8,roll=0,pitch=0,yaw=0"
+    )
+
+    def common(sub: argparse.ArgumentParser, pose: bool = True) -> None:
+        sub.add_argument("robot", metavar="ROBOT", help=robot_help)
+        if pose:
+            sub.add_argument("--pose", default=None, metavar="NAME=VALUE,...", help=pose_help)
+
+    sub = commands.add_parser("modes", help="natural frequencies, damping, mode shapes and local VRI at a pose", description="Print the modes of the vibration model at a pose.")
+    common(sub)
+    sub.add_argument("--model", choices=MODEL_KINDS, default="overall", help="overall model (6 modes, default) or ideal model (one mode per DOF)")
+    sub.add_argument("--rows", choices=ROW_KINDS, default="paper", help="deformation Jacobian rows (default paper)")
+    sub.add_argument("--normalise", choices=NORMALISATIONS, default="unit", help="mode-shape normalisation: unit 2-norm (default) or mass")
+    sub.add_argument("--json", action="store_true", help="print one JSON object (frequencies, damping, shapes, VRI, M, K, C)")
+    sub.set_defaults(run=_cmd_modes)
+
+    sub = commands.add_parser(
+        "response",
+        help="free or forced response of the platform",
+        description="Free vibration from an initial displacement, or steady response to a harmonic generalised force, "
+        "of the overall model (gravity and clearance offsets included), by modal superposition.",
+    )
+    common(sub)
+    kind = sub.add_mutually_exclusive_group(required=True)
+    kind.add_argument("--free", metavar="X0", help="initial platform displacement q(0): six comma-separated values (rad, rad, rad, m, m, m)")
+    kind.add_argument("--force", metavar="F", help="generalised force amplitude: six comma-separated values (N m, N m, N m, N, N, N), applied as F cos(2 pi f t)")
+    sub.add_argument("--frequency", type=float, metavar="HZ", help="excitation frequency of --force (Hz)")
+    sub.add_argument("--duration", type=float, metavar="S", help="time span (s); default 10 periods of the first mode (forced: at least 5 excitation periods)")
+    sub.add_argument("--samples", type=int, default=201, metavar="N", help="number of time samples (default 201)")
+    sub.add_argument("--csv", metavar="FILE", help="write time and the six coordinates to a CSV file")
+    sub.add_argument("--png", metavar="FILE", help="plot the response to a PNG (or .svg) file")
+    sub.set_defaults(run=_cmd_response, rows="paper")
+
+    sub = commands.add_parser(
+        "map",
+        help="first frequency and VRI over a grid of the workspace",
+        description="Sweep the vibration model over an N x N grid of the workspace (two coordinates varied, the others at home); "
+        "print the global VRI and where it occurs.",
+    )
+    common(sub, pose=False)
+    sub.add_argument("--grid", type=int, default=5, metavar="N", help="points per grid axis (default 5)")
+    sub.add_argument("--model", choices=MODEL_KINDS, default="overall", help="overall (default) or ideal model")
+    sub.add_argument("--rows", choices=ROW_KINDS, default="paper", help="deformation Jacobian rows (default paper)")
+    sub.add_argument("--normalise", choices=NORMALISATIONS, default="unit", help="mode-shape normalisation of the VRI (default unit)")
+    sub.add_argument("--out", metavar="FILE", help="save the sweep to FILE.npz or FILE.csv")
+    sub.add_argument("--png", metavar="FILE", help="heat maps of the first frequency and the VRI (PNG or .svg)")
+    sub.set_defaults(run=_cmd_map)
+
+    sub = commands.add_parser(
+        "show",
+        help="animate a mode shape in meshcat (live, or a static HTML file)",
+        description="Animate mode K: the platform moving along the mode shape, every chain following. Without --html, start a "
+        "meshcat server, print its URL and animate until Ctrl-C; with --html, write a self-contained HTML file.",
+    )
+    common(sub)
+    sub.add_argument("--mode", type=int, default=1, metavar="K", help="mode index, 1 = lowest frequency (default 1)")
+    sub.add_argument("--amplitude", type=float, metavar="A", help="largest displacement of a platform point (m); default 10%% of the platform radius")
+    sub.add_argument("--model", choices=MODEL_KINDS, default="overall", help="overall (default) or ideal model")
+    sub.add_argument("--html", metavar="FILE", help="write a static HTML page with the animation instead of serving it")
+    sub.set_defaults(run=_cmd_show, rows="paper")
+
+    sub = commands.add_parser(
+        "check",
+        help="run the cross-checks for a robot",
+        description="Cross-checks at the home pose (closure, chain Jacobians, M, K, modes, Pinocchio references); exit status 1 if one fails.",
+    )
+    common(sub, pose=False)
+    sub.set_defaults(run=_cmd_check)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``spm-vib`` with ``argv`` (default ``sys.argv[1:]``); return the exit status."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+        return int(args.run(args))
+    except SystemExit as stop:  # --help, --version
+        return stop.code if isinstance(stop.code, int) else 0
+    except SpmVibError as error:
+        message = " ".join(str(error).split()) or type(error).__name__
+        print(f"{PROG}: error: {message}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # e.g. `spm-vib modes ... | head`
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
+    except OSError as error:
+        where = f" {error.filename}" if error.filename else ""
+        print(f"{PROG}: error: cannot use{where}: {error.strerror or error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,531 @@
+"""Meshcat visualisation of a robot and the animation of one of its vibration modes.
+
+The robot is drawn from its kinematic model with simple shapes: a cylinder for every chain
+link (between the link's joint origin and the origin of the next joint, or of the chain's
+closure frame), a rod and a barrel for every prismatic stroke, spheres at the joints, a disc
+for the platform (through its closure points), a rod and a sphere for the tool, a plate for
+the base.
+
+Mode ``K`` is animated as the platform motion ``q(t) = q_home (+) s sin(phase) * phi_K``
+(rotation ``s sin(phase) * phi_K[0:3]`` about world axes through the mass centre, then
+mass-centre translation ``s sin(phase) * phi_K[3:6]``), every chain following to first order
+through the tree velocity map: ``q_tree = pin.integrate(model, q_home, s sin(phase) * v)``,
+``v = kinematics.tree_velocity(phi_K)`` (for a mode of the overall model that the chains
+cannot follow, the joint rates are the least-squares ones, so a stiff constraint visibly
+"deforms"). The scale ``s`` makes the largest displacement of a platform point (closure
+points, tool point) equal to ``amplitude`` (default :data:`DEFAULT_AMPLITUDE_FRACTION` of the
+platform radius). The path of the platform mass centre is drawn as a red trace, and an arrow
+at the home mass centre shows the mode's direction (green: translation of the mass centre;
+purple: rotation axis, when the rotation dominates).
+
+:func:`write_static_html` writes a self-contained HTML page (meshcat's ``static_html``) that
+plays the animation in any browser without a server; :class:`MeshcatSession` runs a live
+meshcat server (:func:`show_mode` draws into it).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+
+import meshcat
+import meshcat.animation
+import meshcat.geometry as g
+import meshcat.transformations as tf
+import numpy as np
+import pinocchio as pin
+
+from .description.mechanism import Mechanism
+from .errors import InvalidArgumentError
+from .vibration.model import StructuralModel, VibrationModel
+
+__all__ = [
+    "DEFAULT_AMPLITUDE_FRACTION",
+    "MODEL_KINDS",
+    "MeshcatSession",
+    "ModeAnimation",
+    "RobotSketch",
+    "draw_mode",
+    "mode_animation",
+    "show_mode",
+    "static_mode_html",
+    "write_static_html",
+]
+
+#: Default largest platform-point displacement, as a fraction of the platform radius.
+DEFAULT_AMPLITUDE_FRACTION = 0.1
+#: Models whose modes can be shown.
+MODEL_KINDS: tuple[str, ...] = ("overall", "ideal")
+#: Path of the robot in the meshcat scene tree.
+SCENE_ROOT = "spm_vib"
+
+_MIN_LENGTH = 1e-6
+_COLOURS = {
+    "link": 0x1f5fbf,
+    "rod": 0x8fb8ef,
+    "barrel": 0x123f80,
+    "joint": 0x333333,
+    "platform": 0xf07f0e,
+    "tool": 0xc0392b,
+    "base": 0x9a9a9a,
+    "trace": 0xd62728,
+    "arrow_translation": 0x2ca02c,
+    "arrow_rotation": 0x9467bd,
+    "marker": 0xd62728,
+}
+
+
+def _phong(colour: int, opacity: float = 1.0) -> g.MeshPhongMaterial:
+    return g.MeshPhongMaterial(color=colour, opacity=opacity)
+
+
+def _cylinder_transform(start: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, float]:
+    """4x4 placing a unit-height meshcat cylinder (axis y) from ``start`` to ``end``, and its length."""
+    axis = end - start
+    length = float(np.linalg.norm(axis))
+    T = np.eye(4)
+    T[:3, 3] = 0.5 * (start + end)
+    if length < 1e-12:
+        return T, length
+    d = axis / length
+    y = np.array([0.0, 1.0, 0.0])
+    c = float(np.clip(y @ d, -1.0, 1.0))
+    cross = np.cross(y, d)
+    s = float(np.linalg.norm(cross))
+    if s < 1e-12:
+        R = np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    else:
+        R = pin.exp3(cross / s * math.atan2(s, c))
+    T[:3, :3] = R
+    return T, length
+
+
+def _se3_matrix(M: pin.SE3) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = M.rotation
+    T[:3, 3] = M.translation
+    return T
+
+
+@dataclass(frozen=True)
+class _Segment:
+    """A cylinder between two points of the tree (drawn at its home length, a prismatic stroke stretched)."""
+
+    name: str
+    kind: str  # link, rod, barrel
+    radius: float
+    chain: int
+    start: tuple  # ("A"|"B"|"end", k)
+    end: tuple
+    home_length: float
+    fixed_length: float | None = None  # barrels: length along start -> end direction
+
+    @property
+    def varies(self) -> bool:
+        """A prismatic stroke: its length changes with the configuration."""
+        return self.kind == "rod"
+
+
+class RobotSketch:
+    """The simple-shape drawing of a mechanism, placed at any tree configuration.
+
+    Args:
+        mechanism: the robot.
+        q_home: configuration that decides which segments have a length (zero-length ones,
+            e.g. the massless cross of a universal joint, are not drawn).
+    """
+
+    def __init__(self, mechanism: Mechanism, q_home: np.ndarray) -> None:
+        self.mechanism = mechanism
+        model = mechanism.model
+        self.data = model.createData()
+        points = self._points(q_home)
+        platform_local = self._platform_local_points()
+        point_closures = [p for c, p in zip(mechanism.chains, platform_local) if c.is_point_closure]
+        closure_points = np.array(point_closures or platform_local)
+        self.disc_centre = closure_points.mean(axis=0)
+        self.platform_radius = float(max(0.05, np.max(np.linalg.norm(closure_points - self.disc_centre, axis=1))))
+        self.platform_points_local = np.vstack([np.array(platform_local), np.asarray(mechanism.spec.tool_point, dtype=float)[None, :]])
+        scale = self.platform_radius
+        self.link_radius = 0.06 * scale
+        self.sphere_radius = 0.11 * scale
+        self.segments: list[_Segment] = []
+        self.joint_points: list[tuple[str, tuple]] = []
+        for ci, chain in enumerate(mechanism.chains):
+            A, B, end = points[ci]
+            n = chain.n_joints
+            seen: list[np.ndarray] = []
+
+            def add_sphere(key: tuple, where: np.ndarray) -> None:
+                if all(np.linalg.norm(where - p) > _MIN_LENGTH for p in seen):
+                    seen.append(where)
+                    self.joint_points.append((f"{chain.name}/joint_{len(seen)}", (ci, key)))
+
+            for k, joint_id in enumerate(chain.joint_ids):
+                add_sphere(("A", k), A[k])
+                if self._is_prismatic(joint_id):
+                    stroke = float(np.linalg.norm(B[k] - A[k]))
+                    if stroke > _MIN_LENGTH:
+                        self.segments.append(_Segment(f"{chain.name}/stroke_{k}", "rod", 0.6 * self.link_radius, ci, ("A", k), ("B", k), stroke))
+                        self.segments.append(_Segment(f"{chain.name}/barrel_{k}", "barrel", 1.5 * self.link_radius, ci, ("A", k), ("B", k), 0.55 * stroke, 0.55 * stroke))
+                    add_sphere(("B", k), B[k])
+                nxt = ("A", k + 1) if k + 1 < n else ("end", 0)
+                nxt_point = A[k + 1] if k + 1 < n else end
+                length = float(np.linalg.norm(nxt_point - B[k]))
+                if length > _MIN_LENGTH:
+                    self.segments.append(_Segment(f"{chain.name}/link_{k}", "link", self.link_radius, ci, ("B", k), nxt, length))
+            add_sphere(("end", 0), end)
+        base = np.array([points[ci][0][0] for ci in range(len(mechanism.chains))])
+        self.base_centre = base.mean(axis=0)
+        self.base_radius = float(np.max(np.linalg.norm(base[:, :2] - self.base_centre[:2], axis=1))) + 2 * self.sphere_radius
+        self.tool_point = np.asarray(mechanism.spec.tool_point, dtype=float)
+
+    # --- geometry at a configuration ------------------------------------------------------
+
+    def _is_prismatic(self, joint_id: int) -> bool:
+        return "JointModelP" in self.mechanism.model.joints[joint_id].shortname()
+
+    def _platform_local_points(self) -> list[np.ndarray]:
+        """Closure frame origins in the platform joint frame."""
+        model = self.mechanism.model
+        return [np.array(model.frames[c.platform_frame_id].placement.translation) for c in self.mechanism.chains]
+
+    def _points(self, q: np.ndarray) -> list[tuple[list[np.ndarray], list[np.ndarray], np.ndarray]]:
+        """Per chain: fixed-side joint origins ``A``, moving-side ``B`` and the closure frame origin."""
+        mech = self.mechanism
+        model, data = mech.model, self.data
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        out = []
+        for chain in mech.chains:
+            A = [np.array((data.oMi[model.parents[j]] * model.jointPlacements[j]).translation) for j in chain.joint_ids]
+            B = [np.array(data.oMi[j].translation) for j in chain.joint_ids]
+            out.append((A, B, np.array(data.oMf[chain.chain_frame_id].translation)))
+        return out
+
+    def platform_placement(self, q: np.ndarray) -> pin.SE3:
+        """World placement of the platform joint frame at ``q`` (after :meth:`placements`)."""
+        return self.data.oMi[self.mechanism.platform_joint_id]
+
+    def placements(self, q: np.ndarray) -> dict[str, tuple[np.ndarray, float | None]]:
+        """World transform (4x4) of every moving element and, for a prismatic stroke, the
+        scale of its length (current length / home length; ``None`` for rigid elements)."""
+        points = self._points(q)
+        out: dict[str, tuple[np.ndarray, float | None]] = {}
+
+        def point(ci: int, key: tuple) -> np.ndarray:
+            A, B, end = points[ci]
+            return end if key[0] == "end" else (A if key[0] == "A" else B)[key[1]]
+
+        for seg in self.segments:
+            start, end = point(seg.chain, seg.start), point(seg.chain, seg.end)
+            if seg.fixed_length is not None:
+                direction = end - start
+                norm = np.linalg.norm(direction)
+                end = start + (direction / norm if norm > 0 else direction) * seg.fixed_length
+            T, length = _cylinder_transform(start, end)
+            out[seg.name] = (T, length / seg.home_length if seg.varies else None)
+        for name, (ci, key) in self.joint_points:
+            T = np.eye(4)
+            T[:3, 3] = point(ci, key)
+            out[name] = (T, None)
+        platform = _se3_matrix(self.platform_placement(q))
+        disc = np.eye(4)
+        disc[:3, :3] = tf.rotation_matrix(math.pi / 2, [1, 0, 0])[:3, :3]
+        disc[:3, 3] = self.disc_centre
+        out["platform/disc"] = (platform @ disc, None)
+        if np.linalg.norm(self.tool_point - self.disc_centre) > _MIN_LENGTH:
+            T, _ = _cylinder_transform(self.disc_centre, self.tool_point)
+            out["platform/tool_rod"] = (platform @ T, None)
+        T = np.eye(4)
+        T[:3, 3] = self.tool_point
+        out["platform/tool"] = (platform @ T, None)
+        return out
+
+    def objects(self) -> dict[str, g.Object]:
+        """The meshcat object of every element (cylinders at their home length)."""
+        out: dict[str, g.Object] = {}
+        for seg in self.segments:
+            out[seg.name] = g.Mesh(g.Cylinder(seg.home_length, seg.radius), _phong(_COLOURS[seg.kind]))
+        for name, _ in self.joint_points:
+            out[name] = g.Mesh(g.Sphere(self.sphere_radius), _phong(_COLOURS["joint"]))
+        thickness = max(0.01, 0.08 * self.platform_radius)
+        out["platform/disc"] = g.Mesh(g.Cylinder(thickness, self.platform_radius), _phong(_COLOURS["platform"]))
+        if np.linalg.norm(self.tool_point - self.disc_centre) > _MIN_LENGTH:
+            tool_length = float(np.linalg.norm(self.tool_point - self.disc_centre))
+            out["platform/tool_rod"] = g.Mesh(g.Cylinder(tool_length, 0.8 * self.link_radius), _phong(_COLOURS["tool"]))
+        out["platform/tool"] = g.Mesh(g.Sphere(0.7 * self.sphere_radius), _phong(_COLOURS["tool"]))
+        return out
+
+    def draw(self, vis: meshcat.Visualizer, q: np.ndarray) -> None:
+        """Set every object, the base plate and their transforms at ``q`` under :data:`SCENE_ROOT`."""
+        root = vis[SCENE_ROOT]
+        for name, obj in self.objects().items():
+            root[name].set_object(obj)
+        for name, (T, stretch) in self.placements(q).items():
+            root[name].set_transform(T)
+            if stretch is not None:
+                root[name].set_property("scale", [1.0, max(stretch, 1e-9), 1.0])
+        thickness = 0.01
+        plate = np.eye(4)
+        plate[:3, :3] = tf.rotation_matrix(math.pi / 2, [1, 0, 0])[:3, :3]
+        plate[:3, 3] = self.base_centre - [0.0, 0.0, thickness / 2 + self.sphere_radius]
+        root["base/plate"].set_object(g.Mesh(g.Cylinder(thickness, self.base_radius), _phong(_COLOURS["base"], 0.6)))
+        root["base/plate"].set_transform(plate)
+
+    def bounding_box(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper corners of every drawn point at ``q`` (m)."""
+        pts = [T[:3, 3] for T, _ in self.placements(q).values()]
+        pts += [self.base_centre + self.base_radius * np.array(d) for d in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
+        platform = self.platform_placement(q)
+        pts += [platform.act(self.disc_centre + self.platform_radius * np.array(d)) for d in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
+        pts = np.array(pts)
+        return pts.min(axis=0), pts.max(axis=0)
+
+
+# --- the mode animation ------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ModeAnimation:
+    """Frames of one mode's animation.
+
+    Attributes:
+        mode: 1-based mode index (ascending frequency).
+        frequency_hz: its natural frequency.
+        shape: platform mode shape ``phi`` (6, unit norm, platform coordinates).
+        scale: ``s``: the frames move the platform by ``s sin(phase) * phi``.
+        amplitude: the largest platform-point displacement at ``sin(phase) = 1`` (m).
+        phases: phase of each frame (rad), ``0 .. 2 pi`` inclusive.
+        q: tree configuration of each frame.
+        com: platform mass centre of each frame (n_frames x 3, m).
+    """
+
+    mode: int
+    frequency_hz: float
+    shape: np.ndarray
+    scale: float
+    amplitude: float
+    phases: np.ndarray
+    q: tuple[np.ndarray, ...]
+    com: np.ndarray
+    model_kind: str
+
+
+def _structural(model: VibrationModel, model_kind: str) -> StructuralModel:
+    if model_kind not in MODEL_KINDS:
+        raise InvalidArgumentError(f"model must be one of {', '.join(MODEL_KINDS)}, got {model_kind!r}")
+    return model if model_kind == "overall" else model.ideal()
+
+
+def _platform_point_displacement(sketch: RobotSketch, placement: pin.SE3, com: np.ndarray, shape: np.ndarray) -> float:
+    """Largest displacement of a platform point per unit ``s`` along ``shape``."""
+    w, v_c = shape[:3], shape[3:]
+    points = np.array([placement.act(p) for p in sketch.platform_points_local])
+    disp = v_c[None, :] + np.cross(w[None, :], points - com[None, :])
+    return float(np.max(np.linalg.norm(disp, axis=1)))
+
+
+def mode_animation(
+    model: VibrationModel,
+    mode: int = 1,
+    amplitude: float | None = None,
+    model_kind: str = "overall",
+    n_frames: int = 48,
+    sketch: RobotSketch | None = None,
+) -> ModeAnimation:
+    """Configurations of the animation of mode ``mode`` (1-based) of ``model``.
+
+    Args:
+        amplitude: largest platform-point displacement (m); default
+            :data:`DEFAULT_AMPLITUDE_FRACTION` of the platform radius.
+        model_kind: ``"overall"`` (6 modes) or ``"ideal"`` (one per DOF).
+        n_frames: frames per period.
+
+    Raises:
+        InvalidArgumentError: a mode index out of range, a non-positive amplitude.
+    """
+    structural = _structural(model, model_kind)
+    modes = structural.modes("unit")
+    count = modes.omega.size
+    if not isinstance(mode, (int, np.integer)) or not 1 <= mode <= count:
+        raise InvalidArgumentError(f"mode must be an integer from 1 to {count} (the {model_kind} model has {count} modes), got {mode!r}")
+    if amplitude is not None and not (np.isfinite(amplitude) and amplitude > 0):
+        raise InvalidArgumentError(f"amplitude must be a positive length (m), got {amplitude!r}")
+    if n_frames < 4:
+        raise InvalidArgumentError(f"n_frames must be at least 4, got {n_frames}")
+    mech = model.mechanism
+    q_home = model.configuration.q
+    sketch = sketch or RobotSketch(mech, q_home)
+    shape = structural.basis @ modes.shapes[:, mode - 1]
+    shape = shape / np.linalg.norm(shape)
+    kin = model.kinematics
+    placement0 = kin.platform_placement
+    com0 = np.array(kin.platform.com)
+    per_unit = _platform_point_displacement(sketch, placement0, com0, shape)
+    amplitude = float(amplitude) if amplitude is not None else DEFAULT_AMPLITUDE_FRACTION * sketch.platform_radius
+    scale = amplitude / per_unit
+    v = kin.tree_velocity(shape)
+    pj = mech.platform_joint_id
+    iq = mech.model.idx_qs[pj]
+    lever = np.array(mech.model.inertias[pj].lever)
+    parent_inverse = mech.model.jointPlacements[pj].inverse()
+    phases = np.linspace(0.0, 2.0 * np.pi, n_frames + 1)
+    frames, coms = [], []
+    for phase in phases:
+        s = scale * math.sin(phase)
+        q = pin.integrate(mech.model, q_home, s * v)
+        # The platform exactly at home (+) s phi: rotation about world axes, mass-centre translation.
+        R = pin.exp3(s * shape[:3]) @ placement0.rotation
+        com = com0 + s * shape[3:]
+        joint_world = pin.SE3(R, com - R @ lever)
+        q[iq : iq + 7] = pin.SE3ToXYZQUAT(parent_inverse * joint_world)
+        frames.append(q)
+        coms.append(com)
+    return ModeAnimation(
+        mode=int(mode),
+        frequency_hz=float(modes.frequencies_hz[mode - 1]),
+        shape=shape,
+        scale=float(scale),
+        amplitude=amplitude,
+        phases=phases,
+        q=tuple(frames),
+        com=np.array(coms),
+        model_kind=model_kind,
+    )
+
+
+def _arrow(vis: meshcat.Visualizer, origin: np.ndarray, direction: np.ndarray, length: float, radius: float, colour: int) -> None:
+    d = direction / np.linalg.norm(direction)
+    shaft_end = origin + 0.75 * length * d
+    T, shaft = _cylinder_transform(origin, shaft_end)
+    vis["shaft"].set_object(g.Mesh(g.Cylinder(shaft, radius), _phong(colour)))
+    vis["shaft"].set_transform(T)
+    T, head = _cylinder_transform(shaft_end, origin + length * d)
+    vis["head"].set_object(g.Mesh(g.Cylinder(head, radiusTop=0.0, radiusBottom=2.5 * radius), _phong(colour)))
+    vis["head"].set_transform(T)
+
+
+def draw_mode(vis: meshcat.Visualizer, model: VibrationModel, animation: ModeAnimation, sketch: RobotSketch | None = None, fps: int = 24, camera: bool = True) -> meshcat.animation.Animation:
+    """Draw the robot at home, the mass-centre trace and mode arrow, and set the looping animation.
+
+    The scene is shifted so that the robot's bounding box centre is at the meshcat origin (the
+    camera's orbit centre), the grid is hidden (the base plate is the ground), the world axes sit at the world
+    origin and the background is white.
+    """
+    mech = model.mechanism
+    q_home = model.configuration.q
+    sketch = sketch or RobotSketch(mech, q_home)
+    lower, upper = sketch.bounding_box(q_home)
+    centre = 0.5 * (lower + upper)
+    size = float(np.max(upper - lower))
+    vis[SCENE_ROOT].delete()
+    sketch.draw(vis, q_home)
+    vis[SCENE_ROOT].set_transform(tf.translation_matrix(-centre))
+    vis["/Grid"].set_property("visible", False)
+    vis["/Axes"].set_transform(tf.translation_matrix(-centre))  # the world frame, at its origin
+    vis["/Background"].set_property("top_color", [1.0, 1.0, 1.0])
+    vis["/Background"].set_property("bottom_color", [0.93, 0.95, 0.98])
+    if camera:
+        # meshcat's camera lives in a y-up frame: world (a, b, c) is (a, c, -b) there.
+        eye = np.array([1.0, -1.35, 0.75])
+        eye = eye / np.linalg.norm(eye) * 1.1 * size
+        vis["/Cameras/default/rotated/<object>"].set_property("position", [float(eye[0]), float(eye[2]), float(-eye[1])])
+    root = vis[SCENE_ROOT]
+    # Trace of the platform mass centre, and the mode's direction.
+    trace = animation.com
+    if np.max(np.linalg.norm(trace - trace[0], axis=1)) > 1e-9:
+        root["mode/trace"].set_object(g.Line(g.PointsGeometry(trace.T.astype(np.float32)), g.LineBasicMaterial(color=_COLOURS["trace"], linewidth=3)))
+    w, v_c = animation.shape[:3], animation.shape[3:]
+    translational = np.linalg.norm(v_c) >= np.linalg.norm(w) * sketch.platform_radius
+    direction = v_c if translational else w
+    colour = _COLOURS["arrow_translation"] if translational else _COLOURS["arrow_rotation"]
+    _arrow(root["mode/arrow"], animation.com[0], direction, 1.6 * sketch.platform_radius, 0.5 * sketch.link_radius, colour)
+    root["mode/marker"].set_object(g.Mesh(g.Sphere(0.5 * sketch.sphere_radius), _phong(_COLOURS["marker"])))
+    root["mode/marker"].set_transform(tf.translation_matrix(animation.com[0]))
+    anim = meshcat.animation.Animation(default_framerate=fps)
+    for frame, (q, com) in enumerate(zip(animation.q, animation.com)):
+        with anim.at_frame(vis, frame) as f:
+            for name, (T, stretch) in sketch.placements(q).items():
+                f[SCENE_ROOT][name].set_transform(T)
+                if stretch is not None:
+                    f[SCENE_ROOT][name].set_property("scale", "vector3", [1.0, max(stretch, 1e-9), 1.0])
+            f[SCENE_ROOT]["mode/marker"].set_transform(tf.translation_matrix(com))
+    # repetitions=inf: three.js loops for ever (meshcat's 0 would play the clip once).
+    vis.set_animation(anim, play=True, repetitions=float("inf"))
+    return anim
+
+
+class MeshcatSession:
+    """A meshcat server (a subprocess) with a :class:`meshcat.Visualizer` connected to it.
+
+    Use as a context manager, or call :meth:`close`: it terminates the server process.
+    """
+
+    def __init__(self) -> None:
+        with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
+            self.vis = meshcat.Visualizer()
+        self._closed = False
+
+    @property
+    def url(self) -> str:
+        return self.vis.url()
+
+    @property
+    def server_process(self) -> subprocess.Popen | None:
+        return self.vis.window.server_proc
+
+    def close(self) -> None:
+        """Terminate the server and close the connection (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        with contextlib.suppress(Exception):
+            self.vis.window.zmq_socket.close(linger=0)
+        proc = self.server_process
+        if proc is not None and proc.poll() is None:
+            proc.terminate()
+            try:
+                proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+        if proc is not None:
+            for stream in (proc.stdout, proc.stderr):
+                with contextlib.suppress(Exception):
+                    stream.close()
+
+    def __enter__(self) -> MeshcatSession:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def show_mode(session: MeshcatSession, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall") -> ModeAnimation:
+    """Draw mode ``mode`` of ``model`` into a live meshcat session; return its animation."""
+    sketch = RobotSketch(model.mechanism, model.configuration.q)
+    animation = mode_animation(model, mode, amplitude, model_kind, sketch=sketch)
+    draw_mode(session.vis, model, animation, sketch)
+    return animation
+
+
+def static_mode_html(model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall") -> tuple[str, ModeAnimation]:
+    """Self-contained HTML (meshcat's ``static_html``) playing the animation of ``mode``."""
+    sketch = RobotSketch(model.mechanism, model.configuration.q)
+    animation = mode_animation(model, mode, amplitude, model_kind, sketch=sketch)
+    with MeshcatSession() as session:
+        draw_mode(session.vis, model, animation, sketch)
+        html = session.vis.static_html()
+    return html, animation
+
+
+def write_static_html(path: str | Path, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall") -> ModeAnimation:
+    """Write :func:`static_mode_html` to ``path``; return the animation drawn."""
+    html, animation = static_mode_html(model, mode, amplitude, model_kind)
+    Path(path).write_text(html, encoding="utf-8")
+    return animation

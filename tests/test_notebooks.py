@@ -1,0 +1,194 @@
+"""The tutorial notebooks run end to end and their key numbers are right.
+
+Each notebook is executed once (nbclient, Python 3 kernel, in a temporary working directory).
+Its last cell prints a JSON dict ``RESULTS`` on its last line; every number checked here is
+recomputed independently in this file (straight ``vibration_model`` calls, the builder, the
+paper's values from ``benchmark_parameters.yaml``), never copied from a notebook's output.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import time
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+nbformat = pytest.importorskip("nbformat", reason="the notebook tests need nbformat, nbclient and ipykernel")
+nbclient = pytest.importorskip("nbclient", reason="the notebook tests need nbformat, nbclient and ipykernel")
+pytest.importorskip("ipykernel", reason="the notebook tests need nbformat, nbclient and ipykernel")
+
+import spm_vib  # noqa: E402
+from spm_vib import DIRECTION_NAMES, load_description, load_robot, vibration_model  # noqa: E402
+from spm_vib.description.builder import build_robot  # noqa: E402
+
+NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
+NOTEBOOKS = ("01_four_applications", "02_tricept_experiment", "03_vri_workspace", "04_your_own_robot")
+TIME_LIMIT = 60.0  # s per notebook (2 cores)
+#: The VRI is not smooth where natural frequencies repeat (the tricept's home pose, in the
+#: workspace grid): the mode shapes there depend on the eigen-solver's basis, so a sweep
+#: (warm-started) and a cold per-pose loop agree only to ~1e-7 at that pose.
+REPEATED_MODE_RTOL = 1e-6
+
+
+@pytest.fixture(scope="module")
+def executed(tmp_path_factory):
+    """Run each notebook at most once per session: name -> (notebook, RESULTS, seconds)."""
+    cache: dict[str, tuple] = {}
+
+    def run(name: str):
+        if name not in cache:
+            nb = nbformat.read(NOTEBOOK_DIR / f"{name}.ipynb", as_version=4)
+            workdir = tmp_path_factory.mktemp(name)
+            start = time.perf_counter()
+            nbclient.NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(workdir)}}).execute()
+            elapsed = time.perf_counter() - start
+            last = nb.cells[-1]
+            assert last.cell_type == "code"
+            text = "".join(o.get("text", "") for o in last.outputs if o.output_type == "stream" and o.name == "stdout")
+            cache[name] = (nb, json.loads(text.strip().splitlines()[-1]), elapsed)
+        return cache[name]
+
+    return run
+
+
+def _paper() -> dict:
+    text = (resources.files("spm_vib.description") / "benchmark_parameters.yaml").read_text(encoding="utf-8")
+    return yaml.safe_load(text)["tricept"]["paper_results"]
+
+
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_notebook_runs_and_is_well_formed(executed, name):
+    nb, results, elapsed = executed(name)
+    assert elapsed < TIME_LIMIT, f"{name} took {elapsed:.1f} s"
+    first = nb.cells[0]
+    assert first.cell_type == "markdown" and first.source.startswith("# ") and "**Question.**" in first.source
+    assert any(c.cell_type == "markdown" and c.source.startswith("## Answer") for c in nb.cells[-3:])
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            assert not [o for o in cell.outputs if o.output_type == "error"], f"{name}: a cell raised"
+    assert any(o.output_type == "display_data" and "image/png" in o.data for c in nb.cells if c.cell_type == "code" for o in c.outputs), f"{name}: no inline plot"
+    assert isinstance(results, dict) and results
+
+
+def test_notebook_files_match_their_sources():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("build_notebooks", NOTEBOOK_DIR / "build_notebooks.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    for filename, cells in module.NOTEBOOKS.items():
+        on_disk = nbformat.read(NOTEBOOK_DIR / filename, as_version=4)
+        assert [c.source for c in on_disk.cells] == [text for _, text in cells], f"{filename} is stale: run notebooks/build_notebooks.py"
+
+
+def test_four_applications(executed):
+    _, results, _ = executed("01_four_applications")
+    assert set(results) == set(spm_vib.bundled_robot_names())
+    for name, values in results.items():
+        model = vibration_model(load_robot(name))
+        np.testing.assert_allclose(values["frequencies_hz"], model.modes().frequencies_hz, rtol=1e-9)
+        np.testing.assert_allclose(values["ideal_frequencies_hz"], model.ideal().modes().frequencies_hz, rtol=1e-9)
+        for key, matrix in (("M_diagonal", model.M), ("K_diagonal", model.K), ("C_diagonal", model.C)):
+            np.testing.assert_allclose(values[key], np.diag(matrix), rtol=1e-9)
+
+
+def test_tricept_experiment(executed):
+    _, results, _ = executed("02_tricept_experiment")
+    paper = _paper()
+    displacement = paper["experiment_initial_displacement_m"]
+    q0 = np.array([0.0, 0.0, 0.0, displacement["x"], displacement["y"], 0.0])
+    np.testing.assert_array_equal(results["initial_displacement"], q0)
+    assert results["paper_model_first_frequency_hz"] == paper["model_first_natural_frequency_hz_step0"]["r_0.125"]
+    measured = paper["measured_first_natural_frequency_hz"]
+    assert results["paper_measured_first_frequency_hz"] == [min(measured), max(measured)]
+
+    model = vibration_model(load_robot("tricept"))
+    modes, damped = model.modes(), model.damped_modes()
+    assert results["first_frequency_hz"] == pytest.approx(modes.frequencies_hz[0], rel=1e-9)
+    assert results["first_damped_frequency_hz"] == pytest.approx(damped.damped_frequencies_hz[0], rel=1e-9)
+    assert results["first_damping_ratio"] == pytest.approx(damped.damping_ratio[0], rel=1e-9)
+    # the acceleration spectrum peaks at the first damped frequency (to its resolution)
+    assert abs(results["spectrum_peak_hz"] - damped.damped_frequencies_hz[0]) <= 4 * results["spectrum_resolution_hz"]
+    # released at rest: M a(0) = -K q0
+    np.testing.assert_allclose(results["initial_acceleration"], -np.linalg.solve(model.M, model.K @ q0), rtol=1e-9, atol=1e-9)
+    assert results["modal_vs_exact_acceleration"] < 0.05
+    # strain energy of the first (repeated) mode pair in the PU chain's lateral forces k4, k5
+    pair = modes.shapes[:, :2]
+    energy = (model.stiffness[:, None] * (model.J @ pair) ** 2).sum(axis=1)
+    lateral = [model.wrench_names.index(n) for n in ("leg4_force_u1", "leg4_force_u2")]
+    assert results["lateral_pu_energy_share_mode_1_2"] == pytest.approx(energy[lateral].sum() / energy.sum(), rel=1e-6)
+
+
+def test_vri_workspace(executed):
+    _, results, _ = executed("03_vri_workspace")
+    paper = _paper()
+    robot = load_robot("tricept")
+    workspace = robot.spec.workspace
+    n = results["grid_n"]
+    assert n >= 11 and results["n_ok"] == n * n
+    tool_z = 0.5 * sum(workspace["tool_z"])
+    assert results["tool_z"] == pytest.approx(tool_z)
+
+    # global VRI (Eq. 55): a cold per-pose loop over the same grid
+    xs, ys = np.linspace(*workspace["tool_x"], n), np.linspace(*workspace["tool_y"], n)
+    local = np.array([
+        [vibration_model(robot, {"tool_x": x, "tool_y": y, "tool_z": tool_z}).vri()[d] for d in DIRECTION_NAMES]
+        for x in xs for y in ys
+    ])
+    expected = dict(zip(DIRECTION_NAMES, local.max(axis=0)))
+    for name, entry in results["global_vri"].items():
+        assert entry["value"] == pytest.approx(expected[name], rel=REPEATED_MODE_RTOL)
+        at = vibration_model(robot, {"tool_x": entry["tool_x"], "tool_y": entry["tool_y"], "tool_z": tool_z}).vri()[name]
+        assert at == pytest.approx(expected[name], rel=REPEATED_MODE_RTOL)
+    paper_global = {f"along_{k}" if k in "xyz" else k: v for k, v in paper["global_vri"].items()}
+    assert results["paper_global_vri"] == paper_global
+
+    # gravity and clearance along the trajectory
+    start, end, steps = results["trajectory"]["start"], results["trajectory"]["end"], results["trajectory"]["steps"]
+    assert (start["tool_x"], start["tool_y"]) == (workspace["tool_x"][0], workspace["tool_y"][0])
+    assert (end["tool_x"], end["tool_y"]) == (workspace["tool_x"][1], workspace["tool_y"][1])
+    effect = 0.0
+    for s in np.linspace(0.0, 1.0, steps):
+        target = {k: start[k] + s * (end[k] - start[k]) for k in start}
+        model = vibration_model(robot, target)
+        with_both, neither = model.vri(), model.vri(gravity=False, clearance=False)
+        effect = max(effect, max(abs(with_both[d] - neither[d]) / neither[d] for d in DIRECTION_NAMES))
+    assert results["gravity_clearance_max_relative_effect"] == pytest.approx(effect, rel=1e-3)
+
+    # platform radius sensitivity at step 0, by rebuilding the robot
+    sensitivity = results["radius_sensitivity"]
+    radii = sensitivity["radii_m"]
+    assert radii[0] == 0.125 and radii[-1] == 0.135
+    values = {}
+    for radius in (radii[0], radii[-1]):
+        generated = build_robot("tricept", platform_radius=radius)
+        model = vibration_model(load_description(generated.urdf_xml, generated.spec), start)
+        values[radius] = (model.modes().frequencies_hz[0], model.vri()["about_x"], model.vri()["along_x"])
+    for k, key in enumerate(("first_frequency_change_percent", "vri_about_x_change_percent", "vri_along_x_change_percent")):
+        percent = 100.0 * (values[0.135][k] - values[0.125][k]) / values[0.125][k]
+        assert sensitivity[key] == pytest.approx(percent, rel=1e-6, abs=1e-9)
+    assert sensitivity["first_frequency_hz_step0"][0] == pytest.approx(values[0.125][0], rel=1e-9)
+    paper_f = paper["model_first_natural_frequency_hz_step0"]
+    paper_vri = paper["vri_x_step0"]
+    assert sensitivity["paper"]["first_frequency_hz"] == [paper_f["r_0.125"], paper_f["r_0.135"]]
+    assert sensitivity["paper"]["vri_x"] == [paper_vri["r_0.125"], paper_vri["r_0.135"]]
+
+
+def test_your_own_robot(executed):
+    _, results, _ = executed("04_your_own_robot")
+    generated = build_robot("gough_stewart", **results["parameters"])
+    spec = copy.deepcopy(generated.spec)
+    for wrench in spec["wrenches"]:
+        wrench["stiffness"], wrench["damping"] = results["leg_stiffness"], results["leg_damping"]
+    mine = load_description(generated.urdf_xml, spec)
+    np.testing.assert_allclose(results["frequencies_hz"], vibration_model(mine).modes().frequencies_hz, rtol=1e-9)
+    reference = vibration_model(load_robot("gough_stewart")).modes().frequencies_hz
+    np.testing.assert_allclose(results["reference_frequencies_hz"], reference, rtol=1e-9)
+    assert results["parameters"]["platform_radius"] != 0.30 and results["leg_stiffness"] != 2.0e7
+    assert results["home_closure_residual"] < 1e-10 and results["workspace_closure_residual"] < 1e-10
+    assert results["sweep_ok"][0] == results["sweep_ok"][1] > 0
