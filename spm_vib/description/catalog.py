@@ -18,7 +18,10 @@ __all__ = ["bundled_robot_names", "load_description", "load_robot", "robot_spec_
 
 
 def _robots_root() -> Path:
-    return Path(str(resources.files("spm_vib.robots")))
+    try:
+        return Path(str(resources.files("spm_vib.robots")))
+    except ModuleNotFoundError:  # imported from a source checkout that is not installed
+        return Path(__file__).resolve().parents[2] / "robots"
 
 
 def bundled_robot_names() -> tuple[str, ...]:
