@@ -23,6 +23,7 @@ import argparse
 import json
 import math
 import os
+import signal
 import sys
 import time
 from collections.abc import Sequence
@@ -208,7 +209,8 @@ def _print_modes(report: dict) -> None:
     print("mode shapes (columns = modes):")
     shapes = np.array(report["mode_shapes"])
     for name, row in zip(DIRECTION_NAMES, shapes):
-        print(f"  {name:<8}" + "".join(f"{v:>12.5f}" if report["mode_shape_normalisation"] == "unit" else f"{v:>12.4e}" for v in row))
+        unit = report["mode_shape_normalisation"] == "unit"
+        print(f"  {name:<8}" + "".join(f"{(0.0 if abs(v) < 5e-6 else v):>12.5f}" if unit else f"{_clean(v):>12.4e}" for v in row))
     print()
     print("local VRI (free vibration, Eq. 51-52):")
     for name, value in report["vri"].items():
@@ -347,6 +349,22 @@ def _cmd_show(args) -> int:
             f"({animation.frequency_hz:.4f} Hz), largest platform-point displacement {animation.amplitude:.4g} m"
         )
         return 0
+
+    def stop(signum, frame):  # SIGTERM like Ctrl-C: the meshcat server (own session) must not outlive us
+        raise KeyboardInterrupt
+
+    try:
+        previous = signal.signal(signal.SIGTERM, stop)
+    except ValueError:  # not the main thread
+        previous = None
+    try:
+        return _serve(viewer, mechanism, model, args)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _serve(viewer, mechanism: Mechanism, model, args) -> int:
     with viewer.MeshcatSession() as session:
         animation = viewer.show_mode(session, model, args.mode, args.amplitude, args.model)
         print(f"meshcat: {session.url}", flush=True)
@@ -360,6 +378,9 @@ def _cmd_show(args) -> int:
                 time.sleep(0.2)
         except KeyboardInterrupt:
             pass
+        else:
+            print(f"{PROG}: the meshcat server exited unexpectedly (status {session.server_process.returncode})", file=sys.stderr)
+            return 1
     print("meshcat server stopped", flush=True)
     return 0
 

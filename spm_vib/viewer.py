@@ -32,16 +32,21 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-import meshcat
-import meshcat.animation
-import meshcat.geometry as g
-import meshcat.transformations as tf
+import warnings
+
 import numpy as np
 import pinocchio as pin
 
 from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError
 from .vibration.model import StructuralModel, VibrationModel
+
+with warnings.catch_warnings():  # meshcat's server module imports the deprecated zmq.eventloop.ioloop
+    warnings.simplefilter("ignore", DeprecationWarning)
+    import meshcat
+    import meshcat.animation
+    import meshcat.geometry as g
+    import meshcat.transformations as tf
 
 __all__ = [
     "DEFAULT_AMPLITUDE_FRACTION",
@@ -187,7 +192,8 @@ class RobotSketch:
     # --- geometry at a configuration ------------------------------------------------------
 
     def _is_prismatic(self, joint_id: int) -> bool:
-        return "JointModelP" in self.mechanism.model.joints[joint_id].shortname()
+        name = self.mechanism.model.joints[joint_id].shortname()
+        return name in ("JointModelPX", "JointModelPY", "JointModelPZ") or name.startswith("JointModelPrismatic")
 
     def _platform_local_points(self) -> list[np.ndarray]:
         """Closure frame origins in the platform joint frame."""

@@ -253,9 +253,13 @@ def test_show_live_server_until_interrupted():
         proc.send_signal(signal.SIGINT)
         out, err = proc.communicate(timeout=30)
     finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+        if proc.poll() is None:  # stop it as a user would, so that it stops its meshcat server
+            proc.send_signal(signal.SIGINT)
+            try:
+                proc.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
     assert proc.returncode == 0, err
     assert "server stopped" in out and "Traceback" not in err
     deadline = time.monotonic() + 10
