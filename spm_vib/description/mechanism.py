@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
 
 from ..errors import DescriptionError
 from .spec import ChainSpec, RobotSpec, WrenchSpec
@@ -104,6 +103,8 @@ class ResolvedWrench:
 
 
 def _load_urdf(urdf_xml: str, source: str) -> pin.Model:
+    import yourdfpy  # imported here: it pulls in trimesh, slow to import for every CLI call
+
     try:
         yourdfpy.URDF.load(io.BytesIO(urdf_xml.encode()), build_scene_graph=False, load_meshes=False)
         return pin.buildModelFromXML(urdf_xml)
