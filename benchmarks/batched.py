@@ -26,8 +26,9 @@ from __future__ import annotations
 
 import os
 
-for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS"):
-    os.environ.setdefault(_variable, "1")
+if __name__ == "__main__":  # single core, before numpy (and its BLAS) is imported; not on import
+    for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS"):
+        os.environ[_variable] = "1"
 
 import statistics  # noqa: E402
 import sys  # noqa: E402
@@ -124,7 +125,6 @@ class BatchedPipeline:
         self.q_limits = [(i, model.lowerPositionLimit[i], model.upperPositionLimit[i]) for c in mechanism.chains for i in c.q_indices]
         specs = [w.spec for w in mechanism.wrenches]
         self.stiffness = np.array([s.stiffness for s in specs])
-        self.damping = np.array([s.damping for s in specs])
         self.clearance = np.array([s.clearance for s in specs])
 
     # --- per-pose reads of Pinocchio ---
@@ -297,7 +297,6 @@ class BatchedPipeline:
         Jd = np.stack(rows, axis=1)
         ok &= _smallest_ratio(Jd) >= _RANK_RATIO
         K = np.einsum("bni,n,bnj->bij", Jd, self.stiffness, Jd)
-        C = np.einsum("bni,n,bnj->bij", Jd, self.damping, Jd)
         static = gravity * gravity_force + clearance * np.einsum("bni,n->bi", Jd, self.stiffness * self.clearance)
 
         # K u = w^2 M u by Cholesky reduction

@@ -396,7 +396,8 @@ plt.show()"""),
 
 The robot is rebuilt by the parametric builder for platform radii 0.125 to 0.135 m (Table 1's
 `r`; everything else unchanged) and swept along the same trajectory. The paper reports, at
-step 0: first frequency 72.8 -> 73.27 Hz and VRI_x 9.192 -> 10.17. A VRI_x of 9.2 exceeds the
+step 0 of its trajectory: first frequency 72.8 -> 73.27 Hz and VRI_x 9.192 -> 10.17; we take
+step 0 as the first point of ours, the corner (-25, -25) mm. A VRI_x of 9.2 exceeds the
 paper's own global VRI along x (3.7) but not about x (11.6), so the paper's VRI_x here can only
 be the rotational one: we compare with `about_x` and show `along_x` as well."""),
     ("code", """\

@@ -29,7 +29,7 @@ from .assembly import Target
 from .conventions import DIRECTION_NAMES
 from .description.catalog import load_description
 from .description.mechanism import Mechanism
-from .errors import InvalidArgumentError, PoseOutsideWorkspaceError, SpmVibError, check_choice
+from .errors import InvalidArgumentError, ModelError, PoseOutsideWorkspaceError, SpmVibError, check_choice
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration import vri as vri_module
 from .vibration.model import vibration_model
@@ -147,7 +147,7 @@ def _target_from_json(text: str) -> Target:
     return Pose.from_vector(data["pose"]) if "pose" in data else dict(data["coordinates"])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SweepResult:
     """The vibration model evaluated at many poses.
 
@@ -414,7 +414,7 @@ def sweep_poses(
                 overall = vibration_model(mechanism, target, rows=rows, initial_q=initial_q)
                 structural = overall if model == "overall" else overall.ideal()
                 if structural.n != n_modes:
-                    raise SpmVibError(f"{mechanism.name} at {overall.configuration.pose}: the ideal model has {structural.n} DOFs, not {n_modes}")
+                    raise ModelError(f"{mechanism.name} at {overall.configuration.pose}: the ideal model has {structural.n} DOFs, not {n_modes}")
                 modes = structural.modes(normalisation)
                 local_vri = vri_module.free_vri(modes, structural.basis, c1, c2, structural.static_force(gravity, clearance), offset)
             except SpmVibError as error:
@@ -452,7 +452,7 @@ def sweep_poses(
 # --- design sweeps -----------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class DesignSweep:
     """One :class:`SweepResult` per value of a design parameter.
 
