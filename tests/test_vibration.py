@@ -120,6 +120,9 @@ def test_tricept_torsion_mode_is_overdamped_and_its_response_finite():
     p = response.modal[torsion]
     assert np.all(np.diff(np.sign(p[np.abs(p) > 1e-15])) == 0)  # no oscillation: never changes sign
     assert np.abs(response.coordinates - model.integrate(t, x0, gravity=False, clearance=False)).max() < 1e-3 * 1e-5
+    # Long after the start the over-damped solution must still be finite (no cosh/sinh overflow).
+    late = model.free_response(np.array([0.0, 1.0, 10.0]), x0, gravity=False, clearance=False)
+    assert np.all(np.isfinite(late.coordinates)) and np.abs(late.coordinates[:, 1:]).max() < 1e-12
 
 
 def _fit_damped_cosine(t: np.ndarray, x: np.ndarray, omega_guess: float, zeta_guess: float) -> tuple[float, float]:

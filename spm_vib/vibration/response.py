@@ -32,9 +32,11 @@ def oscillator_free_response(m: float, c: float, k: float, x0: float, v0: float,
         amplitude = np.hypot(x0, (2.0 * m * v0 + c * x0) / np.sqrt(discriminant))
         phase = np.arctan2(2.0 * m * v0 + c * x0, x0 * np.sqrt(discriminant))
         return np.exp(-sigma * t) * amplitude * np.cos(omega_d * t - phase)
-    if discriminant < -_CRITICAL_BAND * 4.0 * m * k:  # over-damped: two real exponents
+    if discriminant < -_CRITICAL_BAND * 4.0 * m * k:  # over-damped: two decaying exponentials
         root = np.sqrt(-discriminant) / (2.0 * m)
-        return np.exp(-sigma * t) * (x0 * np.cosh(root * t) + (v0 + sigma * x0) / root * np.sinh(root * t))
+        slow, fast = -sigma + root, -sigma - root  # both negative; no cosh/sinh overflow
+        a_slow = (v0 - fast * x0) / (slow - fast)
+        return a_slow * np.exp(slow * t) + (x0 - a_slow) * np.exp(fast * t)
     return np.exp(-sigma * t) * (x0 + (v0 + sigma * x0) * t)  # critically damped
 
 

@@ -9,6 +9,11 @@ Static offsets ``s_j = (Phi^T F_static)_j / K_jj`` (gravity and clearance): Eq. 
 subtracts ``|s_j|`` (``offset="subtract"``); the bound that is safe for any phase adds it
 (``offset="add"``). The paper writes the offset as ``(l_j - G_j)/K_jj`` with its own sign for G;
 here ``F_static = G g + J^T diag(k) l`` with both terms as physical generalised forces.
+
+Where natural frequencies repeat (e.g. the symmetric Tricept at home), any basis of the
+repeated eigenspace is a valid ``Phi`` and the row norms ``lam_i`` depend on the eigen-solver's
+choice: the VRI is then defined only up to that choice (differences of about 1e-7 relative
+were seen between equivalent computations).
 """
 
 from __future__ import annotations
