@@ -1,10 +1,10 @@
-"""Benchmark of the full per-pose pipeline: assembly, kinematics, M, J/K/C, modes, VRI.
+"""Benchmark of the full pipeline: assembly, kinematics, M, J/K/C, modes, VRI.
 
-Times ``spm_vib.sweep.sweep_poses`` (the end-to-end path: warm-started assembly, overall model,
-unit mode shapes, VRI with gravity and clearance) over the Tricept workspace grid and over
-random Gough-Stewart poses in its workspace, on one core, and splits the time by stage with a
-staged copy of the same pipeline. Prints poses per second (median of the runs), the stage
-split, the peak memory and the machine.
+Times ``spm_vib.sweep.sweep_poses`` (assembly, overall model, unit mode shapes, VRI with
+gravity and clearance) by both methods, batched and per-pose reference, over the Tricept
+workspace grid and over random Gough-Stewart poses in its workspace, on one core, and splits
+the reference path's time by stage with a staged copy of it. Prints poses per second (median
+of the runs), the stage split, the peak memory and the machine.
 
     python benchmarks/pipeline.py [--grid 21] [--poses 441] [--runs 5] [--profile]
 
@@ -148,7 +148,8 @@ def profile(run: Callable[[], object], lines: int = 25) -> str:
 
 def bench(label: str, mechanism, targets, runs: int, with_profile: bool) -> dict[str, float]:
     n = len(targets)
-    sweep = lambda: sweep_poses(mechanism, targets, progress=False)  # noqa: E731
+    sweep = lambda: sweep_poses(mechanism, targets, progress=False, method="reference")  # noqa: E731
+    batched = lambda: sweep_poses(mechanism, targets, progress=False, method="batched")  # noqa: E731
     result = sweep()  # warm-up, and the reference
     assert result.ok.all(), result.failures()[:3]
     rate, cpu_rate, times = median_rate(sweep, n, runs)
@@ -157,15 +158,22 @@ def bench(label: str, mechanism, targets, runs: int, with_profile: bool) -> dict
     stages = {s: statistics.median(r[0][s] for r in stage_runs) for s in STAGES}
     total = sum(stages.values())
     memory = peak_memory(sweep)
+    fast = batched()  # warm-up; same poses ok and same frequencies (tests/test_batched.py checks the rest)
+    assert np.array_equal(fast.ok, result.ok)
+    np.testing.assert_allclose(fast.frequencies_hz, result.frequencies_hz, rtol=1e-9)
+    fast_rate, fast_cpu_rate, fast_times = median_rate(batched, n, runs)
+    fast_memory = peak_memory(batched)
     print(f"\n== {label}: {n} poses, {runs} runs ==")
-    print(f"sweep_poses (full pipeline): {rate:8.1f} poses/s wall, {cpu_rate:.1f} poses/s CPU time ({1e3 / rate:.3f} ms/pose; runs {', '.join(f'{t:.3f}' for t in times)} s)")
+    print(f"sweep_poses, batched:        {fast_rate:8.1f} poses/s wall, {fast_cpu_rate:.1f} poses/s CPU time ({1e3 / fast_rate:.3f} ms/pose; runs {', '.join(f'{t:.3f}' for t in fast_times)} s)")
+    print(f"sweep_poses, reference:      {rate:8.1f} poses/s wall, {cpu_rate:.1f} poses/s CPU time ({1e3 / rate:.3f} ms/pose; runs {', '.join(f'{t:.3f}' for t in times)} s)")
     print(f"staged copy:                 {n / total:8.1f} poses/s")
     for stage in STAGES:
         print(f"  {stage:11s} {1e6 * stages[stage] / n:8.1f} us/pose  {100 * stages[stage] / total:5.1f} %")
-    print(f"peak Python heap during one sweep (tracemalloc): {memory:.2f} MiB")
+    print(f"peak Python heap during one sweep (tracemalloc): reference {memory:.2f} MiB, batched {fast_memory:.2f} MiB")
     if with_profile:
         print(profile(sweep))
-    return {"poses_per_second": rate, "poses_per_cpu_second": cpu_rate, **{f"us_{s}": 1e6 * stages[s] / n for s in STAGES}, "peak_mib": memory}
+        print(profile(batched))
+    return {"poses_per_second": fast_rate, "reference_poses_per_second": rate, "poses_per_cpu_second": fast_cpu_rate, **{f"us_{s}": 1e6 * stages[s] / n for s in STAGES}, "peak_mib": memory}
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -190,7 +198,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f"\nmax resident set size of the process: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.1f} MiB")
     print(f"load average at the end: {', '.join(f'{x:.2f}' for x in os.getloadavg())} (timings are only meaningful on an idle machine)")
     rate = results["tricept"]["poses_per_second"]
-    print(f"tricept full pipeline: {rate:.0f} poses/s against a target of {TARGET_POSES_PER_SECOND:.0f} ({rate / TARGET_POSES_PER_SECOND:.2f} x)")
+    print(f"tricept full pipeline (batched): {rate:.0f} poses/s against a target of {TARGET_POSES_PER_SECOND:.0f} ({rate / TARGET_POSES_PER_SECOND:.2f} x)")
     sys.stdout.flush()
 
 

@@ -30,8 +30,12 @@ DIRECTION_NAMES: tuple[str, ...] = ("about_x", "about_y", "about_z", "along_x", 
 
 
 def skew(r: np.ndarray) -> np.ndarray:
-    """Return the 3x3 matrix with ``skew(r) @ x == cross(r, x)``."""
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+    """Return the 3x3 matrix with ``skew(r) @ x == cross(r, x)``; stacked for ``r`` of shape (..., 3)."""
+    r = np.asarray(r, dtype=float)
+    S = np.zeros(r.shape[:-1] + (3, 3))
+    S[..., 0, 1], S[..., 0, 2], S[..., 1, 2] = -r[..., 2], r[..., 1], -r[..., 0]
+    S[..., 1, 0], S[..., 2, 0], S[..., 2, 1] = r[..., 2], -r[..., 1], r[..., 0]
+    return S
 
 
 def twist_from_pinocchio(motion: np.ndarray) -> np.ndarray:

@@ -40,6 +40,7 @@ from .wrench_system import ROW_KINDS
 __all__ = [
     "DesignSweep",
     "MODEL_KINDS",
+    "SWEEP_METHODS",
     "SweepResult",
     "grid_coordinates",
     "sweep_design",
@@ -49,6 +50,9 @@ __all__ = [
 
 #: Which model a sweep evaluates: the overall (6-coordinate) model or the ideal one.
 MODEL_KINDS: tuple[str, ...] = ("overall", "ideal")
+#: How a sweep evaluates its poses (see :func:`sweep_poses`).
+SWEEP_METHODS: tuple[str, ...] = ("auto", "batched", "reference")
+_BATCH = 256  # poses per batched chunk: bounds memory, and paces the progress bar
 _SIX_DOF_COORDINATES: tuple[str, ...] = COORDINATE_NAMES[:6]
 _GRID_AXES = 2  # a workspace grid is a map over two coordinates
 
@@ -352,6 +356,72 @@ def _requested_coordinates(mechanism: Mechanism, target: Target) -> dict[str, fl
     return values
 
 
+@dataclass
+class _SweepArrays:
+    """The per-pose outputs of a sweep, filled in place by the reference and batched paths."""
+
+    coordinates: dict[str, np.ndarray]
+    ok: np.ndarray
+    reasons: list[str]
+    error_types: list[str]
+    frequencies: np.ndarray
+    vri: np.ndarray
+
+
+def _sweep_reference(mechanism: Mechanism, targets: Sequence[Target], indices: Iterable[int], out: _SweepArrays, bar: _Progress, *, model: str, rows: str, normalisation: str, gravity: bool, clearance: bool, offset: str, c1: float, c2: float) -> None:
+    """The per-pose path at ``indices``, each assembly warm-started from the previous success."""
+    n_modes = out.frequencies.shape[1]
+    initial_q = None
+    for i in indices:
+        target = targets[i]
+        for name, value in _requested_coordinates(mechanism, target).items():
+            if name in out.coordinates:
+                out.coordinates[name][i] = value
+        try:
+            overall = vibration_model(mechanism, target, rows=rows, initial_q=initial_q)
+            structural = overall if model == "overall" else overall.ideal()
+            if structural.n != n_modes:
+                raise ModelError(f"{mechanism.name} at {overall.configuration.pose}: the ideal model has {structural.n} DOFs, not {n_modes}")
+            modes = structural.modes(normalisation)
+            local_vri = vri_module.free_vri(modes, structural.basis, c1, c2, structural.static_force(gravity, clearance), offset)
+        except SpmVibError as error:
+            out.reasons[i] = str(error) or type(error).__name__
+            out.error_types[i] = type(error).__name__
+            bar.update(False)
+            continue
+        initial_q = overall.configuration.q
+        out.ok[i] = True
+        out.frequencies[i] = modes.frequencies_hz
+        out.vri[i] = local_vri
+        for name, value in pose_coordinates(overall.configuration.pose, mechanism.spec.tool_point).items():
+            out.coordinates[name][i] = value
+        bar.update(True)
+
+
+def _sweep_batched(mechanism: Mechanism, targets: Sequence[Target], out: _SweepArrays, bar: _Progress, **options: Any) -> None:
+    """The batched path in chunks of :data:`_BATCH`; flagged poses go through the reference path."""
+    from .batched import BatchedPipeline
+
+    pipeline = BatchedPipeline(mechanism)
+    flagged: list[int] = []
+    for start in range(0, len(targets), _BATCH):
+        chunk = np.arange(start, min(start + _BATCH, len(targets)))
+        q, assembled = pipeline.assemble([targets[i] for i in chunk])
+        good = np.zeros(chunk.size, dtype=bool)
+        if np.any(assembled):
+            frequencies, vri, evaluated = pipeline.evaluate(q[assembled], options["normalisation"], options["gravity"], options["clearance"], options["offset"], options["c1"], options["c2"])
+            good[np.flatnonzero(assembled)[evaluated]] = True
+            done = chunk[good]
+            out.frequencies[done], out.vri[done] = frequencies[evaluated], vri[evaluated]
+            for name, values in pipeline.pose_coordinates(q[good]).items():
+                out.coordinates[name][done] = values
+            out.ok[done] = True
+            for _ in done:
+                bar.update(True)
+        flagged.extend(chunk[~good].tolist())
+    _sweep_reference(mechanism, targets, flagged, out, bar, **options)
+
+
 def sweep_poses(
     mechanism: Mechanism,
     targets: Iterable[Target],
@@ -365,12 +435,12 @@ def sweep_poses(
     c1: float = 1.0,
     c2: float = 1.0,
     progress: bool | None = None,
+    method: str = "auto",
 ) -> SweepResult:
     """Evaluate the vibration model at every target.
 
-    Each assembly is warm-started from the previous successful configuration (the first from
-    home). At each pose: :func:`~spm_vib.vibration.model.vibration_model` (overall model) or
-    its :meth:`~spm_vib.vibration.model.VibrationModel.ideal` model, its modes and its local
+    At each pose: :func:`~spm_vib.vibration.model.vibration_model` (overall model) or its
+    :meth:`~spm_vib.vibration.model.VibrationModel.ideal` model, its modes and its local
     free-vibration VRI (Eq. 51-52).
 
     Args:
@@ -383,54 +453,52 @@ def sweep_poses(
         offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
         c1, c2: sizes of the initial displacement and velocity in the VRI.
         progress: show a progress bar; ``None``: only if stderr is a terminal.
+        method: ``"reference"``: pose by pose, each assembly warm-started from the previous
+            successful configuration; ``"batched"``: all poses at once
+            (:mod:`spm_vib.batched`, the overall model with paper rows; every pose assembled
+            from home; a pose it flags goes through the reference path); ``"auto"``: batched
+            where it applies, else reference. Both give the same numbers (tested to 1e-9).
 
     A pose raising :class:`~spm_vib.errors.SpmVibError` is kept with ``ok=False``, its reason
     and NaN numbers; no pose is dropped.
 
     Raises:
-        InvalidArgumentError: an option outside its valid set.
+        InvalidArgumentError: an option outside its valid set, or ``method="batched"`` with
+            options it does not cover.
     """
+    from .batched import unsupported_reason
+
     check_choice("model", model, MODEL_KINDS)
     check_choice("rows", rows, ROW_KINDS)
     check_choice("normalisation", normalisation, NORMALISATIONS)
     check_choice("offset", offset, OFFSET_MODES)
+    check_choice("method", method, SWEEP_METHODS)
+    not_batched = unsupported_reason(model, rows)
+    if method == "batched" and not_batched:
+        raise InvalidArgumentError(f"method 'batched': {not_batched}")
     targets = list(targets)
     n_poses = len(targets)
     n_modes = 6 if model == "overall" else mechanism.spec.dof
-    coordinates = {name: np.full(n_poses, np.nan) for name in COORDINATE_NAMES}
-    ok = np.zeros(n_poses, dtype=bool)
-    reasons = [""] * n_poses
-    error_types = [""] * n_poses
-    frequencies = np.full((n_poses, n_modes), np.nan)
-    vri = np.full((n_poses, len(DIRECTION_NAMES)), np.nan)
+    arrays = _SweepArrays(
+        coordinates={name: np.full(n_poses, np.nan) for name in COORDINATE_NAMES},
+        ok=np.zeros(n_poses, dtype=bool),
+        reasons=[""] * n_poses,
+        error_types=[""] * n_poses,
+        frequencies=np.full((n_poses, n_modes), np.nan),
+        vri=np.full((n_poses, len(DIRECTION_NAMES)), np.nan),
+    )
+    options = dict(model=model, rows=rows, normalisation=normalisation, gravity=gravity, clearance=clearance, offset=offset, c1=c1, c2=c2)
     bar = _Progress(n_poses, f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
-    initial_q = None
     try:
-        for i, target in enumerate(targets):
-            for name, value in _requested_coordinates(mechanism, target).items():
-                if name in coordinates:
-                    coordinates[name][i] = value
-            try:
-                overall = vibration_model(mechanism, target, rows=rows, initial_q=initial_q)
-                structural = overall if model == "overall" else overall.ideal()
-                if structural.n != n_modes:
-                    raise ModelError(f"{mechanism.name} at {overall.configuration.pose}: the ideal model has {structural.n} DOFs, not {n_modes}")
-                modes = structural.modes(normalisation)
-                local_vri = vri_module.free_vri(modes, structural.basis, c1, c2, structural.static_force(gravity, clearance), offset)
-            except SpmVibError as error:
-                reasons[i] = str(error) or type(error).__name__
-                error_types[i] = type(error).__name__
-                bar.update(False)
-                continue
-            initial_q = overall.configuration.q
-            ok[i] = True
-            frequencies[i] = modes.frequencies_hz
-            vri[i] = local_vri
-            for name, value in pose_coordinates(overall.configuration.pose, mechanism.spec.tool_point).items():
-                coordinates[name][i] = value
-            bar.update(True)
+        if method == "reference" or not_batched:
+            _sweep_reference(mechanism, targets, range(n_poses), arrays, bar, **options)
+        else:
+            _sweep_batched(mechanism, targets, arrays, bar, **options)
     finally:
         bar.close()
+    coordinates, ok, reasons, error_types, frequencies, vri = (
+        arrays.coordinates, arrays.ok, arrays.reasons, arrays.error_types, arrays.frequencies, arrays.vri,
+    )
     return SweepResult(
         targets=targets,
         coordinates=coordinates,

@@ -136,10 +136,8 @@ def test_vri_workspace(executed):
 
     # global VRI (Eq. 55): a cold per-pose loop over the same grid
     xs, ys = np.linspace(*workspace["tool_x"], n), np.linspace(*workspace["tool_y"], n)
-    local = np.array([
-        [vibration_model(robot, {"tool_x": x, "tool_y": y, "tool_z": tool_z}).vri()[d] for d in DIRECTION_NAMES]
-        for x in xs for y in ys
-    ])
+    vri = [vibration_model(robot, {"tool_x": x, "tool_y": y, "tool_z": tool_z}).vri() for x in xs for y in ys]
+    local = np.array([[v[d] for d in DIRECTION_NAMES] for v in vri])
     expected = dict(zip(DIRECTION_NAMES, local.max(axis=0)))
     for name, entry in results["global_vri"].items():
         assert entry["value"] == pytest.approx(expected[name], rel=REPEATED_MODE_RTOL)

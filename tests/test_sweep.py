@@ -270,36 +270,3 @@ def test_design_sweep_rebuilds_the_robot():
     assert design[0].first_frequency_hz[0] != design[1].first_frequency_hz[0]
     with pytest.raises(InvalidArgumentError, match="platform_radius"):
         sweep_design("tricept", "platform_radiu", [0.1])
-
-
-# --- the batched prototype (benchmarks/batched.py) -----------------------------------------
-
-
-def test_batched_prototype_matches_the_per_pose_path(tricept, gough):
-    """The proposed fast path agrees with sweep_poses to 1e-9 (VRI: at poses whose natural
-    frequencies are distinct; where they repeat the VRI depends on the eigen-solver's basis)."""
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "batched.py"
-    spec = importlib.util.spec_from_file_location("spm_vib_batched_prototype", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    rng = np.random.default_rng(3)
-    bounds = np.array([gough.spec.workspace[k] for k in ("x", "y", "z", "roll", "pitch", "yaw")])
-    cases = [
-        (tricept, workspace_grid(tricept, 3)[0] + [{"tool_x": 0.5, "tool_y": 0.0, "tool_z": 1.2}]),
-        (gough, [Pose.from_vector(rng.uniform(bounds[:, 0], bounds[:, 1])) for _ in range(6)] + [Pose([0.0, 0.0, 1.3])]),
-    ]
-    for mech, targets in cases:
-        try:
-            pipeline = module.BatchedPipeline(mech)
-        except NotImplementedError as error:
-            pytest.skip(f"the batched prototype does not cover {mech.name}: {error}")
-        for options in ({}, {"normalisation": "mass", "offset": "add", "gravity": False}):
-            reference = sweep_poses(mech, targets, progress=False, **options)
-            fast = module.batched_sweep(mech, targets, pipeline=pipeline, **options)
-            differences = module.compare(reference, fast)  # also: same ok masks and error types
-            assert differences["frequency"] < 1e-9 and differences["vri_separated"] < 1e-9, differences
-            assert differences["vri_repeated"] < 1e-5 and differences["coordinates"] < 1e-9, differences
-            assert fast.reasons == reference.reasons

@@ -14,7 +14,7 @@ import scipy.linalg
 
 from ..errors import UnstableModelError, check_choice
 
-__all__ = ["DampedModes", "Modes", "NORMALISATIONS", "damped_modes", "undamped_modes"]
+__all__ = ["DampedModes", "Modes", "NORMALISATIONS", "damped_modes", "orient_columns", "undamped_modes"]
 
 #: Mode-shape normalisations.
 NORMALISATIONS: tuple[str, ...] = ("unit", "mass")
@@ -71,9 +71,10 @@ class DampedModes:
         return self.omega_d / (2.0 * np.pi)
 
 
-def _fix_signs(shapes: np.ndarray) -> np.ndarray:
-    index = np.argmax(np.abs(shapes), axis=0)
-    return shapes * np.sign(shapes[index, np.arange(shapes.shape[1])])
+def orient_columns(shapes: np.ndarray) -> np.ndarray:
+    """Flip each column (of a matrix or a stack of them) so its largest-magnitude entry is positive."""
+    largest = np.take_along_axis(shapes, np.argmax(np.abs(shapes), axis=-2)[..., None, :], axis=-2)
+    return shapes * np.sign(largest)
 
 
 def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: str = "unit") -> Modes:
@@ -96,7 +97,7 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: s
     coupling = float(np.linalg.norm(modal_C - np.diag(np.diag(modal_C))) / diagonal) if diagonal > 0 else 0.0
     if normalisation == "unit":
         shapes = shapes / np.linalg.norm(shapes, axis=0)
-    shapes = _fix_signs(shapes)
+    shapes = orient_columns(shapes)
     return Modes(
         omega=np.sqrt(eigenvalues),
         shapes=shapes,

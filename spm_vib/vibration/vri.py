@@ -24,7 +24,7 @@ from ..conventions import DIRECTION_NAMES
 from ..errors import ResonanceError, check_choice
 from .modes import Modes
 
-__all__ = ["OFFSET_MODES", "forced_vri", "free_vri", "named"]
+__all__ = ["OFFSET_MODES", "forced_vri", "free_vri", "free_vri_from_shapes", "named"]
 
 #: How Eq. 51 combines the static offset with the free-vibration amplitude.
 OFFSET_MODES: tuple[str, ...] = ("subtract", "add")
@@ -46,6 +46,29 @@ def _static_offsets(modes: Modes, static_force: np.ndarray | None) -> np.ndarray
     return np.abs(modes.shapes.T @ static_force / modes.modal_stiffness)
 
 
+def free_vri_from_shapes(
+    platform_shapes: np.ndarray,
+    shapes: np.ndarray,
+    omega: np.ndarray,
+    static_offsets: np.ndarray,
+    c1: float,
+    c2: float,
+    offset: str,
+) -> np.ndarray:
+    """Eq. 51 on arrays, for one pose or a stack of poses (leading axes).
+
+    Args:
+        platform_shapes: ``basis @ Phi`` (..., 6, n); shapes: ``Phi`` (..., n, n).
+        omega: natural frequencies (..., n), rad/s.
+        static_offsets: ``|s_j|`` (..., n), in modal coordinates.
+    """
+    lam = np.sum(platform_shapes**2, axis=-1)
+    lam_inv = np.sum(np.linalg.inv(shapes) ** 2, axis=-1)
+    dynamic = np.sqrt(c1**2 * lam_inv + c2**2 * lam_inv / omega**2)
+    terms = dynamic - static_offsets if offset == "subtract" else dynamic + static_offsets
+    return np.sqrt(lam * np.sum(terms**2, axis=-1, keepdims=True))
+
+
 def free_vri(
     modes: Modes,
     basis: np.ndarray,
@@ -63,11 +86,7 @@ def free_vri(
         offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
     """
     check_choice("offset", offset, OFFSET_MODES)
-    lam, lam_inv = _direction_weights(modes, basis)
-    dynamic = np.sqrt(c1**2 * lam_inv + c2**2 * lam_inv / modes.omega**2)
-    static = _static_offsets(modes, static_force)
-    terms = dynamic - static if offset == "subtract" else dynamic + static
-    return np.sqrt(lam * np.sum(terms**2))
+    return free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, _static_offsets(modes, static_force), c1, c2, offset)
 
 
 def forced_vri(
