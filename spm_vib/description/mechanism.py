@@ -141,6 +141,10 @@ class Mechanism:
         for name in spec.initial_joint_positions or {}:
             self._joint(name, f"initial_joint_positions.{name}")
         self.data = self.model.createData()
+        self._link_names = {}
+        for frame in reversed(self.model.frames):  # the first BODY frame of a joint is its link
+            if frame.type == pin.BODY:
+                self._link_names[frame.parentJoint] = frame.name
         self._home = None
 
     @property
@@ -187,7 +191,7 @@ class Mechanism:
 
     def link_name(self, joint_id: int) -> str:
         """URDF link carried by a joint."""
-        return next(f.name for f in self.model.frames if f.type == pin.BODY and f.parentJoint == joint_id)
+        return self._link_names[joint_id]
 
     def _valid_frames(self, frame_type: pin.FrameType | None) -> list[str]:
         return [f.name for f in self.model.frames if frame_type is None or f.type == frame_type]
