@@ -32,14 +32,13 @@ from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError, ModelError, PoseOutsideWorkspaceError, SpmVibError, check_choice
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration import vri as vri_module
-from .vibration.model import vibration_model
+from .vibration.model import MODEL_KINDS, vibration_model
 from .vibration.modes import NORMALISATIONS
 from .vibration.vri import OFFSET_MODES
 from .wrench_system import ROW_KINDS
 
 __all__ = [
     "DesignSweep",
-    "MODEL_KINDS",
     "SWEEP_METHODS",
     "SweepResult",
     "grid_coordinates",
@@ -48,8 +47,6 @@ __all__ = [
     "workspace_grid",
 ]
 
-#: Which model a sweep evaluates: the overall (6-coordinate) model or the ideal one.
-MODEL_KINDS: tuple[str, ...] = ("overall", "ideal")
 #: How a sweep evaluates its poses (see :func:`sweep_poses`).
 SWEEP_METHODS: tuple[str, ...] = ("auto", "batched", "reference")
 _BATCH = 256  # poses per batched chunk: bounds memory, and paces the progress bar
@@ -379,7 +376,7 @@ def _sweep_reference(mechanism: Mechanism, targets: Sequence[Target], indices: I
                 out.coordinates[name][i] = value
         try:
             overall = vibration_model(mechanism, target, rows=rows, initial_q=initial_q)
-            structural = overall if model == "overall" else overall.ideal()
+            structural = overall.structural(model)
             if structural.n != n_modes:
                 raise ModelError(f"{mechanism.name} at {overall.configuration.pose}: the ideal model has {structural.n} DOFs, not {n_modes}")
             modes = structural.modes(normalisation)

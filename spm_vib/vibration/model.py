@@ -21,13 +21,16 @@ import numpy as np
 from ..assembly import Configuration, Target, assemble
 from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
-from ..errors import UnstableModelError
+from ..errors import UnstableModelError, check_choice
 from ..kinematics import MechanismKinematics, mechanism_kinematics
 from ..wrench_system import deformation_jacobian
 from . import response, vri
 from .modes import DampedModes, Modes, damped_modes, undamped_modes
 
-__all__ = ["StructuralModel", "VibrationModel", "vibration_model"]
+__all__ = ["MODEL_KINDS", "StructuralModel", "VibrationModel", "vibration_model"]
+
+#: The models of a pose: the overall (6-coordinate) model and the ideal one with fewer DOFs.
+MODEL_KINDS: tuple[str, ...] = ("overall", "ideal")
 
 
 @dataclass(frozen=True)
@@ -116,6 +119,11 @@ class VibrationModel(StructuralModel):
     @property
     def wrench_names(self) -> tuple[str, ...]:
         return tuple(w.name for w in self.mechanism.wrenches)
+
+    def structural(self, kind: str) -> StructuralModel:
+        """The ``"overall"`` model (this one) or the ``"ideal"`` one (:meth:`ideal`)."""
+        check_choice("model", kind, MODEL_KINDS)
+        return self if kind == "overall" else self.ideal()
 
     def ideal(self) -> StructuralModel:
         """Ideal model with fewer DOFs: rigid constraints, actuation stiffness only (section 3)."""
