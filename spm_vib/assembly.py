@@ -16,18 +16,31 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .conventions import RANK_RATIO
 from .description.mechanism import Mechanism
 from .errors import AssemblyError, PoseOutsideWorkspaceError, SingularPoseError, UnreachablePoseError
 from .pose import ANGLE_NAMES, COORDINATE_NAMES, Pose, format_coordinates, pose_coordinates, wrap_angle
 
-__all__ = ["Configuration", "RESIDUAL_TOLERANCE", "assemble", "check_target", "initial_guess"]
+__all__ = [
+    "Configuration",
+    "LIMIT_SLACK",
+    "MAX_ITERATIONS",
+    "NEWTON_TOLERANCE",
+    "RESIDUAL_TOLERANCE",
+    "assemble",
+    "check_target",
+    "initial_guess",
+    "platform_configuration",
+]
 
 #: Largest closure residual (m or rad) an assembled configuration may have.
 RESIDUAL_TOLERANCE = 1e-10
-_NEWTON_TOLERANCE = 1e-13
-_MAX_ITERATIONS = 60
-_SINGULAR_RATIO = 1e-9
-_LIMIT_SLACK = 1e-12
+#: Newton stops when every assembly equation is below this (m or rad).
+NEWTON_TOLERANCE = 1e-13
+#: Newton iterations before a pose is declared unreachable.
+MAX_ITERATIONS = 60
+#: How far (m or rad) a joint may sit outside its URDF limits (round-off).
+LIMIT_SLACK = 1e-12
 
 Target = Pose | Mapping[str, float]
 
@@ -66,14 +79,18 @@ def initial_guess(mechanism: Mechanism) -> np.ndarray:
     return q
 
 
-def _set_platform(mechanism: Mechanism, q: np.ndarray, pose: Pose) -> None:
-    """Write the free-flyer configuration that puts the platform frame at ``pose``
+def platform_configuration(mechanism: Mechanism, pose: Pose) -> np.ndarray:
+    """The free-flyer configuration (XYZQUAT, 7) that puts the platform frame at ``pose``
     (``oMf = jointPlacement * M(q) * frame placement``)."""
     model = mechanism.model
     joint_placement = model.jointPlacements[mechanism.platform_joint_id]
     frame_placement = model.frames[mechanism.platform_frame_id].placement
-    i = model.idx_qs[mechanism.platform_joint_id]
-    q[i : i + 7] = pin.SE3ToXYZQUAT(joint_placement.inverse() * pose.placement * frame_placement.inverse())
+    return pin.SE3ToXYZQUAT(joint_placement.inverse() * pose.placement * frame_placement.inverse())
+
+
+def _set_platform(mechanism: Mechanism, q: np.ndarray, pose: Pose) -> None:
+    i = mechanism.model.idx_qs[mechanism.platform_joint_id]
+    q[i : i + 7] = platform_configuration(mechanism, pose)
 
 
 def check_target(mechanism: Mechanism, target: Target) -> dict[str, float]:
@@ -91,6 +108,8 @@ def check_target(mechanism: Mechanism, target: Target) -> dict[str, float]:
     needed = spec.independent_coordinates or COORDINATE_NAMES[:6]
     if isinstance(target, Pose):
         values = pose_coordinates(target, spec.tool_point)
+    elif not isinstance(target, Mapping):
+        raise AssemblyError(f"{spec.name}: a pose target is a Pose or a mapping of the coordinates {', '.join(needed)}; got {type(target).__name__}")
     else:
         values = {str(k): v for k, v in target.items()}
         if set(values) != set(needed):
@@ -207,8 +226,8 @@ def _newton(mechanism: Mechanism, system: _ClosureSystem, q: np.ndarray, label: 
     model = mechanism.model
     dv = np.zeros(model.nv)
     residual, jacobian, chain_errors = system.evaluate(q)
-    for _ in range(_MAX_ITERATIONS):
-        if np.max(np.abs(residual)) < _NEWTON_TOLERANCE:
+    for _ in range(MAX_ITERATIONS):
+        if np.max(np.abs(residual)) < NEWTON_TOLERANCE:
             return q, jacobian, chain_errors
         step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
         norm, scale = np.linalg.norm(residual), 1.0
@@ -217,7 +236,7 @@ def _newton(mechanism: Mechanism, system: _ClosureSystem, q: np.ndarray, label: 
             dv[system.columns] = scale * step
             q_trial = pin.integrate(model, q, dv)
             trial, _, _ = system.evaluate(q_trial, with_jacobian=False)
-            if np.linalg.norm(trial) < norm or np.max(np.abs(trial)) < _NEWTON_TOLERANCE:
+            if np.linalg.norm(trial) < norm or np.max(np.abs(trial)) < NEWTON_TOLERANCE:
                 break
             scale *= 0.5
         else:
@@ -235,7 +254,7 @@ def _newton(mechanism: Mechanism, system: _ClosureSystem, q: np.ndarray, label: 
 
 def _check_rank(mechanism: Mechanism, system: _ClosureSystem, jacobian: np.ndarray, label: str) -> None:
     singular_values = np.linalg.svd(jacobian, compute_uv=False)
-    if singular_values[-1] < _SINGULAR_RATIO * singular_values[0] or jacobian.shape[0] < jacobian.shape[1]:
+    if singular_values[-1] < RANK_RATIO * singular_values[0] or jacobian.shape[0] < jacobian.shape[1]:
         # Name the chain whose joints carry the lost direction.
         _, _, vt = np.linalg.svd(jacobian)
         lost = np.zeros(mechanism.model.nv)
@@ -252,7 +271,7 @@ def _check_limits(mechanism: Mechanism, q: np.ndarray, label: str) -> None:
     for chain in mechanism.chains:
         for joint_id, i in zip(chain.joint_ids, chain.q_indices):
             lower, upper = model.lowerPositionLimit[i], model.upperPositionLimit[i]
-            if not lower - _LIMIT_SLACK <= q[i] <= upper + _LIMIT_SLACK:
+            if not lower - LIMIT_SLACK <= q[i] <= upper + LIMIT_SLACK:
                 raise UnreachablePoseError(
                     f"{label}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[i]:.6g}, "
                     f"outside its range [{lower:.6g}, {upper:.6g}]"

@@ -29,18 +29,17 @@ from collections.abc import Sequence
 import numpy as np
 import pinocchio as pin
 
-from .assembly import _MAX_ITERATIONS, _NEWTON_TOLERANCE, _SINGULAR_RATIO, Target, check_target
-from .conventions import skew
+from .assembly import LIMIT_SLACK, MAX_ITERATIONS, NEWTON_TOLERANCE, Target, check_target, platform_configuration
+from .conventions import RANK_RATIO, skew, twist_from_pinocchio
 from .description.mechanism import Mechanism
 from .dynamics import GRAVITY
 from .errors import SpmVibError
 from .pose import ANGLE_NAMES, COORDINATE_NAMES, Pose, pose_coordinates, wrap_angle
 from .vibration.modes import orient_columns
 from .vibration.vri import free_vri_from_shapes
+from .wrench_system import joint_axis
 
 __all__ = ["BatchedPipeline", "unsupported_reason"]
-
-_RANK_RATIO = 1e-9  # as in spm_vib.kinematics and spm_vib.vibration.model
 
 
 def unsupported_reason(model: str, rows: str) -> str | None:
@@ -50,15 +49,6 @@ def unsupported_reason(model: str, rows: str) -> str | None:
     if rows != "paper":
         return "the batched path forms the paper's deformation rows only"
     return None
-
-
-def _log3(R: np.ndarray) -> np.ndarray:
-    """Stacked rotation vectors of (B, 3, 3) rotations (away from a half turn)."""
-    angle = np.arccos(np.clip((np.trace(R, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
-    axis = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], axis=1)
-    small = angle < 1e-6
-    factor = np.where(small, 0.5 + angle**2 / 12.0, angle / (2.0 * np.where(small, 1.0, np.sin(angle))))
-    return factor[:, None] * axis
 
 
 def _smallest_ratio(A: np.ndarray) -> np.ndarray:
@@ -164,7 +154,7 @@ class BatchedPipeline:
             if chain.is_point_closure:
                 rows.append(J_diff[:, 0:3])
             else:
-                residuals.append(_log3(rotations[:, a] @ rotations[:, b].transpose(0, 2, 1)))
+                residuals.append(np.array([pin.log3(R) for R in rotations[:, a] @ rotations[:, b].transpose(0, 2, 1)]))
                 rows.append(J_diff)
         if self.coordinates:
             residual, row = self._coordinate_equations(frames, J, values)
@@ -190,29 +180,28 @@ class BatchedPipeline:
                 ok[b] = False  # its dependent coordinates are checked by the per-pose path
             elif self.six_dof:
                 pose = Pose.from_vector([coordinates[k] for k in COORDINATE_NAMES[:6]])
-                placement = model.jointPlacements[mech.platform_joint_id].inverse() * pose.placement * model.frames[mech.platform_frame_id].placement.inverse()
-                q[b, self.platform_q : self.platform_q + 7] = pin.SE3ToXYZQUAT(placement)
+                q[b, self.platform_q : self.platform_q + 7] = platform_configuration(mech, pose)
             else:
                 values[b] = [coordinates[k] for k in self.coordinates]
         active = np.flatnonzero(ok)
         converged = np.zeros(n, dtype=bool)
         dv = np.zeros(model.nv)
-        for iteration in range(_MAX_ITERATIONS + 1):
+        for iteration in range(MAX_ITERATIONS + 1):
             if active.size == 0:
                 break
             J, frames, _ = self._reads(q[active], bodies=False)
             residual, jacobian = self._equations(J, frames, values[active])
-            done = np.max(np.abs(residual), axis=1) < _NEWTON_TOLERANCE
+            done = np.max(np.abs(residual), axis=1) < NEWTON_TOLERANCE
             if np.any(done):
                 square_enough = jacobian.shape[1] >= jacobian.shape[2]
-                full_rank = _smallest_ratio(jacobian[done]) >= _SINGULAR_RATIO
+                full_rank = _smallest_ratio(jacobian[done]) >= RANK_RATIO
                 converged[active[done][full_rank & square_enough]] = True
             active, residual, jacobian = active[~done], residual[~done], jacobian[~done]
-            if active.size == 0 or iteration == _MAX_ITERATIONS:
+            if active.size == 0 or iteration == MAX_ITERATIONS:
                 break
-            if jacobian.shape[1] == jacobian.shape[2]:
+            try:
                 steps = np.linalg.solve(jacobian, -residual[..., None])[..., 0]
-            else:
+            except np.linalg.LinAlgError:  # non-square, or one pose exactly singular
                 steps = (np.linalg.pinv(jacobian) @ -residual[..., None])[..., 0]
             for b, step in zip(active, steps):
                 dv[:] = 0.0
@@ -220,7 +209,7 @@ class BatchedPipeline:
                 q[b] = pin.integrate(model, q[b], dv)
         ok &= converged
         for i, lower, upper in self.q_limits:
-            ok &= (q[:, i] >= lower - 1e-12) & (q[:, i] <= upper + 1e-12)
+            ok &= (q[:, i] >= lower - LIMIT_SLACK) & (q[:, i] <= upper + LIMIT_SLACK)
         return q, ok
 
     def pose_coordinates(self, q: np.ndarray) -> dict[str, np.ndarray]:
@@ -236,12 +225,13 @@ class BatchedPipeline:
 
     # --- overall model, modes, VRI (spm_vib.kinematics ... spm_vib.vibration, batched) ---
 
-    def _joint_axis(self, J: np.ndarray, joint: int) -> np.ndarray:
-        column = self.model.idx_vs[joint]
-        return J[:, 0:3, column] if self.model.joints[joint].shortname().startswith("JointModelP") else J[:, 3:6, column]
-
     def evaluate(self, q: np.ndarray, normalisation: str, gravity: bool, clearance: bool, offset: str, c1: float = 1.0, c2: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Frequencies (B, 6) in Hz, VRI (B, 6) and a mask of the poses that passed the model's checks."""
+        """Frequencies (B, 6) in Hz, VRI (B, 6) and a mask of the poses that passed the model's checks.
+
+        Raises:
+            numpy.linalg.LinAlgError: a stacked factorisation met an exactly singular pose; the
+                caller leaves the whole batch to the per-pose path.
+        """
         mech = self.mechanism
         J, frames, bodies = self._reads(q, bodies=True)
         positions = frames[:, :, 0:3, 3]
@@ -254,13 +244,13 @@ class BatchedPipeline:
         chains = []
         for chain in mech.chains:
             columns = list(chain.v_indices)
-            screws = np.concatenate([J[:, 3:6, columns], J[:, 0:3, columns]], axis=1)  # [w; v]
+            screws = twist_from_pinocchio(J[:, :, columns], axis=1)
             if chain.is_point_closure:
                 triad = np.zeros((n, 6, 3))
                 triad[:, 0:3] = np.eye(3)
                 triad[:, 3:6] = skew(positions[:, self.slot[chain.platform_frame_id]])
                 screws = np.concatenate([screws, triad], axis=2)
-            ok &= _smallest_ratio(screws) >= _RANK_RATIO
+            ok &= _smallest_ratio(screws) >= RANK_RATIO
             St = screws.transpose(0, 2, 1)
             inverse = np.linalg.inv(screws) if screws.shape[2] == 6 else np.linalg.solve(St @ screws, St)
             chains.append((screws, inverse))
@@ -283,12 +273,14 @@ class BatchedPipeline:
                 rows.append(np.einsum("bi,bij->bj", inverse[:, w.joint_position], J_p))
                 continue
             if w.axis_joint_id is not None:
-                axis = self._joint_axis(J, w.axis_joint_id)
+                axis = joint_axis(self.model, J, w.axis_joint_id)
             elif w.normal_joint_ids is not None:
-                axis = np.cross(*(self._joint_axis(J, j) for j in w.normal_joint_ids))
+                axis = np.cross(*(joint_axis(self.model, J, j) for j in w.normal_joint_ids))
             else:
                 axis = positions[:, self.slot[w.to_frame_id]] - positions[:, self.slot[w.from_frame_id]]
-            direction = axis / np.linalg.norm(axis, axis=1, keepdims=True)
+            length = np.linalg.norm(axis, axis=1, keepdims=True)
+            ok &= length[:, 0] >= 1e-12  # the reference path raises DescriptionError there
+            direction = axis / np.where(length < 1e-12, 1.0, length)
             relative = J_p - partial_twist_map(w.chain, w.link_position)
             if w.is_force:
                 r = positions[:, self.slot[w.point_frame_id]]
@@ -296,7 +288,7 @@ class BatchedPipeline:
             else:
                 rows.append(np.einsum("bi,bij->bj", direction, relative[:, 0:3]))
         J_d = np.stack(rows, axis=1)
-        ok &= _smallest_ratio(J_d) >= _RANK_RATIO
+        ok &= _smallest_ratio(J_d) >= RANK_RATIO
         K = np.einsum("bni,n,bnj->bij", J_d, self.stiffness, J_d)
         static = gravity * gravity_force + clearance * np.einsum("bni,n->bi", J_d, self.stiffness * self.clearance)
 

@@ -3,8 +3,11 @@
 - Units: SI throughout (m, rad, s, kg, N).
 - Twists are in the paper's order, angular first: ``V = [w; v_o]`` with ``v_o`` the velocity of
   the body point at the world origin (method.md section 1). Wrenches are ``W = [f; m_o]``.
-- Pinocchio's spatial motions are ``[v; w]``: :func:`twist_from_pinocchio` and
-  :func:`twist_to_pinocchio` are the only places where the halves are swapped.
+- Pinocchio's spatial motions are ``[v; w]``: :func:`twist_from_pinocchio` (its own inverse)
+  is the only place where the halves are swapped, and :func:`platform_velocity_to_pinocchio` /
+  :func:`platform_state_from_pinocchio` the only conversions of the platform's free-flyer state.
+- A matrix whose smallest singular value is below :data:`RANK_RATIO` times its largest is
+  treated as rank deficient (singular pose, unstable model).
 - Generalised coordinates of the platform (paper Eq. 4): ``q = [rotation about x, y, z;
   translation of the platform mass centre along x, y, z]``, world axes, so
   ``q_dot = [w; v_c]``.
@@ -17,16 +20,19 @@ import pinocchio as pin
 
 __all__ = [
     "DIRECTION_NAMES",
+    "RANK_RATIO",
     "platform_state_from_pinocchio",
     "platform_twist_map",
     "platform_velocity_to_pinocchio",
     "skew",
     "twist_from_pinocchio",
-    "twist_to_pinocchio",
 ]
 
 #: Names of the six platform coordinates, in the order of ``q`` (paper Eq. 4).
 DIRECTION_NAMES: tuple[str, ...] = ("about_x", "about_y", "about_z", "along_x", "along_y", "along_z")
+
+#: Relative singular-value threshold of a rank drop.
+RANK_RATIO = 1e-9
 
 
 def skew(r: np.ndarray) -> np.ndarray:
@@ -38,14 +44,12 @@ def skew(r: np.ndarray) -> np.ndarray:
     return S
 
 
-def twist_from_pinocchio(motion: np.ndarray) -> np.ndarray:
-    """Swap Pinocchio's ``[v; w]`` (vector, or rows of a 6 x n matrix) into ``[w; v]``."""
-    return np.concatenate([motion[3:6], motion[0:3]], axis=0)
-
-
-def twist_to_pinocchio(twist: np.ndarray) -> np.ndarray:
-    """Swap the paper's ``[w; v]`` (vector, or rows of a 6 x n matrix) into ``[v; w]``."""
-    return np.concatenate([twist[3:6], twist[0:3]], axis=0)
+def twist_from_pinocchio(motion: np.ndarray, axis: int = 0) -> np.ndarray:
+    """Swap Pinocchio's ``[v; w]`` into ``[w; v]`` along ``axis`` (a vector, the rows of a
+    6 x n matrix, or a stack). The swap is its own inverse, so it also converts back."""
+    motion = np.asarray(motion)
+    first, second = np.split(motion, 2, axis=axis)
+    return np.concatenate([second, first], axis=axis)
 
 
 def platform_twist_map(r_com: np.ndarray) -> np.ndarray:

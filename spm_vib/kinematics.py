@@ -16,14 +16,12 @@ import numpy as np
 import pinocchio as pin
 
 from .assembly import Configuration
-from .conventions import platform_twist_map, platform_velocity_to_pinocchio, skew, twist_from_pinocchio
+from .conventions import RANK_RATIO, platform_twist_map, platform_velocity_to_pinocchio, skew, twist_from_pinocchio
 from .description.mechanism import Chain, Mechanism
 from .errors import SingularPoseError
 from .screws import revolute_screw
 
 __all__ = ["Body", "ChainKinematics", "MechanismKinematics", "mechanism_kinematics"]
-
-_RANK_RATIO = 1e-9
 
 
 @dataclass(frozen=True)
@@ -131,7 +129,7 @@ class MechanismKinematics:
         """``T`` (6 x d, orthonormal columns): platform velocities ``q_dot`` every chain can follow."""
         blocks = [(np.eye(6) - c.screws @ c.inverse) @ self.J_p for c in self.chains]
         _, s, vt = np.linalg.svd(np.vstack(blocks))
-        rank = int(np.sum(s > _RANK_RATIO * max(1.0, s[0])))
+        rank = int(np.sum(s > RANK_RATIO * max(1.0, s[0])))
         return vt[rank:].T
 
     def tree_velocity(self, q_dot: np.ndarray) -> np.ndarray:
@@ -168,7 +166,7 @@ def _chain_kinematics(mechanism: Mechanism, chain: Chain, jacobians: np.ndarray,
         columns += [revolute_screw(axis, closure_point) for axis in np.eye(3)]
     screws = np.column_stack(columns)
     s = np.linalg.svd(screws, compute_uv=False)
-    if s[-1] < _RANK_RATIO * s[0]:
+    if s[-1] < RANK_RATIO * s[0]:
         raise SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {s[-1]:.3g})")
     inverse = np.linalg.inv(screws) if screws.shape[1] == 6 else np.linalg.solve(screws.T @ screws, screws.T)
     return ChainKinematics(chain=chain, screws=screws, inverse=inverse, closure_point=closure_point)

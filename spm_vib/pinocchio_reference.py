@@ -19,7 +19,7 @@ import pinocchio as pin
 import scipy.linalg
 
 from .assembly import Configuration
-from .conventions import platform_state_from_pinocchio, platform_velocity_to_pinocchio, skew
+from .conventions import platform_state_from_pinocchio
 from .description.mechanism import Mechanism
 
 __all__ = ["ClosedLoopTree", "SimulationResult", "run_checks"]
@@ -75,14 +75,13 @@ class ClosedLoopTree:
         return placement, placement.act(self.model.inertias[joint].lever)
 
     def platform_velocity_map(self, q: np.ndarray) -> np.ndarray:
-        """``P`` (6 x nv): ``q_dot = [w; v_c] = P v`` for a tree velocity ``v``."""
+        """``P`` (6 x nv): ``q_dot = [w; v_c] = P v`` for a tree velocity ``v`` (the linear map of
+        :func:`~spm_vib.conventions.platform_state_from_pinocchio`)."""
         placement, r_com = self._platform(q)
-        R = placement.rotation
         P = np.zeros((6, self.model.nv))
-        i = self.platform_v
-        P[0:3, i + 3 : i + 6] = R
-        P[3:6, i : i + 3] = R
-        P[3:6, i + 3 : i + 6] = -skew(r_com - placement.translation) @ R
+        zero = np.zeros(6)
+        for k, unit in enumerate(np.eye(6)):
+            P[:, self.platform_v + k] = platform_state_from_pinocchio(placement, r_com, unit, zero)[0]
         return P
 
     def velocity_basis(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -175,7 +174,7 @@ class ClosedLoopTree:
         return np.concatenate(errors)
 
 
-def run_checks(mechanism: Mechanism, poses: list | None = None, seed: int = 0) -> list[tuple[str, float, float]]:
+def run_checks(mechanism: Mechanism, seed: int = 0) -> list[tuple[str, float, float]]:
     """Cross-checks of the platform-coordinate model against Pinocchio at the home pose.
 
     Returns ``(name, error, tolerance)`` triples: closure residual, mass matrix against

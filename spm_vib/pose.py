@@ -37,7 +37,10 @@ class Pose:
 
     def __post_init__(self) -> None:
         for name in ("position", "rpy"):
-            value = np.asarray(getattr(self, name), dtype=float).reshape(-1)
+            try:
+                value = np.asarray(getattr(self, name), dtype=float).reshape(-1)
+            except (TypeError, ValueError):
+                raise InvalidArgumentError(f"Pose.{name} must be three finite numbers, got {getattr(self, name)!r}") from None
             if value.shape != (3,) or not np.all(np.isfinite(value)):
                 raise InvalidArgumentError(f"Pose.{name} must be three finite numbers, got {getattr(self, name)!r}")
             value.setflags(write=False)
@@ -46,7 +49,10 @@ class Pose:
     @classmethod
     def from_vector(cls, values: np.ndarray) -> Pose:
         """Pose from ``[x, y, z, roll, pitch, yaw]`` (m, rad)."""
-        values = np.asarray(values, dtype=float).reshape(-1)
+        try:
+            values = np.asarray(values, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise InvalidArgumentError(f"a pose vector has 6 numbers [x, y, z, roll, pitch, yaw], got {values!r}") from None
         if values.shape != (6,):
             raise InvalidArgumentError(f"a pose vector has 6 values [x, y, z, roll, pitch, yaw], got {values.size}")
         return cls(values[0:3], values[3:6])

@@ -138,14 +138,26 @@ def workspace_grid(mechanism: Mechanism, n: int, fixed: Mapping[str, float] | No
 
 
 def _target_to_json(target: Target) -> str:
+    """A target as JSON; one that is neither a Pose nor a mapping (a failed pose) as its repr."""
     if isinstance(target, Pose):
         return json.dumps({"pose": [float(v) for v in target.vector()]})
-    return json.dumps({"coordinates": {str(k): float(v) for k, v in target.items()}})
+    if isinstance(target, Mapping):
+        return json.dumps({"coordinates": {str(k): _json_number(v) for k, v in target.items()}})
+    return json.dumps({"invalid": repr(target)})
 
 
-def _target_from_json(text: str) -> Target:
+def _json_number(value: Any) -> float | str:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return repr(value)
+
+
+def _target_from_json(text: str) -> Target | str:
     data = json.loads(text)
-    return Pose.from_vector(data["pose"]) if "pose" in data else dict(data["coordinates"])
+    if "pose" in data:
+        return Pose.from_vector(data["pose"])
+    return dict(data["coordinates"]) if "coordinates" in data else data["invalid"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -277,8 +289,19 @@ class SweepResult:
 
     @classmethod
     def load_npz(cls, path: str | Path) -> SweepResult:
-        """Read a result written by :meth:`save` to a ``.npz`` file."""
-        with np.load(Path(path), allow_pickle=False) as data:
+        """Read a result written by :meth:`save` to a ``.npz`` file.
+
+        Raises:
+            InvalidArgumentError: the file is missing or is not a saved sweep.
+        """
+        try:
+            return cls._from_npz(Path(path))
+        except (OSError, KeyError, ValueError) as error:
+            raise InvalidArgumentError(f"{path}: not a readable spm_vib sweep result ({error})") from None
+
+    @classmethod
+    def _from_npz(cls, path: Path) -> SweepResult:
+        with np.load(path, allow_pickle=False) as data:
             metadata = json.loads(str(data["metadata"]))
             coordinates = data["coordinates"]
             n = data["ok"].shape[0]
@@ -342,8 +365,12 @@ class _Progress:
 
 
 def _requested_coordinates(mechanism: Mechanism, target: Target) -> dict[str, float]:
+    """The coordinates a target asks for (NaN for a value that is not a number; none for a
+    target that is neither a Pose nor a mapping, which the assembly then rejects)."""
     if isinstance(target, Pose):
         return pose_coordinates(target, mechanism.spec.tool_point)
+    if not isinstance(target, Mapping):
+        return {}
     values = {}
     for name, value in target.items():
         try:
@@ -405,8 +432,13 @@ def _sweep_batched(mechanism: Mechanism, targets: Sequence[Target], out: _SweepA
         chunk = np.arange(start, min(start + _BATCH, len(targets)))
         q, assembled = pipeline.assemble([targets[i] for i in chunk])
         good = np.zeros(chunk.size, dtype=bool)
-        if np.any(assembled):
-            frequencies, vri, evaluated = pipeline.evaluate(q[assembled], options["normalisation"], options["gravity"], options["clearance"], options["offset"], options["c1"], options["c2"])
+        evaluated = np.zeros(int(np.sum(assembled)), dtype=bool)
+        if evaluated.size:
+            try:
+                frequencies, vri, evaluated = pipeline.evaluate(q[assembled], options["normalisation"], options["gravity"], options["clearance"], options["offset"], options["c1"], options["c2"])
+            except np.linalg.LinAlgError:
+                pass  # an exactly singular pose in the batch: all of it to the reference path
+        if np.any(evaluated):
             good[np.flatnonzero(assembled)[evaluated]] = True
             done = chunk[good]
             out.frequencies[done], out.vri[done] = frequencies[evaluated], vri[evaluated]
@@ -454,7 +486,10 @@ def sweep_poses(
             successful configuration; ``"batched"``: all poses at once
             (:mod:`spm_vib.batched`, the overall model with paper rows; every pose assembled
             from home; a pose it flags goes through the reference path); ``"auto"``: batched
-            where it applies, else reference. Both give the same numbers (tested to 1e-9).
+            where it applies, else reference. Both give the same poses ok, the same reasons and
+            the same numbers to 1e-9 (tests/test_batched.py), except the VRI at poses whose
+            natural frequencies repeat, where it depends on the eigen-solver's basis of the
+            repeated eigenspace (about 1e-7 relative, see :mod:`spm_vib.vibration.vri`).
 
     A pose raising :class:`~spm_vib.errors.SpmVibError` is kept with ``ok=False``, its reason
     and NaN numbers; no pose is dropped.
@@ -554,10 +589,7 @@ class DesignSweep:
 def _rebuilt(name: str, parameter: str, value: Any) -> Mechanism:
     from .description.builder import build_robot
 
-    try:
-        robot = build_robot(name, **{parameter: value})
-    except ValueError as error:  # unknown robot or parameter, from the builder
-        raise InvalidArgumentError(str(error)) from None
+    robot = build_robot(name, **{parameter: value})
     return load_description(robot.urdf_xml, robot.spec, source=f"{name} ({parameter}={value!r})")
 
 

@@ -16,6 +16,7 @@ deformation Jacobian ``J`` (method.md section 5):
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from .conventions import skew, twist_from_pinocchio
 from .description.mechanism import Mechanism, ResolvedWrench
@@ -23,26 +24,26 @@ from .errors import DescriptionError, check_choice
 from .kinematics import MechanismKinematics
 from .screws import force_wrench, reciprocal_product, torque_wrench, wrench_row
 
-__all__ = ["ROW_KINDS", "check_wrench_reciprocity", "deformation_jacobian", "unit_wrench", "unit_wrenches"]
+__all__ = ["ROW_KINDS", "check_wrench_reciprocity", "deformation_jacobian", "joint_axis", "unit_wrench", "unit_wrenches"]
 
 #: Ways to form the deformation rows of ``J``.
 ROW_KINDS: tuple[str, ...] = ("paper", "reciprocal")
 RECIPROCITY_TOLERANCE = 1e-9
 
 
-def _joint_axis(kinematics: MechanismKinematics, joint_id: int) -> np.ndarray:
-    """World axis of a 1-DOF joint: angular part of its screw (revolute) or linear part (prismatic)."""
-    model = kinematics.mechanism.model
-    screw = twist_from_pinocchio(kinematics.tree_jacobians[:, model.idx_vs[joint_id]])
-    return screw[3:6] if model.joints[joint_id].shortname().startswith("JointModelP") else screw[0:3]
+def joint_axis(model: pin.Model, jacobians: np.ndarray, joint_id: int) -> np.ndarray:
+    """World axis of a 1-DOF joint from Pinocchio's world joint Jacobians (6 x nv, or a stack
+    (..., 6, nv)): the angular part of its screw (revolute) or the linear part (prismatic)."""
+    screw = twist_from_pinocchio(jacobians[..., model.idx_vs[joint_id]], axis=-1)
+    return screw[..., 3:6] if model.joints[joint_id].shortname().startswith("JointModelP") else screw[..., 0:3]
 
 
 def _direction(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.ndarray:
     mech = kinematics.mechanism
     if wrench.axis_joint_id is not None:
-        axis = _joint_axis(kinematics, wrench.axis_joint_id)
+        axis = joint_axis(mech.model, kinematics.tree_jacobians, wrench.axis_joint_id)
     elif wrench.normal_joint_ids is not None:
-        axis = np.cross(*(_joint_axis(kinematics, j) for j in wrench.normal_joint_ids))
+        axis = np.cross(*(joint_axis(mech.model, kinematics.tree_jacobians, j) for j in wrench.normal_joint_ids))
     else:
         axis = kinematics.frame_positions[wrench.to_frame_id] - kinematics.frame_positions[wrench.from_frame_id]
     norm = np.linalg.norm(axis)
@@ -57,8 +58,7 @@ def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.n
     A ``joint`` wrench is row ``j`` of ``J_i^+`` read as a wrench (``W o V = e_j J_i^+ V``).
     """
     if wrench.spec.type == "joint":
-        row = kinematics.chains[wrench.chain].inverse[wrench.joint_position]
-        return np.concatenate([row[3:6], row[0:3]])
+        return wrench_row(kinematics.chains[wrench.chain].inverse[wrench.joint_position])  # its own inverse
     direction = _direction(kinematics, wrench)
     if wrench.is_force:
         return force_wrench(direction, kinematics.frame_positions[wrench.point_frame_id])

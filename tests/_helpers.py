@@ -25,7 +25,6 @@ from spm_vib.kinematics import MechanismKinematics, mechanism_kinematics
 from spm_vib.pose import Pose
 
 ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept")
-FEWER_DOF_ROBOTS: tuple[str, ...] = ("a3_head", "rps2_ups2", "tricept")
 SIX_DOF_NAMES: tuple[str, ...] = ("x", "y", "z", "roll", "pitch", "yaw")
 N_POSES = 12
 SEEDS = {name: 20240 + i for i, name in enumerate(ROBOT_NAMES)}
@@ -40,6 +39,17 @@ WORKSPACE_MARGIN = 1e-3
 def robot(name: str) -> Mechanism:
     """Each bundled robot, loaded once per session."""
     return load_robot(name)
+
+
+#: Robots with fewer than 6 DOF (independent coordinates in the spec), read from the loaded specs
+#: at collection time (``robot`` caches each model, so this loads nothing twice).
+FEWER_DOF_ROBOTS: tuple[str, ...] = tuple(n for n in ROBOT_NAMES if robot(n).spec.independent_coordinates)
+#: Robots with at least one constraint wrench, read from the loaded specs.
+ROBOTS_WITH_CONSTRAINT_WRENCHES: tuple[str, ...] = tuple(
+    n for n in ROBOT_NAMES if any(w.spec.kind == "constraint" for w in robot(n).wrenches)
+)
+# An empty list would turn the tests parametrised over it into an "empty parameter set" skip.
+assert FEWER_DOF_ROBOTS and ROBOTS_WITH_CONSTRAINT_WRENCHES, "no robot to parametrise over"
 
 
 @dataclass(frozen=True)

@@ -7,11 +7,14 @@ import pinocchio as pin
 import pytest
 
 from _helpers import (
+    FEWER_DOF_ROBOTS,
     N_POSES,
+    assembled_poses,
     coordinate_error,
     coordinates_of,
     forward,
     read_robot,
+    robot,
     with_floating_joint_origin,
 )
 from spm_vib.assembly import assemble
@@ -86,17 +89,17 @@ def test_cold_and_warm_start_agree(mechanism, poses):
         assert np.max(np.abs(diff)) < 1e-9
 
 
-def test_pose_target_for_fewer_dof_robot(robot_name, mechanism, poses):
+@pytest.mark.parametrize("name", FEWER_DOF_ROBOTS)
+def test_pose_target_for_fewer_dof_robot(name):
     """A fewer-DOF robot also takes a full Pose (its reached pose), and rejects a Pose whose
     dependent coordinates it cannot reach."""
-    if mechanism.spec.independent_coordinates is None:
-        pytest.skip("6-DOF robot")
-    case = poses[0]
+    mechanism = robot(name)
+    case = assembled_poses(name)[0]
     again = assemble(mechanism, case.config.pose, initial_q=case.config.q)
     assert np.max(np.abs(pin.difference(mechanism.model, again.q, case.config.q))) < 1e-9
     assert "yaw" not in mechanism.spec.independent_coordinates  # yaw is dependent on every bundled one
     wrong = Pose(case.config.pose.position, case.config.pose.rpy + np.array([0.0, 0.0, 0.05]))
-    with pytest.raises(UnreachablePoseError, match=robot_name):
+    with pytest.raises(UnreachablePoseError, match=name):
         assemble(mechanism, wrong, initial_q=case.config.q)
 
 

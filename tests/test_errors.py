@@ -245,3 +245,99 @@ def test_wrong_coordinates_for_robot():
 def test_nan_in_pose_object_is_an_spm_vib_error():
     with pytest.raises(SpmVibError):
         Pose.from_vector([0.0, 0.0, math.nan, 0.0, 0.0, 0.0])
+
+
+# --- inputs to the builder, the serial-arm description, sweeps and the equivalent members ------
+
+
+def test_builder_rejects_overrides_of_the_wrong_shape():
+    from spm_vib.description.builder import build_robot
+    from spm_vib.errors import InvalidArgumentError
+
+    with pytest.raises(InvalidArgumentError, match="platform_radius.*finite number"):
+        build_robot("tricept", platform_radius="wide")
+    with pytest.raises(InvalidArgumentError, match="base_angles.*list of 3"):
+        build_robot("a3_head", base_angles=[90, 210])
+    with pytest.raises(InvalidArgumentError, match="unknown robot"):
+        build_robot("hexapod")
+
+
+def test_serial_arm_with_unknown_joint_or_bad_urdf():
+    from spm_vib.description.serial import serial_arm_description
+    from spm_vib.errors import DescriptionError
+
+    urdf, _ = read_robot("gough_stewart")
+    with pytest.raises(DescriptionError, match="no joint 'elbow'"):
+        serial_arm_description(urdf, ["leg1_u1", "leg1_u2", "leg1_p", "leg2_u1", "leg2_u2", "elbow"], np.zeros(6), np.ones(6))
+    with pytest.raises(DescriptionError, match="invalid URDF"):
+        serial_arm_description("<robot name='x'><link name='a'/>", ["a"] * 6, np.zeros(6), np.ones(6))
+
+
+def test_chain_with_more_than_six_screws_is_rejected():
+    """Six joints and a point closure give 9 screws, more than a spatial chain can have."""
+    from spm_vib.description.catalog import load_description
+    from spm_vib.errors import DescriptionError
+
+    urdf, spec = read_robot("gough_stewart")
+    extra = "".join(
+        f'<link name="leg1_extra{k}"/><joint name="leg1_extra{k}_joint" type="revolute">'
+        f'<parent link="{parent}"/><child link="leg1_extra{k}"/><axis xyz="1 0 0"/>'
+        f'<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        for k, parent in enumerate(["leg1_upper", "leg1_extra0", "leg1_extra1"])
+    )
+    urdf = urdf.replace("</robot>", extra + "</robot>")
+    spec["chains"][0]["joints"] = spec["chains"][0]["joints"] + ["leg1_extra0_joint", "leg1_extra1_joint", "leg1_extra2_joint"]
+    spec["chains"][0]["closure"]["chain_frame"] = "leg1_extra2"
+    with pytest.raises(DescriptionError, match="9 screws"):
+        load_description(urdf, spec)
+
+
+def test_targets_of_the_wrong_type_are_errors_and_sweeps_keep_them():
+    from spm_vib.errors import AssemblyError, InvalidArgumentError
+    from spm_vib.sweep import sweep_poses
+
+    with pytest.raises(AssemblyError, match="Pose or a mapping"):
+        assemble(robot("tricept"), [0.0, 0.0, 1.2])
+    with pytest.raises(InvalidArgumentError, match="position"):
+        Pose("abc")
+    result = sweep_poses(robot("tricept"), [[0.0, 0.0, 1.2], {"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}], progress=False)
+    assert list(result.ok) == [False, True] and result.error_types[0] == "AssemblyError"
+
+
+def test_sweep_with_an_invalid_target_saves_and_loads(tmp_path):
+    from spm_vib.sweep import SweepResult, sweep_poses
+
+    result = sweep_poses(robot("tricept"), [[0.0, 0.0, 1.2], {"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}], progress=False)
+    loaded = SweepResult.load_npz(result.save(tmp_path / "sweep.npz"))
+    assert loaded.targets[0] == "[0.0, 0.0, 1.2]" and loaded.targets[1] == {"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}
+    assert list(loaded.ok) == [False, True] and loaded.reasons == result.reasons
+
+
+def test_unreadable_sweep_file(tmp_path):
+    from spm_vib.errors import InvalidArgumentError
+    from spm_vib.sweep import SweepResult
+
+    with pytest.raises(InvalidArgumentError, match="not a readable"):
+        SweepResult.load_npz(tmp_path / "missing.npz")
+    (tmp_path / "bad.npz").write_bytes(b"not a zip file")
+    with pytest.raises(InvalidArgumentError, match="not a readable"):
+        SweepResult.load_npz(tmp_path / "bad.npz")
+
+
+def test_equivalent_members_closed_forms_and_bad_input():
+    """Series springs: 1/k = sum 1/k_j; parallel: sum; gaps add in series, the smallest closes in parallel."""
+    from spm_vib.errors import InvalidArgumentError
+    from spm_vib.vibration import equivalent
+
+    assert equivalent.series_stiffness([2.0e7, 2.0e7]) == pytest.approx(1.0e7, rel=1e-15)
+    assert equivalent.series_stiffness([1.0, 2.0, 3.0]) == pytest.approx(6.0 / 11.0, rel=1e-15)
+    assert equivalent.parallel_stiffness([1.0, 2.0, 3.0]) == pytest.approx(6.0, rel=1e-15)
+    assert equivalent.series_damping([4.0, 4.0]) == pytest.approx(2.0, rel=1e-15)
+    assert equivalent.parallel_damping([4.0, 4.0]) == pytest.approx(8.0, rel=1e-15)
+    assert equivalent.series_clearance([1e-5, 2e-5]) == pytest.approx(3e-5, rel=1e-15)
+    assert equivalent.parallel_clearance([1e-5, 2e-5]) == 1e-5
+    for bad in ([], [1.0, 0.0], [1.0, -2.0]):
+        with pytest.raises(InvalidArgumentError):
+            equivalent.series_stiffness(bad)
+    with pytest.raises(InvalidArgumentError):
+        equivalent.parallel_clearance([])

@@ -96,12 +96,12 @@ def test_chains_follow_followable_twists(robot_name, poses):
                 assert ck.follow_error(V_p) < 1e-10
 
 
-def test_non_followable_velocity_is_not_followed(robot_name, poses):
-    """A ``q_dot`` orthogonal to ``span(T)`` breaks at least one chain (fewer-DOF robots)."""
-    if robot_name not in FEWER_DOF_ROBOTS:
-        pytest.skip("6-DOF robot: every velocity is followable")
-    rng = _rng(robot_name, 2)
-    for case in poses:
+@pytest.mark.parametrize("name", FEWER_DOF_ROBOTS)
+def test_non_followable_velocity_is_not_followed(name):
+    """A ``q_dot`` orthogonal to ``span(T)`` breaks at least one chain (fewer-DOF robots; on a
+    6-DOF robot every velocity is followable)."""
+    rng = _rng(name, 2)
+    for case in assembled_poses(name):
         T = case.kin.followable_basis
         q_dot = rng.standard_normal(6)
         q_dot -= T @ (T.T @ q_dot)

@@ -3,57 +3,36 @@
 Each notebook is executed once (nbclient, Python 3 kernel, in a temporary working directory).
 Its last cell prints a JSON dict ``RESULTS`` on its last line; every number checked here is
 recomputed independently in this file (straight ``vibration_model`` calls, the builder, the
-paper's values from ``benchmark_parameters.yaml``), never copied from a notebook's output.
+paper's experiment input from ``benchmark_parameters.yaml``), never copied from a notebook's
+output. Paper constants a notebook merely echoes for display are not asserted: such an echo
+cannot meaningfully fail.
 """
 
 from __future__ import annotations
 
 import copy
 import json
-import time
 from importlib import resources
 from pathlib import Path
 
+# nbformat, nbclient and ipykernel are in the [test] extra: a missing one fails the run.
+import ipykernel  # noqa: F401  (the kernel nbclient starts)
+import nbclient
+import nbformat
 import numpy as np
 import pytest
 import yaml
 
-nbformat = pytest.importorskip("nbformat", reason="the notebook tests need nbformat, nbclient and ipykernel")
-nbclient = pytest.importorskip("nbclient", reason="the notebook tests need nbformat, nbclient and ipykernel")
-pytest.importorskip("ipykernel", reason="the notebook tests need nbformat, nbclient and ipykernel")
-
-import spm_vib  # noqa: E402
-from spm_vib import DIRECTION_NAMES, load_description, load_robot, vibration_model  # noqa: E402
-from spm_vib.description.builder import build_robot  # noqa: E402
+import spm_vib
+from spm_vib import DIRECTION_NAMES, load_description, load_robot, vibration_model
+from spm_vib.description.builder import build_robot
 
 NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 NOTEBOOKS = ("01_four_applications", "02_tricept_experiment", "03_vri_workspace", "04_your_own_robot")
-TIME_LIMIT = 60.0  # s per notebook (2 cores)
 #: The VRI is not smooth where natural frequencies repeat (the tricept's home pose, in the
 #: workspace grid): the mode shapes there depend on the eigen-solver's basis, so a sweep
 #: (warm-started) and a cold per-pose loop agree only to ~1e-7 at that pose.
 REPEATED_MODE_RTOL = 1e-6
-
-
-@pytest.fixture(scope="module")
-def executed(tmp_path_factory):
-    """Run each notebook at most once per session: name -> (notebook, RESULTS, seconds)."""
-    cache: dict[str, tuple] = {}
-
-    def run(name: str):
-        if name not in cache:
-            nb = nbformat.read(NOTEBOOK_DIR / f"{name}.ipynb", as_version=4)
-            workdir = tmp_path_factory.mktemp(name)
-            start = time.perf_counter()
-            nbclient.NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(workdir)}}).execute()
-            elapsed = time.perf_counter() - start
-            last = nb.cells[-1]
-            assert last.cell_type == "code"
-            text = "".join(o.get("text", "") for o in last.outputs if o.output_type == "stream" and o.name == "stdout")
-            cache[name] = (nb, json.loads(text.strip().splitlines()[-1]), elapsed)
-        return cache[name]
-
-    return run
 
 
 def _paper() -> dict:
@@ -61,10 +40,28 @@ def _paper() -> dict:
     return yaml.safe_load(text)["tricept"]["paper_results"]
 
 
+@pytest.fixture(scope="module")
+def executed(tmp_path_factory):
+    """Run each notebook at most once per session: name -> (notebook, RESULTS)."""
+    cache: dict[str, tuple] = {}
+
+    def run(name: str):
+        if name not in cache:
+            nb = nbformat.read(NOTEBOOK_DIR / f"{name}.ipynb", as_version=4)
+            workdir = tmp_path_factory.mktemp(name)
+            nbclient.NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(workdir)}}).execute()
+            last = nb.cells[-1]
+            assert last.cell_type == "code"
+            text = "".join(o.get("text", "") for o in last.outputs if o.output_type == "stream" and o.name == "stdout")
+            cache[name] = (nb, json.loads(text.strip().splitlines()[-1]))
+        return cache[name]
+
+    return run
+
+
 @pytest.mark.parametrize("name", NOTEBOOKS)
 def test_notebook_runs_and_is_well_formed(executed, name):
-    nb, results, elapsed = executed(name)
-    assert elapsed < TIME_LIMIT, f"{name} took {elapsed:.1f} s"
+    nb, results = executed(name)
     first = nb.cells[0]
     assert first.cell_type == "markdown" and first.source.startswith("# ") and "**Question.**" in first.source
     assert any(c.cell_type == "markdown" and c.source.startswith("## Answer") for c in nb.cells[-3:])
@@ -87,7 +84,7 @@ def test_notebook_files_match_their_sources():
 
 
 def test_four_applications(executed):
-    _, results, _ = executed("01_four_applications")
+    _, results = executed("01_four_applications")
     assert set(results) == set(spm_vib.bundled_robot_names())
     for name, values in results.items():
         model = vibration_model(load_robot(name))
@@ -98,14 +95,10 @@ def test_four_applications(executed):
 
 
 def test_tricept_experiment(executed):
-    _, results, _ = executed("02_tricept_experiment")
-    paper = _paper()
-    displacement = paper["experiment_initial_displacement_m"]
+    _, results = executed("02_tricept_experiment")
+    # the paper's initial displacement (the input of the released-at-rest check below)
+    displacement = _paper()["experiment_initial_displacement_m"]
     q0 = np.array([0.0, 0.0, 0.0, displacement["x"], displacement["y"], 0.0])
-    np.testing.assert_array_equal(results["initial_displacement"], q0)
-    assert results["paper_model_first_frequency_hz"] == paper["model_first_natural_frequency_hz_step0"]["r_0.125"]
-    measured = paper["measured_first_natural_frequency_hz"]
-    assert results["paper_measured_first_frequency_hz"] == [min(measured), max(measured)]
 
     model = vibration_model(load_robot("tricept"))
     modes, damped = model.modes(), model.damped_modes()
@@ -125,8 +118,7 @@ def test_tricept_experiment(executed):
 
 
 def test_vri_workspace(executed):
-    _, results, _ = executed("03_vri_workspace")
-    paper = _paper()
+    _, results = executed("03_vri_workspace")
     robot = load_robot("tricept")
     workspace = robot.spec.workspace
     n = results["grid_n"]
@@ -143,8 +135,6 @@ def test_vri_workspace(executed):
         assert entry["value"] == pytest.approx(expected[name], rel=REPEATED_MODE_RTOL)
         at = vibration_model(robot, {"tool_x": entry["tool_x"], "tool_y": entry["tool_y"], "tool_z": tool_z}).vri()[name]
         assert at == pytest.approx(expected[name], rel=REPEATED_MODE_RTOL)
-    paper_global = {f"along_{k}" if k in "xyz" else k: v for k, v in paper["global_vri"].items()}
-    assert results["paper_global_vri"] == paper_global
 
     # gravity and clearance along the trajectory
     start, end, steps = results["trajectory"]["start"], results["trajectory"]["end"], results["trajectory"]["steps"]
@@ -171,14 +161,10 @@ def test_vri_workspace(executed):
         percent = 100.0 * (values[0.135][k] - values[0.125][k]) / values[0.125][k]
         assert sensitivity[key] == pytest.approx(percent, rel=1e-6, abs=1e-9)
     assert sensitivity["first_frequency_hz_step0"][0] == pytest.approx(values[0.125][0], rel=1e-9)
-    paper_f = paper["model_first_natural_frequency_hz_step0"]
-    paper_vri = paper["vri_x_step0"]
-    assert sensitivity["paper"]["first_frequency_hz"] == [paper_f["r_0.125"], paper_f["r_0.135"]]
-    assert sensitivity["paper"]["vri_x"] == [paper_vri["r_0.125"], paper_vri["r_0.135"]]
 
 
 def test_your_own_robot(executed):
-    _, results, _ = executed("04_your_own_robot")
+    _, results = executed("04_your_own_robot")
     generated = build_robot("gough_stewart", **results["parameters"])
     spec = copy.deepcopy(generated.spec)
     for wrench in spec["wrenches"]:

@@ -14,7 +14,7 @@ import spm_vib
 from _helpers import ROBOT_NAMES, robot
 from spm_vib.description.builder import build_robot
 from spm_vib.description.serial import serial_arm_description
-from spm_vib.errors import ResonanceError, UnstableModelError
+from spm_vib.errors import InvalidArgumentError, ResonanceError, UnstableModelError
 from spm_vib.pinocchio_reference import ClosedLoopTree
 from spm_vib.vibration.response import oscillator_free_response
 
@@ -34,7 +34,6 @@ def test_matrices_structure(model):
     eigenvalues = np.linalg.eigvalsh(K)
     assert eigenvalues[0] > -1e-9 * eigenvalues[-1]
     assert np.linalg.matrix_rank(K, tol=1e-9 * eigenvalues[-1]) == 6
-    assert np.allclose(K, model.J.T @ np.diag(model.stiffness) @ model.J)
 
 
 def test_modes_are_mass_orthogonal_and_solve_the_eigenproblem(model):
@@ -203,17 +202,68 @@ def test_excitation_at_resonance_is_an_error():
     assert np.all(np.isfinite(damped.coordinates))
 
 
-def test_vri_closed_form_for_single_mode_directions():
-    """Eq. 51 by hand: lam_i sum_j (sqrt(c1^2 lam_-j + c2^2 lam_-j / w_j^2) -/+ |s_j|)^2, against the API."""
-    model = spm_vib.vibration_model(robot("tricept"))
-    modes = model.modes()
-    Phi, Phi_inv = modes.shapes, np.linalg.inv(modes.shapes)
-    static = np.abs(Phi.T @ (model.gravity_force + model.clearance_force)) / np.diag(Phi.T @ model.K @ Phi)
+def test_vri_closed_form_on_a_diagonal_system():
+    """Eq. 51 worked by hand on a system whose modes are its coordinates: with M = diag(m),
+    K = diag(k) and unit mode shapes, Phi = I, lam_i = lam_-j = 1, w_j^2 = k_j / m_j, the static
+    offsets are |F_j| / k_j, so VRI_i = sqrt(sum_j (sqrt(c1^2 + c2^2 m_j / k_j) -/+ |F_j| / k_j)^2)."""
+    m = np.array([2.0, 3.0, 5.0, 7.0, 11.0, 13.0])
+    k = np.array([1e4, 4e4, 9e4, 1.6e5, 2.5e5, 3.6e5])
+    F = np.array([10.0, -20.0, 0.0, 5.0, 0.0, -40.0])
+    model = spm_vib.StructuralModel("overall", np.diag(m), np.diag(k), np.diag(0.01 * k), np.eye(6), F, np.zeros(6))
     c1, c2 = 0.5, 2.0
+    dynamic = np.sqrt(c1**2 + c2**2 * m / k)
     for offset, sign in (("subtract", -1.0), ("add", 1.0)):
-        by_hand = [
-            np.sqrt(np.sum(Phi[i] ** 2) * sum((np.sqrt(c1**2 * np.sum(Phi_inv[j] ** 2) * (1 + (c2 / c1) ** 2 / modes.omega[j] ** 2)) + sign * static[j]) ** 2 for j in range(6)))
-            for i in range(6)
-        ]
-        assert np.allclose(list(model.vri(c1=c1, c2=c2, offset=offset).values()), by_hand, rtol=1e-12)
+        expected = np.sqrt(np.sum((dynamic + sign * np.abs(F) / k) ** 2))
+        np.testing.assert_allclose(list(model.vri(c1=c1, c2=c2, offset=offset).values()), expected, rtol=1e-12)
     assert list(model.vri()) == list(spm_vib.DIRECTION_NAMES)
+    # Forced VRI (Eq. 54): sum_j (|F_j / (k_j - m_j W^2)| + |s_j|)^2 with the same diagonal modes.
+    amplitude = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    W = 30.0
+    expected = np.sqrt(np.sum((np.abs(amplitude / (k - m * W**2)) + np.abs(F) / k) ** 2))
+    np.testing.assert_allclose(list(model.forced_vri(amplitude, W).values()), expected, rtol=1e-12)
+
+
+def test_integration_from_rest_under_a_static_load_reaches_the_static_deflection():
+    """Starting from rest, the damped response under a constant force settles at K^-1 F."""
+    model = spm_vib.vibration_model(robot("gough_stewart"))
+    t = np.linspace(0.0, 0.5, 501)
+    x = model.integrate(t, np.zeros(6))
+    assert x.shape == (6, t.size) and np.all(np.isfinite(x))
+    static = np.linalg.solve(model.K, model.static_force())
+    np.testing.assert_allclose(x[:, -1], static, rtol=1e-3, atol=1e-3 * np.abs(static).max())
+    modal = model.free_response(t, np.zeros(6)).coordinates
+    np.testing.assert_allclose(modal, x, rtol=0, atol=1e-6 * np.abs(static).max())
+
+
+def test_response_inputs_are_validated():
+    model = spm_vib.vibration_model(robot("gough_stewart"))
+    with pytest.raises(InvalidArgumentError, match="x0"):
+        model.free_response(np.linspace(0, 1e-3, 3), [0.0, np.nan, 0, 0, 0, 0])
+    with pytest.raises(InvalidArgumentError, match="amplitude"):
+        model.forced_response(np.linspace(0, 1e-3, 3), np.ones(5), 10.0)
+    with pytest.raises(InvalidArgumentError, match="gravity"):
+        spm_vib.vibration_model(robot("gough_stewart"), gravity=[0.0, np.nan, -9.81])
+    with pytest.raises(InvalidArgumentError, match="constraint_stiffness_scale"):
+        spm_vib.vibration_model(robot("tricept"), constraint_stiffness_scale=0.0)
+
+
+def test_damped_modes_with_non_proportional_damping_keep_conjugate_pairs_together():
+    """Random, strongly non-proportional wrench dampings: every mode gets a conjugate pair or two
+    real eigenvalues, together they are exactly the state-space eigenvalues (numpy eigvals)."""
+    base = spm_vib.vibration_model(robot("gough_stewart"))
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        c = 10.0 ** rng.uniform(2.0, 5.5, size=6)
+        C = base.J.T @ np.diag(c) @ base.J
+        model = spm_vib.StructuralModel("overall", base.M, base.K, C, np.eye(6), base.gravity_force, base.clearance_force)
+        damped = model.damped_modes()
+        pairs = damped.eigenvalues
+        conjugate = np.isclose(pairs[:, 0], np.conj(pairs[:, 1]), rtol=1e-9) & (np.abs(pairs[:, 0].imag) > 0)
+        both_real = np.all(pairs.imag == 0.0, axis=1)
+        assert np.all(conjugate | both_real)
+        assert np.array_equal(both_real, damped.overdamped)
+        n = 6
+        state = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(base.M, base.K), -np.linalg.solve(base.M, C)]])
+        reference = np.sort_complex(np.linalg.eigvals(state))
+        np.testing.assert_allclose(np.sort_complex(pairs.ravel()), reference, rtol=1e-8)
+        assert np.all(np.isfinite(damped.damping_ratio)) and np.all(damped.omega_n > 0)

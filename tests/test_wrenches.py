@@ -9,6 +9,7 @@ import pytest
 
 from _helpers import (
     ROBOT_NAMES,
+    ROBOTS_WITH_CONSTRAINT_WRENCHES,
     assembled_poses,
     finite_differences,
     forward,
@@ -18,7 +19,7 @@ from _helpers import (
 from spm_vib.assembly import assemble
 from spm_vib.description.builder import build_robot
 from spm_vib.description.catalog import load_description
-from spm_vib.errors import DescriptionError, InvalidArgumentError, SpmVibError
+from spm_vib.errors import DescriptionError, InvalidArgumentError
 from spm_vib.kinematics import mechanism_kinematics
 from spm_vib.wrench_system import check_wrench_reciprocity, deformation_jacobian, unit_wrenches
 
@@ -163,12 +164,12 @@ def test_actuation_rows_are_locked_joint_rates(robot_name, mechanism):
                 assert abs(J[n] @ fd.q_dot - rate) < 1e-6 * scale, f"{rows} row {wrench.name}, pose {fd.case.index}"
 
 
-def test_paper_constraint_rows_vanish_on_followable_motions(mechanism, poses):
+@pytest.mark.parametrize("name", ROBOTS_WITH_CONSTRAINT_WRENCHES)
+def test_paper_constraint_rows_vanish_on_followable_motions(name):
     """A followable motion does not deform a constraint wrench (platform and link move alike)."""
-    constraint = [n for n, w in enumerate(mechanism.wrenches) if w.spec.kind == "constraint"]
-    if not constraint:
-        pytest.skip("no constraint wrench")
-    for case in poses:
+    constraint = [n for n, w in enumerate(robot(name).wrenches) if w.spec.kind == "constraint"]
+    assert constraint
+    for case in assembled_poses(name):
         J = deformation_jacobian(case.kin, rows="paper")
         np.testing.assert_allclose(J[constraint] @ case.kin.followable_basis, 0.0, rtol=0, atol=ROW_TOL)
 
@@ -212,19 +213,15 @@ def test_actuation_wrench_doing_no_work_is_rejected():
 def test_half_turn_symmetric_rps2_ups2_is_actuation_singular():
     """platform_angles [0, 90, 180, 270]: documented as actuation-singular at every height.
 
-    Loading and the kinematics raise nothing today (if they ever do, it must be an SpmVibError);
-    the singularity shows in the deformation Jacobian: rank 5, and the lost direction is a
-    followable motion (a motion with no stiffness)."""
+    Loading and the kinematics raise nothing; the singularity shows in the deformation
+    Jacobian: rank 5, and the lost direction is a followable motion (a motion with no
+    stiffness)."""
     generated = build_robot("rps2_ups2", platform_angles=[0, 90, 180, 270])
-    try:
-        mech = load_description(generated.urdf_xml, generated.spec)
-        kins = [mechanism_kinematics(mech, mech.home)]
-        for z in (0.66, 0.70, 0.74):
-            for x in (0.0, 0.02):
-                kins.append(mechanism_kinematics(mech, assemble(mech, {"x": x, "z": z, "roll": 0.0, "pitch": 0.0})))
-    except Exception as error:  # pragma: no cover - the current code does not raise
-        assert isinstance(error, SpmVibError), f"a singular layout must raise an SpmVibError, got {error!r}"
-        return
+    mech = load_description(generated.urdf_xml, generated.spec)
+    kins = [mechanism_kinematics(mech, mech.home)]
+    for z in (0.66, 0.70, 0.74):
+        for x in (0.0, 0.02):
+            kins.append(mechanism_kinematics(mech, assemble(mech, {"x": x, "z": z, "roll": 0.0, "pitch": 0.0})))
     for kin in kins:
         T = kin.followable_basis
         assert T.shape[1] == 4

@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from ..errors import InvalidArgumentError
+
 __all__ = ["GeneratedRobot", "ROBOT_NAMES", "build_robot", "main", "write_robot"]
 
 ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept")
@@ -93,6 +95,32 @@ class _Leg:
         return float(np.linalg.norm(self.home_point - self.base_point))
 
 
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _check_override(key: str, default: Any, value: Any) -> None:
+    """An override must have the shape of the parameter it replaces: a finite number for a
+    number, a list of as many numbers for a list of numbers, the same keys for a mapping."""
+    if _is_number(default):
+        ok = _is_number(value)
+        expected = "a finite number"
+    elif isinstance(default, list):
+        ok = isinstance(value, (list, tuple)) and len(value) == len(default) and all(_is_number(v) for v in value)
+        expected = f"a list of {len(default)} finite numbers"
+    elif isinstance(default, dict):
+        ok = isinstance(value, dict) and set(value) == set(default)
+        if ok:
+            for sub_key, sub_value in value.items():
+                _check_override(f"{key}.{sub_key}", default[sub_key], sub_value)
+        expected = f"a mapping with the keys {', '.join(default)}"
+    else:
+        ok = isinstance(value, type(default))
+        expected = f"a {type(default).__name__}"
+    if not ok:
+        raise InvalidArgumentError(f"parameter {key!r} must be {expected}, got {value!r}")
+
+
 def build_robot(name: str, **overrides: Any) -> GeneratedRobot:
     """Build one benchmark robot.
 
@@ -102,17 +130,20 @@ def build_robot(name: str, **overrides: Any) -> GeneratedRobot:
             replace, in the yaml's units (e.g. ``platform_radius=0.135`` in m).
 
     Raises:
-        ValueError: unknown robot name or unknown override key.
+        InvalidArgumentError: unknown robot name, unknown override key, or an override whose
+            type or length differs from the parameter it replaces.
     """
     if name not in ROBOT_NAMES:
-        raise ValueError(f"unknown robot {name!r}; valid names: {', '.join(ROBOT_NAMES)}")
+        raise InvalidArgumentError(f"unknown robot {name!r}; valid names: {', '.join(ROBOT_NAMES)}")
     params = dict(_load_parameters()[name])
     unknown = sorted(set(overrides) - set(params))
     if unknown:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"unknown parameter(s) {', '.join(unknown)} for robot {name!r}; "
             f"valid names: {', '.join(params)}"
         )
+    for key, value in overrides.items():
+        _check_override(key, params[key], value)
     params.update(overrides)
     legs = _legs(params)
     return GeneratedRobot(name=name, urdf_xml=_urdf(name, params, legs),
@@ -204,7 +235,7 @@ def _lower_link_rotation(leg: _Leg) -> np.ndarray:
         y = _unit(np.cross(d, leg.tangent))
         return np.column_stack([np.cross(y, d), y, d])
     if abs(float(d @ leg.tangent)) > 1e-9:
-        raise ValueError(f"RPS leg {leg.index}: its R axis is not perpendicular to the leg")
+        raise InvalidArgumentError(f"RPS leg {leg.index}: its R axis is not perpendicular to the leg at home (check the base and platform angles)")
     return np.column_stack([leg.tangent, np.cross(d, leg.tangent), d])
 
 

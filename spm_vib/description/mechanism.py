@@ -183,9 +183,6 @@ class Mechanism:
         """Tree velocity indices of every actuated joint, chain by chain."""
         return tuple(c.v_indices[k] for c in self.chains for k in c.actuated)
 
-    def frame_name(self, frame_id: int) -> str:
-        return self.model.frames[frame_id].name
-
     def joint_name(self, joint_id: int) -> str:
         return self.model.names[joint_id]
 
@@ -238,7 +235,7 @@ class Mechanism:
         platform_frame = self._frame(spec.closure.platform_frame, f"{closure_field}.platform_frame")
         if self.model.frames[platform_frame].parentJoint != self.platform_joint_id:
             raise DescriptionError(self._source, f"{closure_field}.platform_frame", f"frame {spec.closure.platform_frame!r} is not on the platform {self.spec.platform!r}")
-        return Chain(
+        chain = Chain(
             spec=spec,
             index=index,
             joint_ids=tuple(joint_ids),
@@ -248,6 +245,9 @@ class Mechanism:
             chain_frame_id=chain_frame,
             platform_frame_id=platform_frame,
         )
+        if chain.n_screws > 6:
+            raise DescriptionError(self._source, f"{field}.joints", f"chain {spec.name!r} has {chain.n_screws} screws (joints plus closure); a chain of a spatial mechanism has at most 6")
+        return chain
 
     def _check_chains_disjoint(self) -> None:
         seen: dict[int, str] = {}

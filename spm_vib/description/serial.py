@@ -51,7 +51,13 @@ def serial_arm_description(
     """
     if len(joint_names) != 6 or len(stiffness) != 6:
         raise DescriptionError(name, "joint_names", "a serial arm as a mechanism needs six joints and six stiffnesses")
-    model = pin.buildModelFromXML(urdf_xml)
+    try:
+        model = pin.buildModelFromXML(urdf_xml)
+    except (RuntimeError, ValueError) as error:
+        raise DescriptionError(name, "urdf_xml", f"invalid URDF ({str(error).strip().splitlines()[0]})") from None
+    missing = [j for j in joint_names if not model.existJointName(j)]
+    if missing:
+        raise DescriptionError(name, "joint_names", f"no joint {', '.join(map(repr, missing))} in the URDF; joints: {', '.join(list(model.names)[1:])}")
     tip_joint = model.getJointId(joint_names[-1])
     q = pin.neutral(model)
     for joint, value in zip(joint_names, joint_positions):

@@ -116,9 +116,6 @@ class RobotSpec:
         """Degrees of freedom of the platform."""
         return 6 if self.independent_coordinates is None else len(self.independent_coordinates)
 
-    def chain(self, name: str) -> ChainSpec:
-        return next(c for c in self.chains if c.name == name)
-
 
 class _Fields:
     """Reads typed fields of one YAML mapping, raising a DescriptionError naming the field."""

@@ -36,11 +36,18 @@ def parallel_damping(dampings: Sequence[float]) -> float:
     return sum(_positive(dampings, "dampings"))
 
 
+def _gaps(gaps: Sequence[float]) -> list[float]:
+    gaps = [float(g) for g in gaps]
+    if not gaps or any(not g >= 0.0 for g in gaps):
+        raise InvalidArgumentError(f"gaps must be a non-empty list of non-negative numbers, got {gaps}")
+    return gaps
+
+
 def series_clearance(gaps: Sequence[float]) -> float:
     """Gaps of members in series add (m or rad)."""
-    return float(sum(gaps))
+    return sum(_gaps(gaps))
 
 
 def parallel_clearance(gaps: Sequence[float]) -> float:
     """Members in parallel close at the smallest gap (m or rad)."""
-    return float(min(gaps))
+    return min(_gaps(gaps))

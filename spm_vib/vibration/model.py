@@ -21,7 +21,8 @@ import numpy as np
 from ..assembly import Configuration, Target, assemble
 from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
-from ..errors import UnstableModelError, check_choice
+from ..conventions import RANK_RATIO
+from ..errors import InvalidArgumentError, UnstableModelError, check_choice
 from ..kinematics import MechanismKinematics, mechanism_kinematics
 from ..wrench_system import deformation_jacobian
 from . import response, vri
@@ -158,6 +159,11 @@ def vibration_model(
         AssemblyError: the pose cannot be assembled.
         UnstableModelError: the six wrenches leave a platform motion without stiffness.
     """
+    gravity = np.asarray(gravity, dtype=float)
+    if gravity.shape != (3,) or not np.all(np.isfinite(gravity)):
+        raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}")
+    if not (np.isfinite(constraint_stiffness_scale) and constraint_stiffness_scale > 0.0):
+        raise InvalidArgumentError(f"constraint_stiffness_scale must be a finite positive number, got {constraint_stiffness_scale!r}")
     if configuration is None:
         configuration = assemble(mechanism, pose, initial_q)
     kinematics = mechanism_kinematics(mechanism, configuration)
@@ -168,10 +174,10 @@ def vibration_model(
     damping = np.array([s.damping for s in specs])
     clearance = np.array([s.clearance for s in specs])
     singular_values = np.linalg.svd(J, compute_uv=False)
-    if singular_values[-1] < 1e-9 * singular_values[0]:
+    if singular_values[-1] < RANK_RATIO * singular_values[0]:
         raise UnstableModelError(
             f"{mechanism.name} at {configuration.pose}: the six wrenches leave a platform motion without stiffness "
-            f"(deformation Jacobian of rank {int(np.sum(singular_values >= 1e-9 * singular_values[0]))} < 6); the pose is singular"
+            f"(deformation Jacobian of rank {int(np.sum(singular_values >= RANK_RATIO * singular_values[0]))} < 6); the pose is singular"
         )
     return VibrationModel(
         kind="overall",
@@ -179,7 +185,7 @@ def vibration_model(
         K=J.T @ np.diag(stiffness) @ J,
         C=J.T @ np.diag(damping) @ J,
         basis=np.eye(6),
-        gravity_force=gravity_vector(kinematics, np.asarray(gravity, dtype=float)),
+        gravity_force=gravity_vector(kinematics, gravity),
         clearance_force=J.T @ (stiffness * clearance),
         mechanism=mechanism,
         configuration=configuration,

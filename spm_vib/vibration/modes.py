@@ -11,8 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+from scipy.optimize import linear_sum_assignment
 
-from ..errors import UnstableModelError, check_choice
+from ..errors import ModelError, UnstableModelError, check_choice
 
 __all__ = ["DampedModes", "Modes", "NORMALISATIONS", "damped_modes", "orient_columns", "undamped_modes"]
 
@@ -110,31 +111,42 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: s
 
 
 def damped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, modes: Modes) -> DampedModes:
-    """Eigenvalues of ``[[0, I], [-M^-1 K, -M^-1 C]]``, assigned to the undamped modes.
+    """Eigenvalues of ``[[0, I], [-M^-1 K, -M^-1 C]]``, two per undamped mode.
 
     A complex pair ``-zeta w_n +- i w_d`` is one under-damped mode; two real eigenvalues are one
-    critically or over-damped mode. Each eigenvector is assigned to the undamped mode its
-    displacement part projects on most (in the mass metric), two eigenvalues per mode.
+    critically or over-damped mode. The complex pairs are matched to the undamped modes first,
+    then the real eigenvalues to the remaining modes, two each; both matchings maximise the
+    total projection of the eigenvectors' displacement parts on the modes (mass metric), by an
+    optimal assignment.
     """
     n = M.shape[0]
     state = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
     eigenvalues, vectors = np.linalg.eig(state)
     phi = modes.shapes / np.sqrt(modes.modal_mass)  # mass-normalised
-    affinity = np.abs(phi.T @ M @ vectors[:n]) / np.linalg.norm(vectors[:n], axis=0)
-    slots = np.zeros(n, dtype=int)
-    assigned: list[list[complex]] = [[] for _ in range(n)]
-    taken = np.zeros(2 * n, dtype=bool)
-    for flat in np.argsort(-affinity, axis=None):
-        mode, k = np.unravel_index(flat, affinity.shape)
-        if taken[k] or slots[mode] == 2:
-            continue
-        taken[k] = True
-        slots[mode] += 1
-        assigned[mode].append(eigenvalues[k])
-    pairs = np.array([sorted(a, key=lambda z: (z.imag, z.real)) for a in assigned])
+    affinity = np.abs(phi.T @ M @ vectors[:n]) / np.linalg.norm(vectors[:n], axis=0)  # (modes, eigenvalues)
+    is_real = np.abs(eigenvalues.imag) <= 1e-9 * np.abs(eigenvalues)
+    upper = np.flatnonzero(~is_real & (eigenvalues.imag > 0))  # one of each conjugate pair
+    real = np.flatnonzero(is_real)
+    pairs = np.zeros((n, 2), dtype=complex)
+    free_modes = np.arange(n)
+    if upper.size:
+        mode_index, pair_index = linear_sum_assignment(-affinity[:, upper])
+        for mode, k in zip(mode_index, pair_index):
+            pairs[mode] = [np.conj(eigenvalues[upper[k]]), eigenvalues[upper[k]]]
+        free_modes = np.setdiff1d(free_modes, mode_index)
+    if real.size != 2 * free_modes.size:
+        raise ModelError(f"the damped eigenproblem has {real.size} real eigenvalues for {free_modes.size} non-oscillating modes")
+    if real.size:
+        slots = np.repeat(free_modes, 2)
+        slot_index, real_index = linear_sum_assignment(-affinity[np.ix_(slots, real)].T)
+        assigned: dict[int, list[complex]] = {int(m): [] for m in free_modes}
+        for r, slot in zip(slot_index, real_index):
+            assigned[int(slots[slot])].append(eigenvalues[real[r]].real)
+        for mode, values in assigned.items():
+            pairs[mode] = sorted(values)
     product = np.real(pairs[:, 0] * pairs[:, 1])
-    omega_n = np.sqrt(np.maximum(product, 0.0))
+    omega_n = np.sqrt(product)
     zeta = -np.real(pairs.sum(axis=1)) / (2.0 * omega_n)
-    overdamped = np.all(np.abs(pairs.imag) <= 1e-9 * np.abs(pairs), axis=1)
-    omega_d = np.where(overdamped, 0.0, np.abs(pairs.imag).max(axis=1))
+    overdamped = np.all(np.abs(pairs.imag) == 0.0, axis=1)
+    omega_d = np.abs(pairs.imag).max(axis=1)
     return DampedModes(omega_n=omega_n, damping_ratio=zeta, omega_d=omega_d, eigenvalues=pairs, overdamped=overdamped)

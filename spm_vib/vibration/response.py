@@ -14,10 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..errors import ResonanceError
+from ..errors import InvalidArgumentError, ModelError, ResonanceError
 from .modes import Modes
 
-__all__ = ["ModalResponse", "forced_steady_state", "free_response", "integrate_response", "oscillator_free_response"]
+__all__ = ["ModalResponse", "forced_steady_state", "free_response", "integrate_response", "modal_receptances", "oscillator_free_response"]
 
 _CRITICAL_BAND = 1e-9
 
@@ -74,8 +74,9 @@ def free_response(
     t = np.asarray(t, dtype=float)
     Phi = modes.shapes
     static_modal = _static_modal(modes, static_force)
-    p0 = np.linalg.solve(Phi, np.asarray(x0, dtype=float)) - static_modal
-    pdot0 = np.linalg.solve(Phi, np.zeros_like(p0) if v0 is None else np.asarray(v0, dtype=float))
+    n = modes.omega.size
+    p0 = np.linalg.solve(Phi, _vector("x0", x0, n)) - static_modal
+    pdot0 = np.linalg.solve(Phi, _vector("v0", v0, n))
     modal = np.array([
         oscillator_free_response(m, c, k, a, b, t)
         for m, c, k, a, b in zip(modes.modal_mass, modes.modal_damping, modes.modal_stiffness, p0, pdot0)
@@ -83,17 +84,36 @@ def free_response(
     return ModalResponse(t, modal + static_modal[:, None], Phi @ (modal + static_modal[:, None]), Phi @ static_modal)
 
 
-def _steady_gains(modes: Modes, frequency: float) -> np.ndarray:
-    """Complex modal receptances ``1 / (K_ii - M_ii W^2 + i C_ii W)``."""
-    denominator = modes.modal_stiffness - modes.modal_mass * frequency**2 + 1j * modes.modal_damping * frequency
+def modal_receptances(modes: Modes, frequency: float, damped: bool = True) -> np.ndarray:
+    """``1 / (K_ii - M_ii W^2 + i C_ii W)`` per mode (``damped=False``: without ``C_ii``, as
+    Eq. 54 has it), for an excitation ``W`` (rad/s).
+
+    Raises:
+        ResonanceError: the denominator vanishes (``W`` at the natural frequency of a mode
+            that has no damping in this expression).
+    """
+    denominator = modes.modal_stiffness - modes.modal_mass * frequency**2 + (1j * modes.modal_damping * frequency if damped else 0.0)
     resonant = np.abs(denominator) <= 1e-12 * modes.modal_stiffness
     if np.any(resonant):
         i = int(np.argmax(resonant))
         raise ResonanceError(
-            f"excitation at {frequency:.6g} rad/s ({frequency / (2 * np.pi):.6g} Hz) is at the resonance of undamped mode {i + 1} "
-            f"({modes.omega[i]:.6g} rad/s): the steady amplitude is unbounded"
+            f"excitation at {frequency:.6g} rad/s ({frequency / (2 * np.pi):.6g} Hz) is at the resonance of mode {i + 1} "
+            f"({modes.omega[i]:.6g} rad/s){'' if damped else ' in the undamped Eq. 54'}: the amplitude is unbounded"
         )
     return 1.0 / denominator
+
+
+def _vector(name: str, value: np.ndarray | None, size: int) -> np.ndarray:
+    """``value`` as a finite float vector of ``size`` (zeros for ``None``)."""
+    if value is None:
+        return np.zeros(size)
+    try:
+        vector = np.asarray(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"{name} must be {size} numbers, got {value!r}") from None
+    if vector.shape != (size,) or not np.all(np.isfinite(vector)):
+        raise InvalidArgumentError(f"{name} must be {size} finite numbers, got {value!r}")
+    return vector
 
 
 def forced_steady_state(
@@ -117,8 +137,8 @@ def forced_steady_state(
         ResonanceError: ``Omega`` at the natural frequency of an undamped mode.
     """
     t = np.asarray(t, dtype=float)
-    gains = _steady_gains(modes, frequency)
-    modal_force = modes.shapes.T @ np.asarray(amplitude, dtype=float)
+    gains = modal_receptances(modes, frequency)
+    modal_force = modes.shapes.T @ _vector("amplitude", amplitude, modes.omega.size)
     static_modal = _static_modal(modes, static_force)
     modal = np.real((gains * modal_force)[:, None] * np.exp(1j * frequency * t)[None, :]) + static_modal[:, None]
     return ModalResponse(t, modal, modes.shapes @ modal, modes.shapes @ static_modal)
@@ -139,15 +159,20 @@ def integrate_response(
     """Direct time integration (scipy DOP853) of the matrix equation; returns ``x`` (n x n_times)."""
     n = M.shape[0]
     M_inv = np.linalg.inv(M)
-    static = np.zeros(n) if static_force is None else np.asarray(static_force, dtype=float)
-    harmonic = np.zeros(n) if amplitude is None else np.asarray(amplitude, dtype=float)
+    static = _vector("static_force", static_force, n)
+    harmonic = _vector("amplitude", amplitude, n)
 
     def rhs(time: float, state: np.ndarray) -> np.ndarray:
         x, v = state[:n], state[n:]
         force = static + harmonic * np.cos(frequency * time) - C @ v - K @ x
         return np.concatenate([v, M_inv @ force])
 
-    state0 = np.concatenate([np.asarray(x0, dtype=float), np.zeros(n) if v0 is None else np.asarray(v0, dtype=float)])
-    scale = max(np.max(np.abs(state0)), 1e-300)
+    state0 = np.concatenate([_vector("x0", x0, n), _vector("v0", v0, n)])
+    # Absolute tolerance from the motion's size: the initial state or the static and dynamic
+    # deflections, whichever is largest (a start from rest has no size of its own).
+    deflection = np.abs(np.linalg.solve(K, static)).max() + np.abs(np.linalg.solve(K, harmonic)).max()
+    scale = max(np.abs(state0).max(), deflection, np.finfo(float).tiny / rtol)
     solution = solve_ivp(rhs, (t[0], t[-1]), state0, t_eval=t, method="DOP853", rtol=rtol, atol=rtol * scale * 1e-3)
+    if not solution.success:
+        raise ModelError(f"time integration failed: {solution.message}")
     return solution.y[:n]

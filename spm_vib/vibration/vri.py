@@ -21,8 +21,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..conventions import DIRECTION_NAMES
-from ..errors import ResonanceError, check_choice
+from ..errors import check_choice
 from .modes import Modes
+from .response import modal_receptances
 
 __all__ = ["OFFSET_MODES", "forced_vri", "free_vri", "free_vri_from_shapes", "named"]
 
@@ -107,9 +108,6 @@ def forced_vri(
         ResonanceError: ``Omega`` equal to a natural frequency (Eq. 54 has no damping).
     """
     lam, _ = _direction_weights(modes, basis)
-    detuning = modes.modal_stiffness - modes.modal_mass * frequency**2
-    if np.any(np.abs(detuning) <= 1e-12 * modes.modal_stiffness):
-        i = int(np.argmin(np.abs(detuning)))
-        raise ResonanceError(f"excitation at {frequency:.6g} rad/s is at natural frequency {i + 1} ({modes.omega[i]:.6g} rad/s)")
-    terms = np.abs(modes.shapes.T @ np.asarray(amplitude, dtype=float) / detuning) + _static_offsets(modes, static_force)
+    receptances = np.real(modal_receptances(modes, frequency, damped=False))
+    terms = np.abs(modes.shapes.T @ np.asarray(amplitude, dtype=float) * receptances) + _static_offsets(modes, static_force)
     return np.sqrt(lam * np.sum(terms**2))
