@@ -32,18 +32,20 @@ from pathlib import Path
 
 import numpy as np
 
-from .conventions import DIRECTION_NAMES
+from . import pinocchio_reference
+from .conventions import DIRECTION_NAMES, RANK_RATIO
 from .description.catalog import bundled_robot_names, load_robot
 from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError, SpmVibError
+from .kinematics import mechanism_kinematics
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
+from .vibration.model import MODEL_KINDS, vibration_model
+from .vibration.modes import NORMALISATIONS
+from .wrench_system import ROW_KINDS
 
 __all__ = ["Check", "main", "parse_pose", "pose_target", "run_checks"]
 
 PROG = "spm-vib"
-MODEL_KINDS = ("overall", "ideal")
-ROW_KINDS = ("paper", "reciprocal")
-NORMALISATIONS = ("unit", "mass")
 _SIX_DOF = COORDINATE_NAMES[:6]
 
 
@@ -146,8 +148,6 @@ def _independent(mechanism: Mechanism, pose: dict[str, float]) -> dict[str, floa
 
 
 def _load(args) -> tuple[Mechanism, object]:
-    from .vibration.model import vibration_model
-
     values = parse_pose(args.pose) if args.pose is not None else None
     mechanism = load_robot(args.robot)
     target = pose_target(mechanism, values)
@@ -160,7 +160,7 @@ def _load(args) -> tuple[Mechanism, object]:
 
 def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", normalisation: str = "unit") -> dict:
     """Everything ``spm-vib modes`` prints, as JSON-ready data."""
-    structural = model if model_kind == "overall" else model.ideal()
+    structural = model.structural(model_kind)
     modes = structural.modes(normalisation)
     damped = structural.damped_modes()
     shapes = structural.basis @ modes.shapes
@@ -230,6 +230,14 @@ def _cmd_modes(args) -> int:
 # --- response ------------------------------------------------------------------------------
 
 
+def _check_png(path: str | None) -> None:
+    """Reject a ``--png`` figure path with a bad suffix before any computation."""
+    if path is not None:
+        from .plots import check_figure_path
+
+        check_figure_path(path, "--png")
+
+
 def _cmd_response(args) -> int:
     if args.frequency is not None and args.force is None:
         raise InvalidArgumentError("--frequency is only for a forced response (--force F --frequency HZ)")
@@ -241,12 +249,7 @@ def _cmd_response(args) -> int:
         raise InvalidArgumentError(f"--duration must be a positive time (s), got {args.duration}")
     if args.frequency is not None and not (math.isfinite(args.frequency) and args.frequency >= 0):
         raise InvalidArgumentError(f"--frequency must be a non-negative frequency (Hz), got {args.frequency}")
-    for option, path in (("--png", args.png),):
-        if path is not None:
-            from .plots import FIGURE_SUFFIXES
-
-            if Path(path).suffix.lower() not in FIGURE_SUFFIXES:
-                raise InvalidArgumentError(f"{option} must end in {' or '.join(FIGURE_SUFFIXES)}, got {path!r}")
+    _check_png(args.png)
     mechanism, model = _load(args)
     f1 = float(model.modes().frequencies_hz[0])
     if args.duration is not None:
@@ -298,11 +301,7 @@ def _cmd_map(args) -> int:
 
     if args.out is not None and Path(args.out).suffix.lower() not in (".npz", ".csv"):
         raise InvalidArgumentError(f"--out must end in .npz or .csv, got {args.out!r}")
-    if args.png is not None:
-        from .plots import FIGURE_SUFFIXES
-
-        if Path(args.png).suffix.lower() not in FIGURE_SUFFIXES:
-            raise InvalidArgumentError(f"--png must end in {' or '.join(FIGURE_SUFFIXES)}, got {args.png!r}")
+    _check_png(args.png)
     mechanism = load_robot(args.robot)
     targets, axes = sweep.workspace_grid(mechanism, args.grid)
     result = sweep.sweep_poses(mechanism, targets, model=args.model, rows=args.rows, normalisation=args.normalise, progress=None)
@@ -413,35 +412,62 @@ class Check:
         return f"{'PASS' if self.passed else 'FAIL'}  {self.name}: {word} {self.value:.3g} ({what} {self.bound:.3g})"
 
 
-def run_checks(mechanism: Mechanism) -> list[Check]:
-    """The cross-checks of ``spm-vib check`` at the home pose (and Pinocchio's references when
-    :mod:`spm_vib.pinocchio_reference` provides ``run_checks``)."""
-    from .kinematics import mechanism_kinematics
-    from .vibration.model import vibration_model
+def _failed(name: str, error: SpmVibError, bound: float = 0.0) -> Check:
+    """A check that could not be computed: a FAIL line naming ``error``."""
+    return Check(f"{name} ({' '.join(str(error).split()) or type(error).__name__})", math.nan, bound)
 
+
+def run_checks(mechanism: Mechanism) -> list[Check]:
+    """The cross-checks of ``spm-vib check`` at the home pose, then Pinocchio's references
+    (:func:`spm_vib.pinocchio_reference.run_checks`, which include the closure residual).
+
+    A model that cannot be built at home (an :class:`~spm_vib.errors.SpmVibError`, e.g.
+    :class:`~spm_vib.errors.UnstableModelError`) is a failed check, not an exception.
+    """
     home = mechanism.home
-    kinematics = mechanism_kinematics(mechanism, home)
-    model = vibration_model(mechanism, configuration=home)
-    checks = [Check("closure residual at home (m or rad)", home.residual, 1e-10)]
-    T = kinematics.followable_basis
-    twists = kinematics.J_p @ T
-    follow = max(
-        float(np.linalg.norm(c.screws @ c.joint_rates(twists[:, k]) - twists[:, k]) / max(1.0, np.linalg.norm(twists[:, k])))
-        for c in kinematics.chains
-        for k in range(T.shape[1])
-    )
-    checks.append(Check(f"J_i w_i = V_p on the {T.shape[1]} followable twists, every chain (relative)", follow, 1e-10))
+    checks: list[Check] = []
+    try:
+        kinematics = mechanism_kinematics(mechanism, home)
+    except SpmVibError as error:
+        checks.append(_failed("chain kinematics at home", error))
+    else:
+        T = kinematics.followable_basis
+        twists = kinematics.J_p @ T
+        follow = max(
+            float(np.linalg.norm(c.screws @ c.joint_rates(twists[:, k]) - twists[:, k]) / max(1.0, np.linalg.norm(twists[:, k])))
+            for c in kinematics.chains
+            for k in range(T.shape[1])
+        )
+        checks.append(Check(f"J_i w_i = V_p on the {T.shape[1]} followable twists, every chain (relative)", follow, 1e-10))
+    try:
+        model = vibration_model(mechanism, configuration=home)
+    except SpmVibError as error:
+        checks.append(_failed("vibration model at home", error))
+    else:
+        checks += _model_checks(model)
+    try:
+        triples = pinocchio_reference.run_checks(mechanism)
+    except SpmVibError as error:
+        checks.append(_failed("Pinocchio references", error))
+    else:
+        checks += [Check(f"Pinocchio reference: {name}", float(error), float(tolerance)) for name, error, tolerance in triples]
+    return checks
+
+
+def _model_checks(model) -> list[Check]:
+    """Symmetry, definiteness and rank of ``M`` and ``K``, orthogonality of the modes."""
+    checks = []
     for label, matrix in (("M", model.M), ("K", model.K)):
         checks.append(Check(f"{label} symmetric (relative asymmetry)", float(np.linalg.norm(matrix - matrix.T) / np.linalg.norm(matrix)), 1e-12))
     eig_M = np.linalg.eigvalsh(0.5 * (model.M + model.M.T))
     checks.append(Check("M positive definite (smallest / largest eigenvalue)", float(eig_M[0] / eig_M[-1]), 0.0, ">"))
     eig_K = np.linalg.eigvalsh(0.5 * (model.K + model.K.T))
     checks.append(Check("K positive semi-definite (negative part of smallest / largest eigenvalue)", float(max(0.0, -eig_K[0] / eig_K[-1])), 1e-12))
-    checks.append(Check("K rank (eigenvalues above 1e-9 x largest)", float(np.sum(eig_K > 1e-9 * eig_K[-1])), 6.0, "=="))
+    checks.append(Check(f"K rank (eigenvalues above {RANK_RATIO:g} x largest)", float(np.sum(eig_K > RANK_RATIO * eig_K[-1])), 6.0, "=="))
     try:
         modes = model.modes("mass")
     except SpmVibError as error:
-        checks.append(Check(f"modes ({' '.join(str(error).split())})", math.nan, 1e-9))
+        checks.append(_failed("modes", error, 1e-9))
     else:
         Phi = modes.shapes
         checks.append(Check("modes M-orthogonal: max |Phi^T M Phi - I| (mass-normalised)", float(np.max(np.abs(Phi.T @ model.M @ Phi - np.eye(6)))), 1e-9))
@@ -452,18 +478,6 @@ def run_checks(mechanism: Mechanism) -> list[Check]:
                 1e-9,
             )
         )
-    try:
-        from . import pinocchio_reference
-    except ImportError:
-        pinocchio_reference = None
-    reference = getattr(pinocchio_reference, "run_checks", None)
-    if reference is not None:
-        try:
-            triples = reference(mechanism)
-        except SpmVibError as error:
-            checks.append(Check(f"Pinocchio references ({' '.join(str(error).split())})", math.nan, 0.0))
-        else:
-            checks += [Check(f"Pinocchio reference: {name}", float(error), float(tolerance)) for name, error, tolerance in triples]
     return checks
 
 
@@ -507,11 +521,16 @@ def build_parser() -> argparse.ArgumentParser:
         if pose:
             sub.add_argument("--pose", default=None, metavar="NAME=VALUE,...", help=pose_help)
 
+    def model_options(sub: argparse.ArgumentParser, rows_and_normalisation: bool = True) -> None:
+        """``--model`` and, unless ``rows_and_normalisation`` is false, ``--rows`` and ``--normalise``."""
+        sub.add_argument("--model", choices=MODEL_KINDS, default="overall", help="overall model (6 modes, default) or ideal model (one mode per DOF)")
+        if rows_and_normalisation:
+            sub.add_argument("--rows", choices=ROW_KINDS, default="paper", help="deformation Jacobian rows (default paper)")
+            sub.add_argument("--normalise", choices=NORMALISATIONS, default="unit", help="mode-shape normalisation, also of the VRI: unit 2-norm (default) or mass")
+
     sub = commands.add_parser("modes", help="natural frequencies, damping, mode shapes and local VRI at a pose", description="Print the modes of the vibration model at a pose.")
     common(sub)
-    sub.add_argument("--model", choices=MODEL_KINDS, default="overall", help="overall model (6 modes, default) or ideal model (one mode per DOF)")
-    sub.add_argument("--rows", choices=ROW_KINDS, default="paper", help="deformation Jacobian rows (default paper)")
-    sub.add_argument("--normalise", choices=NORMALISATIONS, default="unit", help="mode-shape normalisation: unit 2-norm (default) or mass")
+    model_options(sub)
     sub.add_argument("--json", action="store_true", help="print one JSON object (frequencies, damping, shapes, VRI, M, K, C)")
     sub.set_defaults(run=_cmd_modes)
 
@@ -540,9 +559,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     common(sub, pose=False)
     sub.add_argument("--grid", type=int, default=5, metavar="N", help="points per grid axis (default 5)")
-    sub.add_argument("--model", choices=MODEL_KINDS, default="overall", help="overall (default) or ideal model")
-    sub.add_argument("--rows", choices=ROW_KINDS, default="paper", help="deformation Jacobian rows (default paper)")
-    sub.add_argument("--normalise", choices=NORMALISATIONS, default="unit", help="mode-shape normalisation of the VRI (default unit)")
+    model_options(sub)
     sub.add_argument("--out", metavar="FILE", help="save the sweep to FILE.npz or FILE.csv")
     sub.add_argument("--png", metavar="FILE", help="heat maps of the first frequency and the VRI (PNG or .svg)")
     sub.set_defaults(run=_cmd_map)
@@ -556,7 +573,7 @@ def build_parser() -> argparse.ArgumentParser:
     common(sub)
     sub.add_argument("--mode", type=int, default=1, metavar="K", help="mode index, 1 = lowest frequency (default 1)")
     sub.add_argument("--amplitude", type=float, metavar="A", help="largest displacement of a platform point (m); default 10%% of the platform radius")
-    sub.add_argument("--model", choices=MODEL_KINDS, default="overall", help="overall (default) or ideal model")
+    model_options(sub, rows_and_normalisation=False)
     sub.add_argument("--html", metavar="FILE", help="write a static HTML page with the animation instead of serving it")
     sub.set_defaults(run=_cmd_show, rows="paper")
 

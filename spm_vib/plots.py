@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 from .conventions import DIRECTION_NAMES
 from .errors import InvalidArgumentError
 
-__all__ = ["FIGURE_SUFFIXES", "heat_map_figure", "response_figure", "save_figure", "save_heat_maps", "save_response"]
+__all__ = ["FIGURE_SUFFIXES", "check_figure_path", "heat_map_figure", "response_figure", "save_figure", "save_heat_maps", "save_response"]
 
 #: Suffixes a figure can be written to.
 FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".svg")
@@ -32,10 +32,18 @@ _COORDINATE_LABELS = {
 }
 
 
-def _check_suffix(path: str | Path) -> Path:
+def check_figure_path(path: str | Path, name: str = "a figure file") -> Path:
+    """Return ``path`` as a :class:`~pathlib.Path` if it ends in one of :data:`FIGURE_SUFFIXES`.
+
+    Args:
+        name: what ``path`` is, for the message (e.g. a command-line option).
+
+    Raises:
+        InvalidArgumentError: another suffix (the message lists the valid ones).
+    """
     path = Path(path)
     if path.suffix.lower() not in FIGURE_SUFFIXES:
-        raise InvalidArgumentError(f"a figure file must end in {' or '.join(FIGURE_SUFFIXES)}, got {str(path)!r}")
+        raise InvalidArgumentError(f"{name} must end in {' or '.join(FIGURE_SUFFIXES)}, got {str(path)!r}")
     return path
 
 
@@ -45,7 +53,11 @@ def save_figure(figure: Figure, path: str | Path, dpi: int = 120) -> Path:
     Raises:
         InvalidArgumentError: another suffix.
     """
-    path = _check_suffix(path)
+    return _write(figure, check_figure_path(path), dpi)
+
+
+def _write(figure: Figure, path: Path, dpi: int = 120) -> Path:
+    """:func:`save_figure` for a ``path`` already checked by :func:`check_figure_path`."""
     FigureCanvasAgg(figure)
     figure.savefig(path, dpi=dpi, format=path.suffix.lower()[1:])
     return path
@@ -112,9 +124,9 @@ def heat_map_figure(
 
 
 def save_heat_maps(path: str | Path, axes: Mapping[str, np.ndarray], first_frequency_hz: np.ndarray, vri: np.ndarray, title: str = "") -> Path:
-    """:func:`heat_map_figure` written to ``path`` (PNG or SVG)."""
-    path = _check_suffix(path)
-    return save_figure(heat_map_figure(axes, first_frequency_hz, vri, title), path)
+    """:func:`heat_map_figure` written to ``path`` (PNG or SVG; checked before drawing)."""
+    path = check_figure_path(path)
+    return _write(heat_map_figure(axes, first_frequency_hz, vri, title), path)
 
 
 def response_figure(time: np.ndarray, coordinates: np.ndarray, title: str = "", names: Sequence[str] = DIRECTION_NAMES) -> Figure:
@@ -143,6 +155,6 @@ def response_figure(time: np.ndarray, coordinates: np.ndarray, title: str = "", 
 
 
 def save_response(path: str | Path, time: np.ndarray, coordinates: np.ndarray, title: str = "") -> Path:
-    """:func:`response_figure` written to ``path`` (PNG or SVG)."""
-    path = _check_suffix(path)
-    return save_figure(response_figure(time, coordinates, title), path)
+    """:func:`response_figure` written to ``path`` (PNG or SVG; checked before drawing)."""
+    path = check_figure_path(path)
+    return _write(response_figure(time, coordinates, title), path)

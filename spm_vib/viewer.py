@@ -37,9 +37,11 @@ import warnings
 import numpy as np
 import pinocchio as pin
 
+from .assembly import platform_configuration
 from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError
-from .vibration.model import StructuralModel, VibrationModel
+from .pose import Pose
+from .vibration.model import MODEL_KINDS, VibrationModel
 
 with warnings.catch_warnings():  # meshcat's server module imports the deprecated zmq.eventloop.ioloop
     warnings.simplefilter("ignore", DeprecationWarning)
@@ -63,8 +65,6 @@ __all__ = [
 
 #: Default largest platform-point displacement, as a fraction of the platform radius.
 DEFAULT_AMPLITUDE_FRACTION = 0.1
-#: Models whose modes can be shown.
-MODEL_KINDS: tuple[str, ...] = ("overall", "ideal")
 #: Path of the robot in the meshcat scene tree.
 SCENE_ROOT = "spm_vib"
 
@@ -148,7 +148,7 @@ class RobotSketch:
         self.mechanism = mechanism
         model = mechanism.model
         self.data = model.createData()
-        points = self._points(q_home)
+        points, _ = self._points(q_home)
         platform_local = self._platform_local_points()
         point_closures = [p for c, p in zip(mechanism.chains, platform_local) if c.is_point_closure]
         closure_points = np.array(point_closures or platform_local)
@@ -200,8 +200,9 @@ class RobotSketch:
         model = self.mechanism.model
         return [np.array(model.frames[c.platform_frame_id].placement.translation) for c in self.mechanism.chains]
 
-    def _points(self, q: np.ndarray) -> list[tuple[list[np.ndarray], list[np.ndarray], np.ndarray]]:
-        """Per chain: fixed-side joint origins ``A``, moving-side ``B`` and the closure frame origin."""
+    def _points(self, q: np.ndarray) -> tuple[list[tuple[list[np.ndarray], list[np.ndarray], np.ndarray]], pin.SE3]:
+        """Per chain: fixed-side joint origins ``A``, moving-side ``B`` and the closure frame
+        origin; and :meth:`platform_placement` (one forward kinematics at ``q``)."""
         mech = self.mechanism
         model, data = mech.model, self.data
         pin.forwardKinematics(model, data, q)
@@ -211,16 +212,17 @@ class RobotSketch:
             A = [np.array((data.oMi[model.parents[j]] * model.jointPlacements[j]).translation) for j in chain.joint_ids]
             B = [np.array(data.oMi[j].translation) for j in chain.joint_ids]
             out.append((A, B, np.array(data.oMf[chain.chain_frame_id].translation)))
-        return out
+        return out, pin.SE3(data.oMi[mech.platform_joint_id])
 
     def platform_placement(self, q: np.ndarray) -> pin.SE3:
-        """World placement of the platform joint frame at ``q`` (after :meth:`placements`)."""
-        return self.data.oMi[self.mechanism.platform_joint_id]
+        """World placement of the platform joint frame at the tree configuration ``q``."""
+        pin.forwardKinematics(self.mechanism.model, self.data, q)
+        return pin.SE3(self.data.oMi[self.mechanism.platform_joint_id])
 
     def placements(self, q: np.ndarray) -> dict[str, tuple[np.ndarray, float | None]]:
         """World transform (4x4) of every moving element and, for a prismatic stroke, the
         scale of its length (current length / home length; ``None`` for rigid elements)."""
-        points = self._points(q)
+        points, platform_placement = self._points(q)
         out: dict[str, tuple[np.ndarray, float | None]] = {}
 
         def point(ci: int, key: tuple) -> np.ndarray:
@@ -239,7 +241,7 @@ class RobotSketch:
             T = np.eye(4)
             T[:3, 3] = point(ci, key)
             out[name] = (T, None)
-        platform = _se3_matrix(self.platform_placement(q))
+        platform = _se3_matrix(platform_placement)
         disc = np.eye(4)
         disc[:3, :3] = tf.rotation_matrix(math.pi / 2, [1, 0, 0])[:3, :3]
         disc[:3, 3] = self.disc_centre
@@ -322,12 +324,6 @@ class ModeAnimation:
     model_kind: str
 
 
-def _structural(model: VibrationModel, model_kind: str) -> StructuralModel:
-    if model_kind not in MODEL_KINDS:
-        raise InvalidArgumentError(f"model must be one of {', '.join(MODEL_KINDS)}, got {model_kind!r}")
-    return model if model_kind == "overall" else model.ideal()
-
-
 def _platform_point_displacement(sketch: RobotSketch, placement: pin.SE3, com: np.ndarray, shape: np.ndarray) -> float:
     """Largest displacement of a platform point per unit ``s`` along ``shape``."""
     w, v_c = shape[:3], shape[3:]
@@ -353,9 +349,10 @@ def mode_animation(
         n_frames: frames per period.
 
     Raises:
-        InvalidArgumentError: a mode index out of range, a non-positive amplitude.
+        InvalidArgumentError: a model kind not in :data:`MODEL_KINDS`, a mode index out of
+            range, a non-positive amplitude.
     """
-    structural = _structural(model, model_kind)
+    structural = model.structural(model_kind)
     modes = structural.modes("unit")
     count = modes.omega.size
     if not isinstance(mode, (int, np.integer)) or not 1 <= mode <= count:
@@ -376,20 +373,19 @@ def mode_animation(
     amplitude = float(amplitude) if amplitude is not None else DEFAULT_AMPLITUDE_FRACTION * sketch.platform_radius
     scale = amplitude / per_unit
     v = kin.tree_velocity(shape)
-    pj = mech.platform_joint_id
-    iq = mech.model.idx_qs[pj]
-    lever = np.array(mech.model.inertias[pj].lever)
-    parent_inverse = mech.model.jointPlacements[pj].inverse()
+    iq = mech.model.idx_qs[mech.platform_joint_id]
+    home_frame = model.configuration.pose.placement  # the platform frame at home
     phases = np.linspace(0.0, 2.0 * np.pi, n_frames + 1)
     frames, coms = [], []
     for phase in phases:
         s = scale * math.sin(phase)
         q = pin.integrate(mech.model, q_home, s * v)
-        # The platform exactly at home (+) s phi: rotation about world axes, mass-centre translation.
-        R = pin.exp3(s * shape[:3]) @ placement0.rotation
+        # The platform exactly at home (+) s phi: rotation about world axes through the mass
+        # centre, then mass-centre translation (a rigid displacement of the home platform frame).
+        rotation = pin.exp3(s * shape[:3])
         com = com0 + s * shape[3:]
-        joint_world = pin.SE3(R, com - R @ lever)
-        q[iq : iq + 7] = pin.SE3ToXYZQUAT(parent_inverse * joint_world)
+        displacement = pin.SE3(rotation, com - rotation @ com0)
+        q[iq : iq + 7] = platform_configuration(mech, Pose.from_placement(displacement * home_frame))
         frames.append(q)
         coms.append(com)
     return ModeAnimation(

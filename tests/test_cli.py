@@ -1,7 +1,9 @@
 """The ``spm-vib`` command line, run as a real subprocess (``python -m spm_vib.cli``).
 
 Every command and every user-error case is a separate process. Independent processes are
-started together (:func:`run_many`) to keep the suite's wall time down.
+started together (:func:`run_many`) to keep the suite's wall time down. Every process runs in a
+temporary directory (``cwd`` is required), never the repository root, so that it imports the
+installed package rather than the source tree; paths passed to it are absolute.
 """
 
 from __future__ import annotations
@@ -42,13 +44,13 @@ def _env() -> dict[str, str]:
     return env
 
 
-def run(*args, cwd: Path | None = None, timeout: float = _TIMEOUT) -> subprocess.CompletedProcess:
-    """Run ``spm-vib ARGS`` and return the completed process (text output)."""
+def run(*args, cwd: Path, timeout: float = _TIMEOUT) -> subprocess.CompletedProcess:
+    """Run ``spm-vib ARGS`` in the directory ``cwd`` and return the completed process (text output)."""
     return subprocess.run(_command(args), capture_output=True, text=True, cwd=cwd, timeout=timeout, env=_env())
 
 
-def run_many(argvs: list[list], cwd: Path | None = None) -> list[subprocess.CompletedProcess]:
-    """Run several ``spm-vib`` command lines, at most :data:`_PARALLEL` at a time."""
+def run_many(argvs: list[list], cwd: Path) -> list[subprocess.CompletedProcess]:
+    """Run several ``spm-vib`` command lines in the directory ``cwd``, at most :data:`_PARALLEL` at a time."""
     results: list[subprocess.CompletedProcess | None] = [None] * len(argvs)
     pending = list(enumerate(argvs))
     running: list[tuple[int, list, subprocess.Popen]] = []
@@ -77,8 +79,8 @@ def _assert_user_error(result: subprocess.CompletedProcess, *fragments: str) -> 
 # --- help --------------------------------------------------------------------------------
 
 
-def test_help_everywhere():
-    results = run_many([["--help"], *([c, "--help"] for c in COMMANDS)])
+def test_help_everywhere(tmp_path):
+    results = run_many([["--help"], *([c, "--help"] for c in COMMANDS)], cwd=tmp_path)
     top = results[0]
     assert top.returncode == 0 and top.stderr == ""
     for command in COMMANDS:
@@ -93,8 +95,8 @@ def test_help_everywhere():
 # --- modes -------------------------------------------------------------------------------
 
 
-def test_modes_json_matches_python_api():
-    result = run("modes", "gough_stewart", "--json")
+def test_modes_json_matches_python_api(tmp_path):
+    result = run("modes", "gough_stewart", "--json", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     robot = spm_vib.load_robot("gough_stewart")
@@ -119,12 +121,12 @@ def test_modes_json_matches_python_api():
         assert data["pose"][name] == pytest.approx(home[name], abs=1e-12)
 
 
-def test_modes_variants_against_python_api():
+def test_modes_variants_against_python_api(tmp_path):
     results = run_many([
         ["modes", "tricept"],
         ["modes", "tricept", "--pose", "tool_x=0.01,tool_z=1.21", "--model", "ideal", "--normalise", "mass", "--json"],
         ["modes", "gough_stewart", "--pose", "x=0.01,yaw=0.05", "--rows", "reciprocal", "--json"],
-    ])
+    ], cwd=tmp_path)
     human, ideal, reciprocal = results
     # Human table: every frequency, the VRI and the pose are printed.
     assert human.returncode == 0, human.stderr
@@ -169,7 +171,7 @@ def test_response_free_table_and_forced_files(tmp_path):
         ["response", "gough_stewart", "--free", "0,0,0,0,0,1e-4", "--samples", "7", "--duration", "0.01"],
         ["response", "tricept", "--force", "0,0,0,0,0,100", "--frequency", "50", "--samples", "50", "--csv", csv_path, "--png", png_path],
         ["response", "a3_head", "--free", "0,0,0,0,0,1e-5", "--png", svg_path],
-    ])
+    ], cwd=tmp_path)
     assert free.returncode == 0, free.stderr
     lines = [line for line in free.stdout.splitlines() if not line.startswith("#")]
     assert lines[0].split() == ["time_s", *(f"{d}_{'rad' if d.startswith('about') else 'm'}" for d in DIRECTION_NAMES)]
@@ -204,7 +206,7 @@ def test_map_prints_global_vri_and_writes_files(tmp_path):
     result_npz, result_csv = run_many([
         ["map", "tricept", "--grid", "3", "--out", npz, "--png", png],
         ["map", "gough_stewart", "--grid", "2", "--out", csv_path],
-    ])
+    ], cwd=tmp_path)
     assert result_npz.returncode == 0, result_npz.stderr
     out = result_npz.stdout
     assert "9 poses" in out and "0 failed" in out
@@ -231,7 +233,7 @@ def test_map_prints_global_vri_and_writes_files(tmp_path):
 
 def test_show_writes_static_html(tmp_path):
     html = tmp_path / "mode.html"
-    result = run("show", "gough_stewart", "--mode", "2", "--amplitude", "0.02", "--pose", "z=0.82", "--html", html)
+    result = run("show", "gough_stewart", "--mode", "2", "--amplitude", "0.02", "--pose", "z=0.82", "--html", html, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert "mode 2" in result.stdout and "0.02 m" in result.stdout
     text = html.read_text()
@@ -240,8 +242,8 @@ def test_show_writes_static_html(tmp_path):
     assert '<script type="text/javascript" src=' not in text  # self-contained: the viewer's JS is inlined
 
 
-def test_show_live_server_until_interrupted():
-    proc = subprocess.Popen(_command(["show", "tricept", "--mode", "3"]), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
+def test_show_live_server_until_interrupted(tmp_path):
+    proc = subprocess.Popen(_command(["show", "tricept", "--mode", "3"]), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path, env=_env())
     try:
         line = proc.stdout.readline()
         assert line.startswith("meshcat: http://"), (line, proc.stderr.read() if proc.poll() is not None else "")
@@ -275,9 +277,9 @@ def test_show_live_server_until_interrupted():
 # --- check -------------------------------------------------------------------------------
 
 
-def test_check_passes_for_bundled_robots():
+def test_check_passes_for_bundled_robots(tmp_path):
     names = ("gough_stewart", "tricept")
-    for name, result in zip(names, run_many([["check", n] for n in names])):
+    for name, result in zip(names, run_many([["check", n] for n in names], cwd=tmp_path)):
         assert result.returncode == 0, result.stdout + result.stderr
         lines = [line.strip() for line in result.stdout.splitlines() if line.strip().startswith(("PASS", "FAIL"))]
         assert len(lines) >= 9 and all(line.startswith("PASS") for line in lines)
@@ -295,17 +297,67 @@ def test_check_fails_with_status_1(tmp_path):
     (folder / spec["urdf"]).write_text((source.parent / spec["urdf"]).read_text())
     spec["wrenches"][0]["stiffness"] = 1e-3  # K's smallest eigenvalue < 1e-9 x largest: rank check fails
     (folder / "gough_stewart.yaml").write_text(yaml.safe_dump(spec))
-    result = run("check", folder / "gough_stewart.yaml")
+    result = run("check", folder / "gough_stewart.yaml", cwd=tmp_path)
     assert result.returncode == 1, result.stdout + result.stderr
     assert "FAIL" in result.stdout and "K rank" in result.stdout
+
+
+def test_check_reports_a_model_that_cannot_be_built(monkeypatch, capsys):
+    """An SpmVibError building the model at home is a FAIL line with its message, exit 1 (not 2)."""
+    from spm_vib import cli
+    from spm_vib.errors import UnstableModelError
+
+    def unstable(*args, **kwargs):
+        raise UnstableModelError("the six wrenches leave a platform motion without stiffness")
+
+    monkeypatch.setattr(cli, "vibration_model", unstable)
+    status = cli.main(["check", "tricept"])
+    captured = capsys.readouterr()
+    assert status == 1, captured.out + captured.err
+    assert captured.err == ""
+    fails = [line.strip() for line in captured.out.splitlines() if line.strip().startswith("FAIL")]
+    assert len(fails) == 1 and "vibration model at home" in fails[0] and "without stiffness" in fails[0], captured.out
+    lines = [line.strip() for line in captured.out.splitlines() if line.strip().startswith("PASS")]
+    for fragment in ("closure residual", "J_i w_i = V_p", "Pinocchio reference"):  # the other checks still run
+        assert any(fragment in line for line in lines), fragment
+    assert sum("closure residual" in line for line in captured.out.splitlines()) == 1  # printed once
 
 
 # --- user errors -------------------------------------------------------------------------
 
 
+#: Every user-error case run as a process: ``{name: (argv, fragments of the error line)}``;
+#: ``{tmp}`` in an argument is the fixture's temporary directory (see :func:`error_cases`).
+SUBPROCESS_ERROR_CASES = {
+    "unknown robot": (["modes", "no_such_robot"], ["no_such_robot", "gough_stewart", "tricept"]),
+    "unknown robot (check)": (["check", "no_such_robot"], ["no_such_robot"]),
+    "bad pose value": (["modes", "gough_stewart", "--pose", "x=abc"], ["--pose", "x="]),
+    "unknown pose name": (["modes", "gough_stewart", "--pose", "q=1"], ["'q'", "roll"]),
+    "wrong coordinates for a 6-DOF robot": (["modes", "gough_stewart", "--pose", "tool_x=0"], ["6-DOF", "tool_x"]),
+    "wrong coordinates for a 3-DOF robot": (["modes", "tricept", "--pose", "x=0"], ["tool_x, tool_y, tool_z"]),
+    "pose outside the workspace": (["modes", "gough_stewart", "--pose", "x=0.3"], ["outside the workspace", "x=0.3"]),
+    "unreachable pose": (["modes", "{tmp}/unbounded/gough_stewart.yaml", "--pose", "z=3"], ["leg1_p", "outside its range"]),
+    "bad spec file": (["modes", "{tmp}/bad.yaml"], ["bad.yaml", "YAML"]),
+    "spec file without its URDF": (["check", "{tmp}/no_urdf.yaml"], ["missing.urdf"]),
+    "no command": ([], ["COMMAND"]),
+    "unknown command": (["bogus"], ["bogus"]),
+    "response without a kind": (["response", "gough_stewart"], ["--free", "--force"]),
+    "response with both kinds": (["response", "gough_stewart", "--free", "0,0,0,0,0,0", "--force", "0,0,0,0,0,1"], ["not allowed"]),
+    "force without frequency": (["response", "gough_stewart", "--force", "0,0,0,0,0,1"], ["--frequency"]),
+    "frequency without force": (["response", "gough_stewart", "--free", "0,0,0,0,0,0", "--frequency", "5"], ["--frequency"]),
+    "bad figure suffix": (["response", "gough_stewart", "--free", "0,0,0,0,0,0", "--png", "{tmp}/x.jpg"], [".png"]),
+    "unwritable csv": (["response", "gough_stewart", "--free", "0,0,0,0,0,0", "--csv", "{tmp}/no/dir/x.csv"], ["x.csv"]),
+    "bad grid": (["map", "tricept", "--grid", "0"], ["positive integer"]),
+    "bad map output": (["map", "tricept", "--grid", "2", "--out", "{tmp}/x.txt"], [".npz", ".csv"]),
+    "mode out of range": (["show", "gough_stewart", "--mode", "9", "--html", "{tmp}/x.html"], ["1 to 6"]),
+    "bad amplitude": (["show", "gough_stewart", "--amplitude", "-1", "--html", "{tmp}/x.html"], ["--amplitude"]),
+}
+
+
 @pytest.fixture(scope="module")
-def error_cases(tmp_path_factory):
-    """Every user-error case, run together; ``{name: (CompletedProcess, fragments)}``."""
+def error_cases(tmp_path_factory) -> dict[str, subprocess.CompletedProcess]:
+    """Every case of :data:`SUBPROCESS_ERROR_CASES`, run together (in a temporary directory,
+    which holds the spec files the cases use); ``{name: CompletedProcess}``."""
     tmp = tmp_path_factory.mktemp("cli_errors")
     source = robot_spec_path("gough_stewart")
     spec = yaml.safe_load(source.read_text())
@@ -316,55 +368,15 @@ def error_cases(tmp_path_factory):
     (unbounded / "gough_stewart.yaml").write_text(yaml.safe_dump(spec))
     (tmp / "bad.yaml").write_text("name: [unclosed\n")
     (tmp / "no_urdf.yaml").write_text(yaml.safe_dump({**spec, "urdf": "missing.urdf"}))
-    cases = {
-        "unknown robot": (["modes", "no_such_robot"], ["no_such_robot", "gough_stewart", "tricept"]),
-        "unknown robot (check)": (["check", "no_such_robot"], ["no_such_robot"]),
-        "bad pose value": (["modes", "gough_stewart", "--pose", "x=abc"], ["--pose", "x="]),
-        "unknown pose name": (["modes", "gough_stewart", "--pose", "q=1"], ["'q'", "roll"]),
-        "wrong coordinates for a 6-DOF robot": (["modes", "gough_stewart", "--pose", "tool_x=0"], ["6-DOF", "tool_x"]),
-        "wrong coordinates for a 3-DOF robot": (["modes", "tricept", "--pose", "x=0"], ["tool_x, tool_y, tool_z"]),
-        "pose outside the workspace": (["modes", "gough_stewart", "--pose", "x=0.3"], ["outside the workspace", "x=0.3"]),
-        "unreachable pose": (["modes", unbounded / "gough_stewart.yaml", "--pose", "z=3"], ["leg1_p", "outside its range"]),
-        "bad spec file": (["modes", tmp / "bad.yaml"], ["bad.yaml", "YAML"]),
-        "spec file without its URDF": (["check", tmp / "no_urdf.yaml"], ["missing.urdf"]),
-        "no command": ([], ["COMMAND"]),
-        "unknown command": (["bogus"], ["bogus"]),
-        "response without a kind": (["response", "gough_stewart"], ["--free", "--force"]),
-        "response with both kinds": (["response", "gough_stewart", "--free", "0,0,0,0,0,0", "--force", "0,0,0,0,0,1"], ["not allowed"]),
-        "force without frequency": (["response", "gough_stewart", "--force", "0,0,0,0,0,1"], ["--frequency"]),
-        "frequency without force": (["response", "gough_stewart", "--free", "0,0,0,0,0,0", "--frequency", "5"], ["--frequency"]),
-        "bad figure suffix": (["response", "gough_stewart", "--free", "0,0,0,0,0,0", "--png", tmp / "x.jpg"], [".png"]),
-        "unwritable csv": (["response", "gough_stewart", "--free", "0,0,0,0,0,0", "--csv", tmp / "no" / "dir" / "x.csv"], ["x.csv"]),
-        "bad grid": (["map", "tricept", "--grid", "0"], ["positive integer"]),
-        "bad map output": (["map", "tricept", "--grid", "2", "--out", tmp / "x.txt"], [".npz", ".csv"]),
-        "mode out of range": (["show", "gough_stewart", "--mode", "9", "--html", tmp / "x.html"], ["1 to 6"]),
-        "bad amplitude": (["show", "gough_stewart", "--amplitude", "-1", "--html", tmp / "x.html"], ["--amplitude"]),
-    }
-    names = list(cases)
-    results = run_many([cases[n][0] for n in names])
-    return {n: (r, cases[n][1]) for n, r in zip(names, results)}
+    argvs = [[a.format(tmp=tmp) for a in argv] for argv, _ in SUBPROCESS_ERROR_CASES.values()]
+    return dict(zip(SUBPROCESS_ERROR_CASES, run_many(argvs, cwd=tmp)))
 
 
-
-
-SUBPROCESS_ERROR_CASES = (
-    "unknown robot", "unknown robot (check)", "bad pose value", "unknown pose name", "wrong coordinates for a 6-DOF robot",
-    "wrong coordinates for a 3-DOF robot", "pose outside the workspace", "unreachable pose", "bad spec file",
-    "spec file without its URDF", "no command", "unknown command", "response without a kind", "response with both kinds",
-    "force without frequency", "frequency without force", "bad figure suffix", "unwritable csv", "bad grid", "bad map output",
-    "mode out of range", "bad amplitude",
-)
-
-
-@pytest.mark.parametrize("case", SUBPROCESS_ERROR_CASES)
+@pytest.mark.parametrize("case", list(SUBPROCESS_ERROR_CASES))
 def test_user_error_is_one_line_exit_2(error_cases, case):
-    result, fragments = error_cases[case]
-    _assert_user_error(result, *fragments)
+    result = error_cases[case]
+    _assert_user_error(result, *SUBPROCESS_ERROR_CASES[case][1])
     assert result.stdout == ""
-
-
-def test_error_cases_listed_once(error_cases):
-    assert set(error_cases) == set(SUBPROCESS_ERROR_CASES)
 
 
 # --- more user errors, through main() in-process (same code path, no process start-up) -------

@@ -59,7 +59,7 @@ def _platform_placement(model, q) -> pin.SE3:
 def test_frames_move_the_platform_along_the_mode_shape(request, robot, model_kind, mode):
     model = request.getfixturevalue(robot)
     animation = viewer.mode_animation(model, mode, model_kind=model_kind, n_frames=16)
-    structural = model if model_kind == "overall" else model.ideal()
+    structural = model.structural(model_kind)
     expected_shape = structural.basis @ structural.modes().shapes[:, mode - 1]
     np.testing.assert_allclose(animation.shape, expected_shape / np.linalg.norm(expected_shape), atol=1e-12)
     assert animation.frequency_hz == pytest.approx(structural.modes().frequencies_hz[mode - 1], rel=1e-12)
@@ -70,6 +70,8 @@ def test_frames_move_the_platform_along_the_mode_shape(request, robot, model_kin
     quarter = 4  # phase pi/2 of 16 frames: the largest excursion, s = scale
     for k, phase in enumerate(animation.phases):
         data, placement = _platform_placement(model, animation.q[k])
+        # The sketch places the platform from q alone (no earlier placements() call).
+        np.testing.assert_allclose(sketch.platform_placement(animation.q[k]).homogeneous, placement.homogeneous, atol=1e-12)
         s = animation.scale * np.sin(phase)
         # Rotation about world axes, then mass-centre translation: home (+) s phi.
         np.testing.assert_allclose(placement.rotation, pin.exp3(s * animation.shape[:3]) @ home.rotation, atol=1e-12)
