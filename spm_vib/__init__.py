@@ -30,6 +30,7 @@ from .errors import (
 )
 from .kinematics import mechanism_kinematics
 from .pose import Pose
+from .sweep import SweepResult, sweep_design, sweep_poses, workspace_grid
 from .vibration.model import StructuralModel, VibrationModel, vibration_model
 
 __all__ = [
@@ -45,6 +46,7 @@ __all__ = [
     "SingularPoseError",
     "SpmVibError",
     "StructuralModel",
+    "SweepResult",
     "UnknownRobotError",
     "UnreachablePoseError",
     "UnstableModelError",
@@ -56,6 +58,9 @@ __all__ = [
     "mass_matrix",
     "mechanism_kinematics",
     "platform_acceleration",
+    "sweep_design",
+    "sweep_poses",
     "velocity_terms",
     "vibration_model",
+    "workspace_grid",
 ]
