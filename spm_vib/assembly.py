@@ -229,7 +229,13 @@ def _newton(mechanism: Mechanism, system: _ClosureSystem, q: np.ndarray, label: 
     for _ in range(MAX_ITERATIONS):
         if np.max(np.abs(residual)) < NEWTON_TOLERANCE:
             return q, jacobian, chain_errors
-        step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
+        if jacobian.shape[0] == jacobian.shape[1]:
+            try:
+                step = np.linalg.solve(jacobian, -residual)
+            except np.linalg.LinAlgError:
+                step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
+        else:
+            step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
         norm, scale = np.linalg.norm(residual), 1.0
         while scale > 1e-6:
             dv[:] = 0.0

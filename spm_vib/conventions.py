@@ -33,6 +33,7 @@ DIRECTION_NAMES: tuple[str, ...] = ("about_x", "about_y", "about_z", "along_x", 
 
 #: Relative singular-value threshold of a rank drop.
 RANK_RATIO = 1e-9
+_SWAPPED_HALVES = np.array([3, 4, 5, 0, 1, 2])
 
 
 def skew(r: np.ndarray) -> np.ndarray:
@@ -47,9 +48,7 @@ def skew(r: np.ndarray) -> np.ndarray:
 def twist_from_pinocchio(motion: np.ndarray, axis: int = 0) -> np.ndarray:
     """Swap Pinocchio's ``[v; w]`` into ``[w; v]`` along ``axis`` (a vector, the rows of a
     6 x n matrix, or a stack). The swap is its own inverse, so it also converts back."""
-    motion = np.asarray(motion)
-    first, second = np.split(motion, 2, axis=axis)
-    return np.concatenate([second, first], axis=axis)
+    return np.take(motion, _SWAPPED_HALVES, axis=axis)
 
 
 def platform_twist_map(r_com: np.ndarray) -> np.ndarray:

@@ -21,7 +21,7 @@ import numpy as np
 
 from .conventions import skew
 from .kinematics import Body, ChainKinematics, MechanismKinematics
-from .screws import lie_product, wrench_row
+from .screws import cross, lie_product, wrench_row
 
 __all__ = [
     "GRAVITY",
@@ -79,13 +79,13 @@ def _acceleration_bias(body: Body, twist_bias: np.ndarray, q_dot: np.ndarray) ->
     """Velocity-quadratic parts of a body's angular and mass-centre (classical) accelerations."""
     w, v_c = body.angular_map @ q_dot, body.com_velocity_map @ q_dot
     # a_c = (d/dt v_o) + alpha x r_c + w x v_c
-    return twist_bias[0:3], twist_bias[3:6] - skew(body.com) @ twist_bias[0:3] + np.cross(w, v_c)
+    return twist_bias[0:3], twist_bias[3:6] - skew(body.com) @ twist_bias[0:3] + cross(w, v_c)
 
 
 def _link_biases(kinematics: MechanismKinematics, q_dot: np.ndarray) -> tuple[np.ndarray, list[list[np.ndarray]]]:
     """``f_p`` and, per chain and joint position, ``f_ik`` (Eq. 19)."""
     v_c, w = q_dot[3:6], q_dot[0:3]
-    f_p = np.concatenate([np.zeros(3), np.cross(v_c, w)])
+    f_p = np.concatenate([np.zeros(3), cross(v_c, w)])
     twist = kinematics.J_p @ q_dot
     biases = []
     for chain in kinematics.chains:
@@ -105,7 +105,7 @@ def velocity_terms(kinematics: MechanismKinematics, q_dot: np.ndarray) -> np.nda
         f_alpha, f_a = _acceleration_bias(body, twist_bias, q_dot)
         J_w = body.angular_map
         w = J_w @ q_dot
-        f += body.mass * body.com_velocity_map.T @ f_a + J_w.T @ (body.inertia @ f_alpha + np.cross(w, body.inertia @ w))
+        f += body.mass * body.com_velocity_map.T @ f_a + J_w.T @ (body.inertia @ f_alpha + cross(w, body.inertia @ w))
     return f
 
 

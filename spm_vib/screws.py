@@ -4,17 +4,22 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["force_wrench", "lie_product", "reciprocal_product", "revolute_screw", "torque_wrench", "wrench_row"]
+__all__ = ["cross", "force_wrench", "lie_product", "reciprocal_product", "revolute_screw", "torque_wrench", "wrench_row"]
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a x b`` of two 3-vectors (``np.cross`` costs ~15 us a call, this ~2 us)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 def revolute_screw(axis: np.ndarray, point: np.ndarray) -> np.ndarray:
     """Unit twist of a revolute joint about unit ``axis`` through ``point`` (m): ``[a; r x a]``."""
-    return np.concatenate([axis, np.cross(point, axis)])
+    return np.concatenate([axis, cross(point, axis)])
 
 
 def force_wrench(direction: np.ndarray, point: np.ndarray) -> np.ndarray:
     """Unit force along ``direction`` through ``point`` (m): ``[f; r x f]``."""
-    return np.concatenate([direction, np.cross(point, direction)])
+    return np.concatenate([direction, cross(point, direction)])
 
 
 def torque_wrench(axis: np.ndarray) -> np.ndarray:
@@ -35,4 +40,4 @@ def reciprocal_product(wrench: np.ndarray, twist: np.ndarray) -> np.ndarray:
 def lie_product(s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
     """Lie product of two twists (Appendix B): ``[w1 x w2; w1 x v2 - w2 x v1]``."""
     w1, v1, w2, v2 = s1[0:3], s1[3:6], s2[0:3], s2[3:6]
-    return np.concatenate([np.cross(w1, w2), np.cross(w1, v2) - np.cross(w2, v1)])
+    return np.concatenate([cross(w1, w2), cross(w1, v2) - cross(w2, v1)])

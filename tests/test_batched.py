@@ -28,7 +28,8 @@ REPEATED = 1e-5
 def _without_round_off(reason: str) -> str:
     """A reason with its round-off-sized numbers (|x| < 1e-9) written as 0: the two paths start
     their assemblies from different configurations, so those digits differ."""
-    return re.sub(r"-?\d+(\.\d+)?e-(\d+)", lambda m: "0" if int(m.group(2)) >= 9 else m.group(0), reason)
+    tiny_as_zero = re.sub(r"-?\d+(\.\d+)?e-(\d+)", lambda m: "0" if int(m.group(2)) >= 9 else m.group(0), reason)
+    return re.sub(r"-0(?![.\d])", "0", tiny_as_zero)  # and a negative zero
 
 
 def _compare(reference, fast) -> None:
