@@ -8,6 +8,14 @@ against these references in the tests and by ``spm-vib check``.
 
 Forward dynamics use ``pin.lcaba`` (Pinocchio 4's constrained ABA): ``constraintDynamics``
 returns NaN when a weld closes a chain whose tip link is massless (the Tricept's PU chain).
+Two Pinocchio 4.1 facts shape this module:
+
+- ``lcaba`` stops its proximal iterations once the constraint residual is small, so a tiny
+  proximal ``mu`` returns a poorly converged answer; ``mu = 1e-3`` converges to round-off in a
+  few iterations.
+- ``lcaba`` writes its internal right-hand side into the constraint datas'
+  ``contact_acceleration_desired``, which ``constraintDynamics`` then reads as a desired
+  acceleration: never share constraint datas between the two (``constraint_dynamics_datas``).
 """
 
 from __future__ import annotations
@@ -24,7 +32,7 @@ from .description.mechanism import Mechanism
 
 __all__ = ["ClosedLoopTree", "SimulationResult", "run_checks"]
 
-_PROXIMAL = (1e-13, 1e-6, 200)  # accuracy, mu, max iterations of lcaba's proximal solver
+_PROXIMAL = (1e-13, 1e-3, 200)  # accuracy, mu, max iterations of lcaba's proximal solver
 
 
 @dataclass(frozen=True)
@@ -52,12 +60,17 @@ class ClosedLoopTree:
         self.rigid = pin.StdVec_RigidConstraintModel()
         for constraint in self.constraints:
             self.rigid.append(pin.convertToRigidConstraintModel(model, constraint))
-        self.rigid_datas = pin.StdVec_RigidConstraintData()
-        for rigid in self.rigid:
-            self.rigid_datas.append(rigid.createData())
+        self.rigid_datas = self.new_constraint_datas()
         pin.initConstraintDynamics(model, self.data, self.rigid, self.rigid_datas)
         pin.computeJointMinimalOrdering(model, self.data, self.rigid)
         self.platform_v = model.idx_vs[mechanism.platform_joint_id]
+
+    def new_constraint_datas(self) -> pin.StdVec_RigidConstraintData:
+        """Fresh constraint datas for the rigid closures (one set per algorithm, see the module docstring)."""
+        datas = pin.StdVec_RigidConstraintData()
+        for rigid in self.rigid:
+            datas.append(rigid.createData())
+        return datas
 
     def constraint_jacobian(self, q: np.ndarray) -> np.ndarray:
         """Stacked closure Jacobians (n_c x nv) from Pinocchio's constraint models."""

@@ -57,3 +57,24 @@ def test_forward_dynamics_match_pinocchio(name):
             # sign is really tested (the opposite sign would fail by that much).
             f = velocity_terms(kinematics, q_dot)
             assert np.linalg.norm(np.linalg.solve(mass_matrix(kinematics), f)) > 1e3 * np.linalg.norm(ours - reference)
+
+
+def test_constraint_dynamics_agrees_with_lcaba_on_point_closures():
+    """For gough_stewart (point anchors only, no massless tip) pin.constraintDynamics, with
+    constraint datas of its own, agrees with lcaba (1e-9 relative)."""
+    import pinocchio as pin
+
+    mechanism = robot("gough_stewart")
+    tree = ClosedLoopTree(mechanism)
+    rng = np.random.default_rng(3)
+    q = mechanism.home.q
+    _, G = tree.velocity_basis(q)
+    data, datas = mechanism.model.createData(), tree.new_constraint_datas()
+    pin.initConstraintDynamics(mechanism.model, data, tree.rigid, datas)
+    for _ in range(3):
+        v = G @ rng.normal(size=6)
+        tau = np.zeros(mechanism.model.nv)
+        tau[list(mechanism.actuated_v_indices)] = rng.normal(scale=100.0, size=6)
+        a_lcaba = tree.forward_dynamics(q, v, tau)
+        a_cd = pin.constraintDynamics(mechanism.model, data, q, v, tau, tree.rigid, datas)
+        assert np.linalg.norm(a_lcaba - a_cd) <= 1e-9 * np.linalg.norm(a_cd)
