@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -61,9 +62,16 @@ class StructuralModel:
         """Gravity and/or clearance generalised force."""
         return gravity * self.gravity_force + clearance * self.clearance_force
 
+    @cached_property
+    def _modes(self) -> dict[str, Modes]:
+        return {}
+
     def modes(self, normalisation: str = "unit") -> Modes:
-        """Undamped modes (see :mod:`spm_vib.vibration.modes`); ``normalisation`` ``"unit"`` or ``"mass"``."""
-        return undamped_modes(self.M, self.K, self.C, normalisation)
+        """Undamped modes (see :mod:`spm_vib.vibration.modes`); ``normalisation`` ``"unit"`` or
+        ``"mass"``. Solved once per normalisation."""
+        if normalisation not in self._modes:
+            self._modes[normalisation] = undamped_modes(self.M, self.K, self.C, normalisation)
+        return self._modes[normalisation]
 
     def damped_modes(self) -> DampedModes:
         """Exact damped modes (state-space), aligned with :meth:`modes`."""
