@@ -528,17 +528,14 @@ def sweep_poses(
             _sweep_batched(mechanism, targets, arrays, bar, **options)
     finally:
         bar.close()
-    coordinates, ok, reasons, error_types, frequencies, vri = (
-        arrays.coordinates, arrays.ok, arrays.reasons, arrays.error_types, arrays.frequencies, arrays.vri,
-    )
     return SweepResult(
         targets=targets,
-        coordinates=coordinates,
-        ok=ok,
-        reasons=reasons,
-        error_types=error_types,
-        frequencies_hz=frequencies,
-        vri=vri,
+        coordinates=arrays.coordinates,
+        ok=arrays.ok,
+        reasons=arrays.reasons,
+        error_types=arrays.error_types,
+        frequencies_hz=arrays.frequencies,
+        vri=arrays.vri,
         mode_shape_normalisation=normalisation,
         robot=mechanism.name,
         model=model,
