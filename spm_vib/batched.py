@@ -42,12 +42,14 @@ from .wrench_system import joint_axis
 __all__ = ["BatchedPipeline", "unsupported_reason"]
 
 
-def unsupported_reason(model: str, rows: str) -> str | None:
+def unsupported_reason(model: str, rows: str, metric: str = "mechanism") -> str | None:
     """Why the batched path cannot evaluate these options, or ``None`` if it can."""
     if model != "overall":
         return "the batched path evaluates the overall model only"
     if rows != "paper":
         return "the batched path forms the paper's deformation rows only"
+    if metric != "mechanism":
+        return "the batched path uses the mechanism metric of the pseudo-inverse only"
     return None
 
 
@@ -239,8 +241,14 @@ class BatchedPipeline:
         n = q.shape[0]
         ok = np.ones(n, dtype=bool)
         com = np.einsum("bkij,kj->bki", R_body, self.lever) + p_body
-        J_p = np.tile(np.eye(6), (n, 1, 1))
-        J_p[:, 3:6, 0:3] = skew(com[:, 0])
+        R0 = mech.robot_axes
+        J_p = np.zeros((n, 6, 6))
+        J_p[:, 0:3, 0:3] = J_p[:, 3:6, 3:6] = R0
+        J_p[:, 3:6, 0:3] = skew(com[:, 0]) @ R0
+        weight = np.zeros((n, 6, 6))  # the "mechanism" metric of spm_vib.kinematics.metric_weight
+        weight[:, 0:3, 0:3] = np.eye(3)
+        weight[:, 3:6, 0:3] = -skew(com[:, 0]) / mech.characteristic_length
+        weight[:, 3:6, 3:6] = np.eye(3) / mech.characteristic_length
         chains = []
         for chain in mech.chains:
             columns = list(chain.v_indices)
@@ -250,9 +258,10 @@ class BatchedPipeline:
                 triad[:, 0:3] = np.eye(3)
                 triad[:, 3:6] = skew(positions[:, self.slot[chain.platform_frame_id]])
                 screws = np.concatenate([screws, triad], axis=2)
-            ok &= _smallest_ratio(screws) >= RANK_RATIO
-            St = screws.transpose(0, 2, 1)
-            inverse = np.linalg.inv(screws) if screws.shape[2] == 6 else np.linalg.solve(St @ screws, St)
+            weighted = weight @ screws
+            ok &= _smallest_ratio(weighted) >= RANK_RATIO
+            Wt = weighted.transpose(0, 2, 1)
+            inverse = np.linalg.inv(screws) if screws.shape[2] == 6 else np.linalg.solve(Wt @ weighted, Wt @ weight)
             chains.append((screws, inverse))
 
         def partial_twist_map(c: int, k: int) -> np.ndarray:

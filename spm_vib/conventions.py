@@ -9,8 +9,14 @@
 - A matrix whose smallest singular value is below :data:`RANK_RATIO` times its largest is
   treated as rank deficient (singular pose, unstable model).
 - Generalised coordinates of the platform (paper Eq. 4): ``q = [rotation about x, y, z;
-  translation of the platform mass centre along x, y, z]``, world axes, so
-  ``q_dot = [w; v_c]``.
+  translation of the platform mass centre along x, y, z]``, in the *robot axes*: the axes of
+  the platform frame at the spec's home pose (``Mechanism.robot_axes``; the world axes for a
+  robot whose home pose is not rotated, as every bundled robot). So ``q_dot = [w; v_c]`` with
+  ``w_world = R0 w`` and ``v_c,world = R0 v_c``, and turning the whole robot in the world turns
+  these axes with it.
+- Metric of the chain pseudo-inverse: twists about the platform mass centre, linear part
+  divided by the robot's characteristic length ``L`` (``Mechanism.characteristic_length``):
+  ``|V|^2 = |w|^2 + |v_c|^2 / L^2``. See :mod:`spm_vib.kinematics`.
 """
 
 from __future__ import annotations
@@ -51,41 +57,44 @@ def twist_from_pinocchio(motion: np.ndarray, axis: int = 0) -> np.ndarray:
     return np.take(motion, _SWAPPED_HALVES, axis=axis)
 
 
-def platform_twist_map(r_com: np.ndarray) -> np.ndarray:
-    """``J_p`` of paper Eq. 5: platform twist ``[w; v_o] = J_p [w; v_c]``.
+def platform_twist_map(r_com: np.ndarray, robot_axes: np.ndarray) -> np.ndarray:
+    """``J_p`` of paper Eq. 5: world platform twist ``[w; v_o] = J_p q_dot``.
 
     Args:
         r_com: platform mass centre in the world (m).
+        robot_axes: ``R0``, the robot axes in the world (3x3); ``q_dot = [w; v_c]`` in them.
     """
-    J_p = np.eye(6)
-    J_p[3:6, 0:3] = skew(r_com)
+    J_p = np.zeros((6, 6))
+    J_p[0:3, 0:3] = J_p[3:6, 3:6] = robot_axes
+    J_p[3:6, 0:3] = skew(r_com) @ robot_axes
     return J_p
 
 
 def platform_velocity_to_pinocchio(
-    placement: pin.SE3, r_com: np.ndarray, q_dot: np.ndarray
+    placement: pin.SE3, r_com: np.ndarray, q_dot: np.ndarray, robot_axes: np.ndarray
 ) -> np.ndarray:
     """Free-flyer velocity (Pinocchio LOCAL ``[v; w]``) of the platform moving at ``q_dot``.
 
     Args:
         placement: platform joint frame in the world.
         r_com: platform mass centre in the world (m).
-        q_dot: ``[w; v_c]`` in world axes (rad/s, m/s).
+        q_dot: ``[w; v_c]`` in the robot axes (rad/s, m/s).
+        robot_axes: ``R0`` (3x3), the robot axes in the world.
     """
-    w, v_c = q_dot[0:3], q_dot[3:6]
+    w, v_c = robot_axes @ q_dot[0:3], robot_axes @ q_dot[3:6]
     v_origin = v_c + np.cross(w, placement.translation - r_com)
     R = placement.rotation
     return np.concatenate([R.T @ v_origin, R.T @ w])
 
 
 def platform_state_from_pinocchio(
-    placement: pin.SE3, r_com: np.ndarray, v_local: np.ndarray, a_local: np.ndarray
+    placement: pin.SE3, r_com: np.ndarray, v_local: np.ndarray, a_local: np.ndarray, robot_axes: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(q_dot, q_ddot)`` of the platform from its free-flyer velocity and acceleration.
 
     ``q_ddot = [alpha; a_c]``: angular acceleration and classical acceleration of the mass
-    centre, world axes. ``v_local``, ``a_local`` are Pinocchio's LOCAL spatial velocity and
-    (spatial) acceleration of the platform joint.
+    centre, in the robot axes ``robot_axes`` (3x3, world from robot). ``v_local``, ``a_local``
+    are Pinocchio's LOCAL spatial velocity and (spatial) acceleration of the platform joint.
     """
     R = placement.rotation
     v_o, w = R @ v_local[0:3], R @ v_local[3:6]
@@ -94,4 +103,5 @@ def platform_state_from_pinocchio(
     lever = r_com - placement.translation
     v_c = v_o + np.cross(w, lever)
     a_c = a_origin + np.cross(alpha, lever) + np.cross(w, np.cross(w, lever))
-    return np.concatenate([w, v_c]), np.concatenate([alpha, a_c])
+    to_robot = robot_axes.T
+    return np.concatenate([to_robot @ w, to_robot @ v_c]), np.concatenate([to_robot @ alpha, to_robot @ a_c])

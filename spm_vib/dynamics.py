@@ -84,9 +84,9 @@ def _acceleration_bias(body: Body, twist_bias: np.ndarray, q_dot: np.ndarray) ->
 
 def _link_biases(kinematics: MechanismKinematics, q_dot: np.ndarray) -> tuple[np.ndarray, list[list[np.ndarray]]]:
     """``f_p`` and, per chain and joint position, ``f_ik`` (Eq. 19)."""
-    v_c, w = q_dot[3:6], q_dot[0:3]
-    f_p = np.concatenate([np.zeros(3), cross(v_c, w)])
     twist = kinematics.J_p @ q_dot
+    w, v_c = twist[0:3], kinematics.platform.com_velocity_map @ q_dot  # world axes
+    f_p = np.concatenate([np.zeros(3), cross(v_c, w)])
     biases = []
     for chain in kinematics.chains:
         lie = _lie_terms(chain, chain.joint_rates(twist))

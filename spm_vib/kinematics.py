@@ -1,10 +1,22 @@
-"""Chain-wise kinematics (paper Eq. 5-10, method.md section 2).
+"""Chain-wise kinematics (paper Eq. 5-10, docs/method.md section 2).
 
 At an assembled configuration, every chain's unit screws are read from Pinocchio's joint
 Jacobians in the world frame (converted to ``[w; v_o]``); a point closure adds three unit
 revolute screws through the spherical joint's centre. ``J_i`` (6 x s) is inverted (s = 6) or
 pseudo-inverted (s < 6, full column rank required), and each link's twist, angular-velocity and
 mass-centre-velocity maps onto the platform coordinates ``q_dot = [w; v_c]`` follow.
+
+The pseudo-inverse is a least-squares solution, so it depends on a metric on twists. The paper
+takes the Euclidean norm of ``[w; v_o]`` about the world origin, which mixes rad and m and moves
+with the origin: the link motion it assigns to a twist the chain cannot follow then depends on
+where the robot sits. :data:`METRICS`:
+
+- ``"mechanism"`` (default): twists about the platform mass centre ``c`` with the linear part
+  divided by the characteristic length ``L``, ``|V|^2 = |w|^2 + |v_c|^2 / L^2``; attached to
+  the mechanism, so invariant when the whole robot is moved or turned.
+- ``"world_origin"``: the paper's literal form; depends on the world origin.
+
+On twists a chain can follow, and for chains with six screws, both give the same exact answer.
 """
 
 from __future__ import annotations
@@ -18,10 +30,13 @@ import pinocchio as pin
 from .assembly import Configuration
 from .conventions import RANK_RATIO, platform_twist_map, platform_velocity_to_pinocchio, skew, twist_from_pinocchio
 from .description.mechanism import Chain, Mechanism
-from .errors import SingularPoseError
+from .errors import SingularPoseError, check_choice
 from .screws import revolute_screw
 
-__all__ = ["Body", "ChainKinematics", "MechanismKinematics", "mechanism_kinematics"]
+__all__ = ["METRICS", "Body", "ChainKinematics", "MechanismKinematics", "mechanism_kinematics", "metric_weight"]
+
+#: Metrics of the chain pseudo-inverse (module docstring).
+METRICS: tuple[str, ...] = ("mechanism", "world_origin")
 
 
 @dataclass(frozen=True)
@@ -64,7 +79,8 @@ class ChainKinematics:
     Attributes:
         screws: ``J_i`` (6 x s), unit screws ``[w; v_o]`` base to platform; the last three are
             the point closure's revolute triad (world x, y, z through its centre).
-        inverse: ``J_i^-1`` or ``(J_i^T J_i)^-1 J_i^T`` (s x 6).
+        inverse: ``J_i^-1``, or the pseudo-inverse ``(B J_i)^+ B`` in the metric ``B`` of
+            :func:`metric_weight` (s x 6).
         closure_point: centre of the point closure (m), or ``None`` for a weld.
     """
 
@@ -98,6 +114,7 @@ class MechanismKinematics:
             wrench geometry.
         platform_placement: the platform joint frame in the world.
         frame_positions: origin of every Pinocchio frame in the world (nframes x 3, m).
+        metric: the pseudo-inverse metric, one of :data:`METRICS`.
     """
 
     mechanism: Mechanism
@@ -108,6 +125,7 @@ class MechanismKinematics:
     tree_jacobians: np.ndarray
     platform_placement: pin.SE3
     frame_positions: np.ndarray
+    metric: str = "mechanism"
 
     @property
     def J_p(self) -> np.ndarray:
@@ -137,7 +155,7 @@ class MechanismKinematics:
         mech = self.mechanism
         v = np.zeros(mech.model.nv)
         i = mech.model.idx_vs[mech.platform_joint_id]
-        v[i : i + 6] = platform_velocity_to_pinocchio(self.platform_placement, self.platform.com, q_dot)
+        v[i : i + 6] = platform_velocity_to_pinocchio(self.platform_placement, self.platform.com, q_dot, mech.robot_axes)
         for chain, rates in zip(self.chains, self.joint_rates(q_dot)):
             v[list(chain.chain.v_indices)] = rates[: chain.chain.n_joints]
         return v
@@ -158,22 +176,42 @@ def _body(mechanism: Mechanism, joint_id: int, twist_map: np.ndarray, chain: int
     )
 
 
-def _chain_kinematics(mechanism: Mechanism, chain: Chain, jacobians: np.ndarray, label: str) -> ChainKinematics:
+def metric_weight(metric: str, reference_point: np.ndarray, length: float) -> np.ndarray:
+    """``B`` (6x6) with ``|B V|`` the twist norm of ``metric`` for world twists ``V = [w; v_o]``.
+
+    ``"mechanism"``: ``B V = [w; (v_o + w x c) / L]``, the twist about ``reference_point`` ``c``
+    (m) with its linear part over ``length`` ``L`` (m). ``"world_origin"``: ``B = I``.
+    """
+    check_choice("metric", metric, METRICS)
+    if metric == "world_origin":
+        return np.eye(6)
+    B = np.zeros((6, 6))
+    B[0:3, 0:3] = np.eye(3)
+    B[3:6, 0:3] = -skew(reference_point) / length
+    B[3:6, 3:6] = np.eye(3) / length
+    return B
+
+
+def _chain_kinematics(mechanism: Mechanism, chain: Chain, jacobians: np.ndarray, weight: np.ndarray, label: str) -> ChainKinematics:
     columns = [twist_from_pinocchio(jacobians[:, i]) for i in chain.v_indices]
     closure_point = None
     if chain.is_point_closure:
         closure_point = mechanism.data.oMf[chain.platform_frame_id].translation.copy()
         columns += [revolute_screw(axis, closure_point) for axis in np.eye(3)]
     screws = np.column_stack(columns)
-    s = np.linalg.svd(screws, compute_uv=False)
+    weighted = weight @ screws
+    s = np.linalg.svd(weighted, compute_uv=False)
     if s[-1] < RANK_RATIO * s[0]:
         raise SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {s[-1]:.3g})")
-    inverse = np.linalg.inv(screws) if screws.shape[1] == 6 else np.linalg.solve(screws.T @ screws, screws.T)
+    inverse = np.linalg.inv(screws) if screws.shape[1] == 6 else np.linalg.solve(weighted.T @ weighted, weighted.T @ weight)
     return ChainKinematics(chain=chain, screws=screws, inverse=inverse, closure_point=closure_point)
 
 
-def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration) -> MechanismKinematics:
+def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, metric: str = "mechanism") -> MechanismKinematics:
     """Chain-wise kinematics of ``mechanism`` at an assembled ``configuration``.
+
+    Args:
+        metric: the pseudo-inverse metric, one of :data:`METRICS` (module docstring).
 
     Raises:
         SingularPoseError: a chain Jacobian ``J_i`` loses rank (naming the chain and pose).
@@ -184,10 +222,11 @@ def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration) -> 
     jacobians = data.J.copy()
     platform_inertia = model.inertias[mechanism.platform_joint_id]
     r_p = data.oMi[mechanism.platform_joint_id].act(platform_inertia.lever)
-    J_p = platform_twist_map(r_p)
+    J_p = platform_twist_map(r_p, mechanism.robot_axes)
     platform = _body(mechanism, mechanism.platform_joint_id, J_p, None, None)
     label = f"{mechanism.name} at {configuration.pose}"
-    chains = tuple(_chain_kinematics(mechanism, c, jacobians, label) for c in mechanism.chains)
+    weight = metric_weight(metric, r_p, mechanism.characteristic_length)
+    chains = tuple(_chain_kinematics(mechanism, c, jacobians, weight, label) for c in mechanism.chains)
     links = tuple(
         _body(mechanism, joint_id, ck.partial_twist_map(k) @ J_p, ck.chain.index, k)
         for ck in chains
@@ -196,4 +235,4 @@ def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration) -> 
     )
     placement = data.oMi[mechanism.platform_joint_id].copy()
     frame_positions = np.array([f.translation for f in data.oMf])
-    return MechanismKinematics(mechanism, configuration, platform, chains, links, jacobians, placement, frame_positions)
+    return MechanismKinematics(mechanism, configuration, platform, chains, links, jacobians, placement, frame_positions, metric)

@@ -94,7 +94,7 @@ class ClosedLoopTree:
         P = np.zeros((6, self.model.nv))
         zero = np.zeros(6)
         for k, unit in enumerate(np.eye(6)):
-            P[:, self.platform_v + k] = platform_state_from_pinocchio(placement, r_com, unit, zero)[0]
+            P[:, self.platform_v + k] = platform_state_from_pinocchio(placement, r_com, unit, zero, self.mechanism.robot_axes)[0]
         return P
 
     def velocity_basis(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -128,7 +128,7 @@ class ClosedLoopTree:
         a = self.forward_dynamics(q, v, tau)
         placement, r_com = self._platform(q)
         i = self.platform_v
-        return platform_state_from_pinocchio(placement, r_com, v[i : i + 6], a[i : i + 6])[1]
+        return platform_state_from_pinocchio(placement, r_com, v[i : i + 6], a[i : i + 6], self.mechanism.robot_axes)[1]
 
     def simulate_locked_actuators(
         self,
@@ -151,6 +151,7 @@ class ClosedLoopTree:
         rest = configuration.q.copy()
         _, G = self.velocity_basis(rest)
         placement0, r_com0 = self._platform(rest)
+        R0 = self.mechanism.robot_axes
 
         def acceleration(q: np.ndarray, v: np.ndarray) -> np.ndarray:
             displacement = pin.difference(model, rest, q)[actuated]
@@ -173,7 +174,8 @@ class ClosedLoopTree:
             q = pin.integrate(model, q, (k1v + 2 * k2v + 2 * k3v + k4v) * dt / 6)
             v = v + (k1a + 2 * k2a + 2 * k3a + k4a) * dt / 6
             placement, r_com = self._platform(q)
-            history[step] = np.concatenate([pin.log3(placement.rotation @ placement0.rotation.T), r_com - r_com0])
+            world = np.concatenate([pin.log3(placement.rotation @ placement0.rotation.T), r_com - r_com0])
+            history[step] = np.concatenate([R0.T @ world[0:3], R0.T @ world[3:6]])
         residual = float(np.max(np.abs(self.constraint_residuals(q))))
         return SimulationResult(time, history, residual)
 

@@ -122,6 +122,12 @@ class Mechanism:
         spec: the validated spec.
         urdf_xml: the URDF text of the open tree.
         urdf_source: where the URDF came from (for messages).
+
+    Attributes:
+        robot_axes: ``R0`` (3x3), the axes of the platform frame at the home pose in the world:
+            the axes of the platform coordinates ``q`` (docs/conventions.md).
+        characteristic_length: ``L`` (m) of the pseudo-inverse metric and of the dimensionless
+            mode directions (:meth:`_characteristic_length`).
     """
 
     def __init__(self, spec: RobotSpec, urdf_xml: str, urdf_source: str) -> None:
@@ -138,6 +144,9 @@ class Mechanism:
         self._check_chains_disjoint()
         self.wrenches = tuple(self._resolve_wrench(i, w) for i, w in enumerate(spec.wrenches))
         self._check_every_joint_in_a_chain()
+        self._check_every_actuator_has_a_wrench()
+        self.robot_axes = spec.home_pose.rotation
+        self.characteristic_length = self._characteristic_length()
         for name in spec.initial_joint_positions or {}:
             self._joint(name, f"initial_joint_positions.{name}")
         self.data = self.model.createData()
@@ -262,6 +271,27 @@ class Mechanism:
         for joint_id in range(1, self.model.njoints):
             if joint_id not in in_chains:
                 raise DescriptionError(self._source, "chains", f"moving joint {self.joint_name(joint_id)!r} of the URDF is in no chain")
+
+    def _check_every_actuator_has_a_wrench(self) -> None:
+        for chain in self.chains:
+            for joint in chain.spec.actuated:
+                if not any(w.spec.kind == "actuation" and w.spec.chain == chain.name and w.spec.joint == joint for w in self.wrenches):
+                    raise DescriptionError(
+                        self._source, f"chains[{chain.index}].actuated",
+                        f"actuated joint {joint!r} of chain {chain.name!r} has no actuation wrench (a locked actuator needs its stiffness); "
+                        "add a wrench with kind: actuation, joint: " + joint,
+                    )
+
+    def _characteristic_length(self) -> float:
+        """``L`` (m): the spec's ``characteristic_length``, else the largest distance from the
+        platform mass centre to a closure frame on the platform or to the tool point, else 1 m."""
+        if self.spec.characteristic_length is not None:
+            return float(self.spec.characteristic_length)
+        lever = self.model.inertias[self.platform_joint_id].lever
+        points = [self.model.frames[c.platform_frame_id].placement.translation for c in self.chains]
+        points.append(self.model.frames[self.tool_frame_id].placement.translation)
+        length = max(float(np.linalg.norm(p - lever)) for p in points)
+        return length if length > 1e-9 else 1.0
 
     def _resolve_wrench(self, index: int, spec: WrenchSpec) -> ResolvedWrench:
         field = f"wrenches[{index}]"

@@ -74,6 +74,11 @@ class WrenchSpec:
         stiffness: N/m (force) or N m/rad (torque).
         damping: N s/m or N m s/rad.
         clearance: equivalent gap, m or rad.
+        point: forces: a frame on the force's line. Torques (optional): a frame on the axis of
+            the compliant model's virtual revolute joint (default: the origin of the joint
+            that follows the wrench's link, or of the actuated joint).
+        link: constraint wrenches: the chain link the wrench acts on; its compliance sits
+            right after that link (physics, not bookkeeping: see docs/method.md).
     """
 
     name: str
@@ -106,6 +111,7 @@ class RobotSpec:
     workspace: Mapping[str, tuple[float, float]] | None = None
     description: str = ""
     initial_joint_positions: Mapping[str, float] | None = None
+    characteristic_length: float | None = None
 
     @property
     def urdf_path(self) -> Path:
@@ -259,7 +265,7 @@ def _parse_wrench(fields: _Fields, chains: Mapping[str, ChainSpec]) -> WrenchSpe
         damping=fields.number("damping", minimum=0.0),
         clearance=fields.number("clearance", minimum=0.0, default=0.0),
         joint=joint,
-        point=fields.text("point") if wrench_type == "force" else None,
+        point=fields.text("point") if wrench_type == "force" else fields.text("point", optional=True) if wrench_type == "torque" else None,
         link=fields.text("link") if kind == "constraint" else None,
     )
 
@@ -321,6 +327,7 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
         workspace=_parse_workspace(top.sub("workspace")) if top.has("workspace") else None,
         description=top.text("description", optional=True) or "",
         initial_joint_positions=_parse_joint_positions(top.sub("initial_joint_positions")) if top.has("initial_joint_positions") else None,
+        characteristic_length=top.number("characteristic_length", minimum=0.0, strict=True) if top.has("characteristic_length") else None,
     )
 
 

@@ -69,7 +69,7 @@ class StructuralModel:
         """Undamped modes (see :mod:`spm_vib.vibration.modes`); ``normalisation`` ``"unit"`` or
         ``"mass"``. Solved once per normalisation."""
         if normalisation not in self._modes:
-            self._modes[normalisation] = undamped_modes(self.M, self.K, self.C, normalisation)
+            self._modes[normalisation] = undamped_modes(self.M, self.K, self.C, normalisation, self.basis)
         return self._modes[normalisation]
 
     def damped_modes(self) -> DampedModes:
@@ -118,6 +118,7 @@ class VibrationModel(StructuralModel):
     configuration: Configuration | None = None
     kinematics: MechanismKinematics | None = None
     rows: str = "paper"
+    metric: str = "mechanism"
     J: np.ndarray | None = None
     stiffness: np.ndarray | None = None
     damping: np.ndarray | None = None
@@ -151,6 +152,7 @@ def vibration_model(
     initial_q: np.ndarray | None = None,
     constraint_stiffness_scale: float = 1.0,
     configuration: Configuration | None = None,
+    metric: str = "mechanism",
 ) -> VibrationModel:
     """Assemble ``mechanism`` at ``pose`` (default home) and form its overall vibration model.
 
@@ -161,6 +163,9 @@ def vibration_model(
         constraint_stiffness_scale: factor on every constraint wrench's stiffness (a large
             value approaches the ideal model).
         configuration: an already assembled configuration (skips the assembly).
+        metric: the chain pseudo-inverse metric, ``"mechanism"`` (default, invariant) or
+            ``"world_origin"`` (the paper's literal form, which depends on where the robot sits;
+            see :mod:`spm_vib.kinematics`).
 
     Raises:
         AssemblyError: the pose cannot be assembled.
@@ -173,7 +178,7 @@ def vibration_model(
         raise InvalidArgumentError(f"constraint_stiffness_scale must be a finite positive number, got {constraint_stiffness_scale!r}")
     if configuration is None:
         configuration = assemble(mechanism, pose, initial_q)
-    kinematics = mechanism_kinematics(mechanism, configuration)
+    kinematics = mechanism_kinematics(mechanism, configuration, metric)
     J = deformation_jacobian(kinematics, rows)
     specs = [w.spec for w in mechanism.wrenches]
     is_actuation = np.array([s.kind == "actuation" for s in specs])
@@ -198,6 +203,7 @@ def vibration_model(
         configuration=configuration,
         kinematics=kinematics,
         rows=rows,
+        metric=metric,
         J=J,
         stiffness=stiffness,
         damping=damping,

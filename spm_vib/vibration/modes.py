@@ -15,7 +15,7 @@ from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError, UnstableModelError, check_choice
 
-__all__ = ["DampedModes", "Modes", "NORMALISATIONS", "damped_modes", "orient_columns", "undamped_modes"]
+__all__ = ["DampedModes", "Modes", "NORMALISATIONS", "REPEATED_TOLERANCE", "canonical_repeated_basis", "damped_modes", "orient_columns", "undamped_modes"]
 
 #: Mode-shape normalisations.
 NORMALISATIONS: tuple[str, ...] = ("unit", "mass")
@@ -78,8 +78,50 @@ def orient_columns(shapes: np.ndarray) -> np.ndarray:
     return shapes * np.sign(largest)
 
 
-def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: str = "unit") -> Modes:
-    """Solve ``K u = w^2 M u``.
+#: Natural frequencies closer than this (relative, on ``w^2``) form one repeated eigenspace.
+REPEATED_TOLERANCE = 1e-6
+
+
+def canonical_repeated_basis(eigenvalues: np.ndarray, shapes: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Fix the basis of every repeated eigenspace (mass-normalised ``shapes``, one mode per column).
+
+    Any M-orthonormal basis of a repeated eigenspace is a valid set of modes, and the solver's
+    choice follows round-off, so the VRI (which depends on the basis) would too. Here each
+    cluster of c modes is turned (orthogonally, so still M-orthonormal) so that on the first c
+    independent rows of ``rows @ shapes`` taken in order (``rows`` puts the platform
+    coordinates first) it is lower triangular: the first mode of the cluster has no component on
+    the cluster's second and later pivot coordinates, and so on. The rule depends only on the
+    coordinates, so the same robot moved or turned in the world gets the same modes.
+    """
+    shapes = shapes.copy()
+    start = 0
+    while start < eigenvalues.size:
+        end = start + 1
+        while end < eigenvalues.size and eigenvalues[end] - eigenvalues[start] <= REPEATED_TOLERANCE * abs(eigenvalues[end]):
+            end += 1
+        if end - start > 1:
+            cluster = shapes[:, start:end]
+            projected = rows @ cluster
+            pivots: list[int] = []
+            scale = np.max(np.linalg.norm(projected, axis=1))
+            for i in range(projected.shape[0]):
+                trial = projected[pivots + [i]]
+                if np.linalg.svd(trial, compute_uv=False)[-1] > 1e-6 * scale:
+                    pivots.append(i)
+                if len(pivots) == end - start:
+                    break
+            Q, _ = np.linalg.qr(projected[pivots].T)
+            shapes[:, start:end] = cluster @ Q
+        start = end
+    return shapes
+
+
+def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: str = "unit", platform_map: np.ndarray | None = None) -> Modes:
+    """Solve ``K u = w^2 M u``; repeated eigenspaces get the basis of :func:`canonical_repeated_basis`.
+
+    Args:
+        platform_map: the model's ``basis`` (6 x n, platform motion of each coordinate), used
+            to fix the basis of repeated eigenspaces; default the identity.
 
     Raises:
         UnstableModelError: ``K`` is not positive definite on the coordinates (a motion with
@@ -93,6 +135,9 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: s
             f"the stiffness matrix leaves a motion without stiffness (K u = {eigenvalues[0]:.3g} M u along "
             f"u = {np.array2string(shapes[:, 0] / np.linalg.norm(shapes[:, 0]), precision=3)}); the pose is singular"
         )
+    n = M.shape[0]
+    rows = np.vstack([np.eye(n) if platform_map is None else platform_map, np.eye(n)])
+    shapes = canonical_repeated_basis(eigenvalues, shapes, rows)
     modal_C = shapes.T @ C @ shapes
     diagonal = np.linalg.norm(np.diag(modal_C))
     coupling = float(np.linalg.norm(modal_C - np.diag(np.diag(modal_C))) / diagonal) if diagonal > 0 else 0.0
