@@ -35,7 +35,7 @@ from .description.mechanism import Mechanism
 from .dynamics import GRAVITY
 from .errors import SpmVibError
 from .pose import ANGLE_NAMES, COORDINATE_NAMES, Pose, pose_coordinates, wrap_angle
-from .vibration.modes import orient_columns
+from .vibration.modes import REPEATED_TOLERANCE, canonical_repeated_basis, orient_columns
 from .vibration.vri import free_vri_from_shapes
 from .wrench_system import joint_axis
 
@@ -306,6 +306,9 @@ class BatchedPipeline:
         eigenvalues, V = np.linalg.eigh(0.5 * (A + A.transpose(0, 2, 1)))
         ok &= eigenvalues[:, 0] > 1e-12 * np.maximum(1.0, np.max(np.abs(eigenvalues), axis=1))
         shapes = L_inv.transpose(0, 2, 1) @ V  # mass-normalised
+        gaps = np.diff(eigenvalues, axis=1) <= REPEATED_TOLERANCE * np.abs(eigenvalues[:, 1:])
+        for b in np.flatnonzero(gaps.any(axis=1)):
+            shapes[b] = canonical_repeated_basis(eigenvalues[b], shapes[b], np.vstack([np.eye(6), np.eye(6)]))
         if normalisation == "unit":
             shapes = shapes / np.linalg.norm(shapes, axis=1, keepdims=True)
         shapes = orient_columns(shapes)

@@ -1,10 +1,9 @@
 """The batched fast path (spm_vib.batched) against the per-pose reference path, robot by robot.
 
 Both paths must give the same poses ok, the same reasons for the others, and the same numbers:
-frequencies and coordinates to 1e-9 relative; the VRI to 1e-9 where the natural frequencies are
-distinct. Where they repeat (the symmetric robots at untilted poses) any basis of the repeated
-eigenspace is valid and the VRI depends on the solver's choice (spm_vib.vibration.vri), so it is
-compared to 1e-5 there.
+frequencies, coordinates and the VRI to 1e-9 relative, also where natural frequencies repeat
+(the symmetric robots at untilted poses), since both paths fix the basis of a repeated
+eigenspace by the same rule (spm_vib.vibration.modes.canonical_repeated_basis).
 """
 
 from __future__ import annotations
@@ -22,7 +21,6 @@ from spm_vib.pose import COORDINATE_NAMES, Pose
 from spm_vib.sweep import sweep_poses
 
 TIGHT = 1e-9
-REPEATED = 1e-5
 
 
 def _without_round_off(reason: str) -> str:
@@ -39,10 +37,7 @@ def _compare(reference, fast) -> None:
     ok = reference.ok
     f_ref, f_fast = reference.frequencies_hz[ok], fast.frequencies_hz[ok]
     np.testing.assert_allclose(f_fast, f_ref, rtol=TIGHT, atol=0)
-    distinct = np.min(np.diff(f_ref, axis=1) / f_ref[:, 1:], axis=1) > 1e-6
-    v_ref, v_fast = reference.vri[ok], fast.vri[ok]
-    np.testing.assert_allclose(v_fast[distinct], v_ref[distinct], rtol=TIGHT, atol=0)
-    np.testing.assert_allclose(v_fast[~distinct], v_ref[~distinct], rtol=REPEATED, atol=0)
+    np.testing.assert_allclose(fast.vri[ok], reference.vri[ok], rtol=TIGHT, atol=0)
     for name in COORDINATE_NAMES:
         np.testing.assert_allclose(fast.coordinates[name][ok], reference.coordinates[name][ok], rtol=0, atol=TIGHT)
 

@@ -26,12 +26,14 @@ from ..errors import InvalidArgumentError, UnstableModelError, check_choice
 from ..kinematics import MechanismKinematics, mechanism_kinematics
 from ..wrench_system import deformation_jacobian
 from . import response, vri
+from .compliant import compliant_tree, linearise, springs
 from .modes import DampedModes, Modes, damped_modes, undamped_modes
 
 __all__ = ["MODEL_KINDS", "StructuralModel", "VibrationModel", "vibration_model"]
 
-#: The models of a pose: the overall (6-coordinate) model and the ideal one with fewer DOFs.
-MODEL_KINDS: tuple[str, ...] = ("overall", "ideal")
+#: The models of a pose: the overall (6-coordinate) model of the paper, the ideal one with fewer
+#: DOFs (rigid constraints), and the compliant (virtual-joint) model (:mod:`.compliant`).
+MODEL_KINDS: tuple[str, ...] = ("overall", "ideal", "compliant")
 
 
 @dataclass(frozen=True)
@@ -39,7 +41,7 @@ class StructuralModel:
     """``M x'' + C x' + K x = F`` in coordinates ``x`` with platform motion ``q = basis @ x``.
 
     Attributes:
-        kind: ``"overall"`` (6 coordinates, ``basis = I``) or ``"ideal"``.
+        kind: ``"overall"`` (6 coordinates, ``basis = I``), ``"ideal"`` or ``"compliant"``.
         M, K, C: kg / kg m^2, N/m / N m/rad, N s/m / N m s/rad (mixed as ``q`` is).
         basis: 6 x n.
         gravity_force, clearance_force: static generalised forces (N m, N).
@@ -112,6 +114,7 @@ class VibrationModel(StructuralModel):
         J: deformation Jacobian (6 x 6), rows as in ``rows``.
         stiffness, damping, clearance: per wrench, in the spec's order.
         is_actuation: per wrench, True for actuation wrenches.
+        gravity: the gravity acceleration the model was built with (m/s^2, world).
     """
 
     mechanism: Mechanism | None = None
@@ -124,15 +127,30 @@ class VibrationModel(StructuralModel):
     damping: np.ndarray | None = None
     clearance: np.ndarray | None = None
     is_actuation: np.ndarray | None = None
+    gravity: np.ndarray | None = None
 
     @property
     def wrench_names(self) -> tuple[str, ...]:
         return tuple(w.name for w in self.mechanism.wrenches)
 
     def structural(self, kind: str) -> StructuralModel:
-        """The ``"overall"`` model (this one) or the ``"ideal"`` one (:meth:`ideal`)."""
+        """The ``"overall"`` model (this one), the ``"ideal"`` one (:meth:`ideal`) or the
+        ``"compliant"`` one (:meth:`compliant`)."""
         check_choice("model", kind, MODEL_KINDS)
-        return self if kind == "overall" else self.ideal()
+        return {"overall": lambda: self, "ideal": self.ideal, "compliant": self.compliant}[kind]()
+
+    def compliant(self) -> StructuralModel:
+        """The compliant (virtual-joint) model of the same spec at the same configuration
+        (:mod:`spm_vib.vibration.compliant`): coordinates ``[q; internal]``, built once."""
+        if "compliant" not in self._derived_models:
+            tree = compliant_tree(self.kinematics, springs(self.kinematics, self.stiffness, self.damping, self.clearance))
+            lin = linearise(tree, self.gravity)
+            self._derived_models["compliant"] = StructuralModel("compliant", lin.M, lin.K, lin.C, lin.basis, lin.gravity_force, lin.clearance_force)
+        return self._derived_models["compliant"]
+
+    @cached_property
+    def _derived_models(self) -> dict[str, StructuralModel]:
+        return {}
 
     def ideal(self) -> StructuralModel:
         """Ideal model with fewer DOFs: rigid constraints, actuation stiffness only (section 3)."""
@@ -209,4 +227,5 @@ def vibration_model(
         damping=damping,
         clearance=clearance,
         is_actuation=is_actuation,
+        gravity=gravity,
     )
