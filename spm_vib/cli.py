@@ -2,7 +2,7 @@
 
 ::
 
-    spm-vib modes ROBOT [--pose x=0.01,z=0.8] [--model overall|ideal] [--rows paper|reciprocal]
+    spm-vib modes ROBOT [--pose x=0.01,z=0.8] [--model overall|ideal|compliant] [--metric mechanism|world_origin] [--rows paper|reciprocal]
                         [--normalise unit|mass] [--json]
     spm-vib response ROBOT [--pose ...] (--free X0 | --force F --frequency HZ)
                            [--duration S] [--samples N] [--csv FILE] [--png FILE]
@@ -11,7 +11,8 @@
     spm-vib check ROBOT
 
 ROBOT is a bundled robot name or the path of a spec file. Platform coordinates are
-``q = [rotation about x, y, z (rad); mass-centre translation along x, y, z (m)]``, world axes.
+``q = [rotation about x, y, z (rad); mass-centre translation along x, y, z (m)]``, in the robot
+axes (the platform frame's axes at the home pose; the world axes for every bundled robot).
 A user error (unknown robot, bad pose, unreachable pose, bad spec file, bad option) prints one
 line ``spm-vib: error: ...`` on stderr and exits with status 2; ``check`` exits with 1 if a
 check fails.
@@ -32,18 +33,18 @@ from pathlib import Path
 
 import numpy as np
 
-from . import pinocchio_reference
+from .checks import run_checks
 from .conventions import DIRECTION_NAMES, RANK_RATIO
 from .description.catalog import bundled_robot_names, load_robot
 from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError, SpmVibError
-from .kinematics import mechanism_kinematics
+from .kinematics import METRICS
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration.model import MODEL_KINDS, vibration_model
 from .vibration.modes import NORMALISATIONS
 from .wrench_system import ROW_KINDS
 
-__all__ = ["Check", "main", "parse_pose", "pose_target", "run_checks"]
+__all__ = ["main", "parse_pose", "pose_target"]
 
 PROG = "spm-vib"
 _SIX_DOF = COORDINATE_NAMES[:6]
@@ -151,8 +152,25 @@ def _load(args) -> tuple[Mechanism, object]:
     values = parse_pose(args.pose) if args.pose is not None else None
     mechanism = load_robot(args.robot)
     target = pose_target(mechanism, values)
-    model = vibration_model(mechanism, target, rows=getattr(args, "rows", "paper"))
+    model = vibration_model(mechanism, target, rows=getattr(args, "rows", "paper"), metric=getattr(args, "metric", "mechanism"))
     return mechanism, model
+
+
+def dominant_directions(shapes: np.ndarray, length: float) -> list[str]:
+    """Per mode (column of platform motions ``q``), the direction whose motion moves the
+    platform most: a rotation counts as the displacement ``|angle| L`` of a point at the
+    characteristic length ``L`` (m), so rad and m are compared as lengths. A mode that does not
+    move the platform is ``"internal"`` (compliant model)."""
+    scores = np.abs(shapes) * np.array([length] * 3 + [1.0] * 3)[:, None]
+    largest = float(np.max(scores)) if scores.size else 0.0
+    return [DIRECTION_NAMES[int(np.argmax(column))] if np.max(column) > 1e-9 * largest else "internal" for column in scores.T]
+
+
+def metric_note(model) -> str | None:
+    """A line for outputs of the paper's world-origin metric, which depends on where the robot sits."""
+    if model.metric == "world_origin":
+        return "pseudo-inverse metric: world origin (the paper's literal form): this result depends on where the robot sits in the world"
+    return None
 
 
 # --- modes ---------------------------------------------------------------------------------
@@ -164,12 +182,16 @@ def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", norma
     modes = structural.modes(normalisation)
     damped = structural.damped_modes()
     shapes = structural.basis @ modes.shapes
-    dominant = [DIRECTION_NAMES[int(np.argmax(np.abs(shapes[:, k])))] for k in range(shapes.shape[1])]
+    dominant = dominant_directions(shapes, mechanism.characteristic_length)
     pose = _pose_dict(mechanism, model)
     report = {
         "robot": mechanism.name,
         "model": model_kind,
         "rows": model.rows,
+        "metric": model.metric,
+        "metric_note": metric_note(model),
+        "characteristic_length_m": mechanism.characteristic_length,
+        "coordinate_axes": "robot axes: the platform frame's axes at the home pose",
         "pose": pose,
         "independent_coordinates": _independent(mechanism, pose),
         "coordinates": list(DIRECTION_NAMES),
@@ -184,20 +206,24 @@ def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", norma
         "mass_matrix": structural.M.tolist(),
         "stiffness_matrix": structural.K.tolist(),
         "damping_matrix": structural.C.tolist(),
-        "matrix_coordinates": "platform q" if model_kind == "overall" else "ideal x, q = basis @ x",
+        "matrix_coordinates": {"overall": "platform q", "ideal": "ideal x, q = basis @ x", "compliant": "compliant x = [q; internal], q = basis @ x"}[model_kind],
     }
-    if model_kind == "ideal":
+    if model_kind != "overall":
         report["basis"] = structural.basis.tolist()
     return report
 
 
 def _print_modes(report: dict) -> None:
     norm = {"unit": "unit 2-norm columns", "mass": "mass-normalised, Phi^T M Phi = I"}[report["mode_shape_normalisation"]]
-    print(f"{report['robot']}: {report['model']} model ({report['rows']} deformation rows), {len(report['frequencies_hz'])} modes")
+    rows = f"{report['rows']} deformation rows, " if report["model"] != "compliant" else ""
+    print(f"{report['robot']}: {report['model']} model ({rows}{report['metric']} metric), {len(report['frequencies_hz'])} modes")
+    if report["metric_note"]:
+        print(f"note: {report['metric_note']}")
     print(f"pose: {_fmt_coordinates({k: report['pose'][k] for k in _SIX_DOF})}")
     tool = {k: report["pose"][k] for k in COORDINATE_NAMES[6:]}
     print(f"      {_fmt_coordinates(tool)}  (independent: {', '.join(report['independent_coordinates'])})")
-    print(f"mode shapes: {norm}; platform coordinates [rotation about x, y, z (rad); mass-centre translation along x, y, z (m)]")
+    print(f"mode shapes: {norm}; platform coordinates [rotation about x, y, z (rad); mass-centre translation along x, y, z (m)], robot axes")
+    print(f"dominant direction: largest platform displacement, rotations counted at L = {report['characteristic_length_m']:.4g} m")
     print()
     print(f"{'mode':>4}  {'frequency (Hz)':>14}  {'damped (Hz)':>12}  {'damping ratio':>13}  {'over-damped':>11}  dominant direction")
     for k, f in enumerate(report["frequencies_hz"]):
@@ -304,11 +330,11 @@ def _cmd_map(args) -> int:
     _check_png(args.png)
     mechanism = load_robot(args.robot)
     targets, axes = sweep.workspace_grid(mechanism, args.grid)
-    result = sweep.sweep_poses(mechanism, targets, model=args.model, rows=args.rows, normalisation=args.normalise, progress=None)
+    result = sweep.sweep_poses(mechanism, targets, model=args.model, rows=args.rows, metric=args.metric, normalisation=args.normalise, progress=None)
     names = list(mechanism.spec.independent_coordinates or _SIX_DOF)
     shape = " x ".join(str(a.size) for a in axes.values())
     failures = result.failures()
-    print(f"{mechanism.name}: {result.n_poses} poses on a {shape} grid over {', '.join(axes)} ({args.model} model); {len(failures)} failed")
+    print(f"{mechanism.name}: {result.n_poses} poses on a {shape} grid over {', '.join(axes)} ({args.model} model, {args.metric} metric); {len(failures)} failed")
     for index, reason in failures[:5]:
         print(f"  failed pose {index}: {reason}")
     if len(failures) > 5:
@@ -387,108 +413,15 @@ def _serve(viewer, mechanism: Mechanism, model, args) -> int:
 # --- check ---------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class Check:
-    """One cross-check: ``value`` compared with ``bound`` by ``relation`` (``<=``, ``>``, ``==``)."""
-
-    name: str
-    value: float
-    bound: float
-    relation: str = "<="
-
-    @property
-    def passed(self) -> bool:
-        if not math.isfinite(self.value):
-            return False
-        if self.relation == "<=":
-            return self.value <= self.bound
-        if self.relation == ">":
-            return self.value > self.bound
-        return self.value == self.bound
-
-    def line(self) -> str:
-        word = {"<=": "error", ">": "value", "==": "value"}[self.relation]
-        what = {"<=": "tolerance", ">": "must be >", "==": "must be"}[self.relation]
-        return f"{'PASS' if self.passed else 'FAIL'}  {self.name}: {word} {self.value:.3g} ({what} {self.bound:.3g})"
-
-
-def _failed(name: str, error: SpmVibError, bound: float = 0.0) -> Check:
-    """A check that could not be computed: a FAIL line naming ``error``."""
-    return Check(f"{name} ({' '.join(str(error).split()) or type(error).__name__})", math.nan, bound)
-
-
-def run_checks(mechanism: Mechanism) -> list[Check]:
-    """The cross-checks of ``spm-vib check`` at the home pose, then Pinocchio's references
-    (:func:`spm_vib.pinocchio_reference.run_checks`, which include the closure residual).
-
-    A model that cannot be built at home (an :class:`~spm_vib.errors.SpmVibError`, e.g.
-    :class:`~spm_vib.errors.UnstableModelError`) is a failed check, not an exception.
-    """
-    home = mechanism.home
-    checks: list[Check] = []
-    try:
-        kinematics = mechanism_kinematics(mechanism, home)
-    except SpmVibError as error:
-        checks.append(_failed("chain kinematics at home", error))
-    else:
-        T = kinematics.followable_basis
-        twists = kinematics.J_p @ T
-        follow = max(
-            float(np.linalg.norm(c.screws @ c.joint_rates(twists[:, k]) - twists[:, k]) / max(1.0, np.linalg.norm(twists[:, k])))
-            for c in kinematics.chains
-            for k in range(T.shape[1])
-        )
-        checks.append(Check(f"J_i w_i = V_p on the {T.shape[1]} followable twists, every chain (relative)", follow, 1e-10))
-    try:
-        model = vibration_model(mechanism, configuration=home)
-    except SpmVibError as error:
-        checks.append(_failed("vibration model at home", error))
-    else:
-        checks += _model_checks(model)
-    try:
-        triples = pinocchio_reference.run_checks(mechanism)
-    except SpmVibError as error:
-        checks.append(_failed("Pinocchio references", error))
-    else:
-        checks += [Check(f"Pinocchio reference: {name}", float(error), float(tolerance)) for name, error, tolerance in triples]
-    return checks
-
-
-def _model_checks(model) -> list[Check]:
-    """Symmetry, definiteness and rank of ``M`` and ``K``, orthogonality of the modes."""
-    checks = []
-    for label, matrix in (("M", model.M), ("K", model.K)):
-        checks.append(Check(f"{label} symmetric (relative asymmetry)", float(np.linalg.norm(matrix - matrix.T) / np.linalg.norm(matrix)), 1e-12))
-    eig_M = np.linalg.eigvalsh(0.5 * (model.M + model.M.T))
-    checks.append(Check("M positive definite (smallest / largest eigenvalue)", float(eig_M[0] / eig_M[-1]), 0.0, ">"))
-    eig_K = np.linalg.eigvalsh(0.5 * (model.K + model.K.T))
-    checks.append(Check("K positive semi-definite (negative part of smallest / largest eigenvalue)", float(max(0.0, -eig_K[0] / eig_K[-1])), 1e-12))
-    checks.append(Check(f"K rank (eigenvalues above {RANK_RATIO:g} x largest)", float(np.sum(eig_K > RANK_RATIO * eig_K[-1])), 6.0, "=="))
-    try:
-        modes = model.modes("mass")
-    except SpmVibError as error:
-        checks.append(_failed("modes", error, 1e-9))
-    else:
-        Phi = modes.shapes
-        checks.append(Check("modes M-orthogonal: max |Phi^T M Phi - I| (mass-normalised)", float(np.max(np.abs(Phi.T @ model.M @ Phi - np.eye(6)))), 1e-9))
-        checks.append(
-            Check(
-                "modes K-orthogonal: max |Phi^T K Phi - diag(w^2)| / max w^2",
-                float(np.max(np.abs(Phi.T @ model.K @ Phi - np.diag(modes.omega**2))) / np.max(modes.omega**2)),
-                1e-9,
-            )
-        )
-    return checks
-
-
 def _cmd_check(args) -> int:
     mechanism = load_robot(args.robot)
     checks = run_checks(mechanism)
     print(f"{mechanism.name}: cross-checks at the home pose")
     for check in checks:
         print("  " + check.line())
-    failed = sum(not c.passed for c in checks)
-    print(f"{len(checks) - failed} passed, {failed} failed")
+    failed = sum(c.failed for c in checks)
+    warned = sum(not c.passed and c.warning for c in checks)
+    print(f"{len(checks) - failed - warned} passed, {warned} warnings, {failed} failed")
     return 1 if failed else 0
 
 
@@ -523,7 +456,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     def model_options(sub: argparse.ArgumentParser, rows_and_normalisation: bool = True) -> None:
         """``--model`` and, unless ``rows_and_normalisation`` is false, ``--rows`` and ``--normalise``."""
-        sub.add_argument("--model", choices=MODEL_KINDS, default="overall", help="overall model (6 modes, default) or ideal model (one mode per DOF)")
+        sub.add_argument(
+            "--model", choices=MODEL_KINDS, default="overall",
+            help="overall model of the paper (6 modes, default), ideal model (rigid constraints, one mode per DOF) or compliant model (virtual joints, Pinocchio)",
+        )
+        sub.add_argument(
+            "--metric", choices=METRICS, default="mechanism",
+            help="metric of the chain pseudo-inverse: mechanism (mass centre and characteristic length, default) or world_origin (the paper's literal form, which depends on where the robot sits)",
+        )
         if rows_and_normalisation:
             sub.add_argument("--rows", choices=ROW_KINDS, default="paper", help="deformation Jacobian rows (default paper)")
             sub.add_argument("--normalise", choices=NORMALISATIONS, default="unit", help="mode-shape normalisation, also of the VRI: unit 2-norm (default) or mass")

@@ -30,7 +30,7 @@ from .assembly import Configuration
 from .conventions import platform_state_from_pinocchio
 from .description.mechanism import Mechanism
 
-__all__ = ["ClosedLoopTree", "SimulationResult", "run_checks"]
+__all__ = ["ClosedLoopTree", "SimulationResult"]
 
 _PROXIMAL = (1e-13, 1e-3, 200)  # accuracy, mu, max iterations of lcaba's proximal solver
 
@@ -187,30 +187,3 @@ class ClosedLoopTree:
             constraint.calc(self.model, self.data, cdata)
             errors.append(np.asarray(cdata.constraint_position_error).reshape(-1))
         return np.concatenate(errors)
-
-
-def run_checks(mechanism: Mechanism, seed: int = 0) -> list[tuple[str, float, float]]:
-    """Cross-checks of the platform-coordinate model against Pinocchio at the home pose.
-
-    Returns ``(name, error, tolerance)`` triples: closure residual, mass matrix against
-    ``G^T M_tree G`` on the followable twists, platform accelerations against ``lcaba``.
-    """
-    from .dynamics import mass_matrix, platform_acceleration
-    from .kinematics import mechanism_kinematics
-
-    rng = np.random.default_rng(seed)
-    configuration = mechanism.home
-    kinematics = mechanism_kinematics(mechanism, configuration)
-    tree = ClosedLoopTree(mechanism)
-    T, M_ref = tree.constrained_mass_matrix(configuration.q)
-    M = mass_matrix(kinematics)
-    M_error = np.linalg.norm(T.T @ (M - M_ref) @ T) / np.linalg.norm(T.T @ M_ref @ T)
-    q_dot = T @ rng.normal(size=T.shape[1])
-    forces = rng.normal(scale=50.0, size=len(mechanism.actuated_v_indices))
-    a_ours = platform_acceleration(kinematics, q_dot, forces)
-    a_ref = tree.platform_acceleration(configuration.q, q_dot, forces)
-    return [
-        ("closure residual at home (m or rad)", configuration.residual, 1e-10),
-        ("mass matrix vs Pinocchio G^T M_tree G (relative)", float(M_error), 1e-9),
-        ("platform acceleration vs Pinocchio lcaba (relative)", float(np.linalg.norm(a_ours - a_ref) / np.linalg.norm(a_ref)), 1e-6),
-    ]

@@ -29,6 +29,7 @@ from .assembly import Target
 from .conventions import DIRECTION_NAMES
 from .description.catalog import load_description
 from .description.mechanism import Mechanism
+from .kinematics import METRICS
 from .errors import InvalidArgumentError, ModelError, PoseOutsideWorkspaceError, SpmVibError, check_choice
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration import vri as vri_module
@@ -191,6 +192,7 @@ class SweepResult:
     robot: str = ""
     model: str = "overall"
     rows: str = "paper"
+    metric: str = "mechanism"
     gravity: bool = True
     clearance: bool = True
     offset: str = "subtract"
@@ -254,7 +256,7 @@ class SweepResult:
 
     def _save_npz(self, path: Path) -> None:
         metadata = {
-            "robot": self.robot, "model": self.model, "rows": self.rows, "gravity": bool(self.gravity),
+            "robot": self.robot, "model": self.model, "rows": self.rows, "metric": self.metric, "gravity": bool(self.gravity),
             "clearance": bool(self.clearance), "offset": self.offset, "mode_shape_normalisation": self.mode_shape_normalisation,
             "coordinate_names": list(self.coordinates), "direction_names": list(DIRECTION_NAMES),
         }
@@ -317,6 +319,7 @@ class SweepResult:
                 robot=metadata["robot"],
                 model=metadata["model"],
                 rows=metadata["rows"],
+                metric=metadata.get("metric", "mechanism"),
                 gravity=metadata["gravity"],
                 clearance=metadata["clearance"],
                 offset=metadata["offset"],
@@ -392,7 +395,7 @@ class _SweepArrays:
     vri: np.ndarray
 
 
-def _sweep_reference(mechanism: Mechanism, targets: Sequence[Target], indices: Iterable[int], out: _SweepArrays, bar: _Progress, *, model: str, rows: str, normalisation: str, gravity: bool, clearance: bool, offset: str, c1: float, c2: float) -> None:
+def _sweep_reference(mechanism: Mechanism, targets: Sequence[Target], indices: Iterable[int], out: _SweepArrays, bar: _Progress, *, model: str, rows: str, metric: str, normalisation: str, gravity: bool, clearance: bool, offset: str, c1: float, c2: float) -> None:
     """The per-pose path at ``indices``, each assembly warm-started from the previous success."""
     n_modes = out.frequencies.shape[1]
     initial_q = None
@@ -402,10 +405,10 @@ def _sweep_reference(mechanism: Mechanism, targets: Sequence[Target], indices: I
             if name in out.coordinates:
                 out.coordinates[name][i] = value
         try:
-            overall = vibration_model(mechanism, target, rows=rows, initial_q=initial_q)
+            overall = vibration_model(mechanism, target, rows=rows, initial_q=initial_q, metric=metric)
             structural = overall.structural(model)
             if structural.n != n_modes:
-                raise ModelError(f"{mechanism.name} at {overall.configuration.pose}: the ideal model has {structural.n} DOFs, not {n_modes}")
+                raise ModelError(f"{mechanism.name} at {overall.configuration.pose}: the {model} model has {structural.n} coordinates here, not {n_modes} as at home")
             modes = structural.modes(normalisation)
             local_vri = vri_module.free_vri(modes, structural.basis, c1, c2, structural.static_force(gravity, clearance), offset)
         except SpmVibError as error:
@@ -457,6 +460,7 @@ def sweep_poses(
     *,
     model: str = "overall",
     rows: str = "paper",
+    metric: str = "mechanism",
     normalisation: str = "unit",
     gravity: bool = True,
     clearance: bool = True,
@@ -475,8 +479,9 @@ def sweep_poses(
     Args:
         targets: :class:`Pose` objects or mappings of the independent coordinates (as
             :func:`~spm_vib.assembly.assemble` takes them), e.g. from :func:`workspace_grid`.
-        model: ``"overall"`` or ``"ideal"``.
+        model: ``"overall"``, ``"ideal"`` or ``"compliant"``.
         rows: deformation rows, ``"paper"`` or ``"reciprocal"``.
+        metric: pseudo-inverse metric, ``"mechanism"`` or ``"world_origin"`` (:mod:`spm_vib.kinematics`).
         normalisation: mode shapes ``"unit"`` or ``"mass"``.
         gravity, clearance: include the static offset of gravity / clearance in the VRI.
         offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
@@ -487,9 +492,7 @@ def sweep_poses(
             (:mod:`spm_vib.batched`, the overall model with paper rows; every pose assembled
             from home; a pose it flags goes through the reference path); ``"auto"``: batched
             where it applies, else reference. Both give the same poses ok, the same reasons and
-            the same numbers to 1e-9 (tests/test_batched.py), except the VRI at poses whose
-            natural frequencies repeat, where it depends on the eigen-solver's basis of the
-            repeated eigenspace (about 1e-7 relative, see :mod:`spm_vib.vibration.vri`).
+            the same numbers to 1e-9 (tests/test_batched.py).
 
     A pose raising :class:`~spm_vib.errors.SpmVibError` is kept with ``ok=False``, its reason
     and NaN numbers; no pose is dropped.
@@ -505,12 +508,13 @@ def sweep_poses(
     check_choice("normalisation", normalisation, NORMALISATIONS)
     check_choice("offset", offset, OFFSET_MODES)
     check_choice("method", method, SWEEP_METHODS)
-    not_batched = unsupported_reason(model, rows)
+    check_choice("metric", metric, METRICS)
+    not_batched = unsupported_reason(model, rows, metric)
     if method == "batched" and not_batched:
         raise InvalidArgumentError(f"method 'batched': {not_batched}")
     targets = list(targets)
     n_poses = len(targets)
-    n_modes = 6 if model == "overall" else mechanism.spec.dof
+    n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
     arrays = _SweepArrays(
         coordinates={name: np.full(n_poses, np.nan) for name in COORDINATE_NAMES},
         ok=np.zeros(n_poses, dtype=bool),
@@ -519,7 +523,7 @@ def sweep_poses(
         frequencies=np.full((n_poses, n_modes), np.nan),
         vri=np.full((n_poses, len(DIRECTION_NAMES)), np.nan),
     )
-    options = dict(model=model, rows=rows, normalisation=normalisation, gravity=gravity, clearance=clearance, offset=offset, c1=c1, c2=c2)
+    options = dict(model=model, rows=rows, metric=metric, normalisation=normalisation, gravity=gravity, clearance=clearance, offset=offset, c1=c1, c2=c2)
     bar = _Progress(n_poses, f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
     try:
         if method == "reference" or not_batched:
@@ -540,6 +544,7 @@ def sweep_poses(
         robot=mechanism.name,
         model=model,
         rows=rows,
+        metric=metric,
         gravity=bool(gravity),
         clearance=bool(clearance),
         offset=offset,

@@ -304,13 +304,13 @@ def test_check_fails_with_status_1(tmp_path):
 
 def test_check_reports_a_model_that_cannot_be_built(monkeypatch, capsys):
     """An SpmVibError building the model at home is a FAIL line with its message, exit 1 (not 2)."""
-    from spm_vib import cli
+    from spm_vib import checks, cli
     from spm_vib.errors import UnstableModelError
 
     def unstable(*args, **kwargs):
         raise UnstableModelError("the six wrenches leave a platform motion without stiffness")
 
-    monkeypatch.setattr(cli, "vibration_model", unstable)
+    monkeypatch.setattr(checks, "vibration_model", unstable)
     status = cli.main(["check", "tricept"])
     captured = capsys.readouterr()
     assert status == 1, captured.out + captured.err
