@@ -1,0 +1,324 @@
+"""Independent references for what mutation testing found unguarded (issue 8, item 4).
+
+Each test compares the code with a reference it does not share code with: a closed form worked
+in the test, an exact time integration of the matrix equation (the state-space propagator
+``expm(A dt)``, scipy), Pinocchio's own algorithms on the mechanism's tree (generalised gravity,
+constrained forward dynamics, frame placements), or the robot's spec file read as YAML. Every
+docstring states the reference and the tolerance.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import scipy.linalg
+import yaml
+from _helpers import ROBOT_NAMES, assembled_poses, read_robot, robot, write_robot_copy
+
+import spm_vib
+from spm_vib.conventions import DIRECTION_NAMES
+from spm_vib.description.mechanism import Mechanism
+from spm_vib.pinocchio_reference import ClosedLoopTree
+from spm_vib.sweep import sweep_poses
+
+#: The models the command line offers (extend with "compliant" when it lands).
+CLI_MODELS: tuple[str, ...] = ("overall", "ideal")
+
+
+# --- independent machinery ------------------------------------------------------------------
+
+
+def propagate(M: np.ndarray, C: np.ndarray, K: np.ndarray, x0: np.ndarray, v0: np.ndarray, dt: float, steps: int) -> np.ndarray:
+    """Exact free response of ``M x'' + C x' + K x = 0`` sampled every ``dt``: the state-space
+    propagator ``expm(A dt)`` applied ``steps`` times (exact for a linear time-invariant system,
+    no modal decomposition). ``x0``, ``v0``: (n,) or (n, k) for k runs at once; returns
+    ``x`` (steps + 1, n, k)."""
+    n = M.shape[0]
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    E = scipy.linalg.expm(A * dt)
+    state = np.concatenate([np.atleast_2d(x0.T).T, np.atleast_2d(v0.T).T])
+    out = np.empty((steps + 1, n, state.shape[1]))
+    for k in range(steps + 1):
+        out[k] = state[:n]
+        state = E @ state
+    return out
+
+
+def zero_crossings(t: np.ndarray, signal: np.ndarray) -> np.ndarray:
+    """Times where ``signal`` changes sign, by linear interpolation between samples."""
+    i = np.flatnonzero(np.sign(signal[:-1]) * np.sign(signal[1:]) < 0)
+    return t[i] - signal[i] * (t[i + 1] - t[i]) / (signal[i + 1] - signal[i])
+
+
+def measured_period(M: np.ndarray, C: np.ndarray, K: np.ndarray, shape: np.ndarray, period_guess: float, periods: int = 6, samples: int = 200) -> float:
+    """Period (s) of the free response started from the displacement ``shape``, read from the
+    zero crossings of its projection ``shape^T M x(t)``: twice the mean spacing of crossings."""
+    dt = period_guess / samples
+    x = propagate(M, C, K, shape, np.zeros_like(shape), dt, periods * samples)[:, :, 0]
+    t = np.arange(x.shape[0]) * dt
+    crossings = zero_crossings(t, x @ (M @ shape))
+    assert crossings.size >= 2 * periods - 1
+    return 2.0 * float(np.mean(np.diff(crossings)))
+
+
+def eq51(M: np.ndarray, K: np.ndarray, static_force: np.ndarray, c1: float, c2: float, normalisation: str, offset: str, basis: np.ndarray | None = None) -> np.ndarray:
+    """Eq. 51 worked from ``scipy.linalg.eigh(K, M)``: ``Phi`` with unit 2-norm or
+    mass-normalised columns, ``lam_i = ||row i of basis Phi||^2``, ``lam_-j = ||row j of
+    Phi^-1||^2``, ``s_j = (Phi^T F)_j / (Phi^T K Phi)_jj``,
+    ``VRI_i = sqrt(lam_i sum_j (sqrt(c1^2 lam_-j + c2^2 lam_-j / w_j^2) -/+ |s_j|)^2)``."""
+    w2, Phi = scipy.linalg.eigh(K, M)  # mass-normalised columns
+    if normalisation == "unit":
+        Phi = Phi / np.linalg.norm(Phi, axis=0)
+    basis = np.eye(M.shape[0]) if basis is None else basis
+    lam = np.sum((basis @ Phi) ** 2, axis=1)
+    lam_inv = np.sum(np.linalg.inv(Phi) ** 2, axis=1)
+    s = np.abs(Phi.T @ static_force) / np.diag(Phi.T @ K @ Phi)
+    dynamic = np.sqrt(c1**2 * lam_inv + c2**2 * lam_inv / w2)
+    terms = dynamic - s if offset == "subtract" else dynamic + s
+    return np.sqrt(lam * np.sum(terms**2))
+
+
+def coupled_system() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A hand-made 6-DOF ``(M, K, Phi_true)`` whose unit modes are far from orthogonal: modes 1-2
+    at 0.15 rad from each other, 3-4 at 0.3 rad (``lam_-j`` up to about 45), distinct natural
+    frequencies 10 ... 55.3 rad/s. ``M = S^-T diag(m) S^-1``, ``K = S^-T diag(m w^2) S^-1``."""
+    Q = np.linalg.qr(np.random.default_rng(5).normal(size=(6, 6)))[0]
+    S = Q.copy()
+    S[:, 1] = Q[:, 0] * np.cos(0.15) + Q[:, 1] * np.sin(0.15)
+    S[:, 3] = Q[:, 2] * np.cos(0.3) + Q[:, 3] * np.sin(0.3)
+    S[:, 5] = Q[:, 5] + 0.4 * Q[:, 4]
+    S /= np.linalg.norm(S, axis=0)
+    S_inv = np.linalg.inv(S)
+    m = np.array([2.0, 3.0, 1.5, 4.0, 2.5, 1.0])
+    w = np.array([10.0, 13.7, 21.1, 29.3, 41.9, 55.3])
+    M = S_inv.T @ np.diag(m) @ S_inv
+    K = S_inv.T @ np.diag(m * w**2) @ S_inv
+    return 0.5 * (M + M.T), 0.5 * (K + K.T), S
+
+
+# --- 1. the VRI (Eq. 51) with a full, non-orthogonal mode matrix -----------------------------
+
+
+def test_vri_closed_form_with_non_orthogonal_modes():
+    """Eq. 51 on a hand-made 6-DOF system whose unit mode shapes are far from orthogonal
+    (``lam_-j`` up to ~45, so ``Phi^-1`` and ``Phi^T`` differ by far): the model's VRI equals
+    the formula worked here from ``scipy.linalg.eigh(K, M)`` (:func:`eq51`), both
+    normalisations, both offset modes, with static forces; 1e-10 relative."""
+    M, K, _ = coupled_system()
+    Fg = np.array([0.3, -0.2, 0.5, 0.1, -0.4, 0.2])
+    Fc = np.array([0.05, 0.1, -0.05, 0.2, 0.0, -0.1])
+    model = spm_vib.StructuralModel("overall", M, K, 0.01 * K, np.eye(6), Fg, Fc)
+    _, Phi = scipy.linalg.eigh(K, M)
+    lam_inv = np.sum(np.linalg.inv(Phi / np.linalg.norm(Phi, axis=0)) ** 2, axis=1)
+    assert lam_inv.max() > 40.0  # rows of Phi^-1 far from unit: Phi^T (unit rows) is no stand-in
+    for normalisation in ("unit", "mass"):
+        for offset in ("subtract", "add"):
+            for c1, c2, gravity, clearance in ((1.0, 1.0, True, True), (0.02, 0.3, True, False), (0.5, 2.0, False, True)):
+                F = gravity * Fg + clearance * Fc
+                expected = eq51(M, K, F, c1, c2, normalisation, offset)
+                got = model.vri(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
+                assert list(got) == list(DIRECTION_NAMES)
+                np.testing.assert_allclose(list(got.values()), expected, rtol=1e-10, atol=0)
+
+
+def test_vri_bounds_the_free_response_of_a_time_integration():
+    """The physical meaning of Eq. 51 (no static force, no damping): for every initial
+    condition with ``||x0|| = c1``, ``||v0|| = c2`` the free response obeys
+    ``max_t |P_i(t)| <= VRI_i``. Reference: the exact state-space propagator over 20 periods of
+    the slowest mode, from 10 random initial conditions and the 24 worst-case ones
+    (``x0``, ``v0`` along row j of ``Phi^-1``); tolerance 1e-9 relative. The bound is also not
+    vacuous: the largest response reaches at least 25 % of it in every direction."""
+    M, K, _ = coupled_system()
+    model = spm_vib.StructuralModel("overall", M, K, np.zeros((6, 6)), np.eye(6), np.zeros(6), np.zeros(6))
+    c1, c2 = 0.01, 0.2
+    vri = np.array(list(model.vri(c1=c1, c2=c2).values()))
+    _, Phi = scipy.linalg.eigh(K, M)
+    rows = np.linalg.inv(Phi)
+    rows /= np.linalg.norm(rows, axis=1, keepdims=True)
+    rng = np.random.default_rng(8)
+    random_x, random_v = rng.normal(size=(6, 10)), rng.normal(size=(6, 10))
+    x0 = np.hstack([rows.T, np.zeros((6, 6)), rows.T, rows.T, random_x / np.linalg.norm(random_x, axis=0)]) * c1
+    v0 = np.hstack([np.zeros((6, 6)), rows.T, rows.T, -rows.T, random_v / np.linalg.norm(random_v, axis=0)]) * c2
+    period = 2 * np.pi / 10.0
+    x = propagate(M, np.zeros((6, 6)), K, x0, v0, period / 200, 20 * 200)
+    peak = np.abs(x).max(axis=(0, 2))
+    assert np.all(peak <= vri * (1 + 1e-9)), (peak, vri)
+    assert np.all(peak >= 0.25 * vri), (peak, vri)
+
+
+# --- 4. frequencies in Hz against the period of a time integration ---------------------------
+
+
+def test_frequencies_hz_are_one_over_the_simulated_period():
+    """For every mode of gough_stewart and tricept at home, the free response of ``M x'' + K x = 0``
+    (the model's M, K; exact state-space propagator, 200 samples per period) started from the
+    mode shape has the period ``1 / frequencies_hz`` (s), measured from its zero crossings over
+    6 periods: 1e-5 relative. With the model's proportional damping (gough_stewart: the same
+    c/k on every wrench) the zero crossings give ``1 / damped_frequencies_hz``: 1e-5 relative."""
+    for name in ("gough_stewart", "tricept"):
+        model = spm_vib.vibration_model(robot(name))
+        modes = model.modes()
+        for k, f_hz in enumerate(modes.frequencies_hz):
+            shape = modes.shapes[:, k]
+            assert measured_period(model.M, np.zeros((6, 6)), model.K, shape, 1.0 / f_hz) == pytest.approx(1.0 / f_hz, rel=1e-5)
+    model = spm_vib.vibration_model(robot("gough_stewart"))
+    assert model.modes().damping_coupling < 1e-9
+    damped = model.damped_modes()
+    assert not np.any(damped.overdamped) and np.all(damped.damping_ratio > 1e-3)
+    for k, f_hz in enumerate(damped.damped_frequencies_hz):
+        period = measured_period(model.M, model.C, model.K, model.modes().shapes[:, k], 1.0 / f_hz)
+        assert period == pytest.approx(1.0 / f_hz, rel=1e-5)
+
+
+def test_batched_sweep_frequencies_hz_are_one_over_the_simulated_period():
+    """The batched sweep path (``sweep_poses(method="batched")``) at two random gough_stewart
+    poses: each of its six ``frequencies_hz`` is one over the period measured from the zero
+    crossings of an exact time integration (the per-pose model's M, K, started from the mode
+    shape, undamped): 1e-5 relative. The per-pose path of the same sweep gives the same."""
+    mechanism = robot("gough_stewart")
+    cases = assembled_poses("gough_stewart")[:2]
+    targets = [case.target for case in cases]
+    for method in ("batched", "reference"):
+        result = sweep_poses(mechanism, targets, method=method, progress=False)
+        assert np.all(result.ok)
+        for case, frequencies in zip(cases, result.frequencies_hz):
+            model = spm_vib.vibration_model(mechanism, configuration=case.config)
+            w2, shapes = scipy.linalg.eigh(model.K, model.M)
+            for k in range(6):
+                period = measured_period(model.M, np.zeros((6, 6)), model.K, shapes[:, k], 2 * np.pi / np.sqrt(w2[k]))
+                assert frequencies[k] == pytest.approx(1.0 / period, rel=1e-5), (method, k)
+
+
+# --- 2. the sign of gravity: Pinocchio's generalised gravity on the constrained tree ----------
+
+
+@pytest.mark.parametrize("name", ROBOT_NAMES)
+def test_gravity_force_equals_pinocchio_generalised_gravity_on_the_constrained_tree(name):
+    """``gravity_force`` on the followable twists equals ``G^T (-g_tree)``: ``g_tree`` is
+    ``pin.computeGeneralizedGravity`` of the whole tree (a copy of the model with a tilted
+    gravity, so every component counts), ``G`` the tree velocities of a platform twist from
+    Pinocchio's closure Jacobian (``ClosedLoopTree.velocity_basis``); at home and two random
+    poses, 1e-9 relative. The sign is physical: lowering the platform (``q_dot`` along -z) is
+    where gravity does positive work."""
+    mechanism = robot(name)
+    tree = ClosedLoopTree(mechanism)
+    gravity = np.array([0.7, -0.4, -9.81])
+    tilted = pin.Model(mechanism.model)
+    tilted.gravity = pin.Motion(gravity, np.zeros(3))
+    data = tilted.createData()
+    for configuration in (mechanism.home, *(p.config for p in assembled_poses(name)[:2])):
+        model = spm_vib.vibration_model(mechanism, configuration=configuration, gravity=gravity)
+        T, G = tree.velocity_basis(configuration.q)
+        reference = G.T @ -pin.computeGeneralizedGravity(tilted, data, configuration.q)
+        np.testing.assert_allclose(T.T @ model.gravity_force, T.T @ reference, rtol=0, atol=1e-9 * np.linalg.norm(reference))
+        np.testing.assert_allclose(T @ (T.T @ model.gravity_force), reference, rtol=0, atol=1e-9 * np.linalg.norm(reference))
+        down = T @ np.linalg.lstsq(T, np.array([0, 0, 0, 0, 0, -1.0]), rcond=None)[0]  # followable, mostly downwards
+        assert down[5] < 0 and model.gravity_force @ down > 0
+
+
+# --- 3. the clearance force, overall and ideal ----------------------------------------------
+
+CLEARANCES = (1.0e-5, 2.0e-5, 0.5e-5, 3.0e-5, 1.5e-5, 0.8e-5)
+STIFFNESS_FACTORS = (1.0, 1.3, 0.7, 1.1, 0.9, 1.2)
+
+
+@pytest.fixture(scope="module")
+def distinct_clearance_robots(tmp_path_factory) -> dict[str, tuple[Mechanism, dict]]:
+    """gough_stewart and tricept with a different clearance and stiffness on every wrench:
+    ``{name: (mechanism, spec mapping as written)}``."""
+    robots = {}
+    for name in ("gough_stewart", "tricept"):
+        urdf, spec = read_robot(name)
+        for wrench, clearance, factor in zip(spec["wrenches"], CLEARANCES, STIFFNESS_FACTORS):
+            wrench["clearance"] = clearance
+            wrench["stiffness"] = float(wrench["stiffness"]) * factor
+        path = write_robot_copy(tmp_path_factory.mktemp(name), name, spec, urdf)
+        robots[name] = (spm_vib.load_robot(str(path)), yaml.safe_load(path.read_text()))
+    return robots
+
+
+def _frame_position(model: pin.Model, data: pin.Data, name: str) -> np.ndarray:
+    return data.oMf[model.getFrameId(name)].translation.copy()
+
+
+def actuation_geometry(mechanism: Mechanism, spec: dict, q: np.ndarray) -> tuple[np.ndarray, list[dict]]:
+    """From Pinocchio's frame placements at ``q`` and the spec's frame names only: the platform
+    mass centre, and per actuation wrench (a force along ``direction.from -> to`` through
+    ``point``) its base point ``from``, its platform point, its unit direction, its deformation
+    row ``[(p - c) x u; u]`` (the rate ``u . v_p`` of the force line's length per
+    ``q_dot = [w; v_c]``), stiffness and clearance."""
+    model = mechanism.model
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    platform_joint = model.frames[model.getFrameId(spec["platform"])].parentJoint
+    com = data.oMi[platform_joint].act(model.inertias[platform_joint].lever)
+    wrenches = []
+    for wrench in spec["wrenches"]:
+        if wrench["kind"] != "actuation":
+            continue
+        assert wrench["type"] == "force"
+        base = _frame_position(model, data, wrench["direction"]["from"])
+        point = _frame_position(model, data, wrench["point"])
+        u = (_frame_position(model, data, wrench["direction"]["to"]) - base)
+        u /= np.linalg.norm(u)
+        row = np.concatenate([np.cross(point - com, u), u])
+        wrenches.append({"base": base, "point": point, "row": row, "k": float(wrench["stiffness"]), "l": float(wrench["clearance"])})
+    return com, wrenches
+
+
+def leg_stretch(com: np.ndarray, wrenches: list[dict], q: np.ndarray) -> np.ndarray:
+    """First-order change of each force line's length ``|p - base|`` when the platform moves
+    rigidly by ``q`` (rotation ``exp3(q[:3])`` about the mass centre, mass-centre translation
+    ``q[3:]``): the central difference ``(s(q) - s(-q)) / 2`` of the moved geometry, free of the
+    second-order terms."""
+
+    def lengths(q: np.ndarray) -> np.ndarray:
+        R = pin.exp3(q[0:3])
+        return np.array([np.linalg.norm(com + q[3:6] + R @ (w["point"] - com) - w["base"]) for w in wrenches])
+
+    return 0.5 * (lengths(q) - lengths(-q))
+
+
+def test_overall_clearance_force_from_unit_wrenches_and_its_static_offset(distinct_clearance_robots):
+    """gough_stewart (six actuation forces) with a different clearance and stiffness per leg,
+    at home and a random pose, gravity off: ``clearance_force`` equals
+    ``sum_n k_n l_n [(p_n - c) x u_n; u_n]`` from the spec's numbers and Pinocchio's frame
+    placements, 1e-9 relative; and physically, the static offset ``K^-1 F_cle`` stretches every
+    leg (along the spec's direction, from its base U joint to the platform) by its own
+    clearance, opening the gap: 1e-6 of the largest clearance (measured on the moved
+    geometry, :func:`leg_stretch`)."""
+    mechanism, spec = distinct_clearance_robots["gough_stewart"]
+    for configuration in (mechanism.home, assembled_poses("gough_stewart")[3].config):
+        model = spm_vib.vibration_model(mechanism, configuration=configuration, gravity=np.zeros(3))
+        com, wrenches = actuation_geometry(mechanism, spec, configuration.q)
+        assert len(wrenches) == 6
+        reference = sum(w["k"] * w["l"] * w["row"] for w in wrenches)
+        np.testing.assert_allclose(model.clearance_force, reference, rtol=0, atol=1e-9 * np.linalg.norm(reference))
+        offset = np.linalg.solve(model.K, model.static_force())
+        clearances = np.array([w["l"] for w in wrenches])
+        np.testing.assert_allclose(leg_stretch(com, wrenches, offset), clearances, rtol=0, atol=1e-6 * clearances.max())
+
+
+def test_ideal_clearance_force_has_the_actuation_stiffness(distinct_clearance_robots):
+    """tricept (3 UPS actuation legs + a PU constraint chain) with a different clearance and
+    stiffness per wrench, at home and a random pose, gravity off: the ideal model's basis spans
+    Pinocchio's followable twists (``ClosedLoopTree.velocity_basis``, 1e-9), its
+    ``clearance_force`` is ``basis^T sum_act k_n l_n [(p_n - c) x u_n; u_n]`` (actuation
+    wrenches only, the spec's numbers, Pinocchio's frame placements; 1e-9 relative), and its
+    static offset stretches each actuated leg by its own clearance (1e-6 of the largest)."""
+    mechanism, spec = distinct_clearance_robots["tricept"]
+    tree = ClosedLoopTree(mechanism)
+    for configuration in (mechanism.home, assembled_poses("tricept")[3].config):
+        ideal = spm_vib.vibration_model(mechanism, configuration=configuration, gravity=np.zeros(3)).ideal()
+        T, _ = tree.velocity_basis(configuration.q)
+        basis = ideal.basis
+        assert basis.shape == T.shape == (6, 3)
+        assert np.linalg.norm(T - basis @ np.linalg.lstsq(basis, T, rcond=None)[0]) < 1e-9
+        com, wrenches = actuation_geometry(mechanism, spec, configuration.q)
+        assert len(wrenches) == 3
+        reference = basis.T @ sum(w["k"] * w["l"] * w["row"] for w in wrenches)
+        np.testing.assert_allclose(ideal.clearance_force, reference, rtol=0, atol=1e-9 * np.linalg.norm(reference))
+        offset = basis @ np.linalg.solve(ideal.K, ideal.static_force())
+        clearances = np.array([w["l"] for w in wrenches])
+        np.testing.assert_allclose(leg_stretch(com, wrenches, offset), clearances, rtol=0, atol=1e-6 * clearances.max())
