@@ -17,8 +17,9 @@ import yaml
 from _helpers import ROBOT_NAMES, assembled_poses, read_robot, robot, write_robot_copy
 
 import spm_vib
-from spm_vib.conventions import DIRECTION_NAMES
+from spm_vib.conventions import DIRECTION_NAMES, platform_state_from_pinocchio
 from spm_vib.description.mechanism import Mechanism
+from spm_vib.dynamics import platform_acceleration
 from spm_vib.pinocchio_reference import ClosedLoopTree
 from spm_vib.sweep import sweep_poses
 
@@ -322,3 +323,66 @@ def test_ideal_clearance_force_has_the_actuation_stiffness(distinct_clearance_ro
         offset = basis @ np.linalg.solve(ideal.K, ideal.static_force())
         clearances = np.array([w["l"] for w in wrenches])
         np.testing.assert_allclose(leg_stretch(com, wrenches, offset), clearances, rtol=0, atol=1e-6 * clearances.max())
+
+
+# --- 5. a platform load against Pinocchio's constrained forward dynamics ----------------------
+
+
+def pinocchio_loaded_acceleration(mechanism: Mechanism, tree: ClosedLoopTree, q: np.ndarray, q_dot: np.ndarray, forces: np.ndarray, load: np.ndarray) -> np.ndarray:
+    """``q_ddot = [alpha; a_c]`` of the platform from Pinocchio's constrained forward dynamics
+    (``lcaba``) with the load ``[f; m_o]`` (world axes, moment about the world origin) as an
+    external force on the platform joint, expressed in its LOCAL frame. ``lcaba`` takes no
+    ``fext``, so the force enters as ``tau_ext = J_local^T f_local``; that this is Pinocchio's
+    ``fext`` is checked on the tree's inverse dynamics (``pin.rnea`` with ``fext`` equals
+    ``pin.rnea`` minus ``tau_ext``, 1e-9; ``aba`` cannot be used, the Tricept's PU chain has a
+    massless tip link)."""
+    model = mechanism.model
+    data = model.createData()
+    joint = mechanism.platform_joint_id
+    _, G = tree.velocity_basis(q)
+    v = G @ q_dot
+    tau = np.zeros(model.nv)
+    tau[list(mechanism.actuated_v_indices)] = forces
+    pin.forwardKinematics(model, data, q)
+    placement = data.oMi[joint].copy()
+    f_local = placement.actInv(pin.Force(load[0:3], load[3:6]))
+    tau_ext = pin.computeJointJacobian(model, data, q, joint).T @ f_local.vector
+    fext = pin.StdVec_Force()
+    for _ in range(model.njoints):
+        fext.append(pin.Force.Zero())
+    fext[joint] = f_local
+    a_any = np.random.default_rng(0).normal(size=model.nv)
+    with_fext = pin.rnea(model, model.createData(), q, v, a_any, fext)
+    as_torque = pin.rnea(model, model.createData(), q, v, a_any) - tau_ext
+    assert np.linalg.norm(with_fext - as_torque) <= 1e-9 * np.linalg.norm(with_fext)
+    a = tree.forward_dynamics(q, v, tau + tau_ext)
+    i = model.idx_vs[joint]
+    r_com = placement.act(model.inertias[joint].lever)
+    return platform_state_from_pinocchio(placement, r_com, v[i : i + 6], a[i : i + 6])[1]
+
+
+@pytest.mark.parametrize("name", ["gough_stewart", "tricept"])
+def test_platform_load_matches_pinocchio_constrained_dynamics(name):
+    """``platform_acceleration(..., load=[f; m_o])`` equals Pinocchio's constrained forward
+    dynamics with the same external force on the platform joint (LOCAL frame, see
+    :func:`pinocchio_loaded_acceleration`), for random followable velocities, actuator forces and
+    loads with a nonzero moment, at 3 poses: 1e-6 relative. The load moves the acceleration by
+    far more than that, and the load with force and moment swapped misses by far more."""
+    mechanism = robot(name)
+    tree = ClosedLoopTree(mechanism)
+    gravity = np.array(mechanism.model.gravity.linear)
+    rng = np.random.default_rng(21)
+    n_act = len(mechanism.actuated_v_indices)
+    for case in assembled_poses(name)[:3]:
+        T = case.kin.followable_basis
+        q_dot = T @ rng.normal(scale=1.0, size=T.shape[1])
+        forces = rng.normal(scale=100.0, size=n_act)
+        load = np.concatenate([rng.normal(scale=200.0, size=3), rng.normal(scale=40.0, size=3)])
+        reference = pinocchio_loaded_acceleration(mechanism, tree, case.config.q, q_dot, forces, load)
+        ours = platform_acceleration(case.kin, q_dot, forces, gravity, load)
+        error = np.linalg.norm(ours - reference)
+        assert error <= 1e-6 * np.linalg.norm(reference)
+        unloaded = platform_acceleration(case.kin, q_dot, forces, gravity)
+        assert np.linalg.norm(unloaded - reference) > 1e-2 * np.linalg.norm(reference)
+        swapped = platform_acceleration(case.kin, q_dot, forces, gravity, np.concatenate([load[3:6], load[0:3]]))
+        assert np.linalg.norm(swapped - reference) > 1e-2 * np.linalg.norm(reference)
