@@ -9,19 +9,22 @@ docstring states the reference and the tolerance.
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pinocchio as pin
 import pytest
 import scipy.linalg
 import yaml
 from _helpers import ROBOT_NAMES, assembled_poses, read_robot, robot, write_robot_copy
+from test_cli import run_many
 
 import spm_vib
 from spm_vib.conventions import DIRECTION_NAMES, platform_state_from_pinocchio
 from spm_vib.description.mechanism import Mechanism
 from spm_vib.dynamics import platform_acceleration
 from spm_vib.pinocchio_reference import ClosedLoopTree
-from spm_vib.sweep import sweep_poses
+from spm_vib.sweep import SweepResult, sweep_poses
 
 #: The models the command line offers (extend with "compliant" when it lands).
 CLI_MODELS: tuple[str, ...] = ("overall", "ideal")
@@ -386,3 +389,130 @@ def test_platform_load_matches_pinocchio_constrained_dynamics(name):
         assert np.linalg.norm(unloaded - reference) > 1e-2 * np.linalg.norm(reference)
         swapped = platform_acceleration(case.kin, q_dot, forces, gravity, np.concatenate([load[3:6], load[0:3]]))
         assert np.linalg.norm(swapped - reference) > 1e-2 * np.linalg.norm(reference)
+
+
+# --- 6. command-line options change what they must ------------------------------------------
+
+CLI_ROBOT = "tricept"  # its ideal model has 3 DOFs, not 6: a field of the wrong model shows
+CLI_POSE = {"tool_x": 0.011, "tool_y": -0.007, "tool_z": 1.21}  # off the symmetric home: distinct frequencies
+CLI_NORMALISATIONS = ("unit", "mass")
+
+
+@pytest.fixture(scope="module")
+def cli_runs(tmp_path_factory) -> dict[tuple[str, str, str], object]:
+    """``spm-vib modes --json`` and ``spm-vib map --out`` for every model of :data:`CLI_MODELS`
+    and both normalisations, run together: ``{(command, model, normalisation): result}``; a map
+    result carries its ``.npz`` path as ``result.npz``."""
+    tmp = tmp_path_factory.mktemp("cli_references")
+    pose = ",".join(f"{k}={v}" for k, v in CLI_POSE.items())
+    keys, argvs = [], []
+    for model in CLI_MODELS:
+        for normalisation in CLI_NORMALISATIONS:
+            keys.append(("modes", model, normalisation))
+            argvs.append(["modes", CLI_ROBOT, "--pose", pose, "--model", model, "--normalise", normalisation, "--json"])
+            keys.append(("map", model, normalisation))
+            argvs.append(["map", CLI_ROBOT, "--grid", "2", "--model", model, "--normalise", normalisation, "--out", tmp / f"{model}_{normalisation}.npz"])
+    results = dict(zip(keys, run_many(argvs, cwd=tmp)))
+    for (command, model, normalisation), result in results.items():
+        assert result.returncode == 0, (command, model, normalisation, result.stderr)
+        if command == "map":
+            result.npz = tmp / f"{model}_{normalisation}.npz"
+    return results
+
+
+def state_space_damping(M: np.ndarray, K: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    """Sorted damped frequencies (Hz; 0 for an over-damped mode) and sorted damping ratios from
+    the eigenvalues of ``[[0, I], [-M^-1 K, -M^-1 C]]`` (``scipy.linalg.eig``), and the number of
+    over-damped modes (at most one here, so its two real eigenvalues pair themselves)."""
+    n = M.shape[0]
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    eigenvalues = scipy.linalg.eig(A, right=False)
+    real = eigenvalues[np.abs(eigenvalues.imag) <= 1e-9 * np.abs(eigenvalues)].real
+    upper = eigenvalues[eigenvalues.imag > 1e-9 * np.abs(eigenvalues)]
+    assert real.size in (0, 2) and upper.size + real.size // 2 == n
+    frequencies = list(upper.imag / (2 * np.pi))
+    ratios = list(-upper.real / np.abs(upper))
+    if real.size:
+        frequencies.append(0.0)
+        ratios.append(-real.sum() / (2 * np.sqrt(real.prod())))
+    return np.sort(frequencies), np.sort(ratios), real.size // 2
+
+
+@pytest.mark.parametrize("model_kind", CLI_MODELS)
+def test_cli_modes_json_fields_belong_to_the_chosen_model(cli_runs, model_kind):
+    """``spm-vib modes tricept --model M --normalise N --json`` for each model and both
+    normalisations. From the JSON's own M, K, C: the frequencies are ``sqrt(eig(K, M)) / 2 pi``
+    (scipy, 1e-9 relative); the damped frequencies and damping ratios are those of the exact
+    state-space eigenvalues (``scipy.linalg.eig`` of the companion matrix, 1e-8); the mode shapes
+    solve ``K u = w^2 M u`` with the declared normalisation (1e-8); the VRI is Eq. 51 worked from
+    them (:func:`eq51`, static force from the API model; 1e-8 relative to the largest) and
+    changes with ``--normalise``. M, K, C, basis and the dimension are the chosen model's
+    (the API's ``structural(M)``, 1e-12)."""
+    api = spm_vib.vibration_model(robot(CLI_ROBOT), CLI_POSE).structural(model_kind)
+    vris = {}
+    for normalisation in CLI_NORMALISATIONS:
+        data = json.loads(cli_runs["modes", model_kind, normalisation].stdout)
+        assert data["model"] == model_kind and data["mode_shape_normalisation"] == normalisation
+        for name, value in CLI_POSE.items():
+            assert data["pose"][name] == pytest.approx(value, abs=1e-10)
+        M, K, C = (np.array(data[key]) for key in ("mass_matrix", "stiffness_matrix", "damping_matrix"))
+        n = api.n
+        assert M.shape == K.shape == C.shape == (n, n)
+        for ours, theirs in ((M, api.M), (K, api.K), (C, api.C)):
+            np.testing.assert_allclose(ours, theirs, rtol=1e-12, atol=1e-12 * np.abs(theirs).max())
+        basis = np.array(data["basis"]) if model_kind != "overall" else np.eye(6)
+        assert ("basis" in data) == (model_kind != "overall")
+        np.testing.assert_allclose(basis, api.basis, rtol=0, atol=1e-12)
+        # frequencies
+        w2 = scipy.linalg.eigh(K, M, eigvals_only=True)
+        assert np.min(np.diff(w2)) > 1e-4 * w2[-1]  # distinct: the VRI is well defined
+        np.testing.assert_allclose(data["frequencies_hz"], np.sqrt(w2) / (2 * np.pi), rtol=1e-9)
+        # damped modes
+        frequencies, ratios, n_overdamped = state_space_damping(M, K, C)
+        assert len(data["damped_frequencies_hz"]) == len(data["damping_ratios"]) == len(data["overdamped"]) == n
+        np.testing.assert_allclose(np.sort(data["damped_frequencies_hz"]), frequencies, rtol=1e-8, atol=1e-9 * frequencies.max())
+        np.testing.assert_allclose(np.sort(data["damping_ratios"]), ratios, rtol=1e-8)
+        assert sum(data["overdamped"]) == n_overdamped
+        # mode shapes, in the model's coordinates
+        shapes = np.array(data["mode_shapes"])
+        assert shapes.shape == (6, n)
+        Phi = np.linalg.lstsq(basis, shapes, rcond=None)[0]
+        np.testing.assert_allclose(basis @ Phi, shapes, rtol=0, atol=1e-10 * np.abs(shapes).max())
+        np.testing.assert_allclose(K @ Phi, M @ Phi * w2, rtol=0, atol=1e-8 * np.abs(K @ Phi).max())
+        if normalisation == "unit":
+            np.testing.assert_allclose(np.linalg.norm(Phi, axis=0), 1.0, rtol=1e-9)
+        else:
+            np.testing.assert_allclose(Phi.T @ M @ Phi, np.eye(n), rtol=0, atol=1e-8)
+        assert data["dominant_directions"] == [DIRECTION_NAMES[int(np.argmax(np.abs(shapes[:, k])))] for k in range(n)]
+        # the VRI of this normalisation
+        assert list(data["vri"]) == list(DIRECTION_NAMES)
+        expected = eq51(M, K, api.static_force(), 1.0, 1.0, normalisation, "subtract", basis)
+        vris[normalisation] = np.array(list(data["vri"].values()))
+        np.testing.assert_allclose(vris[normalisation], expected, rtol=0, atol=1e-8 * expected.max())
+    assert np.max(np.abs(vris["unit"] - vris["mass"])) > 0.1 * vris["unit"].max()
+
+
+@pytest.mark.parametrize("model_kind", CLI_MODELS)
+def test_cli_map_normalise_changes_the_vri(cli_runs, model_kind):
+    """``spm-vib map tricept --grid 2 --model M --normalise N --out F.npz``: the saved VRI of
+    every pose equals the API's ``vibration_model(robot, target).structural(M).vri(
+    normalisation=N)`` at the saved targets (1e-7 relative to the largest: the batched and
+    per-pose paths agree to about 1e-9), the printed global VRI is their maximum (6 digits),
+    the file declares the normalisation, and unit and mass maps differ."""
+    mechanism = robot(CLI_ROBOT)
+    maps = {}
+    for normalisation in CLI_NORMALISATIONS:
+        result = cli_runs["map", model_kind, normalisation]
+        saved = SweepResult.load_npz(result.npz)
+        assert saved.mode_shape_normalisation == normalisation and saved.model == model_kind
+        assert np.all(saved.ok) and saved.n_poses == 4
+        expected = np.array([
+            list(spm_vib.vibration_model(mechanism, target).structural(model_kind).vri(normalisation=normalisation).values())
+            for target in saved.targets
+        ])
+        np.testing.assert_allclose(saved.vri, expected, rtol=0, atol=1e-7 * expected.max())
+        for column, direction in enumerate(DIRECTION_NAMES):
+            line = next(line for line in result.stdout.splitlines() if line.strip().startswith(direction))
+            assert float(line.split()[1]) == pytest.approx(expected[:, column].max(), rel=1e-6, abs=1e-6 * expected.max())
+        maps[normalisation] = saved.vri
+    assert np.max(np.abs(maps["unit"] - maps["mass"])) > 0.1 * maps["unit"].max()
