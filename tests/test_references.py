@@ -158,28 +158,28 @@ def test_frequencies_hz_are_one_over_the_simulated_period():
     """For every mode of gough_stewart and tricept at home, the free response of ``M x'' + K x = 0``
     (the model's M, K; exact state-space propagator, 200 samples per period) started from the
     mode shape has the period ``1 / frequencies_hz`` (s), measured from its zero crossings over
-    6 periods: 1e-5 relative. With the model's proportional damping (gough_stewart: the same
-    c/k on every wrench) the zero crossings give ``1 / damped_frequencies_hz``: 1e-5 relative."""
+    6 periods: 1e-8 relative (measured ~1e-15). With the model's proportional damping (gough_stewart: the same
+    c/k on every wrench) the zero crossings give ``1 / damped_frequencies_hz``: 1e-8 relative."""
     for name in ("gough_stewart", "tricept"):
         model = spm_vib.vibration_model(robot(name))
         modes = model.modes()
         for k, f_hz in enumerate(modes.frequencies_hz):
             shape = modes.shapes[:, k]
-            assert measured_period(model.M, np.zeros((6, 6)), model.K, shape, 1.0 / f_hz) == pytest.approx(1.0 / f_hz, rel=1e-5)
+            assert measured_period(model.M, np.zeros((6, 6)), model.K, shape, 1.0 / f_hz) == pytest.approx(1.0 / f_hz, rel=1e-8)
     model = spm_vib.vibration_model(robot("gough_stewart"))
     assert model.modes().damping_coupling < 1e-9
     damped = model.damped_modes()
     assert not np.any(damped.overdamped) and np.all(damped.damping_ratio > 1e-3)
     for k, f_hz in enumerate(damped.damped_frequencies_hz):
         period = measured_period(model.M, model.C, model.K, model.modes().shapes[:, k], 1.0 / f_hz)
-        assert period == pytest.approx(1.0 / f_hz, rel=1e-5)
+        assert period == pytest.approx(1.0 / f_hz, rel=1e-8)
 
 
 def test_batched_sweep_frequencies_hz_are_one_over_the_simulated_period():
     """The batched sweep path (``sweep_poses(method="batched")``) at two random gough_stewart
     poses: each of its six ``frequencies_hz`` is one over the period measured from the zero
     crossings of an exact time integration (the per-pose model's M, K, started from the mode
-    shape, undamped): 1e-5 relative. The per-pose path of the same sweep gives the same."""
+    shape, undamped): 1e-8 relative. The per-pose path of the same sweep gives the same."""
     mechanism = robot("gough_stewart")
     cases = assembled_poses("gough_stewart")[:2]
     targets = [case.target for case in cases]
@@ -191,7 +191,7 @@ def test_batched_sweep_frequencies_hz_are_one_over_the_simulated_period():
             w2, shapes = scipy.linalg.eigh(model.K, model.M)
             for k in range(6):
                 period = measured_period(model.M, np.zeros((6, 6)), model.K, shapes[:, k], 2 * np.pi / np.sqrt(w2[k]))
-                assert frequencies[k] == pytest.approx(1.0 / period, rel=1e-5), (method, k)
+                assert frequencies[k] == pytest.approx(1.0 / period, rel=1e-8), (method, k)
 
 
 # --- 2. the sign of gravity: Pinocchio's generalised gravity on the constrained tree ----------
@@ -369,7 +369,8 @@ def test_platform_load_matches_pinocchio_constrained_dynamics(name):
     """``platform_acceleration(..., load=[f; m_o])`` equals Pinocchio's constrained forward
     dynamics with the same external force on the platform joint (LOCAL frame, see
     :func:`pinocchio_loaded_acceleration`), for random followable velocities, actuator forces and
-    loads with a nonzero moment, at 3 poses: 1e-6 relative. The load moves the acceleration by
+    loads with a nonzero moment, at 3 poses: 1e-6 relative (measured ~1e-11; lcaba's proximal
+    solver converges to about that). The load moves the acceleration by
     far more than that, and the load with force and moment swapped misses by far more."""
     mechanism = robot(name)
     tree = ClosedLoopTree(mechanism)
@@ -388,7 +389,7 @@ def test_platform_load_matches_pinocchio_constrained_dynamics(name):
         unloaded = platform_acceleration(case.kin, q_dot, forces, gravity)
         assert np.linalg.norm(unloaded - reference) > 1e-2 * np.linalg.norm(reference)
         swapped = platform_acceleration(case.kin, q_dot, forces, gravity, np.concatenate([load[3:6], load[0:3]]))
-        assert np.linalg.norm(swapped - reference) > 1e-2 * np.linalg.norm(reference)
+        assert np.linalg.norm(swapped - reference) > 0.1 * np.linalg.norm(reference)
 
 
 # --- 6. command-line options change what they must ------------------------------------------
