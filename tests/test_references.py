@@ -397,6 +397,12 @@ def test_platform_load_matches_pinocchio_constrained_dynamics(name):
 CLI_ROBOT = "tricept"  # its ideal model has 3 DOFs, not 6: a field of the wrong model shows
 CLI_POSE = {"tool_x": 0.011, "tool_y": -0.007, "tool_z": 1.21}  # off the symmetric home: distinct frequencies
 CLI_NORMALISATIONS = ("unit", "mass")
+#: Every field of ``modes --json`` (besides the ideal model's ``basis``), each checked below.
+JSON_FIELDS = {
+    "robot", "model", "rows", "pose", "independent_coordinates", "coordinates", "frequencies_hz", "damped_frequencies_hz",
+    "damping_ratios", "overdamped", "dominant_directions", "mode_shapes", "mode_shape_normalisation", "vri", "mass_matrix",
+    "stiffness_matrix", "damping_matrix", "matrix_coordinates",
+}
 
 
 @pytest.fixture(scope="module")
@@ -453,7 +459,11 @@ def test_cli_modes_json_fields_belong_to_the_chosen_model(cli_runs, model_kind):
     vris = {}
     for normalisation in CLI_NORMALISATIONS:
         data = json.loads(cli_runs["modes", model_kind, normalisation].stdout)
+        assert set(data) - {"basis"} == JSON_FIELDS, "a new --json field: check it belongs to the model here"
+        assert data["robot"] == CLI_ROBOT and data["rows"] == "paper" and data["coordinates"] == list(DIRECTION_NAMES)
         assert data["model"] == model_kind and data["mode_shape_normalisation"] == normalisation
+        assert data["matrix_coordinates"] == ("platform q" if model_kind == "overall" else "ideal x, q = basis @ x")
+        assert data["independent_coordinates"] == pytest.approx(CLI_POSE, abs=1e-10)
         for name, value in CLI_POSE.items():
             assert data["pose"][name] == pytest.approx(value, abs=1e-10)
         M, K, C = (np.array(data[key]) for key in ("mass_matrix", "stiffness_matrix", "damping_matrix"))
@@ -474,6 +484,7 @@ def test_cli_modes_json_fields_belong_to_the_chosen_model(cli_runs, model_kind):
         np.testing.assert_allclose(np.sort(data["damped_frequencies_hz"]), frequencies, rtol=1e-8, atol=1e-9 * frequencies.max())
         np.testing.assert_allclose(np.sort(data["damping_ratios"]), ratios, rtol=1e-8)
         assert sum(data["overdamped"]) == n_overdamped
+        assert data["overdamped"] == [f == 0.0 for f in data["damped_frequencies_hz"]]
         # mode shapes, in the model's coordinates
         shapes = np.array(data["mode_shapes"])
         assert shapes.shape == (6, n)
