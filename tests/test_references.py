@@ -83,8 +83,8 @@ def eq51(M: np.ndarray, K: np.ndarray, static_force: np.ndarray, c1: float, c2: 
     return np.sqrt(lam * np.sum(terms**2))
 
 
-def coupled_system() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A hand-made 6-DOF ``(M, K, Phi_true)`` whose unit modes are far from orthogonal: modes 1-2
+def coupled_system() -> tuple[np.ndarray, np.ndarray]:
+    """A hand-made 6-DOF ``(M, K)`` whose unit modes are far from orthogonal: modes 1-2
     at 0.15 rad from each other, 3-4 at 0.3 rad (``lam_-j`` up to about 45), distinct natural
     frequencies 10 ... 55.3 rad/s. ``M = S^-T diag(m) S^-1``, ``K = S^-T diag(m w^2) S^-1``."""
     Q = np.linalg.qr(np.random.default_rng(5).normal(size=(6, 6)))[0]
@@ -98,7 +98,7 @@ def coupled_system() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     w = np.array([10.0, 13.7, 21.1, 29.3, 41.9, 55.3])
     M = S_inv.T @ np.diag(m) @ S_inv
     K = S_inv.T @ np.diag(m * w**2) @ S_inv
-    return 0.5 * (M + M.T), 0.5 * (K + K.T), S
+    return 0.5 * (M + M.T), 0.5 * (K + K.T)
 
 
 # --- 1. the VRI (Eq. 51) with a full, non-orthogonal mode matrix -----------------------------
@@ -109,7 +109,7 @@ def test_vri_closed_form_with_non_orthogonal_modes():
     (``lam_-j`` up to ~45, so ``Phi^-1`` and ``Phi^T`` differ by far): the model's VRI equals
     the formula worked here from ``scipy.linalg.eigh(K, M)`` (:func:`eq51`), both
     normalisations, both offset modes, with static forces; 1e-10 relative."""
-    M, K, _ = coupled_system()
+    M, K = coupled_system()
     Fg = np.array([0.3, -0.2, 0.5, 0.1, -0.4, 0.2])
     Fc = np.array([0.05, 0.1, -0.05, 0.2, 0.0, -0.1])
     model = spm_vib.StructuralModel("overall", M, K, 0.01 * K, np.eye(6), Fg, Fc)
@@ -127,13 +127,13 @@ def test_vri_closed_form_with_non_orthogonal_modes():
 
 
 def test_vri_bounds_the_free_response_of_a_time_integration():
-    """The physical meaning of Eq. 51 (no static force, no damping): for every initial
-    condition with ``||x0|| = c1``, ``||v0|| = c2`` the free response obeys
+    """The physical meaning of Eq. 51 (no static force, no damping): from initial conditions
+    of the stated sizes, ``||x0|| = c1``, ``||v0|| = c2``, the free response obeys
     ``max_t |P_i(t)| <= VRI_i``. Reference: the exact state-space propagator over 20 periods of
     the slowest mode, from 10 random initial conditions and the 24 worst-case ones
     (``x0``, ``v0`` along row j of ``Phi^-1``); tolerance 1e-9 relative. The bound is also not
     vacuous: the largest response reaches at least 25 % of it in every direction."""
-    M, K, _ = coupled_system()
+    M, K = coupled_system()
     model = spm_vib.StructuralModel("overall", M, K, np.zeros((6, 6)), np.eye(6), np.zeros(6), np.zeros(6))
     c1, c2 = 0.01, 0.2
     vri = np.array(list(model.vri(c1=c1, c2=c2).values()))
