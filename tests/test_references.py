@@ -27,7 +27,7 @@ from spm_vib.pinocchio_reference import ClosedLoopTree
 from spm_vib.sweep import SweepResult, sweep_poses
 
 #: The models the command line offers (extend with "compliant" when it lands).
-CLI_MODELS: tuple[str, ...] = ("overall", "ideal")
+CLI_MODELS: tuple[str, ...] = ("overall", "ideal", "compliant")
 
 
 # --- independent machinery ------------------------------------------------------------------
@@ -361,7 +361,7 @@ def pinocchio_loaded_acceleration(mechanism: Mechanism, tree: ClosedLoopTree, q:
     a = tree.forward_dynamics(q, v, tau + tau_ext)
     i = model.idx_vs[joint]
     r_com = placement.act(model.inertias[joint].lever)
-    return platform_state_from_pinocchio(placement, r_com, v[i : i + 6], a[i : i + 6])[1]
+    return platform_state_from_pinocchio(placement, r_com, v[i : i + 6], a[i : i + 6], tree.mechanism.robot_axes)[1]
 
 
 @pytest.mark.parametrize("name", ["gough_stewart", "tricept"])
@@ -401,8 +401,9 @@ CLI_NORMALISATIONS = ("unit", "mass")
 JSON_FIELDS = {
     "robot", "model", "rows", "pose", "independent_coordinates", "coordinates", "frequencies_hz", "damped_frequencies_hz",
     "damping_ratios", "overdamped", "dominant_directions", "mode_shapes", "mode_shape_normalisation", "vri", "mass_matrix",
-    "stiffness_matrix", "damping_matrix", "matrix_coordinates",
+    "stiffness_matrix", "damping_matrix", "matrix_coordinates", "metric", "metric_note", "characteristic_length_m", "coordinate_axes",
 }
+MATRIX_COORDINATES = {"overall": "platform q", "ideal": "ideal x, q = basis @ x", "compliant": "compliant x = [q; internal], q = basis @ x"}
 
 
 @pytest.fixture(scope="module")
@@ -462,7 +463,8 @@ def test_cli_modes_json_fields_belong_to_the_chosen_model(cli_runs, model_kind):
         assert set(data) - {"basis"} == JSON_FIELDS, "a new --json field: check it belongs to the model here"
         assert data["robot"] == CLI_ROBOT and data["rows"] == "paper" and data["coordinates"] == list(DIRECTION_NAMES)
         assert data["model"] == model_kind and data["mode_shape_normalisation"] == normalisation
-        assert data["matrix_coordinates"] == ("platform q" if model_kind == "overall" else "ideal x, q = basis @ x")
+        assert data["matrix_coordinates"] == MATRIX_COORDINATES[model_kind]
+        assert data["metric"] == "mechanism" and data["metric_note"] is None
         assert data["independent_coordinates"] == pytest.approx(CLI_POSE, abs=1e-10)
         for name, value in CLI_POSE.items():
             assert data["pose"][name] == pytest.approx(value, abs=1e-10)
@@ -495,7 +497,9 @@ def test_cli_modes_json_fields_belong_to_the_chosen_model(cli_runs, model_kind):
             np.testing.assert_allclose(np.linalg.norm(Phi, axis=0), 1.0, rtol=1e-9)
         else:
             np.testing.assert_allclose(Phi.T @ M @ Phi, np.eye(n), rtol=0, atol=1e-8)
-        assert data["dominant_directions"] == [DIRECTION_NAMES[int(np.argmax(np.abs(shapes[:, k])))] for k in range(n)]
+        # dominant: largest displacement, a rotation counted at the characteristic length
+        lengths = np.abs(shapes) * np.array([data["characteristic_length_m"]] * 3 + [1.0] * 3)[:, None]
+        assert data["dominant_directions"] == [DIRECTION_NAMES[int(np.argmax(lengths[:, k]))] for k in range(n)]
         # the VRI of this normalisation
         assert list(data["vri"]) == list(DIRECTION_NAMES)
         expected = eq51(M, K, api.static_force(), 1.0, 1.0, normalisation, "subtract", basis)
