@@ -42,14 +42,16 @@ from .wrench_system import joint_axis
 __all__ = ["BatchedPipeline", "unsupported_reason"]
 
 
-def unsupported_reason(model: str, rows: str, metric: str = "mechanism") -> str | None:
-    """Why the batched path cannot evaluate these options, or ``None`` if it can."""
+def unsupported_reason(model: str, rows: str, metric: str = "mechanism", mechanism: Mechanism | None = None) -> str | None:
+    """Why the batched path cannot evaluate these options (or this mechanism), or ``None`` if it can."""
     if model != "overall":
         return "the batched path evaluates the overall model only"
     if rows != "paper":
         return "the batched path forms the paper's deformation rows only"
     if metric != "mechanism":
         return "the batched path uses the mechanism metric of the pseudo-inverse only"
+    if mechanism is not None and any(w.plane_frame_ids is not None or w.vector_frame_id is not None for w in mechanism.wrenches):
+        return "the batched path does not know the normal_to_plane and vector-in-frame directions"
     return None
 
 

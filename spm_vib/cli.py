@@ -28,13 +28,12 @@ import signal
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .checks import run_checks
-from .conventions import DIRECTION_NAMES, RANK_RATIO
+from .conventions import DIRECTION_NAMES
 from .description.catalog import bundled_robot_names, load_robot
 from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError, SpmVibError

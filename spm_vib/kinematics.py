@@ -114,6 +114,7 @@ class MechanismKinematics:
             wrench geometry.
         platform_placement: the platform joint frame in the world.
         frame_positions: origin of every Pinocchio frame in the world (nframes x 3, m).
+        frame_rotations: axes of every Pinocchio frame in the world (nframes x 3 x 3).
         metric: the pseudo-inverse metric, one of :data:`METRICS`.
     """
 
@@ -125,6 +126,7 @@ class MechanismKinematics:
     tree_jacobians: np.ndarray
     platform_placement: pin.SE3
     frame_positions: np.ndarray
+    frame_rotations: np.ndarray
     metric: str = "mechanism"
 
     @property
@@ -235,4 +237,5 @@ def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, met
     )
     placement = data.oMi[mechanism.platform_joint_id].copy()
     frame_positions = np.array([f.translation for f in data.oMf])
-    return MechanismKinematics(mechanism, configuration, platform, chains, links, jacobians, placement, frame_positions, metric)
+    frame_rotations = np.array([f.rotation for f in data.oMf])
+    return MechanismKinematics(mechanism, configuration, platform, chains, links, jacobians, placement, frame_positions, frame_rotations, metric)

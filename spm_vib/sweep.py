@@ -509,7 +509,7 @@ def sweep_poses(
     check_choice("offset", offset, OFFSET_MODES)
     check_choice("method", method, SWEEP_METHODS)
     check_choice("metric", metric, METRICS)
-    not_batched = unsupported_reason(model, rows, metric)
+    not_batched = unsupported_reason(model, rows, metric, mechanism)
     if method == "batched" and not_batched:
         raise InvalidArgumentError(f"method 'batched': {not_batched}")
     targets = list(targets)

@@ -1,7 +1,8 @@
 """The wrench system of the overall vibration model: geometry, checks and deformation rows.
 
-Each of the six wrenches (paper Eq. 27-38) is an actuation wrench (a locked actuator) or a
-constraint wrench of one chain. Here each becomes a unit wrench ``W = [f; m_o]`` at the current
+Each wrench (paper Eq. 27-38; any number, at least six independent ones for the overall model:
+redundant actuation and overconstrained chains simply add rows) is an actuation wrench (a locked
+actuator) or a constraint wrench of one chain. Here each becomes a unit wrench ``W = [f; m_o]`` at the current
 configuration, is checked for reciprocity with its chain's screws, and gives its row of the
 deformation Jacobian ``J`` (method.md section 5):
 
@@ -18,13 +19,13 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .conventions import skew, twist_from_pinocchio
+from .conventions import RANK_RATIO, skew, twist_from_pinocchio
 from .description.mechanism import Mechanism, ResolvedWrench
 from .errors import DescriptionError, check_choice
-from .kinematics import MechanismKinematics
+from .kinematics import MechanismKinematics, mechanism_kinematics
 from .screws import force_wrench, reciprocal_product, torque_wrench, wrench_row
 
-__all__ = ["ROW_KINDS", "check_wrench_reciprocity", "deformation_jacobian", "joint_axis", "unit_wrench", "unit_wrenches"]
+__all__ = ["ROW_KINDS", "check_distinct_wrenches", "check_wrench_reciprocity", "deformation_jacobian", "joint_axis", "missing_stiffness", "unit_wrench", "unit_wrenches"]
 
 #: Ways to form the deformation rows of ``J``.
 ROW_KINDS: tuple[str, ...] = ("paper", "reciprocal")
@@ -44,6 +45,11 @@ def _direction(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.nd
         axis = joint_axis(mech.model, kinematics.tree_jacobians, wrench.axis_joint_id)
     elif wrench.normal_joint_ids is not None:
         axis = np.cross(*(joint_axis(mech.model, kinematics.tree_jacobians, j) for j in wrench.normal_joint_ids))
+    elif wrench.plane_frame_ids is not None:
+        p1, p2, p3 = (kinematics.frame_positions[f] for f in wrench.plane_frame_ids)
+        axis = np.cross(p2 - p1, p3 - p1)
+    elif wrench.vector_frame_id is not None:
+        axis = kinematics.frame_rotations[wrench.vector_frame_id] @ wrench.vector
     else:
         axis = kinematics.frame_positions[wrench.to_frame_id] - kinematics.frame_positions[wrench.from_frame_id]
     norm = np.linalg.norm(axis)
@@ -66,7 +72,7 @@ def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.n
 
 
 def unit_wrenches(kinematics: MechanismKinematics) -> np.ndarray:
-    """All six unit wrenches as columns (6 x 6)."""
+    """All unit wrenches as columns (6 x m)."""
     return np.column_stack([unit_wrench(kinematics, w) for w in kinematics.mechanism.wrenches])
 
 
@@ -104,6 +110,22 @@ def check_wrench_reciprocity(kinematics: MechanismKinematics) -> None:
                 )
 
 
+def check_distinct_wrenches(kinematics: MechanismKinematics) -> None:
+    """No wrench may be listed twice: two wrenches on one line with one pitch (the same unit
+    screw up to sign) are one member; combine them (``spm_vib.vibration.equivalent``).
+
+    Raises:
+        DescriptionError: naming both wrenches.
+    """
+    mech = kinematics.mechanism
+    names = [w.name for w in mech.wrenches]
+    for a, b in _duplicates(unit_wrenches(kinematics), names):
+        raise DescriptionError(
+            mech.spec.source, f"wrenches[{names.index(b)}]",
+            f"wrench {b!r} is the same wrench as {a!r} (same line and pitch): list it once, with the members combined in series or in parallel",
+        )
+
+
 def _paper_row(kinematics: MechanismKinematics, wrench: ResolvedWrench, W: np.ndarray) -> np.ndarray:
     chain = kinematics.chains[wrench.chain]
     J_p = kinematics.J_p
@@ -118,7 +140,7 @@ def _paper_row(kinematics: MechanismKinematics, wrench: ResolvedWrench, W: np.nd
 
 
 def deformation_jacobian(kinematics: MechanismKinematics, rows: str = "paper") -> np.ndarray:
-    """The deformation Jacobian ``J`` (6 x 6): wrench deformation rates per ``q_dot`` (Eq. 32).
+    """The deformation Jacobian ``J`` (m x 6): wrench deformation rates per ``q_dot`` (Eq. 32).
 
     Row ``n`` gives the rate (m/s or rad/s) of the deformation of wrench ``n`` per platform
     velocity ``q_dot = [w; v_c]``.
@@ -132,3 +154,52 @@ def deformation_jacobian(kinematics: MechanismKinematics, rows: str = "paper") -
         W = unit_wrench(kinematics, wrench)
         result.append(_paper_row(kinematics, wrench, W) if rows == "paper" else wrench_row(W) @ kinematics.J_p)
     return np.vstack(result)
+
+
+def _rank(matrix: np.ndarray) -> int:
+    s = np.linalg.svd(matrix, compute_uv=False)
+    return int(np.sum(s > RANK_RATIO * s[0])) if s.size and s[0] > 0 else 0
+
+
+def _duplicates(wrenches: np.ndarray, names: list[str]) -> list[tuple[str, str]]:
+    unit = wrenches / np.linalg.norm(wrenches, axis=0)
+    cosines = np.abs(unit.T @ unit)
+    return [(names[a], names[b]) for a in range(len(names)) for b in range(a + 1, len(names)) if cosines[a, b] > 1.0 - 1e-9]
+
+
+def missing_stiffness(kinematics: MechanismKinematics, J: np.ndarray) -> str | None:
+    """Why the wrenches leave a platform motion without stiffness, or ``None`` if ``J`` has rank 6.
+
+    The message names the motion (``q`` and its dominant direction, rotations counted at the
+    characteristic length) and the cause: a wrench listed twice, fewer than six wrenches, a
+    wrench set deficient at the home pose too (a description error: a wrench is missing), or a
+    set of full rank at home (the pose is singular).
+    """
+    from .conventions import DIRECTION_NAMES
+
+    if J.shape[0] >= 6 and _rank(J) == 6:
+        return None
+    mech = kinematics.mechanism
+    motion = np.linalg.svd(J)[2][-1]
+    scores = np.abs(motion) * np.array([mech.characteristic_length] * 3 + [1.0] * 3)
+    where = f"{mech.name} at {kinematics.configuration.pose}"
+    head = (
+        f"{where}: the {J.shape[0]} wrenches leave the platform motion q = [{', '.join(f'{v:.3g}' for v in motion)}] "
+        f"(mostly {DIRECTION_NAMES[int(np.argmax(scores))]}) without stiffness"
+    )
+    names = [w.name for w in mech.wrenches]
+    duplicates = _duplicates(unit_wrenches(kinematics), names)
+    if duplicates:
+        pairs = "; ".join(f"{a!r} and {b!r}" for a, b in duplicates)
+        return f"{head}: these wrenches are the same wrench (listed twice?): {pairs}"
+    if J.shape[0] < 6:
+        return f"{head}: only {J.shape[0]} wrenches, the overall model needs a wrench system of rank 6"
+    home = mech.home
+    at_home = kinematics if kinematics.configuration is home else mechanism_kinematics(mech, home, kinematics.metric)
+    rank_home = _rank(unit_wrenches(at_home))
+    if rank_home < 6:
+        return (
+            f"{head}: the wrench set has rank {rank_home} < 6 at the home pose too (a wrench missing from {mech.spec.source}, "
+            "or a design that is singular at every pose)"
+        )
+    return f"{head}: the wrench set has full rank at home, so this pose is singular"

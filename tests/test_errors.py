@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from _helpers import ROBOT_NAMES, read_robot, robot, write_robot_copy
@@ -20,6 +21,7 @@ from spm_vib.errors import (
     SpmVibError,
     UnknownRobotError,
     UnreachablePoseError,
+    UnstableModelError,
 )
 from spm_vib.pose import Pose
 
@@ -129,17 +131,54 @@ def test_wrench_direction_frame_that_does_not_exist(tmp_path):
 # --- counts and values ---------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("count", [5, 7])
-def test_wrench_count(tmp_path, count):
+def test_an_actuated_joint_without_an_actuation_wrench(tmp_path):
+    """An actuated joint whose wrench is missing is an error, never a silently free joint."""
     def mutate(spec):
-        wrenches = spec["wrenches"]
-        if count < len(wrenches):
-            del wrenches[count:]
-        while len(wrenches) < count:
-            wrenches.append({**wrenches[0], "name": f"extra_{len(wrenches)}"})
+        del spec["wrenches"][5]
 
     spec_path, error = _load_modified(tmp_path, "gough_stewart", mutate)
-    _expect_description_error(error, spec_path, "wrenches", "exactly 6", f"got {count}")
+    _expect_description_error(error, spec_path, "chains[5].actuated", "'leg6_p'", "no actuation wrench")
+
+
+def test_a_duplicated_wrench(tmp_path):
+    """A wrench listed twice (another name, same line): an error naming both."""
+    def mutate(spec):
+        spec["wrenches"].append({**spec["wrenches"][0], "name": "leg1_again"})
+
+    spec_path, error = _load_modified(tmp_path, "gough_stewart", mutate)
+    _expect_description_error(error, spec_path, "wrenches[6]", "'leg1_again'", "'leg1_actuation'", "same wrench")
+
+
+def test_a_wrench_set_of_rank_five_names_the_free_motion(tmp_path):
+    """Five wrenches (one leg left passive): the model names the platform motion left without
+    stiffness and the wrench count, and does not blame the pose. The free motion is checked
+    against the five legs' lines (through both joint centres, from Pinocchio's frame placements):
+    none of them does work on it."""
+    import spm_vib
+
+    urdf_xml, spec = read_robot("gough_stewart")
+    spec["chains"][5]["actuated"] = []
+    del spec["wrenches"][5]
+    mechanism = load_robot(write_robot_copy(tmp_path / "five", "gough_stewart", spec, urdf_xml))
+    with pytest.raises(UnstableModelError) as caught:
+        spm_vib.vibration_model(mechanism)
+    message = str(caught.value)
+    assert "5 wrenches" in message and "without stiffness" in message and "singular" not in message
+    motion = np.array([float(v) for v in message.split("q = [")[1].split("]")[0].split(",")])
+    data = mechanism.model.createData()
+    pin.framesForwardKinematics(mechanism.model, data, mechanism.home.q)
+    com = data.oMi[mechanism.platform_joint_id].act(mechanism.model.inertias[mechanism.platform_joint_id].lever)
+    works = []
+    for k in range(1, 6):
+        a = data.oMf[mechanism.model.getFrameId(f"leg{k}_u1")].translation
+        b = data.oMf[mechanism.model.getFrameId(f"leg{k}_upper")].translation
+        u = (b - a) / np.linalg.norm(b - a)
+        # power of a unit force along the leg through b on q_dot = [w; v_c]: u . (v_c + w x (b - c))
+        works.append(np.concatenate([np.cross(b - com, u), u]))
+    works = np.array(works)
+    scale = np.linalg.norm(works) * np.linalg.norm(motion)
+    assert np.linalg.norm(works @ motion) < 1e-2 * scale  # the message prints 3 significant digits
+    assert np.linalg.norm(works @ np.ones(6)) > 1e-1 * np.linalg.norm(works) * np.sqrt(6)  # not any motion
 
 
 @pytest.mark.parametrize("stiffness", [0.0, -2.0e7])

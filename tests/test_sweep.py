@@ -185,7 +185,7 @@ def test_singular_robot_fails_every_pose_and_keeps_going():
     result = sweep_poses(singular, targets, progress=False)
     assert result.n_poses == 4 and not result.ok.any()
     assert result.error_types == ["UnstableModelError", "PoseOutsideWorkspaceError", "UnstableModelError", "UnstableModelError"]
-    assert all("singular" in result.reasons[i] for i in (0, 2, 3))
+    assert all("without stiffness" in result.reasons[i] and "rank 5 < 6 at the home pose too" in result.reasons[i] for i in (0, 2, 3))
     assert np.all(np.isnan(result.vri)) and np.all(np.isnan(result.frequencies_hz))
     assert all(math.isnan(value) and index == -1 for value, index in result.global_vri().values())
     with pytest.raises(UnstableModelError):

@@ -47,9 +47,11 @@ def robot_spec_path(name_or_path: str | Path) -> Path:
 
 def _validated(mechanism: Mechanism) -> Mechanism:
     from ..kinematics import mechanism_kinematics
-    from ..wrench_system import check_wrench_reciprocity
+    from ..wrench_system import check_distinct_wrenches, check_wrench_reciprocity
 
-    check_wrench_reciprocity(mechanism_kinematics(mechanism, mechanism.home))
+    kinematics = mechanism_kinematics(mechanism, mechanism.home)
+    check_wrench_reciprocity(kinematics)
+    check_distinct_wrenches(kinematics)
     return mechanism
 
 

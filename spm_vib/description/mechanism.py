@@ -80,6 +80,8 @@ class ResolvedWrench:
         axis_joint_id: the joint whose axis gives the direction, or ``None``.
         normal_joint_ids: two joints whose axes' cross product gives the direction, or ``None``.
         from_frame_id, to_frame_id: frames whose origins give the direction, or ``None``.
+        plane_frame_ids: three frames whose origins' plane normal gives the direction, or ``None``.
+        vector_frame_id, vector: a fixed vector (in that frame's axes) giving the direction, or ``None``.
         point_frame_id: forces: the frame whose origin the force line passes through.
     """
 
@@ -92,6 +94,9 @@ class ResolvedWrench:
     from_frame_id: int | None
     to_frame_id: int | None
     point_frame_id: int | None
+    plane_frame_ids: tuple[int, int, int] | None = None
+    vector_frame_id: int | None = None
+    vector: np.ndarray | None = None
 
     @property
     def name(self) -> str:
@@ -315,4 +320,7 @@ class Mechanism:
             from_frame_id=self._frame(direction.from_frame, f"{field}.direction.from") if direction.from_frame else None,
             to_frame_id=self._frame(direction.to_frame, f"{field}.direction.to") if direction.to_frame else None,
             point_frame_id=self._frame(spec.point, f"{field}.point") if spec.point else None,
+            plane_frame_ids=tuple(self._frame(f, f"{field}.direction.normal_to_plane") for f in direction.normal_to_plane) if direction.normal_to_plane else None,
+            vector_frame_id=self._frame(direction.frame, f"{field}.direction.frame") if direction.frame else None,
+            vector=np.array(direction.vector, dtype=float) if direction.vector is not None else None,
         )

@@ -32,7 +32,6 @@ __all__ = [
 CLOSURE_TYPES = ("point", "weld")
 WRENCH_KINDS = ("actuation", "constraint")
 WRENCH_TYPES = ("force", "torque", "joint")
-N_WRENCHES = 6
 
 
 @dataclass(frozen=True)
@@ -56,14 +55,23 @@ class ChainSpec:
 
 @dataclass(frozen=True)
 class DirectionSpec:
-    """A wrench direction: the axis of ``along_joint``; the unit vector from frame ``from_frame``
-    to ``to_frame``; or ``normal_to`` two joints, ``unit(a1 x a2)`` of their axes (empty for a
-    ``joint`` wrench)."""
+    """A wrench direction (empty for a ``joint`` wrench), one of:
+
+    - ``along_joint``: the axis of a revolute or prismatic joint;
+    - ``from_frame``, ``to_frame``: the unit vector between two frames' origins;
+    - ``normal_to``: ``unit(a1 x a2)`` of two joints' axes;
+    - ``normal_to_plane``: the normal ``unit((p2 - p1) x (p3 - p1))`` of the plane through three
+      frames' origins;
+    - ``vector`` in ``frame``: a fixed vector given in a frame's axes (it turns with that frame).
+    """
 
     along_joint: str | None = None
     from_frame: str | None = None
     to_frame: str | None = None
     normal_to: tuple[str, str] | None = None
+    normal_to_plane: tuple[str, str, str] | None = None
+    vector: tuple[float, float, float] | None = None
+    frame: str | None = None
 
 
 @dataclass(frozen=True)
@@ -240,7 +248,21 @@ def _parse_direction(fields: _Fields) -> DirectionSpec:
         if len(joints) != 2:
             raise fields.fail("normal_to", f"must name two joints, got {list(joints)}")
         return DirectionSpec(normal_to=joints)
-    raise DescriptionError(fields.source, fields.path, "must be {along_joint: JOINT}, {from: FRAME, to: FRAME} or {normal_to: [JOINT, JOINT]}")
+    if fields.has("normal_to_plane"):
+        frames = fields.names("normal_to_plane")
+        if len(frames) != 3:
+            raise fields.fail("normal_to_plane", f"must name three frames, got {list(frames)}")
+        return DirectionSpec(normal_to_plane=frames)
+    if fields.has("vector") and fields.has("frame"):
+        vector = fields.vector("vector", 3)
+        if np.linalg.norm(vector) < 1e-12:
+            raise fields.fail("vector", "must not be zero")
+        return DirectionSpec(vector=tuple(float(v) for v in vector), frame=fields.text("frame"))
+    raise DescriptionError(
+        fields.source, fields.path,
+        "must be {along_joint: JOINT}, {from: FRAME, to: FRAME}, {normal_to: [JOINT, JOINT]}, "
+        "{normal_to_plane: [FRAME, FRAME, FRAME]} or {vector: [X, Y, Z], frame: FRAME}",
+    )
 
 
 def _parse_wrench(fields: _Fields, chains: Mapping[str, ChainSpec]) -> WrenchSpec:
@@ -302,8 +324,6 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
     if len(by_name) != len(chains):
         raise top.fail("chains", "chain names must be unique")
     wrench_items = top.items("wrenches")
-    if len(wrench_items) != N_WRENCHES:
-        raise top.fail("wrenches", f"the overall vibration model needs exactly {N_WRENCHES} wrenches, got {len(wrench_items)}")
     wrenches = tuple(_parse_wrench(top.item("wrenches", i), by_name) for i in range(len(wrench_items)))
     if len({w.name for w in wrenches}) != len(wrenches):
         raise top.fail("wrenches", "wrench names must be unique")

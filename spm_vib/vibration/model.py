@@ -1,7 +1,7 @@
 """The standard vibration model of a parallel robot at a pose (Eq. 27-38), and its ideal model.
 
 ``vibration_model(mechanism, pose)`` assembles the robot, forms the platform mass matrix
-``M`` (Eq. 21-26), the deformation Jacobian ``J`` of the six wrenches, ``K = J^T diag(k) J``,
+``M`` (Eq. 21-26), the deformation Jacobian ``J`` (m x 6) of the m wrenches, ``K = J^T diag(k) J``,
 ``C = J^T diag(c) J`` (Eq. 33) and the static forces of gravity and clearance, in the platform
 coordinates ``q = [rotations about x, y, z; mass-centre translations]`` (rad, m):
 
@@ -21,10 +21,9 @@ import numpy as np
 from ..assembly import Configuration, Target, assemble
 from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
-from ..conventions import RANK_RATIO
 from ..errors import InvalidArgumentError, UnstableModelError, check_choice
 from ..kinematics import MechanismKinematics, mechanism_kinematics
-from ..wrench_system import deformation_jacobian
+from ..wrench_system import deformation_jacobian, missing_stiffness
 from . import response, vri
 from .compliant import compliant_tree, linearise, springs
 from .modes import DampedModes, Modes, damped_modes, undamped_modes
@@ -187,7 +186,8 @@ def vibration_model(
 
     Raises:
         AssemblyError: the pose cannot be assembled.
-        UnstableModelError: the six wrenches leave a platform motion without stiffness.
+        UnstableModelError: the wrenches leave a platform motion without stiffness (the
+            message names the motion and whether the wrench set or the pose is at fault).
     """
     gravity = np.asarray(gravity, dtype=float)
     if gravity.shape != (3,) or not np.all(np.isfinite(gravity)):
@@ -203,12 +203,9 @@ def vibration_model(
     stiffness = np.array([s.stiffness for s in specs]) * np.where(is_actuation, 1.0, constraint_stiffness_scale)
     damping = np.array([s.damping for s in specs])
     clearance = np.array([s.clearance for s in specs])
-    singular_values = np.linalg.svd(J, compute_uv=False)
-    if singular_values[-1] < RANK_RATIO * singular_values[0]:
-        raise UnstableModelError(
-            f"{mechanism.name} at {configuration.pose}: the six wrenches leave a platform motion without stiffness "
-            f"(deformation Jacobian of rank {int(np.sum(singular_values >= RANK_RATIO * singular_values[0]))} < 6); the pose is singular"
-        )
+    problem = missing_stiffness(kinematics, J)
+    if problem is not None:
+        raise UnstableModelError(problem)
     return VibrationModel(
         kind="overall",
         M=mass_matrix(kinematics),
