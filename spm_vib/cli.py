@@ -311,7 +311,7 @@ def _cmd_response(args) -> int:
         print("peak |q|: " + ", ".join(f"{d}={np.max(np.abs(q[k])):.6g}" for k, d in enumerate(DIRECTION_NAMES)))
         return 0
     print(f"# {title}")
-    print(f"# pose {_fmt_coordinates(_independent(mechanism, pose))}; platform coordinates (rad, m) about the home of the model")
+    print(f"# pose {_fmt_coordinates(_independent(mechanism, pose))}; platform displacement q (rad, m; robot axes) from the assembled pose, static offset included")
     print("".join(f"{h:>16}" for h in header))
     for i in range(t.size):
         print(f"{t[i]:>16.8e}" + "".join(f"{v:>16.8e}" for v in q[:, i]))
@@ -481,8 +481,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     common(sub)
     kind = sub.add_mutually_exclusive_group(required=True)
-    kind.add_argument("--free", metavar="X0", help="initial platform displacement q(0): six comma-separated values (rad, rad, rad, m, m, m)")
-    kind.add_argument("--force", metavar="F", help="generalised force amplitude: six comma-separated values (N m, N m, N m, N, N, N), applied as F cos(2 pi f t)")
+    kind.add_argument("--free", metavar="X0", help="initial platform displacement q(0): rotation about x, y, z (rad), then mass-centre translation along x, y, z (m), robot axes; six comma-separated values")
+    kind.add_argument("--force", metavar="F", help="generalised force amplitude, in the order of q: moments about x, y, z through the platform mass centre (N m), then forces along x, y, z (N), robot axes; six comma-separated values, applied as F cos(2 pi f t)")
     sub.add_argument("--frequency", type=float, metavar="HZ", help="excitation frequency of --force (Hz)")
     sub.add_argument("--duration", type=float, metavar="S", help="time span (s); default 10 periods of the first mode (forced: at least 5 excitation periods)")
     sub.add_argument("--samples", type=int, default=201, metavar="N", help="number of time samples (default 201)")

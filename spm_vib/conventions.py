@@ -2,7 +2,7 @@
 
 - Units: SI throughout (m, rad, s, kg, N).
 - Twists are in the paper's order, angular first: ``V = [w; v_o]`` with ``v_o`` the velocity of
-  the body point at the world origin (method.md section 1). Wrenches are ``W = [f; m_o]``.
+  the body point at the world origin (docs/method.md section 1). Wrenches are ``W = [f; m_o]``.
 - Pinocchio's spatial motions are ``[v; w]``: :func:`twist_from_pinocchio` (its own inverse)
   is the only place where the halves are swapped, and :func:`platform_velocity_to_pinocchio` /
   :func:`platform_state_from_pinocchio` the only conversions of the platform's free-flyer state.

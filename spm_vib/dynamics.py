@@ -1,6 +1,6 @@
-"""Dynamic model in platform coordinates (paper Eq. 11-26, method.md sections 3-4).
+"""Dynamic model in platform coordinates (paper Eq. 11-26, docs/method.md sections 3-4).
 
-With ``q_dot = [w; v_c]`` (platform angular velocity, mass-centre velocity; world axes):
+With ``q_dot = [w; v_c]`` (platform angular velocity, mass-centre velocity; robot axes):
 
     M q_ddot + f(q_dot) = G g + J_p^T F_load + J_act^T tau + (constraint forces)
 
@@ -8,7 +8,7 @@ With ``q_dot = [w; v_c]`` (platform angular velocity, mass-centre velocity; worl
 fewer than six screws add constraint forces; :func:`platform_acceleration` eliminates them on
 the followable twists.
 
-Sign of the platform's velocity-quadratic acceleration term (method.md section 3): with
+Sign of the platform's velocity-quadratic acceleration term (docs/method.md section 3): with
 ``A = [alpha; a_o - w x v_o]`` (time derivative of the spatial twist) and ``v_o = v_c + r_p x w``,
 differentiating Eq. 5 gives ``f_p = [0; v_c x w]``. Appendix A, as extracted, has the opposite
 sign. The Pinocchio cross-check (tests/test_dynamics.py, constrained forward dynamics of the
@@ -96,7 +96,7 @@ def _link_biases(kinematics: MechanismKinematics, q_dot: np.ndarray) -> tuple[np
 
 
 def velocity_terms(kinematics: MechanismKinematics, q_dot: np.ndarray) -> np.ndarray:
-    """``f(q_dot)``: velocity-quadratic generalised inertia forces (N m, N), method.md section 4."""
+    """``f(q_dot)``: velocity-quadratic generalised inertia forces (N m, N), docs/method.md section 4."""
     q_dot = np.asarray(q_dot, dtype=float)
     f_p, biases = _link_biases(kinematics, q_dot)
     f = np.zeros(6)

@@ -68,7 +68,7 @@ class Body:
 
     @cached_property
     def com_velocity_map(self) -> np.ndarray:
-        # v_c = v_o + w x r_c (method.md section 2)
+        # v_c = v_o + w x r_c (docs/method.md section 2)
         return self.twist_map[3:6] - skew(self.com) @ self.twist_map[0:3]
 
 

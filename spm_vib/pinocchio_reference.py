@@ -1,4 +1,4 @@
-"""Independent references from Pinocchio's own closed-loop dynamics (method.md section 8).
+"""Independent references from Pinocchio's own closed-loop dynamics (docs/method.md section 11).
 
 The whole mechanism is one Pinocchio tree (platform on a free-flyer, chains as branches) with
 each closure as a Pinocchio constraint (``PointAnchorConstraintModel`` for a spherical joint,

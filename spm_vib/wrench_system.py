@@ -4,7 +4,7 @@ Each wrench (paper Eq. 27-38; any number, at least six independent ones for the 
 redundant actuation and overconstrained chains simply add rows) is an actuation wrench (a locked
 actuator) or a constraint wrench of one chain. Here each becomes a unit wrench ``W = [f; m_o]`` at the current
 configuration, is checked for reciprocity with its chain's screws, and gives its row of the
-deformation Jacobian ``J`` (method.md section 5):
+deformation Jacobian ``J`` (docs/method.md section 5):
 
 - ``"paper"`` rows (default, Eq. 58/64/69/74): the locked joint's rate ``e_j J_i^+ J_p``;
   the relative velocity at the force's point between the platform and the chain link it acts on,

@@ -1,4 +1,4 @@
-"""The platform-coordinate dynamic model against Pinocchio's closed-loop tree (method.md section 8)."""
+"""The platform-coordinate dynamic model against Pinocchio's closed-loop tree (docs/method.md section 11)."""
 
 from __future__ import annotations
 

@@ -89,9 +89,9 @@ def canonical_repeated_basis(eigenvalues: np.ndarray, shapes: np.ndarray, rows: 
     choice follows round-off, so the VRI (which depends on the basis) would too. Here each
     cluster of c modes is turned (orthogonally, so still M-orthonormal) so that on the first c
     independent rows of ``rows @ shapes`` taken in order (``rows`` puts the platform
-    coordinates first) it is lower triangular: the first mode of the cluster has no component on
-    the cluster's second and later pivot coordinates, and so on. The rule depends only on the
-    coordinates, so the same robot moved or turned in the world gets the same modes.
+    coordinates first) it is lower triangular: only the cluster's first mode moves the first
+    pivot coordinate, only the first two move the second, and so on. The rule depends only on
+    the coordinates, so the same robot moved or turned in the world gets the same modes.
     """
     shapes = shapes.copy()
     start = 0

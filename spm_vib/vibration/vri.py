@@ -1,4 +1,4 @@
-"""Vibration response index (Eq. 44-55, method.md section 7).
+"""Vibration response index (Eq. 44-55, docs/method.md section 8).
 
 ``lam_i = ||row i of Phi||^2`` (platform direction ``i``), ``lam_-j = ||row j of Phi^-1||^2``.
 The VRI depends on the mode-shape scaling (declare it) and on the reference point of ``q``
@@ -11,9 +11,9 @@ subtracts ``|s_j|`` (``offset="subtract"``); the bound that is safe for any phas
 here ``F_static = G g + J^T diag(k) l`` with both terms as physical generalised forces.
 
 Where natural frequencies repeat (e.g. the symmetric Tricept at home), any basis of the
-repeated eigenspace is a valid ``Phi`` and the row norms ``lam_i`` depend on the eigen-solver's
-choice: the VRI is then defined only up to that choice (differences of about 1e-7 relative
-were seen between equivalent computations).
+repeated eigenspace is a valid ``Phi`` and the row norms ``lam_i`` depend on the basis; the modes
+fix it by a rule of the coordinates (:func:`~spm_vib.vibration.modes.canonical_repeated_basis`),
+so the VRI is reproducible and does not change when the robot is moved or turned.
 """
 
 from __future__ import annotations
