@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from .conventions import RANK_RATIO
-from .description.mechanism import Mechanism
+from .description.mechanism import Closure, Mechanism
 from .errors import AssemblyError, PoseOutsideWorkspaceError, SingularPoseError, UnreachablePoseError
 from .pose import ANGLE_NAMES, COORDINATE_NAMES, Pose, format_coordinates, pose_coordinates, wrap_angle
 
@@ -29,6 +29,7 @@ __all__ = [
     "RESIDUAL_TOLERANCE",
     "assemble",
     "check_target",
+    "closure_equations",
     "initial_guess",
     "platform_configuration",
 ]
@@ -126,6 +127,31 @@ def check_target(mechanism: Mechanism, target: Target) -> dict[str, float]:
     return {name: float(values[name]) for name in needed}
 
 
+def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> tuple[np.ndarray, np.ndarray | None]:
+    """Residual (m, rad) of one closure at ``data``'s frame placements, and its Jacobian rows
+    from ``frame_jacobian(frame_id)`` (6 x nv, LOCAL_WORLD_ALIGNED) if given.
+
+    ``point``: ``p_a - p_b``; ``weld``: and ``log3(R_a R_b^T)``; ``revolute``: ``p_a - p_b`` and
+    ``z_a . x_b``, ``z_a . y_b`` (the z axes aligned), whose rates are ``(z_a x x_b) . (w_a - w_b)``
+    and ``(z_a x y_b) . (w_a - w_b)``.
+    """
+    a, b = data.oMf[closure.chain_frame_id], data.oMf[closure.other_frame_id]
+    error = a.translation - b.translation
+    if closure.type == "weld":
+        error = np.concatenate([error, pin.log3(a.rotation @ b.rotation.T)])
+    elif closure.type == "revolute":
+        z, x, y = a.rotation[:, 2], b.rotation[:, 0], b.rotation[:, 1]
+        error = np.concatenate([error, [z @ x, z @ y]])
+    if frame_jacobian is None:
+        return error, None
+    J = frame_jacobian(closure.chain_frame_id) - frame_jacobian(closure.other_frame_id)
+    if closure.type == "point":
+        return error, J[:3]
+    if closure.type == "weld":
+        return error, J
+    return error, np.vstack([J[:3], np.cross(z, x) @ J[3:6], np.cross(z, y) @ J[3:6]])
+
+
 class _ClosureSystem:
     """Residual and Jacobian of the assembly equations at a configuration."""
 
@@ -151,15 +177,14 @@ class _ClosureSystem:
         rows, jac_rows, chain_errors = [], [], []
         frame_jacobian = lambda f: pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)  # noqa: E731
         for chain in mech.chains:
-            M_chain, M_platform = data.oMf[chain.chain_frame_id], data.oMf[chain.platform_frame_id]
-            error = M_chain.translation - M_platform.translation
-            if not chain.is_point_closure:
-                error = np.concatenate([error, pin.log3(M_chain.rotation @ M_platform.rotation.T)])
-            rows.append(error)
-            chain_errors.append(float(np.max(np.abs(error))))
-            if with_jacobian:
-                J = frame_jacobian(chain.chain_frame_id) - frame_jacobian(chain.platform_frame_id)
-                jac_rows.append(J[: chain.closure_dim])
+            errors = []
+            for closure in chain.closures:
+                error, jac = closure_equations(closure, data, frame_jacobian if with_jacobian else None)
+                rows.append(error)
+                errors.append(error)
+                if with_jacobian:
+                    jac_rows.append(jac)
+            chain_errors.append(float(np.max(np.abs(np.concatenate(errors)))))
         if self.coordinates:
             values, jacobian = self._coordinates(q, with_jacobian, frame_jacobian)
             rows.append(values)

@@ -52,6 +52,8 @@ def unsupported_reason(model: str, rows: str, metric: str = "mechanism", mechani
         return "the batched path uses the mechanism metric of the pseudo-inverse only"
     if mechanism is not None and any(w.plane_frame_ids is not None or w.vector_frame_id is not None for w in mechanism.wrenches):
         return "the batched path does not know the normal_to_plane and vector-in-frame directions"
+    if mechanism is not None and any(not c.is_serial_with_one_closure or c.primary_closure.type == "revolute" for c in mechanism.chains):
+        return "the batched path takes serial chains closed once on the platform by a point or weld closure"
     return None
 
 

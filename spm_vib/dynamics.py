@@ -21,6 +21,7 @@ import numpy as np
 
 from .conventions import skew
 from .kinematics import Body, ChainKinematics, MechanismKinematics
+from .errors import ModelError
 from .screws import cross, lie_product, wrench_row
 
 __all__ = [
@@ -82,6 +83,16 @@ def _acceleration_bias(body: Body, twist_bias: np.ndarray, q_dot: np.ndarray) ->
     return twist_bias[0:3], twist_bias[3:6] - skew(body.com) @ twist_bias[0:3] + cross(w, v_c)
 
 
+def _require_serial(kinematics: MechanismKinematics, chain: ChainKinematics) -> None:
+    """The Lie-term recursion (Eq. 15-19) follows one serial branch; chains with loops inside
+    (or several closures) have no velocity terms here yet."""
+    if not chain.chain.is_serial_with_one_closure:
+        raise ModelError(
+            f"{kinematics.mechanism.name}: the velocity terms (Eq. 15-19) are implemented for serial chains closed once on the platform; "
+            f"chain {chain.chain.name!r} has loops inside or several closures (its vibration model does not need them)"
+        )
+
+
 def _link_biases(kinematics: MechanismKinematics, q_dot: np.ndarray) -> tuple[np.ndarray, list[list[np.ndarray]]]:
     """``f_p`` and, per chain and joint position, ``f_ik`` (Eq. 19)."""
     twist = kinematics.J_p @ q_dot
@@ -89,6 +100,7 @@ def _link_biases(kinematics: MechanismKinematics, q_dot: np.ndarray) -> tuple[np
     f_p = np.concatenate([np.zeros(3), cross(v_c, w)])
     biases = []
     for chain in kinematics.chains:
+        _require_serial(kinematics, chain)
         lie = _lie_terms(chain, chain.joint_rates(twist))
         screw_accelerations = chain.inverse @ (f_p - lie[-1])
         biases.append([chain.screws[:, : k + 1] @ screw_accelerations[: k + 1] + lie[k] for k in range(chain.chain.n_joints)])
@@ -139,9 +151,9 @@ def platform_acceleration(
     twist = kinematics.J_p @ q_dot
     rows, rhs = [], []
     for chain in kinematics.chains:
-        if chain.screws.shape[1] == 6:
+        if chain.twist_system.shape[1] == 6:
             continue
-        projector = np.eye(6) - chain.screws @ chain.inverse
+        projector = np.eye(6) - chain.projector
         lie_total = _lie_terms(chain, chain.joint_rates(twist))[-1]
         rows.append(projector @ kinematics.J_p)
         rhs.append(-projector @ (f_p - lie_total))

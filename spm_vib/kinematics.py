@@ -26,10 +26,11 @@ from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
+import scipy.linalg
 
 from .assembly import Configuration
 from .conventions import RANK_RATIO, platform_twist_map, platform_velocity_to_pinocchio, skew, twist_from_pinocchio
-from .description.mechanism import Chain, Mechanism
+from .description.mechanism import Chain, Closure, Mechanism
 from .errors import SingularPoseError, check_choice
 from .screws import revolute_screw
 
@@ -76,30 +77,46 @@ class Body:
 class ChainKinematics:
     """One chain at one configuration.
 
+    The chain's screws are its joints' unit screws ``[w; v_o]`` followed by the closure screws
+    of its closures (a point closure's revolute triad about world x, y, z through its centre; a
+    revolute closure's revolute about the common z axis). Every closure, seen as a weld once
+    its closure screws are added, gives six equations ``A theta = B V`` between the screw rates
+    ``theta`` and the platform twist ``V`` (``B = I`` for a closure on the platform, 0 inside
+    the chain). For a serial chain closed once on the platform this is the paper's
+    ``J_i theta = V``.
+
     Attributes:
-        screws: ``J_i`` (6 x s), unit screws ``[w; v_o]`` base to platform; the last three are
-            the point closure's revolute triad (world x, y, z through its centre).
-        inverse: ``J_i^-1``, or the pseudo-inverse ``(B J_i)^+ B`` in the metric ``B`` of
-            :func:`metric_weight` (s x 6).
-        closure_point: centre of the point closure (m), or ``None`` for a weld.
+        screws: 6 x s, the chain's screws (joints first, in the chain's order).
+        inverse: s x 6, the chain-wise (pseudo-)inverse: ``theta = inverse @ V``. For a serial
+            chain ``J_i^-1`` or ``(W J_i)^+ W`` in the metric ``W`` of :func:`metric_weight`; in
+            general ``A^+ B P`` with ``P`` the projector below.
+        projector: 6 x 6, ``P``: the twist the chain follows for a platform twist, the projection
+            (orthogonal in the metric) on its twist system.
+        twist_system: 6 x d, a basis of the platform twists the chain can follow.
+        motions: (s + 6) x d, a basis of the chain's motions ``[theta; V]`` (one per twist of
+            :attr:`twist_system`).
     """
 
     chain: Chain
     screws: np.ndarray
     inverse: np.ndarray
-    closure_point: np.ndarray | None
+    projector: np.ndarray
+    twist_system: np.ndarray
+    motions: np.ndarray
 
     def joint_rates(self, twist: np.ndarray) -> np.ndarray:
-        """Screw rates ``w_i = J_i^+ V`` (rad/s or m/s) for a platform twist ``V = [w; v_o]``."""
+        """Screw rates ``theta = J_i^+ V`` (rad/s or m/s) for a platform twist ``V = [w; v_o]``."""
         return self.inverse @ twist
 
     def follow_error(self, twist: np.ndarray) -> float:
-        """``|J_i J_i^+ V - V|``: zero for a twist the chain can follow."""
-        return float(np.linalg.norm(self.screws @ self.inverse @ twist - twist))
+        """``|P V - V|``: zero for a twist the chain can follow."""
+        return float(np.linalg.norm(self.projector @ twist - twist))
 
-    def partial_twist_map(self, position: int) -> np.ndarray:
-        """``sum_{j <= k} $_ij e_j J_i^+`` (6x6): twist of the link after joint ``position`` per platform twist."""
-        return self.screws[:, : position + 1] @ self.inverse[: position + 1]
+    def link_twist_map(self, position: int) -> np.ndarray:
+        """``sum_j $_ij e_j J_i^+`` over the joints from the base to joint ``position`` (6x6, Eq. 9):
+        twist of the link it carries per platform twist."""
+        support = list(self.chain.supports[position])
+        return self.screws[:, support] @ self.inverse[support]
 
 
 @dataclass(frozen=True)
@@ -147,7 +164,7 @@ class MechanismKinematics:
     @cached_property
     def followable_basis(self) -> np.ndarray:
         """``T`` (6 x d, orthonormal columns): platform velocities ``q_dot`` every chain can follow."""
-        blocks = [(np.eye(6) - c.screws @ c.inverse) @ self.J_p for c in self.chains]
+        blocks = [(np.eye(6) - c.projector) @ self.J_p for c in self.chains]
         _, s, vt = np.linalg.svd(np.vstack(blocks))
         rank = int(np.sum(s > RANK_RATIO * max(1.0, s[0])))
         return vt[rank:].T
@@ -194,19 +211,50 @@ def metric_weight(metric: str, reference_point: np.ndarray, length: float) -> np
     return B
 
 
-def _chain_kinematics(mechanism: Mechanism, chain: Chain, jacobians: np.ndarray, weight: np.ndarray, label: str) -> ChainKinematics:
+def _closure_screws(closure: Closure, placement: pin.SE3) -> list[np.ndarray]:
+    point = placement.translation
+    if closure.type == "point":
+        return [revolute_screw(axis, point) for axis in np.eye(3)]
+    if closure.type == "revolute":
+        return [revolute_screw(placement.rotation[:, 2], point)]
+    return []
+
+
+def _chain_kinematics(chain: Chain, jacobians: np.ndarray, placements: list[pin.SE3], frame_joints: list[int], weight: np.ndarray, label: str) -> ChainKinematics:
     columns = [twist_from_pinocchio(jacobians[:, i]) for i in chain.v_indices]
-    closure_point = None
-    if chain.is_point_closure:
-        closure_point = mechanism.data.oMf[chain.platform_frame_id].translation.copy()
-        columns += [revolute_screw(axis, closure_point) for axis in np.eye(3)]
+    blocks: list[tuple[list[int], list[int], int]] = []  # per closure: (its screws, other side's joints, on platform)
+    for closure in chain.closures:
+        own = list(range(len(columns), len(columns) + closure.n_screws))
+        columns += _closure_screws(closure, placements[closure.chain_frame_id])
+        a = list(chain.supports[chain.joint_ids.index(frame_joints[closure.chain_frame_id])]) + own
+        b = [] if closure.on_platform else list(chain.supports[chain.joint_ids.index(frame_joints[closure.other_frame_id])])
+        blocks.append((a, b, closure.on_platform))
     screws = np.column_stack(columns)
-    weighted = weight @ screws
-    s = np.linalg.svd(weighted, compute_uv=False)
-    if s[-1] < RANK_RATIO * s[0]:
-        raise SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {s[-1]:.3g})")
-    inverse = np.linalg.inv(screws) if screws.shape[1] == 6 else np.linalg.solve(weighted.T @ weighted, weighted.T @ weight)
-    return ChainKinematics(chain=chain, screws=screws, inverse=inverse, closure_point=closure_point)
+    s = screws.shape[1]
+    A, B = np.zeros((6 * len(blocks), s)), np.zeros((6 * len(blocks), 6))
+    for k, (a, b, on_platform) in enumerate(blocks):
+        rows = slice(6 * k, 6 * k + 6)
+        A[rows, a] += screws[:, a]
+        A[rows, b] -= screws[:, b]
+        if on_platform:
+            B[rows] = np.eye(6)
+    weights = np.kron(np.eye(len(blocks)), weight)
+    singular = np.linalg.svd(weights @ A, compute_uv=False)
+    if singular[-1] < RANK_RATIO * singular[0]:
+        raise SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {singular[-1]:.3g})")
+    if len(blocks) == 1:  # J_i theta = V: every theta is a motion
+        motions = np.vstack([np.eye(s), screws])
+    else:
+        motions = scipy.linalg.null_space(np.hstack([A, -B]), rcond=RANK_RATIO)
+    twists = motions[s:]
+    basis, sv, _ = np.linalg.svd(weight @ twists, full_matrices=False)
+    basis = basis[:, sv > RANK_RATIO * sv[0]]
+    projector = np.linalg.solve(weight, basis @ basis.T @ weight)
+    if len(blocks) == 1:
+        inverse = np.linalg.inv(screws) if s == 6 else np.linalg.solve((weight @ screws).T @ (weight @ screws), (weight @ screws).T @ weight)
+    else:
+        inverse = np.linalg.lstsq(A, B @ projector, rcond=None)[0]
+    return ChainKinematics(chain=chain, screws=screws, inverse=inverse, projector=projector, twist_system=np.linalg.solve(weight, basis), motions=motions)
 
 
 def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, metric: str = "mechanism") -> MechanismKinematics:
@@ -228,9 +276,10 @@ def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, met
     platform = _body(mechanism, mechanism.platform_joint_id, J_p, None, None)
     label = f"{mechanism.name} at {configuration.pose}"
     weight = metric_weight(metric, r_p, mechanism.characteristic_length)
-    chains = tuple(_chain_kinematics(mechanism, c, jacobians, weight, label) for c in mechanism.chains)
+    frame_joints = [f.parentJoint for f in model.frames]
+    chains = tuple(_chain_kinematics(c, jacobians, data.oMf, frame_joints, weight, label) for c in mechanism.chains)
     links = tuple(
-        _body(mechanism, joint_id, ck.partial_twist_map(k) @ J_p, ck.chain.index, k)
+        _body(mechanism, joint_id, ck.link_twist_map(k) @ J_p, ck.chain.index, k)
         for ck in chains
         for k, joint_id in enumerate(ck.chain.joint_ids)
         if model.inertias[joint_id].mass > 0.0

@@ -32,7 +32,9 @@ from .description.mechanism import Mechanism
 
 __all__ = ["ClosedLoopTree", "SimulationResult"]
 
-_PROXIMAL = (1e-13, 1e-3, 200)  # accuracy, mu, max iterations of lcaba's proximal solver
+_PROXIMAL = (1e-13, 1e-3, 200)
+#: A revolute closure is two point anchors: the frames' origins, and points this far (m) along their z axes.
+REVOLUTE_AXIS_POINT = 0.1  # accuracy, mu, max iterations of lcaba's proximal solver
 
 
 @dataclass(frozen=True)
@@ -52,10 +54,15 @@ class ClosedLoopTree:
         self.model = model = mechanism.model
         self.data = model.createData()
         self.constraints = []
-        for chain in mechanism.chains:
-            f1, f2 = model.frames[chain.chain_frame_id], model.frames[chain.platform_frame_id]
-            kind = pin.PointAnchorConstraintModel if chain.is_point_closure else pin.FrameAnchorConstraintModel
-            self.constraints.append(kind(model, f1.parentJoint, f1.placement, f2.parentJoint, f2.placement))
+        for closure in (c for chain in mechanism.chains for c in chain.closures):
+            f1, f2 = model.frames[closure.chain_frame_id], model.frames[closure.other_frame_id]
+            if closure.type == "weld":
+                self.constraints.append(pin.FrameAnchorConstraintModel(model, f1.parentJoint, f1.placement, f2.parentJoint, f2.placement))
+                continue
+            self.constraints.append(pin.PointAnchorConstraintModel(model, f1.parentJoint, f1.placement, f2.parentJoint, f2.placement))
+            if closure.type == "revolute":  # a second point on the common z axis: origins and z axes coincide
+                along = pin.SE3(np.eye(3), np.array([0.0, 0.0, REVOLUTE_AXIS_POINT]))
+                self.constraints.append(pin.PointAnchorConstraintModel(model, f1.parentJoint, f1.placement * along, f2.parentJoint, f2.placement * along))
         self.constraint_datas = [c.createData() for c in self.constraints]
         self.rigid = pin.StdVec_RigidConstraintModel()
         for constraint in self.constraints:

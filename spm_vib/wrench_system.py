@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+import scipy.linalg
 
 from .conventions import RANK_RATIO, skew, twist_from_pinocchio
 from .description.mechanism import Mechanism, ResolvedWrench
@@ -79,34 +80,49 @@ def unit_wrenches(kinematics: MechanismKinematics) -> np.ndarray:
 def _screw_names(mechanism: Mechanism, chain_index: int) -> list[str]:
     chain = mechanism.chains[chain_index]
     names = [f"joint {j!r}" for j in chain.spec.joints]
-    if chain.is_point_closure:
-        names += [f"the spherical closure at {chain.spec.closure.platform_frame!r} (axis {a})" for a in "xyz"]
+    for closure in chain.closures:
+        where = closure.spec.other_frame
+        if closure.type == "point":
+            names += [f"the spherical closure at {where!r} (axis {a})" for a in "xyz"]
+        elif closure.type == "revolute":
+            names.append(f"the revolute closure at {where!r}")
     return names
 
 
 def check_wrench_reciprocity(kinematics: MechanismKinematics) -> None:
-    """Check every wrench against its chain's screws.
+    """Check every wrench against its chain's motions (:attr:`ChainKinematics.motions`).
 
-    A constraint wrench must be reciprocal to every screw of its chain; an actuation wrench to
-    every screw but its locked joint's, on which it must do work.
+    A constraint wrench must do no work on any motion of its chain (reciprocal to its twist
+    system: for a serial chain, to every screw); an actuation wrench must do no work on the
+    motions with its joint locked, and work on the motion its joint drives.
 
     Raises:
-        DescriptionError: naming the wrench and the joint it is not reciprocal to.
+        DescriptionError: naming the wrench and the joint (screw) it is not reciprocal to.
     """
     mech = kinematics.mechanism
     for index, wrench in enumerate(mech.wrenches):
         chain = kinematics.chains[wrench.chain]
-        products = reciprocal_product(unit_wrench(kinematics, wrench), chain.screws)
+        s = chain.screws.shape[1]
+        theta, twists = chain.motions[:s], chain.motions[s:]
+        W = unit_wrench(kinematics, wrench)
         names = _screw_names(mech, wrench.chain)
         field = f"wrenches[{index}]"
-        for k, (product, name) in enumerate(zip(products, names)):
-            if k == wrench.joint_position:
-                if abs(product) < 1e-6:
-                    raise DescriptionError(mech.spec.source, field, f"actuation wrench {wrench.name!r} does no work on its locked {name} (reciprocal product {product:.3g})")
-            elif abs(product) > RECIPROCITY_TOLERANCE:
+        if wrench.joint_position is not None:
+            row = theta[wrench.joint_position]
+            drive = row / (row @ row) if row @ row > 0 else row
+            work = float(reciprocal_product(W, twists @ drive))
+            if abs(work) < 1e-6:
+                name = names[wrench.joint_position]
+                raise DescriptionError(mech.spec.source, field, f"actuation wrench {wrench.name!r} does no work on its locked {name} (reciprocal product {work:.3g})")
+            locked = scipy.linalg.null_space(row[None, :]) if theta.shape[1] > 1 else np.zeros((theta.shape[1], 0))
+            theta, twists = theta @ locked, twists @ locked
+        products = reciprocal_product(W, twists)
+        for k, product in enumerate(products):
+            if abs(product) > RECIPROCITY_TOLERANCE:
+                culprit = names[int(np.argmax(np.abs(theta[:, k])))]
                 raise DescriptionError(
                     mech.spec.source, field,
-                    f"wrench {wrench.name!r} is not reciprocal to {name} of chain {chain.chain.name!r} (reciprocal product {product:.3g})",
+                    f"wrench {wrench.name!r} is not reciprocal to {culprit} of chain {chain.chain.name!r} (reciprocal product {product:.3g})",
                 )
 
 
@@ -131,7 +147,7 @@ def _paper_row(kinematics: MechanismKinematics, wrench: ResolvedWrench, W: np.nd
     J_p = kinematics.J_p
     if wrench.spec.kind == "actuation":
         return chain.inverse[wrench.joint_position] @ J_p
-    relative = J_p - chain.partial_twist_map(wrench.link_position) @ J_p  # platform twist minus link twist
+    relative = J_p - chain.link_twist_map(wrench.link_position) @ J_p  # platform twist minus link twist
     if wrench.is_force:
         r = kinematics.frame_positions[wrench.point_frame_id]
         velocity_at_r = np.hstack([-skew(r), np.eye(3)])  # v_r = v_o + w x r

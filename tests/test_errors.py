@@ -313,7 +313,7 @@ def test_serial_arm_with_unknown_joint_or_bad_urdf():
 
 
 def test_chain_with_more_than_six_screws_is_rejected():
-    """Six joints and a point closure give 9 screws, more than a spatial chain can have."""
+    """Six joints and a point closure: 9 screws against 6 closure equations, an internal motion."""
     from spm_vib.description.catalog import load_description
     from spm_vib.errors import DescriptionError
 
@@ -327,7 +327,7 @@ def test_chain_with_more_than_six_screws_is_rejected():
     urdf = urdf.replace("</robot>", extra + "</robot>")
     spec["chains"][0]["joints"] = spec["chains"][0]["joints"] + ["leg1_extra0_joint", "leg1_extra1_joint", "leg1_extra2_joint"]
     spec["chains"][0]["closure"]["chain_frame"] = "leg1_extra2"
-    with pytest.raises(DescriptionError, match="9 screws"):
+    with pytest.raises(DescriptionError, match="internal motion: 6 joints against 3 closure equations"):
         load_description(urdf, spec)
 
 

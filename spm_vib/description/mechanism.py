@@ -16,26 +16,62 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import DescriptionError
-from .spec import ChainSpec, RobotSpec, WrenchSpec
+from .spec import ChainSpec, ClosureSpec, RobotSpec, WrenchSpec
 
-__all__ = ["Chain", "Mechanism", "ResolvedWrench", "TOOL_FRAME"]
+__all__ = ["CLOSURE_EQUATIONS", "CLOSURE_SCREWS", "TOOL_FRAME", "Chain", "Closure", "Mechanism", "ResolvedWrench"]
 
 #: Name of the frame spm_vib adds to the platform at the spec's tool point.
 TOOL_FRAME = "spm_vib_tool"
 ONE_DOF_JOINTS = ("JointModelR", "JointModelP")
 
 
+#: Relative freedoms a closure leaves between its two frames, as unit screws at the chain-side
+#: frame (its "closure screws"): a point closure is a spherical joint (3 revolutes), a revolute
+#: closure one revolute about the common z axis, a weld none.
+CLOSURE_SCREWS = {"point": 3, "revolute": 1, "weld": 0}
+#: Constraint equations of each closure type (6 minus its freedoms).
+CLOSURE_EQUATIONS = {kind: 6 - n for kind, n in CLOSURE_SCREWS.items()}
+
+
 @dataclass(frozen=True)
-class Chain:
-    """A chain of the mechanism, resolved to Pinocchio ids.
+class Closure:
+    """A loop closure resolved to Pinocchio frame ids.
 
     Attributes:
-        joint_ids: Pinocchio joint ids, base to platform.
-        v_indices: their indices in the tree velocity vector.
+        chain_frame_id: the frame on a link of the chain.
+        other_frame_id: the frame on the platform (``on_platform``) or on another link of the
+            same chain.
+    """
+
+    spec: ClosureSpec
+    chain_frame_id: int
+    other_frame_id: int
+    on_platform: bool
+
+    @property
+    def type(self) -> str:
+        return self.spec.type
+
+    @property
+    def n_screws(self) -> int:
+        return CLOSURE_SCREWS[self.spec.type]
+
+    @property
+    def n_equations(self) -> int:
+        return CLOSURE_EQUATIONS[self.spec.type]
+
+
+@dataclass(frozen=True)
+class Chain:
+    """A chain of the mechanism (a sub-mechanism from the base to the platform), resolved to Pinocchio ids.
+
+    Attributes:
+        joint_ids: Pinocchio joint ids, parents first (a serial chain: base to platform).
+        v_indices, q_indices: their indices in the tree velocity and configuration vectors.
         actuated: positions (in ``joint_ids``) of the actuated joints.
-        chain_frame_id, platform_frame_id: the closure frames.
-        n_screws: columns of the chain Jacobian ``J_i``: one per joint, plus three for a
-            point closure (the spherical joint's revolute triad).
+        closures: the chain's closures, those on the platform and those inside the chain.
+        supports: per joint position, the positions of the joints from the base to it (its
+            ancestors in the chain and itself): the joints whose motion moves its link.
     """
 
     spec: ChainSpec
@@ -44,20 +80,12 @@ class Chain:
     v_indices: tuple[int, ...]
     q_indices: tuple[int, ...]
     actuated: tuple[int, ...]
-    chain_frame_id: int
-    platform_frame_id: int
+    closures: tuple[Closure, ...]
+    supports: tuple[tuple[int, ...], ...]
 
     @property
     def name(self) -> str:
         return self.spec.name
-
-    @property
-    def is_point_closure(self) -> bool:
-        return self.spec.closure.type == "point"
-
-    @property
-    def closure_dim(self) -> int:
-        return 3 if self.is_point_closure else 6
 
     @property
     def n_joints(self) -> int:
@@ -65,7 +93,32 @@ class Chain:
 
     @property
     def n_screws(self) -> int:
-        return self.n_joints + (3 if self.is_point_closure else 0)
+        """Columns of the chain Jacobian: one per joint, plus every closure's closure screws."""
+        return self.n_joints + sum(c.n_screws for c in self.closures)
+
+    @property
+    def is_serial_with_one_closure(self) -> bool:
+        """A serial branch closed on the platform by one closure: the chains the paper draws."""
+        return len(self.closures) == 1 and all(s == tuple(range(k + 1)) for k, s in enumerate(self.supports))
+
+    @property
+    def primary_closure(self) -> Closure:
+        """The chain's first closure on the platform."""
+        return next(c for c in self.closures if c.on_platform)
+
+    @property
+    def chain_frame_id(self) -> int:
+        """Chain-side frame of :attr:`primary_closure`."""
+        return self.primary_closure.chain_frame_id
+
+    @property
+    def platform_frame_id(self) -> int:
+        """Platform-side frame of :attr:`primary_closure`."""
+        return self.primary_closure.other_frame_id
+
+    @property
+    def is_point_closure(self) -> bool:
+        return self.primary_closure.type == "point"
 
 
 @dataclass(frozen=True)
@@ -229,26 +282,29 @@ class Mechanism:
 
     def _resolve_chain(self, index: int, spec: ChainSpec) -> Chain:
         field = f"chains[{index}]"
-        joint_ids = []
-        parent = 0
+        joint_ids: list[int] = []
         for k, joint_name in enumerate(spec.joints):
             joint_id = self._joint(joint_name, f"{field}.joints[{k}]")
-            if self.model.parents[joint_id] != parent:
-                expected = "the base" if parent == 0 else f"joint {self.joint_name(parent)!r}"
-                actual = "the base" if self.model.parents[joint_id] == 0 else f"joint {self.joint_name(self.model.parents[joint_id])!r}"
+            parent = self.model.parents[joint_id]
+            if parent != 0 and parent not in joint_ids:
+                listed = f"joint {self.joint_name(parent)!r}"
                 raise DescriptionError(
                     self._source, f"{field}.joints[{k}]",
-                    f"chain {spec.name!r} is not a branch of the tree: joint {joint_name!r} hangs from {actual}, not from {expected}",
+                    f"chain {spec.name!r} is not a branch of the tree from the base: joint {joint_name!r} hangs from {listed}, "
+                    "which is not listed before it in the chain",
                 )
             joint_ids.append(joint_id)
-            parent = joint_id
-        closure_field = f"{field}.closure"
-        chain_frame = self._frame(spec.closure.chain_frame, f"{closure_field}.chain_frame")
-        if self.model.frames[chain_frame].parentJoint != joint_ids[-1]:
-            raise DescriptionError(self._source, f"{closure_field}.chain_frame", f"frame {spec.closure.chain_frame!r} is not on the chain's last link (child of joint {spec.joints[-1]!r})")
-        platform_frame = self._frame(spec.closure.platform_frame, f"{closure_field}.platform_frame")
-        if self.model.frames[platform_frame].parentJoint != self.platform_joint_id:
-            raise DescriptionError(self._source, f"{closure_field}.platform_frame", f"frame {spec.closure.platform_frame!r} is not on the platform {self.spec.platform!r}")
+        if sum(self.model.parents[j] == 0 for j in joint_ids) != 1:
+            roots = [self.joint_name(j) for j in joint_ids if self.model.parents[j] == 0]
+            raise DescriptionError(self._source, f"{field}.joints", f"chain {spec.name!r} must leave the base through one joint, it has {len(roots)}: {', '.join(roots)}")
+        supports = []
+        for joint_id in joint_ids:
+            path, j = [], joint_id
+            while j != 0:
+                path.append(joint_ids.index(j))
+                j = self.model.parents[j]
+            supports.append(tuple(sorted(path)))
+        closures = tuple(self._resolve_closure(f"{field}.{c.field}", c, spec, joint_ids) for c in spec.closures)
         chain = Chain(
             spec=spec,
             index=index,
@@ -256,12 +312,36 @@ class Mechanism:
             v_indices=tuple(self.model.idx_vs[j] for j in joint_ids),
             q_indices=tuple(self.model.idx_qs[j] for j in joint_ids),
             actuated=tuple(spec.joints.index(j) for j in spec.actuated),
-            chain_frame_id=chain_frame,
-            platform_frame_id=platform_frame,
+            closures=closures,
+            supports=tuple(supports),
         )
-        if chain.n_screws > 6:
-            raise DescriptionError(self._source, f"{field}.joints", f"chain {spec.name!r} has {chain.n_screws} screws (joints plus closure); a chain of a spatial mechanism has at most 6")
+        equations = sum(c.n_equations for c in closures)
+        if chain.n_joints + sum(c.n_screws for c in closures) > 6 * len(closures):
+            raise DescriptionError(
+                self._source, f"{field}.joints",
+                f"chain {spec.name!r} has an internal motion: {chain.n_joints} joints against {equations} closure equations leave it moving "
+                "with the platform held (e.g. a rod spinning between two spherical joints); replace a spherical joint by a universal joint",
+            )
         return chain
+
+    def _resolve_closure(self, field: str, spec: ClosureSpec, chain: ChainSpec, joint_ids: list[int]) -> Closure:
+        chain_frame = self._frame(spec.chain_frame, f"{field}.chain_frame")
+        if self.model.frames[chain_frame].parentJoint not in joint_ids:
+            raise DescriptionError(self._source, f"{field}.chain_frame", f"frame {spec.chain_frame!r} is not on a link of chain {chain.name!r}")
+        if spec.platform_frame is not None:
+            other = self._frame(spec.platform_frame, f"{field}.platform_frame")
+            if self.model.frames[other].parentJoint != self.platform_joint_id:
+                raise DescriptionError(self._source, f"{field}.platform_frame", f"frame {spec.platform_frame!r} is not on the platform {self.spec.platform!r}")
+        else:
+            other = self._frame(spec.link_frame, f"{field}.link_frame")
+            host = self.model.frames[other].parentJoint
+            if host not in joint_ids:
+                owner = next((c.name for c in self.spec.chains if self.model.existJointName(self.joint_name(host)) and self.joint_name(host) in c.joints), None)
+                hint = f" (it is on chain {owner!r}: closures between chains are not supported; list both branches as one chain)" if owner else ""
+                raise DescriptionError(self._source, f"{field}.link_frame", f"frame {spec.link_frame!r} is not on a link of chain {chain.name!r}{hint}")
+            if host == self.model.frames[chain_frame].parentJoint:
+                raise DescriptionError(self._source, f"{field}.link_frame", f"frames {spec.chain_frame!r} and {spec.link_frame!r} are on the same link")
+        return Closure(spec=spec, chain_frame_id=chain_frame, other_frame_id=other, on_platform=spec.platform_frame is not None)
 
     def _check_chains_disjoint(self) -> None:
         seen: dict[int, str] = {}

@@ -29,28 +29,39 @@ __all__ = [
     "parse_spec",
 ]
 
-CLOSURE_TYPES = ("point", "weld")
+CLOSURE_TYPES = ("point", "weld", "revolute")
 WRENCH_KINDS = ("actuation", "constraint")
 WRENCH_TYPES = ("force", "torque", "joint")
 
 
 @dataclass(frozen=True)
 class ClosureSpec:
-    """How a chain closes on the platform: ``point`` (spherical joint) or ``weld`` (6D)."""
+    """A loop closure between a frame on a chain link and a frame on the platform
+    (``platform_frame``) or on another link of the same chain (``link_frame``, e.g. a
+    parallelogram): ``point`` (a spherical joint: the origins coincide), ``weld`` (the frames
+    coincide) or ``revolute`` (the origins and the z axes coincide)."""
 
     type: str
     chain_frame: str
-    platform_frame: str
+    platform_frame: str | None = None
+    link_frame: str | None = None
+    field: str = "closure"  # where it was given in its chain (for messages)
+
+    @property
+    def other_frame(self) -> str:
+        return self.platform_frame if self.platform_frame is not None else self.link_frame
 
 
 @dataclass(frozen=True)
 class ChainSpec:
-    """A chain: joints from the base to the platform, its actuated joints and its closure."""
+    """A chain: a sub-mechanism from the base to the platform. Its joints form a branch of the
+    URDF tree from the base (a serial chain, or a sub-tree for a chain with internal loops),
+    listed parents first; its closures close it on the platform (at least one) and on itself."""
 
     name: str
     joints: tuple[str, ...]
     actuated: tuple[str, ...]
-    closure: ClosureSpec
+    closures: tuple[ClosureSpec, ...]
 
 
 @dataclass(frozen=True)
@@ -225,16 +236,26 @@ def _parse_chain(fields: _Fields) -> ChainSpec:
     for joint in actuated:
         if joint not in joints:
             raise fields.fail("actuated", f"joint {joint!r} is not in the chain's joints {list(joints)}")
-    closure = fields.sub("closure")
-    return ChainSpec(
-        name=name,
-        joints=joints,
-        actuated=actuated,
-        closure=ClosureSpec(
-            type=closure.choice("type", CLOSURE_TYPES),
-            chain_frame=closure.text("chain_frame"),
-            platform_frame=closure.text("platform_frame"),
-        ),
+    if fields.has("closure") == fields.has("closures"):
+        raise fields.fail("closure", "give either closure: {...} (one closure on the platform) or closures: [...]")
+    if fields.has("closure"):
+        closures = (_parse_closure(fields.sub("closure"), "closure"),)
+    else:
+        closures = tuple(_parse_closure(fields.item("closures", i), f"closures[{i}]") for i in range(len(fields.items("closures"))))
+    if not any(c.platform_frame is not None for c in closures):
+        raise fields.fail("closures", "a chain must close on the platform: give at least one closure with a platform_frame")
+    return ChainSpec(name=name, joints=joints, actuated=actuated, closures=closures)
+
+
+def _parse_closure(fields: _Fields, field: str) -> ClosureSpec:
+    if fields.has("platform_frame") == fields.has("link_frame"):
+        raise DescriptionError(fields.source, fields.path, "a closure joins its chain_frame to one platform_frame or one link_frame (on the same chain)")
+    return ClosureSpec(
+        type=fields.choice("type", CLOSURE_TYPES),
+        chain_frame=fields.text("chain_frame"),
+        platform_frame=fields.text("platform_frame", optional=True),
+        link_frame=fields.text("link_frame", optional=True),
+        field=field,
     )
 
 

@@ -32,6 +32,7 @@ Jacobians and inertias of the extended tree.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,7 +40,8 @@ import pinocchio as pin
 import scipy.linalg
 
 from ..conventions import RANK_RATIO, platform_state_from_pinocchio
-from ..description.mechanism import Mechanism
+from ..assembly import closure_equations
+from ..description.mechanism import Chain, Closure, Mechanism
 from ..errors import ModelError
 from ..kinematics import MechanismKinematics
 from ..wrench_system import unit_wrench
@@ -59,8 +61,10 @@ class Spring:
         kind: ``"prismatic"`` or ``"revolute"`` (a virtual joint), or ``"joint"`` (the actuated
             joint itself).
         chain: index of the wrench's chain.
-        joint_id: ``"joint"``: the actuated joint (robot model id). A virtual joint: the joint
-            it is inserted right before, or ``None`` for right before the chain's closure.
+        joint_id: ``"joint"``: the actuated joint (robot model id). An actuation's virtual
+            joint: the joint it is inserted right before. A constraint's virtual joint: the
+            joint whose link it follows (everything attached to that link beyond its body, the
+            next joints and closure frames, hangs from it).
         axis: unit axis in the world (zero for ``"joint"``).
         point: a point of the axis in the world (m).
         stiffness, damping, clearance: from the wrench (SI, per its type).
@@ -70,13 +74,27 @@ class Spring:
     wrench: str
     kind: str
     chain: int
-    joint_id: int | None
+    joint_id: int
     axis: np.ndarray
     point: np.ndarray
     stiffness: float
     damping: float
     clearance: float
     locks: int | None = None
+
+
+def _beyond_link(kinematics: MechanismKinematics, chain: Chain, position: int, data: pin.Data) -> np.ndarray:
+    """Where a couple's virtual revolute sits by default: the origin of the one joint that
+    follows the link, else of the first closure frame on it, else of the link's own joint."""
+    model = kinematics.mechanism.model
+    joint_id = chain.joint_ids[position]
+    children = [j for j in chain.joint_ids if model.parents[j] == joint_id]
+    if len(children) == 1:
+        return data.oMi[children[0]].translation.copy()
+    on_link = [c for c in chain.closures if model.frames[c.chain_frame_id].parentJoint == joint_id]
+    if on_link:
+        return kinematics.frame_positions[on_link[0].chain_frame_id].copy()
+    return data.oMi[joint_id].translation.copy()
 
 
 def springs(kinematics: MechanismKinematics, stiffness: np.ndarray, damping: np.ndarray, clearance: np.ndarray) -> tuple[Spring, ...]:
@@ -100,10 +118,8 @@ def springs(kinematics: MechanismKinematics, stiffness: np.ndarray, damping: np.
                 continue
             before, locks = joint_id, joint_id
         else:
-            k = wrench.link_position
-            before = chain.joint_ids[k + 1] if k + 1 < chain.n_joints else None
-            origin = data.oMi[before].translation if before is not None else kinematics.frame_positions[chain.chain_frame_id]
-            default_point, locks = origin.copy(), None
+            before = chain.joint_ids[wrench.link_position]
+            default_point, locks = _beyond_link(kinematics, chain, wrench.link_position, data), None
         W = unit_wrench(kinematics, wrench)
         if wrench.is_force:
             point = kinematics.frame_positions[wrench.point_frame_id].copy()
@@ -123,7 +139,7 @@ class CompliantTree:
         q: its configuration (the robot's, every virtual joint at zero).
         spring_v_indices: per spring (wrench order), the velocity index of its joint.
         locked_v_indices: actuated joints locked because a virtual joint carries their spring.
-        closure_frames: per chain, the (chain-side, platform-side) frame ids in ``model``.
+        closures: every closure of the robot with its frames re-attached in ``model``.
         platform_joint_id: the platform's free-flyer in ``model``.
     """
 
@@ -133,17 +149,17 @@ class CompliantTree:
     springs: tuple[Spring, ...]
     spring_v_indices: tuple[int, ...]
     locked_v_indices: tuple[int, ...]
-    closure_frames: tuple[tuple[int, int], ...]
+    closures: tuple[Closure, ...]
     platform_joint_id: int
 
+    def closure_residual(self, data: pin.Data) -> float:
+        """Largest closure error at ``data``'s frame placements (m or rad)."""
+        return max(float(np.max(np.abs(closure_equations(c, data)[0]))) for c in self.closures)
+
     def constraint_jacobian(self, data: pin.Data) -> np.ndarray:
-        """Rows of the rigid closures (3 for a point, 6 for a weld) and of the locked joints (n_c x nv)."""
-        rows = []
-        for chain, (chain_frame, platform_frame) in zip(self.mechanism.chains, self.closure_frames):
-            J = pin.getFrameJacobian(self.model, data, chain_frame, pin.LOCAL_WORLD_ALIGNED) - pin.getFrameJacobian(
-                self.model, data, platform_frame, pin.LOCAL_WORLD_ALIGNED
-            )
-            rows.append(J[: chain.closure_dim])
+        """Rows of the rigid closures (``assembly.closure_equations``) and of the locked joints (n_c x nv)."""
+        jacobian = lambda frame: pin.getFrameJacobian(self.model, data, frame, pin.LOCAL_WORLD_ALIGNED)  # noqa: E731
+        rows = [closure_equations(c, data, jacobian)[1] for c in self.closures]
         for index in self.locked_v_indices:
             row = np.zeros((1, self.model.nv))
             row[0, index] = 1.0
@@ -190,43 +206,42 @@ def compliant_tree(kinematics: MechanismKinematics, spring_set: tuple[Spring, ..
     data = model.createData()
     q = kinematics.configuration.q
     pin.forwardKinematics(model, data, q)
-    before_joint: dict[int, list[int]] = {}
-    before_closure: dict[int, list[int]] = {}
+    before: dict[int, list[int]] = {}
+    after: dict[int, list[int]] = {}
     for n, spring in enumerate(spring_set):
-        if spring.kind == "joint":
-            continue
-        if spring.joint_id is not None:
-            before_joint.setdefault(spring.joint_id, []).append(n)
-        else:
-            before_closure.setdefault(spring.chain, []).append(n)
+        if spring.kind != "joint":
+            (before if spring.locks is not None else after).setdefault(spring.joint_id, []).append(n)
 
     extended = pin.Model()
     extended.name = f"{mech.name} (compliant)"
     new_id: dict[int, int] = {0: 0}
+    tail: dict[int, tuple[int, pin.SE3]] = {0: (0, pin.SE3.Identity())}  # joint -> what its children hang from, and its frame
     virtual_id: dict[int, int] = {}
     for j in range(1, model.njoints):
         parent = model.parents[j]
-        last, frame = _virtual_chain(extended, new_id[parent], data.oMi[parent], spring_set, before_joint.get(j, []), virtual_id)
-        new_id[j] = extended.addJoint(last, model.joints[j], frame.inverse() * model.jointPlacements[j], model.names[j])
+        base, base_frame = tail[parent]
+        last, frame = _virtual_chain(extended, base, data.oMi[parent] * base_frame, spring_set, before.get(j, []), virtual_id)
+        new_id[j] = extended.addJoint(last, model.joints[j], (base_frame * frame).inverse() * model.jointPlacements[j], model.names[j])
         extended.appendBodyToJoint(new_id[j], model.inertias[j], pin.SE3.Identity())
-    closure_frames = []
-    for chain in mech.chains:
-        chain_side = model.frames[chain.chain_frame_id]
-        host = chain_side.parentJoint
-        last, frame = _virtual_chain(extended, new_id[host], data.oMi[host], spring_set, before_closure.get(chain.index, []), virtual_id)
-        a = extended.addFrame(pin.Frame(f"spm_vib_closure_{chain.name}_chain", last, 0, frame.inverse() * chain_side.placement, pin.OP_FRAME))
-        platform_side = model.frames[chain.platform_frame_id]
-        b = extended.addFrame(
-            pin.Frame(f"spm_vib_closure_{chain.name}_platform", new_id[platform_side.parentJoint], 0, platform_side.placement, pin.OP_FRAME)
-        )
-        closure_frames.append((a, b))
+        tail[j] = _virtual_chain(extended, new_id[j], data.oMi[j], spring_set, after.get(j, []), virtual_id)
+
+    def reattached(frame_id: int, label: str) -> int:
+        source = model.frames[frame_id]
+        host, host_frame = tail[source.parentJoint]
+        return extended.addFrame(pin.Frame(f"spm_vib_closure_{label}", host, 0, host_frame.inverse() * source.placement, pin.OP_FRAME))
+
+    closures = tuple(
+        dataclasses.replace(c, chain_frame_id=reattached(c.chain_frame_id, f"{chain.name}_{k}_a"), other_frame_id=reattached(c.other_frame_id, f"{chain.name}_{k}_b"))
+        for chain in mech.chains
+        for k, c in enumerate(chain.closures)
+    )
     q_extended = pin.neutral(extended)
     for old in range(1, model.njoints):
         a, b = model.idx_qs[old], extended.idx_qs[new_id[old]]
         q_extended[b : b + model.nqs[old]] = q[a : a + model.nqs[old]]
     spring_v = tuple(extended.idx_vs[new_id[spring.joint_id] if spring.kind == "joint" else virtual_id[n]] for n, spring in enumerate(spring_set))
     locked = tuple(extended.idx_vs[new_id[s.locks]] for s in spring_set if s.locks is not None)
-    return CompliantTree(mech, extended, q_extended, spring_set, spring_v, locked, tuple(closure_frames), new_id[mech.platform_joint_id])
+    return CompliantTree(mech, extended, q_extended, spring_set, spring_v, locked, closures, new_id[mech.platform_joint_id])
 
 
 @dataclass(frozen=True)
@@ -258,10 +273,9 @@ def linearise(tree: CompliantTree, gravity: np.ndarray) -> LinearisedTree:
     data = model.createData()
     pin.computeJointJacobians(model, data, tree.q)
     pin.updateFramePlacements(model, data)
-    for chain, (a, b) in zip(tree.mechanism.chains, tree.closure_frames):
-        gap = np.linalg.norm(data.oMf[a].translation - data.oMf[b].translation)
-        if gap > 1e-8:
-            raise ModelError(f"{tree.mechanism.name}: the compliant tree does not close chain {chain.name!r} (gap {gap:.3g} m)")
+    gap = tree.closure_residual(data)
+    if gap > 1e-8:
+        raise ModelError(f"{tree.mechanism.name}: the compliant tree does not close (largest closure error {gap:.3g})")
     N = scipy.linalg.null_space(tree.constraint_jacobian(data), rcond=RANK_RATIO)
     if N.shape[1] == 0:
         raise ModelError(f"{tree.mechanism.name}: the compliant model has no motion (the closures and locked joints leave none)")
