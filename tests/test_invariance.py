@@ -1,7 +1,7 @@
 """Physics does not care where the world origin is, nor what the frames are called.
 
-Every bundled robot and two robots written in the test (tests/_handmade.py: a 3-UPU and a
-3-RPS) are moved and turned in the world by seeded random placements (every joint from the
+Every bundled robot and three robots written in the tests (tests/_handmade.py: a 3-UPU and a
+3-RPS; tests/_delta.py: a Delta whose parallelograms are loops) are moved and turned in the world by seeded random placements (every joint from the
 URDF's root link and the home pose, with gravity turned along), and renamed. Reference: the
 same robot in place. Every model (overall, ideal, compliant) must give the same frequencies
 (1e-9 relative), the same mode shapes as platform motions in the robot axes (1e-9, up to sign)
@@ -11,13 +11,16 @@ forward kinematics of the moved URDF.
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import xml.etree.ElementTree as ET
 
 import numpy as np
 import pinocchio as pin
 import pytest
+import yaml
 
+import _delta
 import _handmade
 import spm_vib
 from _helpers import ROBOT_NAMES, read_robot, robot, write_robot_copy
@@ -37,6 +40,10 @@ def robots(tmp_path_factory) -> dict[str, spm_vib.Mechanism]:
     for make in (_handmade.upu3, _handmade.rps3):
         description = make()
         loaded[description.name] = spm_vib.load_robot(_handmade.write(description, root / description.name))
+    urdf, spec = _delta.urdf_and_spec(dataclasses.replace(_delta.Delta(), rod_mass=0.08))
+    (root / spec["urdf"]).write_text(urdf)
+    (root / "delta.yaml").write_text(yaml.safe_dump(spec))
+    loaded["delta_handmade"] = spm_vib.load_robot(root / "delta.yaml")
     return loaded
 
 
@@ -55,7 +62,7 @@ def _compare(reference: spm_vib.VibrationModel, other: spm_vib.VibrationModel) -
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-@pytest.mark.parametrize("name", [*ROBOT_NAMES, "upu3_handmade", "rps3_handmade"])
+@pytest.mark.parametrize("name", [*ROBOT_NAMES, "upu3_handmade", "rps3_handmade", "delta_handmade"])
 def test_moving_and_turning_the_robot_changes_no_model(robots, name, seed):
     mechanism = robots[name]
     placement = random_placement(np.random.default_rng(seed), distance=1.5)
