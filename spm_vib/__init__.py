@@ -32,6 +32,7 @@ from .kinematics import mechanism_kinematics
 from .pose import Pose
 from .sweep import SweepResult, sweep_design, sweep_poses, workspace_grid
 from .vibration.model import StructuralModel, VibrationModel, vibration_model
+from .wrench_derivation import derived_wrench_system, wrenches_yaml
 
 __all__ = [
     "AssemblyError",
@@ -53,6 +54,7 @@ __all__ = [
     "VibrationModel",
     "assemble",
     "bundled_robot_names",
+    "derived_wrench_system",
     "load_description",
     "load_robot",
     "mass_matrix",
@@ -63,4 +65,5 @@ __all__ = [
     "velocity_terms",
     "vibration_model",
     "workspace_grid",
+    "wrenches_yaml",
 ]

@@ -424,6 +424,36 @@ def _cmd_check(args) -> int:
     return 1 if failed else 0
 
 
+# --- wrenches ------------------------------------------------------------------------------
+
+
+def _cmd_wrenches(args) -> int:
+    from .wrench_derivation import derived_wrench_system, wrenches_yaml
+
+    if args.yaml is not None and Path(args.yaml).suffix.lower() not in (".yaml", ".yml"):
+        raise InvalidArgumentError(f"--yaml must end in .yaml or .yml, got {args.yaml!r}")
+    mechanism = load_robot(args.robot)
+    derived = derived_wrench_system(mechanism)
+    print(f"{mechanism.name}: wrench systems at the home pose (unit wrenches [f; m] about the world origin)")
+    for chain in derived:
+        print(f"chain {chain.chain}: twist system of rank {chain.twist_rank}; {len(chain.constraint)} constraint wrenches")
+        for wrench in chain.constraint:
+            flag = "" if wrench.named else "  (no direction form fits: a fixed vector in a link frame)"
+            print(f"  constraint  {wrench.entry['name']}: {wrench.describe()}{flag}")
+        for wrench in chain.actuation:
+            print(f"  actuation   {wrench.entry['name']}: {wrench.describe()}")
+    block = wrenches_yaml(derived)
+    print("every stiffness and damping below is a placeholder; a constraint wrench's link (where its compliance sits) is the chain's last link: edit both")
+    if args.yaml:
+        path = Path(args.yaml)
+        path.write_text(block, encoding="utf-8")
+        print(f"wrote {path}")
+    else:
+        print()
+        print(block, end="")
+    return 0
+
+
 # --- parser --------------------------------------------------------------------------------
 
 
@@ -523,6 +553,17 @@ def build_parser() -> argparse.ArgumentParser:
     )
     common(sub, pose=False)
     sub.set_defaults(run=_cmd_check)
+
+    sub = commands.add_parser(
+        "wrenches",
+        help="derive each chain's constraint-wrench system and actuation wrenches",
+        description="Per chain at the home pose: its twist system's rank, a basis of its constraint wrenches (forces with their "
+        "lines, couples with their axes, in the robot's frame names where a direction form fits, checked at a nearby pose) and the "
+        "actuation wrench of each actuated joint; then a ready wrenches: block with placeholder stiffness and damping.",
+    )
+    common(sub, pose=False)
+    sub.add_argument("--yaml", metavar="FILE", help="write the wrenches: block to FILE instead of printing it")
+    sub.set_defaults(run=_cmd_wrenches)
     return parser
 
 
