@@ -1,0 +1,171 @@
+"""The three models as linear functions of the wrench stiffnesses, dampings and body masses.
+
+Every model's matrices are linear in these parameters (at a fixed configuration):
+
+    K = sum_n k_n K_n,   C = sum_n c_n K_n,   M = M_rest + sum_b m_b M_b,
+    gravity_force = sum_b m_b g_b,   clearance_force = sum_n k_n l_n s_n
+
+with, per model (``J_n`` the wrench's deformation row, ``T`` the ideal model's followable basis,
+``G`` the compliant model's tree velocity per coordinate, ``e_s`` its spring joint's row):
+
+- overall: ``K_n = J_n^T J_n``; ideal: ``K_n = T^T J_n^T J_n T`` for an actuation wrench, 0 for a
+  (rigid) constraint wrench; compliant: ``K_n = G^T e_s^T e_s G`` (the wrench's spring).
+- ``M_b = V_b^T V_b``, ``V_b`` the body's mass-centre velocity per coordinate (m/s per unit
+  rate): a mass change with the mass centre and the rotational inertia about it held.
+- ``g_b = V_b^T g``; ``s_n = J_n^T`` (overall), ``T^T J_n^T`` (ideal, actuation), ``G^T e_s^T``.
+
+:class:`ParametrisedModel` holds these terms: the energy shares (:mod:`.modal_energy`) and the
+sensitivities (:mod:`.sensitivity`) are built on them. Its ``strain_rows`` ``R_n`` (``K_n =
+R_n^T R_n``) give a mode's spring deformation ``R_n phi``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import ModelError
+from .compliant import compliant_tree, linearise, springs
+
+__all__ = ["ParametrisedModel", "parametrised_model"]
+
+
+@dataclass(frozen=True)
+class ParametrisedModel:
+    """One model's matrices split by parameter (module docstring).
+
+    Attributes:
+        kind: ``"overall"``, ``"ideal"`` or ``"compliant"``.
+        wrench_names, stiffness, damping, clearance, rigid: per wrench; ``rigid`` True for a
+            wrench the model holds rigid (the ideal model's constraints), whose ``strain_rows`` are 0.
+        strain_rows: ``R_n`` (n_wrenches x n): deformation of wrench ``n`` per coordinate.
+        body_names, masses: per massive body (kg).
+        com_maps: ``V_b`` (n_bodies x 3 x n): mass-centre velocity per coordinate rate.
+        kinetic_maps: (n_bodies x 6 x n) the body's ``[S w; sqrt(m) v_c]`` per coordinate rate
+            (``S^T S`` its inertia about the mass centre), so ``|kinetic_maps[b] phi|^2`` is twice
+            its kinetic energy at the rate ``phi``.
+        M_rest: ``M - sum_b m_b M_b``.
+        gravity: m/s^2 (world).
+        basis: 6 x n platform motion per coordinate.
+    """
+
+    kind: str
+    wrench_names: tuple[str, ...]
+    stiffness: np.ndarray
+    damping: np.ndarray
+    clearance: np.ndarray
+    rigid: np.ndarray
+    strain_rows: np.ndarray
+    body_names: tuple[str, ...]
+    masses: np.ndarray
+    com_maps: np.ndarray
+    kinetic_maps: np.ndarray
+    M_rest: np.ndarray
+    gravity: np.ndarray
+    basis: np.ndarray
+
+    def matrices(self, stiffness: np.ndarray | None = None, damping: np.ndarray | None = None, masses: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(M, K, C)`` with the given parameters (default the model's)."""
+        k = self.stiffness if stiffness is None else np.asarray(stiffness, dtype=float)
+        c = self.damping if damping is None else np.asarray(damping, dtype=float)
+        m = self.masses if masses is None else np.asarray(masses, dtype=float)
+        R = self.strain_rows
+        M = self.M_rest + np.einsum("b,bij,bik->jk", m, self.com_maps, self.com_maps)
+        return M, (R.T * k) @ R, (R.T * c) @ R
+
+    def static_forces(self, stiffness: np.ndarray | None = None, masses: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """``(gravity_force, clearance_force)`` with the given parameters (default the model's)."""
+        k = self.stiffness if stiffness is None else np.asarray(stiffness, dtype=float)
+        m = self.masses if masses is None else np.asarray(masses, dtype=float)
+        gravity = np.einsum("b,bij,i->j", m, self.com_maps, self.gravity)
+        return gravity, self.strain_rows.T @ (k * self.clearance)
+
+
+def _root(inertia: np.ndarray) -> np.ndarray:
+    """``S`` with ``S^T S = inertia`` (symmetric positive semi-definite, kg m^2)."""
+    values, vectors = np.linalg.eigh(0.5 * (inertia + inertia.T))
+    return np.sqrt(np.clip(values, 0.0, None))[:, None] * vectors.T
+
+
+def _tree_maps(model) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], np.ndarray, np.ndarray, np.ndarray]:
+    """Compliant model: strain rows, body names, masses, V_b, kinetic maps, M_rest."""
+    kin = model.kinematics
+    tree = compliant_tree(kin, springs(kin, model.stiffness, model.damping, model.clearance))
+    lin = linearise(tree, model.gravity)
+    structural = model.compliant()
+    if not np.allclose(lin.K, structural.K, rtol=1e-12, atol=1e-12 * np.max(np.abs(lin.K))):
+        raise ModelError(f"{model.mechanism.name}: the compliant tree rebuilt for the parameters differs from the compliant model")
+    ext, G = tree.model, lin.G
+    rows = np.zeros((len(tree.springs), G.shape[1]))
+    for n, index in enumerate(tree.spring_v_indices):
+        rows[n] = G[index]
+    data = ext.createData()
+    pin.computeJointJacobians(ext, data, tree.q)
+    mech = model.mechanism
+    names, masses, com_maps, kinetic = [], [], [], []
+    for j in range(1, ext.njoints):
+        inertia = ext.inertias[j]
+        if inertia.mass <= 0.0:
+            continue
+        J = pin.getJointJacobian(ext, data, j, pin.LOCAL) @ G  # [v; w] of the joint frame, local axes
+        v_com = J[0:3] - pin.skew(inertia.lever) @ J[3:6]
+        rotation = data.oMi[j].rotation
+        root = _root(inertia.inertia)  # w^T I w = |root w|^2
+        names.append(mech.link_name(mech.model.getJointId(ext.names[j])))
+        masses.append(float(inertia.mass))
+        com_maps.append(mech.robot_axes.T @ rotation @ v_com)
+        kinetic.append(np.vstack([root @ J[3:6], np.sqrt(inertia.mass) * v_com]))
+    order = {b.name: i for i, b in enumerate(kin.bodies)}  # the overall model's order: platform first
+    index = sorted(range(len(names)), key=lambda i: order.get(names[i], len(order) + i))
+    names, masses = [names[i] for i in index], [masses[i] for i in index]
+    com_maps, kinetic = np.array([com_maps[i] for i in index]), [kinetic[i] for i in index]
+    M_rest = lin.M - np.einsum("b,bij,bik->jk", np.array(masses), com_maps, com_maps)
+    return rows, tuple(names), np.array(masses), com_maps, np.array(kinetic), M_rest
+
+
+def parametrised_model(model, kind: str = "overall") -> ParametrisedModel:
+    """The model ``kind`` of ``model`` (a :class:`~spm_vib.vibration.model.VibrationModel`) split by parameter.
+
+    Raises:
+        InvalidArgumentError: unknown ``kind``.
+    """
+    structural = model.structural(kind)
+    rigid = np.zeros(len(model.wrench_names), dtype=bool)
+    if kind == "compliant":
+        rows, names, masses, com_maps, kinetic, M_rest = _tree_maps(model)
+    else:
+        T = np.eye(6) if kind == "overall" else structural.basis
+        rows = model.J @ T
+        if kind == "ideal":
+            rigid = ~model.is_actuation
+            rows = np.where(rigid[:, None], 0.0, rows)
+        bodies = model.kinematics.bodies
+        bodies = [b for b in bodies if b.mass > 0.0]
+        names = tuple(b.name for b in bodies)
+        masses = np.array([b.mass for b in bodies])
+        R0 = model.mechanism.robot_axes
+        com_maps = np.array([R0.T @ b.com_velocity_map @ T for b in bodies])
+        kinetic = []
+        for b in bodies:
+            root = _root(b.inertia)
+            kinetic.append(np.vstack([root @ b.angular_map @ T, np.sqrt(b.mass) * b.com_velocity_map @ T]))
+        kinetic = np.array(kinetic)
+        M_rest = structural.M - np.einsum("b,bij,bik->jk", masses, com_maps, com_maps)
+    return ParametrisedModel(
+        kind=kind,
+        wrench_names=model.wrench_names,
+        stiffness=model.stiffness.copy(),
+        damping=model.damping.copy(),
+        clearance=model.clearance.copy(),
+        rigid=rigid,
+        strain_rows=rows,
+        body_names=names,
+        masses=masses,
+        com_maps=com_maps,
+        kinetic_maps=kinetic,
+        M_rest=M_rest,
+        gravity=model.mechanism.robot_axes.T @ model.gravity,
+        basis=structural.basis,
+    )
