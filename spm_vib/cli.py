@@ -246,10 +246,18 @@ def _print_modes(report: dict) -> None:
 def _cmd_modes(args) -> int:
     mechanism, model = _load(args)
     report = modes_report(mechanism, model, args.model, args.normalise)
+    if getattr(args, "energy", False):
+        from .cli_design import energy_report
+
+        report["energy"] = energy_report(model, args.model)
     if args.json:
         print(json.dumps(report, indent=2))
     else:
         _print_modes(report)
+        if "energy" in report:
+            from .cli_design import print_energy
+
+            print_energy(report["energy"])
     return 0
 
 
@@ -330,6 +338,10 @@ def _cmd_map(args) -> int:
     _check_png(args.png)
     mechanism = load_robot(args.robot)
     targets, axes = sweep.workspace_grid(mechanism, args.grid)
+    if getattr(args, "quantity", "first_frequency") not in ("first_frequency", "vri"):
+        from .cli_design import run_quantity_map
+
+        return run_quantity_map(args, mechanism, targets, axes)
     result = sweep.sweep_poses(mechanism, targets, model=args.model, rows=args.rows, metric=args.metric, normalisation=args.normalise, progress=None)
     names = list(mechanism.spec.independent_coordinates or _SIX_DOF)
     shape = " x ".join(str(a.size) for a in axes.values())
@@ -472,6 +484,7 @@ def build_parser() -> argparse.ArgumentParser:
     common(sub)
     model_options(sub)
     sub.add_argument("--json", action="store_true", help="print one JSON object (frequencies, damping, shapes, VRI, M, K, C)")
+    sub.add_argument("--energy", action="store_true", help="also the modal strain-energy share of every wrench spring and the kinetic-energy share of every body")
     sub.set_defaults(run=_cmd_modes)
 
     sub = commands.add_parser(
@@ -502,6 +515,9 @@ def build_parser() -> argparse.ArgumentParser:
     model_options(sub)
     sub.add_argument("--out", metavar="FILE", help="save the sweep to FILE.npz or FILE.csv")
     sub.add_argument("--png", metavar="FILE", help="heat maps of the first frequency and the VRI (PNG or .svg)")
+    from .cli_design import add_map_options
+
+    add_map_options(sub)
     sub.set_defaults(run=_cmd_map)
 
     sub = commands.add_parser(
@@ -524,6 +540,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     common(sub, pose=False)
     sub.set_defaults(run=_cmd_check)
+
+    from .cli_design import add_design_commands
+
+    add_design_commands(commands, common, model_options)
     return parser
 
 

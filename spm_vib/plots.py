@@ -16,7 +16,10 @@ from matplotlib.figure import Figure
 from .conventions import DIRECTION_NAMES
 from .errors import InvalidArgumentError
 
-__all__ = ["FIGURE_SUFFIXES", "check_figure_path", "heat_map_figure", "response_figure", "save_figure", "save_heat_maps", "save_response"]
+__all__ = [
+    "FIGURE_SUFFIXES", "bode_figure", "check_figure_path", "heat_map_figure", "quantity_map_figure", "response_figure", "save_bode",
+    "save_figure", "save_heat_maps", "save_quantity_map", "save_response",
+]
 
 #: Suffixes a figure can be written to.
 FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".svg")
@@ -158,3 +161,55 @@ def save_response(path: str | Path, time: np.ndarray, coordinates: np.ndarray, t
     """:func:`response_figure` written to ``path`` (PNG or SVG; checked before drawing)."""
     path = check_figure_path(path)
     return _write(response_figure(time, coordinates, title), path)
+
+
+def bode_figure(response, title: str = "") -> Figure:
+    """Bode plot of a :class:`~spm_vib.vibration.frf.FrequencyResponse`: magnitude (log-log)
+    and phase (degrees) against frequency (Hz), the damped natural frequencies marked."""
+    figure = Figure(figsize=(9, 6.5), layout="constrained")
+    top, bottom = figure.subplots(2, 1, sharex=True)
+    top.loglog(response.frequency_hz, response.magnitude, lw=1.4)
+    bottom.semilogx(response.frequency_hz, np.degrees(response.phase), lw=1.4)
+    for f_d in response.damped_frequencies_hz[response.damped_frequencies_hz > 0]:
+        for ax in (top, bottom):
+            ax.axvline(f_d, color="0.6", lw=0.8, ls="--")
+    top.set_ylabel(f"|{response.kind}| ({response.unit})")
+    bottom.set_ylabel("phase (deg)")
+    bottom.set_xlabel("frequency (Hz)")
+    bottom.set_yticks([-180, -90, 0, 90, 180])
+    for ax in (top, bottom):
+        ax.grid(True, which="both", alpha=0.3)
+    figure.suptitle(title or f"{response.kind}: {response.output} per {response.input} ({response.model} model)")
+    return figure
+
+
+def save_bode(path: str | Path, response, title: str = "") -> Path:
+    """:func:`bode_figure` written to ``path`` (PNG or SVG; checked before drawing)."""
+    path = check_figure_path(path)
+    return _write(bode_figure(response, title), path)
+
+
+def quantity_map_figure(axes: Mapping[str, np.ndarray], values: np.ndarray, label: str, unit: str, title: str = "") -> Figure:
+    """One quantity over a workspace grid (two axes: a heat map; one axis: a line), NaN where the pose failed."""
+    axes = [(str(k), np.asarray(v, dtype=float)) for k, v in axes.items()]
+    values = np.asarray(values, dtype=float).reshape(-1)
+    figure = Figure(figsize=(7, 5.5), layout="constrained")
+    ax = figure.subplots()
+    if len(axes) >= 2:
+        _map_panel(figure, ax, axes[:2], values, label, unit, "viridis")
+    else:
+        name, axis = axes[0]
+        ax.plot(axis, values, "o-")
+        ax.set_xlabel(_axis_label(name))
+        ax.set_ylabel(unit)
+        ax.set_title(label, fontsize=10)
+        ax.grid(True, alpha=0.3)
+    if title:
+        figure.suptitle(title)
+    return figure
+
+
+def save_quantity_map(path: str | Path, axes: Mapping[str, np.ndarray], values: np.ndarray, label: str, unit: str, title: str = "") -> Path:
+    """:func:`quantity_map_figure` written to ``path`` (PNG or SVG; checked before drawing)."""
+    path = check_figure_path(path)
+    return _write(quantity_map_figure(axes, values, label, unit, title), path)

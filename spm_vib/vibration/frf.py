@@ -93,7 +93,7 @@ def _unit(kind: str, direction_in: str, direction_out: str) -> str:
     out = "rad" if direction_out.startswith("about") else "m"
     if kind == "accelerance":
         out += "/s^2"
-    return f"{out}/({'N m' if direction_in.startswith('about') else 'N'})"
+    return f"{out}/(N m)" if direction_in.startswith("about") else f"{out}/N"
 
 
 def frequency_response(
