@@ -9,7 +9,7 @@ L the characteristic length); the central difference removes the quadratic term,
 error is about 1e-10.
 
 The overall model is the paper's (chain pseudo-inverses), not the mechanism: away from home the
-3-RPS and 2RPS+2UPS robots' overall tool compliance departs from the mechanism's by about 6e-5
+3-RPS and 2RPS+2UPS robots' overall tool compliance departs from the mechanism's by 6e-5 to 4e-4
 (:func:`test_overall_model_departs_from_the_mechanism_off_home_for_rps_legs`), as their
 frequencies do (``spm-vib check``'s overall-vs-compliant gap); there the equality is asserted
 for the compliant and ideal models only.
