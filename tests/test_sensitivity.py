@@ -5,7 +5,7 @@ or rebuilt with ``build_robot`` (builder parameters), assembled at the same pose
 frequencies and VRI computed again. Tolerances:
 
 - frequency derivatives w.r.t. stiffness and mass (analytic): central difference with relative
-  step 1e-6, agreement 1e-5 of the row's largest derivative (measured about 1e-7);
+  step 1e-6, agreement 1e-5 of the row's largest derivative;
 - within the Tricept's repeated eigenspaces at home: the one-sided derivative against a forward
   difference (step 1e-6), 1e-4 relative;
 - VRI (central differences in the code through the linear matrices, relative step 1e-6):
