@@ -29,10 +29,11 @@ import contextlib
 import io
 import math
 import subprocess
-from dataclasses import dataclass
-from pathlib import Path
-
 import warnings
+from dataclasses import dataclass
+from html import escape
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -41,6 +42,7 @@ from .assembly import platform_configuration
 from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError
 from .pose import Pose
+from .urdf_visuals import Visual, mechanism_visuals
 from .vibration.model import MODEL_KINDS, VibrationModel
 
 with warnings.catch_warnings():  # meshcat's server module imports the deprecated zmq.eventloop.ioloop
@@ -50,7 +52,11 @@ with warnings.catch_warnings():  # meshcat's server module imports the deprecate
     import meshcat.geometry as g
     import meshcat.transformations as tf
 
+if TYPE_CHECKING:
+    from typing_extensions import Self
+
 __all__ = [
+    "CAPTION_ID",
     "DEFAULT_AMPLITUDE_FRACTION",
     "MODEL_KINDS",
     "MeshcatSession",
@@ -144,10 +150,15 @@ class RobotSketch:
             e.g. the massless cross of a universal joint, are not drawn).
     """
 
-    def __init__(self, mechanism: Mechanism, q_home: np.ndarray) -> None:
+    def __init__(self, mechanism: Mechanism, q_home: np.ndarray, visuals: bool = True) -> None:
         self.mechanism = mechanism
         model = mechanism.model
         self.data = model.createData()
+        self.visuals: tuple[Visual, ...] = mechanism_visuals(mechanism) if visuals else ()
+        #: Pinocchio joints whose body has URDF geometry (0: the base): no simple shapes for them.
+        self.bodies_with_geometry = frozenset(v.joint_id for v in self.visuals)
+        self.platform_has_geometry = mechanism.platform_joint_id in self.bodies_with_geometry
+        own = self.bodies_with_geometry.__contains__
         points, _ = self._points(q_home)
         platform_local = self._platform_local_points()
         point_closures = [p for c, p in zip(mechanism.chains, platform_local) if c.is_point_closure]
@@ -165,29 +176,37 @@ class RobotSketch:
             n = chain.n_joints
             seen: list[np.ndarray] = []
 
-            def add_sphere(key: tuple, where: np.ndarray) -> None:
+            def add_sphere(key: tuple, where: np.ndarray, bodies: tuple[int, ...], seen=seen, chain=chain, ci=ci) -> None:
                 if all(np.linalg.norm(where - p) > _MIN_LENGTH for p in seen):
                     seen.append(where)
-                    self.joint_points.append((f"{chain.name}/joint_{len(seen)}", (ci, key)))
+                    if not all(own(b) for b in bodies):  # a joint between bodies that all have geometry: none
+                        self.joint_points.append((f"{chain.name}/joint_{len(seen)}", (ci, key)))
 
             for k, joint_id in enumerate(chain.joint_ids):
-                add_sphere(("A", k), A[k])
+                parent = int(model.parents[joint_id])
+                add_sphere(("A", k), A[k], (parent, joint_id))
                 if self._is_prismatic(joint_id):
                     stroke = float(np.linalg.norm(B[k] - A[k]))
                     if stroke > _MIN_LENGTH:
-                        self.segments.append(_Segment(f"{chain.name}/stroke_{k}", "rod", 0.6 * self.link_radius, ci, ("A", k), ("B", k), stroke))
-                        self.segments.append(_Segment(f"{chain.name}/barrel_{k}", "barrel", 1.5 * self.link_radius, ci, ("A", k), ("B", k), 0.55 * stroke, 0.55 * stroke))
-                    add_sphere(("B", k), B[k])
+                        if not own(joint_id):  # the stroke moves with the joint's body, the barrel with its parent
+                            self.segments.append(_Segment(f"{chain.name}/stroke_{k}", "rod", 0.6 * self.link_radius, ci, ("A", k), ("B", k), stroke))
+                        if not own(parent):
+                            self.segments.append(_Segment(f"{chain.name}/barrel_{k}", "barrel", 1.5 * self.link_radius, ci, ("A", k), ("B", k), 0.55 * stroke, 0.55 * stroke))
+                    add_sphere(("B", k), B[k], (joint_id,))
                 nxt = ("A", k + 1) if k + 1 < n else ("end", 0)
                 nxt_point = A[k + 1] if k + 1 < n else end
                 length = float(np.linalg.norm(nxt_point - B[k]))
-                if length > _MIN_LENGTH:
+                if length > _MIN_LENGTH and not own(joint_id):
                     self.segments.append(_Segment(f"{chain.name}/link_{k}", "link", self.link_radius, ci, ("B", k), nxt, length))
-            add_sphere(("end", 0), end)
+            add_sphere(("end", 0), end, (int(model.frames[chain.chain_frame_id].parentJoint), mechanism.platform_joint_id))
         base = np.array([points[ci][0][0] for ci in range(len(mechanism.chains))])
         self.base_centre = base.mean(axis=0)
         self.base_radius = float(np.max(np.linalg.norm(base[:, :2] - self.base_centre[:2], axis=1))) + 2 * self.sphere_radius
         self.tool_point = np.asarray(mechanism.spec.tool_point, dtype=float)
+
+    @property
+    def _has_tool_rod(self) -> bool:
+        return bool(np.linalg.norm(self.tool_point - self.disc_centre) > _MIN_LENGTH)
 
     # --- geometry at a configuration ------------------------------------------------------
 
@@ -242,13 +261,16 @@ class RobotSketch:
             T[:3, 3] = point(ci, key)
             out[name] = (T, None)
         platform = _se3_matrix(platform_placement)
-        disc = np.eye(4)
-        disc[:3, :3] = tf.rotation_matrix(math.pi / 2, [1, 0, 0])[:3, :3]
-        disc[:3, 3] = self.disc_centre
-        out["platform/disc"] = (platform @ disc, None)
-        if np.linalg.norm(self.tool_point - self.disc_centre) > _MIN_LENGTH:
-            T, _ = _cylinder_transform(self.disc_centre, self.tool_point)
-            out["platform/tool_rod"] = (platform @ T, None)
+        if not self.platform_has_geometry:
+            disc = np.eye(4)
+            disc[:3, :3] = tf.rotation_matrix(math.pi / 2, [1, 0, 0])[:3, :3]
+            disc[:3, 3] = self.disc_centre
+            out["platform/disc"] = (platform @ disc, None)
+            if self._has_tool_rod:
+                T, _ = _cylinder_transform(self.disc_centre, self.tool_point)
+                out["platform/tool_rod"] = (platform @ T, None)
+        for visual in self.visuals:
+            out[visual.name] = (_se3_matrix(self.data.oMf[visual.frame_id]) @ visual.local, None)
         T = np.eye(4)
         T[:3, 3] = self.tool_point
         out["platform/tool"] = (platform @ T, None)
@@ -261,11 +283,14 @@ class RobotSketch:
             out[seg.name] = g.Mesh(g.Cylinder(seg.home_length, seg.radius), _phong(_COLOURS[seg.kind]))
         for name, _ in self.joint_points:
             out[name] = g.Mesh(g.Sphere(self.sphere_radius), _phong(_COLOURS["joint"]))
-        thickness = max(0.01, 0.08 * self.platform_radius)
-        out["platform/disc"] = g.Mesh(g.Cylinder(thickness, self.platform_radius), _phong(_COLOURS["platform"]))
-        if np.linalg.norm(self.tool_point - self.disc_centre) > _MIN_LENGTH:
-            tool_length = float(np.linalg.norm(self.tool_point - self.disc_centre))
-            out["platform/tool_rod"] = g.Mesh(g.Cylinder(tool_length, 0.8 * self.link_radius), _phong(_COLOURS["tool"]))
+        if not self.platform_has_geometry:
+            thickness = max(0.01, 0.08 * self.platform_radius)
+            out["platform/disc"] = g.Mesh(g.Cylinder(thickness, self.platform_radius), _phong(_COLOURS["platform"]))
+            if self._has_tool_rod:
+                tool_length = float(np.linalg.norm(self.tool_point - self.disc_centre))
+                out["platform/tool_rod"] = g.Mesh(g.Cylinder(tool_length, 0.8 * self.link_radius), _phong(_COLOURS["tool"]))
+        for visual in self.visuals:
+            out[visual.name] = g.Mesh(visual.geometry, _phong(visual.colour, visual.rgba[3]))
         out["platform/tool"] = g.Mesh(g.Sphere(0.7 * self.sphere_radius), _phong(_COLOURS["tool"]))
         return out
 
@@ -278,19 +303,26 @@ class RobotSketch:
             root[name].set_transform(T)
             if stretch is not None:
                 root[name].set_property("scale", [1.0, max(stretch, 1e-9), 1.0])
-        thickness = 0.01
-        plate = np.eye(4)
-        plate[:3, :3] = tf.rotation_matrix(math.pi / 2, [1, 0, 0])[:3, :3]
-        plate[:3, 3] = self.base_centre - [0.0, 0.0, thickness / 2 + self.sphere_radius]
-        root["base/plate"].set_object(g.Mesh(g.Cylinder(thickness, self.base_radius), _phong(_COLOURS["base"], 0.6)))
-        root["base/plate"].set_transform(plate)
+        if 0 not in self.bodies_with_geometry:  # the base has no geometry of its own
+            thickness = 0.01
+            plate = np.eye(4)
+            plate[:3, :3] = tf.rotation_matrix(math.pi / 2, [1, 0, 0])[:3, :3]
+            plate[:3, 3] = self.base_centre - [0.0, 0.0, thickness / 2 + self.sphere_radius]
+            root["base/plate"].set_object(g.Mesh(g.Cylinder(thickness, self.base_radius), _phong(_COLOURS["base"], 0.6)))
+            root["base/plate"].set_transform(plate)
 
     def bounding_box(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper corners of every drawn point at ``q`` (m)."""
-        pts = [T[:3, 3] for T, _ in self.placements(q).values()]
-        pts += [self.base_centre + self.base_radius * np.array(d) for d in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
+        placements = self.placements(q)
+        pts = [T[:3, 3] for T, _ in placements.values()]
+        if 0 not in self.bodies_with_geometry:
+            pts += [self.base_centre + self.base_radius * np.array(d) for d in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
         platform = self.platform_placement(q)
-        pts += [platform.act(self.disc_centre + self.platform_radius * np.array(d)) for d in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
+        if not self.platform_has_geometry:
+            pts += [platform.act(self.disc_centre + self.platform_radius * np.array(d)) for d in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
+        for visual in self.visuals:
+            T = placements[visual.name][0]
+            pts += list(visual.corners @ T[:3, :3].T + T[:3, 3])
         pts = np.array(pts)
         return pts.min(axis=0), pts.max(axis=0)
 
@@ -305,12 +337,18 @@ class ModeAnimation:
     Attributes:
         mode: 1-based mode index (ascending frequency).
         frequency_hz: its natural frequency.
-        shape: platform mode shape ``phi`` (6, unit norm, platform coordinates).
+        shape: platform mode shape ``phi`` (6, unit norm, platform coordinates in the robot axes).
         scale: ``s``: the frames move the platform by ``s sin(phase) * phi``.
         amplitude: the largest platform-point displacement at ``sin(phase) = 1`` (m).
         phases: phase of each frame (rad), ``0 .. 2 pi`` inclusive.
         q: tree configuration of each frame.
         com: platform mass centre of each frame (n_frames x 3, m).
+        model_kind: one of :data:`MODEL_KINDS`.
+        world_motion: ``phi`` in the world: ``[w; v_c]`` (angular velocity, mass-centre
+            velocity, world axes) of the platform moving at ``q_dot = phi``.
+        damping_ratio: the mode's damping ratio (exact damped modes).
+        n_modes: how many modes the model has.
+        robot: the robot's name.
     """
 
     mode: int
@@ -322,11 +360,25 @@ class ModeAnimation:
     q: tuple[np.ndarray, ...]
     com: np.ndarray
     model_kind: str
+    world_motion: np.ndarray | None = None
+    damping_ratio: float = float("nan")
+    n_modes: int = 0
+    robot: str = ""
+
+    @property
+    def caption(self) -> str:
+        """One line: robot, model, mode, frequency, damping ratio, normalisation and amplitude."""
+        return (
+            f"{self.robot}: {self.model_kind} model, mode {self.mode} of {self.n_modes}: {self.frequency_hz:.4f} Hz, "
+            f"damping ratio {self.damping_ratio:.6f}. Mode shape: platform motion of unit 2-norm "
+            f"(rotations about x, y, z in rad; mass-centre translations in m; robot axes), drawn with a largest "
+            f"platform-point displacement of {self.amplitude:.4g} m; the motion is slowed down."
+        )
 
 
-def _platform_point_displacement(sketch: RobotSketch, placement: pin.SE3, com: np.ndarray, shape: np.ndarray) -> float:
-    """Largest displacement of a platform point per unit ``s`` along ``shape``."""
-    w, v_c = shape[:3], shape[3:]
+def _platform_point_displacement(sketch: RobotSketch, placement: pin.SE3, com: np.ndarray, world_motion: np.ndarray) -> float:
+    """Largest displacement of a platform point per unit ``s`` along ``world_motion`` (``[w; v_c]``, world)."""
+    w, v_c = world_motion[:3], world_motion[3:]
     points = np.array([placement.act(p) for p in sketch.platform_points_local])
     disp = v_c[None, :] + np.cross(w[None, :], points - com[None, :])
     return float(np.max(np.linalg.norm(disp, axis=1)))
@@ -342,15 +394,21 @@ def mode_animation(
 ) -> ModeAnimation:
     """Configurations of the animation of mode ``mode`` (1-based) of ``model``.
 
+    The platform motion of the mode is ``structural.basis @ shapes[:, mode - 1]`` (the whole
+    shape for the overall model; the platform rows for the ideal and compliant models),
+    normalised to unit 2-norm. Its world motion comes from ``kinematics.tree_velocity`` (which
+    converts the robot-axes coordinates), the chains following through the same tree velocity.
+
     Args:
         amplitude: largest platform-point displacement (m); default
             :data:`DEFAULT_AMPLITUDE_FRACTION` of the platform radius.
-        model_kind: ``"overall"`` (6 modes) or ``"ideal"`` (one per DOF).
+        model_kind: one of :data:`MODEL_KINDS` (``"overall"``: 6 modes; ``"ideal"``: one per
+            DOF; ``"compliant"``: the virtual-joint model).
         n_frames: frames per period.
 
     Raises:
         InvalidArgumentError: a model kind not in :data:`MODEL_KINDS`, a mode index out of
-            range, a non-positive amplitude.
+            range, a non-positive amplitude, a mode that does not move the platform.
     """
     structural = model.structural(model_kind)
     modes = structural.modes("unit")
@@ -365,14 +423,23 @@ def mode_animation(
     q_home = model.configuration.q
     sketch = sketch or RobotSketch(mech, q_home)
     shape = structural.basis @ modes.shapes[:, mode - 1]
-    shape = shape / np.linalg.norm(shape)
+    norm = float(np.linalg.norm(shape))
+    if not norm > 1e-9:
+        raise InvalidArgumentError(
+            f"mode {mode} of the {model_kind} model of {mech.name} does not move the platform (a motion of the chains alone); the viewer animates platform motions"
+        )
+    shape = shape / norm
     kin = model.kinematics
     placement0 = kin.platform_placement
     com0 = np.array(kin.platform.com)
-    per_unit = _platform_point_displacement(sketch, placement0, com0, shape)
+    v = kin.tree_velocity(shape)
+    iv = mech.model.idx_vs[mech.platform_joint_id]
+    # The platform's free-flyer velocity (LOCAL) in the world, about its mass centre: [w; v_c].
+    at_com = pin.SE3(np.eye(3), com0).actInv(placement0.act(pin.Motion(v[iv : iv + 6])))
+    world_motion = np.concatenate([at_com.angular, at_com.linear])
+    per_unit = _platform_point_displacement(sketch, placement0, com0, world_motion)
     amplitude = float(amplitude) if amplitude is not None else DEFAULT_AMPLITUDE_FRACTION * sketch.platform_radius
     scale = amplitude / per_unit
-    v = kin.tree_velocity(shape)
     iq = mech.model.idx_qs[mech.platform_joint_id]
     home_frame = model.configuration.pose.placement  # the platform frame at home
     phases = np.linspace(0.0, 2.0 * np.pi, n_frames + 1)
@@ -382,8 +449,8 @@ def mode_animation(
         q = pin.integrate(mech.model, q_home, s * v)
         # The platform exactly at home (+) s phi: rotation about world axes through the mass
         # centre, then mass-centre translation (a rigid displacement of the home platform frame).
-        rotation = pin.exp3(s * shape[:3])
-        com = com0 + s * shape[3:]
+        rotation = pin.exp3(s * world_motion[:3])
+        com = com0 + s * world_motion[3:]
         displacement = pin.SE3(rotation, com - rotation @ com0)
         q[iq : iq + 7] = platform_configuration(mech, Pose.from_placement(displacement * home_frame))
         frames.append(q)
@@ -398,6 +465,10 @@ def mode_animation(
         q=tuple(frames),
         com=np.array(coms),
         model_kind=model_kind,
+        world_motion=world_motion,
+        damping_ratio=float(structural.damped_modes().damping_ratio[mode - 1]),
+        n_modes=int(count),
+        robot=mech.name,
     )
 
 
@@ -442,7 +513,7 @@ def draw_mode(vis: meshcat.Visualizer, model: VibrationModel, animation: ModeAni
     trace = animation.com
     if np.max(np.linalg.norm(trace - trace[0], axis=1)) > 1e-9:
         root["mode/trace"].set_object(g.Line(g.PointsGeometry(trace.T.astype(np.float32)), g.LineBasicMaterial(color=_COLOURS["trace"], linewidth=3)))
-    w, v_c = animation.shape[:3], animation.shape[3:]
+    w, v_c = animation.world_motion[:3], animation.world_motion[3:]
     translational = np.linalg.norm(v_c) >= np.linalg.norm(w) * sketch.platform_radius
     direction = v_c if translational else w
     colour = _COLOURS["arrow_translation"] if translational else _COLOURS["arrow_rotation"]
@@ -501,33 +572,55 @@ class MeshcatSession:
                 with contextlib.suppress(Exception):
                     stream.close()
 
-    def __enter__(self) -> MeshcatSession:
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc) -> None:
         self.close()
 
 
-def show_mode(session: MeshcatSession, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall") -> ModeAnimation:
-    """Draw mode ``mode`` of ``model`` into a live meshcat session; return its animation."""
-    sketch = RobotSketch(model.mechanism, model.configuration.q)
+def show_mode(session: MeshcatSession, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True) -> ModeAnimation:
+    """Draw mode ``mode`` of ``model`` into a live meshcat session; return its animation.
+
+    ``visuals=False`` draws the simple shapes only, ignoring the URDF's visual geometry. The
+    live page (meshcat's own) has no caption: print ``animation.caption`` beside its URL.
+    """
+    sketch = RobotSketch(model.mechanism, model.configuration.q, visuals)
     animation = mode_animation(model, mode, amplitude, model_kind, sketch=sketch)
     draw_mode(session.vis, model, animation, sketch)
     return animation
 
 
-def static_mode_html(model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall") -> tuple[str, ModeAnimation]:
-    """Self-contained HTML (meshcat's ``static_html``) playing the animation of ``mode``."""
-    sketch = RobotSketch(model.mechanism, model.configuration.q)
+#: ``id`` of the caption element of the static page.
+CAPTION_ID = "spm-vib-caption"
+_CAPTION_STYLE = (
+    "position:absolute;left:0;bottom:0;margin:8px;padding:6px 10px;max-width:70vw;"
+    "font:13px/1.35 sans-serif;color:#111;background:rgba(255,255,255,0.85);border-radius:4px;pointer-events:none"
+)
+
+
+def _with_caption(html: str, caption: str) -> str:
+    """``html`` with a caption box placed over the viewer (bottom left)."""
+    element = f'<div id="{CAPTION_ID}" style="{_CAPTION_STYLE}">{escape(caption)}</div>'
+    head, body, tail = html.partition("<body>")
+    if not body:
+        raise RuntimeError("meshcat's static HTML has no <body>")  # meshcat's own page changed
+    return f"{head}{body}\n{element}{tail}"
+
+
+def static_mode_html(model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True) -> tuple[str, ModeAnimation]:
+    """Self-contained HTML (meshcat's ``static_html``, meshes embedded) playing the animation of
+    ``mode``, with the caption (:attr:`ModeAnimation.caption`) in the element :data:`CAPTION_ID`."""
+    sketch = RobotSketch(model.mechanism, model.configuration.q, visuals)
     animation = mode_animation(model, mode, amplitude, model_kind, sketch=sketch)
     with MeshcatSession() as session:
         draw_mode(session.vis, model, animation, sketch)
         html = session.vis.static_html()
-    return html, animation
+    return _with_caption(html, animation.caption), animation
 
 
-def write_static_html(path: str | Path, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall") -> ModeAnimation:
+def write_static_html(path: str | Path, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True) -> ModeAnimation:
     """Write :func:`static_mode_html` to ``path``; return the animation drawn."""
-    html, animation = static_mode_html(model, mode, amplitude, model_kind)
+    html, animation = static_mode_html(model, mode, amplitude, model_kind, visuals)
     Path(path).write_text(html, encoding="utf-8")
     return animation
