@@ -7,7 +7,7 @@
     spm-vib response ROBOT [--pose ...] (--free X0 | --force F --frequency HZ)
                            [--duration S] [--samples N] [--csv FILE] [--png FILE]
     spm-vib map ROBOT [--grid N] [--out FILE.npz|FILE.csv] [--png FILE]
-    spm-vib show ROBOT [--mode K] [--amplitude A] [--html FILE] [--pose ...]
+    spm-vib show ROBOT [--mode K] [--amplitude A] [--model KIND] [--html FILE] [--simple-shapes] [--pose ...]
     spm-vib check ROBOT
 
 ROBOT is a bundled robot name or the path of a spec file. Platform coordinates are
@@ -21,6 +21,7 @@ check fails.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -28,13 +29,12 @@ import signal
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .checks import run_checks
-from .conventions import DIRECTION_NAMES, RANK_RATIO
+from .conventions import DIRECTION_NAMES
 from .description.catalog import bundled_robot_names, load_robot
 from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError, SpmVibError
@@ -368,7 +368,7 @@ def _cmd_show(args) -> int:
         raise InvalidArgumentError(f"--amplitude must be a positive length (m), got {args.amplitude}")
     mechanism, model = _load(args)
     if args.html:
-        animation = viewer.write_static_html(args.html, model, args.mode, args.amplitude, args.model)
+        animation = viewer.write_static_html(args.html, model, args.mode, args.amplitude, args.model, not args.simple_shapes)
         print(
             f"wrote {args.html}: {mechanism.name}, mode {animation.mode} of the {animation.model_kind} model "
             f"({animation.frequency_hz:.4f} Hz), largest platform-point displacement {animation.amplitude:.4g} m"
@@ -391,13 +391,14 @@ def _cmd_show(args) -> int:
 
 def _serve(viewer, mechanism: Mechanism, model, args) -> int:
     with viewer.MeshcatSession() as session:
-        animation = viewer.show_mode(session, model, args.mode, args.amplitude, args.model)
+        animation = viewer.show_mode(session, model, args.mode, args.amplitude, args.model, not args.simple_shapes)
         print(f"meshcat: {session.url}", flush=True)
         print(
             f"animating {mechanism.name}, mode {animation.mode} of the {animation.model_kind} model "
             f"({animation.frequency_hz:.4f} Hz, slowed down); press Ctrl-C to stop",
             flush=True,
         )
+        print(animation.caption, flush=True)
         try:
             while session.server_process is None or session.server_process.poll() is None:
                 time.sleep(0.2)
@@ -435,12 +436,10 @@ def build_parser() -> argparse.ArgumentParser:
         description="Vibration analysis of spatial parallel robots (Fan et al. 2023) on Pinocchio.",
         epilog=f"bundled robots: {', '.join(bundled_robot_names())}. Run '{PROG} COMMAND --help' for a command's options.",
     )
-    try:
-        from importlib.metadata import version
+    from importlib.metadata import PackageNotFoundError, version
 
+    with contextlib.suppress(PackageNotFoundError):  # pragma: no cover - not installed
         parser.add_argument("--version", action="version", version=f"{PROG} {version('spm_vib')}")
-    except Exception:  # pragma: no cover - not installed
-        pass
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     robot_help = f"a bundled robot ({', '.join(bundled_robot_names())}) or the path of a spec file"
     pose_help = (
@@ -507,14 +506,19 @@ def build_parser() -> argparse.ArgumentParser:
     sub = commands.add_parser(
         "show",
         help="animate a mode shape in meshcat (live, or a static HTML file)",
-        description="Animate mode K: the platform moving along the mode shape, every chain following. Without --html, start a "
-        "meshcat server, print its URL and animate until Ctrl-C; with --html, write a self-contained HTML file.",
+        description="Animate mode K: the platform moving along the mode shape, every chain following. Links are drawn from the "
+        "URDF's visual geometry (boxes, cylinders, spheres, meshes) where they have some, with simple shapes elsewhere. Without "
+        "--html, start a meshcat server, print its URL and animate until Ctrl-C; with --html, write a self-contained HTML file.",
     )
     common(sub)
     sub.add_argument("--mode", type=int, default=1, metavar="K", help="mode index, 1 = lowest frequency (default 1)")
     sub.add_argument("--amplitude", type=float, metavar="A", help="largest displacement of a platform point (m); default 10%% of the platform radius")
     model_options(sub, rows_and_normalisation=False)
-    sub.add_argument("--html", metavar="FILE", help="write a static HTML page with the animation instead of serving it")
+    sub.add_argument("--html", metavar="FILE", help="write a static HTML page with the animation (and its caption; meshes embedded) instead of serving it")
+    sub.add_argument(
+        "--simple-shapes", action="store_true",
+        help="ignore the URDF's visual geometry: draw every link with spm_vib's simple shapes (cylinders, spheres, a disc platform)",
+    )
     sub.set_defaults(run=_cmd_show, rows="paper")
 
     sub = commands.add_parser(
