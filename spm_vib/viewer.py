@@ -1,26 +1,32 @@
 """Meshcat visualisation of a robot and the animation of one of its vibration modes.
 
-The robot is drawn from its kinematic model with simple shapes: a cylinder for every chain
-link (between the link's joint origin and the origin of the next joint, or of the chain's
-closure frame), a rod and a barrel for every prismatic stroke, spheres at the joints, a disc
-for the platform (through its closure points), a rod and a sphere for the tool, a plate for
-the base.
+The robot is drawn from its URDF's visual geometry where it has some (boxes, cylinders, spheres
+and meshes with their colours and origins, :mod:`spm_vib.urdf_visuals`), and with simple shapes
+for the bodies that have none: a cylinder for every chain link (between the link's joint origin
+and the origin of the next joint, or of the chain's closure frame), a rod and a barrel for every
+prismatic stroke, spheres at the joints (not between two bodies that both have geometry), a disc
+for the platform (through its closure points), a rod for the tool, a plate for the base. The
+tool point is always marked by a small sphere. ``visuals=False`` draws the simple shapes only.
 
-Mode ``K`` is animated as the platform motion ``q(t) = q_home (+) s sin(phase) * phi_K``
-(rotation ``s sin(phase) * phi_K[0:3]`` about world axes through the mass centre, then
-mass-centre translation ``s sin(phase) * phi_K[3:6]``), every chain following to first order
-through the tree velocity map: ``q_tree = pin.integrate(model, q_home, s sin(phase) * v)``,
-``v = kinematics.tree_velocity(phi_K)`` (for a mode of the overall model that the chains
-cannot follow, the joint rates are the least-squares ones, so a stiff constraint visibly
-"deforms"). The scale ``s`` makes the largest displacement of a platform point (closure
+Mode ``K`` of the chosen model (:data:`MODEL_KINDS`) is animated as the platform motion
+``q(t) = q_home (+) s sin(phase) * phi_K``, ``phi_K = basis @ shapes[:, K - 1]`` normalised to
+unit 2-norm, in the robot axes (docs/conventions.md). Its world motion ``[w; v_c]`` is read
+from the tree velocity ``v = kinematics.tree_velocity(phi_K)`` (which does the robot-axes
+conversion): rotation ``s sin(phase) w`` about world axes through the mass centre, then
+mass-centre translation ``s sin(phase) v_c``; every chain follows to first order,
+``q_tree = pin.integrate(model, q_home, s sin(phase) * v)`` (for a mode of the overall model
+that the chains cannot follow, the joint rates are the least-squares ones, so a stiff constraint
+visibly "deforms"). The scale ``s`` makes the largest displacement of a platform point (closure
 points, tool point) equal to ``amplitude`` (default :data:`DEFAULT_AMPLITUDE_FRACTION` of the
 platform radius). The path of the platform mass centre is drawn as a red trace, and an arrow
 at the home mass centre shows the mode's direction (green: translation of the mass centre;
 purple: rotation axis, when the rotation dominates).
 
-:func:`write_static_html` writes a self-contained HTML page (meshcat's ``static_html``) that
-plays the animation in any browser without a server; :class:`MeshcatSession` runs a live
-meshcat server (:func:`show_mode` draws into it).
+:func:`write_static_html` writes a self-contained HTML page (meshcat's ``static_html``, meshes
+embedded) that plays the animation in any browser without a server, with a caption
+(:attr:`ModeAnimation.caption`: robot, model, mode, frequency, damping ratio, normalisation,
+amplitude) in the element :data:`CAPTION_ID`; :class:`MeshcatSession` runs a live meshcat server
+(:func:`show_mode` draws into it; meshcat's own page has no caption, the CLI prints it).
 """
 
 from __future__ import annotations
