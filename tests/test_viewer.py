@@ -478,3 +478,20 @@ def test_animation_of_a_turned_robot_is_the_turned_animation(tricept):
             _, pb = _platform_placement(moved, qb)
             np.testing.assert_allclose(pb.homogeneous, (placement * pa).homogeneous, atol=1e-8)
         np.testing.assert_allclose(b.com, a.com @ placement.rotation.T + placement.translation, atol=1e-9)
+
+
+def test_a_collada_mesh_is_read(tmp_path):
+    import trimesh
+
+    from spm_vib.urdf_visuals import mechanism_visuals
+
+    mesh = trimesh.creation.box(extents=STL["extents"])
+    mesh.apply_translation([0.0, 0.0, STL["lift"]])
+    spec = _write_mesh_robot(tmp_path, stl=trimesh.exchange.dae.export_collada(mesh), stl_name="leg.dae")
+    mech = spm_vib.load_robot(spec)
+    (leg,) = [v for v in mechanism_visuals(mech) if v.link == "leg1_lower"]
+    assert leg.kind == "mesh" and leg.path.name == "leg.dae" and leg.colour == _colour(STL["rgba"])
+    half = 0.5 * np.array(STL["extents"]) * STL["scale"]
+    lift = np.array([0.0, 0.0, STL["lift"] * STL["scale"]])
+    np.testing.assert_allclose(leg.geometry.vertices.min(axis=0), lift - half, atol=1e-6)
+    np.testing.assert_allclose(leg.geometry.vertices.max(axis=0), lift + half, atol=1e-6)
