@@ -26,7 +26,7 @@ purple: rotation axis, when the rotation dominates).
 embedded) that plays the animation in any browser without a server, with a caption
 (:attr:`ModeAnimation.caption`: robot, model, mode, frequency, damping ratio, normalisation,
 amplitude) in the element :data:`CAPTION_ID`; :class:`MeshcatSession` runs a live meshcat server
-(:func:`show_mode` draws into it; meshcat's own page has no caption, the CLI prints it).
+(:func:`show_mode` draws into it, the caption a panel fixed in front of the camera).
 """
 
 from __future__ import annotations
@@ -585,15 +585,63 @@ class MeshcatSession:
         self.close()
 
 
+#: Path of the live page's caption: a child of meshcat's camera, so it stays in view.
+HUD_CAPTION_PATH = "/Cameras/default/rotated/<object>/spm_vib_caption"
+
+
+def _caption_png(caption: str, width_chars: int = 96) -> tuple[bytes, float]:
+    """The caption drawn as a PNG (dark text on translucent white), and its height / width."""
+    import textwrap
+
+    from PIL import Image, ImageDraw, ImageFont
+
+    try:
+        font = ImageFont.load_default(size=22)
+    except TypeError:  # Pillow < 10.1: the bitmap font only
+        font = ImageFont.load_default()
+    lines = textwrap.wrap(caption, width_chars)
+    probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))
+    boxes = [probe.textbbox((0, 0), line, font=font) for line in lines]
+    line_height = max(b[3] for b in boxes) + 6
+    width = max(b[2] for b in boxes) + 24
+    height = line_height * len(lines) + 16
+    image = Image.new("RGBA", (width, height), (255, 255, 255, 215))
+    draw = ImageDraw.Draw(image)
+    for k, line in enumerate(lines):
+        draw.text((12, 8 + k * line_height), line, font=font, fill=(17, 17, 17, 255))
+    buffer = io.BytesIO()
+    image.save(buffer, format="PNG")
+    return buffer.getvalue(), height / width
+
+
+def _draw_caption_hud(vis: meshcat.Visualizer, caption: str) -> None:
+    """The caption as a textured panel fixed in front of the live page's camera (bottom centre):
+    meshcat's own page carries no HTML of ours."""
+    png, ratio = _caption_png(caption)
+    # meshcat's default camera has a 75 degree vertical field of view; at 1 m in front of it the
+    # view is 2 tan(37.5 deg) = 1.53 m high.
+    half_height = math.tan(math.radians(37.5))
+    width = 1.2
+    height = width * ratio
+    panel = g.Mesh(
+        g.Box([width, height, 1e-6]),
+        g.MeshBasicMaterial(map=g.ImageTexture(g.PngImage(png)), transparent=True, side=0, depthTest=False, depthWrite=False),
+    )
+    vis[HUD_CAPTION_PATH].set_object(panel)
+    vis[HUD_CAPTION_PATH].set_transform(tf.translation_matrix([0.0, -half_height + 0.5 * height + 0.03, -1.0]))
+
+
 def show_mode(session: MeshcatSession, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True) -> ModeAnimation:
     """Draw mode ``mode`` of ``model`` into a live meshcat session; return its animation.
 
     ``visuals=False`` draws the simple shapes only, ignoring the URDF's visual geometry. The
-    live page (meshcat's own) has no caption: print ``animation.caption`` beside its URL.
+    caption is a panel in front of the camera (:data:`HUD_CAPTION_PATH`; meshcat's own page
+    carries no HTML of ours).
     """
     sketch = RobotSketch(model.mechanism, model.configuration.q, visuals)
     animation = mode_animation(model, mode, amplitude, model_kind, sketch=sketch)
     draw_mode(session.vis, model, animation, sketch)
+    _draw_caption_hud(session.vis, animation.caption)
     return animation
 
 

@@ -21,6 +21,7 @@ from browser import find_browser, launch
 
 import spm_vib
 from spm_vib import viewer
+from spm_vib.description.catalog import robot_spec_path
 from spm_vib.errors import InvalidArgumentError
 
 ARTIFACTS = Path(__file__).parent / "artifacts"
@@ -230,13 +231,30 @@ def test_live_viewer_serves_the_scene(tricept):
 def test_live_viewer_in_chromium(gough, browser):
     with viewer.MeshcatSession() as session:
         url = session.url
-        viewer.show_mode(session, gough, mode=3)
+        animation = viewer.show_mode(session, gough, mode=3)
         with launch(browser) as driver:
             driver.get(url)
             _wait_for_scene(driver)  # the scene arrived through the websocket
             time.sleep(0.3)
             image, robot = _robot_pixels(driver.get_screenshot_as_png())
             assert robot > 0.02 * image.shape[0] * image.shape[1]
+            # The caption: a textured panel that is a child of the camera (it stays in view).
+            panel = "viewer.scene_tree.find(['Cameras', 'default', 'rotated', '<object>', 'spm_vib_caption', '<object>']).object"
+            assert driver.execute_script(f"return {panel}.type") == "Mesh"
+            assert driver.execute_script(f"return {panel}.parent.parent.isCamera") is True
+            assert driver.execute_script(f"return {panel}.material.map.image.width") > 400
+            # The caption's dark text in the bottom band of the page, gone when the panel is hidden.
+            def dark_in_bottom_band(png: bytes) -> int:
+                image, _ = _robot_pixels(png)
+                bottom = image[int(0.85 * image.shape[0]) :, int(0.3 * image.shape[1]) : int(0.7 * image.shape[1])]
+                return int(np.count_nonzero(bottom.max(axis=2) < 80))
+
+            shown = dark_in_bottom_band(driver.get_screenshot_as_png())
+            driver.execute_script(f"{panel}.visible = false; viewer.set_dirty();")
+            time.sleep(0.3)
+            hidden = dark_in_bottom_band(driver.get_screenshot_as_png())
+            assert shown > 100 and hidden < 0.2 * shown, (shown, hidden)
+    assert "111." in animation.caption and "mode 3 of 6" in animation.caption
     _assert_server_gone(session, url)
 
 
@@ -279,7 +297,7 @@ def _write_mesh_robot(folder: Path, stl: bytes | None = None, stl_name: str = "l
         stl = mesh.export(file_type="stl")
     (package / "meshes" / stl_name).write_bytes(stl)
     (package / "meshes" / "tip.obj").write_text(OBJ_TEXT)
-    bundled = Path(spm_vib.__file__).parent.parent / "robots" / "a3_head"
+    bundled = robot_spec_path("a3_head").parent
     root = ET.fromstring((bundled / "a3_head.urdf").read_text())
     _add_visual(root, "platform", BOX, ET.Element("box", size=_numbers(BOX["size"])), "plate_green")
     _add_visual(root, "base", COLUMN, ET.Element("cylinder", radius=repr(COLUMN["radius"]), length=repr(COLUMN["length"])), "column_blue")
