@@ -44,18 +44,20 @@ def moved_pose(pose: Pose, placement: pin.SE3) -> Pose:
 def moved_mechanism(mechanism: Mechanism, placement: pin.SE3) -> Mechanism:
     """``mechanism`` with the whole robot moved by ``placement`` (world from old world).
 
-    The URDF's joints from its root link get ``placement * origin``; the home pose becomes
+    The URDF's joints from its root link, and the root link's own visual and collision
+    geometry, get ``placement * origin``; the home pose becomes
     ``placement * home``; the workspace box (world coordinates) is dropped. Names, joint
     values, inertias and wrench definitions are unchanged.
     """
     root = ET.fromstring(mechanism.urdf_xml)
     base = _root_link(root, mechanism.spec.source)
-    for joint in root.findall("joint"):
-        if joint.find("parent").get("link") != base:
-            continue
-        origin = joint.find("origin")
+    moved = [j for j in root.findall("joint") if j.find("parent").get("link") == base]
+    base_link = next(link for link in root.findall("link") if link.get("name") == base)
+    moved += base_link.findall("visual") + base_link.findall("collision")  # the base's own geometry
+    for element in moved:
+        origin = element.find("origin")
         if origin is None:
-            origin = ET.SubElement(joint, "origin")
+            origin = ET.SubElement(element, "origin")
         old = pin.SE3(pin.rpy.rpyToMatrix(_numbers(origin.get("rpy"))), _numbers(origin.get("xyz")))
         new = placement * old
         origin.set("xyz", " ".join(repr(float(v)) for v in new.translation))
