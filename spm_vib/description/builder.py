@@ -1,4 +1,9 @@
-"""Parametric builder of the four benchmark robots: URDF open tree and loop-closure spec.
+"""Parametric builder of the bundled robots: URDF open tree and loop-closure spec.
+
+The four benchmark robots of the paper (``a3_head``, ``gough_stewart``, ``rps2_ups2``,
+``tricept``) and four more (``upu3``: Tsai's translational 3-UPU; ``rrr3_planar``: a planar
+3-RRR, overconstrained in space; ``rrr3_spherical``: an Agile-Eye-like spherical 3-RRR with all
+nine constraint forces; ``ups8``: a redundantly actuated 8-UPS hexapod).
 
 The numbers come from ``benchmark_parameters.yaml`` (its header states the geometric
 conventions); the output follows ``docs/robot_format.md``. All lengths are in m, angles in rad
@@ -25,13 +30,17 @@ from ..errors import InvalidArgumentError
 
 __all__ = ["GeneratedRobot", "ROBOT_NAMES", "build_robot", "main", "write_robot"]
 
-ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept")
+ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept", "upu3", "rrr3_planar", "rrr3_spherical", "ups8")
 
 _DESCRIPTIONS: dict[str, str] = {
     "a3_head": "A3-type head, 3RPS, 3 DOF (paper application III)",
     "gough_stewart": "Gough-Stewart platform, 6UPS, 6 DOF (paper application I)",
     "rps2_ups2": "2RPS+2UPS parallel mechanism, 4 DOF (paper application II)",
     "tricept": "Tricept-based prototype, 3UPS+1PU, 3 DOF (paper application IV, Table 1)",
+    "upu3": "Tsai's translational 3-UPU, 3 DOF, one constraint couple per leg",
+    "rrr3_planar": "planar 3-RRR, 3 DOF, overconstrained: 3 actuation + 9 constraint wrenches",
+    "rrr3_spherical": "spherical 3-RRR of the Agile-Eye kind, 3 DOF, 3 actuation + 9 constraint wrenches",
+    "ups8": "redundantly actuated hexapod, 8UPS, 6 DOF, 8 actuation wrenches",
 }
 
 _INDEPENDENT_COORDINATES: dict[str, list[str] | None] = {
@@ -39,6 +48,10 @@ _INDEPENDENT_COORDINATES: dict[str, list[str] | None] = {
     "gough_stewart": None,
     "rps2_ups2": ["x", "z", "roll", "pitch"],
     "tricept": ["tool_x", "tool_y", "tool_z"],
+    "upu3": ["x", "y", "z"],
+    "rrr3_planar": ["x", "y", "yaw"],
+    "rrr3_spherical": ["roll", "pitch", "yaw"],
+    "ups8": None,
 }
 
 # Workspace half-widths (m, rad) around the home value of each coordinate; the yaml fixes a
@@ -47,6 +60,10 @@ _WORKSPACE_HALF_WIDTHS: dict[str, dict[str, float]] = {
     "a3_head": {"z": 0.05, "roll": 0.1, "pitch": 0.1},
     "gough_stewart": {"x": 0.05, "y": 0.05, "z": 0.05, "roll": 0.1, "pitch": 0.1, "yaw": 0.1},
     "rps2_ups2": {"x": 0.03, "z": 0.05, "roll": 0.1, "pitch": 0.1},
+    "upu3": {"x": 0.03, "y": 0.03, "z": 0.05},
+    "rrr3_planar": {"x": 0.02, "y": 0.02, "yaw": 0.1},
+    "rrr3_spherical": {"roll": 0.1, "pitch": 0.1, "yaw": 0.1},
+    "ups8": {"x": 0.05, "y": 0.05, "z": 0.05, "roll": 0.1, "pitch": 0.1, "yaw": 0.1},
 }
 _TRICEPT_TOOL_Z_HALF_WIDTH = 0.05  # m, around the yaml's workspace tool_height
 
@@ -75,10 +92,10 @@ class GeneratedRobot:
 
 @dataclass(frozen=True)
 class _Leg:
-    """Geometry of one UPS or RPS leg at the home pose (m)."""
+    """Geometry of one UPS, UPU or RPS leg at the home pose (m)."""
 
     index: int  # chain number, 1-based
-    kind: str  # "UPS" or "RPS"
+    kind: str  # "UPS", "UPU" or "RPS"
     base_point: np.ndarray  # B, base joint centre in the world
     platform_point: np.ndarray  # S, platform joint centre in the platform frame
     home_point: np.ndarray  # S in the world at the home pose
@@ -145,6 +162,10 @@ def build_robot(name: str, **overrides: Any) -> GeneratedRobot:
     for key, value in overrides.items():
         _check_override(key, params[key], value)
     params.update(overrides)
+    if "RRR" in _chain_kinds(params):
+        chains = _rrr_chains(name, params)
+        return GeneratedRobot(name=name, urdf_xml=_rrr_urdf(name, params, chains),
+                              spec=_rrr_spec(name, params, chains))
     legs = _legs(params)
     return GeneratedRobot(name=name, urdf_xml=_urdf(name, params, legs),
                           spec=_spec(name, params, legs))
@@ -227,11 +248,11 @@ def _legs(params: dict[str, Any]) -> list[_Leg]:
 def _lower_link_rotation(leg: _Leg) -> np.ndarray:
     """Rotation (columns x, y, z in the parent frame) of the link carrying the P joint.
 
-    UPS: z = d, y = unit(d x a1) (the second U axis), x = y x z.
+    UPS, UPU: z = d, y = unit(d x a1) (the second U axis), x = y x z (= a1, as a1 is normal to d).
     RPS: x = a (the R axis), z = d, y = z x x.
     """
     d = leg.direction
-    if leg.kind == "UPS":
+    if leg.kind in ("UPS", "UPU"):
         y = _unit(np.cross(d, leg.tangent))
         return np.column_stack([np.cross(y, d), y, d])
     if abs(float(d @ leg.tangent)) > 1e-9:
@@ -297,23 +318,31 @@ def _add_joint(robot: ET.Element, name: str, joint_type: str, parent: str, child
 
 
 def _add_platform(robot: ET.Element, params: dict[str, Any], legs: list[_Leg]) -> None:
-    """Add the floating platform (a disc) and one massless frame per S centre."""
+    """Add the floating platform (a disc) and one massless frame per S centre (per U centre of a
+    UPU leg: ``platform_u<i>``, turned as the leg's links at home, for the weld)."""
     platform = params["platform"]
     disc = {"mass": platform["mass"], "length": platform["thickness"],
             "radius": platform["radius"]}
     _add_link(robot, "platform", disc, com=platform["com"])
     _add_joint(robot, "platform_joint", "floating", "base", "platform")
     for leg in legs:
+        if leg.kind == "UPU":
+            _add_link(robot, f"platform_u{leg.index}")
+            _add_joint(robot, f"platform_u{leg.index}_joint", "fixed", "platform",
+                       f"platform_u{leg.index}", xyz=leg.platform_point,
+                       rpy=_rpy(_lower_link_rotation(leg)))
+            continue
         _add_link(robot, f"platform_s{leg.index}")
         _add_joint(robot, f"platform_s{leg.index}_joint", "fixed", "platform",
                    f"platform_s{leg.index}", xyz=leg.platform_point)
 
 
 def _add_leg(robot: ET.Element, params: dict[str, Any], leg: _Leg) -> None:
-    """Add a UPS (U = two revolutes and a cross) or RPS leg up to its upper link."""
+    """Add a UPS (U = two revolutes and a cross) or RPS leg up to its upper link; a UPU leg
+    also gets its platform U (axis a2, a massless cross, axis a1, a massless tip link)."""
     i = leg.index
     rpy = _rpy(_lower_link_rotation(leg))
-    if leg.kind == "UPS":
+    if leg.kind in ("UPS", "UPU"):
         _add_link(robot, f"leg{i}_cross")
         _add_joint(robot, f"leg{i}_u1", "revolute", "base", f"leg{i}_cross",
                    xyz=leg.base_point, axis=leg.tangent, limits=_REVOLUTE_LIMITS)
@@ -327,6 +356,13 @@ def _add_leg(robot: ET.Element, params: dict[str, Any], leg: _Leg) -> None:
     _add_joint(robot, f"leg{i}_p", "prismatic", f"leg{i}_lower", f"leg{i}_upper",
                axis=(0.0, 0.0, 1.0), limits=params["stroke"])
     _add_link(robot, f"leg{i}_upper", upper, com=(0.0, 0.0, -upper["com_from_platform_joint"]))
+    if leg.kind == "UPU":  # leg frames: x = a1, y = a2 (docstring of _lower_link_rotation)
+        _add_link(robot, f"leg{i}_cross2")
+        _add_joint(robot, f"leg{i}_u3", "revolute", f"leg{i}_upper", f"leg{i}_cross2",
+                   axis=(0.0, 1.0, 0.0), limits=_REVOLUTE_LIMITS)
+        _add_link(robot, f"leg{i}_tip")
+        _add_joint(robot, f"leg{i}_u4", "revolute", f"leg{i}_cross2", f"leg{i}_tip",
+                   axis=(1.0, 0.0, 0.0), limits=_REVOLUTE_LIMITS)
 
 
 def _add_pu_chain(robot: ET.Element, params: dict[str, Any]) -> None:
@@ -364,12 +400,20 @@ def _urdf(name: str, params: dict[str, Any], legs: list[_Leg]) -> str:
 
 def _first_joint(leg: _Leg) -> str:
     """Name of the leg's base joint (the U's first revolute or the R)."""
-    return f"leg{leg.index}_u1" if leg.kind == "UPS" else f"leg{leg.index}_r"
+    return f"leg{leg.index}_r" if leg.kind == "RPS" else f"leg{leg.index}_u1"
 
 
 def _chain(leg: _Leg) -> dict[str, Any]:
-    """Spec entry of a UPS or RPS chain."""
+    """Spec entry of a UPS, UPU or RPS chain."""
     i = leg.index
+    if leg.kind == "UPU":
+        return {
+            "name": f"leg{i}",
+            "joints": [f"leg{i}_u1", f"leg{i}_u2", f"leg{i}_p", f"leg{i}_u3", f"leg{i}_u4"],
+            "actuated": [f"leg{i}_p"],
+            "closure": {"type": "weld", "chain_frame": f"leg{i}_tip",
+                        "platform_frame": f"platform_u{i}"},
+        }
     joints = [f"leg{i}_u1", f"leg{i}_u2"] if leg.kind == "UPS" else [f"leg{i}_r"]
     return {
         "name": f"leg{i}",
@@ -413,8 +457,18 @@ def _rps_constraint_wrench(leg: _Leg, gains: dict[str, float]) -> dict[str, Any]
             "point": f"leg{i}_upper", "link": f"leg{i}_upper", **gains}
 
 
+def _upu_constraint_wrench(leg: _Leg, gains: dict[str, float]) -> dict[str, Any]:
+    """UPU constraint couple normal to both U axes (along the leg at home), on the tip link;
+    its virtual revolute passes through the platform U centre (the closure frame)."""
+    i = leg.index
+    return {"name": f"leg{i}_couple", "chain": f"leg{i}", "kind": "constraint",
+            "type": "torque", "direction": {"normal_to": [f"leg{i}_u1", f"leg{i}_u2"]},
+            "link": f"leg{i}_tip", **gains}
+
+
 def _leg_wrenches(params: dict[str, Any], legs: list[_Leg]) -> list[dict[str, Any]]:
-    """Wrenches from ``wrenches_per_leg``: actuation per leg, then constraint_R for RPS legs."""
+    """Wrenches from ``wrenches_per_leg``: actuation per leg, then constraint_R for RPS legs,
+    constraint_couple for UPU legs."""
     per_leg = params["wrenches_per_leg"]
     wrenches = []
     for leg in legs:
@@ -424,6 +478,9 @@ def _leg_wrenches(params: dict[str, Any], legs: list[_Leg]) -> list[dict[str, An
             constraint = per_leg["constraint_R"]
             gains = _gains(constraint, constraint["clearance"])
             wrenches.append(_rps_constraint_wrench(leg, gains))
+        if leg.kind == "UPU":
+            constraint = per_leg["constraint_couple"]
+            wrenches.append(_upu_constraint_wrench(leg, _gains(constraint, constraint["clearance"])))
     return wrenches
 
 
@@ -469,7 +526,7 @@ def _workspace(name: str, params: dict[str, Any]) -> dict[str, list[float]]:
         bounds = {"tool_x": (0.0, half_side), "tool_y": (0.0, half_side),
                   "tool_z": (height, _TRICEPT_TOOL_Z_HALF_WIDTH)}
     else:
-        home = {"z": params["home_height"]}
+        home = {"z": params["home_height"]} if "home_height" in params else {}
         bounds = {coordinate: (home.get(coordinate, 0.0), half_width)
                   for coordinate, half_width in _WORKSPACE_HALF_WIDTHS[name].items()}
     # Rounded so that e.g. 0.7 - 0.05 is written as 0.65, not 0.6499999999999999.
@@ -504,6 +561,165 @@ def _spec(name: str, params: dict[str, Any], legs: list[_Leg]) -> dict[str, Any]
     else:
         spec["chains"] = chains
         spec["wrenches"] = _leg_wrenches(params, legs)
+    return spec
+
+
+# --- 3-RRR robots (planar and spherical) ---------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _RRRChain:
+    """One RRR chain at the home pose (world, m): joint centres A (actuated, on the base), B
+    (elbow), C (on the platform) and the unit joint axes a1, a2, a3."""
+
+    index: int  # chain number, 1-based
+    points: tuple[np.ndarray, np.ndarray, np.ndarray]
+    axes: tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+def _rrr_origin(params: dict[str, Any]) -> np.ndarray:
+    """Platform frame origin at home: the plane's centre (planar) or the centre O (spherical)."""
+    height = params["plane_height"] if "plane_height" in params else params["centre_height"]
+    return np.array([0.0, 0.0, float(height)])
+
+
+def _cube_corner_axis(angle_deg: float) -> np.ndarray:
+    """``e = -z / sqrt(3) + sqrt(2/3) (cos phi, sin phi, 0)``: three of them at 120 deg apart
+    are an orthonormal frame pointing down and out."""
+    return np.array([0.0, 0.0, -1.0 / math.sqrt(3.0)]) + math.sqrt(2.0 / 3.0) * _circle_point(1.0, angle_deg)
+
+
+def _rrr_chains(name: str, params: dict[str, Any]) -> list[_RRRChain]:
+    """Geometry of the three RRR chains at home (conventions in ``benchmark_parameters.yaml``)."""
+    origin = _rrr_origin(params)
+    chains = []
+    if name == "rrr3_planar":
+        z = np.array([0.0, 0.0, 1.0])
+        l1, l2 = params["proximal_length"], params["distal_length"]
+        for index, (base_angle, platform_angle) in enumerate(zip(params["base_angles"], params["platform_angles"], strict=True), start=1):
+            A = origin + _circle_point(params["base_radius"], base_angle)
+            C = origin + _circle_point(params["platform_radius"], platform_angle)
+            span = float(np.linalg.norm(C - A))
+            along = (span**2 + l1**2 - l2**2) / (2.0 * span)  # elbow: distance along A -> C
+            height = math.sqrt(l1**2 - along**2)
+            side = _unit(np.cross(z, C - A))  # counter-clockwise normal of A -> C
+            if params["elbow"] != "counterclockwise":
+                side = -side
+            B = A + along * _unit(C - A) + height * side
+            chains.append(_RRRChain(index, (A, B, C), (z, z, z)))
+        return chains
+    e = [_cube_corner_axis(angle) for angle in params["axis_angles"]]
+    for k in range(3):
+        u, w, v = e[k], e[(k + 1) % 3], e[(k + 2) % 3]
+        points = (origin + params["motor_radius"] * u, origin - params["elbow_radius"] * w,
+                  origin - params["platform_joint_radius"] * v)
+        chains.append(_RRRChain(k + 1, points, (u, w, v)))
+    return chains
+
+
+def _rod_frame(start: np.ndarray, end: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Rotation of a rod link's frame: z along the rod, y the part of the joint ``axis``
+    normal to it, x = y x z (a planar chain's frames then have no roll-pitch-yaw gimbal lock)."""
+    z = _unit(end - start)
+    y = _unit(axis - float(axis @ z) * z)
+    return np.column_stack([np.cross(y, z), y, z])
+
+
+def _rrr_urdf(name: str, params: dict[str, Any], chains: list[_RRRChain]) -> str:
+    """URDF of a 3-RRR: per chain a proximal rod (child of the actuated r1), a distal rod
+    (child of r2) and a massless tip (child of r3, world-aligned at home, welded to the
+    platform frame ``platform_c<i>``). Every joint is at zero at home."""
+    robot = ET.Element("robot", name=name)
+    _add_link(robot, "base")
+    platform = params["platform"]
+    _add_link(robot, "platform", {"mass": platform["mass"], "length": platform["thickness"],
+                                  "radius": platform["radius"]}, com=platform["com"])
+    _add_joint(robot, "platform_joint", "floating", "base", "platform")
+    origin = _rrr_origin(params)
+    for chain in chains:
+        i = chain.index
+        _add_link(robot, f"platform_c{i}")
+        _add_joint(robot, f"platform_c{i}_joint", "fixed", "platform", f"platform_c{i}",
+                   xyz=chain.points[2] - origin)
+    for chain in chains:
+        i = chain.index
+        A, B, C = chain.points
+        frames = [_rod_frame(A, B, chain.axes[0]), _rod_frame(B, C, chain.axes[1]), np.eye(3)]
+        rods = [{**params["proximal_link"], "length": float(np.linalg.norm(B - A))},
+                {**params["distal_link"], "length": float(np.linalg.norm(C - B))}, None]
+        links = [f"leg{i}_proximal", f"leg{i}_distal", f"leg{i}_tip"]
+        parent, parent_rotation, parent_point = "base", np.eye(3), np.zeros(3)
+        for k in range(3):
+            rotation, point = frames[k], chain.points[k]
+            rod = rods[k]
+            _add_link(robot, links[k], rod, com=(0.0, 0.0, rod["length"] / 2.0) if rod else (0.0, 0.0, 0.0))
+            _add_joint(robot, f"leg{i}_r{k + 1}", "revolute", parent, links[k],
+                       xyz=parent_rotation.T @ (point - parent_point),
+                       rpy=_rpy(parent_rotation.T @ rotation),
+                       axis=rotation.T @ chain.axes[k], limits=_REVOLUTE_LIMITS)
+            parent, parent_rotation, parent_point = links[k], rotation, point
+    ET.indent(robot)
+    return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
+
+
+def _rrr_wrenches(name: str, params: dict[str, Any], chain: _RRRChain) -> list[dict[str, Any]]:
+    """Actuation and all constraint wrenches of one RRR chain (its reciprocal system).
+
+    Planar: the locked motor (``type: joint``); a force along z through C and couples along and
+    across the distal link. Spherical: the locked motor as the couple normal to the middle and
+    platform axes; three forces through the centre (the platform frame origin) along the
+    distal link's frame axes. Every constraint wrench acts on the distal link.
+    """
+    i = chain.index
+    per_chain = params["wrenches_per_chain"]
+    n = f"leg{i}"
+
+    def gains(key: str) -> dict[str, float]:
+        return _gains(per_chain[key], per_chain[key]["clearance"])
+
+    constraint = {"chain": n, "kind": "constraint"}
+    if name == "rrr3_planar":
+        actuation = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "joint",
+                     "joint": f"{n}_r1", **gains("actuation")}
+        return [
+            actuation,
+            {"name": f"{n}_force_z", **constraint, "type": "force", "direction": {"along_joint": f"{n}_r3"},
+             "point": f"{n}_r3", "link": f"{n}_distal", **gains("constraint_force_z")},
+            {"name": f"{n}_couple_along", **constraint, "type": "torque",
+             "direction": {"vector": [0.0, 0.0, 1.0], "frame": f"{n}_distal"}, "link": f"{n}_distal",
+             **gains("constraint_couple_along_link")},
+            {"name": f"{n}_couple_across", **constraint, "type": "torque",
+             "direction": {"vector": [1.0, 0.0, 0.0], "frame": f"{n}_distal"}, "link": f"{n}_distal",
+             **gains("constraint_couple_across_link")},
+        ]
+    actuation = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "torque",
+                 "joint": f"{n}_r1", "direction": {"normal_to": [f"{n}_r2", f"{n}_r3"]},
+                 **gains("actuation")}
+    forces = [{"name": f"{n}_force_{axis}", **constraint, "type": "force",
+               "direction": {"vector": vector, "frame": f"{n}_distal"}, "point": "platform",
+               "link": f"{n}_distal", **gains("constraint_forces")}
+              for axis, vector in zip("xyz", ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]))]
+    return [actuation, *forces]
+
+
+def _rrr_spec(name: str, params: dict[str, Any], chains: list[_RRRChain]) -> dict[str, Any]:
+    """Spec of a 3-RRR: weld closures of the tips on the platform, 12 wrenches."""
+    origin = _rrr_origin(params)
+    spec: dict[str, Any] = {
+        "name": name,
+        "description": _DESCRIPTIONS[name],
+        "urdf": f"{name}.urdf",
+        "platform": "platform",
+        "home_pose": {"position": [float(v) for v in origin], "rpy": [0.0, 0.0, 0.0]},
+        "independent_coordinates": _independent_coordinates(name),
+        "workspace": _workspace(name, params),
+        "chains": [{"name": f"leg{c.index}", "joints": [f"leg{c.index}_r{k}" for k in (1, 2, 3)],
+                    "actuated": [f"leg{c.index}_r1"],
+                    "closure": {"type": "weld", "chain_frame": f"leg{c.index}_tip",
+                                "platform_frame": f"platform_c{c.index}"}}
+                   for c in chains],
+        "wrenches": [w for c in chains for w in _rrr_wrenches(name, params, c)],
+    }
     return spec
 
 
