@@ -70,7 +70,7 @@ class Leg:
     bodies: list[Body]
     closure: str  # "point" or "weld"
     closure_point: np.ndarray
-    actuated: str
+    actuated: str | None  # None: a passive leg
     wrenches: list[Wrench]
 
 
@@ -184,10 +184,25 @@ def rps3(k_act: float = 3.0e7, k_side: float = 6.0e7) -> Robot:
     )
 
 
-def gough_stewart() -> Robot:
-    """The bundled Gough-Stewart rebuilt from the numbers of ``benchmark_parameters.yaml``,
-    following the conventions written at the top of that file."""
-    p = yaml.safe_load(PARAMETERS.read_text())["gough_stewart"]
+def _parameters(name: str) -> dict:
+    return yaml.safe_load(PARAMETERS.read_text())[name]
+
+
+def _disc(plate: dict, origin: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    """Platform mass, mass centre (world) and inertia (a solid disc, axis z) from its parameters."""
+    inertia = rod_inertia(plate["mass"], plate["thickness"], plate["radius"], np.array([0.0, 0.0, 1.0]))
+    return plate["mass"], origin + np.array(plate["com"], dtype=float), inertia
+
+
+def _gains(name: str, kind: str, numbers: dict) -> dict:
+    return {"name": name, "kind": kind, "stiffness": float(numbers["stiffness"]), "damping": float(numbers["damping"]), "clearance": float(numbers["clearance"])}
+
+
+def _ups_hexapod(name: str, passive: tuple[int, ...] = ()) -> Robot:
+    """A UPS hexapod rebuilt from the numbers of ``benchmark_parameters.yaml`` (``gough_stewart``
+    or ``ups8``), following the conventions written at the top of that file. ``passive``: legs
+    (1-based) whose prismatic joint is left free, with no actuation wrench."""
+    p = _parameters(name)
     origin = np.array([0.0, 0.0, p["home_height"]])
     legs = []
     lower, upper, gains = p["lower_link"], p["upper_link"], p["wrenches_per_leg"]["actuation"]
@@ -203,12 +218,125 @@ def gough_stewart() -> Robot:
             Body(f"{n}_lower", f"{n}_u2", lower["mass"], B + lower["com_from_base_joint"] * d, rod_inertia(lower["mass"], lower["length"], lower["radius"], d)),
             Body(f"{n}_upper", f"{n}_p", upper["mass"], P - upper["com_from_platform_joint"] * d, rod_inertia(upper["mass"], upper["length"], upper["radius"], d)),
         ]
+        if i + 1 in passive:
+            legs.append(Leg(n, joints, bodies, "point", P, None, []))
+            continue
         spec = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "force", "joint": f"{n}_p", "direction": {"from": f"{n}_u1", "to": f"{n}_s"},
                 "point": f"{n}_s", "stiffness": gains["stiffness"], "damping": gains["damping"], "clearance": gains["clearance"]}
         legs.append(Leg(n, joints, bodies, "point", P, f"{n}_p", [Wrench(spec, "P", d, P, before=f"{n}_p")]))
-    plate = p["platform"]
-    inertia = rod_inertia(plate["mass"], plate["thickness"], plate["radius"], np.array([0.0, 0.0, 1.0]))
-    return Robot("gough_stewart_reference", legs, origin, plate["mass"], origin + np.array(plate["com"], dtype=float), inertia)
+    mass, com, inertia = _disc(p["platform"], origin)
+    return Robot(f"{name}_reference", legs, origin, mass, com, inertia)
+
+
+def gough_stewart() -> Robot:
+    """The bundled Gough-Stewart rebuilt from the numbers of ``benchmark_parameters.yaml``."""
+    return _ups_hexapod("gough_stewart")
+
+
+def ups8(passive: tuple[int, ...] = ()) -> Robot:
+    """The bundled redundant 8-UPS rebuilt from the numbers of ``benchmark_parameters.yaml``;
+    ``passive`` legs (1-based) have a free prismatic joint and no actuation wrench."""
+    return _ups_hexapod("ups8", passive)
+
+
+def upu3_bundled() -> Robot:
+    """The bundled 3-UPU (``upu3`` of ``benchmark_parameters.yaml``): U at B (a1 = tangent,
+    a2 = unit(d x a1)), P along d, U at P (a2, then a1), welded; per leg the actuation force
+    along the leg and the couple along a1 x a2 on the tip link (before the weld, through P)."""
+    p = _parameters("upu3")
+    origin = np.array([0.0, 0.0, p["home_height"]])
+    lower, upper = p["lower_link"], p["upper_link"]
+    gains = p["wrenches_per_leg"]
+    legs = []
+    for i, (base_deg, platform_deg) in enumerate(zip(p["base_angles"], p["platform_angles"])):
+        B = circle(p["base_radius"], math.radians(base_deg))
+        P = origin + circle(p["platform_radius"], math.radians(platform_deg))
+        d = unit(P - B)
+        a1 = tangent(math.radians(base_deg))
+        a2 = unit(np.cross(d, a1))
+        n = f"leg{i + 1}"
+        joints = [Joint(f"{n}_u1", "R", a1, B), Joint(f"{n}_u2", "R", a2, B), Joint(f"{n}_p", "P", d, B), Joint(f"{n}_u3", "R", a2, P), Joint(f"{n}_u4", "R", a1, P)]
+        bodies = [
+            Body(f"{n}_lower", f"{n}_u2", lower["mass"], B + lower["com_from_base_joint"] * d, rod_inertia(lower["mass"], lower["length"], lower["radius"], d)),
+            Body(f"{n}_upper", f"{n}_p", upper["mass"], P - upper["com_from_platform_joint"] * d, rod_inertia(upper["mass"], upper["length"], upper["radius"], d)),
+        ]
+        wrenches = [
+            Wrench(_gains(f"{n}_actuation", "actuation", gains["actuation"]), "P", d, P, before=f"{n}_p"),
+            Wrench(_gains(f"{n}_couple", "constraint", gains["constraint_couple"]), "R", unit(np.cross(a1, a2)), P, before=None),
+        ]
+        legs.append(Leg(n, joints, bodies, "weld", P, f"{n}_p", wrenches))
+    mass, com, inertia = _disc(p["platform"], origin)
+    return Robot("upu3_reference", legs, origin, mass, com, inertia)
+
+
+def _rod(name: str, after: str, numbers: dict, start: np.ndarray, end: np.ndarray) -> Body:
+    """A solid rod from joint centre ``start`` to ``end``, its mass centre midway."""
+    return Body(name, after, numbers["mass"], (start + end) / 2, rod_inertia(numbers["mass"], float(np.linalg.norm(end - start)), numbers["radius"], end - start))
+
+
+def rrr3_planar() -> Robot:
+    """The bundled planar 3-RRR (``rrr3_planar`` of ``benchmark_parameters.yaml``): vertical
+    axes at A (actuated, a torsion spring on it), B (elbow) and C (welded to the platform); per
+    chain on the distal link, before the revolute at C: a force along z through C and couples
+    along the distal link and across it (in the plane)."""
+    p = _parameters("rrr3_planar")
+    origin = np.array([0.0, 0.0, p["plane_height"]])
+    z = np.array([0.0, 0.0, 1.0])
+    l1, l2 = p["proximal_length"], p["distal_length"]
+    gains = p["wrenches_per_chain"]
+    legs = []
+    for i, (base_deg, platform_deg) in enumerate(zip(p["base_angles"], p["platform_angles"])):
+        A = origin + circle(p["base_radius"], math.radians(base_deg))
+        C = origin + circle(p["platform_radius"], math.radians(platform_deg))
+        # elbow: the triangle A B C with |AB| = l1, |BC| = l2, B on the counter-clockwise side of A -> C
+        span = np.linalg.norm(C - A)
+        along = (span**2 + l1**2 - l2**2) / (2 * span)
+        assert p["elbow"] == "counterclockwise"
+        B = A + along * unit(C - A) + math.sqrt(l1**2 - along**2) * unit(np.cross(z, C - A))
+        assert abs(np.linalg.norm(B - A) - l1) < 1e-12 and abs(np.linalg.norm(C - B) - l2) < 1e-12
+        n = f"leg{i + 1}"
+        joints = [Joint(f"{n}_r1", "R", z, A), Joint(f"{n}_r2", "R", z, B), Joint(f"{n}_r3", "R", z, C)]
+        bodies = [_rod(f"{n}_proximal", f"{n}_r1", p["proximal_link"], A, B), _rod(f"{n}_distal", f"{n}_r2", p["distal_link"], B, C)]
+        along_link = unit(C - B)
+        wrenches = [
+            Wrench(_gains(f"{n}_actuation", "actuation", gains["actuation"]), "R", z, A, before=f"{n}_r1"),
+            Wrench(_gains(f"{n}_force_z", "constraint", gains["constraint_force_z"]), "P", z, C, before=f"{n}_r3"),
+            Wrench(_gains(f"{n}_couple_along", "constraint", gains["constraint_couple_along_link"]), "R", along_link, C, before=f"{n}_r3"),
+            Wrench(_gains(f"{n}_couple_across", "constraint", gains["constraint_couple_across_link"]), "R", np.cross(z, along_link), C, before=f"{n}_r3"),
+        ]
+        legs.append(Leg(n, joints, bodies, "weld", C, f"{n}_r1", wrenches))
+    mass, com, inertia = _disc(p["platform"], origin)
+    return Robot("rrr3_planar_reference", legs, origin, mass, com, inertia)
+
+
+def rrr3_spherical() -> Robot:
+    """The bundled spherical 3-RRR (``rrr3_spherical`` of ``benchmark_parameters.yaml``): the
+    orthonormal cube-corner frame e_1..e_3 about O; chain i has axes u = e_i, w = e_(i+1),
+    v = e_(i+2) at A = O + r_m u, B = O - r_e w, C = O - r_p v (C welded to the platform);
+    the locked motor a torsion spring about w x v at A, and on the distal link, before the
+    revolute at C, three forces through O along the distal link's axes (z = B -> C, y = the part
+    of w normal to z, x = y x z)."""
+    p = _parameters("rrr3_spherical")
+    O = np.array([0.0, 0.0, p["centre_height"]])
+    e = [np.array([0.0, 0.0, -1 / math.sqrt(3)]) + math.sqrt(2 / 3) * circle(1.0, math.radians(a)) for a in p["axis_angles"]]
+    assert np.allclose(np.array(e) @ np.array(e).T, np.eye(3), atol=1e-15)
+    gains = p["wrenches_per_chain"]
+    legs = []
+    for i in range(3):
+        u, w, v = e[i], e[(i + 1) % 3], e[(i + 2) % 3]
+        A, B, C = O + p["motor_radius"] * u, O - p["elbow_radius"] * w, O - p["platform_joint_radius"] * v
+        n = f"leg{i + 1}"
+        joints = [Joint(f"{n}_r1", "R", u, A), Joint(f"{n}_r2", "R", w, B), Joint(f"{n}_r3", "R", v, C)]
+        bodies = [_rod(f"{n}_proximal", f"{n}_r1", p["proximal_link"], A, B), _rod(f"{n}_distal", f"{n}_r2", p["distal_link"], B, C)]
+        fz = unit(C - B)
+        fy = unit(w - (w @ fz) * fz)
+        fx = np.cross(fy, fz)
+        force = gains["constraint_forces"]
+        wrenches = [Wrench(_gains(f"{n}_actuation", "actuation", gains["actuation"]), "R", unit(np.cross(w, v)), A, before=f"{n}_r1")]
+        wrenches += [Wrench(_gains(f"{n}_force_{k}", "constraint", force), "P", axis, O, before=f"{n}_r3") for k, axis in zip("xyz", (fx, fy, fz))]
+        legs.append(Leg(n, joints, bodies, "weld", C, f"{n}_r1", wrenches))
+    mass, com, inertia = _disc(p["platform"], O)
+    return Robot("rrr3_spherical_reference", legs, O, mass, com, inertia)
 
 
 # --- URDF and spec -------------------------------------------------------------------------
@@ -251,7 +379,7 @@ def urdf_and_spec(robot: Robot) -> tuple[str, dict]:
         parts.append(f'<link name="{platform_frame}"/>')
         parts.append(f'<joint name="{platform_frame}_fixed" type="fixed"><parent link="platform"/><child link="{platform_frame}"/>'
                      f'<origin xyz="{_vec(leg.closure_point - robot.platform_origin)}" rpy="0 0 0"/></joint>')
-        chains.append({"name": leg.name, "joints": [j.name for j in leg.joints], "actuated": [leg.actuated],
+        chains.append({"name": leg.name, "joints": [j.name for j in leg.joints], "actuated": [leg.actuated] if leg.actuated else [],
                        "closure": {"type": leg.closure, "chain_frame": chain_frame, "platform_frame": platform_frame}})
         wrenches += [w.spec for w in leg.wrenches]
     parts.append("</robot>")
@@ -291,19 +419,25 @@ def _add(model: pin.Model, parent: int, parent_point: np.ndarray, kind: str, axi
     return model.addJoint(parent, joint, pin.SE3(np.eye(3), point - parent_point), name)
 
 
-def reference(robot: Robot) -> Reference:
-    """Build the compliant mechanism joint by joint and linearise it on its closure null space."""
+def reference(robot: Robot, rigid_constraints: bool = False) -> Reference:
+    """Build the compliant mechanism joint by joint and linearise it on its closure null space.
+
+    ``rigid_constraints``: leave out every constraint wrench's virtual joint (the real chains,
+    only the locked actuators replaced by their springs): the ideal mechanism."""
     model = pin.Model()
     springs: list[tuple[int, float, float]] = []
     tips = []
     for leg in robot.legs:
         bodies = {b.after: b for b in leg.bodies}
         replaced = {w.before: w for w in leg.wrenches if w.spec["kind"] == "actuation"}
-        ahead = {w.before: w for w in leg.wrenches if w.spec["kind"] == "constraint" and w.before is not None}
+        soft = [] if rigid_constraints else [w for w in leg.wrenches if w.spec["kind"] == "constraint"]
+        ahead: dict[str, list[Wrench]] = {}
+        for w in soft:
+            if w.before is not None:
+                ahead.setdefault(w.before, []).append(w)
         parent, parent_point = 0, np.zeros(3)
         for joint in leg.joints:
-            if joint.name in ahead:
-                w = ahead[joint.name]
+            for w in ahead.get(joint.name, []):
                 parent = _add(model, parent, parent_point, w.kind, w.axis, w.point, f"virtual_{w.spec['name']}")
                 parent_point = w.point
                 springs.append((parent, w.spec["stiffness"], w.spec["clearance"]))
@@ -317,8 +451,8 @@ def reference(robot: Robot) -> Reference:
                 b = bodies[joint.name]
                 model.appendBodyToJoint(jid, pin.Inertia(b.mass, b.com - joint.point, b.inertia), pin.SE3.Identity())
             parent, parent_point = jid, joint.point
-        for w in leg.wrenches:
-            if w.spec["kind"] == "constraint" and w.before is None:
+        for w in soft:
+            if w.before is None:
                 parent = _add(model, parent, parent_point, w.kind, w.axis, w.point, f"virtual_{w.spec['name']}")
                 parent_point = w.point
                 springs.append((parent, w.spec["stiffness"], w.spec["clearance"]))
