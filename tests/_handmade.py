@@ -313,7 +313,7 @@ def rrr3_spherical() -> Robot:
     """The bundled spherical 3-RRR (``rrr3_spherical`` of ``benchmark_parameters.yaml``): the
     orthonormal cube-corner frame e_1..e_3 about O; chain i has axes u = e_i, w = e_(i+1),
     v = e_(i+2) at A = O + r_m u, B = O - r_e w, C = O - r_p v (C welded to the platform);
-    the locked motor a torsion spring about w x v at A, and on the distal link, before the
+    the locked motor a torsion spring on the revolute at A, and on the distal link, before the
     revolute at C, three forces through O along the distal link's axes (z = B -> C, y = the part
     of w normal to z, x = y x z)."""
     p = _parameters("rrr3_spherical")
@@ -332,7 +332,7 @@ def rrr3_spherical() -> Robot:
         fy = unit(w - (w @ fz) * fz)
         fx = np.cross(fy, fz)
         force = gains["constraint_forces"]
-        wrenches = [Wrench(_gains(f"{n}_actuation", "actuation", gains["actuation"]), "R", unit(np.cross(w, v)), A, before=f"{n}_r1")]
+        wrenches = [Wrench(_gains(f"{n}_actuation", "actuation", gains["actuation"]), "R", u, A, before=f"{n}_r1")]
         wrenches += [Wrench(_gains(f"{n}_force_{k}", "constraint", force), "P", axis, O, before=f"{n}_r3") for k, axis in zip("xyz", (fx, fy, fz))]
         legs.append(Leg(n, joints, bodies, "weld", C, f"{n}_r1", wrenches))
     mass, com, inertia = _disc(p["platform"], O)

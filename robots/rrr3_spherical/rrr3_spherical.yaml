@@ -24,16 +24,8 @@ chains:
   actuated: [leg3_r1]
   closure: {type: weld, chain_frame: leg3_tip, platform_frame: platform_c3}
 wrenches:
-- name: leg1_actuation
-  chain: leg1
-  kind: actuation
-  type: torque
-  joint: leg1_r1
-  direction:
-    normal_to: [leg1_r2, leg1_r3]
-  stiffness: 3000.0
-  damping: 2.0
-  clearance: 0.0001
+- {name: leg1_actuation, chain: leg1, kind: actuation, type: joint, joint: leg1_r1, stiffness: 3000.0,
+  damping: 2.0, clearance: 0.0001}
 - name: leg1_force_x
   chain: leg1
   kind: constraint
@@ -70,16 +62,8 @@ wrenches:
   stiffness: 2000000.0
   damping: 200.0
   clearance: 1.0e-05
-- name: leg2_actuation
-  chain: leg2
-  kind: actuation
-  type: torque
-  joint: leg2_r1
-  direction:
-    normal_to: [leg2_r2, leg2_r3]
-  stiffness: 3000.0
-  damping: 2.0
-  clearance: 0.0001
+- {name: leg2_actuation, chain: leg2, kind: actuation, type: joint, joint: leg2_r1, stiffness: 3000.0,
+  damping: 2.0, clearance: 0.0001}
 - name: leg2_force_x
   chain: leg2
   kind: constraint
@@ -116,16 +100,8 @@ wrenches:
   stiffness: 2000000.0
   damping: 200.0
   clearance: 1.0e-05
-- name: leg3_actuation
-  chain: leg3
-  kind: actuation
-  type: torque
-  joint: leg3_r1
-  direction:
-    normal_to: [leg3_r2, leg3_r3]
-  stiffness: 3000.0
-  damping: 2.0
-  clearance: 0.0001
+- {name: leg3_actuation, chain: leg3, kind: actuation, type: joint, joint: leg3_r1, stiffness: 3000.0,
+  damping: 2.0, clearance: 0.0001}
 - name: leg3_force_x
   chain: leg3
   kind: constraint

@@ -665,10 +665,12 @@ def _rrr_urdf(name: str, params: dict[str, Any], chains: list[_RRRChain]) -> str
 def _rrr_wrenches(name: str, params: dict[str, Any], chain: _RRRChain) -> list[dict[str, Any]]:
     """Actuation and all constraint wrenches of one RRR chain (its reciprocal system).
 
-    Planar: the locked motor (``type: joint``); a force along z through C and couples along and
-    across the distal link. Spherical: the locked motor as the couple normal to the middle and
-    platform axes; three forces through the centre (the platform frame origin) along the
-    distal link's frame axes. Every constraint wrench acts on the distal link.
+    The locked motor is a spring on the actuated revolute (``type: joint``): a couple about the
+    motor axis would not stay reciprocal to the chain off home, and a couple normal to the
+    other two axes (reciprocal everywhere) would put the compliant model's spring about that
+    normal instead of the motor axis. Planar: a force along z through C and couples along and
+    across the distal link. Spherical: three forces through the centre (the platform frame
+    origin) along the distal link's frame axes. Every constraint wrench acts on the distal link.
     """
     i = chain.index
     per_chain = params["wrenches_per_chain"]
@@ -692,9 +694,8 @@ def _rrr_wrenches(name: str, params: dict[str, Any], chain: _RRRChain) -> list[d
              "direction": {"vector": [1.0, 0.0, 0.0], "frame": f"{n}_distal"}, "link": f"{n}_distal",
              **gains("constraint_couple_across_link")},
         ]
-    actuation = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "torque",
-                 "joint": f"{n}_r1", "direction": {"normal_to": [f"{n}_r2", f"{n}_r3"]},
-                 **gains("actuation")}
+    actuation = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "joint",
+                 "joint": f"{n}_r1", **gains("actuation")}
     forces = [{"name": f"{n}_force_{axis}", **constraint, "type": "force",
                "direction": {"vector": vector, "frame": f"{n}_distal"}, "point": "platform",
                "link": f"{n}_distal", **gains("constraint_forces")}
