@@ -25,9 +25,17 @@ from spm_vib.kinematics import MechanismKinematics, mechanism_kinematics
 from spm_vib.pose import Pose
 
 ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept")
+#: The bundled robots of issue 9, kept out of ROBOT_NAMES because generic tests assume what holds
+#: for the paper's four only: exactly six wrenches (test_wrenches), per-robot expectation tables
+#: (test_description, test_vibration), yaw a dependent coordinate of every fewer-DOF robot
+#: (test_assembly), gravity doing work on the followable motions (test_references; it does none
+#: on the planar 3-RRR, gravity normal to its plane, nor on the balanced spherical 3-RRR), and
+#: the batched sweep path, which does not know the vector-in-frame directions of the 3-RRRs
+#: (test_batched). They are tested in test_more_robots.py and test_invariance.py.
+MORE_ROBOT_NAMES: tuple[str, ...] = ("upu3", "rrr3_planar", "rrr3_spherical", "ups8")
 SIX_DOF_NAMES: tuple[str, ...] = ("x", "y", "z", "roll", "pitch", "yaw")
 N_POSES = 12
-SEEDS = {name: 20240 + i for i, name in enumerate(ROBOT_NAMES)}
+SEEDS = {name: 20240 + i for i, name in enumerate(ROBOT_NAMES + MORE_ROBOT_NAMES)}
 #: Poses are drawn uniformly in the workspace box shrunk by this fraction of each side, so that
 #: a finite-difference step of ~1e-6 never leaves the box.
 WORKSPACE_MARGIN = 1e-3
