@@ -46,6 +46,8 @@ class Check:
     """One cross-check: ``value`` compared with ``bound`` by ``relation`` (``<=``, ``>``, ``==``).
 
     ``warning``: a failed check of this kind is reported as ``WARN`` and does not fail ``check``.
+    ``applicable``: False for a check that does not apply to this robot (``note`` says why): it
+    is reported as ``N/A``, neither passed nor failed.
     """
 
     name: str
@@ -53,10 +55,12 @@ class Check:
     bound: float
     relation: str = "<="
     warning: bool = False
+    applicable: bool = True
+    note: str = ""
 
     @property
     def passed(self) -> bool:
-        if not math.isfinite(self.value):
+        if not self.applicable or not math.isfinite(self.value):
             return False
         if self.relation == "<=":
             return self.value <= self.bound
@@ -67,9 +71,11 @@ class Check:
     @property
     def failed(self) -> bool:
         """True for a failed check that is not a warning."""
-        return not self.passed and not self.warning
+        return self.applicable and not self.passed and not self.warning
 
     def line(self) -> str:
+        if not self.applicable:
+            return f"N/A   {self.name}: {self.note}"
         word = {"<=": "error", ">": "value", "==": "value"}[self.relation]
         what = {"<=": "tolerance", ">": "must be >", "==": "must be"}[self.relation]
         status = "PASS" if self.passed else "WARN" if self.warning else "FAIL"
@@ -86,11 +92,11 @@ def _kinematics_checks(mechanism: Mechanism, home: Configuration) -> list[Check]
     T = kinematics.followable_basis
     twists = kinematics.J_p @ T
     follow = max(
-        float(np.linalg.norm(c.screws @ c.joint_rates(twists[:, k]) - twists[:, k]) / max(1.0, np.linalg.norm(twists[:, k])))
+        c.closure_error(twists[:, k]) / max(1.0, np.linalg.norm(twists[:, k]))
         for c in kinematics.chains
         for k in range(T.shape[1])
     )
-    return [Check(f"J_i w_i = V_p on the {T.shape[1]} followable twists, every chain (relative)", follow, 1e-10)]
+    return [Check(f"J_i w_i = V_p (every closure of every chain) on the {T.shape[1]} followable twists (relative)", follow, 1e-10)]
 
 
 def _model_checks(model: StructuralModel) -> list[Check]:
@@ -126,15 +132,19 @@ def _pinocchio_checks(mechanism: Mechanism, home: Configuration, seed: int) -> l
     T, M_ref = tree.constrained_mass_matrix(home.q)
     M = mass_matrix(kinematics)
     M_error = np.linalg.norm(T.T @ (M - M_ref) @ T) / np.linalg.norm(T.T @ M_ref @ T)
+    checks = [
+        Check("Pinocchio reference: closure residual at home (m or rad)", home.residual, 1e-10),
+        Check("Pinocchio reference: mass matrix vs G^T M_tree G (relative)", float(M_error), 1e-9),
+    ]
+    loops = [c.name for c in mechanism.chains if not c.is_serial_with_one_closure]
+    if loops:
+        reason = f"the velocity terms follow serial chains; {', '.join(loops)} have loops or several closures"
+        return [*checks, Check("Pinocchio reference: platform acceleration vs lcaba", math.nan, 1e-6, applicable=False, note=reason)]
     q_dot = T @ rng.normal(size=T.shape[1])
     forces = rng.normal(scale=50.0, size=len(mechanism.actuated_v_indices))
     a_ours = platform_acceleration(kinematics, q_dot, forces)
     a_ref = tree.platform_acceleration(home.q, q_dot, forces)
-    return [
-        Check("Pinocchio reference: closure residual at home (m or rad)", home.residual, 1e-10),
-        Check("Pinocchio reference: mass matrix vs G^T M_tree G (relative)", float(M_error), 1e-9),
-        Check("Pinocchio reference: platform acceleration vs lcaba (relative)", float(np.linalg.norm(a_ours - a_ref) / np.linalg.norm(a_ref)), 1e-6),
-    ]
+    return [*checks, Check("Pinocchio reference: platform acceleration vs lcaba (relative)", float(np.linalg.norm(a_ours - a_ref) / np.linalg.norm(a_ref)), 1e-6)]
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> float:

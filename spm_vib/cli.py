@@ -433,8 +433,9 @@ def _cmd_check(args) -> int:
     for check in checks:
         print("  " + check.line())
     failed = sum(c.failed for c in checks)
-    warned = sum(not c.passed and c.warning for c in checks)
-    print(f"{len(checks) - failed - warned} passed, {warned} warnings, {failed} failed")
+    warned = sum(c.applicable and not c.passed and c.warning for c in checks)
+    skipped = sum(not c.applicable for c in checks)
+    print(f"{sum(c.passed for c in checks)} passed, {warned} warnings, {failed} failed" + (f", {skipped} not applicable" if skipped else ""))
     return 1 if failed else 0
 
 

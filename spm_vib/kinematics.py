@@ -95,6 +95,7 @@ class ChainKinematics:
         twist_system: 6 x d, a basis of the platform twists the chain can follow.
         motions: (s + 6) x d, a basis of the chain's motions ``[theta; V]`` (one per twist of
             :attr:`twist_system`).
+        closure_matrix, closure_platform: ``A`` (6c x s) and ``B`` (6c x 6) of its closures.
     """
 
     chain: Chain
@@ -103,6 +104,12 @@ class ChainKinematics:
     projector: np.ndarray
     twist_system: np.ndarray
     motions: np.ndarray
+    closure_matrix: np.ndarray
+    closure_platform: np.ndarray
+
+    def closure_error(self, twist: np.ndarray) -> float:
+        """``|A J_i^+ V - B V|`` (m/s or rad/s): zero when the chain's rates close every loop for ``V``."""
+        return float(np.linalg.norm(self.closure_matrix @ (self.inverse @ twist) - self.closure_platform @ twist))
 
     def joint_rates(self, twist: np.ndarray) -> np.ndarray:
         """Screw rates ``theta = J_i^+ V`` (rad/s or m/s) for a platform twist ``V = [w; v_o]``."""
@@ -254,7 +261,10 @@ def _chain_kinematics(chain: Chain, jacobians: np.ndarray, placements: list[pin.
         inverse = np.linalg.inv(screws) if s == 6 else np.linalg.solve((weight @ screws).T @ (weight @ screws), (weight @ screws).T @ weight)
     else:
         inverse = np.linalg.lstsq(A, B @ projector, rcond=None)[0]
-    return ChainKinematics(chain=chain, screws=screws, inverse=inverse, projector=projector, twist_system=np.linalg.solve(weight, basis), motions=motions)
+    return ChainKinematics(
+        chain=chain, screws=screws, inverse=inverse, projector=projector, twist_system=np.linalg.solve(weight, basis), motions=motions,
+        closure_matrix=A, closure_platform=B,
+    )
 
 
 def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, metric: str = "mechanism") -> MechanismKinematics:

@@ -21,10 +21,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import scipy.linalg
+
+
+PARAMETERS = Path(__file__).resolve().parents[1] / "spm_vib" / "description" / "benchmark_parameters.yaml"
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,9 @@ ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricep
 #: the batched sweep path, which does not know the vector-in-frame directions of the 3-RRRs
 #: (test_batched). They are tested in test_more_robots.py and test_invariance.py.
 MORE_ROBOT_NAMES: tuple[str, ...] = ("upu3", "rrr3_planar", "rrr3_spherical", "ups8")
+#: Bundled robots with loops inside their chains (the Delta's parallelograms), tested in test_loops.py
+#: against tests/_delta.py (the hand-made leg descriptions of _handmade.py are serial).
+LOOP_ROBOT_NAMES: tuple[str, ...] = ("delta",)
 SIX_DOF_NAMES: tuple[str, ...] = ("x", "y", "z", "roll", "pitch", "yaw")
 N_POSES = 12
 SEEDS = {name: 20240 + i for i, name in enumerate(ROBOT_NAMES + MORE_ROBOT_NAMES)}

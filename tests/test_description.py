@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from _helpers import MORE_ROBOT_NAMES, ROBOT_NAMES, forward, robot_files
+from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, forward, robot_files
 from spm_vib.assembly import assemble
 from spm_vib.description.builder import build_robot
 from spm_vib.description.catalog import bundled_robot_names, load_description, load_robot
@@ -18,7 +18,7 @@ EXPECTED_CHAINS = {"a3_head": 3, "gough_stewart": 6, "rps2_ups2": 4, "tricept": 
 
 
 def test_bundled_robot_names():
-    assert bundled_robot_names() == tuple(sorted(ROBOT_NAMES + MORE_ROBOT_NAMES))
+    assert bundled_robot_names() == tuple(sorted(ROBOT_NAMES + MORE_ROBOT_NAMES + LOOP_ROBOT_NAMES))
 
 
 def test_every_bundled_robot_loads(robot_name, mechanism):
@@ -45,7 +45,7 @@ def test_load_by_spec_path_equals_load_by_name(robot_name, mechanism):
 # --- builder -------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("name", ROBOT_NAMES + MORE_ROBOT_NAMES)
+@pytest.mark.parametrize("name", ROBOT_NAMES + MORE_ROBOT_NAMES + LOOP_ROBOT_NAMES)
 def test_builder_reproduces_committed_files_byte_for_byte(name):
     generated = build_robot(name)
     urdf_path, spec_path = robot_files(name)
@@ -53,7 +53,7 @@ def test_builder_reproduces_committed_files_byte_for_byte(name):
     assert generated.spec_yaml().encode("utf-8") == spec_path.read_bytes()
 
 
-@pytest.mark.parametrize("name", ROBOT_NAMES + MORE_ROBOT_NAMES)
+@pytest.mark.parametrize("name", ROBOT_NAMES + MORE_ROBOT_NAMES + LOOP_ROBOT_NAMES)
 def test_builder_output_loads_like_the_bundled_robot(name):
     generated = build_robot(name)
     mech = load_description(generated.urdf_xml, generated.spec)

@@ -24,7 +24,7 @@ import yaml
 import _delta
 import _handmade
 import spm_vib
-from _helpers import MORE_ROBOT_NAMES, ROBOT_NAMES, read_robot, robot, write_robot_copy
+from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, read_robot, robot, write_robot_copy
 from spm_vib.assembly import Configuration, assemble
 from spm_vib.description.relocation import moved_mechanism, moved_pose, random_placement
 from spm_vib.pose import Pose
@@ -37,7 +37,7 @@ SEEDS = (11, 12)
 @pytest.fixture(scope="module")
 def robots(tmp_path_factory) -> dict[str, spm_vib.Mechanism]:
     root = tmp_path_factory.mktemp("invariance")
-    loaded = {name: robot(name) for name in ROBOT_NAMES + MORE_ROBOT_NAMES}
+    loaded = {name: robot(name) for name in ROBOT_NAMES + MORE_ROBOT_NAMES + LOOP_ROBOT_NAMES}
     for make in (_handmade.upu3, _handmade.rps3):
         description = make()
         loaded[description.name] = spm_vib.load_robot(_handmade.write(description, root / description.name))
@@ -63,7 +63,7 @@ def _compare(reference: spm_vib.VibrationModel, other: spm_vib.VibrationModel) -
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-@pytest.mark.parametrize("name", [*ROBOT_NAMES, *MORE_ROBOT_NAMES, "upu3_handmade", "rps3_handmade", "delta_handmade"])
+@pytest.mark.parametrize("name", [*ROBOT_NAMES, *MORE_ROBOT_NAMES, *LOOP_ROBOT_NAMES, "upu3_handmade", "rps3_handmade", "delta_handmade"])
 def test_moving_and_turning_the_robot_changes_no_model(robots, name, seed):
     mechanism = robots[name]
     placement = random_placement(np.random.default_rng(seed), distance=1.5)

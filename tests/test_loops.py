@@ -132,3 +132,32 @@ def test_a_parallelogram_that_cannot_be_assembled(tmp_path):
     with pytest.raises(UnreachablePoseError) as caught:
         _load(tmp_path, urdf, spec)
     assert "'leg2'" in str(caught.value) and "cannot be closed" in str(caught.value)
+
+
+def _delta_from_parameters() -> _delta.Delta:
+    """The bundled Delta's numbers, read from benchmark_parameters.yaml (data, not builder code)."""
+    import math as _math
+
+    p = yaml.safe_load(_delta.PARAMETERS.read_text())["delta"]
+    return _delta.Delta(
+        base_radius=p["base_radius"], arm=p["arm_length"], rod=p["rod_length"], platform_radius=p["platform_radius"],
+        bar_width=p["bar_width"], arm_angle=_math.radians(p["arm_angle_deg"]), elbow_mass=p["arm"]["elbow_mass"],
+        arm_inertia=p["arm"]["inertia_about_motor_axis"], rod_mass=p["rods"]["mass"], platform_mass=p["platform"]["mass"],
+        motor_stiffness=p["wrenches_per_leg"]["actuation"]["stiffness"], couple_stiffness=p["wrenches_per_leg"]["constraint_couple"]["stiffness"],
+    )
+
+
+def test_bundled_delta_against_the_closed_form_and_the_joint_by_joint_model():
+    delta = _delta_from_parameters()
+    model = spm_vib.vibration_model(spm_vib.load_robot("delta"))
+    np.testing.assert_allclose(model.ideal().modes().frequencies_hz, _delta.lumped_ideal_frequencies(delta), rtol=TOLERANCE, atol=0)
+    np.testing.assert_allclose(model.compliant().modes().frequencies_hz, _delta.compliant_reference_frequencies(delta), rtol=TOLERANCE, atol=0)
+
+
+def test_bundled_delta_passes_every_applicable_check():
+    from spm_vib.checks import run_checks
+
+    checks = run_checks(spm_vib.load_robot("delta"))
+    assert not [c.line() for c in checks if c.failed]
+    not_applicable = [c for c in checks if not c.applicable]
+    assert len(not_applicable) == 1 and "velocity terms" in not_applicable[0].note  # serial-only, said so

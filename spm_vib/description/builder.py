@@ -1,9 +1,10 @@
 """Parametric builder of the bundled robots: URDF open tree and loop-closure spec.
 
 The four benchmark robots of the paper (``a3_head``, ``gough_stewart``, ``rps2_ups2``,
-``tricept``) and four more (``upu3``: Tsai's translational 3-UPU; ``rrr3_planar``: a planar
+``tricept``) and five more (``upu3``: Tsai's translational 3-UPU; ``rrr3_planar``: a planar
 3-RRR, overconstrained in space; ``rrr3_spherical``: an Agile-Eye-like spherical 3-RRR with all
-nine constraint forces; ``ups8``: a redundantly actuated 8-UPS hexapod).
+nine constraint forces; ``ups8``: a redundantly actuated 8-UPS hexapod; ``delta``: Clavel's Delta with real
+parallelograms).
 
 The numbers come from ``benchmark_parameters.yaml`` (its header states the geometric
 conventions); the output follows ``docs/robot_format.md``. All lengths are in m, angles in rad
@@ -30,7 +31,7 @@ from ..errors import InvalidArgumentError
 
 __all__ = ["GeneratedRobot", "ROBOT_NAMES", "build_robot", "main", "write_robot"]
 
-ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept", "upu3", "rrr3_planar", "rrr3_spherical", "ups8")
+ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept", "upu3", "rrr3_planar", "rrr3_spherical", "ups8", "delta")
 
 _DESCRIPTIONS: dict[str, str] = {
     "a3_head": "A3-type head, 3RPS, 3 DOF (paper application III)",
@@ -41,6 +42,7 @@ _DESCRIPTIONS: dict[str, str] = {
     "rrr3_planar": "planar 3-RRR, 3 DOF, overconstrained: 3 actuation + 9 constraint wrenches",
     "rrr3_spherical": "spherical 3-RRR of the Agile-Eye kind, 3 DOF, 3 actuation + 9 constraint wrenches",
     "ups8": "redundantly actuated hexapod, 8UPS, 6 DOF, 8 actuation wrenches",
+    "delta": "Clavel's Delta, 3 DOF, three arms with real parallelograms (loops through the platform)",
 }
 
 _INDEPENDENT_COORDINATES: dict[str, list[str] | None] = {
@@ -52,6 +54,7 @@ _INDEPENDENT_COORDINATES: dict[str, list[str] | None] = {
     "rrr3_planar": ["x", "y", "yaw"],
     "rrr3_spherical": ["roll", "pitch", "yaw"],
     "ups8": None,
+    "delta": ["x", "y", "z"],
 }
 
 # Workspace half-widths (m, rad) around the home value of each coordinate; the yaml fixes a
@@ -64,6 +67,7 @@ _WORKSPACE_HALF_WIDTHS: dict[str, dict[str, float]] = {
     "rrr3_planar": {"x": 0.02, "y": 0.02, "yaw": 0.1},
     "rrr3_spherical": {"roll": 0.1, "pitch": 0.1, "yaw": 0.1},
     "ups8": {"x": 0.05, "y": 0.05, "z": 0.05, "roll": 0.1, "pitch": 0.1, "yaw": 0.1},
+    "delta": {"x": 0.03, "y": 0.03, "z": 0.03},
 }
 _TRICEPT_TOOL_Z_HALF_WIDTH = 0.05  # m, around the yaml's workspace tool_height
 
@@ -162,6 +166,8 @@ def build_robot(name: str, **overrides: Any) -> GeneratedRobot:
     for key, value in overrides.items():
         _check_override(key, params[key], value)
     params.update(overrides)
+    if name == "delta":
+        return _delta(params)
     if "RRR" in _chain_kinds(params):
         chains = _rrr_chains(name, params)
         return GeneratedRobot(name=name, urdf_xml=_rrr_urdf(name, params, chains),
@@ -722,6 +728,94 @@ def _rrr_spec(name: str, params: dict[str, Any], chains: list[_RRRChain]) -> dic
         "wrenches": [w for c in chains for w in _rrr_wrenches(name, params, c)],
     }
     return spec
+
+
+# --- Delta (parallelograms closing through the platform) -----------------------------------
+
+
+def _add_mass_link(robot: ET.Element, name: str, mass: float, com: Sequence[float], inertia: np.ndarray) -> None:
+    """A link with mass ``mass`` at ``com`` (link frame) and ``inertia`` about it (link axes)."""
+    link = ET.SubElement(robot, "link", name=name)
+    inertial = ET.SubElement(link, "inertial")
+    ET.SubElement(inertial, "origin", xyz=_vec(com), rpy=_vec((0.0, 0.0, 0.0)))
+    ET.SubElement(inertial, "mass", value=_fmt(mass))
+    ET.SubElement(inertial, "inertia", ixx=_fmt(inertia[0, 0]), ixy=_fmt(inertia[0, 1]), ixz=_fmt(inertia[0, 2]),
+                  iyy=_fmt(inertia[1, 1]), iyz=_fmt(inertia[1, 2]), izz=_fmt(inertia[2, 2]))
+
+
+def _delta_geometry(params: dict[str, Any]) -> tuple[list[tuple[np.ndarray, ...]], np.ndarray]:
+    """Per leg (a, B, E, P, r) at home, world: motor axis, motor point, elbow, platform pair
+    centre, unit rod direction; and the platform origin (below the base)."""
+    angle = math.radians(params["arm_angle_deg"])
+    c, s = math.cos(angle), math.sin(angle)
+    arm, rod = params["arm_length"], params["rod_length"]
+    reach = params["platform_radius"] - params["base_radius"] - arm * c
+    origin = np.array([0.0, 0.0, arm * s - math.sqrt(rod**2 - reach**2)])
+    legs = []
+    for leg_angle in params["leg_angles"]:
+        radial = _circle_point(1.0, leg_angle)
+        B = params["base_radius"] * radial
+        E = B + arm * (c * radial + s * np.array([0.0, 0.0, 1.0]))
+        P = origin + params["platform_radius"] * radial
+        legs.append((_tangent(leg_angle), B, E, P, _unit(P - E)))
+    return legs, origin
+
+
+def _delta(params: dict[str, Any]) -> GeneratedRobot:
+    """Clavel's Delta: per leg the motor revolute and arm, then two rods (U at the elbow, S at
+    the platform: two point closures). Wrenches: the motor (``type: joint``) and the couple
+    along the U's second axis on the arm (the chain's constraint-wrench system)."""
+    legs, origin = _delta_geometry(params)
+    robot = ET.Element("robot", name="delta")
+    _add_link(robot, "base")
+    plate = params["platform"]
+    _add_mass_link(robot, "platform", plate["mass"], plate["com"], np.diag(plate["inertia_diagonal"]))
+    _add_joint(robot, "platform_joint", "floating", "base", "platform")
+    half = params["bar_width"] / 2.0
+    arm_numbers, rod_mass = params["arm"], params["rods"]["mass"]
+    chains, wrenches = [], []
+    per_leg = params["wrenches_per_leg"]
+    for i, (a, B, E, P, r) in enumerate(legs, start=1):
+        n = f"leg{i}"
+        b = _unit(np.cross(a, r))
+        aa = np.outer(a, a)
+        inertia = arm_numbers["inertia_about_motor_axis"] * (aa + arm_numbers["transverse_inertia_ratio"] * (np.eye(3) - aa))
+        _add_mass_link(robot, f"{n}_arm", arm_numbers["elbow_mass"], E - B, inertia)
+        _add_joint(robot, f"{n}_r", "revolute", "base", f"{n}_arm", xyz=B, axis=a, limits=_REVOLUTE_LIMITS)
+        _add_link(robot, f"{n}_elbow")
+        _add_joint(robot, f"{n}_elbow_joint", "fixed", f"{n}_arm", f"{n}_elbow", xyz=E - B)
+        joints, closures = [f"{n}_r"], []
+        for side, sign in (("a", 1.0), ("b", -1.0)):
+            Es, Ps = E + sign * half * a, P + sign * half * a
+            _add_link(robot, f"{n}_{side}_cross")
+            _add_joint(robot, f"{n}_{side}_u1", "revolute", f"{n}_arm", f"{n}_{side}_cross", xyz=Es - B, axis=a, limits=_REVOLUTE_LIMITS)
+            if rod_mass > 0:
+                _add_link(robot, f"{n}_rod_{side}", {"mass": rod_mass, "length": params["rod_length"], "radius": 0.005})
+                raise InvalidArgumentError("delta: massive rods are not supported by the builder yet (rods.mass must be 0)")
+            _add_link(robot, f"{n}_rod_{side}")
+            _add_joint(robot, f"{n}_{side}_u2", "revolute", f"{n}_{side}_cross", f"{n}_rod_{side}", axis=b, limits=_REVOLUTE_LIMITS)
+            _add_link(robot, f"{n}_{side}_s")
+            _add_joint(robot, f"{n}_{side}_s_joint", "fixed", f"{n}_rod_{side}", f"{n}_{side}_s", xyz=Ps - Es)
+            _add_link(robot, f"platform_{n}_{side}")
+            _add_joint(robot, f"platform_{n}_{side}_joint", "fixed", "platform", f"platform_{n}_{side}", xyz=Ps - origin)
+            joints += [f"{n}_{side}_u1", f"{n}_{side}_u2"]
+            closures.append({"type": "point", "chain_frame": f"{n}_{side}_s", "platform_frame": f"platform_{n}_{side}"})
+        chains.append({"name": n, "joints": joints, "actuated": [f"{n}_r"], "closures": closures})
+        actuation, couple = per_leg["actuation"], per_leg["constraint_couple"]
+        wrenches.append({"name": f"{n}_motor", "chain": n, "kind": "actuation", "type": "joint", "joint": f"{n}_r",
+                         **_gains(actuation, actuation["clearance"])})
+        wrenches.append({"name": f"{n}_couple_b", "chain": n, "kind": "constraint", "type": "torque",
+                         "direction": {"along_joint": f"{n}_a_u2"}, "point": f"{n}_elbow", "link": f"{n}_arm",
+                         **_gains(couple, couple["clearance"])})
+    ET.indent(robot)
+    urdf = '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
+    home = {"x": 0.0, "y": 0.0, "z": float(origin[2])}
+    workspace = {k: [round(home[k] - h, 12), round(home[k] + h, 12)] for k, h in _WORKSPACE_HALF_WIDTHS["delta"].items()}
+    spec = {"name": "delta", "description": _DESCRIPTIONS["delta"], "urdf": "delta.urdf", "platform": "platform",
+            "home_pose": {"position": [float(v) for v in origin], "rpy": [0.0, 0.0, 0.0]},
+            "independent_coordinates": _independent_coordinates("delta"), "workspace": workspace,
+            "chains": chains, "wrenches": wrenches}
+    return GeneratedRobot(name="delta", urdf_xml=urdf, spec=spec)
 
 
 if __name__ == "__main__":
