@@ -176,3 +176,22 @@ def test_six_of_eight_actuators_is_a_different_robot(tmp_path):
         assert frequencies[0] < 0.9 * first, passive
         regular.append(passive)
     assert singular and regular  # both kinds occur in this layout
+
+
+@pytest.mark.parametrize("name", [*MORE_ROBOT_NAMES, "delta"])
+def test_new_robots_go_through_sweeps_and_the_viewer(name, tmp_path):
+    """Each new bundled robot sweeps a 2 x 2 workspace grid with every pose ok and each pose's
+    first frequency equal to a direct vibration_model call (1e-9), and its mode-shape page
+    is written with the frequency of the model it animates."""
+    from spm_vib import viewer
+
+    mechanism = spm_vib.load_robot(name)
+    targets, _ = spm_vib.workspace_grid(mechanism, 2)
+    result = spm_vib.sweep_poses(mechanism, targets, progress=False)
+    assert np.all(result.ok), result.reasons
+    direct = [spm_vib.vibration_model(mechanism, t).modes().frequencies_hz[0] for t in targets]
+    np.testing.assert_allclose(result.first_frequency_hz, direct, rtol=1e-9)
+    model = spm_vib.vibration_model(mechanism)
+    animation = viewer.write_static_html(tmp_path / f"{name}.html", model, mode=1, model_kind="compliant")
+    assert (tmp_path / f"{name}.html").stat().st_size > 10_000
+    assert animation.frequency_hz == pytest.approx(model.compliant().modes().frequencies_hz[0], rel=1e-12)
