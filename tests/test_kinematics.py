@@ -247,3 +247,38 @@ def test_a3_head_has_parasitic_motions():
         T = case.kin.followable_basis
         dependent_rates = coordinate_rate_map(mech, M, c, ("x", "y", "yaw")) @ T
         assert np.max(np.abs(dependent_rates)) > 1e-3, f"pose {case.index}"
+
+
+# --- rank threshold of a chain Jacobian (mutation testing, issue 8) -------------------------
+
+
+def _chain_with_singular_values(singular_values: list[float], seed: int) -> tuple[object, np.ndarray]:
+    """A 6-screw weld chain whose Jacobian ``U diag(s) V^T`` has the given singular values
+    (random orthogonal ``U``, ``V``): the reference is the construction itself."""
+    from types import SimpleNamespace
+
+    rng = np.random.default_rng(seed)
+    U, _ = np.linalg.qr(rng.standard_normal((6, 6)))
+    V, _ = np.linalg.qr(rng.standard_normal((6, 6)))
+    chain = SimpleNamespace(name="crafted", v_indices=tuple(range(6)), is_point_closure=False)
+    return chain, U @ np.diag(singular_values) @ V.T
+
+
+@pytest.mark.parametrize("largest, second", [(10.0, 1.0), (1.0, 1.0), (0.1, 0.05)])
+def test_chain_rank_threshold_is_the_smallest_over_the_largest_singular_value(largest, second):
+    """docs/conventions.md: a matrix is rank deficient when its smallest singular value is
+    below RANK_RATIO (1e-9) times its largest. Chains built with known singular values (closed
+    form) just below (0.5 RANK_RATIO) and above (2 RANK_RATIO) the threshold: the first is a
+    SingularPoseError naming the chain, the second is inverted (``J J^-1 = I`` to 1e-6, the
+    condition number being 5e8)."""
+    from spm_vib.conventions import RANK_RATIO
+    from spm_vib.errors import SingularPoseError
+    from spm_vib.kinematics import _chain_kinematics
+
+    middle = [second, second, second, second]
+    chain, jacobians = _chain_with_singular_values([largest, *middle, 0.5 * RANK_RATIO * largest], seed=1)
+    with pytest.raises(SingularPoseError, match="'crafted' is singular"):
+        _chain_kinematics(None, chain, jacobians, np.eye(6), "test")
+    chain, jacobians = _chain_with_singular_values([largest, *middle, 2.0 * RANK_RATIO * largest], seed=2)
+    kinematics = _chain_kinematics(None, chain, jacobians, np.eye(6), "test")
+    assert np.allclose(kinematics.screws @ kinematics.inverse, np.eye(6), atol=1e-6)
