@@ -20,12 +20,14 @@ Usage (from the repository root, in the project's venv with ``mutmut`` installed
 
     python tools/mutation.py run --jobs 2 --out mutation-results.json      # every mutant
     python tools/mutation.py run --module spm_vib/screws.py --out r.json    # one module
-    python tools/mutation.py run --only 'spm_vib.screws:12,spm_vib.dynamics:40' --out r.json
+    python tools/mutation.py run --module spm_vib/screws.py --only spm_vib.screws.x_cross__mutmut_3 --out r.json
     python tools/mutation.py report mutation-results.json                    # counts, survivors
     python tools/mutation.py show spm_vib.screws:12                          # the mutant's diff
 
-A mutant's id is ``<module>:<n>``, ``n`` its index in mutmut's generation order for the file
-(stable for an unchanged file; the report also prints the line and the changed code).
+A mutant's id is mutmut's name (``spm_vib.screws.x_cross__mutmut_3``) for mutants inside
+functions, run through mutmut's trampolines, or ``<module>:<n>`` (``n`` its index in mutmut's
+generation order) for module-level code, run as a mutated file; the report prints the line and
+the changed code. Results of this branch's run: docs/mutation.md.
 """
 
 from __future__ import annotations
