@@ -260,8 +260,16 @@ def _chain_with_singular_values(singular_values: list[float], seed: int) -> tupl
     rng = np.random.default_rng(seed)
     U, _ = np.linalg.qr(rng.standard_normal((6, 6)))
     V, _ = np.linalg.qr(rng.standard_normal((6, 6)))
-    chain = SimpleNamespace(name="crafted", v_indices=tuple(range(6)), is_point_closure=False)
+    weld = SimpleNamespace(type="weld", n_screws=0, chain_frame_id=0, other_frame_id=1, on_platform=True)
+    chain = SimpleNamespace(
+        name="crafted", v_indices=tuple(range(6)), joint_ids=tuple(range(1, 7)), closures=(weld,),
+        supports=tuple(tuple(range(k + 1)) for k in range(6)),
+    )
     return chain, U @ np.diag(singular_values) @ V.T
+
+
+#: Frame placements and parent joints for the crafted chain: its weld's chain-side frame is on its last joint.
+_CRAFTED_FRAMES = ([pin.SE3.Identity(), pin.SE3.Identity()], [6, 0])
 
 
 @pytest.mark.parametrize("largest, second", [(10.0, 1.0), (1.0, 1.0), (0.1, 0.05)])
@@ -278,7 +286,7 @@ def test_chain_rank_threshold_is_the_smallest_over_the_largest_singular_value(la
     middle = [second, second, second, second]
     chain, jacobians = _chain_with_singular_values([largest, *middle, 0.5 * RANK_RATIO * largest], seed=1)
     with pytest.raises(SingularPoseError, match="'crafted' is singular"):
-        _chain_kinematics(None, chain, jacobians, np.eye(6), "test")
+        _chain_kinematics(chain, jacobians, *_CRAFTED_FRAMES, np.eye(6), "test")
     chain, jacobians = _chain_with_singular_values([largest, *middle, 2.0 * RANK_RATIO * largest], seed=2)
-    kinematics = _chain_kinematics(None, chain, jacobians, np.eye(6), "test")
+    kinematics = _chain_kinematics(chain, jacobians, *_CRAFTED_FRAMES, np.eye(6), "test")
     assert np.allclose(kinematics.screws @ kinematics.inverse, np.eye(6), atol=1e-6)
