@@ -110,15 +110,7 @@ def heat_map_figure(
     series = [("first natural frequency", first_frequency_hz, "Hz", "viridis")]
     series += [(f"local VRI {d}", vri[:, k], "VRI", "magma") for k, d in enumerate(DIRECTION_NAMES)]
     for ax, (label, values, unit, cmap) in zip(flat, series):
-        if len(axes) >= 2:
-            _map_panel(figure, ax, axes[:2], values, label, unit, cmap)
-        else:
-            name, axis = axes[0]
-            ax.plot(axis, values, "o-")
-            ax.set_xlabel(_axis_label(name))
-            ax.set_ylabel(unit)
-            ax.set_title(label, fontsize=10)
-            ax.grid(True, alpha=0.3)
+        _grid_panel(figure, ax, axes, values, label, unit, cmap)
     for ax in flat[len(series):]:
         ax.set_visible(False)
     if title:
@@ -189,21 +181,25 @@ def save_bode(path: str | Path, response, title: str = "") -> Path:
     return _write(bode_figure(response, title), path)
 
 
+def _grid_panel(figure: Figure, ax, axes: list[tuple[str, np.ndarray]], values: np.ndarray, label: str, unit: str, cmap: str) -> None:
+    """One quantity on one panel: a heat map over two grid axes, a line over one."""
+    if len(axes) >= 2:
+        _map_panel(figure, ax, axes[:2], values, label, unit, cmap)
+        return
+    name, axis = axes[0]
+    ax.plot(axis, values, "o-")
+    ax.set_xlabel(_axis_label(name))
+    ax.set_ylabel(unit)
+    ax.set_title(label, fontsize=10)
+    ax.grid(True, alpha=0.3)
+
+
 def quantity_map_figure(axes: Mapping[str, np.ndarray], values: np.ndarray, label: str, unit: str, title: str = "") -> Figure:
     """One quantity over a workspace grid (two axes: a heat map; one axis: a line), NaN where the pose failed."""
     axes = [(str(k), np.asarray(v, dtype=float)) for k, v in axes.items()]
     values = np.asarray(values, dtype=float).reshape(-1)
     figure = Figure(figsize=(7, 5.5), layout="constrained")
-    ax = figure.subplots()
-    if len(axes) >= 2:
-        _map_panel(figure, ax, axes[:2], values, label, unit, "viridis")
-    else:
-        name, axis = axes[0]
-        ax.plot(axis, values, "o-")
-        ax.set_xlabel(_axis_label(name))
-        ax.set_ylabel(unit)
-        ax.set_title(label, fontsize=10)
-        ax.grid(True, alpha=0.3)
+    _grid_panel(figure, figure.subplots(), axes, values, label, unit, "viridis")
     if title:
         figure.suptitle(title)
     return figure
