@@ -1,11 +1,18 @@
-"""The tutorial notebooks run end to end and their key numbers are right.
+"""The tutorial notebooks run end to end, their key numbers are right, and the published ones are in sync.
 
-Each notebook is executed once (nbclient, Python 3 kernel, in a temporary working directory).
-Its last cell prints a JSON dict ``RESULTS`` on its last line; every number checked here is
-recomputed independently in this file (straight ``vibration_model`` calls, the builder, the
-paper's experiment input from ``benchmark_parameters.yaml``), never copied from a notebook's
+The notebooks are the percent-format scripts ``notebooks/NN_*.py`` (jupytext). Each script is
+executed once here (read with jupytext, run by nbclient on a Python 3 kernel in a temporary
+working directory). Its last cell prints a JSON dict ``RESULTS`` on its last line; every number
+checked here is recomputed independently in this file (straight ``vibration_model`` calls, the
+builder, the paper's experiment input from ``benchmark_parameters.yaml``, robots rebuilt with
+one number changed, models built joint by joint in Pinocchio), never copied from a notebook's
 output. Paper constants a notebook merely echoes for display are not asserted: such an echo
 cannot meaningfully fail.
+
+The published ``notebooks/NN_*.ipynb`` (written by ``notebooks/publish.py``, with outputs) must
+hold exactly the script's cells, every code cell executed without error, at least one figure,
+and the ``RESULTS`` of the script as executed here (to 1e-4: a republish is needed when a change
+to the library moves a notebook's numbers).
 """
 
 from __future__ import annotations
@@ -15,8 +22,9 @@ import json
 from importlib import resources
 from pathlib import Path
 
-# nbformat, nbclient and ipykernel are in the [test] extra: a missing one fails the run.
+# nbformat, nbclient, ipykernel and jupytext are in the [test] extra: a missing one fails the run.
 import ipykernel  # noqa: F401  (the kernel nbclient starts)
+import jupytext
 import nbclient
 import nbformat
 import numpy as np
@@ -29,6 +37,11 @@ from spm_vib.description.builder import build_robot
 
 NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 NOTEBOOKS = ("01_four_applications", "02_tricept_experiment", "03_vri_workspace", "04_your_own_robot")
+#: The paper's applications I-IV, the robots of notebook 01.
+APPLICATIONS = ("gough_stewart", "rps2_ups2", "a3_head", "tricept")
+#: Published RESULTS against the script's RESULTS executed here (outputs differ across machines
+#: by round-off; a stale output differs by more).
+PUBLISHED_RTOL = 1e-4
 #: The VRI is not smooth where natural frequencies repeat (the tricept's home pose, in the
 #: workspace grid): the mode shapes there depend on the eigen-solver's basis, so a sweep
 #: (warm-started) and a cold per-pose loop agree only to ~1e-7 at that pose.
@@ -47,16 +60,40 @@ def executed(tmp_path_factory):
 
     def run(name: str):
         if name not in cache:
-            nb = nbformat.read(NOTEBOOK_DIR / f"{name}.ipynb", as_version=4)
+            nb = jupytext.read(NOTEBOOK_DIR / f"{name}.py", fmt="py:percent")
             workdir = tmp_path_factory.mktemp(name)
             nbclient.NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(workdir)}}).execute()
-            last = nb.cells[-1]
-            assert last.cell_type == "code"
-            text = "".join(o.get("text", "") for o in last.outputs if o.output_type == "stream" and o.name == "stdout")
-            cache[name] = (nb, json.loads(text.strip().splitlines()[-1]))
+            cache[name] = (nb, _printed_results(nb))
         return cache[name]
 
     return run
+
+
+def _printed_results(nb) -> dict:
+    """The JSON dict printed on the last line of the last cell."""
+    last = nb.cells[-1]
+    assert last.cell_type == "code"
+    text = "".join(o.get("text", "") for o in last.outputs if o.output_type == "stream" and o.name == "stdout")
+    return json.loads(text.strip().splitlines()[-1])
+
+
+def _assert_close(published, executed, where: str = "RESULTS") -> None:
+    """Same keys and strings; numbers to PUBLISHED_RTOL (a list: relative to its largest entry)."""
+    if isinstance(executed, dict):
+        assert isinstance(published, dict) and set(published) == set(executed), where
+        for key in executed:
+            _assert_close(published[key], executed[key], f"{where}[{key!r}]")
+    elif isinstance(executed, str) or executed is None or isinstance(executed, bool):
+        assert published == executed, where
+    elif isinstance(executed, list) and not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in executed):
+        assert isinstance(published, list) and len(published) == len(executed), where
+        for i, (a, b) in enumerate(zip(published, executed)):
+            _assert_close(a, b, f"{where}[{i}]")
+    else:
+        a, b = np.asarray(published, dtype=float), np.asarray(executed, dtype=float)
+        assert a.shape == b.shape, where
+        scale = float(np.max(np.abs(b))) if b.size else 0.0
+        np.testing.assert_allclose(a, b, rtol=PUBLISHED_RTOL, atol=1e-9 * scale, err_msg=where)
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
@@ -72,20 +109,31 @@ def test_notebook_runs_and_is_well_formed(executed, name):
     assert isinstance(results, dict) and results
 
 
-def test_notebook_files_match_their_sources():
-    import importlib.util
+def test_every_script_is_tested_and_published():
+    scripts = sorted(p.stem for p in NOTEBOOK_DIR.glob("[0-9][0-9]_*.py"))
+    assert scripts == sorted(NOTEBOOKS)
+    assert sorted(p.stem for p in NOTEBOOK_DIR.glob("*.ipynb")) == scripts
 
-    spec = importlib.util.spec_from_file_location("build_notebooks", NOTEBOOK_DIR / "build_notebooks.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    for filename, cells in module.NOTEBOOKS.items():
-        on_disk = nbformat.read(NOTEBOOK_DIR / filename, as_version=4)
-        assert [c.source for c in on_disk.cells] == [text for _, text in cells], f"{filename} is stale: run notebooks/build_notebooks.py"
+
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_published_notebook_holds_the_script_cells_and_their_outputs(executed, name):
+    """The committed .ipynb: the script's cells (type and source, in order), all executed
+    without error, with figures, and the RESULTS the script gives when run here."""
+    script = jupytext.read(NOTEBOOK_DIR / f"{name}.py", fmt="py:percent")
+    published = nbformat.read(NOTEBOOK_DIR / f"{name}.ipynb", as_version=4)
+    nbformat.validate(published)
+    expected = [(c.cell_type, c.source) for c in script.cells]
+    assert [(c.cell_type, c.source) for c in published.cells] == expected, f"{name}.ipynb is stale: run python notebooks/publish.py {name}"
+    code = [c for c in published.cells if c.cell_type == "code"]
+    assert all(c.execution_count is not None for c in code), f"{name}.ipynb: a code cell was not executed"
+    assert not [o for c in code for o in c.outputs if o.output_type == "error"], f"{name}.ipynb: a cell raised"
+    assert any(o.output_type == "display_data" and "image/png" in o.data for c in code for o in c.outputs), f"{name}.ipynb: no figure"
+    _assert_close(_printed_results(published), executed(name)[1])
 
 
 def test_four_applications(executed):
     _, results = executed("01_four_applications")
-    assert set(results) == set(spm_vib.bundled_robot_names())
+    assert set(results) == set(APPLICATIONS) and set(APPLICATIONS) <= set(spm_vib.bundled_robot_names())
     for name, values in results.items():
         model = vibration_model(load_robot(name))
         np.testing.assert_allclose(values["frequencies_hz"], model.modes().frequencies_hz, rtol=1e-9)
