@@ -11,20 +11,36 @@
 # %% [markdown]
 # # 4. Your own robot
 #
-# **Question.** How do I describe a parallel robot of my own (a URDF of its open tree plus a
-# loop-closure spec, `docs/robot_format.md`), check that the description is right, and get its
-# vibration modes?
+# **Question.** How do I describe a parallel robot of my own, written by hand as a URDF of its
+# open tree plus a loop-closure spec (`docs/robot_format.md`), get its constraint wrenches
+# without deriving reciprocal screws on paper, check the description, and get its vibration
+# modes?
 #
-# Here the robot is a compact hexapod: the Gough-Stewart platform of application I with a
-# smaller platform (radius 0.25 m instead of 0.30 m), a lower home height and softer legs. The
-# parametric builder writes its two files; the spec is then edited as text, as you would edit
-# your own.
+# The robot here is a small **translational 3-UPU** (Tsai's): three legs, each a universal
+# joint at the base, an actuated prismatic joint along the leg and a universal joint at the
+# platform, with the two middle revolute axes parallel and the outer two parallel. Each leg is
+# *welded* to the platform at its last link (`closure: {type: weld}`: the platform universal
+# joint is written as two revolute joints of the chain), and each actuator is locked by a
+# `type: joint` wrench (the wrench dual to the locked joint; stiffness in the joint's units,
+# N/m for this prismatic joint). Every number is written below; nothing comes from the
+# parametric builder.
+#
+# | | |
+# | --- | --- |
+# | base / platform joint circle radius | 0.45 m / 0.15 m, legs at azimuth 90, 210, 330 deg |
+# | home | platform 0.40 m above the base, level; legs 0.50 m long, tilted inwards |
+# | lower leg link | 2.0 kg, mass centre 0.15 m from the base joint |
+# | upper leg link | 1.2 kg, mass centre 0.14 m below the platform joint |
+# | platform | 6.0 kg, mass centre 0.02 m above its joint plane, inertia diag(0.06, 0.06, 0.11) kg m^2 |
+# | actuator stiffness, damping | 2.0e7 N/m, 1500 N s/m per leg |
+# | constraint couple stiffness, damping | 1.0e5 N m/rad, 800 N m s/rad per leg |
 
 # %%
-import copy
-import dataclasses
 import json
+import math
 import shutil
+import subprocess
+import sys
 import tempfile
 from pathlib import Path
 
@@ -34,125 +50,259 @@ import yaml
 
 import spm_vib
 from spm_vib import DIRECTION_NAMES
-from spm_vib.description.builder import build_robot, write_robot
-from spm_vib.kinematics import mechanism_kinematics
 from spm_vib.sweep import sweep_poses, workspace_grid
-from spm_vib.wrench_system import check_wrench_reciprocity
 
 np.set_printoptions(precision=4, linewidth=110)
-
-
-def tidy(matrix):
-    # the matrix with round-off residues (below 1e-12 of its largest entry) shown as 0
-    return np.where(np.abs(matrix) < 1e-12 * np.abs(matrix).max(), 0.0, matrix)
+folder = Path(tempfile.mkdtemp(prefix="spm_vib_my_upu_"))   # the robot's two files go here
 
 # %% [markdown]
-# ## Write the URDF and the spec
+# ## The URDF, by hand
 #
-# `build_robot` takes any top-level parameter of `spm_vib/description/benchmark_parameters.yaml`.
-# The files go to a temporary folder; the robot is renamed, and its legs made softer (1.2e7 N/m
-# instead of 2e7) by editing the spec.
+# Each leg is written in its own frame: the base universal joint's origin carries the leg's
+# azimuth (yaw) and its inward tilt (pitch), so that in that frame the first revolute axis is
+# `y` (tangent to the base circle), the second `x`, the prismatic joint `z` (along the leg).
+# The platform universal joint repeats the axes in reverse order, 0.5 m up the leg. The
+# platform frame `platform_legN` is given the leg frame's orientation, so that at home the weld
+# closes with the leg's last link `legN_tip` exactly. Cross links and the tip are massless.
+# One leg is written once and filled in for the three azimuths.
 
 # %%
-PARAMETERS = {"platform_radius": 0.25, "home_height": 0.75}
-LEG_STIFFNESS, LEG_DAMPING = 1.2e7, 1500.0   # N/m, N s/m
+BASE_RADIUS, PLATFORM_RADIUS, HEIGHT = 0.45, 0.15, 0.40    # m
+AZIMUTHS_DEG = (90.0, 210.0, 330.0)
+LEG_LENGTH = math.hypot(BASE_RADIUS - PLATFORM_RADIUS, HEIGHT)   # 0.5 m
+TILT = math.atan2(PLATFORM_RADIUS - BASE_RADIUS, HEIGHT)         # pitch of the leg frame, rad
 
-generated = build_robot("gough_stewart", **PARAMETERS)
-spec = copy.deepcopy(generated.spec)
-spec.update(name="my_hexapod", urdf="my_hexapod.urdf", description="compact hexapod, 6UPS, 6 DOF (notebook 04)")
-for wrench in spec["wrenches"]:
-    wrench["stiffness"], wrench["damping"] = LEG_STIFFNESS, LEG_DAMPING
-mine = dataclasses.replace(generated, name="my_hexapod", spec=spec)
+LEG = """
+  <!-- leg {n}: U (u1, u2) at the base, P along the leg, U (u3, u4) at the platform -->
+  <link name="leg{n}_cross1"/>
+  <joint name="leg{n}_u1" type="revolute">
+    <parent link="base"/><child link="leg{n}_cross1"/>
+    <origin xyz="{bx!r} {by!r} 0" rpy="0 {tilt!r} {yaw!r}"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="leg{n}_lower">
+    <inertial><origin xyz="0 0 0.15"/><mass value="2.0"/>
+      <inertia ixx="0.0153" ixy="0" ixz="0" iyy="0.0153" iyz="0" izz="0.000625"/></inertial>
+  </link>
+  <joint name="leg{n}_u2" type="revolute">
+    <parent link="leg{n}_cross1"/><child link="leg{n}_lower"/>
+    <axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="leg{n}_upper">
+    <inertial><origin xyz="0 0 0.36"/><mass value="1.2"/>
+      <inertia ixx="0.0079" ixy="0" ixz="0" iyy="0.0079" iyz="0" izz="0.00024"/></inertial>
+  </link>
+  <joint name="leg{n}_p" type="prismatic">
+    <parent link="leg{n}_lower"/><child link="leg{n}_upper"/>
+    <axis xyz="0 0 1"/><limit lower="-0.15" upper="0.15" effort="1" velocity="1"/>
+  </joint>
+  <link name="leg{n}_cross2"/>
+  <joint name="leg{n}_u3" type="revolute">
+    <parent link="leg{n}_upper"/><child link="leg{n}_cross2"/>
+    <origin xyz="0 0 {length!r}"/>
+    <axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="leg{n}_tip"/>
+  <joint name="leg{n}_u4" type="revolute">
+    <parent link="leg{n}_cross2"/><child link="leg{n}_tip"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="platform_leg{n}"/>
+  <joint name="platform_leg{n}_fixed" type="fixed">
+    <parent link="platform"/><child link="platform_leg{n}"/>
+    <origin xyz="{px!r} {py!r} 0" rpy="0 {tilt!r} {yaw!r}"/>
+  </joint>
+"""
 
-folder = Path(tempfile.mkdtemp(prefix="spm_vib_"))
-urdf_path, spec_path = write_robot(mine, folder)
-print(urdf_path, spec_path, sep="\n")
-print("".join(spec_path.read_text().splitlines(keepends=True)[:30]))
+legs = []
+for n, degrees in enumerate(AZIMUTHS_DEG, start=1):
+    yaw = math.radians(degrees)
+    c, s = math.cos(yaw), math.sin(yaw)
+    legs.append(LEG.format(n=n, yaw=yaw, tilt=TILT, length=LEG_LENGTH,
+                           bx=BASE_RADIUS * c, by=BASE_RADIUS * s, px=PLATFORM_RADIUS * c, py=PLATFORM_RADIUS * s))
+
+URDF = f"""<?xml version="1.0"?>
+<robot name="my_upu">
+  <link name="base"/>
+  <link name="platform">
+    <inertial><origin xyz="0 0 0.02"/><mass value="6.0"/>
+      <inertia ixx="0.06" ixy="0" ixz="0" iyy="0.06" iyz="0" izz="0.11"/></inertial>
+  </link>
+  <joint name="platform_joint" type="floating">
+    <parent link="base"/><child link="platform"/>
+  </joint>
+{"".join(legs)}</robot>
+"""
+(folder / "my_upu.urdf").write_text(URDF)
+print(legs[0])
 
 # %% [markdown]
-# ## Load and check it
+# ## The spec, first draft: chains, welds, actuators
 #
-# `load_robot` reads both files, resolves every name the spec uses against the URDF, assembles
-# the home pose (closure residual below 1e-10) and checks that every wrench is reciprocal to its
-# chain's screws (and an actuation wrench does work on its own joint). Any mistake raises an
-# error naming the file and the field; for example a misspelt frame:
+# The chains list their joints from the base, the actuated joint, and the weld. The wrenches
+# so far are the three locked actuators, `type: joint`. That is not yet a vibration model: the
+# constraint wrenches are missing, and `spm_vib` says which platform motion is left without
+# stiffness.
 
 # %%
-broken = yaml.safe_load(spec_path.read_text())
-broken["chains"][0]["closure"]["platform_frame"] = "platform_s7"
-broken_path = folder / "broken.yaml"
-broken_path.write_text(yaml.safe_dump(broken, sort_keys=False))
+CHAINS = """\
+name: my_upu
+urdf: my_upu.urdf
+description: translational 3-UPU written by hand (notebook 04)
+platform: platform
+home_pose: {position: [0.0, 0.0, 0.40], rpy: [0.0, 0.0, 0.0]}
+independent_coordinates: [x, y, z]
+workspace: {x: [-0.03, 0.03], y: [-0.03, 0.03], z: [0.37, 0.43]}
+chains:
+  - name: leg1
+    joints: [leg1_u1, leg1_u2, leg1_p, leg1_u3, leg1_u4]
+    actuated: [leg1_p]
+    closure: {type: weld, chain_frame: leg1_tip, platform_frame: platform_leg1}
+  - name: leg2
+    joints: [leg2_u1, leg2_u2, leg2_p, leg2_u3, leg2_u4]
+    actuated: [leg2_p]
+    closure: {type: weld, chain_frame: leg2_tip, platform_frame: platform_leg2}
+  - name: leg3
+    joints: [leg3_u1, leg3_u2, leg3_p, leg3_u3, leg3_u4]
+    actuated: [leg3_p]
+    closure: {type: weld, chain_frame: leg3_tip, platform_frame: platform_leg3}
+wrenches:
+  - {name: leg1_actuation, chain: leg1, kind: actuation, type: joint, joint: leg1_p, stiffness: 2.0e+7, damping: 1500.0}
+  - {name: leg2_actuation, chain: leg2, kind: actuation, type: joint, joint: leg2_p, stiffness: 2.0e+7, damping: 1500.0}
+  - {name: leg3_actuation, chain: leg3, kind: actuation, type: joint, joint: leg3_p, stiffness: 2.0e+7, damping: 1500.0}
+"""
+spec_path = folder / "my_upu.yaml"
+spec_path.write_text(CHAINS)
+draft = spm_vib.load_robot(spec_path)   # names resolved, home assembled, wrenches checked
+print("home closure residual:", draft.home.residual)
 try:
-    spm_vib.load_robot(broken_path)
-except spm_vib.DescriptionError as error:
-    print(type(error).__name__, ":", str(error)[:200], "...")
-
-# %%
-robot = spm_vib.load_robot(spec_path)
-print(robot.name, "-", robot.spec.description)
-print("closure residual at home:", robot.home.residual)
-
-# Reciprocity is checked at home by load_robot; check it over the workspace too.
-targets, _ = workspace_grid(robot, 3)
-q = robot.home.q
-residuals = []
-for target in targets:
-    configuration = spm_vib.assemble(robot, target, initial_q=q)
-    q = configuration.q
-    check_wrench_reciprocity(mechanism_kinematics(robot, configuration))
-    residuals.append(configuration.residual)
-print(f"{len(targets)} workspace poses: wrenches reciprocal, largest closure residual {max(residuals):.2e}")
+    spm_vib.vibration_model(draft)
+except spm_vib.SpmVibError as error:
+    print(f"{type(error).__name__}: {error}")
 
 # %% [markdown]
-# ## Its modes
+# ## The constraint wrenches, derived: `spm-vib wrenches`
 #
-# At home, compared with the bundled Gough-Stewart platform, and its first natural frequency
-# over the x-y workspace.
+# `spm-vib wrenches my_upu.yaml` (or `spm_vib.derived_wrench_system(robot)` and
+# `spm_vib.wrenches_yaml(...)`) gives, per chain, the rank of its twist system, a basis of its
+# constraint wrenches named in the robot's own frames where a direction form fits (checked at
+# a pose near home too), its actuation wrenches, and a `wrenches:` block with placeholder
+# stiffness and damping.
+
+# %%
+command = [sys.executable, "-m", "spm_vib.cli", "wrenches", str(spec_path)]
+printed = subprocess.run(command, capture_output=True, text=True, check=True).stdout
+print("$ spm-vib wrenches my_upu.yaml")
+print(printed.replace(str(folder) + "/", ""))
+
+# %% [markdown]
+# Each leg has five joints and a weld: its twist system has rank 5 and one constraint wrench,
+# a couple normal to the two universal-joint axes (`normal_to: [legN_u1, legN_u2]`), which is
+# what stops the platform from turning. The derivation offers the actuation as a force along
+# the leg; we keep our `type: joint` actuators and paste the three constraint couples below,
+# stiffness and damping filled in. Their `link` (where the compliance sits: here the leg's last
+# link, between it and the weld) is the derivation's default, which we keep.
+
+# %%
+PASTED = """\
+  - {name: leg1_constraint_1, chain: leg1, kind: constraint, type: torque, direction: {normal_to: [leg1_u1, leg1_u2]}, link: leg1_tip, stiffness: 1.0e+5, damping: 800.0}
+  - {name: leg2_constraint_1, chain: leg2, kind: constraint, type: torque, direction: {normal_to: [leg2_u1, leg2_u2]}, link: leg2_tip, stiffness: 1.0e+5, damping: 800.0}
+  - {name: leg3_constraint_1, chain: leg3, kind: constraint, type: torque, direction: {normal_to: [leg3_u1, leg3_u2]}, link: leg3_tip, stiffness: 1.0e+5, damping: 800.0}
+"""
+spec_path.write_text(CHAINS + PASTED)
+
+# the pasted entries are the derived ones (apart from the filled-in stiffness and damping)
+derived = spm_vib.derived_wrench_system(draft)
+derived_entries = [w.entry for chain in derived for w in chain.constraint]
+pasted_entries = [{k: v for k, v in entry.items() if k not in ("stiffness", "damping")} for entry in yaml.safe_load(PASTED)]
+assert pasted_entries == derived_entries, (pasted_entries, derived_entries)
+print("twist-system ranks:", [chain.twist_rank for chain in derived])
+couples = {w.entry["name"]: w.wrench[3:6] for chain in derived for w in chain.constraint}
+for name, axis in couples.items():
+    print(f"{name}: couple about {np.round(axis, 4)} (world, at home)")
+
+# %% [markdown]
+# ## Check it
+#
+# `spm-vib check` runs the cross-checks on any robot: chain Jacobians, symmetry and rank of `M`
+# and `K`, mode orthogonality, Pinocchio's closed-loop references (closure, mass matrix,
+# constrained accelerations), frame invariance of the three models with the robot moved and
+# turned, and the overall model against the compliant one mode by mode.
+
+# %%
+printed = subprocess.run([sys.executable, "-m", "spm_vib.cli", "check", str(spec_path)], capture_output=True, text=True).stdout
+print("$ spm-vib check my_upu.yaml")
+print(printed)
+robot = spm_vib.load_robot(spec_path)
+
+# %% [markdown]
+# ## Its modes, in the three models
+#
+# - *overall*: the paper's six-coordinate model, chains projected onto the platform with the
+#   chain pseudo-inverse (a leg has only five screws here);
+# - *compliant*: each constraint couple a virtual revolute joint between the leg's tip and the
+#   weld, each locked actuator a spring joint, linearised by Pinocchio, no pseudo-inverse;
+# - *ideal*: rigid constraints, actuators only: one mode per degree of freedom.
 
 # %%
 model = spm_vib.vibration_model(robot)
-modes = model.modes()
-reference = spm_vib.vibration_model(spm_vib.load_robot("gough_stewart")).modes()
-print("M =\n", tidy(model.M), "\nK =\n", tidy(model.K))
-print("my_hexapod    (Hz):", modes.frequencies_hz)
-print("gough_stewart (Hz):", reference.frequencies_hz)
+frequencies = {kind: model.structural(kind).modes().frequencies_hz for kind in ("overall", "compliant", "ideal")}
+for kind, values in frequencies.items():
+    print(f"{kind:10s} (Hz):", values)
+compliant_modes = model.structural("compliant").modes()
+print("compliant mode shapes (platform [rotation; translation] in the robot axes, columns = modes):")
+print(np.where(np.abs(compliant_modes.shapes) < 1e-9, 0.0, compliant_modes.shapes))
 
-fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4))
-ax1.bar(range(6), modes.shapes[:, 0])
-ax1.set_xticks(range(6), DIRECTION_NAMES, rotation=30)
-ax1.set_title(f"mode 1 at home, {modes.frequencies_hz[0]:.1f} Hz")
-
-N = 9
+N = 7
 targets, axes = workspace_grid(robot, N)
-result = sweep_poses(robot, targets)
-image = ax2.pcolormesh(axes["x"] * 1e3, axes["y"] * 1e3, result.first_frequency_hz.reshape(N, N).T, shading="auto")
-fig.colorbar(image, ax=ax2, label="first natural frequency (Hz)")
-ax2.set_xlabel("x (mm)")
-ax2.set_ylabel("y (mm)")
-ax2.set_aspect("equal")
+result = sweep_poses(robot, targets, model="compliant")
+print(f"{result.n_ok} of {result.n_poses} workspace poses evaluated (compliant model)")
+
+fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4))
+width = 0.27
+for k, (kind, values) in enumerate(frequencies.items()):
+    ax1.bar(np.arange(values.size) + (k - 1) * width, values, width, label=kind)
+ax1.set_xticks(range(6), [f"mode {i + 1}" for i in range(6)])
+ax1.set_ylabel("natural frequency (Hz)")
+ax1.set_title("my_upu at home")
+ax1.legend()
+ax2.bar(range(6), compliant_modes.shapes[:, 0], color=["tab:blue"] * 3 + ["tab:orange"] * 3)
+ax2.set_xticks(range(6), DIRECTION_NAMES, rotation=30)
+ax2.axhline(0.0, color="k", lw=0.5)
+ax2.set_title(f"compliant mode 1, {compliant_modes.frequencies_hz[0]:.1f} Hz: the platform turns")
+image = ax3.pcolormesh(axes["x"] * 1e3, axes["y"] * 1e3, result.first_frequency_hz.reshape(N, N).T, shading="auto")
+fig.colorbar(image, ax=ax3, label="first natural frequency (Hz), compliant")
+ax3.set_xlabel("x (mm)")
+ax3.set_ylabel("y (mm)")
+ax3.set_aspect("equal")
+ax3.set_title("over the x-y workspace at z = 0.40 m")
 fig.tight_layout()
 plt.show()
 
 # %% [markdown]
 # ## Answer
 #
-# Write the open tree as a URDF (platform on a floating joint, one branch per chain, spherical
-# joints left out as point closures) and the spec (chains, closures, the six wrenches with their
-# stiffness, damping and clearance); `spm_vib.load_robot(path)` then checks names, assembly and
-# reciprocity, and `vibration_model` gives `M`, `K`, `C` and the modes. The compact hexapod with
-# softer legs has lower natural frequencies than the bundled platform (printed above).
+# Write the open tree as a URDF (platform on a floating joint, one branch per chain; a joint at
+# the platform is written as joints of the chain ending in a `weld`, a spherical joint is left
+# out as a `point` closure), and a spec with the chains, their closures and one actuation wrench
+# per actuated joint. `spm-vib wrenches` then derives each chain's constraint wrenches and writes
+# them as a block to paste, stiffness and damping to fill in; `spm-vib check` cross-checks the
+# result. For this 3-UPU the actuators alone set only the ideal model's three translational
+# modes; the first modes of the real (compliant) robot are platform rotations held by the
+# constraint couples, far below them (printed above). The overall model agrees with the
+# compliant one on the first pair to 5 % but not on the third mode: a chain with fewer than six
+# screws goes through the pseudo-inverse there, and `spm-vib check` warns. For such robots use
+# `--model compliant`.
 
 # %%
 shutil.rmtree(folder)   # the robot's files were in a temporary folder; keep yours somewhere safe
 
 RESULTS = {
-    "parameters": PARAMETERS,
-    "leg_stiffness": LEG_STIFFNESS,
-    "leg_damping": LEG_DAMPING,
-    "frequencies_hz": modes.frequencies_hz.tolist(),
-    "reference_frequencies_hz": reference.frequencies_hz.tolist(),
+    "frequencies_hz": {kind: values.tolist() for kind, values in frequencies.items()},
     "home_closure_residual": robot.home.residual,
-    "workspace_closure_residual": max(residuals),
+    "twist_ranks": [chain.twist_rank for chain in derived],
+    "derived_constraint_entries": derived_entries,
+    "derived_couple_axes": {name: axis.tolist() for name, axis in couples.items()},
     "sweep_ok": [result.n_ok, result.n_poses],
     "first_frequency_range_hz": [float(np.min(result.first_frequency_hz)), float(np.max(result.first_frequency_hz))],
 }

@@ -17,12 +17,13 @@ to the library moves a notebook's numbers).
 
 from __future__ import annotations
 
-import copy
 import json
 from importlib import resources
 from pathlib import Path
 
-# nbformat, nbclient, ipykernel and jupytext are in the [test] extra: a missing one fails the run.
+# nbformat, nbclient, ipykernel and jupytext are in the [test] extra: a missing one fails the run;
+# _handmade is tests/_handmade.py (robots built joint by joint in Pinocchio).
+import _handmade
 import ipykernel  # noqa: F401  (the kernel nbclient starts)
 import jupytext
 import nbclient
@@ -211,16 +212,69 @@ def test_vri_workspace(executed):
     assert sensitivity["first_frequency_hz_step0"][0] == pytest.approx(values[0.125][0], rel=1e-9)
 
 
+#: Notebook 04's 3-UPU, as its design table states it (this file's own copy of the numbers).
+UPU = {"base_radius": 0.45, "platform_radius": 0.15, "height": 0.40, "azimuths_deg": (90.0, 210.0, 330.0),
+       "lower": (2.0, 0.15, (0.0153, 0.0153, 0.000625)), "upper": (1.2, 0.36, (0.0079, 0.0079, 0.00024)),
+       "platform": (6.0, 0.02, (0.06, 0.06, 0.11)), "actuator": (2.0e7, 1500.0), "couple": (1.0e5, 800.0)}
+
+
+def _handmade_upu(with_couples: bool = True) -> _handmade.Robot:
+    """Notebook 04's robot in world coordinates for tests/_handmade.py, from the design table:
+    per leg the rotation ``R = Rz(azimuth) Ry(tilt)`` of its frame, universal-joint axes ``R y``,
+    ``R x``, the leg ``R z``; the locked prismatic joint a spring joint, each constraint couple
+    a virtual revolute about ``u1 x u2`` at the platform joint before the weld (its ``link`` is
+    the leg's last link). ``with_couples=False``: rigid constraints (the ideal model)."""
+    rb, rp, h = UPU["base_radius"], UPU["platform_radius"], UPU["height"]
+    tilt = np.arctan2(rp - rb, h)
+    length = np.hypot(rb - rp, h)
+    origin = np.array([0.0, 0.0, h])
+    Ry = np.array([[np.cos(tilt), 0.0, np.sin(tilt)], [0.0, 1.0, 0.0], [-np.sin(tilt), 0.0, np.cos(tilt)]])
+    legs = []
+    for i, degrees in enumerate(UPU["azimuths_deg"]):
+        yaw = np.radians(degrees)
+        Rz = np.array([[np.cos(yaw), -np.sin(yaw), 0.0], [np.sin(yaw), np.cos(yaw), 0.0], [0.0, 0.0, 1.0]])
+        R = Rz @ Ry
+        a1, a2, d = R[:, 1], R[:, 0], R[:, 2]
+        B = rb * np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        P = origin + rp * np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        np.testing.assert_allclose(B + length * d, P, atol=1e-15)
+        n = f"leg{i + 1}"
+        J = _handmade.Joint
+        joints = [J(f"{n}_u1", "R", a1, B), J(f"{n}_u2", "R", a2, B), J(f"{n}_p", "P", d, B), J(f"{n}_u3", "R", a2, P), J(f"{n}_u4", "R", a1, P)]
+        bodies = [_handmade.Body(f"{n}_{part}", after, mass, B + offset * d, R @ np.diag(inertia) @ R.T)
+                  for part, after, (mass, offset, inertia) in (("lower", f"{n}_u2", UPU["lower"]), ("upper", f"{n}_p", UPU["upper"]))]
+        k, c = UPU["actuator"]
+        wrenches = [_handmade.Wrench({"name": f"{n}_actuation", "kind": "actuation", "stiffness": k, "damping": c, "clearance": 0.0}, "P", d, P, before=f"{n}_p")]
+        if with_couples:
+            k, c = UPU["couple"]
+            wrenches.append(_handmade.Wrench({"name": f"{n}_couple", "kind": "constraint", "stiffness": k, "damping": c, "clearance": 0.0},
+                                             "R", np.cross(a1, a2), P, before=None))
+        legs.append(_handmade.Leg(n, joints, bodies, "weld", P, f"{n}_p", wrenches))
+    mass, lift, inertia = UPU["platform"]
+    return _handmade.Robot("upu_notebook", legs, origin, mass, origin + np.array([0.0, 0.0, lift]), np.diag(inertia))
+
+
 def test_your_own_robot(executed):
+    """The hand-written 3-UPU against the same robot built joint by joint in Pinocchio
+    (tests/_handmade.py): compliant and ideal frequencies to 1e-9; the derived couples are the
+    couples normal to each leg's universal-joint axes; the pasted block is the derived one."""
     _, results = executed("04_your_own_robot")
-    generated = build_robot("gough_stewart", **results["parameters"])
-    spec = copy.deepcopy(generated.spec)
-    for wrench in spec["wrenches"]:
-        wrench["stiffness"], wrench["damping"] = results["leg_stiffness"], results["leg_damping"]
-    mine = load_description(generated.urdf_xml, spec)
-    np.testing.assert_allclose(results["frequencies_hz"], vibration_model(mine).modes().frequencies_hz, rtol=1e-9)
-    reference = vibration_model(load_robot("gough_stewart")).modes().frequencies_hz
-    np.testing.assert_allclose(results["reference_frequencies_hz"], reference, rtol=1e-9)
-    assert results["parameters"]["platform_radius"] != 0.30 and results["leg_stiffness"] != 2.0e7
-    assert results["home_closure_residual"] < 1e-10 and results["workspace_closure_residual"] < 1e-10
+    frequencies = results["frequencies_hz"]
+    compliant = _handmade.reference(_handmade_upu()).frequencies_hz
+    ideal = _handmade.reference(_handmade_upu(with_couples=False)).frequencies_hz
+    assert compliant.size == 6 and ideal.size == 3
+    np.testing.assert_allclose(frequencies["compliant"], compliant, rtol=1e-9, atol=0)
+    np.testing.assert_allclose(frequencies["ideal"], ideal, rtol=1e-9, atol=0)
+    # the constraint couples span the rotations: rank 5 per leg, one couple about u1 x u2 (either sign)
+    assert results["twist_ranks"] == [5, 5, 5]
+    for leg in _handmade_upu().legs:
+        axis = np.array(results["derived_couple_axes"][f"{leg.name}_constraint_1"])
+        expected = np.cross(leg.joints[0].axis, leg.joints[1].axis)
+        assert abs(abs(axis @ expected) - 1.0) < 1e-9 and np.linalg.norm(np.cross(axis, expected)) < 1e-9
+    for n, entry in enumerate(results["derived_constraint_entries"], start=1):
+        assert entry == {"name": f"leg{n}_constraint_1", "chain": f"leg{n}", "kind": "constraint", "type": "torque",
+                         "direction": {"normal_to": [f"leg{n}_u1", f"leg{n}_u2"]}, "link": f"leg{n}_tip"}
+    # the overall model: six modes, the z translation (actuators only) as in the ideal model
+    assert len(frequencies["overall"]) == 6 and min(abs(np.array(frequencies["overall"]) - ideal[-1])) < 1e-9 * ideal[-1]
+    assert results["home_closure_residual"] < 1e-10
     assert results["sweep_ok"][0] == results["sweep_ok"][1] > 0
