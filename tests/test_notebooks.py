@@ -24,6 +24,7 @@ from pathlib import Path
 # nbformat, nbclient, ipykernel and jupytext are in the [test] extra: a missing one fails the run;
 # _handmade is tests/_handmade.py (robots built joint by joint in Pinocchio).
 import _handmade
+import _perturbed
 import ipykernel  # noqa: F401  (the kernel nbclient starts)
 import jupytext
 import nbclient
@@ -31,13 +32,15 @@ import nbformat
 import numpy as np
 import pytest
 import yaml
+from _helpers import read_robot
+from _statics import static_deflection
 
 import spm_vib
 from spm_vib import DIRECTION_NAMES, load_description, load_robot, vibration_model
 from spm_vib.description.builder import build_robot
 
 NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
-NOTEBOOKS = ("01_four_applications", "02_tricept_experiment", "03_vri_workspace", "04_your_own_robot")
+NOTEBOOKS = ("01_four_applications", "02_tricept_experiment", "03_vri_workspace", "04_your_own_robot", "05_tricept_designer")
 #: The paper's applications I-IV, the robots of notebook 01.
 APPLICATIONS = ("gough_stewart", "rps2_ups2", "a3_head", "tricept")
 #: Published RESULTS against the script's RESULTS executed here (outputs differ across machines
@@ -278,3 +281,127 @@ def test_your_own_robot(executed):
     assert len(frequencies["overall"]) == 6 and min(abs(np.array(frequencies["overall"]) - ideal[-1])) < 1e-9 * ideal[-1]
     assert results["home_closure_residual"] < 1e-10
     assert results["sweep_ok"][0] == results["sweep_ok"][1] > 0
+
+
+def _tricept_with(factors: dict[str, float]):
+    """The bundled Tricept reloaded from its files with the named wrenches' stiffness scaled."""
+    urdf, spec = read_robot("tricept")
+    for wrench in spec["wrenches"]:
+        wrench["stiffness"] = float(wrench["stiffness"]) * factors.get(wrench["name"], 1.0)
+    return vibration_model(load_description(urdf, spec, source=f"tricept {factors}"))
+
+
+def test_tricept_designer(executed):
+    """Notebook 05 against independent references: the tool compliance against the central
+    difference of the nonlinear static equilibrium of the springs under tool loads
+    (tests/_statics.py); energy shares and frequency derivatives against central differences
+    of robots reloaded with one stiffness changed (tests/_perturbed.py; in the repeated pair
+    the pair's sums, and the one-sided derivatives against forward differences); the combined
+    lateral derivative and the mode crossing through reloaded robots; the FRF against the
+    direct harmonic solve with the tool map written here."""
+    _, results = executed("05_tricept_designer")
+    model = vibration_model(load_robot("tricept"))
+    f = model.modes().frequencies_hz
+    np.testing.assert_allclose(results["frequencies_hz"], f, rtol=1e-9)
+    names = list(model.wrench_names)
+    stiffness = dict(zip(names, model.stiffness))
+
+    # 1. tool compliance: columns from the static equilibrium under loads of about 1e-6 m or rad
+    tool = results["tool"]
+    mech = model.mechanism
+    point = mech.spec.tool_point
+    np.testing.assert_allclose(tool["point"], point)
+    length = mech.characteristic_length
+    statics_model = vibration_model(mech, gravity=np.zeros(3))
+    columns = []
+    for j in range(6):
+        load = np.zeros(6)
+        load[j] = 1.0 if j < 3 else 10.0
+        reference = 0.5 * (static_deflection(statics_model, load, point) - static_deflection(statics_model, -load, point))
+        columns.append(reference / load[j])
+    compliance = np.array(columns).T
+    weight = np.array([length] * 3 + [1.0] * 3)
+    scale = np.max(np.abs(compliance * weight[:, None] * weight[None, :]))
+    error = np.max(np.abs((np.array(tool["compliance"]) - compliance) * weight[:, None] * weight[None, :]))
+    assert error < 1e-7 * scale
+    np.testing.assert_allclose(tool["deflection"], compliance @ np.array(tool["load"]), rtol=0, atol=1e-7 * np.max(np.abs(compliance @ np.array(tool["load"]))) * length)
+    translational = np.sort(1.0 / np.linalg.eigvalsh(0.5 * (compliance[3:6, 3:6] + compliance[3:6, 3:6].T)))
+    rotational = np.sort(1.0 / np.linalg.eigvalsh(0.5 * (compliance[0:3, 0:3] + compliance[0:3, 0:3].T)))
+    np.testing.assert_allclose(tool["translational_stiffness"], translational, rtol=1e-6)
+    np.testing.assert_allclose(tool["rotational_stiffness"], rotational, rtol=1e-6)
+    assert abs(abs(tool["stiffest_translational_direction"][2]) - 1.0) < 1e-9   # along z
+    # the static strain shares of the notebook's tool load: k_n (J_n q)^2 / (q^T K q)
+    q = np.linalg.solve(model.K, _tool_map(model).T @ np.array(tool["load"]))
+    share = model.stiffness * (model.J @ q) ** 2 / (q @ model.K @ q)
+    np.testing.assert_allclose(tool["static_strain_share"], share, rtol=0, atol=1e-9)
+
+    # 2. energy shares = log derivatives of w^2 (the pair: of w1^2 + w2^2), reloaded robots
+    energy = results["energy"]
+    assert energy["wrench_names"] == names
+    eps = 1e-6
+    for n, name in enumerate(names):
+        plus = _perturbed.omega2("tricept", "home", "overall", wrench=name, factor=1 + eps)
+        minus = _perturbed.omega2("tricept", "home", "overall", wrench=name, factor=1 - eps)
+        log_derivative = (plus - minus) / (2 * eps)           # d w^2 / d ln k
+        w2 = (2 * np.pi * f) ** 2
+        assert energy["strain_mode_1_2_sum"][n] == pytest.approx((log_derivative[0] + log_derivative[1]) / w2[0], abs=2e-6)
+        assert energy["strain_mode_3"][n] == pytest.approx(log_derivative[2] / w2[2], abs=2e-6)
+        assert energy["strain_mode_4"][n] == pytest.approx(log_derivative[3] / w2[3], abs=2e-6)
+    lateral = [names.index("leg4_force_u1"), names.index("leg4_force_u2")]
+    assert energy["lateral_share_modes_1_2"] == pytest.approx(sum(energy["strain_mode_1_2_sum"][i] for i in lateral) / 2, rel=1e-12)
+    assert energy["lateral_share_modes_1_2"] > 0.95
+
+    # 3. frequency derivatives (Hz per stiffness unit): central differences of reloaded robots;
+    #    in the repeated pair the sum, and each one-sided derivative against a forward difference
+    sens = results["sensitivity"]
+    assert sens["repeated"] == [[0, 1], [4, 5]]
+    for name in names:
+        k = stiffness[name]
+        plus = _perturbed.perturbed_model("tricept", "home", wrench=name, factor=1 + eps).modes().frequencies_hz
+        minus = _perturbed.perturbed_model("tricept", "home", wrench=name, factor=1 - eps).modes().frequencies_hz
+        central = (plus - minus) / (2 * eps * k)
+        forward = (plus - f) / (eps * k)
+        row = np.array(sens["d_frequency_hz_per_stiffness"][name])
+        size = max(np.max(np.abs(central)), 1e-12)
+        np.testing.assert_allclose(row[2:4], central[2:4], rtol=0, atol=1e-5 * size, err_msg=name)
+        for pair in ((0, 1), (4, 5)):
+            assert row[list(pair)].sum() == pytest.approx(central[list(pair)].sum(), abs=1e-5 * size)
+            np.testing.assert_allclose(row[list(pair)], forward[list(pair)], rtol=0, atol=1e-4 * size, err_msg=name)
+    both = {"leg4_force_u1": 1 + 1e-5, "leg4_force_u2": 1 + 1e-5}
+    up = _tricept_with(both).modes().frequencies_hz
+    down = _tricept_with({n: 2 - s for n, s in both.items()}).modes().frequencies_hz
+    k_lat = stiffness["leg4_force_u1"]
+    expected = (up[0] - down[0]) / (2e-5 * k_lat)
+    assert sens["d_f1_both_lateral"] == pytest.approx(expected, rel=1e-6)
+    assert sens["d_f1_both_lateral_central_difference"] == pytest.approx(expected, rel=1e-6)
+    np.testing.assert_allclose(sens["leg4_force_u2_forward_difference_modes_1_2"], ((_perturbed.perturbed_model("tricept", "home", wrench="leg4_force_u2", factor=1 + 1e-5).modes().frequencies_hz - f) / (1e-5 * k_lat))[0:2], rtol=0, atol=1e-9 * expected)
+    # at the crossing the lateral pair meets the z mode (which the lateral springs do not move)
+    s = sens["lateral_scale_where_the_z_mode_takes_over"]
+    crossed = _tricept_with({"leg4_force_u1": s, "leg4_force_u2": s}).modes().frequencies_hz
+    np.testing.assert_allclose(crossed[0:3], f[2], rtol=1e-8)
+    assert 1.0 < s < 2.0
+
+    # 4. FRF along x at the tool: the direct harmonic solve with the tool map A written here
+    frf = results["frf"]
+    A = _tool_map(model)
+    force, pick = A.T[:, 3], A[3]
+
+    def direct(hz: float) -> complex:
+        w = 2 * np.pi * hz
+        return pick @ np.linalg.solve(model.K - w**2 * model.M + 1j * w * model.C, force)
+
+    samples = np.array([direct(hz) for hz in frf["samples_hz"]])
+    np.testing.assert_allclose(np.array(frf["samples_real"]) + 1j * np.array(frf["samples_imag"]), samples, rtol=1e-10)
+    assert frf["static"] == pytest.approx(compliance[3, 3], rel=1e-7)
+    dense = np.linspace(1.0, 2.0 * f[-1], 20001)
+    magnitude = np.abs([direct(hz) for hz in dense])
+    assert frf["peak_hz"] == pytest.approx(dense[np.argmax(magnitude)], rel=5e-3)
+
+
+def _tool_map(model) -> np.ndarray:
+    """``u = A q`` at the tool point: ``[dtheta; dc + dtheta x r]``, ``r`` from the platform mass
+    centre to the tool point (robot axes; the Tricept's platform is level at home)."""
+    mech = model.mechanism
+    r = np.asarray(mech.spec.tool_point, dtype=float) - mech.model.inertias[mech.platform_joint_id].lever
+    skew = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+    return np.block([[np.eye(3), np.zeros((3, 3))], [skew.T, np.eye(3)]])
