@@ -230,7 +230,7 @@ for name, axis in couples.items():
 # turned, and the overall model against the compliant one mode by mode.
 
 # %%
-printed = subprocess.run([sys.executable, "-m", "spm_vib.cli", "check", str(spec_path)], capture_output=True, text=True).stdout
+printed = subprocess.run([sys.executable, "-m", "spm_vib.cli", "check", str(spec_path)], capture_output=True, text=True, check=True).stdout
 print("$ spm-vib check my_upu.yaml")
 print(printed)
 robot = spm_vib.load_robot(spec_path)
