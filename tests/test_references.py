@@ -126,6 +126,33 @@ def test_vri_closed_form_with_non_orthogonal_modes():
                 np.testing.assert_allclose(list(got.values()), expected, rtol=1e-10, atol=0)
 
 
+def test_forced_vri_closed_form_and_steady_state_bound():
+    """Eq. 54 on the hand-made system with a non-orthogonal basis and a 3-coordinate model
+    (``basis`` 6 x 3): the model's forced VRI equals the formula worked here from
+    ``scipy.linalg.eigh`` (``lam_i`` from ``basis @ Phi``, modal force ``Phi^T F``, undamped
+    modal receptance ``1 / (K_jj - M_jj W^2)``, static offsets ``|Phi^T F_s|_j / K_jj``), 1e-10
+    relative; and with no static force it bounds the undamped steady state ``|(K - W^2 M)^-1 F|``
+    of every platform direction (direct solve)."""
+    M6, K6 = coupled_system()
+    basis = np.linalg.qr(np.random.default_rng(3).normal(size=(6, 3)))[0] @ np.diag([1.0, 0.7, 1.3])
+    M, K = basis.T @ M6 @ basis, basis.T @ K6 @ basis
+    Fs = np.array([0.2, -0.1, 0.4])
+    model = spm_vib.StructuralModel("ideal", M, K, np.zeros((3, 3)), basis, Fs, np.zeros(3))
+    w2, Phi = scipy.linalg.eigh(K, M)
+    F, W = np.array([1.5, -0.4, 0.9]), 0.8 * np.sqrt(w2[1])
+    for normalisation in ("unit", "mass"):
+        shapes = Phi / np.linalg.norm(Phi, axis=0) if normalisation == "unit" else Phi
+        lam = np.sum((basis @ shapes) ** 2, axis=1)
+        Mjj, Kjj = np.diag(shapes.T @ M @ shapes), np.diag(shapes.T @ K @ shapes)
+        terms = np.abs(shapes.T @ F / (Kjj - Mjj * W**2)) + np.abs(shapes.T @ Fs) / Kjj
+        expected = np.sqrt(lam * np.sum(terms**2))
+        got = model.forced_vri(F, W, normalisation=normalisation)
+        np.testing.assert_allclose(list(got.values()), expected, rtol=1e-10, atol=0)
+        bound = np.array(list(model.forced_vri(F, W, gravity=False, clearance=False, normalisation=normalisation).values()))
+        steady = np.abs(basis @ np.linalg.solve(K - W**2 * M, F))
+        assert np.all(steady <= bound * (1 + 1e-12))
+
+
 def test_vri_bounds_the_free_response_of_a_time_integration():
     """The physical meaning of Eq. 51 (no static force, no damping): from initial conditions
     of the stated sizes, ``||x0|| = c1``, ``||v0|| = c2``, the free response obeys

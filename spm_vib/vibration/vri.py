@@ -36,9 +36,9 @@ def named(values: np.ndarray) -> dict[str, float]:
     return dict(zip(DIRECTION_NAMES, (float(v) for v in values)))
 
 
-def _direction_weights(modes: Modes, basis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    platform_shapes = basis @ modes.shapes
-    return np.sum(platform_shapes**2, axis=1), np.sum(np.linalg.inv(modes.shapes) ** 2, axis=1)
+def _direction_weights(platform_shapes: np.ndarray) -> np.ndarray:
+    """``lam_i = ||row i of basis @ Phi||^2`` per platform direction (Eq. 46), for one pose or a stack."""
+    return np.sum(platform_shapes**2, axis=-1)
 
 
 def _static_offsets(modes: Modes, static_force: np.ndarray | None) -> np.ndarray:
@@ -63,7 +63,7 @@ def free_vri_from_shapes(
         omega: natural frequencies (..., n), rad/s.
         static_offsets: ``|s_j|`` (..., n), in modal coordinates.
     """
-    lam = np.sum(platform_shapes**2, axis=-1)
+    lam = _direction_weights(platform_shapes)
     lam_inv = np.sum(np.linalg.inv(shapes) ** 2, axis=-1)
     dynamic = np.sqrt(c1**2 * lam_inv + c2**2 * lam_inv / omega**2)
     terms = dynamic - static_offsets if offset == "subtract" else dynamic + static_offsets
@@ -107,7 +107,7 @@ def forced_vri(
     Raises:
         ResonanceError: ``Omega`` equal to a natural frequency (Eq. 54 has no damping).
     """
-    lam, _ = _direction_weights(modes, basis)
+    lam = _direction_weights(basis @ modes.shapes)
     receptances = np.real(modal_receptances(modes, frequency, damped=False))
     terms = np.abs(modes.shapes.T @ np.asarray(amplitude, dtype=float) * receptances) + _static_offsets(modes, static_force)
     return np.sqrt(lam * np.sum(terms**2))
