@@ -68,7 +68,8 @@ class Configuration:
 
 def initial_guess(mechanism: Mechanism) -> np.ndarray:
     """Starting guess: the spec's ``initial_joint_positions``, else zero, clipped into the
-    joint limits; platform at home."""
+    joint limits; platform at home. With the spec's ``assembly_mode``: the closed configuration
+    at home nearest to its joint values (:func:`spm_vib.assembly_modes.nearest_configuration`)."""
     model = mechanism.model
     q = pin.neutral(model)
     lower, upper = model.lowerPositionLimit, model.upperPositionLimit
@@ -77,6 +78,10 @@ def initial_guess(mechanism: Mechanism) -> np.ndarray:
         for name, i in zip(chain.spec.joints, chain.q_indices):
             q[i] = np.clip(given.get(name, q[i]), lower[i], upper[i])
     _set_platform(mechanism, q, mechanism.spec.home_pose)
+    if mechanism.spec.assembly_mode:  # the closed configuration at home nearest to the given joint values
+        from .assembly_modes import nearest_configuration
+
+        q = nearest_configuration(mechanism, mechanism.spec.assembly_mode, target=mechanism.spec.home_pose, initial_q=q).q
     return q
 
 

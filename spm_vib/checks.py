@@ -8,6 +8,8 @@
   ``G^T M_tree G``, platform accelerations against ``lcaba``;
 - frame invariance: the robot moved and turned by a seeded random placement
   (:mod:`spm_vib.description.relocation`) gives the same frequencies and VRI in every model;
+- nearness to a singularity: the inverse condition numbers of the closure and deformation
+  Jacobians at home (a warning below :data:`spm_vib.assembly_modes.SINGULARITY_WARNING`);
 - the overall model against the compliant one, mode by mode (a warning above
   :data:`COMPLIANT_GAP_WARNING`: the paper's pseudo-inverse motion of a chain along a twist it
   cannot follow is not the motion of the compliant chain).
@@ -191,6 +193,23 @@ def _compliant_checks(model: VibrationModel) -> list[Check]:
     ]
 
 
+def _singularity_checks(mechanism: Mechanism, home: Configuration) -> list[Check]:
+    """Warnings near a singularity: the inverse condition numbers of the closure and the
+    deformation Jacobians at home (:func:`spm_vib.assembly_modes.conditioning`) against
+    :data:`~spm_vib.assembly_modes.SINGULARITY_WARNING`."""
+    from .assembly_modes import SINGULARITY_WARNING, conditioning
+
+    try:
+        c = conditioning(mechanism, home)
+    except SpmVibError as error:
+        return [_failed("conditioning at home", error, SINGULARITY_WARNING)]
+    L = f"lengths over L = {mechanism.characteristic_length:.3g} m"
+    return [
+        Check(f"near a singularity? closure Jacobian at home: inverse condition number ({L})", c.closure, SINGULARITY_WARNING, ">", warning=True),
+        Check(f"near a singularity? deformation Jacobian at home: inverse condition number ({L})", c.deformation, SINGULARITY_WARNING, ">", warning=True),
+    ]
+
+
 def run_checks(mechanism: Mechanism, seed: int = 0, gravity: np.ndarray = GRAVITY) -> list[Check]:
     """Every cross-check of the module docstring, at the home pose of ``mechanism``."""
     home = mechanism.home
@@ -199,6 +218,7 @@ def run_checks(mechanism: Mechanism, seed: int = 0, gravity: np.ndarray = GRAVIT
         checks += _kinematics_checks(mechanism, home)
     except SpmVibError as error:
         checks.append(_failed("chain kinematics at home", error))
+    checks += _singularity_checks(mechanism, home)
     try:
         model = vibration_model(mechanism, configuration=home, gravity=gravity)
     except SpmVibError as error:

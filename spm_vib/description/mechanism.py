@@ -207,6 +207,8 @@ class Mechanism:
         self.characteristic_length = self._characteristic_length()
         for name in spec.initial_joint_positions or {}:
             self._joint(name, f"initial_joint_positions.{name}")
+        for name in spec.assembly_mode or {}:
+            self._joint(name, f"assembly_mode.{name}")
         self.data = self.model.createData()
         self._link_names = {}
         for frame in reversed(self.model.frames):  # the first BODY frame of a joint is its link

@@ -131,6 +131,7 @@ class RobotSpec:
     description: str = ""
     initial_joint_positions: Mapping[str, float] | None = None
     characteristic_length: float | None = None
+    assembly_mode: Mapping[str, float] | None = None
 
     @property
     def urdf_path(self) -> Path:
@@ -369,6 +370,7 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
         description=top.text("description", optional=True) or "",
         initial_joint_positions=_parse_joint_positions(top.sub("initial_joint_positions")) if top.has("initial_joint_positions") else None,
         characteristic_length=top.number("characteristic_length", minimum=0.0, strict=True) if top.has("characteristic_length") else None,
+        assembly_mode=_parse_joint_positions(top.sub("assembly_mode")) if top.has("assembly_mode") else None,
     )
 
 
