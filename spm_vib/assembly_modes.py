@@ -134,6 +134,7 @@ def nearest_configuration(
     held_rows = [k for k, (_, col, _) in enumerate(wanted) if col in held]
     label = f"{spec.name} near the joint values ({format_coordinates(dict(joint_values))})"
     dv = np.zeros(model.nv)
+    rng = np.random.default_rng(0)
     for _ in range(_MAX_STEPS):
         residual, J, chain_errors = system.evaluate(q)
         gap = np.array([value - q[qi] for qi, _, value in wanted])
@@ -148,6 +149,11 @@ def nearest_configuration(
         largest = float(np.max(np.abs(step))) if step.size else 0.0
         if largest > 0.5:  # keep far seeds from jumping over modes
             step *= 0.5 / largest
+        if largest < 1e-9 and np.max(np.abs(residual)) > RESIDUAL_TOLERANCE:
+            # stuck where the closure error has no first-order cure (e.g. every link in line at
+            # a URDF's q = 0): leave the singular configuration by a small seeded move
+            step = 1e-2 * rng.standard_normal(len(step))
+            step[held] = 0.0
         dv[:] = 0.0
         dv[system.columns] = step
         q = pin.integrate(model, q, dv)

@@ -9,6 +9,7 @@
     spm-vib map ROBOT [--grid N] [--out FILE.npz|FILE.csv] [--png FILE]
     spm-vib show ROBOT [--mode K] [--amplitude A] [--html FILE] [--pose ...]
     spm-vib check ROBOT
+    spm-vib import gepetto|mjcf SOURCE --out DIR [--platform LINK]
 
 ROBOT is a bundled robot name or the path of a spec file. Platform coordinates are
 ``q = [rotation about x, y, z (rad); mass-centre translation along x, y, z (m)]``, in the robot
@@ -469,6 +470,13 @@ def _cmd_wrenches(args) -> int:
 # --- parser --------------------------------------------------------------------------------
 
 
+def _cmd_import(args) -> int:
+    from .importers import import_robot
+
+    print(import_robot(args.format, args.source, args.out, platform=args.platform).text())
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``spm-vib`` argument parser."""
     parser = _Parser(
@@ -580,6 +588,19 @@ def build_parser() -> argparse.ArgumentParser:
     common(sub, pose=False)
     sub.add_argument("--yaml", metavar="FILE", help="write the wrenches: block to FILE instead of printing it")
     sub.set_defaults(run=_cmd_wrenches)
+
+    sub = commands.add_parser(
+        "import",
+        help="import a robot from another format into a robot folder (URDF + spec)",
+        description="Write DIR/<name>.urdf and DIR/<name>.yaml from a Gepetto example-parallel-robots folder (robot.urdf + "
+        "robot.yaml) or an MJCF file, with stiffness and damping as marked placeholders; print what must be filled in "
+        "(docs/import_gepetto.md, docs/import_mjcf.md).",
+    )
+    sub.add_argument("format", choices=("gepetto", "mjcf"), help="source format")
+    sub.add_argument("source", help="the Gepetto robot folder or the MJCF file")
+    sub.add_argument("--out", required=True, metavar="DIR", help="robot folder to write (its name is the robot's name)")
+    sub.add_argument("--platform", metavar="LINK", help="the link to make the platform (default: chosen by rule)")
+    sub.set_defaults(run=_cmd_import)
 
     from .cli_design import add_design_commands
 

@@ -102,6 +102,8 @@ class Layout:
     notes: list[str]
     todo: list[str]
     missing_limits: list[str]
+    platform_link: str | None = None  # a named frame of the platform body to be its link frame
+    platform_frame: pin.SE3 = field(default_factory=pin.SE3.Identity)
 
 
 class Graph:
@@ -139,7 +141,10 @@ class Graph:
         edges = self._merge_coaxial(bodies, edges, notes, keep)
         P = self._choose_platform(bodies, edges, platform, floating, notes)
         chains = self._chains(bodies, edges, P)
-        return Layout(bodies=bodies, platform=P, chains=chains, notes=notes, todo=todo, missing_limits=list(self.missing_limits))
+        layout = Layout(bodies=bodies, platform=P, chains=chains, notes=notes, todo=todo, missing_limits=list(self.missing_limits))
+        if platform is not None and platform in bodies[P].frames:  # the named link's frame is the platform frame
+            layout.platform_link, layout.platform_frame = platform, bodies[P].frames.pop(platform)
+        return layout
 
     def _marker_masses(self) -> list[str]:
         masses = [b.inertia.mass for b in self.bodies[1:]]

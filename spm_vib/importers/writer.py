@@ -85,13 +85,15 @@ class _Names:
 def _urdf_and_chains(layout: Layout, name: str) -> tuple[str, list[dict], dict[str, str]]:
     bodies, P = layout.bodies, layout.platform
     names = _Names()
-    T = {0: pin.SE3.Identity(), P: pin.SE3.Identity()}
+    T = {0: pin.SE3.Identity(), P: layout.platform_frame}
     for chain in layout.chains:
         for e in chain.edges:
             T[e.b] = e.Eb
     link = {0: names.take("base")}
     for g in [P] + [e.b for c in layout.chains for e in c.edges]:
-        link[g] = names.take(bodies[g].name)
+        link[g] = names.take(layout.platform_link if g == P and layout.platform_link else bodies[g].name)
+    if layout.platform_link and bodies[P].name != layout.platform_link:
+        bodies[P].frames.setdefault(bodies[P].name, pin.SE3.Identity())
     for chain in layout.chains:
         for e in chain.edges:
             names.used.add(e.name)
@@ -199,7 +201,7 @@ def write_robot(layout: Layout, out: str | Path, name: str, source: str, descrip
         "description": description or f"imported from {source}",
         "urdf": f"{name}.urdf",
         "platform": link[P],
-        "home_pose": _pose_dict(Pose.from_placement(layout.bodies[P].world)),
+        "home_pose": _pose_dict(Pose.from_placement(layout.bodies[P].world * layout.platform_frame)),
         "chains": chains,
     }
     stand_in = {**spec, "wrenches": _dummy_wrenches(chains, link_names)}
