@@ -81,6 +81,9 @@ def initial_guess(mechanism: Mechanism) -> np.ndarray:
     if mechanism.spec.assembly_mode:  # the closed configuration at home nearest to the given joint values
         from .assembly_modes import nearest_configuration
 
+        for chain in mechanism.chains:
+            for name, i in zip(chain.spec.joints, chain.q_indices):
+                q[i] = mechanism.spec.assembly_mode.get(name, q[i])
         q = nearest_configuration(mechanism, mechanism.spec.assembly_mode, target=mechanism.spec.home_pose, initial_q=q).q
     return q
 
