@@ -128,7 +128,14 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: s
             no stiffness), naming the weakest direction.
     """
     check_choice("normalisation", normalisation, NORMALISATIONS)
-    eigenvalues, shapes = scipy.linalg.eigh(K, M)
+    try:
+        eigenvalues, shapes = scipy.linalg.eigh(K, M)
+    except np.linalg.LinAlgError:
+        smallest = float(np.linalg.eigvalsh(0.5 * (M + M.T))[0])
+        raise ModelError(
+            f"the mass matrix is not positive definite (smallest eigenvalue {smallest:.3g}): a motion of the model moves no mass, "
+            "or the inertias are not physical"
+        ) from None
     scale = max(1.0, float(np.max(np.abs(eigenvalues))))
     if eigenvalues[0] <= 1e-12 * scale:
         raise UnstableModelError(
