@@ -29,15 +29,20 @@ import pinocchio as pin
 import scipy.linalg
 
 from .assembly import Configuration
-from .conventions import RANK_RATIO, platform_twist_map, platform_velocity_to_pinocchio, skew, twist_from_pinocchio
+from .conventions import (
+    RANK_RATIO,
+    platform_twist_map,
+    platform_velocity_to_pinocchio,
+    skew,
+    twist_from_pinocchio,
+)
 from .description.mechanism import Chain, Closure, Mechanism
 from .errors import SingularPoseError, check_choice
+from .options import METRICS, Metric
 from .screws import revolute_screw
 
 __all__ = ["METRICS", "Body", "ChainKinematics", "MechanismKinematics", "mechanism_kinematics", "metric_weight"]
 
-#: Metrics of the chain pseudo-inverse (module docstring).
-METRICS: tuple[str, ...] = ("mechanism", "world_origin")
 
 
 @dataclass(frozen=True)
@@ -151,7 +156,7 @@ class MechanismKinematics:
     platform_placement: pin.SE3
     frame_positions: np.ndarray
     frame_rotations: np.ndarray
-    metric: str = "mechanism"
+    metric: Metric = "mechanism"
 
     @property
     def J_p(self) -> np.ndarray:
@@ -202,7 +207,7 @@ def _body(mechanism: Mechanism, joint_id: int, twist_map: np.ndarray, chain: int
     )
 
 
-def metric_weight(metric: str, reference_point: np.ndarray, length: float) -> np.ndarray:
+def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) -> np.ndarray:
     """``B`` (6x6) with ``|B V|`` the twist norm of ``metric`` for world twists ``V = [w; v_o]``.
 
     ``"mechanism"``: ``B V = [w; (v_o + w x c) / L]``, the twist about ``reference_point`` ``c``
@@ -267,7 +272,7 @@ def _chain_kinematics(chain: Chain, jacobians: np.ndarray, placements: list[pin.
     )
 
 
-def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, metric: str = "mechanism") -> MechanismKinematics:
+def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, metric: Metric = "mechanism") -> MechanismKinematics:
     """Chain-wise kinematics of ``mechanism`` at an assembled ``configuration``.
 
     Args:

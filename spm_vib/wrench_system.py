@@ -24,12 +24,11 @@ from .conventions import RANK_RATIO, skew, twist_from_pinocchio
 from .description.mechanism import Mechanism, ResolvedWrench
 from .errors import DescriptionError, check_choice
 from .kinematics import MechanismKinematics, mechanism_kinematics
+from .options import ROW_KINDS, Rows
 from .screws import force_wrench, reciprocal_product, torque_wrench, wrench_row
 
 __all__ = ["ROW_KINDS", "check_distinct_wrenches", "check_wrench_reciprocity", "deformation_jacobian", "joint_axis", "missing_stiffness", "unit_wrench", "unit_wrenches"]
 
-#: Ways to form the deformation rows of ``J``.
-ROW_KINDS: tuple[str, ...] = ("paper", "reciprocal")
 RECIPROCITY_TOLERANCE = 1e-9
 
 
@@ -155,7 +154,7 @@ def _paper_row(kinematics: MechanismKinematics, wrench: ResolvedWrench, W: np.nd
     return W[3:6] @ relative[0:3]
 
 
-def deformation_jacobian(kinematics: MechanismKinematics, rows: str = "paper") -> np.ndarray:
+def deformation_jacobian(kinematics: MechanismKinematics, rows: Rows = "paper") -> np.ndarray:
     """The deformation Jacobian ``J`` (m x 6): wrench deformation rates per ``q_dot`` (Eq. 32).
 
     Row ``n`` gives the rate (m/s or rad/s) of the deformation of wrench ``n`` per platform

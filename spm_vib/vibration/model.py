@@ -23,6 +23,7 @@ from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
 from ..errors import InvalidArgumentError, UnstableModelError, check_choice
 from ..kinematics import MechanismKinematics, mechanism_kinematics
+from ..options import MODEL_KINDS, Metric, ModelKind, Normalisation, Offset, Rows
 from ..wrench_system import deformation_jacobian, missing_stiffness
 from . import response, vri
 from .compliant import compliant_tree, linearise, springs
@@ -30,9 +31,6 @@ from .modes import DampedModes, Modes, damped_modes, undamped_modes
 
 __all__ = ["MODEL_KINDS", "StructuralModel", "VibrationModel", "vibration_model"]
 
-#: The models of a pose: the overall (6-coordinate) model of the paper, the ideal one with fewer
-#: DOFs (rigid constraints), and the compliant (virtual-joint) model (:mod:`.compliant`).
-MODEL_KINDS: tuple[str, ...] = ("overall", "ideal", "compliant")
 
 
 @dataclass(frozen=True)
@@ -66,7 +64,7 @@ class StructuralModel:
     def _modes(self) -> dict[str, Modes]:
         return {}
 
-    def modes(self, normalisation: str = "unit") -> Modes:
+    def modes(self, normalisation: Normalisation = "unit") -> Modes:
         """Undamped modes (see :mod:`spm_vib.vibration.modes`); ``normalisation`` ``"unit"`` or
         ``"mass"``. Solved once per normalisation."""
         if normalisation not in self._modes:
@@ -77,15 +75,15 @@ class StructuralModel:
         """Exact damped modes (state-space), aligned with :meth:`modes`."""
         return damped_modes(self.M, self.K, self.C, self.modes())
 
-    def platform_shapes(self, normalisation: str = "unit") -> np.ndarray:
+    def platform_shapes(self, normalisation: Normalisation = "unit") -> np.ndarray:
         """Mode shapes as platform motions ``q`` (6 x n)."""
         return self.basis @ self.modes(normalisation).shapes
 
-    def free_response(self, t: np.ndarray, x0: np.ndarray, v0: np.ndarray | None = None, gravity: bool = True, clearance: bool = True, normalisation: str = "unit") -> response.ModalResponse:
+    def free_response(self, t: np.ndarray, x0: np.ndarray, v0: np.ndarray | None = None, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit") -> response.ModalResponse:
         """Free vibration by modal superposition (Eq. 42) about the static equilibrium."""
         return response.free_response(self.modes(normalisation), t, x0, v0, self.static_force(gravity, clearance))
 
-    def forced_response(self, t: np.ndarray, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: str = "unit") -> response.ModalResponse:
+    def forced_response(self, t: np.ndarray, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit") -> response.ModalResponse:
         """Steady response to ``amplitude cos(frequency t)`` (rad/s) plus the static forces (Eq. 43)."""
         return response.forced_steady_state(self.modes(normalisation), t, amplitude, frequency, self.static_force(gravity, clearance))
 
@@ -93,13 +91,13 @@ class StructuralModel:
         """Direct time integration of the matrix equation (check of the modal responses)."""
         return response.integrate_response(self.M, self.C, self.K, t, x0, v0, self.static_force(gravity, clearance), amplitude, frequency)
 
-    def vri(self, c1: float = 1.0, c2: float = 1.0, gravity: bool = True, clearance: bool = True, offset: str = "subtract", normalisation: str = "unit") -> dict[str, float]:
+    def vri(self, c1: float = 1.0, c2: float = 1.0, gravity: bool = True, clearance: bool = True, offset: Offset = "subtract", normalisation: Normalisation = "unit") -> dict[str, float]:
         """Local free-vibration VRI (Eq. 51-52) per platform direction, named
         ``about_x about_y about_z along_x along_y along_z``."""
         modes = self.modes(normalisation)
         return vri.named(vri.free_vri(modes, self.basis, c1, c2, self.static_force(gravity, clearance), offset))
 
-    def forced_vri(self, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: str = "unit") -> dict[str, float]:
+    def forced_vri(self, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit") -> dict[str, float]:
         """Local forced-vibration VRI (Eq. 54) for a generalised force amplitude at ``frequency`` (rad/s)."""
         modes = self.modes(normalisation)
         return vri.named(vri.forced_vri(modes, self.basis, amplitude, frequency, self.static_force(gravity, clearance)))
@@ -119,8 +117,8 @@ class VibrationModel(StructuralModel):
     mechanism: Mechanism | None = None
     configuration: Configuration | None = None
     kinematics: MechanismKinematics | None = None
-    rows: str = "paper"
-    metric: str = "mechanism"
+    rows: Rows = "paper"
+    metric: Metric = "mechanism"
     J: np.ndarray | None = None
     stiffness: np.ndarray | None = None
     damping: np.ndarray | None = None
@@ -132,7 +130,7 @@ class VibrationModel(StructuralModel):
     def wrench_names(self) -> tuple[str, ...]:
         return tuple(w.name for w in self.mechanism.wrenches)
 
-    def structural(self, kind: str) -> StructuralModel:
+    def structural(self, kind: ModelKind) -> StructuralModel:
         """The ``"overall"`` model (this one), the ``"ideal"`` one (:meth:`ideal`) or the
         ``"compliant"`` one (:meth:`compliant`)."""
         check_choice("model", kind, MODEL_KINDS)
@@ -164,12 +162,12 @@ class VibrationModel(StructuralModel):
 def vibration_model(
     mechanism: Mechanism,
     pose: Target | None = None,
-    rows: str = "paper",
+    rows: Rows = "paper",
     gravity: np.ndarray = GRAVITY,
     initial_q: np.ndarray | None = None,
     constraint_stiffness_scale: float = 1.0,
     configuration: Configuration | None = None,
-    metric: str = "mechanism",
+    metric: Metric = "mechanism",
 ) -> VibrationModel:
     """Assemble ``mechanism`` at ``pose`` (default home) and form its overall vibration model.
 

@@ -14,11 +14,10 @@ import scipy.linalg
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError, UnstableModelError, check_choice
+from ..options import NORMALISATIONS, Normalisation
 
 __all__ = ["DampedModes", "Modes", "NORMALISATIONS", "REPEATED_TOLERANCE", "canonical_repeated_basis", "damped_modes", "orient_columns", "undamped_modes"]
 
-#: Mode-shape normalisations.
-NORMALISATIONS: tuple[str, ...] = ("unit", "mass")
 
 
 @dataclass(frozen=True)
@@ -37,7 +36,7 @@ class Modes:
 
     omega: np.ndarray
     shapes: np.ndarray
-    normalisation: str
+    normalisation: Normalisation
     modal_mass: np.ndarray
     modal_stiffness: np.ndarray
     modal_damping: np.ndarray
@@ -116,7 +115,7 @@ def canonical_repeated_basis(eigenvalues: np.ndarray, shapes: np.ndarray, rows: 
     return shapes
 
 
-def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: str = "unit", platform_map: np.ndarray | None = None) -> Modes:
+def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: Normalisation = "unit", platform_map: np.ndarray | None = None) -> Modes:
     """Solve ``K u = w^2 M u``; repeated eigenspaces get the basis of :func:`canonical_repeated_basis`.
 
     Args:

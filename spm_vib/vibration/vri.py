@@ -22,13 +22,12 @@ import numpy as np
 
 from ..conventions import DIRECTION_NAMES
 from ..errors import check_choice
+from ..options import OFFSET_MODES, Offset
 from .modes import Modes
 from .response import modal_receptances
 
 __all__ = ["OFFSET_MODES", "forced_vri", "free_vri", "free_vri_from_shapes", "named"]
 
-#: How Eq. 51 combines the static offset with the free-vibration amplitude.
-OFFSET_MODES: tuple[str, ...] = ("subtract", "add")
 
 
 def named(values: np.ndarray) -> dict[str, float]:
@@ -54,7 +53,7 @@ def free_vri_from_shapes(
     static_offsets: np.ndarray,
     c1: float,
     c2: float,
-    offset: str,
+    offset: Offset,
 ) -> np.ndarray:
     """Eq. 51 on arrays, for one pose or a stack of poses (leading axes).
 
@@ -76,7 +75,7 @@ def free_vri(
     c1: float = 1.0,
     c2: float = 1.0,
     static_force: np.ndarray | None = None,
-    offset: str = "subtract",
+    offset: Offset = "subtract",
 ) -> np.ndarray:
     """Local free-vibration VRI per platform direction (Eq. 51-52).
 
