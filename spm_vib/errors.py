@@ -9,15 +9,21 @@ from __future__ import annotations
 __all__ = [
     "AssemblyError",
     "DescriptionError",
+    "FileFormatError",
+    "ImplausibleValueError",
     "InvalidArgumentError",
     "ModelError",
+    "NonFiniteResultError",
+    "OutputPathError",
     "PoseOutsideWorkspaceError",
     "ResonanceError",
     "SingularPoseError",
     "SpmVibError",
+    "UnknownKeyError",
     "UnknownRobotError",
     "UnreachablePoseError",
     "UnstableModelError",
+    "WorkloadError",
     "check_choice",
 ]
 
@@ -41,6 +47,21 @@ class DescriptionError(SpmVibError):
         self.problem = problem
         where = f"{source}: {field}" if field else source
         super().__init__(f"{where}: {problem}")
+
+
+class FileFormatError(DescriptionError):
+    """A description file that cannot be read as what it claims to be: not a regular file, too
+    large, not UTF-8, not well-formed YAML or XML, nested too deep, or too many YAML aliases."""
+
+
+class UnknownKeyError(DescriptionError):
+    """A spec mapping holds a key spm_vib does not read (or a key given twice); the message
+    suggests the nearest valid key."""
+
+
+class ImplausibleValueError(DescriptionError):
+    """A number of a description (mass, inertia, stiffness, damping, clearance, origin) that is
+    not finite or lies outside its physically sane range (stated in the message)."""
 
 
 class UnknownRobotError(DescriptionError):
@@ -82,8 +103,23 @@ class ResonanceError(ModelError):
     """An excitation frequency equals a natural frequency of an undamped mode."""
 
 
+class NonFiniteResultError(ModelError):
+    """A computed result (modes, damped modes, VRI, response) that is not finite; the message
+    names the input that produced it."""
+
+
 class InvalidArgumentError(SpmVibError, ValueError):
     """An argument of an API call outside its valid set."""
+
+
+class WorkloadError(InvalidArgumentError):
+    """A request whose estimated run time or memory is unreasonable; the message gives the
+    estimate and the option that allows it."""
+
+
+class OutputPathError(SpmVibError):
+    """A requested output file cannot be written (missing or unwritable directory, a directory
+    in its place, the same path requested twice); checked before any computation."""
 
 
 def check_choice(name: str, value: str, valid: tuple[str, ...]) -> str:

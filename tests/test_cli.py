@@ -46,7 +46,7 @@ def _env() -> dict[str, str]:
 
 def run(*args, cwd: Path, timeout: float = _TIMEOUT) -> subprocess.CompletedProcess:
     """Run ``spm-vib ARGS`` in the directory ``cwd`` and return the completed process (text output)."""
-    return subprocess.run(_command(args), capture_output=True, text=True, cwd=cwd, timeout=timeout, env=_env())
+    return subprocess.run(_command(args), check=False, capture_output=True, text=True, cwd=cwd, timeout=timeout, env=_env())
 
 
 def run_many(argvs: list[list], cwd: Path) -> list[subprocess.CompletedProcess]:
@@ -295,7 +295,10 @@ def test_check_fails_with_status_1(tmp_path):
     source = robot_spec_path("gough_stewart")
     spec = yaml.safe_load(source.read_text())
     (folder / spec["urdf"]).write_text((source.parent / spec["urdf"]).read_text())
-    spec["wrenches"][0]["stiffness"] = 1e-3  # K's smallest eigenvalue < 1e-9 x largest: rank check fails
+    # K's smallest eigenvalue < 1e-9 x largest, so the rank check fails; still inside the sane
+    # ranges of spm_vib.description.plausibility (spread 2e9 <= 1e10, no damping)
+    spec["wrenches"][0]["stiffness"] = 1e-2
+    spec["wrenches"][0]["damping"] = 0.0
     (folder / "gough_stewart.yaml").write_text(yaml.safe_dump(spec))
     result = run("check", folder / "gough_stewart.yaml", cwd=tmp_path)
     assert result.returncode == 1, result.stdout + result.stderr

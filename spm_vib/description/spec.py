@@ -3,23 +3,34 @@
 :func:`parse_spec` validates a YAML mapping field by field: names, types, counts and values
 that do not need the URDF. Names that refer to the URDF (joints, frames, links) are resolved
 and checked against the Pinocchio model in :mod:`spm_vib.description.mechanism`.
+
+Keys are strict: every key of a mapping must be one the parser reads for that mapping (a key
+it does not read is an :class:`~spm_vib.errors.UnknownKeyError` suggesting the nearest valid
+key, so a typo such as ``clearence`` cannot silently leave a default in place). The accepted
+keys are exactly those read: :class:`_Fields` records each key it is asked for. Stiffness and
+damping must be plausible (:mod:`spm_vib.description.plausibility`). Files are read by
+:mod:`spm_vib.description.yaml_loader` (size, depth, alias and duplicate-key limits).
 """
 
 from __future__ import annotations
 
+import difflib
 import math
+import reprlib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from ..errors import DescriptionError
+from ..errors import DescriptionError, UnknownKeyError
 from ..pose import COORDINATE_NAMES, Pose
+from .plausibility import check_wrench_numbers
+from .yaml_loader import load_yaml_file
 
 __all__ = [
+    "SPEC_KEYS",
     "ChainSpec",
     "ClosureSpec",
     "DirectionSpec",
@@ -33,6 +44,41 @@ CLOSURE_TYPES = ("point", "weld")
 WRENCH_KINDS = ("actuation", "constraint")
 WRENCH_TYPES = ("force", "torque", "joint")
 N_WRENCHES = 6
+
+#: Every key a spec mapping can hold, per kind of mapping (for messages and docs: which keys a
+#: given mapping accepts is what the parser reads for it, e.g. ``joint`` only on actuation
+#: wrenches). ``characteristic_length`` and a torque's ``point`` are read by newer parsers.
+SPEC_KEYS: dict[str, tuple[str, ...]] = {
+    "top level": (
+        "name", "description", "urdf", "platform", "home_pose", "independent_coordinates", "tool_point",
+        "workspace", "initial_joint_positions", "chains", "wrenches", "characteristic_length",
+    ),
+    "home_pose": ("position", "rpy"),
+    "chain": ("name", "joints", "actuated", "closure"),
+    "closure": ("type", "chain_frame", "platform_frame"),
+    "wrench": ("name", "chain", "kind", "type", "joint", "direction", "point", "link", "stiffness", "damping", "clearance"),
+    "direction": ("along_joint", "from", "to", "normal_to"),
+}
+#: Mapping kind of a key's value (``None``: a mapping whose keys are names the user picks).
+_KIND_OF: dict[str, str | None] = {
+    "chains": "chain", "wrenches": "wrench", "closure": "closure", "direction": "direction",
+    "home_pose": "home_pose", "workspace": None, "initial_joint_positions": None,
+}
+#: Longest name or text field accepted (characters).
+MAX_TEXT_CHARS = 10_000
+
+_repr = reprlib.Repr()
+_repr.maxstring, _repr.maxother, _repr.maxlist, _repr.maxdict, _repr.maxlevel = 60, 60, 8, 6, 3
+
+
+def _show(value: Any) -> str:
+    """A short ``repr`` of a user's value for a message (long strings and lists abridged)."""
+    return _repr.repr(value)
+
+
+def _key_text(key: Any) -> str:
+    text = str(key)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 @dataclass(frozen=True)
@@ -118,25 +164,55 @@ class RobotSpec:
 
 
 class _Fields:
-    """Reads typed fields of one YAML mapping, raising a DescriptionError naming the field."""
+    """Reads typed fields of one YAML mapping, raising a DescriptionError naming the field.
 
-    def __init__(self, source: str, path: str, data: Any) -> None:
+    Every key asked for is recorded in ``read``; :meth:`check_keys` then rejects the keys of the
+    mapping that were never asked for. ``kind`` is a key of :data:`SPEC_KEYS`, or ``None`` for a
+    mapping of user-chosen names (never checked). Mappings made by :meth:`sub` and :meth:`item`
+    share ``registry`` with their parent, so the top level can check them all.
+    """
+
+    def __init__(self, source: str, path: str, data: Any, kind: str | None = "top level", registry: list[_Fields] | None = None) -> None:
         if not isinstance(data, Mapping):
             raise DescriptionError(source, path or "<top level>", f"must be a mapping, got {type(data).__name__}")
-        self.source, self.path, self.data = source, path, data
+        self.source, self.path, self.data, self.kind = source, path, data, kind
+        self.read: set[Any] = set()
+        self.registry = registry if registry is not None else []
+        self.registry.append(self)
 
-    def where(self, key: str) -> str:
+    def where(self, key: Any) -> str:
+        key = _key_text(key)
         return f"{self.path}.{key}" if self.path else key
+
+    def _unread(self) -> list[Any]:
+        return [key for key in self.data if key not in self.read]
+
+    def check_keys(self) -> None:
+        """Raise :class:`UnknownKeyError` for the first key of the mapping never read."""
+        if self.kind is None:
+            return
+        family = SPEC_KEYS[self.kind]
+        for key in self._unread():
+            if key in family:
+                used = ", ".join(str(k) for k in self.data if k in self.read) or "none"
+                raise UnknownKeyError(self.source, self.where(key), f"is not used in this {self.kind} (its other keys: {used}); remove it or check the {self.kind}'s type")
+            close = difflib.get_close_matches(str(key), family, n=1, cutoff=0.6)
+            hint = f"did you mean {close[0]!r}? " if close else ""
+            raise UnknownKeyError(self.source, self.where(key), f"unknown key; {hint}valid keys of a {self.kind}: {', '.join(family)}")
+
+    def has(self, key: str) -> bool:
+        self.read.add(key)
+        return self.data.get(key) is not None
 
     def fail(self, key: str, problem: str) -> DescriptionError:
         return DescriptionError(self.source, self.where(key), problem)
 
-    def has(self, key: str) -> bool:
-        return self.data.get(key) is not None
 
     def raw(self, key: str) -> Any:
+        self.read.add(key)
         if key not in self.data:
-            raise self.fail(key, "is missing")
+            typo = difflib.get_close_matches(key, [str(k) for k in self._unread()], n=1, cutoff=0.6)
+            raise self.fail(key, f"is missing (the mapping has {typo[0]!r}: a typo?)" if typo else "is missing")
         return self.data[key]
 
     def text(self, key: str, optional: bool = False) -> str | None:
@@ -144,7 +220,8 @@ class _Fields:
             return None
         value = self.raw(key)
         if not isinstance(value, str) or not value:
-            raise self.fail(key, f"must be a non-empty string, got {value!r}")
+            raise self.fail(key, f"must be a non-empty string, got {_show(value)}")
+        _check_text(self, key, value)
         return value
 
     def number(self, key: str, minimum: float | None = None, strict: bool = False, default: float | None = None) -> float:
@@ -152,8 +229,11 @@ class _Fields:
             return default
         value = self.raw(key)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise self.fail(key, f"must be a number, got {value!r}")
-        value = float(value)
+            raise self.fail(key, f"must be a number, got {_show(value)}")
+        try:
+            value = float(value)
+        except OverflowError:  # a YAML integer beyond the float range
+            raise self.fail(key, f"must be finite, got an integer of {len(str(abs(value)))} digits") from None
         if not math.isfinite(value):
             raise self.fail(key, f"must be finite, got {value!r}")
         if minimum is not None and (value <= minimum if strict else value < minimum):
@@ -165,12 +245,17 @@ class _Fields:
         if default is not None and not self.has(key):
             return default
         value = self.raw(key)
+        if not isinstance(value, (list, tuple, np.ndarray)) or len(value) != size:
+            raise self.fail(key, f"must be a list of {size} numbers, got {_show(value)}")
         try:
-            array = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            raise self.fail(key, f"must be a list of {size} numbers, got {value!r}") from None
+            array = np.asarray(value)
+            if array.dtype.kind not in "iuf":
+                raise TypeError
+            array = array.astype(float)
+        except (TypeError, ValueError, OverflowError):
+            raise self.fail(key, f"must be a list of {size} finite numbers, got {_show(value)}") from None
         if array.shape != (size,) or not np.all(np.isfinite(array)):
-            raise self.fail(key, f"must be a list of {size} finite numbers, got {value!r}")
+            raise self.fail(key, f"must be a list of {size} finite numbers, got {_show(value)}")
         return array
 
     def names(self, key: str, optional: bool = False) -> tuple[str, ...] | None:
@@ -180,13 +265,15 @@ class _Fields:
         if value is None:
             value = []
         if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
-            raise self.fail(key, f"must be a list of names, got {value!r}")
+            raise self.fail(key, f"must be a list of names, got {_show(value)}")
+        for name in value:
+            _check_text(self, key, name)
         return tuple(value)
 
     def choice(self, key: str, valid: tuple[str, ...]) -> str:
         value = self.raw(key)
-        if value not in valid:
-            raise self.fail(key, f"must be one of {', '.join(valid)}, got {value!r}")
+        if not isinstance(value, str) or value not in valid:
+            raise self.fail(key, f"must be one of {', '.join(valid)}, got {_show(value)}")
         return value
 
     def items(self, key: str) -> list[Any]:
@@ -196,10 +283,20 @@ class _Fields:
         return value
 
     def sub(self, key: str) -> _Fields:
-        return _Fields(self.source, self.where(key), self.raw(key))
+        return _Fields(self.source, self.where(key), self.raw(key), _KIND_OF.get(key), self.registry)
 
     def item(self, key: str, index: int) -> _Fields:
-        return _Fields(self.source, f"{self.where(key)}[{index}]", self.data[key][index])
+        return _Fields(self.source, f"{self.where(key)}[{index}]", self.data[key][index], _KIND_OF.get(key), self.registry)
+
+
+def _check_text(fields: _Fields, key: str, value: str) -> None:
+    """A name or text without NUL or other control characters (tab and newline allowed in a
+    description), at most :data:`MAX_TEXT_CHARS` characters."""
+    if len(value) > MAX_TEXT_CHARS:
+        raise fields.fail(key, f"is {len(value)} characters long; at most {MAX_TEXT_CHARS}")
+    bad = next((c for c in value if (ord(c) < 32 and c not in "\t\n\r") or ord(c) == 127), None)
+    if bad is not None:
+        raise fields.fail(key, f"contains the control character U+{ord(bad):04X} (e.g. a NUL byte)")
 
 
 def _parse_chain(fields: _Fields) -> ChainSpec:
@@ -270,9 +367,11 @@ def _parse_pose(fields: _Fields) -> Pose:
 
 def _parse_workspace(fields: _Fields) -> dict[str, tuple[float, float]]:
     box = {}
-    for key, bounds in fields.data.items():
+    for key in fields.data:
         if key not in COORDINATE_NAMES:
-            raise fields.fail(str(key), f"unknown coordinate; valid: {', '.join(COORDINATE_NAMES)}")
+            close = difflib.get_close_matches(str(key), COORDINATE_NAMES, n=1, cutoff=0.6)
+            hint = f"did you mean {close[0]!r}? " if close else ""
+            raise fields.fail(str(key), f"unknown coordinate; {hint}valid: {', '.join(COORDINATE_NAMES)}")
         lower, upper = fields.vector(key, 2)
         if lower > upper:
             raise fields.fail(key, f"lower bound {lower:g} exceeds upper bound {upper:g}")
@@ -281,6 +380,10 @@ def _parse_workspace(fields: _Fields) -> dict[str, tuple[float, float]]:
 
 
 def _parse_joint_positions(fields: _Fields) -> dict[str, float]:
+    for name in fields.data:
+        if not isinstance(name, str):
+            raise fields.fail(name, "must be a joint name (a string)")
+        _check_text(fields, name, name)
     return {str(name): fields.number(name) for name in fields.data}
 
 
@@ -288,7 +391,10 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
     """Validate a spec mapping (as read from YAML) and return it as a :class:`RobotSpec`.
 
     Raises:
-        DescriptionError: naming ``source`` and the field at fault.
+        DescriptionError: naming ``source`` and the field at fault (an
+            :class:`~spm_vib.errors.UnknownKeyError` for a key the parser does not read, an
+            :class:`~spm_vib.errors.ImplausibleValueError` for a stiffness or damping out of
+            its sane range).
     """
     top = _Fields(source, "", data)
     chains = tuple(_parse_chain(top.item("chains", i)) for i in range(len(top.items("chains"))))
@@ -308,7 +414,7 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
                 raise top.fail("independent_coordinates", f"unknown coordinate {name!r}; valid: {', '.join(COORDINATE_NAMES)}")
         if not 0 < len(independent) < 6:
             raise top.fail("independent_coordinates", "must list 1 to 5 coordinates (omit it for a 6-DOF robot)")
-    return RobotSpec(
+    spec = RobotSpec(
         source=source,
         name=top.text("name"),
         urdf=top.text("urdf"),
@@ -322,21 +428,17 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
         description=top.text("description", optional=True) or "",
         initial_joint_positions=_parse_joint_positions(top.sub("initial_joint_positions")) if top.has("initial_joint_positions") else None,
     )
+    for fields in top.registry:
+        fields.check_keys()
+    check_wrench_numbers(source, spec.wrenches)
+    return spec
 
 
 def load_spec_file(path: str | Path) -> RobotSpec:
     """Read and validate a spec YAML file.
 
     Raises:
-        DescriptionError: the file is missing, is not YAML, or a field is invalid.
+        DescriptionError: the file is missing, too large, not UTF-8, not strict YAML (see
+            :mod:`spm_vib.description.yaml_loader`), or a field is invalid.
     """
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as error:
-        raise DescriptionError(str(path), "", f"cannot read the spec file ({error.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise DescriptionError(str(path), "", f"is not valid YAML ({error})") from None
-    return parse_spec(data, str(path))
+    return parse_spec(load_yaml_file(path), str(path))
