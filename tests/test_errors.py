@@ -9,8 +9,8 @@ import math
 
 import numpy as np
 import pytest
-
 from _helpers import ROBOT_NAMES, read_robot, robot, write_robot_copy
+
 from spm_vib.assembly import assemble
 from spm_vib.description.catalog import load_robot
 from spm_vib.errors import (
@@ -66,7 +66,7 @@ def test_truncated_urdf(tmp_path, fraction):
     urdf_xml, _ = read_robot("gough_stewart")
     truncated = urdf_xml[: int(len(urdf_xml) * fraction)]
     spec_path, error = _load_modified(tmp_path, "gough_stewart", urdf=truncated)
-    assert type(error) is DescriptionError
+    assert isinstance(error, DescriptionError)
     urdf_path = spec_path.parent / "gough_stewart.urdf"
     assert error.source == str(urdf_path)
     assert str(urdf_path) in str(error) and "invalid URDF" in str(error)

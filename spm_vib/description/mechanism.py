@@ -16,9 +16,13 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import DescriptionError
+from .parser_output import captured_output
+from .plausibility import check_clearances
 from .spec import ChainSpec, RobotSpec, WrenchSpec
+from .urdf_check import MAX_URDF_BYTES, check_urdf, tree_extent
+from .yaml_loader import decode_utf8, read_limited
 
-__all__ = ["Chain", "Mechanism", "ResolvedWrench", "TOOL_FRAME"]
+__all__ = ["TOOL_FRAME", "Chain", "Mechanism", "ResolvedWrench"]
 
 #: Name of the frame spm_vib adds to the platform at the spec's tool point.
 TOOL_FRAME = "spm_vib_tool"
@@ -103,13 +107,23 @@ class ResolvedWrench:
 
 
 def _load_urdf(urdf_xml: str, source: str) -> pin.Model:
+    """Pinocchio's model of a URDF already checked by :func:`~.urdf_check.check_urdf`; what the
+    parsers print is captured and, on failure, folded into the one-line message."""
     import yourdfpy  # imported here: it pulls in trimesh, slow to import for every CLI call
 
-    try:
-        yourdfpy.URDF.load(io.BytesIO(urdf_xml.encode()), build_scene_graph=False, load_meshes=False)
-        return pin.buildModelFromXML(urdf_xml)
-    except Exception as error:  # the parsers raise bare ValueError/RuntimeError/XMLSyntaxError
-        raise DescriptionError(source, "", f"invalid URDF ({str(error).strip().splitlines()[0]})") from None
+    failure = None
+    with captured_output() as output:
+        try:
+            yourdfpy.URDF.load(io.BytesIO(urdf_xml.encode()), build_scene_graph=False, load_meshes=False)
+            model = pin.buildModelFromXML(urdf_xml)
+        except Exception as error:  # noqa: BLE001 - the parsers raise bare ValueError, RuntimeError, XMLSyntaxError, KeyError...
+            failure = error
+    if failure is not None:
+        lines = str(failure).strip().splitlines()
+        reason = lines[0][:200] if lines else type(failure).__name__
+        note = output.note()
+        raise DescriptionError(source, "", f"invalid URDF ({reason}{'; the parser said: ' + note if note else ''})")
+    return model
 
 
 class Mechanism:
@@ -127,8 +141,12 @@ class Mechanism:
     def __init__(self, spec: RobotSpec, urdf_xml: str, urdf_source: str) -> None:
         self.spec = spec
         self.urdf_xml = urdf_xml
+        summary = check_urdf(urdf_xml, urdf_source)
         self.model = _load_urdf(urdf_xml, urdf_source)
         self._source = spec.source
+        #: A length of the robot (m): the longer of its URDF tree's reach and the home position.
+        self.size = max(tree_extent(summary), float(np.linalg.norm(spec.home_pose.position)))
+        check_clearances(spec.source, spec.wrenches, self.size)
         self.platform_frame_id = self._frame(spec.platform, "platform", pin.BODY)
         self.platform_joint_id = self.model.frames[self.platform_frame_id].parentJoint
         if self.model.joints[self.platform_joint_id].shortname() != "JointModelFreeFlyer":
@@ -168,11 +186,8 @@ class Mechanism:
         from .spec import load_spec_file
 
         spec = load_spec_file(spec_path)
-        try:
-            urdf_xml = spec.urdf_path.read_text()
-        except OSError as error:
-            raise DescriptionError(spec.source, "urdf", f"cannot read {spec.urdf_path} ({error.strerror})") from None
-        return cls(spec, urdf_xml, str(spec.urdf_path))
+        data = read_limited(spec.urdf_path, MAX_URDF_BYTES, spec.source, "urdf", what="URDF")
+        return cls(spec, decode_utf8(data, str(spec.urdf_path), what="URDF"), str(spec.urdf_path))
 
     @property
     def name(self) -> str:

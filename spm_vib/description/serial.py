@@ -51,6 +51,9 @@ def serial_arm_description(
     """
     if len(joint_names) != 6 or len(stiffness) != 6:
         raise DescriptionError(name, "joint_names", "a serial arm as a mechanism needs six joints and six stiffnesses")
+    from .urdf_check import check_urdf
+
+    check_urdf(urdf_xml, f"{name} (URDF)")
     try:
         model = pin.buildModelFromXML(urdf_xml)
     except (RuntimeError, ValueError) as error:

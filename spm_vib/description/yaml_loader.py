@@ -25,7 +25,7 @@ from typing import Any
 import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from ..errors import FileFormatError, UnknownKeyError
+from ..errors import DescriptionError, FileFormatError, UnknownKeyError
 
 __all__ = ["MAX_ALIASES", "MAX_DEPTH", "MAX_EXPANDED_NODES", "MAX_SPEC_BYTES", "load_yaml_bytes", "load_yaml_file", "read_limited"]
 
@@ -49,8 +49,8 @@ def read_limited(path: str | Path, limit: int, source: str, field: str = "", wha
         what: what the file is, for the message.
 
     Raises:
-        FileFormatError: the path is unusable (NUL byte, missing, not a regular file, too large,
-            unreadable).
+        FileFormatError: the path has a NUL byte, is not a regular file, or is too large.
+        DescriptionError: the file is missing or unreadable.
     """
     text = str(path)
     if "\x00" in text:
@@ -63,8 +63,8 @@ def read_limited(path: str | Path, limit: int, source: str, field: str = "", wha
             raise FileFormatError(source, field, f"{_short(text)} is {info.st_size} bytes; a {what} may be at most {limit} bytes")
         with open(text, "rb") as handle:
             data = handle.read(limit + 1)
-    except OSError as error:
-        raise FileFormatError(source, field, f"cannot read the {what} {_short(text)} ({error.strerror or error})") from None
+    except OSError as error:  # missing or unreadable: not a format problem
+        raise DescriptionError(source, field, f"cannot read the {what} {_short(text)} ({error.strerror or error})") from None
     if len(data) > limit:
         raise FileFormatError(source, field, f"{_short(text)} is larger than {limit} bytes, the limit for a {what}")
     return data
