@@ -29,7 +29,14 @@ from .assembly import Target
 from .conventions import DIRECTION_NAMES
 from .description.catalog import load_description
 from .description.mechanism import Mechanism
-from .errors import InvalidArgumentError, ModelError, PoseOutsideWorkspaceError, SpmVibError, check_choice
+from .errors import (
+    InvalidArgumentError,
+    ModelError,
+    PoseOutsideWorkspaceError,
+    SpmVibError,
+    check_choice,
+)
+from .finite import finite_number
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration import vri as vri_module
 from .vibration.model import MODEL_KINDS, vibration_model
@@ -38,8 +45,8 @@ from .vibration.vri import OFFSET_MODES
 from .wrench_system import ROW_KINDS
 
 __all__ = [
-    "DesignSweep",
     "SWEEP_METHODS",
+    "DesignSweep",
     "SweepResult",
     "grid_coordinates",
     "sweep_design",
@@ -436,6 +443,8 @@ def _sweep_batched(mechanism: Mechanism, targets: Sequence[Target], out: _SweepA
         if evaluated.size:
             try:
                 frequencies, vri, evaluated = pipeline.evaluate(q[assembled], options["normalisation"], options["gravity"], options["clearance"], options["offset"], options["c1"], options["c2"])
+                # a non-finite number goes through the reference path, which names its cause
+                evaluated = evaluated & np.all(np.isfinite(frequencies), axis=1) & np.all(np.isfinite(vri), axis=1)
             except np.linalg.LinAlgError:
                 pass  # an exactly singular pose in the batch: all of it to the reference path
         if np.any(evaluated):
@@ -505,6 +514,8 @@ def sweep_poses(
     check_choice("normalisation", normalisation, NORMALISATIONS)
     check_choice("offset", offset, OFFSET_MODES)
     check_choice("method", method, SWEEP_METHODS)
+    c1 = finite_number("c1 (initial displacement size)", c1, "m or rad", minimum=0.0)
+    c2 = finite_number("c2 (initial velocity size)", c2, "m/s or rad/s", minimum=0.0)
     not_batched = unsupported_reason(model, rows)
     if method == "batched" and not_batched:
         raise InvalidArgumentError(f"method 'batched': {not_batched}")
@@ -519,7 +530,7 @@ def sweep_poses(
         frequencies=np.full((n_poses, n_modes), np.nan),
         vri=np.full((n_poses, len(DIRECTION_NAMES)), np.nan),
     )
-    options = dict(model=model, rows=rows, normalisation=normalisation, gravity=gravity, clearance=clearance, offset=offset, c1=c1, c2=c2)
+    options = {"model": model, "rows": rows, "normalisation": normalisation, "gravity": gravity, "clearance": clearance, "offset": offset, "c1": c1, "c2": c2}
     bar = _Progress(n_poses, f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
     try:
         if method == "reference" or not_batched:

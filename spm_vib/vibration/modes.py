@@ -14,8 +14,9 @@ import scipy.linalg
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError, UnstableModelError, check_choice
+from ..finite import require_finite
 
-__all__ = ["DampedModes", "Modes", "NORMALISATIONS", "damped_modes", "orient_columns", "undamped_modes"]
+__all__ = ["NORMALISATIONS", "DampedModes", "Modes", "damped_modes", "orient_columns", "undamped_modes"]
 
 #: Mode-shape normalisations.
 NORMALISATIONS: tuple[str, ...] = ("unit", "mass")
@@ -86,6 +87,8 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: s
             no stiffness), naming the weakest direction.
     """
     check_choice("normalisation", normalisation, NORMALISATIONS)
+    for label, matrix, source in (("M", M, "the URDF's masses and inertias"), ("K", K, "the wrenches' stiffness"), ("C", C, "the wrenches' damping")):
+        require_finite(f"the matrix {label}", matrix, source)
     eigenvalues, shapes = scipy.linalg.eigh(K, M)
     scale = max(1.0, float(np.max(np.abs(eigenvalues))))
     if eigenvalues[0] <= 1e-12 * scale:
@@ -99,7 +102,7 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: s
     if normalisation == "unit":
         shapes = shapes / np.linalg.norm(shapes, axis=0)
     shapes = orient_columns(shapes)
-    return Modes(
+    result = Modes(
         omega=np.sqrt(eigenvalues),
         shapes=shapes,
         normalisation=normalisation,
@@ -108,6 +111,9 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: s
         modal_damping=np.einsum("ij,ik,kj->j", shapes, C, shapes),
         damping_coupling=coupling,
     )
+    for name in ("omega", "shapes", "modal_mass", "modal_stiffness", "modal_damping", "damping_coupling"):
+        require_finite(f"the undamped modes ({name})", getattr(result, name), "the mass, stiffness and damping of the robot (URDF inertias, spec wrenches)")
+    return result
 
 
 def damped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, modes: Modes) -> DampedModes:
@@ -149,4 +155,6 @@ def damped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, modes: Modes) -> D
     zeta = -np.real(pairs.sum(axis=1)) / (2.0 * omega_n)
     overdamped = np.all(np.abs(pairs.imag) == 0.0, axis=1)
     omega_d = np.abs(pairs.imag).max(axis=1)
+    for name, values in (("omega_n", omega_n), ("damping_ratio", zeta), ("omega_d", omega_d), ("eigenvalues", pairs)):
+        require_finite(f"the damped modes ({name})", values, "the damping and stiffness of the spec's wrenches")
     return DampedModes(omega_n=omega_n, damping_ratio=zeta, omega_d=omega_d, eigenvalues=pairs, overdamped=overdamped)

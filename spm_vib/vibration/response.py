@@ -15,11 +15,14 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..errors import InvalidArgumentError, ModelError, ResonanceError
+from ..finite import finite_number, require_finite
 from .modes import Modes
 
 __all__ = ["ModalResponse", "forced_steady_state", "free_response", "integrate_response", "modal_receptances", "oscillator_free_response"]
 
 _CRITICAL_BAND = 1e-9
+#: Largest excitation frequency accepted (rad/s): its square must stay far inside the float range.
+MAX_FREQUENCY = 1e12
 
 
 def oscillator_free_response(m: float, c: float, k: float, x0: float, v0: float, t: np.ndarray) -> np.ndarray:
@@ -71,8 +74,10 @@ def free_response(
 ) -> ModalResponse:
     """Free vibration from ``x(0) = x0``, ``x'(0) = v0`` about the static equilibrium under
     ``static_force`` (gravity, clearance), by modal superposition (Eq. 42, ``p_0 = Phi^-1 x_0``)."""
-    t = np.asarray(t, dtype=float)
+    t = _times(t)
     Phi = modes.shapes
+    if static_force is not None:
+        require_finite("the static force", static_force, "gravity (m/s^2) times the masses, and the clearances times the stiffness")
     static_modal = _static_modal(modes, static_force)
     n = modes.omega.size
     p0 = np.linalg.solve(Phi, _vector("x0", x0, n)) - static_modal
@@ -81,7 +86,20 @@ def free_response(
         oscillator_free_response(m, c, k, a, b, t)
         for m, c, k, a, b in zip(modes.modal_mass, modes.modal_damping, modes.modal_stiffness, p0, pdot0)
     ])
-    return ModalResponse(t, modal + static_modal[:, None], Phi @ (modal + static_modal[:, None]), Phi @ static_modal)
+    result = ModalResponse(t, modal + static_modal[:, None], Phi @ (modal + static_modal[:, None]), Phi @ static_modal)
+    require_finite("the free response", result.coordinates, "the initial state x0, v0 and the static force (gravity, clearance)")
+    return result
+
+
+def _times(t: np.ndarray) -> np.ndarray:
+    """Sample times (s) as a finite float array."""
+    try:
+        times = np.asarray(t, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError("t must be an array of sample times (s)") from None
+    if not np.all(np.isfinite(times)):
+        raise InvalidArgumentError("t (sample times, s) must be finite")
+    return times
 
 
 def modal_receptances(modes: Modes, frequency: float, damped: bool = True) -> np.ndarray:
@@ -92,6 +110,7 @@ def modal_receptances(modes: Modes, frequency: float, damped: bool = True) -> np
         ResonanceError: the denominator vanishes (``W`` at the natural frequency of a mode
             that has no damping in this expression).
     """
+    frequency = finite_number("frequency", frequency, "rad/s", minimum=-MAX_FREQUENCY, maximum=MAX_FREQUENCY)
     denominator = modes.modal_stiffness - modes.modal_mass * frequency**2 + (1j * modes.modal_damping * frequency if damped else 0.0)
     resonant = np.abs(denominator) <= 1e-12 * modes.modal_stiffness
     if np.any(resonant):
@@ -136,12 +155,16 @@ def forced_steady_state(
     Raises:
         ResonanceError: ``Omega`` at the natural frequency of an undamped mode.
     """
-    t = np.asarray(t, dtype=float)
+    t = _times(t)
+    if static_force is not None:
+        require_finite("the static force", static_force, "gravity (m/s^2) times the masses, and the clearances times the stiffness")
     gains = modal_receptances(modes, frequency)
     modal_force = modes.shapes.T @ _vector("amplitude", amplitude, modes.omega.size)
     static_modal = _static_modal(modes, static_force)
     modal = np.real((gains * modal_force)[:, None] * np.exp(1j * frequency * t)[None, :]) + static_modal[:, None]
-    return ModalResponse(t, modal, modes.shapes @ modal, modes.shapes @ static_modal)
+    result = ModalResponse(t, modal, modes.shapes @ modal, modes.shapes @ static_modal)
+    require_finite("the forced response", result.coordinates, f"the amplitude at {float(frequency):g} rad/s and the static force (gravity, clearance)")
+    return result
 
 
 def integrate_response(

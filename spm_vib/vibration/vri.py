@@ -22,6 +22,7 @@ import numpy as np
 
 from ..conventions import DIRECTION_NAMES
 from ..errors import check_choice
+from ..finite import finite_number, finite_vector, require_finite
 from .modes import Modes
 from .response import modal_receptances
 
@@ -87,7 +88,17 @@ def free_vri(
         offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
     """
     check_choice("offset", offset, OFFSET_MODES)
-    return free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, _static_offsets(modes, static_force), c1, c2, offset)
+    c1 = finite_number("c1 (initial displacement size)", c1, "m or rad", minimum=0.0)
+    c2 = finite_number("c2 (initial velocity size)", c2, "m/s or rad/s", minimum=0.0)
+    _check_static(static_force)
+    values = free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, _static_offsets(modes, static_force), c1, c2, offset)
+    require_finite("the free-vibration VRI", values, f"c1={c1:g}, c2={c2:g} and the static force (gravity, clearance)")
+    return values
+
+
+def _check_static(static_force: np.ndarray | None) -> None:
+    if static_force is not None:
+        require_finite("the static force", static_force, "gravity (m/s^2) times the masses, and the clearances times the stiffness")
 
 
 def forced_vri(
@@ -107,7 +118,11 @@ def forced_vri(
     Raises:
         ResonanceError: ``Omega`` equal to a natural frequency (Eq. 54 has no damping).
     """
+    amplitude = finite_vector("amplitude", amplitude, modes.omega.size, "N m, N")
+    _check_static(static_force)
     lam, _ = _direction_weights(modes, basis)
     receptances = np.real(modal_receptances(modes, frequency, damped=False))
-    terms = np.abs(modes.shapes.T @ np.asarray(amplitude, dtype=float) * receptances) + _static_offsets(modes, static_force)
-    return np.sqrt(lam * np.sum(terms**2))
+    terms = np.abs(modes.shapes.T @ amplitude * receptances) + _static_offsets(modes, static_force)
+    values = np.sqrt(lam * np.sum(terms**2))
+    require_finite("the forced-vibration VRI", values, f"the amplitude (largest |F| {np.max(np.abs(amplitude)):g}) at {float(frequency):g} rad/s")
+    return values
