@@ -12,9 +12,11 @@
 
 ROBOT is a bundled robot name or the path of a spec file. Platform coordinates are
 ``q = [rotation about x, y, z (rad); mass-centre translation along x, y, z (m)]``, world axes.
-A user error (unknown robot, bad pose, unreachable pose, bad spec file, bad option) prints one
-line ``spm-vib: error: ...`` on stderr and exits with status 2; ``check`` exits with 1 if a
-check fails.
+A user error (unknown robot, bad pose, unreachable pose, bad spec file, bad option, a result
+that is not finite, an output file that cannot be written) prints one line
+``spm-vib: error: ...`` on stderr and exits with status 2; ``check`` exits with 1 if a check
+fails. Output files are checked before any computation and written atomically
+(:mod:`spm_vib.outputs`): a failing command leaves none of them.
 """
 
 from __future__ import annotations
@@ -26,9 +28,9 @@ import os
 import signal
 import sys
 import time
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -36,8 +38,9 @@ from . import pinocchio_reference
 from .conventions import DIRECTION_NAMES, RANK_RATIO
 from .description.catalog import bundled_robot_names, load_robot
 from .description.mechanism import Mechanism
-from .errors import InvalidArgumentError, SpmVibError
+from .errors import InvalidArgumentError, NonFiniteResultError, SpmVibError
 from .kinematics import mechanism_kinematics
+from .outputs import OutputFiles
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration.model import MODEL_KINDS, vibration_model
 from .vibration.modes import NORMALISATIONS
@@ -47,6 +50,12 @@ __all__ = ["Check", "main", "parse_pose", "pose_target", "run_checks"]
 
 PROG = "spm-vib"
 _SIX_DOF = COORDINATE_NAMES[:6]
+#: Bounds of numeric options: beyond them no result is meaningful (or representable).
+MAX_SAMPLES = 1_000_000
+MAX_DURATION_S = 1e6
+MAX_FREQUENCY_HZ = 1e9
+MAX_VECTOR_ENTRY = 1e12
+FIGURE_SUFFIXES = (".png", ".svg")
 
 
 class UsageError(SpmVibError):
@@ -120,13 +129,29 @@ def pose_target(mechanism: Mechanism, values: dict[str, float] | None) -> Pose |
 
 
 def _vector(text: str, option: str, size: int = 6) -> np.ndarray:
+    shown = text if len(text) <= 80 else text[:77] + "..."
     try:
         values = np.array([float(v) for v in text.split(",")])
     except ValueError:
-        raise InvalidArgumentError(f"bad {option} {text!r}: expected {size} numbers separated by commas") from None
+        raise InvalidArgumentError(f"bad {option} {shown!r}: expected {size} numbers separated by commas") from None
     if values.size != size or not np.all(np.isfinite(values)):
-        raise InvalidArgumentError(f"bad {option} {text!r}: expected {size} finite numbers separated by commas, got {values.size}")
+        raise InvalidArgumentError(f"bad {option} {shown!r}: expected {size} finite numbers separated by commas, got {values.size}")
+    if np.max(np.abs(values)) > MAX_VECTOR_ENTRY:
+        raise InvalidArgumentError(f"bad {option} {shown!r}: entries may be at most {MAX_VECTOR_ENTRY:g} in magnitude")
     return values
+
+
+def _require_finite_report(report: object, what: str, culprit: str, path: str = "") -> None:
+    """Raise :class:`NonFiniteResultError` at the first number of ``report`` (nested dicts and
+    lists) that is not finite, naming its field, ``what`` and ``culprit``."""
+    if isinstance(report, dict):
+        for key, value in report.items():
+            _require_finite_report(value, what, culprit, f"{path}.{key}" if path else str(key))
+    elif isinstance(report, (list, tuple)):
+        for value in report:
+            _require_finite_report(value, what, culprit, path)
+    elif isinstance(report, float) and not math.isfinite(report):
+        raise NonFiniteResultError(f"{what}: {path} is {report}; it comes from {culprit}")
 
 
 def _clean(value: float) -> float:
@@ -220,6 +245,7 @@ def _print_modes(report: dict) -> None:
 def _cmd_modes(args) -> int:
     mechanism, model = _load(args)
     report = modes_report(mechanism, model, args.model, args.normalise)
+    _require_finite_report(report, f"{mechanism.name} modes", f"the spec {mechanism.spec.source} (its wrenches) and URDF")
     if args.json:
         print(json.dumps(report, indent=2))
     else:
@@ -230,26 +256,26 @@ def _cmd_modes(args) -> int:
 # --- response ------------------------------------------------------------------------------
 
 
-def _check_png(path: str | None) -> None:
-    """Reject a ``--png`` figure path with a bad suffix before any computation."""
-    if path is not None:
-        from .plots import check_figure_path
-
-        check_figure_path(path, "--png")
-
-
 def _cmd_response(args) -> int:
+    with OutputFiles() as outputs:
+        return _response(args, outputs)
+
+
+def _response(args, outputs: OutputFiles) -> int:
     if args.frequency is not None and args.force is None:
         raise InvalidArgumentError("--frequency is only for a forced response (--force F --frequency HZ)")
     if args.force is not None and args.frequency is None:
         raise InvalidArgumentError("--force needs --frequency HZ")
-    if args.samples < 2:
-        raise InvalidArgumentError(f"--samples must be at least 2, got {args.samples}")
-    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        raise InvalidArgumentError(f"--duration must be a positive time (s), got {args.duration}")
-    if args.frequency is not None and not (math.isfinite(args.frequency) and args.frequency >= 0):
-        raise InvalidArgumentError(f"--frequency must be a non-negative frequency (Hz), got {args.frequency}")
-    _check_png(args.png)
+    if not 2 <= args.samples <= MAX_SAMPLES:
+        raise InvalidArgumentError(f"--samples must be from 2 to {MAX_SAMPLES}, got {args.samples}")
+    if args.duration is not None and not (math.isfinite(args.duration) and 0 < args.duration <= MAX_DURATION_S):
+        raise InvalidArgumentError(f"--duration must be a positive time of at most {MAX_DURATION_S:g} s, got {args.duration}")
+    if args.frequency is not None and not (math.isfinite(args.frequency) and 0 <= args.frequency <= MAX_FREQUENCY_HZ):
+        raise InvalidArgumentError(f"--frequency must be a non-negative frequency of at most {MAX_FREQUENCY_HZ:g} Hz, got {args.frequency}")
+    x0 = _vector(args.free, "--free") if args.free is not None else None
+    force = _vector(args.force, "--force") if args.force is not None else None
+    csv_target = outputs.request("--csv", args.csv) if args.csv else None
+    png_target = outputs.request("--png", args.png, FIGURE_SUFFIXES) if args.png else None
     mechanism, model = _load(args)
     f1 = float(model.modes().frequencies_hz[0])
     if args.duration is not None:
@@ -259,27 +285,32 @@ def _cmd_response(args) -> int:
     else:
         duration = 10.0 / f1
     t = np.linspace(0.0, duration, args.samples)
-    if args.free is not None:
-        x0 = _vector(args.free, "--free")
-        result = model.free_response(t, x0)
-        title = f"{mechanism.name}: free response from x0 = [{', '.join(f'{v:.3g}' for v in x0)}]"
-    else:
-        force = _vector(args.force, "--force")
-        result = model.forced_response(t, force, 2.0 * math.pi * args.frequency)
-        title = f"{mechanism.name}: steady response to F = [{', '.join(f'{v:.3g}' for v in force)}] cos(2 pi {args.frequency:g} Hz t)"
+    option = "--free" if x0 is not None else "--force/--frequency"
+    try:
+        if x0 is not None:
+            result = model.free_response(t, x0)
+            title = f"{mechanism.name}: free response from x0 = [{', '.join(f'{v:.3g}' for v in x0)}]"
+        else:
+            result = model.forced_response(t, force, 2.0 * math.pi * args.frequency)
+            title = f"{mechanism.name}: steady response to F = [{', '.join(f'{v:.3g}' for v in force)}] cos(2 pi {args.frequency:g} Hz t)"
+    except NonFiniteResultError as error:
+        raise NonFiniteResultError(f"{mechanism.name} response to {option}: {error}") from None
     q = result.coordinates
     header = ["time_s", *(f"{d}_{'rad' if d.startswith('about') else 'm'}" for d in DIRECTION_NAMES)]
-    if args.csv:
-        path = Path(args.csv)
-        with path.open("w", encoding="utf-8") as handle:
+    if csv_target is not None:
+        with outputs.stage(csv_target).open("w", encoding="utf-8") as handle:
             handle.write(",".join(header) + "\n")
             for i in range(t.size):
                 handle.write(",".join(repr(float(v)) for v in (t[i], *q[:, i])) + "\n")
-        print(f"wrote {path} ({t.size} samples)")
-    if args.png:
+    if png_target is not None:
         from .plots import save_response
 
-        print(f"wrote {save_response(args.png, t, q, title)}")
+        save_response(outputs.stage(png_target), t, q, title)
+    outputs.commit()
+    if csv_target is not None:
+        print(f"wrote {csv_target} ({t.size} samples)")
+    if png_target is not None:
+        print(f"wrote {png_target}")
     pose = _pose_dict(mechanism, model)
     if args.csv or args.png:
         print(f"{title}; pose {_fmt_coordinates(_independent(mechanism, pose))}; {duration:.6g} s")
@@ -297,36 +328,58 @@ def _cmd_response(args) -> int:
 
 
 def _cmd_map(args) -> int:
-    from . import sweep
+    with OutputFiles() as outputs:
+        return _map(args, outputs)
 
-    if args.out is not None and Path(args.out).suffix.lower() not in (".npz", ".csv"):
-        raise InvalidArgumentError(f"--out must end in .npz or .csv, got {args.out!r}")
-    _check_png(args.png)
+
+def _map(args, outputs: OutputFiles) -> int:
+    from . import sweep
+    from .workload import plan_grid_sweep
+
+    out_target = outputs.request("--out", args.out, (".npz", ".csv")) if args.out is not None else None
+    png_target = outputs.request("--png", args.png, FIGURE_SUFFIXES) if args.png is not None else None
+    if args.grid < 1:
+        raise InvalidArgumentError(f"--grid (points per axis) must be a positive integer, got {args.grid}")
     mechanism = load_robot(args.robot)
+    options = {"model": args.model, "rows": args.rows, "normalisation": args.normalise}
+    plan = plan_grid_sweep(mechanism, args.grid, allow_long=args.allow_long, **options)
     targets, axes = sweep.workspace_grid(mechanism, args.grid)
-    result = sweep.sweep_poses(mechanism, targets, model=args.model, rows=args.rows, normalisation=args.normalise, progress=None)
+    result = sweep.sweep_poses(mechanism, targets, progress=True if plan.show_progress else None, **options)
     names = list(mechanism.spec.independent_coordinates or _SIX_DOF)
     shape = " x ".join(str(a.size) for a in axes.values())
     failures = result.failures()
+    if result.n_ok == 0:
+        first = failures[0][1] if failures else "no pose"
+        raise NonFiniteResultError(
+            f"{mechanism.name}: none of the {result.n_poses} poses of the --grid {args.grid} map could be evaluated "
+            f"(pose 0: {' '.join(first.split())[:200]})"
+        )
+    finite = result.first_frequency_hz[result.ok]
+    _require_finite_report(
+        {"frequencies": result.frequencies_hz[result.ok].tolist(), "vri": result.vri[result.ok].tolist()},
+        f"{mechanism.name} map", f"the spec {mechanism.spec.source}",
+    )
+    if out_target is not None:
+        result.save(outputs.stage(out_target))
+    if png_target is not None:
+        from .plots import save_heat_maps
+
+        title = f"{mechanism.name}: {args.model} model over the workspace ({', '.join(f'{k}={v:.4g}' for k, v in sweep.grid_coordinates(mechanism)[1].items())})"
+        save_heat_maps(outputs.stage(png_target), axes, result.first_frequency_hz, result.vri, title)
+    outputs.commit()
     print(f"{mechanism.name}: {result.n_poses} poses on a {shape} grid over {', '.join(axes)} ({args.model} model); {len(failures)} failed")
     for index, reason in failures[:5]:
         print(f"  failed pose {index}: {reason}")
     if len(failures) > 5:
         print(f"  ... and {len(failures) - 5} more")
-    finite = result.first_frequency_hz[result.ok]
-    if finite.size:
-        print(f"first natural frequency: {np.min(finite):.4f} .. {np.max(finite):.4f} Hz")
+    print(f"first natural frequency: {np.min(finite):.4f} .. {np.max(finite):.4f} Hz")
     print("global VRI (Eq. 55): largest local VRI over the workspace, and its pose")
     for direction, (value, index) in result.global_vri().items():
-        where = _fmt_coordinates({n: float(result.coordinates[n][index]) for n in names}) if index >= 0 else "no pose"
+        where = _fmt_coordinates({n: float(result.coordinates[n][index]) for n in names})
         print(f"  {direction:<8}  {value:.6e}  at {where}")
-    if args.out:
-        print(f"wrote {result.save(args.out)}")
-    if args.png:
-        from .plots import save_heat_maps
-
-        title = f"{mechanism.name}: {args.model} model over the workspace ({', '.join(f'{k}={v:.4g}' for k, v in sweep.grid_coordinates(mechanism)[1].items())})"
-        print(f"wrote {save_heat_maps(args.png, axes, result.first_frequency_hz, result.vri, title)}")
+    for target in (out_target, png_target):
+        if target is not None:
+            print(f"wrote {target}")
     return 0
 
 
@@ -334,15 +387,22 @@ def _cmd_map(args) -> int:
 
 
 def _cmd_show(args) -> int:
+    with OutputFiles() as outputs:
+        return _show(args, outputs)
+
+
+def _show(args, outputs: OutputFiles) -> int:
     from . import viewer
 
-    if args.html is not None and Path(args.html).suffix.lower() not in (".html", ".htm"):
-        raise InvalidArgumentError(f"--html must end in .html, got {args.html!r}")
+    html_target = outputs.request("--html", args.html, (".html", ".htm")) if args.html is not None else None
     if args.amplitude is not None and not (math.isfinite(args.amplitude) and args.amplitude > 0):
         raise InvalidArgumentError(f"--amplitude must be a positive length (m), got {args.amplitude}")
     mechanism, model = _load(args)
-    if args.html:
-        animation = viewer.write_static_html(args.html, model, args.mode, args.amplitude, args.model)
+    if args.amplitude is not None and args.amplitude > mechanism.size:
+        raise InvalidArgumentError(f"--amplitude {args.amplitude:g} m is larger than {mechanism.name} itself (size {mechanism.size:.3g} m)")
+    if html_target is not None:
+        animation = viewer.write_static_html(outputs.stage(html_target), model, args.mode, args.amplitude, args.model)
+        outputs.commit()
         print(
             f"wrote {args.html}: {mechanism.name}, mode {animation.mode} of the {animation.model_kind} model "
             f"({animation.frequency_hz:.4f} Hz), largest platform-point displacement {animation.amplitude:.4g} m"
@@ -502,12 +562,12 @@ def build_parser() -> argparse.ArgumentParser:
         description="Vibration analysis of spatial parallel robots (Fan et al. 2023) on Pinocchio.",
         epilog=f"bundled robots: {', '.join(bundled_robot_names())}. Run '{PROG} COMMAND --help' for a command's options.",
     )
-    try:
-        from importlib.metadata import version
+    from importlib.metadata import PackageNotFoundError, version
 
+    try:
         parser.add_argument("--version", action="version", version=f"{PROG} {version('spm_vib')}")
-    except Exception:  # pragma: no cover - not installed
-        pass
+    except PackageNotFoundError:  # pragma: no cover - not installed
+        parser.add_argument("--version", action="version", version=f"{PROG} (not installed)")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     robot_help = f"a bundled robot ({', '.join(bundled_robot_names())}) or the path of a spec file"
     pose_help = (
@@ -558,7 +618,8 @@ def build_parser() -> argparse.ArgumentParser:
         "print the global VRI and where it occurs.",
     )
     common(sub, pose=False)
-    sub.add_argument("--grid", type=int, default=5, metavar="N", help="points per grid axis (default 5)")
+    sub.add_argument("--grid", type=int, default=5, metavar="N", help="points per grid axis (default 5); a grid whose estimated run time exceeds 5 min is refused")
+    sub.add_argument("--allow-long", action="store_true", help="run a grid even if its estimated run time exceeds 5 min (progress is shown on stderr)")
     model_options(sub)
     sub.add_argument("--out", metavar="FILE", help="save the sweep to FILE.npz or FILE.csv")
     sub.add_argument("--png", metavar="FILE", help="heat maps of the first frequency and the VRI (PNG or .svg)")
@@ -592,7 +653,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
-        return int(args.run(args))
+        with warnings.catch_warnings():  # overflow warnings: every result is checked finite instead
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return int(args.run(args))
     except SystemExit as stop:  # --help, --version
         return stop.code if isinstance(stop.code, int) else 0
     except SpmVibError as error:
@@ -606,6 +669,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OSError as error:
         where = f" {error.filename}" if error.filename else ""
         print(f"{PROG}: error: cannot use{where}: {error.strerror or error}", file=sys.stderr)
+        return 2
+    except (MemoryError, RecursionError) as error:  # a safety net: the input limits should prevent these
+        print(f"{PROG}: error: the input is too large to process ({type(error).__name__})", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
