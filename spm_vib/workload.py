@@ -2,7 +2,7 @@
 
 ``spm-vib map ROBOT --grid N`` evaluates ``N ** d`` poses (``d`` varied coordinates, see
 :func:`spm_vib.sweep.grid_coordinates`). :func:`plan_grid_sweep` counts them without building
-the grid, times a small probe sweep (an 8-per-axis grid of the same robot) for the per-pose cost,
+the grid, times a small probe sweep (a grid of about 256 poses of the same robot) for the per-pose cost,
 and refuses a grid that would take longer than :data:`MAX_SECONDS` unless the caller allows long
 work, or that has more than :data:`MAX_POSES` poses (memory) in any case.
 """
@@ -25,7 +25,8 @@ MAX_POSES = 1_000_000
 PROGRESS_SECONDS = 5.0
 #: Grids of at most this many poses are not probed (they take a few seconds at worst).
 _UNPROBED_POSES = 1024
-_PROBE_PER_AXIS = 8
+#: Poses of the probe sweep (about; a grid of the same dimension).
+_PROBE_POSES = 256
 
 
 @dataclass(frozen=True)
@@ -80,7 +81,7 @@ def plan_grid_sweep(mechanism: Mechanism, n: int, allow_long: bool = False, opti
         )
     if n_poses <= _UNPROBED_POSES:
         return GridPlan(n_poses, 0.0, 0.0)
-    targets, _ = sweep.workspace_grid(mechanism, _PROBE_PER_AXIS)
+    targets, _ = sweep.workspace_grid(mechanism, max(2, round(_PROBE_POSES ** (1.0 / max(1, len(varied))))))
     start = time.perf_counter()
     sweep.sweep_poses(mechanism, targets, progress=False, **sweep_options)
     per_pose = (time.perf_counter() - start) / len(targets)
