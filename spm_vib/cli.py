@@ -66,6 +66,8 @@ class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line (``spm-vib: error: ...``), exit status 2."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
+        if message.endswith("expected one argument"):  # e.g. "--free -1e-4,0,...": the value looks like an option
+            message += "; for a value starting with '-', write the option as --name=VALUE (e.g. --free=-1e-4,0,0,0,0,0)"
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
 

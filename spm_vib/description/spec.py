@@ -72,8 +72,10 @@ _repr.maxstring, _repr.maxother, _repr.maxlist, _repr.maxdict, _repr.maxlevel = 
 
 
 def _show(value: Any) -> str:
-    """A short ``repr`` of a user's value for a message (long strings and lists abridged)."""
-    return _repr.repr(value)
+    """A short ``repr`` of a user's value for a message (long strings and lists abridged, at most
+    100 characters)."""
+    text = _repr.repr(value)
+    return text if len(text) <= 100 else text[:97] + "..."
 
 
 def _key_text(key: Any) -> str:
