@@ -56,6 +56,8 @@ MAX_DURATION_S = 1e6
 MAX_FREQUENCY_HZ = 1e9
 MAX_VECTOR_ENTRY = 1e12
 FIGURE_SUFFIXES = (".png", ".svg")
+#: Longest error message printed (characters).
+MAX_MESSAGE_CHARS = 500
 
 
 class UsageError(SpmVibError):
@@ -83,15 +85,16 @@ def parse_pose(text: str) -> dict[str, float]:
     """
     values: dict[str, float] = {}
     items = [item.strip() for item in text.split(",")]
+    text = text if len(text) <= 80 else text[:77] + "..."  # as the messages quote it
     if not text.strip() or any(not item for item in items):
         raise InvalidArgumentError(f"bad --pose {text!r}: expected name=value pairs separated by commas, e.g. x=0.01,z=0.8")
     for item in items:
         name, sep, value = item.partition("=")
         name = name.strip()
         if not sep:
-            raise InvalidArgumentError(f"bad --pose {text!r}: {item!r} is not name=value")
+            raise InvalidArgumentError(f"bad --pose {text!r}: {item[:40]!r} is not name=value")
         if name not in COORDINATE_NAMES:
-            raise InvalidArgumentError(f"bad --pose {text!r}: unknown coordinate {name!r}; coordinates: {', '.join(COORDINATE_NAMES)}")
+            raise InvalidArgumentError(f"bad --pose {text!r}: unknown coordinate {name[:40]!r}; coordinates: {', '.join(COORDINATE_NAMES)}")
         if name in values:
             raise InvalidArgumentError(f"bad --pose {text!r}: {name} is given twice")
         try:
@@ -99,7 +102,7 @@ def parse_pose(text: str) -> dict[str, float]:
         except ValueError:
             number = math.nan
         if not math.isfinite(number):
-            raise InvalidArgumentError(f"bad --pose {text!r}: {name}={value.strip()!r} is not a finite number")
+            raise InvalidArgumentError(f"bad --pose {text!r}: {name}={value.strip()[:40]!r} is not a finite number")
         values[name] = number
     return values
 
@@ -662,6 +665,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return stop.code if isinstance(stop.code, int) else 0
     except SpmVibError as error:
         message = " ".join(str(error).split()) or type(error).__name__
+        if len(message) > MAX_MESSAGE_CHARS:  # a safety net: messages abridge the values they quote
+            message = message[: MAX_MESSAGE_CHARS - 3] + "..."
         print(f"{PROG}: error: {message}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # e.g. `spm-vib modes ... | head`
@@ -669,7 +674,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(devnull, sys.stdout.fileno())
         return 1
     except OSError as error:
-        where = f" {error.filename}" if error.filename else ""
+        where = f" {str(error.filename)[:200]}" if error.filename else ""
         print(f"{PROG}: error: cannot use{where}: {error.strerror or error}", file=sys.stderr)
         return 2
     except (MemoryError, RecursionError) as error:  # a safety net: the input limits should prevent these

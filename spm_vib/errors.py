@@ -69,7 +69,7 @@ class UnknownRobotError(DescriptionError):
 
     def __init__(self, name: str, valid_names: tuple[str, ...]) -> None:
         super().__init__(
-            name,
+            name if len(name) <= 120 else name[:117] + "...",
             "",
             "not a bundled robot nor an existing spec file; bundled robots: " + ", ".join(valid_names),
         )

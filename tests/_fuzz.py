@@ -44,6 +44,8 @@ MAX_DEPTH = 50
 MAX_ALIASES = 200
 MAX_EXPANDED_NODES = 200_000
 MAX_SPEC_BYTES = 1_000_000
+#: ``CliCase.status`` of a case that may succeed or fail.
+ANY_STATUS = -1
 
 
 @dataclass
@@ -53,7 +55,8 @@ class CliCase:
     Attributes:
         kind: the class of hostile input (for counts).
         argv: the arguments after ``spm-vib``.
-        status: the exit status required.
+        status: the exit status required; ``ANY_STATUS``: 0 (finite output) or 2 (an error line
+            naming one of the culprits), for random mutations that may leave a valid input.
         culprits: fragments the error line must contain (each inner tuple: any one of them).
         absent: paths that must not exist after the run (outputs of a failed command).
         produced: paths that must exist after a successful run.
@@ -133,15 +136,19 @@ def _typo(rng: random.Random, word: str) -> str:
 
 def _case_encoding(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
     _, spec, spec_text = _robot_files(name)
-    choice = rng.choice(("latin1", "utf16", "random"))
+    choice = rng.choice(("latin1", "utf16", "random", "control"))
+    culprit = ("UTF-8",)
     if choice == "latin1":
         data = spec_text.replace(f"description: {spec['description']}", f"description: caf\xe9 {spec['description']}", 1).encode("latin-1", "replace")
     elif choice == "utf16":
         data = spec_text.encode("utf-16")
+    elif choice == "control":  # valid UTF-8, but a control character YAML does not allow
+        data = spec_text.replace(f"description: {spec['description']}", f"description: {spec['description']}{chr(rng.choice((1, 5, 8, 17, 27, 127)))}", 1).encode()
+        culprit = ("YAML",)
     else:
         data = bytes(rng.randrange(256) for _ in range(rng.randrange(20, 400))) + b"\xff"
     spec_path, _ = ws.robot(name, spec_bytes=data)
-    return CliCase(f"spec encoding ({choice})", ["modes", str(spec_path)], culprits=[(str(spec_path),), ("UTF-8",)])
+    return CliCase(f"spec encoding ({choice})", ["modes", str(spec_path)], culprits=[(str(spec_path),), culprit])
 
 
 def _case_nesting(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
@@ -510,6 +517,58 @@ def _case_valid(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
     return CliCase("valid map", ["map", name, "--grid", str(rng.randrange(1, 4)), "--out", str(out)], status=0, produced=[str(out)])
 
 
+def _flip_bytes(rng: random.Random, data: bytes) -> bytes:
+    data = bytearray(data)
+    for _ in range(rng.randrange(1, 6)):
+        data[rng.randrange(len(data))] = rng.choice((rng.randrange(256), rng.randrange(32, 127)))
+    return bytes(data)
+
+
+def _case_byte_flip(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
+    """A few random bytes of the spec or the URDF replaced: any outcome but a crash, a traceback
+    or a non-finite number; an error names the spec, the URDF or the robot."""
+    urdf_text, _, spec_text = _robot_files(name)
+    which = rng.choice(("spec", "urdf"))
+    if which == "spec":
+        spec_path, urdf_path = ws.robot(name, spec_bytes=_flip_bytes(rng, spec_text.encode()))
+    else:
+        spec_path, urdf_path = ws.robot(name, urdf_bytes=_flip_bytes(rng, urdf_text.encode()))
+    return CliCase(f"byte flip ({which})", ["modes", str(spec_path)], status=ANY_STATUS, culprits=[(str(spec_path), str(urdf_path), name)])
+
+
+_OPTION_VALUES = ("0", "1", "-1", "2", "1e308", "nan", "inf", "-inf", "", " ", "x", "1,2,3", "0,0,0,0,0,0", "1e-300,0,0,0,0,1e300",
+                  "x=1", "z=0.8", "tool_z=1.2", "x=0.01,y=nan", "é", "--", "-", "1" * 400, "0x10", "1_000", "10**9")
+
+
+def _case_random_argv(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
+    """A random command line from the real commands and options with hostile values (``show``
+    always with ``--html``, so no server starts): any outcome but a crash or a traceback."""
+    folder = ws.folder()
+    command = rng.choice(("modes", "response", "map", "show", "check"))
+    options = {
+        "modes": ("--pose", "--model", "--rows", "--normalise", "--json"),
+        "response": ("--pose", "--free", "--force", "--frequency", "--duration", "--samples", "--csv", "--png"),
+        "map": ("--grid", "--model", "--rows", "--normalise", "--out", "--png"),
+        "show": ("--pose", "--mode", "--amplitude", "--model"),
+        "check": (),
+    }[command]
+    robot = rng.choice((name, name, "no_such_robot", str(folder / "missing.yaml"), "", "r" * rng.randrange(200, 5000), str(folder)))
+    argv = [command, robot]
+    for _ in range(rng.randrange(0, 4)):
+        if not options:
+            break
+        option = rng.choice(options)
+        if option == "--json":
+            argv.append(option)
+        elif option in ("--csv", "--png", "--out"):
+            argv += [option, str(folder / rng.choice(("a.csv", "a.png", "a.npz", "a.svg", "no/a.png", "a")))]
+        else:
+            argv += [option, rng.choice(_OPTION_VALUES)]
+    if command == "show":
+        argv += ["--html", str(folder / "show.html")]
+    return CliCase(f"random argv ({command})", argv, status=ANY_STATUS, culprits=[])
+
+
 #: Generators of CLI cases by class (the weight is how often each is drawn).
 CLI_GENERATORS: dict[str, tuple[Callable[[random.Random, _Workspace, str], CliCase], int]] = {
     "spec encoding": (_case_encoding, 2),
@@ -528,6 +587,8 @@ CLI_GENERATORS: dict[str, tuple[Callable[[random.Random, _Workspace, str], CliCa
     "cli number": (_case_cli_number, 4),
     "output path": (_case_output, 2),
     "valid": (_case_valid, 1),
+    "byte flip": (_case_byte_flip, 1),
+    "random argv": (_case_random_argv, 1),
 }
 
 
@@ -641,13 +702,14 @@ def run_cli_processes(cases: list[CliCase], cwd: Path, parallel: int = 4, timeou
 def check_cli_result(case: CliCase, run: CliRun) -> list[str]:
     """Every way ``run`` falls short of ``case``; empty if it passes."""
     problems = []
-    if run.status != case.status:
-        problems.append(f"exit status {run.status}, expected {case.status}")
+    allowed = (0, 1, 2) if case.status == ANY_STATUS else (case.status,)
+    if run.status not in allowed:
+        problems.append(f"exit status {run.status}, expected {' or '.join(map(str, allowed))}")
     if "Traceback" in run.stderr:
         problems.append("a traceback on stderr")
     if _NONFINITE.search(run.stdout):
         problems.append(f"non-finite number in stdout: {_NONFINITE.search(run.stdout).group(0)!r}")
-    if case.status == 2:
+    if case.status == 2 or (case.status == ANY_STATUS and run.status == 2):
         lines = run.stderr.splitlines()
         if len(lines) != 1 or not lines[0].startswith("spm-vib: error: "):
             problems.append(f"stderr is not one 'spm-vib: error:' line ({len(lines)} lines)")

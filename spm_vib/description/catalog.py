@@ -37,12 +37,20 @@ def robot_spec_path(name_or_path: str | Path) -> Path:
         UnknownRobotError: listing the bundled robots.
     """
     candidate = _robots_root() / str(name_or_path) / f"{name_or_path}.yaml"
-    if candidate.is_file():
+    if _is_file(candidate):
         return candidate
     path = Path(name_or_path)
-    if path.is_file():
+    if _is_file(path):
         return path
     raise UnknownRobotError(str(name_or_path), bundled_robot_names())
+
+
+def _is_file(path: Path) -> bool:
+    """``path.is_file()``, False for a name the OS rejects (too long, a NUL byte)."""
+    try:
+        return path.is_file()
+    except (OSError, ValueError):
+        return False
 
 
 def _validated(mechanism: Mechanism) -> Mechanism:

@@ -170,8 +170,9 @@ def load_yaml_bytes(data: bytes, source: str) -> Any:
     if len(data) > MAX_SPEC_BYTES:
         raise FileFormatError(source, "", f"is {len(data)} bytes; a spec may be at most {MAX_SPEC_BYTES} bytes")
     text = decode_utf8(data, source, what="spec file")
-    loader = _StrictLoader(text, source)
+    loader = None
     try:
+        loader = _StrictLoader(text, source)  # its reader already rejects control characters
         root = loader.get_single_node()
         if root is None:
             return None
@@ -182,7 +183,8 @@ def load_yaml_bytes(data: bytes, source: str) -> Any:
     except RecursionError:  # a safety net: the depth bound should make this unreachable
         raise FileFormatError(source, "", f"YAML nested too deep (the limit is {MAX_DEPTH} levels)") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
 
 
 def load_yaml_file(path: str | Path) -> Any:
