@@ -6,7 +6,7 @@
                         [--normalise unit|mass] [--json]
     spm-vib response ROBOT [--pose ...] (--free X0 | --force F --frequency HZ)
                            [--duration S] [--samples N] [--csv FILE] [--png FILE]
-    spm-vib map ROBOT [--grid N] [--out FILE.npz|FILE.csv] [--png FILE]
+    spm-vib map ROBOT [--grid N] [--allow-long] [--out FILE.npz|FILE.csv] [--png FILE]
     spm-vib show ROBOT [--mode K] [--amplitude A] [--html FILE] [--pose ...]
     spm-vib check ROBOT
 
