@@ -35,19 +35,23 @@ from .description.mechanism import Mechanism
 from .dynamics import GRAVITY
 from .errors import SpmVibError
 from .pose import ANGLE_NAMES, COORDINATE_NAMES, Pose, pose_coordinates, wrap_angle
-from .vibration.modes import orient_columns
+from .vibration.modes import REPEATED_TOLERANCE, canonical_repeated_basis, orient_columns
 from .vibration.vri import free_vri_from_shapes
 from .wrench_system import joint_axis
 
 __all__ = ["BatchedPipeline", "unsupported_reason"]
 
 
-def unsupported_reason(model: str, rows: str) -> str | None:
-    """Why the batched path cannot evaluate these options, or ``None`` if it can."""
+def unsupported_reason(model: str, rows: str, metric: str = "mechanism", mechanism: Mechanism | None = None) -> str | None:
+    """Why the batched path cannot evaluate these options (or this mechanism), or ``None`` if it can."""
     if model != "overall":
         return "the batched path evaluates the overall model only"
     if rows != "paper":
         return "the batched path forms the paper's deformation rows only"
+    if metric != "mechanism":
+        return "the batched path uses the mechanism metric of the pseudo-inverse only"
+    if mechanism is not None and any(w.plane_frame_ids is not None or w.vector_frame_id is not None for w in mechanism.wrenches):
+        return "the batched path does not know the normal_to_plane and vector-in-frame directions"
     return None
 
 
@@ -239,8 +243,14 @@ class BatchedPipeline:
         n = q.shape[0]
         ok = np.ones(n, dtype=bool)
         com = np.einsum("bkij,kj->bki", R_body, self.lever) + p_body
-        J_p = np.tile(np.eye(6), (n, 1, 1))
-        J_p[:, 3:6, 0:3] = skew(com[:, 0])
+        R0 = mech.robot_axes
+        J_p = np.zeros((n, 6, 6))
+        J_p[:, 0:3, 0:3] = J_p[:, 3:6, 3:6] = R0
+        J_p[:, 3:6, 0:3] = skew(com[:, 0]) @ R0
+        weight = np.zeros((n, 6, 6))  # the "mechanism" metric of spm_vib.kinematics.metric_weight
+        weight[:, 0:3, 0:3] = np.eye(3)
+        weight[:, 3:6, 0:3] = -skew(com[:, 0]) / mech.characteristic_length
+        weight[:, 3:6, 3:6] = np.eye(3) / mech.characteristic_length
         chains = []
         for chain in mech.chains:
             columns = list(chain.v_indices)
@@ -250,9 +260,10 @@ class BatchedPipeline:
                 triad[:, 0:3] = np.eye(3)
                 triad[:, 3:6] = skew(positions[:, self.slot[chain.platform_frame_id]])
                 screws = np.concatenate([screws, triad], axis=2)
-            ok &= _smallest_ratio(screws) >= RANK_RATIO
-            St = screws.transpose(0, 2, 1)
-            inverse = np.linalg.inv(screws) if screws.shape[2] == 6 else np.linalg.solve(St @ screws, St)
+            weighted = weight @ screws
+            ok &= _smallest_ratio(weighted) >= RANK_RATIO
+            Wt = weighted.transpose(0, 2, 1)
+            inverse = np.linalg.inv(screws) if screws.shape[2] == 6 else np.linalg.solve(Wt @ weighted, Wt @ weight)
             chains.append((screws, inverse))
 
         def partial_twist_map(c: int, k: int) -> np.ndarray:
@@ -297,6 +308,9 @@ class BatchedPipeline:
         eigenvalues, V = np.linalg.eigh(0.5 * (A + A.transpose(0, 2, 1)))
         ok &= eigenvalues[:, 0] > 1e-12 * np.maximum(1.0, np.max(np.abs(eigenvalues), axis=1))
         shapes = L_inv.transpose(0, 2, 1) @ V  # mass-normalised
+        gaps = np.diff(eigenvalues, axis=1) <= REPEATED_TOLERANCE * np.abs(eigenvalues[:, 1:])
+        for b in np.flatnonzero(gaps.any(axis=1)):
+            shapes[b] = canonical_repeated_basis(eigenvalues[b], shapes[b], np.vstack([np.eye(6), np.eye(6)]))
         if normalisation == "unit":
             shapes = shapes / np.linalg.norm(shapes, axis=1, keepdims=True)
         shapes = orient_columns(shapes)

@@ -1,4 +1,4 @@
-"""Independent references from Pinocchio's own closed-loop dynamics (method.md section 8).
+"""Independent references from Pinocchio's own closed-loop dynamics (docs/method.md section 11).
 
 The whole mechanism is one Pinocchio tree (platform on a free-flyer, chains as branches) with
 each closure as a Pinocchio constraint (``PointAnchorConstraintModel`` for a spherical joint,
@@ -30,7 +30,7 @@ from .assembly import Configuration
 from .conventions import platform_state_from_pinocchio
 from .description.mechanism import Mechanism
 
-__all__ = ["ClosedLoopTree", "SimulationResult", "run_checks"]
+__all__ = ["ClosedLoopTree", "SimulationResult"]
 
 _PROXIMAL = (1e-13, 1e-3, 200)  # accuracy, mu, max iterations of lcaba's proximal solver
 
@@ -94,7 +94,7 @@ class ClosedLoopTree:
         P = np.zeros((6, self.model.nv))
         zero = np.zeros(6)
         for k, unit in enumerate(np.eye(6)):
-            P[:, self.platform_v + k] = platform_state_from_pinocchio(placement, r_com, unit, zero)[0]
+            P[:, self.platform_v + k] = platform_state_from_pinocchio(placement, r_com, unit, zero, self.mechanism.robot_axes)[0]
         return P
 
     def velocity_basis(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -128,7 +128,7 @@ class ClosedLoopTree:
         a = self.forward_dynamics(q, v, tau)
         placement, r_com = self._platform(q)
         i = self.platform_v
-        return platform_state_from_pinocchio(placement, r_com, v[i : i + 6], a[i : i + 6])[1]
+        return platform_state_from_pinocchio(placement, r_com, v[i : i + 6], a[i : i + 6], self.mechanism.robot_axes)[1]
 
     def simulate_locked_actuators(
         self,
@@ -151,6 +151,7 @@ class ClosedLoopTree:
         rest = configuration.q.copy()
         _, G = self.velocity_basis(rest)
         placement0, r_com0 = self._platform(rest)
+        R0 = self.mechanism.robot_axes
 
         def acceleration(q: np.ndarray, v: np.ndarray) -> np.ndarray:
             displacement = pin.difference(model, rest, q)[actuated]
@@ -173,7 +174,8 @@ class ClosedLoopTree:
             q = pin.integrate(model, q, (k1v + 2 * k2v + 2 * k3v + k4v) * dt / 6)
             v = v + (k1a + 2 * k2a + 2 * k3a + k4a) * dt / 6
             placement, r_com = self._platform(q)
-            history[step] = np.concatenate([pin.log3(placement.rotation @ placement0.rotation.T), r_com - r_com0])
+            world = np.concatenate([pin.log3(placement.rotation @ placement0.rotation.T), r_com - r_com0])
+            history[step] = np.concatenate([R0.T @ world[0:3], R0.T @ world[3:6]])
         residual = float(np.max(np.abs(self.constraint_residuals(q))))
         return SimulationResult(time, history, residual)
 
@@ -185,30 +187,3 @@ class ClosedLoopTree:
             constraint.calc(self.model, self.data, cdata)
             errors.append(np.asarray(cdata.constraint_position_error).reshape(-1))
         return np.concatenate(errors)
-
-
-def run_checks(mechanism: Mechanism, seed: int = 0) -> list[tuple[str, float, float]]:
-    """Cross-checks of the platform-coordinate model against Pinocchio at the home pose.
-
-    Returns ``(name, error, tolerance)`` triples: closure residual, mass matrix against
-    ``G^T M_tree G`` on the followable twists, platform accelerations against ``lcaba``.
-    """
-    from .dynamics import mass_matrix, platform_acceleration
-    from .kinematics import mechanism_kinematics
-
-    rng = np.random.default_rng(seed)
-    configuration = mechanism.home
-    kinematics = mechanism_kinematics(mechanism, configuration)
-    tree = ClosedLoopTree(mechanism)
-    T, M_ref = tree.constrained_mass_matrix(configuration.q)
-    M = mass_matrix(kinematics)
-    M_error = np.linalg.norm(T.T @ (M - M_ref) @ T) / np.linalg.norm(T.T @ M_ref @ T)
-    q_dot = T @ rng.normal(size=T.shape[1])
-    forces = rng.normal(scale=50.0, size=len(mechanism.actuated_v_indices))
-    a_ours = platform_acceleration(kinematics, q_dot, forces)
-    a_ref = tree.platform_acceleration(configuration.q, q_dot, forces)
-    return [
-        ("closure residual at home (m or rad)", configuration.residual, 1e-10),
-        ("mass matrix vs Pinocchio G^T M_tree G (relative)", float(M_error), 1e-9),
-        ("platform acceleration vs Pinocchio lcaba (relative)", float(np.linalg.norm(a_ours - a_ref) / np.linalg.norm(a_ref)), 1e-6),
-    ]

@@ -84,6 +84,8 @@ class ResolvedWrench:
         axis_joint_id: the joint whose axis gives the direction, or ``None``.
         normal_joint_ids: two joints whose axes' cross product gives the direction, or ``None``.
         from_frame_id, to_frame_id: frames whose origins give the direction, or ``None``.
+        plane_frame_ids: three frames whose origins' plane normal gives the direction, or ``None``.
+        vector_frame_id, vector: a fixed vector (in that frame's axes) giving the direction, or ``None``.
         point_frame_id: forces: the frame whose origin the force line passes through.
     """
 
@@ -96,6 +98,9 @@ class ResolvedWrench:
     from_frame_id: int | None
     to_frame_id: int | None
     point_frame_id: int | None
+    plane_frame_ids: tuple[int, int, int] | None = None
+    vector_frame_id: int | None = None
+    vector: np.ndarray | None = None
 
     @property
     def name(self) -> str:
@@ -136,6 +141,12 @@ class Mechanism:
         spec: the validated spec.
         urdf_xml: the URDF text of the open tree.
         urdf_source: where the URDF came from (for messages).
+
+    Attributes:
+        robot_axes: ``R0`` (3x3), the axes of the platform frame at the home pose in the world:
+            the axes of the platform coordinates ``q`` (docs/conventions.md).
+        characteristic_length: ``L`` (m) of the pseudo-inverse metric and of the dimensionless
+            mode directions (:meth:`_characteristic_length`).
     """
 
     def __init__(self, spec: RobotSpec, urdf_xml: str, urdf_source: str) -> None:
@@ -156,6 +167,9 @@ class Mechanism:
         self._check_chains_disjoint()
         self.wrenches = tuple(self._resolve_wrench(i, w) for i, w in enumerate(spec.wrenches))
         self._check_every_joint_in_a_chain()
+        self._check_every_actuator_has_a_wrench()
+        self.robot_axes = spec.home_pose.rotation
+        self.characteristic_length = self._characteristic_length()
         for name in spec.initial_joint_positions or {}:
             self._joint(name, f"initial_joint_positions.{name}")
         self.data = self.model.createData()
@@ -278,6 +292,27 @@ class Mechanism:
             if joint_id not in in_chains:
                 raise DescriptionError(self._source, "chains", f"moving joint {self.joint_name(joint_id)!r} of the URDF is in no chain")
 
+    def _check_every_actuator_has_a_wrench(self) -> None:
+        for chain in self.chains:
+            for joint in chain.spec.actuated:
+                if not any(w.spec.kind == "actuation" and w.spec.chain == chain.name and w.spec.joint == joint for w in self.wrenches):
+                    raise DescriptionError(
+                        self._source, f"chains[{chain.index}].actuated",
+                        f"actuated joint {joint!r} of chain {chain.name!r} has no actuation wrench (a locked actuator needs its stiffness); "
+                        "add a wrench with kind: actuation, joint: " + joint,
+                    )
+
+    def _characteristic_length(self) -> float:
+        """``L`` (m): the spec's ``characteristic_length``, else the largest distance from the
+        platform mass centre to a closure frame on the platform or to the tool point, else 1 m."""
+        if self.spec.characteristic_length is not None:
+            return float(self.spec.characteristic_length)
+        lever = self.model.inertias[self.platform_joint_id].lever
+        points = [self.model.frames[c.platform_frame_id].placement.translation for c in self.chains]
+        points.append(self.model.frames[self.tool_frame_id].placement.translation)
+        length = max(float(np.linalg.norm(p - lever)) for p in points)
+        return length if length > 1e-9 else 1.0
+
     def _resolve_wrench(self, index: int, spec: WrenchSpec) -> ResolvedWrench:
         field = f"wrenches[{index}]"
         chain_index = next(c.index for c in self.chains if c.name == spec.chain)
@@ -300,4 +335,7 @@ class Mechanism:
             from_frame_id=self._frame(direction.from_frame, f"{field}.direction.from") if direction.from_frame else None,
             to_frame_id=self._frame(direction.to_frame, f"{field}.direction.to") if direction.to_frame else None,
             point_frame_id=self._frame(spec.point, f"{field}.point") if spec.point else None,
+            plane_frame_ids=tuple(self._frame(f, f"{field}.direction.normal_to_plane") for f in direction.normal_to_plane) if direction.normal_to_plane else None,
+            vector_frame_id=self._frame(direction.frame, f"{field}.direction.frame") if direction.frame else None,
+            vector=np.array(direction.vector, dtype=float) if direction.vector is not None else None,
         )

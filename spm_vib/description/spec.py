@@ -43,7 +43,6 @@ __all__ = [
 CLOSURE_TYPES = ("point", "weld")
 WRENCH_KINDS = ("actuation", "constraint")
 WRENCH_TYPES = ("force", "torque", "joint")
-N_WRENCHES = 6
 
 #: Every key a spec mapping can hold, per kind of mapping (for messages and docs: which keys a
 #: given mapping accepts is what the parser reads for it, e.g. ``joint`` only on actuation
@@ -57,7 +56,7 @@ SPEC_KEYS: dict[str, tuple[str, ...]] = {
     "chain": ("name", "joints", "actuated", "closure"),
     "closure": ("type", "chain_frame", "platform_frame"),
     "wrench": ("name", "chain", "kind", "type", "joint", "direction", "point", "link", "stiffness", "damping", "clearance"),
-    "direction": ("along_joint", "from", "to", "normal_to"),
+    "direction": ("along_joint", "from", "to", "normal_to", "normal_to_plane", "vector", "frame"),
 }
 #: Mapping kind of a key's value (``None``: a mapping whose keys are names the user picks).
 _KIND_OF: dict[str, str | None] = {
@@ -104,14 +103,23 @@ class ChainSpec:
 
 @dataclass(frozen=True)
 class DirectionSpec:
-    """A wrench direction: the axis of ``along_joint``; the unit vector from frame ``from_frame``
-    to ``to_frame``; or ``normal_to`` two joints, ``unit(a1 x a2)`` of their axes (empty for a
-    ``joint`` wrench)."""
+    """A wrench direction (empty for a ``joint`` wrench), one of:
+
+    - ``along_joint``: the axis of a revolute or prismatic joint;
+    - ``from_frame``, ``to_frame``: the unit vector between two frames' origins;
+    - ``normal_to``: ``unit(a1 x a2)`` of two joints' axes;
+    - ``normal_to_plane``: the normal ``unit((p2 - p1) x (p3 - p1))`` of the plane through three
+      frames' origins;
+    - ``vector`` in ``frame``: a fixed vector given in a frame's axes (it turns with that frame).
+    """
 
     along_joint: str | None = None
     from_frame: str | None = None
     to_frame: str | None = None
     normal_to: tuple[str, str] | None = None
+    normal_to_plane: tuple[str, str, str] | None = None
+    vector: tuple[float, float, float] | None = None
+    frame: str | None = None
 
 
 @dataclass(frozen=True)
@@ -122,6 +130,11 @@ class WrenchSpec:
         stiffness: N/m (force) or N m/rad (torque).
         damping: N s/m or N m s/rad.
         clearance: equivalent gap, m or rad.
+        point: forces: a frame on the force's line. Torques (optional): a frame on the axis of
+            the compliant model's virtual revolute joint (default: the origin of the joint
+            that follows the wrench's link, or of the actuated joint).
+        link: constraint wrenches: the chain link the wrench acts on; its compliance sits
+            right after that link (physics, not bookkeeping: see docs/method.md).
     """
 
     name: str
@@ -154,6 +167,7 @@ class RobotSpec:
     workspace: Mapping[str, tuple[float, float]] | None = None
     description: str = ""
     initial_joint_positions: Mapping[str, float] | None = None
+    characteristic_length: float | None = None
 
     @property
     def urdf_path(self) -> Path:
@@ -333,7 +347,21 @@ def _parse_direction(fields: _Fields) -> DirectionSpec:
         if len(joints) != 2:
             raise fields.fail("normal_to", f"must name two joints, got {list(joints)}")
         return DirectionSpec(normal_to=joints)
-    raise DescriptionError(fields.source, fields.path, "must be {along_joint: JOINT}, {from: FRAME, to: FRAME} or {normal_to: [JOINT, JOINT]}")
+    if fields.has("normal_to_plane"):
+        frames = fields.names("normal_to_plane")
+        if len(frames) != 3:
+            raise fields.fail("normal_to_plane", f"must name three frames, got {list(frames)}")
+        return DirectionSpec(normal_to_plane=frames)
+    if fields.has("vector") and fields.has("frame"):
+        vector = fields.vector("vector", 3)
+        if np.linalg.norm(vector) < 1e-12:
+            raise fields.fail("vector", "must not be zero")
+        return DirectionSpec(vector=tuple(float(v) for v in vector), frame=fields.text("frame"))
+    raise DescriptionError(
+        fields.source, fields.path,
+        "must be {along_joint: JOINT}, {from: FRAME, to: FRAME}, {normal_to: [JOINT, JOINT]}, "
+        "{normal_to_plane: [FRAME, FRAME, FRAME]} or {vector: [X, Y, Z], frame: FRAME}",
+    )
 
 
 def _parse_wrench(fields: _Fields, chains: Mapping[str, ChainSpec]) -> WrenchSpec:
@@ -358,7 +386,7 @@ def _parse_wrench(fields: _Fields, chains: Mapping[str, ChainSpec]) -> WrenchSpe
         damping=fields.number("damping", minimum=0.0),
         clearance=fields.number("clearance", minimum=0.0, default=0.0),
         joint=joint,
-        point=fields.text("point") if wrench_type == "force" else None,
+        point=fields.text("point") if wrench_type == "force" else fields.text("point", optional=True) if wrench_type == "torque" else None,
         link=fields.text("link") if kind == "constraint" else None,
     )
 
@@ -404,8 +432,6 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
     if len(by_name) != len(chains):
         raise top.fail("chains", "chain names must be unique")
     wrench_items = top.items("wrenches")
-    if len(wrench_items) != N_WRENCHES:
-        raise top.fail("wrenches", f"the overall vibration model needs exactly {N_WRENCHES} wrenches, got {len(wrench_items)}")
     wrenches = tuple(_parse_wrench(top.item("wrenches", i), by_name) for i in range(len(wrench_items)))
     if len({w.name for w in wrenches}) != len(wrenches):
         raise top.fail("wrenches", "wrench names must be unique")
@@ -429,6 +455,7 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
         workspace=_parse_workspace(top.sub("workspace")) if top.has("workspace") else None,
         description=top.text("description", optional=True) or "",
         initial_joint_positions=_parse_joint_positions(top.sub("initial_joint_positions")) if top.has("initial_joint_positions") else None,
+        characteristic_length=top.number("characteristic_length", minimum=0.0, strict=True) if top.has("characteristic_length") else None,
     )
     for fields in top.registry:
         fields.check_keys()

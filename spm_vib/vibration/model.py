@@ -1,7 +1,7 @@
 """The standard vibration model of a parallel robot at a pose (Eq. 27-38), and its ideal model.
 
 ``vibration_model(mechanism, pose)`` assembles the robot, forms the platform mass matrix
-``M`` (Eq. 21-26), the deformation Jacobian ``J`` of the six wrenches, ``K = J^T diag(k) J``,
+``M`` (Eq. 21-26), the deformation Jacobian ``J`` (m x 6) of the m wrenches, ``K = J^T diag(k) J``,
 ``C = J^T diag(c) J`` (Eq. 33) and the static forces of gravity and clearance, in the platform
 coordinates ``q = [rotations about x, y, z; mass-centre translations]`` (rad, m):
 
@@ -21,17 +21,18 @@ import numpy as np
 from ..assembly import Configuration, Target, assemble
 from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
-from ..conventions import RANK_RATIO
 from ..errors import InvalidArgumentError, UnstableModelError, check_choice
 from ..kinematics import MechanismKinematics, mechanism_kinematics
-from ..wrench_system import deformation_jacobian
+from ..wrench_system import deformation_jacobian, missing_stiffness
 from . import response, vri
+from .compliant import compliant_tree, linearise, springs
 from .modes import DampedModes, Modes, damped_modes, undamped_modes
 
 __all__ = ["MODEL_KINDS", "StructuralModel", "VibrationModel", "vibration_model"]
 
-#: The models of a pose: the overall (6-coordinate) model and the ideal one with fewer DOFs.
-MODEL_KINDS: tuple[str, ...] = ("overall", "ideal")
+#: The models of a pose: the overall (6-coordinate) model of the paper, the ideal one with fewer
+#: DOFs (rigid constraints), and the compliant (virtual-joint) model (:mod:`.compliant`).
+MODEL_KINDS: tuple[str, ...] = ("overall", "ideal", "compliant")
 
 
 @dataclass(frozen=True)
@@ -39,7 +40,7 @@ class StructuralModel:
     """``M x'' + C x' + K x = F`` in coordinates ``x`` with platform motion ``q = basis @ x``.
 
     Attributes:
-        kind: ``"overall"`` (6 coordinates, ``basis = I``) or ``"ideal"``.
+        kind: ``"overall"`` (6 coordinates, ``basis = I``), ``"ideal"`` or ``"compliant"``.
         M, K, C: kg / kg m^2, N/m / N m/rad, N s/m / N m s/rad (mixed as ``q`` is).
         basis: 6 x n.
         gravity_force, clearance_force: static generalised forces (N m, N).
@@ -69,7 +70,7 @@ class StructuralModel:
         """Undamped modes (see :mod:`spm_vib.vibration.modes`); ``normalisation`` ``"unit"`` or
         ``"mass"``. Solved once per normalisation."""
         if normalisation not in self._modes:
-            self._modes[normalisation] = undamped_modes(self.M, self.K, self.C, normalisation)
+            self._modes[normalisation] = undamped_modes(self.M, self.K, self.C, normalisation, self.basis)
         return self._modes[normalisation]
 
     def damped_modes(self) -> DampedModes:
@@ -112,26 +113,43 @@ class VibrationModel(StructuralModel):
         J: deformation Jacobian (6 x 6), rows as in ``rows``.
         stiffness, damping, clearance: per wrench, in the spec's order.
         is_actuation: per wrench, True for actuation wrenches.
+        gravity: the gravity acceleration the model was built with (m/s^2, world).
     """
 
     mechanism: Mechanism | None = None
     configuration: Configuration | None = None
     kinematics: MechanismKinematics | None = None
     rows: str = "paper"
+    metric: str = "mechanism"
     J: np.ndarray | None = None
     stiffness: np.ndarray | None = None
     damping: np.ndarray | None = None
     clearance: np.ndarray | None = None
     is_actuation: np.ndarray | None = None
+    gravity: np.ndarray | None = None
 
     @property
     def wrench_names(self) -> tuple[str, ...]:
         return tuple(w.name for w in self.mechanism.wrenches)
 
     def structural(self, kind: str) -> StructuralModel:
-        """The ``"overall"`` model (this one) or the ``"ideal"`` one (:meth:`ideal`)."""
+        """The ``"overall"`` model (this one), the ``"ideal"`` one (:meth:`ideal`) or the
+        ``"compliant"`` one (:meth:`compliant`)."""
         check_choice("model", kind, MODEL_KINDS)
-        return self if kind == "overall" else self.ideal()
+        return {"overall": lambda: self, "ideal": self.ideal, "compliant": self.compliant}[kind]()
+
+    def compliant(self) -> StructuralModel:
+        """The compliant (virtual-joint) model of the same spec at the same configuration
+        (:mod:`spm_vib.vibration.compliant`): coordinates ``[q; internal]``, built once."""
+        if "compliant" not in self._derived_models:
+            tree = compliant_tree(self.kinematics, springs(self.kinematics, self.stiffness, self.damping, self.clearance))
+            lin = linearise(tree, self.gravity)
+            self._derived_models["compliant"] = StructuralModel("compliant", lin.M, lin.K, lin.C, lin.basis, lin.gravity_force, lin.clearance_force)
+        return self._derived_models["compliant"]
+
+    @cached_property
+    def _derived_models(self) -> dict[str, StructuralModel]:
+        return {}
 
     def ideal(self) -> StructuralModel:
         """Ideal model with fewer DOFs: rigid constraints, actuation stiffness only (section 3)."""
@@ -151,6 +169,7 @@ def vibration_model(
     initial_q: np.ndarray | None = None,
     constraint_stiffness_scale: float = 1.0,
     configuration: Configuration | None = None,
+    metric: str = "mechanism",
 ) -> VibrationModel:
     """Assemble ``mechanism`` at ``pose`` (default home) and form its overall vibration model.
 
@@ -161,10 +180,14 @@ def vibration_model(
         constraint_stiffness_scale: factor on every constraint wrench's stiffness (a large
             value approaches the ideal model).
         configuration: an already assembled configuration (skips the assembly).
+        metric: the chain pseudo-inverse metric, ``"mechanism"`` (default, invariant) or
+            ``"world_origin"`` (the paper's literal form, which depends on where the robot sits;
+            see :mod:`spm_vib.kinematics`).
 
     Raises:
         AssemblyError: the pose cannot be assembled.
-        UnstableModelError: the six wrenches leave a platform motion without stiffness.
+        UnstableModelError: the wrenches leave a platform motion without stiffness (the
+            message names the motion and whether the wrench set or the pose is at fault).
     """
     gravity = np.asarray(gravity, dtype=float)
     if gravity.shape != (3,) or not np.all(np.isfinite(gravity)):
@@ -173,19 +196,16 @@ def vibration_model(
         raise InvalidArgumentError(f"constraint_stiffness_scale must be a finite positive number, got {constraint_stiffness_scale!r}")
     if configuration is None:
         configuration = assemble(mechanism, pose, initial_q)
-    kinematics = mechanism_kinematics(mechanism, configuration)
+    kinematics = mechanism_kinematics(mechanism, configuration, metric)
     J = deformation_jacobian(kinematics, rows)
     specs = [w.spec for w in mechanism.wrenches]
     is_actuation = np.array([s.kind == "actuation" for s in specs])
     stiffness = np.array([s.stiffness for s in specs]) * np.where(is_actuation, 1.0, constraint_stiffness_scale)
     damping = np.array([s.damping for s in specs])
     clearance = np.array([s.clearance for s in specs])
-    singular_values = np.linalg.svd(J, compute_uv=False)
-    if singular_values[-1] < RANK_RATIO * singular_values[0]:
-        raise UnstableModelError(
-            f"{mechanism.name} at {configuration.pose}: the six wrenches leave a platform motion without stiffness "
-            f"(deformation Jacobian of rank {int(np.sum(singular_values >= RANK_RATIO * singular_values[0]))} < 6); the pose is singular"
-        )
+    problem = missing_stiffness(kinematics, J)
+    if problem is not None:
+        raise UnstableModelError(problem)
     return VibrationModel(
         kind="overall",
         M=mass_matrix(kinematics),
@@ -198,9 +218,11 @@ def vibration_model(
         configuration=configuration,
         kinematics=kinematics,
         rows=rows,
+        metric=metric,
         J=J,
         stiffness=stiffness,
         damping=damping,
         clearance=clearance,
         is_actuation=is_actuation,
+        gravity=gravity,
     )
