@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import importlib
 import sys
 import tempfile
 import time
@@ -18,8 +19,7 @@ import warnings
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-
-import _fuzz  # noqa: E402
+_fuzz = importlib.import_module("_fuzz")  # the generators and checks of tests/test_fuzz.py
 
 
 def _class(kind: str) -> str:

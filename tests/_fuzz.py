@@ -833,14 +833,12 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
             cases.append(ApiCase(kind, f"{name} forced_response(t, ones, {frequency!r})", lambda n=name, f=frequency: _model(n).forced_response(t, np.ones(6), f), InvalidArgumentError, [("frequency",)]))
         elif kind == "gravity":
             choice = rng.choice(("huge", "nan", "short"))
-            if choice == "huge":
-                gravity, error = [0.0, 0.0, rng.choice((1e308, -1e308, 1.7e308))], NonFiniteResultError
-                call = lambda n=name, g=gravity: _gravity_model(n, g).vri()
+            if choice == "huge":  # a finite gravity whose static force overflows: the VRI must say so
+                gravity, error, then_vri = [0.0, 0.0, rng.choice((1e308, -1e308, 1.7e308))], NonFiniteResultError, True
             else:
                 gravity = [0.0, 0.0, float("nan")] if choice == "nan" else [0.0, -9.81]
-                error = InvalidArgumentError
-                call = lambda n=name, g=gravity: _gravity_model(n, g)
-            cases.append(ApiCase(kind, f"{name} vibration_model(gravity={gravity!r})", call, error, [("gravity",)]))
+                error, then_vri = InvalidArgumentError, False
+            cases.append(ApiCase(kind, f"{name} vibration_model(gravity={gravity!r})", lambda n=name, g=gravity, v=then_vri: _gravity_case(n, g, v), error, [("gravity",)]))
         elif kind == "sweep c1":
             key = rng.choice(("c1", "c2"))
             cases.append(ApiCase(kind, f"{name} sweep_poses({key}={bad!r})", lambda n=name, k=key, b=bad: _sweep_home(n, **{k: b}), InvalidArgumentError, [(key,)]))
@@ -890,10 +888,11 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
     return cases
 
 
-def _gravity_model(name: str, gravity: list[float]) -> Any:
+def _gravity_case(name: str, gravity: list[float], then_vri: bool) -> Any:
     import spm_vib
 
-    return spm_vib.vibration_model(_model(name).mechanism, gravity=gravity, configuration=_model(name).configuration)
+    model = spm_vib.vibration_model(_model(name).mechanism, gravity=gravity, configuration=_model(name).configuration)
+    return model.vri() if then_vri else model
 
 
 def _sweep_home(name: str, **options: Any) -> Any:
