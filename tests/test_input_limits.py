@@ -105,6 +105,15 @@ def test_a_misspelt_required_key_is_named_in_the_missing_message():
         spm_vib.load_description(urdf_xml, spec, "t.yaml")
 
 
+def test_the_typo_hint_prefers_a_key_no_mapping_reads():
+    """Found by the campaign: ``joint`` misspelt ``ioint`` next to a valid ``point`` key; the
+    hint must name the misspelling, not the valid key that happens to be as close."""
+    urdf_xml, spec = _spec()
+    spec["wrenches"][0]["ioint"] = spec["wrenches"][0].pop("joint")
+    with pytest.raises(DescriptionError, match=r"wrenches\[0\]\.joint: is missing \(the mapping has 'ioint'"):
+        spm_vib.load_description(urdf_xml, spec, "t.yaml")
+
+
 def test_a_valid_key_the_mapping_does_not_use_is_refused():
     """``joint`` names the locked joint of an actuation wrench; a constraint wrench has none."""
     urdf_xml, spec = _spec()

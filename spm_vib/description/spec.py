@@ -227,7 +227,9 @@ class _Fields:
     def raw(self, key: str) -> Any:
         self.read.add(key)
         if key not in self.data:
-            typo = difflib.get_close_matches(key, [str(k) for k in self._unread()], n=1, cutoff=0.6)
+            valid = SPEC_KEYS.get(self.kind, ()) if self.kind is not None else ()
+            strangers = [str(k) for k in self._unread() if k not in valid]  # keys no mapping of this kind reads
+            typo = difflib.get_close_matches(key, strangers, n=1, cutoff=0.6)
             raise self.fail(key, f"is missing (the mapping has {typo[0]!r}: a typo?)" if typo else "is missing")
         return self.data[key]
 
