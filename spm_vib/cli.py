@@ -493,10 +493,14 @@ def _cmd_check(args) -> int:
 
 
 def _cmd_wrenches(args) -> int:
+    with OutputFiles() as outputs:
+        return _wrenches(args, outputs)
+
+
+def _wrenches(args, outputs: OutputFiles) -> int:
     from .wrench_derivation import derived_wrench_system, wrenches_yaml
 
-    if args.yaml is not None and Path(args.yaml).suffix.lower() not in (".yaml", ".yml"):
-        raise InvalidArgumentError(f"--yaml must end in .yaml or .yml, got {args.yaml!r}")
+    yaml_target = outputs.request("--yaml", args.yaml, (".yaml", ".yml")) if args.yaml is not None else None
     mechanism = load_robot(args.robot)
     derived = derived_wrench_system(mechanism)
     print(f"{mechanism.name}: wrench systems at the home pose (unit wrenches [f; m] about the world origin)")
@@ -509,10 +513,10 @@ def _cmd_wrenches(args) -> int:
             print(f"  actuation   {wrench.entry['name']}: {wrench.describe()}")
     block = wrenches_yaml(derived)
     print("every stiffness and damping below is a placeholder; a constraint wrench's link (where its compliance sits) is the chain's last link: edit both")
-    if args.yaml:
-        path = Path(args.yaml)
-        path.write_text(block, encoding="utf-8")
-        print(f"wrote {path}")
+    if yaml_target is not None:
+        outputs.stage(yaml_target).write_text(block, encoding="utf-8")
+        outputs.commit()
+        print(f"wrote {yaml_target}")
     else:
         print()
         print(block, end="")

@@ -26,8 +26,8 @@ def _inertial_element(inertia: pin.Inertia) -> ET.Element:
     element = ET.Element("inertial")
     ET.SubElement(element, "origin", xyz=" ".join(repr(float(v)) for v in inertia.lever), rpy="0 0 0")
     ET.SubElement(element, "mass", value=repr(float(inertia.mass)))
-    I = inertia.inertia
-    ET.SubElement(element, "inertia", **{f"i{a}{b}": repr(float(I["xyz".index(a), "xyz".index(b)])) for a, b in ("xx", "xy", "xz", "yy", "yz", "zz")})
+    matrix = inertia.inertia
+    ET.SubElement(element, "inertia", **{f"i{a}{b}": repr(float(matrix["xyz".index(a), "xyz".index(b)])) for a, b in ("xx", "xy", "xz", "yy", "yz", "zz")})
     return element
 
 
