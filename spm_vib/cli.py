@@ -7,7 +7,7 @@
     spm-vib response ROBOT [--pose ...] (--free X0 | --force F --frequency HZ)
                            [--duration S] [--samples N] [--csv FILE] [--png FILE]
     spm-vib map ROBOT [--grid N] [--allow-long] [--out FILE.npz|FILE.csv] [--png FILE]
-    spm-vib show ROBOT [--mode K] [--amplitude A] [--html FILE] [--pose ...]
+    spm-vib show ROBOT [--mode K] [--amplitude A] [--model KIND] [--html FILE] [--simple-shapes] [--pose ...]
     spm-vib check ROBOT
 
 ROBOT is a bundled robot name or the path of a spec file. Platform coordinates are
@@ -23,6 +23,7 @@ fails. Output files are checked before any computation and written atomically
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -275,11 +276,19 @@ def _print_modes(report: dict) -> None:
 def _cmd_modes(args) -> int:
     mechanism, model = _load(args)
     report = modes_report(mechanism, model, args.model, args.normalise)
+    if getattr(args, "energy", False):
+        from .cli_design import energy_report
+
+        report["energy"] = energy_report(model, args.model)
     _require_finite_report(report, f"{mechanism.name} modes", f"the spec {mechanism.spec.source} (its wrenches) and URDF")
     if args.json:
         print(json.dumps(report, indent=2))
     else:
         _print_modes(report)
+        if "energy" in report:
+            from .cli_design import print_energy
+
+            print_energy(report["energy"])
     return 0
 
 
@@ -374,6 +383,10 @@ def _map(args, outputs: OutputFiles) -> int:
     options = {"model": args.model, "rows": args.rows, "metric": args.metric, "normalisation": args.normalise}
     plan = plan_grid_sweep(mechanism, args.grid, allow_long=args.allow_long, **options)
     targets, axes = sweep.workspace_grid(mechanism, args.grid)
+    if getattr(args, "quantity", "first_frequency") not in ("first_frequency", "vri"):
+        from .cli_design import run_quantity_map
+
+        return run_quantity_map(args, mechanism, targets, axes, outputs)
     result = sweep.sweep_poses(mechanism, targets, progress=True if plan.show_progress else None, **options)
     names = list(mechanism.spec.independent_coordinates or _SIX_DOF)
     shape = " x ".join(str(a.size) for a in axes.values())
@@ -431,7 +444,7 @@ def _show(args, outputs: OutputFiles) -> int:
     if args.amplitude is not None and args.amplitude > mechanism.size:
         raise InvalidArgumentError(f"--amplitude {args.amplitude:g} m is larger than {mechanism.name} itself (size {mechanism.size:.3g} m)")
     if html_target is not None:
-        animation = viewer.write_static_html(outputs.stage(html_target), model, args.mode, args.amplitude, args.model)
+        animation = viewer.write_static_html(outputs.stage(html_target), model, args.mode, args.amplitude, args.model, not args.simple_shapes)
         outputs.commit()
         print(
             f"wrote {args.html}: {mechanism.name}, mode {animation.mode} of the {animation.model_kind} model "
@@ -455,13 +468,14 @@ def _show(args, outputs: OutputFiles) -> int:
 
 def _serve(viewer, mechanism: Mechanism, model, args) -> int:
     with viewer.MeshcatSession() as session:
-        animation = viewer.show_mode(session, model, args.mode, args.amplitude, args.model)
+        animation = viewer.show_mode(session, model, args.mode, args.amplitude, args.model, not args.simple_shapes)
         print(f"meshcat: {session.url}", flush=True)
         print(
             f"animating {mechanism.name}, mode {animation.mode} of the {animation.model_kind} model "
             f"({animation.frequency_hz:.4f} Hz, slowed down); press Ctrl-C to stop",
             flush=True,
         )
+        print(animation.caption, flush=True)
         try:
             while session.server_process is None or session.server_process.poll() is None:
                 time.sleep(0.2)
@@ -484,8 +498,9 @@ def _cmd_check(args) -> int:
     for check in checks:
         print("  " + check.line())
     failed = sum(c.failed for c in checks)
-    warned = sum(not c.passed and c.warning for c in checks)
-    print(f"{len(checks) - failed - warned} passed, {warned} warnings, {failed} failed")
+    warned = sum(c.applicable and not c.passed and c.warning for c in checks)
+    skipped = sum(not c.applicable for c in checks)
+    print(f"{sum(c.passed for c in checks)} passed, {warned} warnings, {failed} failed" + (f", {skipped} not applicable" if skipped else ""))
     return 1 if failed else 0
 
 
@@ -535,10 +550,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     from importlib.metadata import PackageNotFoundError, version
 
-    try:
+    with contextlib.suppress(PackageNotFoundError):  # pragma: no cover - not installed
         parser.add_argument("--version", action="version", version=f"{PROG} {version('spm_vib')}")
-    except PackageNotFoundError:  # pragma: no cover - not installed
-        parser.add_argument("--version", action="version", version=f"{PROG} (not installed)")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     robot_help = f"a bundled robot ({', '.join(bundled_robot_names())}) or the path of a spec file"
     pose_help = (
@@ -570,6 +583,7 @@ def build_parser() -> argparse.ArgumentParser:
     common(sub)
     model_options(sub)
     sub.add_argument("--json", action="store_true", help="print one JSON object (frequencies, damping, shapes, VRI, M, K, C)")
+    sub.add_argument("--energy", action="store_true", help="also the modal strain-energy share of every wrench spring and the kinetic-energy share of every body")
     sub.set_defaults(run=_cmd_modes)
 
     sub = commands.add_parser(
@@ -601,19 +615,27 @@ def build_parser() -> argparse.ArgumentParser:
     model_options(sub)
     sub.add_argument("--out", metavar="FILE", help="save the sweep to FILE.npz or FILE.csv")
     sub.add_argument("--png", metavar="FILE", help="heat maps of the first frequency and the VRI (PNG or .svg)")
+    from .cli_design import add_map_options
+
+    add_map_options(sub)
     sub.set_defaults(run=_cmd_map)
 
     sub = commands.add_parser(
         "show",
         help="animate a mode shape in meshcat (live, or a static HTML file)",
-        description="Animate mode K: the platform moving along the mode shape, every chain following. Without --html, start a "
-        "meshcat server, print its URL and animate until Ctrl-C; with --html, write a self-contained HTML file.",
+        description="Animate mode K: the platform moving along the mode shape, every chain following. Links are drawn from the "
+        "URDF's visual geometry (boxes, cylinders, spheres, meshes) where they have some, with simple shapes elsewhere. Without "
+        "--html, start a meshcat server, print its URL and animate until Ctrl-C; with --html, write a self-contained HTML file.",
     )
     common(sub)
     sub.add_argument("--mode", type=int, default=1, metavar="K", help="mode index, 1 = lowest frequency (default 1)")
     sub.add_argument("--amplitude", type=float, metavar="A", help="largest displacement of a platform point (m); default 10%% of the platform radius")
     model_options(sub, rows_and_normalisation=False)
-    sub.add_argument("--html", metavar="FILE", help="write a static HTML page with the animation instead of serving it")
+    sub.add_argument("--html", metavar="FILE", help="write a static HTML page with the animation (and its caption; meshes embedded) instead of serving it")
+    sub.add_argument(
+        "--simple-shapes", action="store_true",
+        help="ignore the URDF's visual geometry: draw every link with spm_vib's simple shapes (cylinders, spheres, a disc platform)",
+    )
     sub.set_defaults(run=_cmd_show, rows="paper")
 
     sub = commands.add_parser(
@@ -634,6 +656,10 @@ def build_parser() -> argparse.ArgumentParser:
     common(sub, pose=False)
     sub.add_argument("--yaml", metavar="FILE", help="write the wrenches: block to FILE instead of printing it")
     sub.set_defaults(run=_cmd_wrenches)
+
+    from .cli_design import add_design_commands
+
+    add_design_commands(commands, common, model_options)
     return parser
 
 
