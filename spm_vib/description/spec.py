@@ -232,16 +232,20 @@ class _Fields:
         return self.data.get(key) is not None
 
     def fail(self, key: str, problem: str) -> DescriptionError:
+        """An error at ``key``; if the key is absent and the mapping holds a key no mapping of
+        this kind reads that looks like it, the message names that key as a likely typo."""
+        if key not in self.data:
+            valid = SPEC_KEYS.get(self.kind, ()) if self.kind is not None else ()
+            strangers = [str(k) for k in self._unread() if k not in valid]
+            typo = difflib.get_close_matches(str(key), strangers, n=1, cutoff=0.6)
+            if typo:
+                problem += f" (the mapping has {typo[0]!r}: a typo?)"
         return DescriptionError(self.source, self.where(key), problem)
-
 
     def raw(self, key: str) -> Any:
         self.read.add(key)
         if key not in self.data:
-            valid = SPEC_KEYS.get(self.kind, ()) if self.kind is not None else ()
-            strangers = [str(k) for k in self._unread() if k not in valid]  # keys no mapping of this kind reads
-            typo = difflib.get_close_matches(key, strangers, n=1, cutoff=0.6)
-            raise self.fail(key, f"is missing (the mapping has {typo[0]!r}: a typo?)" if typo else "is missing")
+            raise self.fail(key, "is missing")
         return self.data[key]
 
     def text(self, key: str, optional: bool = False) -> str | None:
