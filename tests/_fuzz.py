@@ -537,20 +537,21 @@ def _case_byte_flip(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
 
 
 _OPTION_VALUES = ("0", "1", "-1", "2", "1e308", "nan", "inf", "-inf", "", " ", "x", "1,2,3", "0,0,0,0,0,0", "1e-300,0,0,0,0,1e300",
-                  "x=1", "z=0.8", "tool_z=1.2", "x=0.01,y=nan", "é", "--", "-", "1" * 400, "0x10", "1_000", "10**9")
+                  "x=1", "z=0.8", "tool_z=1.2", "x=0.01,y=nan", "compliant", "ideal", "mass", "é", "--", "-", "1" * 400, "0x10", "1_000", "10**9")
 
 
 def _case_random_argv(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
     """A random command line from the real commands and options with hostile values (``show``
     always with ``--html``, so no server starts): any outcome but a crash or a traceback."""
     folder = ws.folder()
-    command = rng.choice(("modes", "response", "map", "show", "check"))
+    command = rng.choice(("modes", "response", "map", "show", "check", "wrenches"))
     options = {
         "modes": ("--pose", "--model", "--rows", "--normalise", "--json"),
         "response": ("--pose", "--free", "--force", "--frequency", "--duration", "--samples", "--csv", "--png"),
         "map": ("--grid", "--model", "--rows", "--normalise", "--out", "--png"),
         "show": ("--pose", "--mode", "--amplitude", "--model"),
         "check": (),
+        "wrenches": ("--yaml",),
     }[command]
     robot = rng.choice((name, name, "no_such_robot", str(folder / "missing.yaml"), "", "r" * rng.randrange(200, 5000), str(folder)))
     argv = [command, robot]
@@ -560,8 +561,8 @@ def _case_random_argv(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
         option = rng.choice(options)
         if option == "--json":
             argv.append(option)
-        elif option in ("--csv", "--png", "--out"):
-            argv += [option, str(folder / rng.choice(("a.csv", "a.png", "a.npz", "a.svg", "no/a.png", "a")))]
+        elif option in ("--csv", "--png", "--out", "--yaml"):
+            argv += [option, str(folder / rng.choice(("a.csv", "a.png", "a.npz", "a.svg", "a.yaml", "no/a.png", "a")))]
         else:
             argv += [option, rng.choice(_OPTION_VALUES)]
     if command == "show":
