@@ -126,9 +126,19 @@ def _cmd_stiffness(args) -> int:
 
 
 def _cmd_frf(args) -> int:
-    from .cli import _check_png, _load
+    from .outputs import OutputFiles
 
-    _check_png(args.png)
+    with OutputFiles() as outputs:
+        return _frf(args, outputs)
+
+
+def _frf(args, outputs) -> int:
+    """``spm-vib frf``; its files go through ``outputs`` (checked first, written atomically)."""
+    from .cli import FIGURE_SUFFIXES, _load
+    from .finite import require_finite
+
+    csv_target = outputs.request("--csv", args.csv) if args.csv else None
+    png_target = outputs.request("--png", args.png, FIGURE_SUFFIXES) if args.png else None
     if args.points < 2:
         raise InvalidArgumentError(f"--points must be at least 2, got {args.points}")
     mechanism, model = _load(args)
@@ -136,22 +146,27 @@ def _cmd_frf(args) -> int:
     frequencies = frequency_axis(structural.damped_modes(), args.fmin, args.fmax, args.points)
     response = frequency_response(model, args.input, args.output, args.kind, args.model, frequencies)
     title = f"{mechanism.name}: {args.kind} {args.output} / {args.input} at the tool point ({args.model} model)"
+    require_finite(f"{mechanism.name} frequency response", response.values, f"the spec {mechanism.spec.source} (stiffness, damping) and --fmin/--fmax")
     peak = int(np.argmax(response.magnitude))
     print(title)
     print(f"{response.frequency_hz.size} frequencies {response.frequency_hz[0]:.4g} .. {response.frequency_hz[-1]:.4g} Hz (log-spaced, refined at the damped natural frequencies)")
     print(f"damped natural frequencies (Hz): {', '.join(f'{f:.4f}' for f in response.damped_frequencies_hz)}")
     print(f"peak |H| = {response.magnitude[peak]:.6e} {response.unit} at {response.frequency_hz[peak]:.4f} Hz")
-    if args.csv:
-        with Path(args.csv).open("w", newline="", encoding="utf-8") as handle:
+    if csv_target is not None:
+        with outputs.stage(csv_target).open("w", newline="", encoding="utf-8") as handle:
             writer = csv.writer(handle)
             writer.writerow(["frequency_hz", f"magnitude_{response.unit}", "phase_rad", "real", "imag"])
             for f, h in zip(response.frequency_hz, response.values):
                 writer.writerow([repr(float(f)), repr(float(abs(h))), repr(float(np.angle(h))), repr(float(h.real)), repr(float(h.imag))])
-        print(f"wrote {args.csv} ({response.frequency_hz.size} frequencies)")
-    if args.png:
+    if png_target is not None:
         from .plots import save_bode
 
-        print(f"wrote {save_bode(args.png, response, title)}")
+        save_bode(outputs.stage(png_target), response, title)
+    outputs.commit()
+    if csv_target is not None:
+        print(f"wrote {csv_target} ({response.frequency_hz.size} frequencies)")
+    if png_target is not None:
+        print(f"wrote {png_target}")
     return 0
 
 
@@ -238,9 +253,16 @@ def _tidy(value: float) -> float:
 # --- map --quantity --------------------------------------------------------------------------
 
 
-def run_quantity_map(args, mechanism, targets, axes) -> int:
+def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
     """``spm-vib map --quantity min_translational_stiffness|tool_deflection``: pose by pose,
-    warm-started, a failed pose kept with its reason (NaN)."""
+    warm-started, a failed pose kept with its reason (NaN). ``outputs`` (an
+    :class:`~spm_vib.outputs.OutputFiles` whose ``--out``/``--png`` the caller has requested)
+    writes the files atomically."""
+    from .outputs import OutputFiles
+
+    if outputs is None:
+        with OutputFiles() as own:
+            return run_quantity_map(args, mechanism, targets, axes, own)
     from .cli import _fmt_coordinates
     from .pose import pose_coordinates
     from .vibration.model import vibration_model
@@ -276,23 +298,29 @@ def run_quantity_map(args, mechanism, targets, axes) -> int:
         low, high = finite[np.argmin(values[finite])], finite[np.argmax(values[finite])]
         print(f"  smallest {values[low]:.6e} {unit} at {_fmt_coordinates({n: coordinates[n][low] for n in names})}")
         print(f"  largest  {values[high]:.6e} {unit} at {_fmt_coordinates({n: coordinates[n][high] for n in names})}")
+    written = []
     if args.out:
         path = Path(args.out)
+        staged = outputs.stage(path)
+        written.append(path)
         column = f"{args.quantity}_{unit.replace('/', '_per_')}"
         if path.suffix.lower() == ".npz":
-            with path.open("wb") as handle:
+            with staged.open("wb") as handle:
                 np.savez(handle, values=values, ok=ok, reasons=np.array(reasons, dtype=str), load=load, **{f"coordinate_{n}": coordinates[n] for n in names})
         else:
-            with path.open("w", newline="", encoding="utf-8") as handle:
+            with staged.open("w", newline="", encoding="utf-8") as handle:
                 writer = csv.writer(handle)
                 writer.writerow([*names, "ok", "reason", column])
                 for i in range(len(targets)):
                     writer.writerow([*(repr(float(coordinates[n][i])) for n in names), int(ok[i]), reasons[i], repr(float(values[i]))])
-        print(f"wrote {path}")
     if args.png:
         from .plots import save_quantity_map
 
-        print(f"wrote {save_quantity_map(args.png, axes, values, label, unit, f'{mechanism.name}: {args.model} model')}")
+        save_quantity_map(outputs.stage(Path(args.png)), axes, values, label, unit, f"{mechanism.name}: {args.model} model")
+        written.append(Path(args.png))
+    outputs.commit()
+    for path in written:
+        print(f"wrote {path}")
     return 0
 
 

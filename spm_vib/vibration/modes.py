@@ -14,6 +14,7 @@ import scipy.linalg
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError, UnstableModelError, check_choice
+from ..finite import require_finite
 from ..options import NORMALISATIONS, Normalisation
 
 __all__ = ["DampedModes", "Modes", "NORMALISATIONS", "REPEATED_TOLERANCE", "canonical_repeated_basis", "damped_modes", "orient_columns", "undamped_modes"]
@@ -127,6 +128,8 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: N
             no stiffness), naming the weakest direction.
     """
     check_choice("normalisation", normalisation, NORMALISATIONS)
+    for label, matrix, source in (("M", M, "the URDF's masses and inertias"), ("K", K, "the wrenches' stiffness"), ("C", C, "the wrenches' damping")):
+        require_finite(f"the matrix {label}", matrix, source)
     try:
         eigenvalues, shapes = scipy.linalg.eigh(K, M)
     except np.linalg.LinAlgError:
@@ -150,7 +153,7 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: N
     if normalisation == "unit":
         shapes = shapes / np.linalg.norm(shapes, axis=0)
     shapes = orient_columns(shapes)
-    return Modes(
+    result = Modes(
         omega=np.sqrt(eigenvalues),
         shapes=shapes,
         normalisation=normalisation,
@@ -159,6 +162,9 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: N
         modal_damping=np.einsum("ij,ik,kj->j", shapes, C, shapes),
         damping_coupling=coupling,
     )
+    for name in ("omega", "shapes", "modal_mass", "modal_stiffness", "modal_damping", "damping_coupling"):
+        require_finite(f"the undamped modes ({name})", getattr(result, name), "the mass, stiffness and damping of the robot (URDF inertias, spec wrenches)")
+    return result
 
 
 def damped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, modes: Modes) -> DampedModes:
@@ -200,4 +206,6 @@ def damped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, modes: Modes) -> D
     zeta = -np.real(pairs.sum(axis=1)) / (2.0 * omega_n)
     overdamped = np.all(np.abs(pairs.imag) == 0.0, axis=1)
     omega_d = np.abs(pairs.imag).max(axis=1)
+    for name, values in (("omega_n", omega_n), ("damping_ratio", zeta), ("omega_d", omega_d), ("eigenvalues", pairs)):
+        require_finite(f"the damped modes ({name})", values, "the damping and stiffness of the spec's wrenches")
     return DampedModes(omega_n=omega_n, damping_ratio=zeta, omega_d=omega_d, eigenvalues=pairs, overdamped=overdamped)
