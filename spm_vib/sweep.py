@@ -21,16 +21,22 @@ import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from .assembly import Target
 from .conventions import DIRECTION_NAMES
-from .description.catalog import load_description
 from .description.mechanism import Mechanism
+from .errors import (
+    InvalidArgumentError,
+    ModelError,
+    PoseOutsideWorkspaceError,
+    SpmVibError,
+    check_choice,
+)
 from .kinematics import METRICS
-from .errors import InvalidArgumentError, ModelError, PoseOutsideWorkspaceError, SpmVibError, check_choice
+from .loading import load_description
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration import vri as vri_module
 from .vibration.model import MODEL_KINDS, vibration_model
@@ -39,8 +45,9 @@ from .vibration.vri import OFFSET_MODES
 from .wrench_system import ROW_KINDS
 
 __all__ = [
+    "CHUNK_SIZE",
     "DesignSweep",
-    "SWEEP_METHODS",
+    "Executor",
     "SweepResult",
     "grid_coordinates",
     "sweep_design",
@@ -48,9 +55,6 @@ __all__ = [
     "workspace_grid",
 ]
 
-#: How a sweep evaluates its poses (see :func:`sweep_poses`).
-SWEEP_METHODS: tuple[str, ...] = ("auto", "batched", "reference")
-_BATCH = 256  # poses per batched chunk: bounds memory, and paces the progress bar
 _SIX_DOF_COORDINATES: tuple[str, ...] = COORDINATE_NAMES[:6]
 _GRID_AXES = 2  # a workspace grid is a map over two coordinates
 
@@ -385,7 +389,7 @@ def _requested_coordinates(mechanism: Mechanism, target: Target) -> dict[str, fl
 
 @dataclass
 class _SweepArrays:
-    """The per-pose outputs of a sweep, filled in place by the reference and batched paths."""
+    """The per-pose outputs of a sweep (or of one chunk of it)."""
 
     coordinates: dict[str, np.ndarray]
     ok: np.ndarray
@@ -394,64 +398,132 @@ class _SweepArrays:
     frequencies: np.ndarray
     vri: np.ndarray
 
+    @classmethod
+    def empty(cls, n_poses: int, n_modes: int) -> _SweepArrays:
+        return cls(
+            coordinates={name: np.full(n_poses, np.nan) for name in COORDINATE_NAMES},
+            ok=np.zeros(n_poses, dtype=bool),
+            reasons=[""] * n_poses,
+            error_types=[""] * n_poses,
+            frequencies=np.full((n_poses, n_modes), np.nan),
+            vri=np.full((n_poses, len(DIRECTION_NAMES)), np.nan),
+        )
 
-def _sweep_reference(mechanism: Mechanism, targets: Sequence[Target], indices: Iterable[int], out: _SweepArrays, bar: _Progress, *, model: str, rows: str, metric: str, normalisation: str, gravity: bool, clearance: bool, offset: str, c1: float, c2: float) -> None:
-    """The per-pose path at ``indices``, each assembly warm-started from the previous success."""
-    n_modes = out.frequencies.shape[1]
-    initial_q = None
-    for i in indices:
-        target = targets[i]
-        for name, value in _requested_coordinates(mechanism, target).items():
+    def put(self, start: int, chunk: _SweepArrays) -> None:
+        """Copy ``chunk`` into poses ``start ..``."""
+        stop = start + chunk.ok.size
+        for name, values in chunk.coordinates.items():
+            self.coordinates[name][start:stop] = values
+        self.ok[start:stop] = chunk.ok
+        self.reasons[start:stop] = chunk.reasons
+        self.error_types[start:stop] = chunk.error_types
+        self.frequencies[start:stop] = chunk.frequencies
+        self.vri[start:stop] = chunk.vri
+
+
+#: Poses per chunk: the unit of work of a sweep. Each chunk's first assembly starts from home
+#: and every later one from the nearest pose of the chunk already solved, so the results do not
+#: depend on how many workers share the chunks (they are bit-identical for any ``workers``).
+CHUNK_SIZE = 256
+
+
+def _warm_start_key(mechanism: Mechanism, requested: dict[str, float]) -> np.ndarray:
+    """The requested independent coordinates (m, rad) as a vector, for the nearest-neighbour
+    warm start (NaN where a coordinate is missing or not a number)."""
+    names = mechanism.spec.independent_coordinates or _SIX_DOF_COORDINATES
+    return np.array([requested.get(name, np.nan) for name in names], dtype=float)
+
+
+def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, options: dict[str, Any], bar: _Progress | None = None) -> _SweepArrays:
+    """The per-pose model (:func:`~spm_vib.vibration.model.vibration_model`) at each target of
+    one chunk. The first assembly starts from home, every later one from the configuration of
+    the nearest (in the requested independent coordinates) pose of the chunk already solved:
+    the neighbour in a grid or along a trajectory."""
+    model, normalisation = options["model"], options["normalisation"]
+    out = _SweepArrays.empty(len(targets), n_modes)
+    keys = np.full((len(targets), len(mechanism.spec.independent_coordinates or _SIX_DOF_COORDINATES)), np.nan)
+    solved: list[int] = []
+    solved_q: list[np.ndarray] = []
+    for i, target in enumerate(targets):
+        requested = _requested_coordinates(mechanism, target)
+        for name, value in requested.items():
             if name in out.coordinates:
                 out.coordinates[name][i] = value
+        keys[i] = _warm_start_key(mechanism, requested)
+        initial_q = None
+        if solved:
+            distances = np.sum((keys[solved] - keys[i]) ** 2, axis=1)
+            initial_q = solved_q[int(np.argmin(distances))] if np.all(np.isfinite(distances)) else solved_q[-1]
         try:
-            overall = vibration_model(mechanism, target, rows=rows, initial_q=initial_q, metric=metric)
+            overall = vibration_model(mechanism, target, rows=options["rows"], initial_q=initial_q, metric=options["metric"])
             structural = overall.structural(model)
             if structural.n != n_modes:
                 raise ModelError(f"{mechanism.name} at {overall.configuration.pose}: the {model} model has {structural.n} coordinates here, not {n_modes} as at home")
             modes = structural.modes(normalisation)
-            local_vri = vri_module.free_vri(modes, structural.basis, c1, c2, structural.static_force(gravity, clearance), offset)
+            local_vri = vri_module.free_vri(modes, structural.basis, options["c1"], options["c2"], structural.static_force(options["gravity"], options["clearance"]), options["offset"])
         except SpmVibError as error:
             out.reasons[i] = str(error) or type(error).__name__
             out.error_types[i] = type(error).__name__
-            bar.update(False)
+            if bar is not None:
+                bar.update(False)
             continue
-        initial_q = overall.configuration.q
+        solved.append(i)
+        solved_q.append(overall.configuration.q)
         out.ok[i] = True
         out.frequencies[i] = modes.frequencies_hz
         out.vri[i] = local_vri
         for name, value in pose_coordinates(overall.configuration.pose, mechanism.spec.tool_point).items():
             out.coordinates[name][i] = value
-        bar.update(True)
+        if bar is not None:
+            bar.update(True)
+    return out
 
 
-def _sweep_batched(mechanism: Mechanism, targets: Sequence[Target], out: _SweepArrays, bar: _Progress, **options: Any) -> None:
-    """The batched path in chunks of :data:`_BATCH`; flagged poses go through the reference path."""
-    from .batched import BatchedPipeline
+class Executor(Protocol):
+    """What a sweep needs to farm out its chunks: ``submit(fn, *args)`` returning a future with
+    ``result()``. :class:`concurrent.futures.ProcessPoolExecutor` and a
+    ``dask.distributed.Client`` both satisfy it."""
 
-    pipeline = BatchedPipeline(mechanism)
-    flagged: list[int] = []
-    for start in range(0, len(targets), _BATCH):
-        chunk = np.arange(start, min(start + _BATCH, len(targets)))
-        q, assembled = pipeline.assemble([targets[i] for i in chunk])
-        good = np.zeros(chunk.size, dtype=bool)
-        evaluated = np.zeros(int(np.sum(assembled)), dtype=bool)
-        if evaluated.size:
-            try:
-                frequencies, vri, evaluated = pipeline.evaluate(q[assembled], options["normalisation"], options["gravity"], options["clearance"], options["offset"], options["c1"], options["c2"])
-            except np.linalg.LinAlgError:
-                pass  # an exactly singular pose in the batch: all of it to the reference path
-        if np.any(evaluated):
-            good[np.flatnonzero(assembled)[evaluated]] = True
-            done = chunk[good]
-            out.frequencies[done], out.vri[done] = frequencies[evaluated], vri[evaluated]
-            for name, values in pipeline.pose_coordinates(q[good]).items():
-                out.coordinates[name][done] = values
-            out.ok[done] = True
-            for _ in done:
-                bar.update(True)
-        flagged.extend(chunk[~good].tolist())
-    _sweep_reference(mechanism, targets, flagged, out, bar, **options)
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Any: ...
+
+
+def _check_workers(workers: Any, client: Any) -> int:
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise InvalidArgumentError(f"workers must be a positive integer, got {workers!r}")
+    if client is not None and not callable(getattr(client, "submit", None)):
+        raise InvalidArgumentError(f"client must have a submit(fn, *args) method (an Executor or a dask.distributed.Client), got {type(client).__name__}")
+    if client is not None and workers != 1:
+        raise InvalidArgumentError("give workers= or client=, not both (the client's cluster decides the number of workers)")
+    return int(workers)
+
+
+def _chunk_starts(n_poses: int) -> range:
+    return range(0, n_poses, CHUNK_SIZE)
+
+
+def _run_chunks(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, options: dict[str, Any], out: _SweepArrays, bar: _Progress, workers: int, client: Executor | None) -> None:
+    """Evaluate every chunk, here (one worker), in a process pool of ``workers`` or on
+    ``client``; results are written in pose order whatever order the chunks finish in."""
+    starts = _chunk_starts(len(targets))
+    if client is None and (workers == 1 or len(starts) <= 1):
+        for start in starts:
+            out.put(start, _sweep_chunk(mechanism, targets[start : start + CHUNK_SIZE], n_modes, options, bar))
+        return
+    pool = None
+    if client is None:
+        from concurrent.futures import ProcessPoolExecutor
+
+        pool = client = ProcessPoolExecutor(max_workers=min(workers, len(starts)))
+    try:
+        futures = [client.submit(_sweep_chunk, mechanism, list(targets[start : start + CHUNK_SIZE]), n_modes, options) for start in starts]
+        for start, future in zip(starts, futures):
+            chunk = future.result()
+            out.put(start, chunk)
+            for ok in chunk.ok:
+                bar.update(bool(ok))
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
 
 
 def sweep_poses(
@@ -468,13 +540,17 @@ def sweep_poses(
     c1: float = 1.0,
     c2: float = 1.0,
     progress: bool | None = None,
-    method: str = "auto",
+    workers: int = 1,
+    client: Executor | None = None,
 ) -> SweepResult:
     """Evaluate the vibration model at every target.
 
     At each pose: :func:`~spm_vib.vibration.model.vibration_model` (overall model) or its
-    :meth:`~spm_vib.vibration.model.VibrationModel.ideal` model, its modes and its local
-    free-vibration VRI (Eq. 51-52).
+    ideal or compliant model (:meth:`~spm_vib.vibration.model.VibrationModel.structural`), its
+    modes and its local free-vibration VRI (Eq. 51-52): the same per-pose functions a single
+    call uses, nothing else. The poses go in chunks of :data:`CHUNK_SIZE`; each chunk's first
+    assembly starts from home and every later one from the nearest pose of the chunk already
+    solved, so the results are the same, bit for bit, for any ``workers`` or ``client``.
 
     Args:
         targets: :class:`Pose` objects or mappings of the independent coordinates (as
@@ -487,49 +563,30 @@ def sweep_poses(
         offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
         c1, c2: sizes of the initial displacement and velocity in the VRI.
         progress: show a progress bar; ``None``: only if stderr is a terminal.
-        method: ``"reference"``: pose by pose, each assembly warm-started from the previous
-            successful configuration; ``"batched"``: all poses at once
-            (:mod:`spm_vib.batched`, the overall model with paper rows; every pose assembled
-            from home; a pose it flags goes through the reference path); ``"auto"``: batched
-            where it applies, else reference. Both give the same poses ok, the same reasons and
-            the same numbers to 1e-9 (tests/test_batched.py).
+        workers: processes to share the chunks (a local process pool; 1: this process).
+        client: an :class:`Executor` to run the chunks on instead, e.g. a
+            ``dask.distributed.Client`` of a cluster (README, "Sweeps on a cluster").
 
     A pose raising :class:`~spm_vib.errors.SpmVibError` is kept with ``ok=False``, its reason
     and NaN numbers; no pose is dropped.
 
     Raises:
-        InvalidArgumentError: an option outside its valid set, or ``method="batched"`` with
-            options it does not cover.
+        InvalidArgumentError: an option outside its valid set.
     """
-    from .batched import unsupported_reason
-
     check_choice("model", model, MODEL_KINDS)
     check_choice("rows", rows, ROW_KINDS)
     check_choice("normalisation", normalisation, NORMALISATIONS)
     check_choice("offset", offset, OFFSET_MODES)
-    check_choice("method", method, SWEEP_METHODS)
     check_choice("metric", metric, METRICS)
-    not_batched = unsupported_reason(model, rows, metric, mechanism)
-    if method == "batched" and not_batched:
-        raise InvalidArgumentError(f"method 'batched': {not_batched}")
+    workers = _check_workers(workers, client)
     targets = list(targets)
     n_poses = len(targets)
     n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
-    arrays = _SweepArrays(
-        coordinates={name: np.full(n_poses, np.nan) for name in COORDINATE_NAMES},
-        ok=np.zeros(n_poses, dtype=bool),
-        reasons=[""] * n_poses,
-        error_types=[""] * n_poses,
-        frequencies=np.full((n_poses, n_modes), np.nan),
-        vri=np.full((n_poses, len(DIRECTION_NAMES)), np.nan),
-    )
-    options = dict(model=model, rows=rows, metric=metric, normalisation=normalisation, gravity=gravity, clearance=clearance, offset=offset, c1=c1, c2=c2)
+    arrays = _SweepArrays.empty(n_poses, n_modes)
+    options = {"model": model, "rows": rows, "metric": metric, "normalisation": normalisation, "gravity": gravity, "clearance": clearance, "offset": offset, "c1": c1, "c2": c2}
     bar = _Progress(n_poses, f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
     try:
-        if method == "reference" or not_batched:
-            _sweep_reference(mechanism, targets, range(n_poses), arrays, bar, **options)
-        else:
-            _sweep_batched(mechanism, targets, arrays, bar, **options)
+        _run_chunks(mechanism, targets, n_modes, options, arrays, bar, workers, client)
     finally:
         bar.close()
     return SweepResult(

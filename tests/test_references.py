@@ -175,23 +175,21 @@ def test_frequencies_hz_are_one_over_the_simulated_period():
         assert period == pytest.approx(1.0 / f_hz, rel=1e-8)
 
 
-def test_batched_sweep_frequencies_hz_are_one_over_the_simulated_period():
-    """The batched sweep path (``sweep_poses(method="batched")``) at two random gough_stewart
-    poses: each of its six ``frequencies_hz`` is one over the period measured from the zero
-    crossings of an exact time integration (the per-pose model's M, K, started from the mode
-    shape, undamped): 1e-8 relative. The per-pose path of the same sweep gives the same."""
+def test_sweep_frequencies_hz_are_one_over_the_simulated_period():
+    """``sweep_poses`` at two random gough_stewart poses: each of its six ``frequencies_hz`` is
+    one over the period measured from the zero crossings of an exact time integration (the
+    per-pose model's M, K, started from the mode shape, undamped): 1e-8 relative."""
     mechanism = robot("gough_stewart")
     cases = assembled_poses("gough_stewart")[:2]
     targets = [case.target for case in cases]
-    for method in ("batched", "reference"):
-        result = sweep_poses(mechanism, targets, method=method, progress=False)
-        assert np.all(result.ok)
-        for case, frequencies in zip(cases, result.frequencies_hz):
-            model = spm_vib.vibration_model(mechanism, configuration=case.config)
-            w2, shapes = scipy.linalg.eigh(model.K, model.M)
-            for k in range(6):
-                period = measured_period(model.M, np.zeros((6, 6)), model.K, shapes[:, k], 2 * np.pi / np.sqrt(w2[k]))
-                assert frequencies[k] == pytest.approx(1.0 / period, rel=1e-8), (method, k)
+    result = sweep_poses(mechanism, targets, progress=False)
+    assert np.all(result.ok)
+    for case, frequencies in zip(cases, result.frequencies_hz):
+        model = spm_vib.vibration_model(mechanism, configuration=case.config)
+        w2, shapes = scipy.linalg.eigh(model.K, model.M)
+        for k in range(6):
+            period = measured_period(model.M, np.zeros((6, 6)), model.K, shapes[:, k], 2 * np.pi / np.sqrt(w2[k]))
+            assert frequencies[k] == pytest.approx(1.0 / period, rel=1e-8), k
 
 
 # --- 2. the sign of gravity: Pinocchio's generalised gravity on the constrained tree ----------

@@ -33,11 +33,13 @@ TIGHT = 1e-12
 
 def _per_pose(mech, targets, warm=True, model="overall", **vri_options):
     """Frequencies and VRI by calling vibration_model pose by pose (warm-started as the sweep
-    says it is, or cold from home)."""
-    frequencies, vri, q = [], [], None
+    says it is: from the nearest pose already solved; or cold from home)."""
+    frequencies, vri, solved = [], [], []
     for target in targets:
+        key = np.array(list(target.values())) if isinstance(target, dict) else target.vector()
+        q = solved[int(np.argmin([np.sum((k - key) ** 2) for k, _ in solved]))][1] if solved else None
         m = vibration_model(mech, target, initial_q=q if warm else None)
-        q = m.configuration.q
+        solved.append((key, m.configuration.q))
         structural = m if model == "overall" else m.ideal()
         frequencies.append(structural.modes().frequencies_hz)
         values = structural.vri(**vri_options)
