@@ -13,7 +13,7 @@ Conventions (SI units, twists ``[w; v]``, platform coordinates) are in
 
 from .assembly import Configuration, assemble
 from .conventions import DIRECTION_NAMES
-from .description.catalog import bundled_robot_names, load_description, load_robot
+from .description.catalog import bundled_robot_names
 from .description.mechanism import Mechanism
 from .dynamics import mass_matrix, platform_acceleration, velocity_terms
 from .errors import (
@@ -29,15 +29,16 @@ from .errors import (
     UnstableModelError,
 )
 from .kinematics import mechanism_kinematics
+from .loading import load_description, load_robot
 from .pose import Pose
 from .sweep import SweepResult, sweep_design, sweep_poses, workspace_grid
 from .vibration.model import StructuralModel, VibrationModel, vibration_model
 from .wrench_derivation import derived_wrench_system, wrenches_yaml
 
 __all__ = [
+    "DIRECTION_NAMES",
     "AssemblyError",
     "Configuration",
-    "DIRECTION_NAMES",
     "DescriptionError",
     "Mechanism",
     "ModelError",

@@ -17,21 +17,35 @@ import numpy as np
 import pinocchio as pin
 
 from .conventions import RANK_RATIO
-from .description.mechanism import Closure, Mechanism
-from .errors import AssemblyError, PoseOutsideWorkspaceError, SingularPoseError, UnreachablePoseError
-from .pose import ANGLE_NAMES, COORDINATE_NAMES, Pose, format_coordinates, pose_coordinates, wrap_angle
+from .description.mechanism import ASSEMBLY_HOOKS, Closure, Mechanism
+from .errors import (
+    AssemblyError,
+    PoseOutsideWorkspaceError,
+    SingularPoseError,
+    UnreachablePoseError,
+)
+from .pose import (
+    ANGLE_NAMES,
+    COORDINATE_NAMES,
+    Pose,
+    format_coordinates,
+    pose_coordinates,
+    wrap_angle,
+)
 
 __all__ = [
-    "Configuration",
     "LIMIT_SLACK",
     "MAX_ITERATIONS",
     "NEWTON_TOLERANCE",
     "RESIDUAL_TOLERANCE",
+    "Configuration",
     "assemble",
     "check_target",
     "closure_equations",
+    "home_configuration",
     "initial_guess",
     "platform_configuration",
+    "warm_start",
 ]
 
 #: Largest closure residual (m or rad) an assembled configuration may have.
@@ -78,6 +92,22 @@ def initial_guess(mechanism: Mechanism) -> np.ndarray:
             q[i] = np.clip(given.get(name, q[i]), lower[i], upper[i])
     _set_platform(mechanism, q, mechanism.spec.home_pose)
     return q
+
+
+def home_configuration(mechanism: Mechanism) -> Configuration:
+    """The configuration at the spec's home pose (``Mechanism.home``): assembled from
+    :func:`initial_guess` the first time, then cached on the mechanism."""
+    if mechanism._home is None:
+        mechanism._home = assemble(mechanism, mechanism.spec.home_pose)
+    return mechanism._home
+
+
+def warm_start(mechanism: Mechanism) -> np.ndarray:
+    """A configuration to start an assembly from (a copy): home if known, else :func:`initial_guess`."""
+    return (mechanism._home.q if mechanism._home is not None else initial_guess(mechanism)).copy()
+
+
+ASSEMBLY_HOOKS.update(home=home_configuration, warm_start=warm_start)
 
 
 def platform_configuration(mechanism: Mechanism, pose: Pose) -> np.ndarray:
@@ -175,7 +205,7 @@ class _ClosureSystem:
             pin.forwardKinematics(model, data, q)
         pin.updateFramePlacements(model, data)
         rows, jac_rows, chain_errors = [], [], []
-        frame_jacobian = lambda f: pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)  # noqa: E731
+        frame_jacobian = lambda f: pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)
         for chain in mech.chains:
             errors = []
             for closure in chain.closures:

@@ -34,10 +34,11 @@ import numpy as np
 
 from .checks import run_checks
 from .conventions import DIRECTION_NAMES
-from .description.catalog import bundled_robot_names, load_robot
+from .description.catalog import bundled_robot_names
 from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError, SpmVibError
 from .kinematics import METRICS
+from .loading import load_robot
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration.model import MODEL_KINDS, vibration_model
 from .vibration.modes import NORMALISATIONS

@@ -19,9 +19,10 @@ import pinocchio as pin
 import yaml
 
 from spm_vib.assembly import Configuration, assemble
-from spm_vib.description.catalog import load_robot, robot_spec_path
+from spm_vib.description.catalog import robot_spec_path
 from spm_vib.description.mechanism import Mechanism
 from spm_vib.kinematics import MechanismKinematics, mechanism_kinematics
+from spm_vib.loading import load_robot
 from spm_vib.pose import Pose
 
 ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept")
@@ -35,7 +36,7 @@ WORKSPACE_MARGIN = 1e-3
 # --- robots and poses ----------------------------------------------------------------------
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def robot(name: str) -> Mechanism:
     """Each bundled robot, loaded once per session."""
     return load_robot(name)
@@ -91,7 +92,7 @@ def sample_targets(mech: Mechanism, n: int, seed: int) -> list[tuple[Any, dict[s
     return targets
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def assembled_poses(name: str) -> tuple[PoseCase, ...]:
     """:data:`N_POSES` poses of a robot, assembled warm-started one after the other."""
     mech = robot(name)
@@ -193,7 +194,7 @@ def com_model(mech: Mechanism) -> tuple[pin.Model, dict[str, int]]:
     return _com_model(mech.name)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _com_model(name: str) -> tuple[pin.Model, dict[str, int]]:
     mech = robot(name)
     model = pin.Model(mech.model)
@@ -276,7 +277,7 @@ class FiniteDifference:
     placement_error: float
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def finite_differences(name: str) -> tuple[FiniteDifference, ...]:
     """One :class:`FiniteDifference` per assembled pose of ``name`` (random followable direction)."""
     mech = robot(name)

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from _helpers import (
     FEWER_DOF_ROBOTS,
     N_POSES,
@@ -17,9 +16,10 @@ from _helpers import (
     robot,
     with_floating_joint_origin,
 )
+
 from spm_vib.assembly import assemble
-from spm_vib.description.catalog import load_description
 from spm_vib.errors import UnreachablePoseError
+from spm_vib.loading import load_description
 from spm_vib.pose import Pose
 
 RESIDUAL = 1e-10

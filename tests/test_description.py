@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from _helpers import ROBOT_NAMES, forward, robot_files
+
 from spm_vib.assembly import assemble
 from spm_vib.description.builder import build_robot
-from spm_vib.description.catalog import bundled_robot_names, load_description, load_robot
+from spm_vib.description.catalog import bundled_robot_names
 from spm_vib.description.mechanism import Mechanism
 from spm_vib.kinematics import mechanism_kinematics
+from spm_vib.loading import load_description, load_robot
 
 EXPECTED_DOF = {"a3_head": 3, "gough_stewart": 6, "rps2_ups2": 4, "tricept": 3}
 EXPECTED_CHAINS = {"a3_head": 3, "gough_stewart": 6, "rps2_ups2": 4, "tricept": 4}

@@ -10,10 +10,9 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from _helpers import ROBOT_NAMES, read_robot, robot, write_robot_copy
+
 from spm_vib.assembly import assemble
-from spm_vib.description.catalog import load_robot
 from spm_vib.errors import (
     AssemblyError,
     DescriptionError,
@@ -23,6 +22,7 @@ from spm_vib.errors import (
     UnreachablePoseError,
     UnstableModelError,
 )
+from spm_vib.loading import load_robot
 from spm_vib.pose import Pose
 
 
@@ -314,8 +314,8 @@ def test_serial_arm_with_unknown_joint_or_bad_urdf():
 
 def test_chain_with_more_than_six_screws_is_rejected():
     """Six joints and a point closure: 9 screws against 6 closure equations, an internal motion."""
-    from spm_vib.description.catalog import load_description
     from spm_vib.errors import DescriptionError
+    from spm_vib.loading import load_description
 
     urdf, spec = read_robot("gough_stewart")
     extra = "".join(

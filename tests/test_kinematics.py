@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from _helpers import (
     FD_STEP,
     FEWER_DOF_ROBOTS,
@@ -16,16 +15,17 @@ from _helpers import (
     finite_differences,
     forward,
     platform_com,
-    read_robot,
     random_followable,
+    read_robot,
     robot,
     swap,
     urdf_joints,
     with_floating_joint_origin,
 )
+
 from spm_vib.assembly import assemble
-from spm_vib.description.catalog import load_description
 from spm_vib.kinematics import mechanism_kinematics
+from spm_vib.loading import load_description
 from spm_vib.pose import Pose
 
 VELOCITY_TOL = 1e-9

@@ -6,7 +6,6 @@ import copy
 
 import numpy as np
 import pytest
-
 from _helpers import (
     ROBOT_NAMES,
     ROBOTS_WITH_CONSTRAINT_WRENCHES,
@@ -16,12 +15,17 @@ from _helpers import (
     robot,
     urdf_joints,
 )
+
 from spm_vib.assembly import assemble
 from spm_vib.description.builder import build_robot
-from spm_vib.description.catalog import load_description
 from spm_vib.errors import DescriptionError, InvalidArgumentError
 from spm_vib.kinematics import mechanism_kinematics
-from spm_vib.wrench_system import check_wrench_reciprocity, deformation_jacobian, unit_wrenches
+from spm_vib.loading import load_description
+from spm_vib.wrench_system import (
+    check_wrench_reciprocity,
+    deformation_jacobian,
+    unit_wrenches,
+)
 
 RECIPROCITY_TOL = 1e-9
 ROW_TOL = 1e-9

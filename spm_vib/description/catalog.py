@@ -1,6 +1,7 @@
-"""Loading robots: bundled ones by name, a user's by the path of its spec file.
+"""Where robots are: bundled ones by name, a user's by the path of its spec file.
 
-The bundled robots live in the package ``spm_vib.robots`` (the source tree's ``robots/``
+Loading them (assembling the home pose and checking the wrenches, which needs the algorithms
+above this layer) is :mod:`spm_vib.loading`. The bundled robots live in the package ``spm_vib.robots`` (the source tree's ``robots/``
 folder), so they resolve from an installed package as well as from a checkout.
 """
 
@@ -8,13 +9,10 @@ from __future__ import annotations
 
 from importlib import resources
 from pathlib import Path
-from typing import Any
 
 from ..errors import UnknownRobotError
-from .mechanism import Mechanism
-from .spec import parse_spec
 
-__all__ = ["bundled_robot_names", "load_description", "load_robot", "robot_spec_path"]
+__all__ = ["bundled_robot_names", "robot_spec_path"]
 
 
 def _robots_root() -> Path:
@@ -43,28 +41,3 @@ def robot_spec_path(name_or_path: str | Path) -> Path:
     if path.is_file():
         return path
     raise UnknownRobotError(str(name_or_path), bundled_robot_names())
-
-
-def _validated(mechanism: Mechanism) -> Mechanism:
-    from ..kinematics import mechanism_kinematics
-    from ..wrench_system import check_distinct_wrenches, check_wrench_reciprocity
-
-    kinematics = mechanism_kinematics(mechanism, mechanism.home)
-    check_wrench_reciprocity(kinematics)
-    check_distinct_wrenches(kinematics)
-    return mechanism
-
-
-def load_robot(name_or_path: str | Path) -> Mechanism:
-    """Load a robot (bundled name or spec path), assemble it at home and check its wrenches.
-
-    Raises:
-        DescriptionError: a bad file or field (named in the message).
-        AssemblyError: the home pose cannot be assembled.
-    """
-    return _validated(Mechanism.from_spec_file(robot_spec_path(name_or_path)))
-
-
-def load_description(urdf_xml: str, spec_data: dict[str, Any], source: str = "<in memory>") -> Mechanism:
-    """Load a robot from a URDF string and a spec mapping (e.g. from the parametric builder)."""
-    return _validated(Mechanism(parse_spec(spec_data, source), urdf_xml, f"{source} (URDF)"))

@@ -9,8 +9,10 @@ model offers.
 from __future__ import annotations
 
 import io
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -18,7 +20,25 @@ import pinocchio as pin
 from ..errors import DescriptionError
 from .spec import ChainSpec, ClosureSpec, RobotSpec, WrenchSpec
 
-__all__ = ["CLOSURE_EQUATIONS", "CLOSURE_SCREWS", "TOOL_FRAME", "Chain", "Closure", "Mechanism", "ResolvedWrench"]
+__all__ = ["ASSEMBLY_HOOKS", "CLOSURE_EQUATIONS", "CLOSURE_SCREWS", "TOOL_FRAME", "Chain", "Closure", "Mechanism", "ResolvedWrench"]
+
+#: What :attr:`Mechanism.home` and :meth:`Mechanism.warm_start` call: installed by
+#: :mod:`spm_vib.assembly` when it is imported (``import spm_vib`` does). The description layer
+#: never imports the algorithms above it; they register here instead.
+ASSEMBLY_HOOKS: dict[str, Callable[[Mechanism], Any]] = {}
+
+
+def _hook(name: str) -> Callable[[Mechanism], Any]:
+    try:
+        return ASSEMBLY_HOOKS[name]
+    except KeyError:
+        raise RuntimeError(f"Mechanism.{name} needs spm_vib.assembly: import spm_vib (or spm_vib.assembly) first") from None
+
+
+def _restore(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mechanism:
+    mechanism = Mechanism(spec, urdf_xml, urdf_source)
+    mechanism._home = home
+    return mechanism
 
 #: Name of the frame spm_vib adds to the platform at the spec's tool point.
 TOOL_FRAME = "spm_vib_tool"
@@ -207,27 +227,31 @@ class Mechanism:
         self.characteristic_length = self._characteristic_length()
         for name in spec.initial_joint_positions or {}:
             self._joint(name, f"initial_joint_positions.{name}")
-        self.data = self.model.createData()
+        self.data = self.model.createData()  # for callers' own use: spm_vib's algorithms each own their pin.Data
+        self._urdf_source = urdf_source
         self._link_names = {}
         for frame in reversed(self.model.frames):  # the first BODY frame of a joint is its link
             if frame.type == pin.BODY:
                 self._link_names[frame.parentJoint] = frame.name
-        self._home = None
+        self._home = None  # written by spm_vib.assembly.home_configuration only
 
     @property
     def home(self):
-        """The configuration at the spec's home pose (assembled once, then cached)."""
+        """The configuration at the spec's home pose, assembled once and cached by
+        :func:`spm_vib.assembly.home_configuration` (the description layer does not assemble)."""
         if self._home is None:
-            from ..assembly import assemble
-
-            self._home = assemble(self, self.spec.home_pose)
+            return _hook("home")(self)
         return self._home
 
     def warm_start(self) -> np.ndarray:
-        """A configuration to start an assembly from: home if known, else a neutral guess."""
-        from ..assembly import initial_guess
+        """A configuration to start an assembly from: home if known, else a neutral guess
+        (:func:`spm_vib.assembly.warm_start`)."""
+        return _hook("warm_start")(self)
 
-        return (self._home.q if self._home is not None else initial_guess(self)).copy()
+    def __reduce__(self):
+        """Pickled as its spec, URDF and cached home (for process pools and clusters); the
+        Pinocchio model is rebuilt from the URDF on the other side."""
+        return (_restore, (self.spec, self.urdf_xml, self._urdf_source, self._home))
 
     @classmethod
     def from_spec_file(cls, spec_path: str | Path) -> Mechanism:

@@ -167,7 +167,7 @@ def _override(name: str, parameter: str, delta: float) -> tuple[dict, float]:
 
 def _rebuilt_model(model, robot: str, overrides: dict):
     from ..description.builder import build_robot
-    from ..description.catalog import load_description
+    from ..loading import load_description
     from ..pose import pose_coordinates
     from .model import vibration_model
 
