@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 
 from .conventions import skew
-from .kinematics import Body, ChainKinematics, MechanismKinematics
 from .errors import ModelError
+from .kinematics import Body, ChainKinematics, MechanismKinematics
 from .screws import cross, lie_product, wrench_row
 
 __all__ = [
@@ -40,16 +40,14 @@ GRAVITY = np.array([0.0, 0.0, -9.81])
 
 def mass_matrix(kinematics: MechanismKinematics) -> np.ndarray:
     """``M = sum m J_v^T J_v + J_w^T I_w J_w`` over the platform and every link (Eq. 21-26), kg and kg m^2."""
-    M = np.zeros((6, 6))
-    for body in kinematics.bodies:
-        J_v, J_w = body.com_velocity_map, body.angular_map
-        M += body.mass * J_v.T @ J_v + J_w.T @ body.inertia @ J_w
-    return M
+    mass, J_v, J_w, inertia = kinematics.body_arrays
+    return J_v.reshape(-1, 6).T @ (mass[:, None, None] * J_v).reshape(-1, 6) + J_w.reshape(-1, 6).T @ (inertia @ J_w).reshape(-1, 6)
 
 
 def gravity_vector(kinematics: MechanismKinematics, gravity: np.ndarray = GRAVITY) -> np.ndarray:
     """Generalised gravity force ``G g = sum m J_v^T g`` (N m, N), for gravity ``g`` (m/s^2)."""
-    return sum(body.mass * body.com_velocity_map.T @ gravity for body in kinematics.bodies)
+    mass, J_v, _, _ = kinematics.body_arrays
+    return np.einsum("b,bki,k->i", mass, J_v, np.asarray(gravity, dtype=float))
 
 
 def load_vector(kinematics: MechanismKinematics, wrench: np.ndarray) -> np.ndarray:

@@ -21,6 +21,7 @@ On twists a chain can follow, and for chains with six screws, both give the same
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -29,7 +30,13 @@ import pinocchio as pin
 import scipy.linalg
 
 from .assembly import Configuration
-from .conventions import RANK_RATIO, platform_twist_map, platform_velocity_to_pinocchio, skew, twist_from_pinocchio
+from .conventions import (
+    RANK_RATIO,
+    platform_twist_map,
+    platform_velocity_to_pinocchio,
+    skew,
+    twist_from_pinocchio,
+)
 from .description.mechanism import Chain, Closure, Mechanism
 from .errors import SingularPoseError, check_choice
 from .screws import revolute_screw
@@ -162,6 +169,16 @@ class MechanismKinematics:
         return [c.joint_rates(twist) for c in self.chains]
 
     @cached_property
+    def body_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Every body of :attr:`bodies` stacked: masses (kg, b), mass-centre velocity maps
+        ``J_v`` (b x 3 x 6), angular maps ``J_w`` (b x 3 x 6), world inertias (b x 3 x 3, kg m^2)."""
+        bodies = self.bodies
+        maps = np.array([b.twist_map for b in bodies])
+        J_w = maps[:, 0:3]
+        J_v = maps[:, 3:6] - skew(np.array([b.com for b in bodies])) @ J_w  # v_c = v_o + w x r_c
+        return np.array([b.mass for b in bodies]), J_v, J_w, np.array([b.inertia for b in bodies])
+
+    @cached_property
     def followable_basis(self) -> np.ndarray:
         """``T`` (6 x d, orthonormal columns): platform velocities ``q_dot`` every chain can follow."""
         blocks = [(np.eye(6) - c.projector) @ self.J_p for c in self.chains]
@@ -180,19 +197,43 @@ class MechanismKinematics:
         return v
 
 
-def _body(mechanism: Mechanism, joint_id: int, twist_map: np.ndarray, chain: int | None, position: int | None) -> Body:
-    inertia = mechanism.model.inertias[joint_id]
-    placement = mechanism.data.oMi[joint_id]
-    R = placement.rotation
-    return Body(
-        name=mechanism.link_name(joint_id),
-        mass=float(inertia.mass),
-        com=placement.act(inertia.lever),
-        inertia=R @ inertia.inertia @ R.T,
-        twist_map=twist_map,
-        chain=chain,
-        position=position,
-    )
+class _Tables:
+    """What the model fixes, read once per mechanism: frame placements on their joints, the
+    massive bodies' inertias, each chain's columns and support masks; and the pin.Data this
+    module owns (the assembly has its own)."""
+
+    def __init__(self, mechanism: Mechanism) -> None:
+        model = mechanism.model
+        self.data = model.createData()
+        self.frame_parents = np.array([f.parentJoint for f in model.frames])
+        self.frame_rotations = np.array([f.placement.rotation for f in model.frames])
+        self.frame_translations = np.array([f.placement.translation for f in model.frames])
+        self.links = [(c, k, j) for c, chain in enumerate(mechanism.chains) for k, j in enumerate(chain.joint_ids) if model.inertias[j].mass > 0.0]
+        joints = [mechanism.platform_joint_id] + [j for _, _, j in self.links]
+        self.body_joints = np.array(joints)
+        self.mass = np.array([model.inertias[j].mass for j in joints])
+        self.lever = np.array([model.inertias[j].lever for j in joints])
+        self.inertia = np.array([model.inertias[j].inertia for j in joints])
+        self.names = [mechanism.link_name(j) for j in joints]
+        self.columns = [np.array(c.v_indices) for c in mechanism.chains]
+        self.serial = [c.is_serial_with_one_closure and c.primary_closure.on_platform for c in mechanism.chains]
+        # per chain: supports as a 0/1 matrix (joint position x screw), for every link's map at once
+        self.support_masks = []
+        for chain in mechanism.chains:
+            mask = np.zeros((chain.n_joints, chain.n_joints))
+            for k, support in enumerate(chain.supports):
+                mask[k, list(support)] = 1.0
+            self.support_masks.append(mask)
+
+
+_TABLES: weakref.WeakKeyDictionary[Mechanism, _Tables] = weakref.WeakKeyDictionary()
+
+
+def _tables(mechanism: Mechanism) -> _Tables:
+    tables = _TABLES.get(mechanism)
+    if tables is None:
+        tables = _TABLES[mechanism] = _Tables(mechanism)
+    return tables
 
 
 def metric_weight(metric: str, reference_point: np.ndarray, length: float) -> np.ndarray:
@@ -211,26 +252,69 @@ def metric_weight(metric: str, reference_point: np.ndarray, length: float) -> np
     return B
 
 
-def _closure_screws(closure: Closure, placement: pin.SE3) -> list[np.ndarray]:
-    point = placement.translation
+def _closure_screws(closure: Closure, position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+    """The closure screws (6 x n) of a closure whose chain-side frame is at ``position`` with
+    axes ``rotation`` in the world: a point closure's revolute triad about world x, y, z
+    (``[e_k; p x e_k]``), a revolute closure's revolute about the frame's z axis."""
     if closure.type == "point":
-        return [revolute_screw(axis, point) for axis in np.eye(3)]
+        return np.vstack([np.eye(3), skew(position)])
     if closure.type == "revolute":
-        return [revolute_screw(placement.rotation[:, 2], point)]
-    return []
+        return revolute_screw(rotation[:, 2], position)[:, None]
+    return np.zeros((6, 0))
 
 
-def _chain_kinematics(chain: Chain, jacobians: np.ndarray, placements: list[pin.SE3], frame_joints: list[int], weight: np.ndarray, label: str) -> ChainKinematics:
-    columns = [twist_from_pinocchio(jacobians[:, i]) for i in chain.v_indices]
+def _well_conditioned(matrix: np.ndarray, inverse: np.ndarray) -> bool:
+    """A certified bound: ``s_min / s_max >= 1 / (|A|_F |A^-1|_F)``; True when that bound is
+    at least :data:`RANK_RATIO` (so the SVD's rank test would pass too). False says nothing:
+    the caller then decides by the SVD."""
+    bound = 1.0 / (np.linalg.norm(matrix) * np.linalg.norm(inverse))
+    return bool(np.isfinite(bound) and bound >= RANK_RATIO)
+
+
+def _singular(label: str, chain: Chain, singular: np.ndarray) -> SingularPoseError:
+    return SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {singular[-1]:.3g})")
+
+
+def _serial_chain(chain: Chain, screws: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray, label: str) -> ChainKinematics:
+    """A serial chain closed once on the platform: ``J_i theta = V``, ``J_i = screws``."""
+    s = screws.shape[1]
+    motions = np.vstack([np.eye(s), screws])
+    weighted = weight @ screws
+    if s == 6:
+        try:
+            inverse = np.linalg.inv(screws)
+        except np.linalg.LinAlgError:
+            inverse = None
+        if inverse is not None and _well_conditioned(weighted, inverse @ weight_inverse):
+            # full rank, certified without an SVD: the chain follows every twist
+            return ChainKinematics(chain=chain, screws=screws, inverse=inverse, projector=np.eye(6), twist_system=weight_inverse, motions=motions)
+    basis, singular, _ = np.linalg.svd(weighted, full_matrices=False)
+    if singular[-1] < RANK_RATIO * singular[0]:
+        raise _singular(label, chain, singular)
+    projector = weight_inverse @ basis @ basis.T @ weight
+    if s == 6:
+        inverse = np.linalg.inv(screws)
+    else:
+        inverse = np.linalg.solve(weighted.T @ weighted, weighted.T @ weight)
+    return ChainKinematics(chain=chain, screws=screws, inverse=inverse, projector=projector, twist_system=weight_inverse @ basis, motions=motions)
+
+
+def _chain_kinematics(chain: Chain, screws: np.ndarray, positions: np.ndarray, rotations: np.ndarray, frame_joints: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray, label: str) -> ChainKinematics:
+    """Any chain: every closure, seen as a weld once its closure screws are added, gives six
+    equations ``A theta = B V`` (``B = I`` for a closure on the platform, 0 inside the chain)."""
+    columns = [screws]
     blocks: list[tuple[list[int], list[int], int]] = []  # per closure: (its screws, other side's joints, on platform)
+    s = screws.shape[1]
     for closure in chain.closures:
-        own = list(range(len(columns), len(columns) + closure.n_screws))
-        columns += _closure_screws(closure, placements[closure.chain_frame_id])
+        own = list(range(s, s + closure.n_screws))
+        columns.append(_closure_screws(closure, positions[closure.chain_frame_id], rotations[closure.chain_frame_id]))
+        s += closure.n_screws
         a = list(chain.supports[chain.joint_ids.index(frame_joints[closure.chain_frame_id])]) + own
         b = [] if closure.on_platform else list(chain.supports[chain.joint_ids.index(frame_joints[closure.other_frame_id])])
         blocks.append((a, b, closure.on_platform))
-    screws = np.column_stack(columns)
-    s = screws.shape[1]
+    screws = np.hstack(columns)
+    if len(blocks) == 1 and blocks[0][2] and len(blocks[0][0]) == s:
+        return _serial_chain(chain, screws, weight, weight_inverse, label)
     A, B = np.zeros((6 * len(blocks), s)), np.zeros((6 * len(blocks), 6))
     for k, (a, b, on_platform) in enumerate(blocks):
         rows = slice(6 * k, 6 * k + 6)
@@ -241,24 +325,33 @@ def _chain_kinematics(chain: Chain, jacobians: np.ndarray, placements: list[pin.
     weights = np.kron(np.eye(len(blocks)), weight)
     singular = np.linalg.svd(weights @ A, compute_uv=False)
     if singular[-1] < RANK_RATIO * singular[0]:
-        raise SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {singular[-1]:.3g})")
-    if len(blocks) == 1:  # J_i theta = V: every theta is a motion
-        motions = np.vstack([np.eye(s), screws])
-    else:
-        motions = scipy.linalg.null_space(np.hstack([A, -B]), rcond=RANK_RATIO)
+        raise _singular(label, chain, singular)
+    motions = scipy.linalg.null_space(np.hstack([A, -B]), rcond=RANK_RATIO)
     twists = motions[s:]
     basis, sv, _ = np.linalg.svd(weight @ twists, full_matrices=False)
     basis = basis[:, sv > RANK_RATIO * sv[0]]
-    projector = np.linalg.solve(weight, basis @ basis.T @ weight)
-    if len(blocks) == 1:
-        inverse = np.linalg.inv(screws) if s == 6 else np.linalg.solve((weight @ screws).T @ (weight @ screws), (weight @ screws).T @ weight)
-    else:
-        inverse = np.linalg.lstsq(A, B @ projector, rcond=None)[0]
-    return ChainKinematics(chain=chain, screws=screws, inverse=inverse, projector=projector, twist_system=np.linalg.solve(weight, basis), motions=motions)
+    projector = weight_inverse @ basis @ basis.T @ weight
+    inverse = np.linalg.lstsq(A, B @ projector, rcond=None)[0]
+    return ChainKinematics(chain=chain, screws=screws, inverse=inverse, projector=projector, twist_system=weight_inverse @ basis, motions=motions)
+
+
+def _metric_inverse(metric: str, reference_point: np.ndarray, length: float) -> np.ndarray:
+    """``B^-1`` of :func:`metric_weight` in closed form: ``[[I, 0], [skew(c), L I]]``."""
+    if metric == "world_origin":
+        return np.eye(6)
+    inverse = np.zeros((6, 6))
+    inverse[0:3, 0:3] = np.eye(3)
+    inverse[3:6, 0:3] = skew(reference_point)
+    inverse[3:6, 3:6] = length * np.eye(3)
+    return inverse
 
 
 def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, metric: str = "mechanism") -> MechanismKinematics:
     """Chain-wise kinematics of ``mechanism`` at an assembled ``configuration``.
+
+    One ``computeJointJacobians`` call; the joint placements are read once and every frame
+    placement, screw, inertia and link map follows from them and from the tables the model
+    fixes (joint placements of the frames, inertias, supports), read once per mechanism.
 
     Args:
         metric: the pseudo-inverse metric, one of :data:`METRICS` (module docstring).
@@ -266,25 +359,35 @@ def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, met
     Raises:
         SingularPoseError: a chain Jacobian ``J_i`` loses rank (naming the chain and pose).
     """
-    model, data = mechanism.model, mechanism.data
+    tables = _tables(mechanism)
+    model, data = mechanism.model, tables.data
     pin.computeJointJacobians(model, data, configuration.q)
-    pin.updateFramePlacements(model, data)
     jacobians = data.J.copy()
-    platform_inertia = model.inertias[mechanism.platform_joint_id]
-    r_p = data.oMi[mechanism.platform_joint_id].act(platform_inertia.lever)
+    placements = np.array([m.homogeneous for m in data.oMi])  # (njoints, 4, 4)
+    joint_rotations, joint_positions = placements[:, 0:3, 0:3], placements[:, 0:3, 3]
+    parents = tables.frame_parents
+    frame_rotations = joint_rotations[parents] @ tables.frame_rotations
+    frame_positions = np.einsum("fij,fj->fi", joint_rotations[parents], tables.frame_translations) + joint_positions[parents]
+    # bodies: mass centres and inertias in the world
+    body_rotations = joint_rotations[tables.body_joints]
+    coms = np.einsum("bij,bj->bi", body_rotations, tables.lever) + joint_positions[tables.body_joints]
+    inertias = body_rotations @ tables.inertia @ body_rotations.transpose(0, 2, 1)
+    r_p = coms[0]
     J_p = platform_twist_map(r_p, mechanism.robot_axes)
-    platform = _body(mechanism, mechanism.platform_joint_id, J_p, None, None)
     label = f"{mechanism.name} at {configuration.pose}"
     weight = metric_weight(metric, r_p, mechanism.characteristic_length)
-    frame_joints = [f.parentJoint for f in model.frames]
-    chains = tuple(_chain_kinematics(c, jacobians, data.oMf, frame_joints, weight, label) for c in mechanism.chains)
+    weight_inverse = _metric_inverse(metric, r_p, mechanism.characteristic_length)
+    screws = twist_from_pinocchio(jacobians)  # every joint's unit screw [w; v_o], world
+    chains = tuple(
+        _chain_kinematics(c, screws[:, columns], frame_positions, frame_rotations, parents, weight, weight_inverse, label)
+        for c, columns in zip(mechanism.chains, tables.columns)
+    )
+    # every link's twist map at once, chain by chain: sum over its supports of $_j e_j J_i^+
+    link_maps = [np.einsum("ij,kj,jl->kil", ck.screws[:, : mask.shape[1]], mask, ck.inverse[: mask.shape[1]]) for ck, mask in zip(chains, tables.support_masks)]
+    platform = Body(name=tables.names[0], mass=float(tables.mass[0]), com=r_p, inertia=inertias[0], twist_map=J_p)
     links = tuple(
-        _body(mechanism, joint_id, ck.link_twist_map(k) @ J_p, ck.chain.index, k)
-        for ck in chains
-        for k, joint_id in enumerate(ck.chain.joint_ids)
-        if model.inertias[joint_id].mass > 0.0
+        Body(name=tables.names[b], mass=float(tables.mass[b]), com=coms[b], inertia=inertias[b], twist_map=link_maps[c][k] @ J_p, chain=c, position=k)
+        for b, (c, k, _) in enumerate(tables.links, start=1)
     )
     placement = data.oMi[mechanism.platform_joint_id].copy()
-    frame_positions = np.array([f.translation for f in data.oMf])
-    frame_rotations = np.array([f.rotation for f in data.oMf])
     return MechanismKinematics(mechanism, configuration, platform, chains, links, jacobians, placement, frame_positions, frame_rotations, metric)
