@@ -10,6 +10,7 @@ rank; otherwise an :class:`~spm_vib.errors.AssemblyError` names the pose and the
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -182,12 +183,36 @@ def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> 
     return error, np.vstack([J[:3], np.cross(z, x) @ J[3:6], np.cross(z, y) @ J[3:6]])
 
 
+class _AssemblyTables:
+    """What the model fixes for the assembly, read once per mechanism: the pin.Data this module
+    owns (the kinematics has its own), the chain joints' configuration indices and limits."""
+
+    def __init__(self, mechanism: Mechanism) -> None:
+        model = mechanism.model
+        self.data = model.createData()
+        self.limit_joints = [(chain, joint_id, i) for chain in mechanism.chains for joint_id, i in zip(chain.joint_ids, chain.q_indices)]
+        self.q_indices = np.array([i for _, _, i in self.limit_joints], dtype=int)
+        self.lower = model.lowerPositionLimit[self.q_indices] - LIMIT_SLACK
+        self.upper = model.upperPositionLimit[self.q_indices] + LIMIT_SLACK
+
+
+_TABLES: weakref.WeakKeyDictionary[Mechanism, _AssemblyTables] = weakref.WeakKeyDictionary()
+
+
+def _tables(mechanism: Mechanism) -> _AssemblyTables:
+    tables = _TABLES.get(mechanism)
+    if tables is None:
+        tables = _TABLES[mechanism] = _AssemblyTables(mechanism)
+    return tables
+
+
 class _ClosureSystem:
     """Residual and Jacobian of the assembly equations at a configuration."""
 
     def __init__(self, mechanism: Mechanism, coordinates: Mapping[str, float], platform_fixed: bool) -> None:
         self.mechanism = mechanism
         self.coordinates = coordinates
+        self.data = _tables(mechanism).data
         model = mechanism.model
         chain_columns = [i for c in mechanism.chains for i in c.v_indices]
         if platform_fixed:
@@ -198,23 +223,23 @@ class _ClosureSystem:
 
     def evaluate(self, q: np.ndarray, with_jacobian: bool = True) -> tuple[np.ndarray, np.ndarray | None, list[float]]:
         mech = self.mechanism
-        model, data = mech.model, mech.data
+        model, data = mech.model, self.data
         if with_jacobian:
             pin.computeJointJacobians(model, data, q)
         else:
             pin.forwardKinematics(model, data, q)
         pin.updateFramePlacements(model, data)
         rows, jac_rows, chain_errors = [], [], []
-        frame_jacobian = lambda f: pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)
+        frame_jacobian = (lambda f: pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)) if with_jacobian else None
         for chain in mech.chains:
-            errors = []
+            worst = 0.0
             for closure in chain.closures:
-                error, jac = closure_equations(closure, data, frame_jacobian if with_jacobian else None)
+                error, jac = closure_equations(closure, data, frame_jacobian)
                 rows.append(error)
-                errors.append(error)
+                worst = max(worst, float(np.max(np.abs(error))))
                 if with_jacobian:
                     jac_rows.append(jac)
-            chain_errors.append(float(np.max(np.abs(np.concatenate(errors)))))
+            chain_errors.append(worst)
         if self.coordinates:
             values, jacobian = self._coordinates(q, with_jacobian, frame_jacobian)
             rows.append(values)
@@ -225,7 +250,7 @@ class _ClosureSystem:
 
     def _coordinates(self, q, with_jacobian, frame_jacobian) -> tuple[np.ndarray, np.ndarray | None]:
         mech = self.mechanism
-        platform = mech.data.oMf[mech.platform_frame_id]
+        platform = self.data.oMf[mech.platform_frame_id]
         rpy = pin.rpy.matrixToRpy(platform.rotation)
         values, rows = [], []
         J_platform = frame_jacobian(mech.platform_frame_id) if with_jacobian else None
@@ -242,7 +267,7 @@ class _ClosureSystem:
                 rows.append(rpy_rates[axis] @ J_platform[3:6] if with_jacobian else None)
             else:
                 axis = "xyz".index(name[-1])
-                values.append(mech.data.oMf[mech.tool_frame_id].translation[axis] - target)
+                values.append(self.data.oMf[mech.tool_frame_id].translation[axis] - target)
                 rows.append(J_tool[axis] if with_jacobian else None)
         return np.array(values, dtype=float), (np.vstack(rows) if with_jacobian else None)
 
@@ -271,7 +296,7 @@ def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.n
     q, jacobian, chain_errors = _newton(mechanism, system, q, label)
     _check_rank(mechanism, system, jacobian, label)
     _check_limits(mechanism, q, label)
-    configuration = Configuration(q=q, pose=Pose.from_placement(mechanism.data.oMf[mechanism.platform_frame_id]), closure_residuals=tuple(chain_errors))
+    configuration = Configuration(q=q, pose=Pose.from_placement(system.data.oMf[mechanism.platform_frame_id]), closure_residuals=tuple(chain_errors))
     if isinstance(target, Pose) and not six_dof:
         _check_dependent_coordinates(mechanism, target, configuration, label)
     return configuration
@@ -296,14 +321,14 @@ def _newton(mechanism: Mechanism, system: _ClosureSystem, q: np.ndarray, label: 
             dv[:] = 0.0
             dv[system.columns] = scale * step
             q_trial = pin.integrate(model, q, dv)
-            trial, _, _ = system.evaluate(q_trial, with_jacobian=False)
-            if np.linalg.norm(trial) < norm or np.max(np.abs(trial)) < NEWTON_TOLERANCE:
+            trial = system.evaluate(q_trial)  # with its Jacobian: the next iteration's, if accepted
+            if np.linalg.norm(trial[0]) < norm or np.max(np.abs(trial[0])) < NEWTON_TOLERANCE:
                 break
             scale *= 0.5
         else:
             break
         q = q_trial
-        residual, jacobian, chain_errors = system.evaluate(q)
+        residual, jacobian, chain_errors = trial
     worst = int(np.argmax(chain_errors))
     if max(chain_errors) < RESIDUAL_TOLERANCE and np.max(np.abs(residual)) < RESIDUAL_TOLERANCE:
         return q, jacobian, chain_errors
@@ -314,6 +339,16 @@ def _newton(mechanism: Mechanism, system: _ClosureSystem, q: np.ndarray, label: 
 
 
 def _check_rank(mechanism: Mechanism, system: _ClosureSystem, jacobian: np.ndarray, label: str) -> None:
+    """The closure equations keep full rank (smallest singular value at least
+    :data:`RANK_RATIO` times the largest). A square Jacobian is first certified by the bound
+    ``s_min / s_max >= 1 / (|J|_F |J^-1|_F)``; the SVD decides only where that bound does not."""
+    if jacobian.shape[0] == jacobian.shape[1]:
+        try:
+            bound = 1.0 / (np.linalg.norm(jacobian) * np.linalg.norm(np.linalg.inv(jacobian)))
+        except np.linalg.LinAlgError:
+            bound = 0.0
+        if np.isfinite(bound) and bound >= RANK_RATIO:
+            return
     singular_values = np.linalg.svd(jacobian, compute_uv=False)
     if singular_values[-1] < RANK_RATIO * singular_values[0] or jacobian.shape[0] < jacobian.shape[1]:
         # Name the chain whose joints carry the lost direction.
@@ -328,15 +363,16 @@ def _check_rank(mechanism: Mechanism, system: _ClosureSystem, jacobian: np.ndarr
 
 
 def _check_limits(mechanism: Mechanism, q: np.ndarray, label: str) -> None:
-    model = mechanism.model
-    for chain in mechanism.chains:
-        for joint_id, i in zip(chain.joint_ids, chain.q_indices):
-            lower, upper = model.lowerPositionLimit[i], model.upperPositionLimit[i]
-            if not lower - LIMIT_SLACK <= q[i] <= upper + LIMIT_SLACK:
-                raise UnreachablePoseError(
-                    f"{label}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[i]:.6g}, "
-                    f"outside its range [{lower:.6g}, {upper:.6g}]"
-                )
+    tables = _tables(mechanism)
+    values = q[tables.q_indices]
+    outside = np.flatnonzero(~((tables.lower <= values) & (values <= tables.upper)))
+    if outside.size:
+        chain, joint_id, i = tables.limit_joints[int(outside[0])]
+        lower, upper = mechanism.model.lowerPositionLimit[i], mechanism.model.upperPositionLimit[i]
+        raise UnreachablePoseError(
+            f"{label}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[i]:.6g}, "
+            f"outside its range [{lower:.6g}, {upper:.6g}]"
+        )
 
 
 def _check_dependent_coordinates(mechanism: Mechanism, target: Pose, configuration: Configuration, label: str) -> None:

@@ -24,7 +24,7 @@ from .conventions import RANK_RATIO, skew, twist_from_pinocchio
 from .description.mechanism import Mechanism, ResolvedWrench
 from .errors import DescriptionError, check_choice
 from .kinematics import MechanismKinematics, mechanism_kinematics
-from .screws import force_wrench, reciprocal_product, torque_wrench, wrench_row
+from .screws import cross, force_wrench, reciprocal_product, torque_wrench, wrench_row
 
 __all__ = ["ROW_KINDS", "check_distinct_wrenches", "check_wrench_reciprocity", "deformation_jacobian", "joint_axis", "missing_stiffness", "unit_wrench", "unit_wrenches"]
 
@@ -45,10 +45,10 @@ def _direction(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.nd
     if wrench.axis_joint_id is not None:
         axis = joint_axis(mech.model, kinematics.tree_jacobians, wrench.axis_joint_id)
     elif wrench.normal_joint_ids is not None:
-        axis = np.cross(*(joint_axis(mech.model, kinematics.tree_jacobians, j) for j in wrench.normal_joint_ids))
+        axis = cross(*(joint_axis(mech.model, kinematics.tree_jacobians, j) for j in wrench.normal_joint_ids))
     elif wrench.plane_frame_ids is not None:
         p1, p2, p3 = (kinematics.frame_positions[f] for f in wrench.plane_frame_ids)
-        axis = np.cross(p2 - p1, p3 - p1)
+        axis = cross(p2 - p1, p3 - p1)
     elif wrench.vector_frame_id is not None:
         axis = kinematics.frame_rotations[wrench.vector_frame_id] @ wrench.vector
     else:
@@ -177,6 +177,18 @@ def _rank(matrix: np.ndarray) -> int:
     return int(np.sum(s > RANK_RATIO * s[0])) if s.size and s[0] > 0 else 0
 
 
+def _certified_full_rank(J: np.ndarray) -> bool:
+    """True when ``J`` (m x 6, m >= 6) certainly has ``s_min >= RANK_RATIO s_max``, by the bound
+    ``s_min / s_max >= 1 / (|R|_F |R^-1|_F)`` on the triangular factor ``R`` of ``J = Q R`` (the
+    same singular values), ``R = J`` for a square ``J``. False says nothing: the SVD decides."""
+    R = J if J.shape[0] == 6 else np.linalg.qr(J, mode="r")
+    try:
+        bound = 1.0 / (np.linalg.norm(R) * np.linalg.norm(np.linalg.inv(R)))
+    except np.linalg.LinAlgError:
+        return False
+    return bool(np.isfinite(bound) and bound >= RANK_RATIO)
+
+
 def _duplicates(wrenches: np.ndarray, names: list[str]) -> list[tuple[str, str]]:
     unit = wrenches / np.linalg.norm(wrenches, axis=0)
     cosines = np.abs(unit.T @ unit)
@@ -193,6 +205,8 @@ def missing_stiffness(kinematics: MechanismKinematics, J: np.ndarray) -> str | N
     """
     from .conventions import DIRECTION_NAMES
 
+    if J.shape[0] >= 6 and _certified_full_rank(J):
+        return None
     if J.shape[0] >= 6 and _rank(J) == 6:
         return None
     mech = kinematics.mechanism

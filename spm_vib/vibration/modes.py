@@ -11,11 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+import scipy.linalg.lapack
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError, UnstableModelError, check_choice
 
-__all__ = ["DampedModes", "Modes", "NORMALISATIONS", "REPEATED_TOLERANCE", "canonical_repeated_basis", "damped_modes", "orient_columns", "undamped_modes"]
+__all__ = ["NORMALISATIONS", "REPEATED_TOLERANCE", "DampedModes", "Modes", "canonical_repeated_basis", "damped_modes", "orient_columns", "undamped_modes"]
 
 #: Mode-shape normalisations.
 NORMALISATIONS: tuple[str, ...] = ("unit", "mass")
@@ -116,6 +117,21 @@ def canonical_repeated_basis(eigenvalues: np.ndarray, shapes: np.ndarray, rows: 
     return shapes
 
 
+def _generalised_eigh(K: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``K u = w^2 M u`` by LAPACK's ``dsygvd``: the routine ``scipy.linalg.eigh(K, M)`` calls,
+    without its argument checks (the same numbers, bit for bit)."""
+    K, M = np.asarray(K, dtype=float), np.asarray(M, dtype=float)
+    if K.shape != M.shape or not (np.all(np.isfinite(K)) and np.all(np.isfinite(M))):
+        return scipy.linalg.eigh(K, M)  # its errors for bad input
+    eigenvalues, shapes, info = _DSYGVD(K, M, itype=1, jobz="V", uplo="L")
+    if info != 0:
+        return scipy.linalg.eigh(K, M)  # its error (M not positive definite, no convergence)
+    return eigenvalues, shapes
+
+
+_DSYGVD = scipy.linalg.lapack.dsygvd
+
+
 def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: str = "unit", platform_map: np.ndarray | None = None) -> Modes:
     """Solve ``K u = w^2 M u``; repeated eigenspaces get the basis of :func:`canonical_repeated_basis`.
 
@@ -128,7 +144,7 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: s
             no stiffness), naming the weakest direction.
     """
     check_choice("normalisation", normalisation, NORMALISATIONS)
-    eigenvalues, shapes = scipy.linalg.eigh(K, M)
+    eigenvalues, shapes = _generalised_eigh(K, M)
     scale = max(1.0, float(np.max(np.abs(eigenvalues))))
     if eigenvalues[0] <= 1e-12 * scale:
         raise UnstableModelError(
