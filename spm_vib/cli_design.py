@@ -63,7 +63,7 @@ def parse_load(text: str) -> np.ndarray:
 
 def stiffness_report(mechanism, model, kind: str) -> dict:
     """Everything ``spm-vib stiffness`` prints, JSON-ready (``null`` = infinite stiffness)."""
-    from .cli import _independent, _pose_dict
+    from .cli_common import _independent, _pose_dict
 
     result = tool_stiffness(model, kind)
     pose = _pose_dict(mechanism, model)
@@ -98,7 +98,7 @@ def _fmt_stiffness(value: float | None, unit: str) -> str:
 
 
 def _cmd_stiffness(args) -> int:
-    from .cli import _fmt_coordinates, _load
+    from .cli_common import _fmt_coordinates, _load
 
     mechanism, model = _load(args)
     report = stiffness_report(mechanism, model, args.model)
@@ -126,7 +126,7 @@ def _cmd_stiffness(args) -> int:
 
 
 def _cmd_frf(args) -> int:
-    from .cli import _check_png, _load
+    from .cli_common import _check_png, _load
 
     _check_png(args.png)
     if args.points < 2:
@@ -190,7 +190,7 @@ def print_energy(report: dict) -> None:
 
 
 def _cmd_sensitivity(args) -> int:
-    from .cli import _fmt_coordinates, _independent, _load, _pose_dict
+    from .cli_common import _fmt_coordinates, _independent, _load, _pose_dict
     from .description.builder import ROBOT_NAMES
 
     mechanism, model = _load(args)
@@ -241,7 +241,7 @@ def _tidy(value: float) -> float:
 def run_quantity_map(args, mechanism, targets, axes) -> int:
     """``spm-vib map --quantity min_translational_stiffness|tool_deflection``: pose by pose,
     warm-started, a failed pose kept with its reason (NaN)."""
-    from .cli import _fmt_coordinates
+    from .cli_common import _fmt_coordinates
     from .pose import pose_coordinates
     from .vibration.model import vibration_model
 

@@ -1,0 +1,139 @@
+"""The layers of spm_vib import one way, and no module imports itself back through others.
+
+Every ``import`` / ``from ... import`` of every module of the package (at top level and inside
+functions, parsed with ``ast``, nothing executed) is an edge of a graph of spm_vib modules. The
+description layer (spm_vib.description.*) may import only itself and the base modules; every
+module has a layer number and may import only modules of its own layer or below; and the graph
+has no cycle.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import spm_vib
+
+PACKAGE = Path(spm_vib.__file__).resolve().parent
+
+#: Lower numbers lie below. A module not listed here fails the test until it is given a layer.
+LAYERS: dict[str, int] = {
+    "spm_vib.errors": 0,
+    "spm_vib.conventions": 0,
+    "spm_vib.pose": 0,
+    "spm_vib.screws": 0,
+    "spm_vib.description": 1,
+    "spm_vib.assembly": 2,
+    "spm_vib.kinematics": 3,
+    "spm_vib.wrench_system": 4,
+    "spm_vib.dynamics": 5,
+    "spm_vib.vibration": 6,
+    "spm_vib.pinocchio_reference": 6,
+    "spm_vib.wrench_derivation": 6,
+    "spm_vib.loading": 7,
+    "spm_vib.vibration.sensitivity": 8,  # rebuilds robots (loading) for design derivatives
+    "spm_vib.sweep": 8,
+    "spm_vib.checks": 8,
+    "spm_vib.plots": 8,
+    "spm_vib.viewer": 8,
+    "spm_vib.cli_common": 9,
+    "spm_vib.cli_design": 9,
+    "spm_vib.cli": 10,
+    "spm_vib": 11,  # the package's __init__: the public API
+}
+BASE = {name for name, layer in LAYERS.items() if layer == 0}
+
+
+def _module_name(path: Path) -> str:
+    parts = ["spm_vib", *path.relative_to(PACKAGE).with_suffix("").parts]
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _imports(path: Path, name: str) -> set[str]:
+    """The spm_vib modules ``path`` imports (relative imports resolved)."""
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            found |= {alias.name for alias in node.names if alias.name.split(".")[0] == "spm_vib"}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            if target.split(".")[0] != "spm_vib":
+                continue
+            for alias in node.names:  # ``from . import vri`` imports a module
+                candidate = f"{target}.{alias.name}"
+                found.add(candidate if _exists(candidate) else target)
+    return found - {name}
+
+
+def _exists(module: str) -> bool:
+    relative = Path(*module.split(".")[1:])
+    return (PACKAGE / relative).with_suffix(".py").is_file() or (PACKAGE / relative / "__init__.py").is_file()
+
+
+def _graph() -> dict[str, set[str]]:
+    return {_module_name(p): _imports(p, _module_name(p)) for p in sorted(PACKAGE.rglob("*.py"))}
+
+
+def _layer(module: str) -> int:
+    while module not in LAYERS:
+        assert "." in module, f"{module} has no layer in tests/test_layers.py LAYERS"
+        module = module.rpartition(".")[0]
+    return LAYERS[module]
+
+
+def test_every_import_goes_down_or_sideways():
+    upward = [
+        f"{module} (layer {_layer(module)}) imports {target} (layer {_layer(target)})"
+        for module, targets in _graph().items()
+        for target in sorted(targets)
+        if _layer(target) > _layer(module)
+    ]
+    assert not upward, "upward imports:\n" + "\n".join(upward)
+
+
+def test_the_description_imports_only_itself_and_the_base():
+    bad = [
+        f"{module} imports {target}"
+        for module, targets in _graph().items()
+        if module.startswith("spm_vib.description")
+        for target in sorted(targets)
+        if not target.startswith("spm_vib.description") and target not in BASE
+    ]
+    assert not bad, "\n".join(bad)
+
+
+def test_no_import_cycle():
+    graph = _graph()
+    state: dict[str, int] = {}
+    path: list[str] = []
+
+    def visit(module: str) -> None:
+        state[module] = 1
+        path.append(module)
+        for target in sorted(graph.get(module, ())):
+            if target == "spm_vib" or module == "spm_vib":
+                continue  # the package __init__ re-exports; submodules never import it (upward test)
+            assert state.get(target) != 1, "import cycle: " + " -> ".join([*path[path.index(target):], target])
+            if target not in state:
+                visit(target)
+        path.pop()
+        state[module] = 2
+
+    for module in sorted(graph):
+        if module not in state:
+            visit(module)
+
+
+def test_the_graph_sees_the_imports():
+    """The parser finds known edges (a test of the test)."""
+    graph = _graph()
+    assert "spm_vib.assembly" in graph["spm_vib.kinematics"]
+    assert "spm_vib.kinematics" in graph["spm_vib.loading"]
+    assert "spm_vib.vibration.vri" in graph["spm_vib.sweep"]
+    assert "spm_vib.description.spec" in graph["spm_vib.description.mechanism"]
