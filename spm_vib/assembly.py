@@ -10,6 +10,7 @@ rank; otherwise an :class:`~spm_vib.errors.AssemblyError` names the pose and the
 
 from __future__ import annotations
 
+import threading
 import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -189,11 +190,20 @@ class _AssemblyTables:
 
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
-        self.data = model.createData()
+        self._model = model
+        self._local = threading.local()  # one pin.Data per thread: a sweep may run chunks in threads
         self.limit_joints = [(chain, joint_id, i) for chain in mechanism.chains for joint_id, i in zip(chain.joint_ids, chain.q_indices)]
         self.q_indices = np.array([i for _, _, i in self.limit_joints], dtype=int)
         self.lower = model.lowerPositionLimit[self.q_indices] - LIMIT_SLACK
         self.upper = model.upperPositionLimit[self.q_indices] + LIMIT_SLACK
+
+    @property
+    def data(self) -> pin.Data:
+        """This module's own pin.Data for the mechanism (one per thread)."""
+        data = getattr(self._local, "data", None)
+        if data is None:
+            data = self._local.data = self._model.createData()
+        return data
 
 
 _TABLES: weakref.WeakKeyDictionary[Mechanism, _AssemblyTables] = weakref.WeakKeyDictionary()

@@ -6,7 +6,7 @@
                         [--normalise unit|mass] [--json]
     spm-vib response ROBOT [--pose ...] (--free X0 | --force F --frequency HZ)
                            [--duration S] [--samples N] [--csv FILE] [--png FILE]
-    spm-vib map ROBOT [--grid N] [--out FILE.npz|FILE.csv] [--png FILE]
+    spm-vib map ROBOT [--grid N] [--workers N] [--out FILE.npz|FILE.csv] [--png FILE]
     spm-vib show ROBOT [--mode K] [--amplitude A] [--html FILE] [--pose ...]
     spm-vib check ROBOT
 
@@ -262,7 +262,7 @@ def _cmd_map(args) -> int:
         from .cli_design import run_quantity_map
 
         return run_quantity_map(args, mechanism, targets, axes)
-    result = sweep.sweep_poses(mechanism, targets, model=args.model, rows=args.rows, metric=args.metric, normalisation=args.normalise, progress=None)
+    result = sweep.sweep_poses(mechanism, targets, model=args.model, rows=args.rows, metric=args.metric, normalisation=args.normalise, progress=None, workers=args.workers)
     names = list(mechanism.spec.independent_coordinates or _SIX_DOF)
     shape = " x ".join(str(a.size) for a in axes.values())
     failures = result.failures()
@@ -465,6 +465,7 @@ def build_parser() -> argparse.ArgumentParser:
     model_options(sub)
     sub.add_argument("--out", metavar="FILE", help="save the sweep to FILE.npz or FILE.csv")
     sub.add_argument("--png", metavar="FILE", help="heat maps of the first frequency and the VRI (PNG or .svg)")
+    sub.add_argument("--workers", type=int, default=1, metavar="N", help="processes sharing the poses (default 1; the map is the same for any N)")
     from .cli_design import add_map_options
 
     add_map_options(sub)

@@ -21,6 +21,7 @@ On twists a chain can follow, and for chains with six screws, both give the same
 
 from __future__ import annotations
 
+import threading
 import weakref
 from dataclasses import dataclass
 from functools import cached_property
@@ -204,7 +205,8 @@ class _Tables:
 
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
-        self.data = model.createData()
+        self._model = model
+        self._local = threading.local()  # one pin.Data per thread: a sweep may run chunks in threads
         self.frame_parents = np.array([f.parentJoint for f in model.frames])
         self.frame_rotations = np.array([f.placement.rotation for f in model.frames])
         self.frame_translations = np.array([f.placement.translation for f in model.frames])
@@ -224,6 +226,14 @@ class _Tables:
             for k, support in enumerate(chain.supports):
                 mask[k, list(support)] = 1.0
             self.support_masks.append(mask)
+
+    @property
+    def data(self) -> pin.Data:
+        """This module's own pin.Data for the mechanism (one per thread)."""
+        data = getattr(self._local, "data", None)
+        if data is None:
+            data = self._local.data = self._model.createData()
+        return data
 
 
 _TABLES: weakref.WeakKeyDictionary[Mechanism, _Tables] = weakref.WeakKeyDictionary()

@@ -668,7 +668,8 @@ def sweep_design(
         values: the parameter values.
         targets_fn: the targets for a rebuilt robot; default its 11 x 11
             :func:`workspace_grid`.
-        **sweep_kwargs: passed to :func:`sweep_poses`.
+        **sweep_kwargs: passed to :func:`sweep_poses`, e.g. ``workers=2`` or ``client=`` (each
+            value's poses are shared out; the results are the same as with one worker).
 
     Raises:
         InvalidArgumentError: unknown robot or parameter.

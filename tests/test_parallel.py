@@ -1,0 +1,93 @@
+"""Sweeps on both cores and on a cluster give the single-process results, bit for bit.
+
+The poses go in fixed chunks (spm_vib.sweep.CHUNK_SIZE) whose assemblies start from home, so
+the results cannot depend on where the chunks run: ``workers=2`` (a local process pool), a
+``concurrent.futures`` executor and a ``dask.distributed`` ``LocalCluster`` of two worker
+processes must equal one worker exactly (``np.array_equal``), in pose order, failures and
+reasons included. No timing is asserted (performance lives in benchmarks/).
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+from _helpers import robot, sample_targets
+
+from spm_vib.cli import main
+from spm_vib.errors import InvalidArgumentError
+from spm_vib.sweep import (
+    CHUNK_SIZE,
+    SweepResult,
+    sweep_design,
+    sweep_poses,
+    workspace_grid,
+)
+
+
+def _same(a, b) -> None:
+    assert np.array_equal(a.ok, b.ok)
+    assert a.reasons == b.reasons and a.error_types == b.error_types
+    assert np.array_equal(a.frequencies_hz, b.frequencies_hz, equal_nan=True)
+    assert np.array_equal(a.vri, b.vri, equal_nan=True)
+    for name in a.coordinates:
+        assert np.array_equal(a.coordinates[name], b.coordinates[name], equal_nan=True)
+
+
+@pytest.fixture(scope="module")
+def targets():
+    mechanism = robot("tricept")
+    good = [t for t, _ in sample_targets(mechanism, 2 * CHUNK_SIZE + 10, seed=21)]
+    good.insert(CHUNK_SIZE + 1, {"tool_x": 1.0, "tool_y": 0.0, "tool_z": 1.2})  # outside: kept with its reason
+    return good
+
+
+@pytest.fixture(scope="module")
+def one_worker(targets):
+    return sweep_poses(robot("tricept"), targets, progress=False)
+
+
+def test_two_worker_processes_equal_one(targets, one_worker):
+    assert one_worker.n_poses == 2 * CHUNK_SIZE + 11 and one_worker.error_types[CHUNK_SIZE + 1] == "PoseOutsideWorkspaceError"
+    _same(sweep_poses(robot("tricept"), targets, progress=False, workers=2), one_worker)
+
+
+def test_any_executor_with_submit(targets, one_worker):
+    with ThreadPoolExecutor(max_workers=3) as executor:
+        _same(sweep_poses(robot("tricept"), targets, progress=False, client=executor), one_worker)
+
+
+def test_dask_local_cluster_equals_one_process(targets, one_worker):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        _same(sweep_poses(robot("tricept"), targets, progress=False, client=client), one_worker)
+        design = sweep_design("tricept", "platform_radius", [0.125, 0.135], targets_fn=lambda m: workspace_grid(m, 3)[0], progress=False, client=client)
+    local = sweep_design("tricept", "platform_radius", [0.125, 0.135], targets_fn=lambda m: workspace_grid(m, 3)[0], progress=False)
+    for a, b in zip(design, local):
+        _same(a, b)
+
+
+def test_design_sweep_with_two_workers():
+    grid = lambda m: workspace_grid(m, 3)[0]
+    a = sweep_design("tricept", "platform_radius", [0.13], targets_fn=grid, progress=False, workers=2)
+    b = sweep_design("tricept", "platform_radius", [0.13], targets_fn=grid, progress=False)
+    _same(a[0], b[0])
+
+
+def test_map_workers(tmp_path, capsys):
+    assert main(["map", "gough_stewart", "--grid", "17", "--workers", "2", "--out", str(tmp_path / "two.npz")]) == 0
+    assert main(["map", "gough_stewart", "--grid", "17", "--out", str(tmp_path / "one.npz")]) == 0
+    capsys.readouterr()
+    _same(SweepResult.load_npz(tmp_path / "two.npz"), SweepResult.load_npz(tmp_path / "one.npz"))
+
+
+def test_bad_parallel_arguments():
+    mechanism = robot("tricept")
+    for workers in (0, -1, 1.5, True):
+        with pytest.raises(InvalidArgumentError, match="workers"):
+            sweep_poses(mechanism, [], workers=workers)
+    with pytest.raises(InvalidArgumentError, match="submit"):
+        sweep_poses(mechanism, [], client=object())
+    with ThreadPoolExecutor(1) as executor, pytest.raises(InvalidArgumentError, match="not both"):
+        sweep_poses(mechanism, [], client=executor, workers=2)
