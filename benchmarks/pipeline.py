@@ -1,12 +1,23 @@
-"""Benchmark of the full pipeline: assembly, kinematics, M, J/K/C, modes, VRI.
+"""Benchmark of the one physics implementation: sweeps, the arithmetic floor, one-pose latency,
+two workers, memory.
 
-Times ``spm_vib.sweep.sweep_poses`` (assembly, overall model, unit mode shapes, VRI with
-gravity and clearance) by both methods, batched and per-pose reference, over the Tricept
-workspace grid and over random Gough-Stewart poses in its workspace, on one core, and splits
-the reference path's time by stage with a staged copy of it. Prints poses per second (median
-of the runs), the stage split, the peak memory and the machine.
+In one run, printed with the machine and its load (the project's machine has 2 cores shared
+with other engineers' work, so every timing is the median of ``--runs`` runs, and CPU-time
+rates, less sensitive to other loads, are printed beside wall-clock ones):
 
-    python benchmarks/pipeline.py [--grid 21] [--poses 441] [--runs 5] [--profile]
+- poses/s of ``sweep_poses`` (assembly, M, K, C, modes, VRI with gravity and clearance) for the
+  Tricept over its 41 x 41 workspace grid and the Gough-Stewart at 1,000 random poses, overall
+  and compliant models;
+- the floor measured in the same run on the same poses: one ``computeJointJacobians`` per pose
+  (Pinocchio's forward kinematics and joint Jacobians), ``J^T diag(k) J`` and the generalised
+  6 x 6 eigenproblem ``K u = w^2 M u`` of all poses stacked (numpy, batched Cholesky + eigh),
+  and the ratio pipeline / floor;
+- the latency of one ``vibration_model`` call (and of model + modes + VRI) at a pose off home;
+- the two-worker speed-up (``workers=2`` against one worker, wall clock);
+- peak memory of a sweep at 10^2 .. 10^5 poses (each in a fresh process: max resident set
+  size growth over the loaded robot; the poses go in chunks of ``spm_vib.sweep.CHUNK_SIZE``).
+
+    python benchmarks/pipeline.py [--runs 5] [--memory-max 100000] [--profile]
 
 Not a test: numbers depend on the machine.
 """
@@ -16,36 +27,31 @@ from __future__ import annotations
 import os
 
 for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS"):
-    os.environ[_variable] = "1"  # single core: before numpy (and its BLAS) is imported
+    os.environ[_variable] = "1"  # one core per process: before numpy (and its BLAS) is imported
 
-import argparse  # noqa: E402
-import cProfile  # noqa: E402
-import io  # noqa: E402
-import platform  # noqa: E402
-import pstats  # noqa: E402
-import resource  # noqa: E402
-import statistics  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-import tracemalloc  # noqa: E402
-from collections.abc import Callable  # noqa: E402
+import argparse
+import json
+import platform
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
 
-import numpy as np  # noqa: E402
-import pinocchio as pin  # noqa: E402
-import scipy  # noqa: E402
+import numpy as np
+import pinocchio as pin
+import scipy
 
-import spm_vib  # noqa: E402
-from spm_vib.assembly import assemble  # noqa: E402
-from spm_vib.dynamics import GRAVITY, gravity_vector, mass_matrix  # noqa: E402
-from spm_vib.kinematics import mechanism_kinematics  # noqa: E402
-from spm_vib.pose import Pose  # noqa: E402
-from spm_vib.sweep import sweep_poses, workspace_grid  # noqa: E402
-from spm_vib.vibration.modes import undamped_modes  # noqa: E402
-from spm_vib.vibration.vri import free_vri  # noqa: E402
-from spm_vib.wrench_system import deformation_jacobian  # noqa: E402
+import spm_vib
+from spm_vib.pose import Pose
+from spm_vib.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
 
-STAGES = ("assembly", "kinematics", "M", "J/K/C", "modes", "VRI")
-TARGET_POSES_PER_SECOND = 2000.0
+#: The issue's targets (floors to aim at, not asserted).
+TARGET_POSES_PER_SECOND = 20000.0
+TARGET_FLOOR_RATIO = 10.0
+TARGET_LATENCY_MS = 1.0
+TARGET_SPEEDUP = 1.7
 
 
 def machine() -> dict[str, str]:
@@ -62,7 +68,9 @@ def machine() -> dict[str, str]:
     return {
         "platform": platform.platform(),
         "cpu": model_name or platform.processor() or platform.machine(),
-        "cpu_count": f"{os.cpu_count()} (usable {affinity}); benchmark threads: 1",
+        "cpu_count": f"{os.cpu_count()} (usable {affinity}); BLAS threads per process: 1",
+        "shared": "yes: the cores are shared with other engineers' work; medians of several runs",
+        "load": ", ".join(f"{x:.2f}" for x in os.getloadavg()) + " (1, 5, 15 min) at the start",
         "python": platform.python_version(),
         "numpy": np.__version__,
         "scipy": scipy.__version__,
@@ -70,135 +78,141 @@ def machine() -> dict[str, str]:
     }
 
 
-def tricept_targets(mechanism, n: int) -> list:
+def tricept_targets(mechanism, n: int = 41) -> list:
     return workspace_grid(mechanism, n)[0]
 
 
-def gough_targets(mechanism, n: int, seed: int = 7) -> list:
+def gough_targets(mechanism, n: int = 1000, seed: int = 7) -> list:
     rng = np.random.default_rng(seed)
-    names = ("x", "y", "z", "roll", "pitch", "yaw")
-    bounds = np.array([mechanism.spec.workspace[k] for k in names])
+    bounds = np.array([mechanism.spec.workspace[k] for k in ("x", "y", "z", "roll", "pitch", "yaw")])
     return [Pose.from_vector(rng.uniform(bounds[:, 0], bounds[:, 1])) for _ in range(n)]
 
 
-def staged(mechanism, targets) -> tuple[dict[str, float], np.ndarray]:
-    """The pipeline of ``sweep_poses`` stage by stage; seconds per stage and the VRI."""
-    clock = time.perf_counter
-    totals = dict.fromkeys(STAGES, 0.0)
-    specs = [w.spec for w in mechanism.wrenches]
-    stiffness = np.array([s.stiffness for s in specs])
-    damping = np.array([s.damping for s in specs])
-    clearance = np.array([s.clearance for s in specs])
-    q, out = None, []
-    for target in targets:
-        t0 = clock()
-        configuration = assemble(mechanism, target, q)
-        t1 = clock()
-        kinematics = mechanism_kinematics(mechanism, configuration)
-        t2 = clock()
-        M = mass_matrix(kinematics)
-        t3 = clock()
-        J = deformation_jacobian(kinematics, "paper")
-        np.linalg.svd(J, compute_uv=False)  # the model's rank check
-        K, C = J.T @ np.diag(stiffness) @ J, J.T @ np.diag(damping) @ J
-        static = gravity_vector(kinematics, GRAVITY) + J.T @ (stiffness * clearance)
-        t4 = clock()
-        modes = undamped_modes(M, K, C, "unit")
-        t5 = clock()
-        out.append(free_vri(modes, np.eye(6), 1.0, 1.0, static, "subtract"))
-        t6 = clock()
-        for stage, dt in zip(STAGES, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5)):
-            totals[stage] += dt
-        q = configuration.q
-    return totals, np.array(out)
-
-
-def median_rate(run: Callable[[], object], n_poses: int, runs: int) -> tuple[float, float, list[float]]:
-    """Poses per second from the median wall time and from the median CPU time of the process
-    (less sensitive to other loads on the machine), and the wall times."""
-    times, cpu = [], []
+def timed(run: Callable[[], object], runs: int) -> tuple[float, float]:
+    """Median wall and median CPU time (s) of ``runs`` runs."""
+    wall, cpu = [], []
     for _ in range(runs):
         start, start_cpu = time.perf_counter(), time.process_time()
         run()
-        times.append(time.perf_counter() - start)
+        wall.append(time.perf_counter() - start)
         cpu.append(time.process_time() - start_cpu)
-    return n_poses / statistics.median(times), n_poses / statistics.median(cpu), times
+    return statistics.median(wall), statistics.median(cpu)
 
 
-def peak_memory(run: Callable[[], object]) -> float:
-    """Peak Python heap (MiB, tracemalloc) of one run."""
-    tracemalloc.start()
-    run()
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    return peak / 2**20
+def floor(mechanism, targets, runs: int) -> tuple[float, float]:
+    """The arithmetic floor per pose (median wall, CPU; s): one computeJointJacobians per
+    pose, and J^T diag(k) J and the generalised eigenproblem of all poses stacked."""
+    models = [spm_vib.vibration_model(mechanism, t) for t in targets[:: max(1, len(targets) // 64)]]
+    reps = -(-len(targets) // len(models))
+    J = np.tile(np.array([m.J for m in models]), (reps, 1, 1))[: len(targets)]
+    M = np.tile(np.array([m.M for m in models]), (reps, 1, 1))[: len(targets)]
+    k = models[0].stiffness
+    qs = [m.configuration.q for m in models] * reps
+    model, data = mechanism.model, mechanism.model.createData()
+
+    def run() -> None:
+        for q in qs[: len(targets)]:
+            pin.computeJointJacobians(model, data, q)
+        K = J.transpose(0, 2, 1) @ (k[:, None] * J)
+        L = np.linalg.cholesky(M)
+        Linv = np.linalg.inv(L)
+        np.linalg.eigh(Linv @ K @ Linv.transpose(0, 2, 1))
+
+    wall, cpu = timed(run, runs)
+    return wall / len(targets), cpu / len(targets)
 
 
-def profile(run: Callable[[], object], lines: int = 25) -> str:
-    profiler = cProfile.Profile()
-    profiler.enable()
-    run()
-    profiler.disable()
-    stream = io.StringIO()
-    stats = pstats.Stats(profiler, stream=stream)
-    stats.sort_stats("tottime").print_stats(lines)
-    stats.sort_stats("cumulative").print_stats(lines)
-    return stream.getvalue()
+def latency(mechanism, target, runs: int) -> dict[str, float]:
+    """Median seconds of one vibration_model call (assembly from home) and of model + modes + VRI."""
+    def best(fn: Callable[[], object], n: int = 50) -> float:
+        return statistics.median(timed(fn, 1)[0] for _ in range(n * runs))
+
+    return {
+        "vibration_model": best(lambda: spm_vib.vibration_model(mechanism, target)),
+        "model+modes+vri": best(lambda: spm_vib.vibration_model(mechanism, target).vri()),
+    }
 
 
-def bench(label: str, mechanism, targets, runs: int, with_profile: bool) -> dict[str, float]:
-    n = len(targets)
-    sweep = lambda: sweep_poses(mechanism, targets, progress=False, method="reference")  # noqa: E731
-    batched = lambda: sweep_poses(mechanism, targets, progress=False, method="batched")  # noqa: E731
-    result = sweep()  # warm-up, and the reference
-    assert result.ok.all(), result.failures()[:3]
-    rate, cpu_rate, times = median_rate(sweep, n, runs)
-    stage_runs = [staged(mechanism, targets) for _ in range(runs)]
-    np.testing.assert_allclose(stage_runs[0][1], result.vri, rtol=1e-12)
-    stages = {s: statistics.median(r[0][s] for r in stage_runs) for s in STAGES}
-    total = sum(stages.values())
-    memory = peak_memory(sweep)
-    fast = batched()  # warm-up; same poses ok and same frequencies (tests/test_batched.py checks the rest)
-    assert np.array_equal(fast.ok, result.ok)
-    np.testing.assert_allclose(fast.frequencies_hz, result.frequencies_hz, rtol=1e-9)
-    fast_rate, fast_cpu_rate, fast_times = median_rate(batched, n, runs)
-    fast_memory = peak_memory(batched)
-    print(f"\n== {label}: {n} poses, {runs} runs ==")
-    print(f"sweep_poses, batched:        {fast_rate:8.1f} poses/s wall, {fast_cpu_rate:.1f} poses/s CPU time ({1e3 / fast_rate:.3f} ms/pose; runs {', '.join(f'{t:.3f}' for t in fast_times)} s)")
-    print(f"sweep_poses, reference:      {rate:8.1f} poses/s wall, {cpu_rate:.1f} poses/s CPU time ({1e3 / rate:.3f} ms/pose; runs {', '.join(f'{t:.3f}' for t in times)} s)")
-    print(f"staged copy:                 {n / total:8.1f} poses/s")
-    for stage in STAGES:
-        print(f"  {stage:11s} {1e6 * stages[stage] / n:8.1f} us/pose  {100 * stages[stage] / total:5.1f} %")
-    print(f"peak Python heap during one sweep (tracemalloc): reference {memory:.2f} MiB, batched {fast_memory:.2f} MiB")
-    if with_profile:
-        print(profile(sweep))
-        print(profile(batched))
-    return {"poses_per_second": fast_rate, "reference_poses_per_second": rate, "poses_per_cpu_second": fast_cpu_rate, **{f"us_{s}": 1e6 * stages[s] / n for s in STAGES}, "peak_mib": memory}
+def memory_child(name: str, n: int) -> None:
+    """In a fresh process: max RSS growth (MiB) of a sweep of ``n`` poses, printed as JSON."""
+    mechanism = spm_vib.load_robot(name)
+    base = tricept_targets(mechanism, 41) if name == "tricept" else gough_targets(mechanism, 1000)
+    targets = (base * (-(-n // len(base))))[:n]
+    sweep_poses(mechanism, targets[:10], progress=False)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    result = sweep_poses(mechanism, targets, progress=False)
+    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    arrays = result.frequencies_hz.nbytes + result.vri.nbytes + sum(v.nbytes for v in result.coordinates.values())
+    print(json.dumps({"n": n, "rss_growth_mib": (after - before) / 1024, "result_arrays_mib": arrays / 2**20, "rss_mib": after / 1024, "ok": int(result.n_ok)}))
+
+
+def memory(name: str, sizes: list[int]) -> list[dict]:
+    rows = []
+    for n in sizes:
+        out = subprocess.run([sys.executable, __file__, "--memory-child", name, str(n)], capture_output=True, text=True, check=True)
+        rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+    return rows
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--grid", type=int, default=21, help="Tricept grid points per axis (default 21)")
-    parser.add_argument("--poses", type=int, default=441, help="random Gough-Stewart poses (default 441)")
-    parser.add_argument("--runs", type=int, default=5, help="timed runs; the median is reported (default 5)")
-    parser.add_argument("--profile", action="store_true", help="print a cProfile of one sweep of each robot")
+    parser.add_argument("--runs", type=int, default=5, help="timed runs; medians are reported (default 5)")
+    parser.add_argument("--memory-max", type=int, default=100000, help="largest sweep of the memory table (default 1e5)")
+    parser.add_argument("--profile", action="store_true", help="print a pyinstrument profile of one Tricept sweep")
+    parser.add_argument("--memory-child", nargs=2, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.memory_child:
+        memory_child(args.memory_child[0], int(args.memory_child[1]))
+        return
     if args.runs < 1:
         parser.error("--runs must be >= 1")
-
     print("machine:")
     for key, value in machine().items():
         print(f"  {key:10s} {value}")
-    tricept = spm_vib.load_robot("tricept")
-    gough = spm_vib.load_robot("gough_stewart")
-    results = {
-        "tricept": bench(f"tricept, {args.grid} x {args.grid} workspace grid", tricept, tricept_targets(tricept, args.grid), args.runs, args.profile),
-        "gough_stewart": bench("gough_stewart, random poses in the workspace", gough, gough_targets(gough, args.poses), args.runs, args.profile),
+    robots = {"tricept": spm_vib.load_robot("tricept"), "gough_stewart": spm_vib.load_robot("gough_stewart")}
+    cases = {
+        "tricept": ("Tricept, 41 x 41 workspace grid", tricept_targets(robots["tricept"])),
+        "gough_stewart": ("Gough-Stewart, 1,000 random poses", gough_targets(robots["gough_stewart"])),
     }
-    print(f"\nmax resident set size of the process: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.1f} MiB")
-    print(f"load average at the end: {', '.join(f'{x:.2f}' for x in os.getloadavg())} (timings are only meaningful on an idle machine)")
-    rate = results["tricept"]["poses_per_second"]
-    print(f"tricept full pipeline (batched): {rate:.0f} poses/s against a target of {TARGET_POSES_PER_SECOND:.0f} ({rate / TARGET_POSES_PER_SECOND:.2f} x)")
+    print(f"\n{'case':36s} {'model':9s} {'poses/s wall':>13s} {'poses/s CPU':>12s} {'us/pose CPU':>12s} {'floor us/pose':>14s} {'ratio':>7s}")
+    summary = {}
+    for name, (label, targets) in cases.items():
+        mechanism = robots[name]
+        _, floor_cpu = floor(mechanism, targets, args.runs)
+        for model in ("overall", "compliant"):
+            result = sweep_poses(mechanism, targets, model=model, progress=False)  # warm-up
+            assert result.ok.all(), result.failures()[:3]
+            wall, cpu = timed(lambda m=mechanism, t=targets, k=model: sweep_poses(m, t, model=k, progress=False), args.runs)
+            n = len(targets)
+            summary[name, model] = (n / wall, n / cpu, cpu / n / floor_cpu)
+            print(f"{label:36s} {model:9s} {n / wall:13.0f} {n / cpu:12.0f} {1e6 * cpu / n:12.1f} {1e6 * floor_cpu:14.2f} {cpu / n / floor_cpu:7.1f}")
+    print("\none pose (median wall time, off home, assembly from home):")
+    for name, (label, targets) in cases.items():
+        for what, seconds in latency(robots[name], targets[len(targets) // 3], args.runs).items():
+            print(f"  {label:36s} {what:18s} {1e3 * seconds:7.3f} ms")
+    print("\ntwo workers (processes) against one, wall clock, Tricept 41 x 41 grid and Gough-Stewart 1,000 poses:")
+    for name, (label, targets) in cases.items():
+        one = timed(lambda m=robots[name], t=targets: sweep_poses(m, t, progress=False), args.runs)[0]
+        two = timed(lambda m=robots[name], t=targets: sweep_poses(m, t, progress=False, workers=2), args.runs)[0]
+        print(f"  {label:36s} 1 worker {one:6.3f} s, 2 workers {two:6.3f} s: speed-up {one / two:.2f} x")
+    print(f"  (load average now {', '.join(f'{x:.2f}' for x in os.getloadavg())}: a speed-up needs a second idle core)")
+    sizes = [n for n in (100, 1000, 10000, 100000) if n <= args.memory_max]
+    print(f"\npeak memory of a Tricept overall sweep (fresh process per size; chunks of {CHUNK_SIZE} poses):")
+    print(f"  {'poses':>7s} {'max RSS growth MiB':>19s} {'result arrays MiB':>18s} {'process max RSS MiB':>20s}")
+    for row in memory("tricept", sizes):
+        print(f"  {row['n']:7d} {row['rss_growth_mib']:19.1f} {row['result_arrays_mib']:18.2f} {row['rss_mib']:20.1f}")
+    print("\nagainst the issue's targets (floors to aim at):")
+    for (name, model), (wall_rate, cpu_rate, ratio) in summary.items():
+        print(f"  {name:14s} {model:9s} {cpu_rate:8.0f} poses/s/core (CPU) vs {TARGET_POSES_PER_SECOND:.0f}; {ratio:.0f} x the floor vs < {TARGET_FLOOR_RATIO:.0f} x")
+    print(f"  one-pose target <= {TARGET_LATENCY_MS} ms; two-worker target >= {TARGET_SPEEDUP} x")
+    if args.profile:
+        from pyinstrument import Profiler
+
+        profiler = Profiler(interval=0.0005)
+        profiler.start()
+        sweep_poses(robots["tricept"], cases["tricept"][1], progress=False)
+        profiler.stop()
+        print(profiler.output_text(unicode=False, color=False))
     sys.stdout.flush()
 
 
