@@ -14,9 +14,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg
+from _helpers import ROBOT_NAMES, read_robot, robot, sample_targets
 
 import spm_vib
-from _helpers import ROBOT_NAMES, read_robot, robot, sample_targets
 from spm_vib.assembly import assemble
 from spm_vib.conventions import DIRECTION_NAMES
 from spm_vib.description.builder import build_robot
@@ -76,7 +76,7 @@ def _compare(result, expected) -> None:
 def _bad_targets(mechanism) -> list:
     """A pose outside the workspace and, for fewer-DOF robots, a full Pose it cannot reach."""
     spec = mechanism.spec
-    name, (lower, upper) = next(iter(spec.workspace.items()))
+    name, (_, upper) = next(iter(spec.workspace.items()))
     if spec.independent_coordinates is None:
         return [Pose(spec.home_pose.position + np.array([0.0, 0.0, 1.0]))]
     inside = dict(sample_targets(mechanism, 1, 0)[0][1])
