@@ -25,22 +25,18 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
-import scipy.linalg
 
 from .assembly import (
-    LIMIT_SLACK,
-    NEWTON_TOLERANCE,
-    RESIDUAL_TOLERANCE,
     Configuration,
     Target,
     _ClosureSystem,
-    _set_platform,
+    _is_revolute,
+    _joint_columns,
     check_target,
+    nearest_configuration,
 )
 from .description.mechanism import Mechanism
-from .errors import AssemblyError, UnreachablePoseError
-from .pose import COORDINATE_NAMES, Pose, format_coordinates
+from .errors import AssemblyError
 
 __all__ = [
     "MODE_TOLERANCE",
@@ -58,7 +54,6 @@ MODE_TOLERANCE = 1e-6
 #: ``spm-vib check`` warns when an inverse condition number (smallest over largest singular
 #: value, lengths over ``L``) of the closure or deformation Jacobian at home is below this.
 SINGULARITY_WARNING = 1e-3
-_MAX_STEPS = 200
 
 
 @dataclass(frozen=True)
@@ -68,110 +63,6 @@ class AssemblyMode:
     configuration: Configuration
     joint_values: dict[str, float]
     seeds: int = 1
-
-
-def _joint_columns(mechanism: Mechanism) -> dict[str, tuple[int, int]]:
-    """Joint name -> (q index, v index) of every chain joint."""
-    return {name: (qi, vi) for c in mechanism.chains for name, qi, vi in zip(c.spec.joints, c.q_indices, c.v_indices)}
-
-
-def _is_revolute(mechanism: Mechanism, name: str) -> bool:
-    return mechanism.model.joints[mechanism.model.getJointId(name)].shortname().startswith("JointModelR")
-
-
-def nearest_configuration(
-    mechanism: Mechanism,
-    joint_values: Mapping[str, float],
-    target: Target | None = None,
-    hold: Sequence[str] = (),
-    initial_q: np.ndarray | None = None,
-) -> Configuration:
-    """The closed configuration nearest to ``joint_values`` (least squares over the named joints).
-
-    Args:
-        joint_values: joint name -> value (rad or m); joints not named are free.
-        target: a platform pose or the independent coordinates (as for :func:`~spm_vib.assembly.assemble`);
-            ``None``: the platform is free too.
-        hold: names of joints kept exactly at their ``joint_values`` (e.g. the actuators).
-        initial_q: where to start (default: the neutral configuration with the named joints
-            at their values and the platform at home).
-
-    Raises:
-        AssemblyError: an unknown joint name, or no closed configuration found
-            (:class:`~spm_vib.errors.UnreachablePoseError`).
-    """
-    spec = mechanism.spec
-    model = mechanism.model
-    columns = _joint_columns(mechanism)
-    for name in (*joint_values, *hold):
-        if name not in columns:
-            raise AssemblyError(f"{spec.name}: no chain joint {name!r}; joints: {', '.join(columns)}")
-    for name in hold:
-        if name not in joint_values:
-            raise AssemblyError(f"{spec.name}: held joint {name!r} needs a value in joint_values")
-    q = np.array(initial_q, dtype=float) if initial_q is not None else pin.neutral(model)
-    if initial_q is None:
-        _set_platform(mechanism, q, spec.home_pose)
-        for name, value in joint_values.items():
-            q[columns[name][0]] = value
-    coordinates: dict[str, float] = {}
-    platform_fixed = False
-    if target is not None:
-        coordinates = check_target(mechanism, target)
-        if spec.independent_coordinates is None:
-            _set_platform(mechanism, q, Pose.from_vector([coordinates[n] for n in COORDINATE_NAMES[:6]]))
-            coordinates, platform_fixed = {}, True
-    system = _ClosureSystem(mechanism, coordinates, platform_fixed=platform_fixed)
-    position = {int(v): k for k, v in enumerate(system.columns)}
-    wanted = [(columns[n][0], position[columns[n][1]], float(v)) for n, v in joint_values.items()]
-    held = [position[columns[n][1]] for n in hold]
-    W = np.zeros((len(wanted), len(system.columns)))
-    for row, (_, col, _) in enumerate(wanted):
-        W[row, col] = 1.0
-    H = np.zeros((len(held), len(system.columns)))
-    for row, col in enumerate(held):
-        H[row, col] = 1.0
-    held_rows = [k for k, (_, col, _) in enumerate(wanted) if col in held]
-    label = f"{spec.name} near the joint values ({format_coordinates(dict(joint_values))})"
-    dv = np.zeros(model.nv)
-    rng = np.random.default_rng(0)
-    for _ in range(_MAX_STEPS):
-        residual, J, chain_errors = system.evaluate(q)
-        gap = np.array([value - q[qi] for qi, _, value in wanted])
-        residual = np.concatenate([residual, -gap[held_rows]]) if held else residual
-        J = np.vstack([J, H]) if held else J
-        correction = -np.linalg.lstsq(J, residual, rcond=None)[0]
-        N = scipy.linalg.null_space(J, rcond=1e-10)
-        step = correction
-        if N.shape[1] and len(wanted):
-            z = np.linalg.lstsq(W @ N, gap - W @ correction, rcond=None)[0]
-            step = correction + N @ z
-        largest = float(np.max(np.abs(step))) if step.size else 0.0
-        if largest > 0.5:  # keep far seeds from jumping over modes
-            step *= 0.5 / largest
-        if largest < 1e-9 and np.max(np.abs(residual)) > RESIDUAL_TOLERANCE:
-            # stuck where the closure error has no first-order cure (e.g. every link in line at
-            # a URDF's q = 0): leave the singular configuration by a small seeded move
-            step = 1e-2 * rng.standard_normal(len(step))
-            step[held] = 0.0
-        dv[:] = 0.0
-        dv[system.columns] = step
-        q = pin.integrate(model, q, dv)
-        if largest < 1e-12 and np.max(np.abs(residual)) < NEWTON_TOLERANCE:
-            break
-    residual, _, chain_errors = system.evaluate(q, with_jacobian=False)
-    if np.max(np.abs(residual)) > RESIDUAL_TOLERANCE:
-        worst = int(np.argmax(chain_errors))
-        raise UnreachablePoseError(
-            f"{label}: the chains cannot be closed (chain {mechanism.chains[worst].name!r} left with a closure error of {chain_errors[worst]:.3g})"
-        )
-    for name, (qi, _) in columns.items():
-        lower, upper = model.lowerPositionLimit[qi], model.upperPositionLimit[qi]
-        if not lower - LIMIT_SLACK <= q[qi] <= upper + LIMIT_SLACK:
-            raise UnreachablePoseError(f"{label}: the nearest closed configuration needs joint {name!r} at {q[qi]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]")
-    pin.forwardKinematics(model, mechanism.data, q)
-    pin.updateFramePlacements(model, mechanism.data)
-    return Configuration(q=q, pose=Pose.from_placement(mechanism.data.oMf[mechanism.platform_frame_id]), closure_residuals=tuple(chain_errors))
 
 
 def joint_values(mechanism: Mechanism, configuration: Configuration) -> dict[str, float]:

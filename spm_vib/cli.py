@@ -6,7 +6,7 @@
                         [--normalise unit|mass] [--json]
     spm-vib response ROBOT [--pose ...] (--free X0 | --force F --frequency HZ)
                            [--duration S] [--samples N] [--csv FILE] [--png FILE]
-    spm-vib map ROBOT [--grid N] [--allow-long] [--out FILE.npz|FILE.csv] [--png FILE]
+    spm-vib map ROBOT [--grid N] [--workers N] [--allow-long] [--out FILE.npz|FILE.csv] [--png FILE]
     spm-vib show ROBOT [--mode K] [--amplitude A] [--model KIND] [--html FILE] [--simple-shapes] [--pose ...]
     spm-vib check ROBOT
     spm-vib import gepetto|mjcf SOURCE --out DIR [--platform LINK]
@@ -37,14 +37,24 @@ from collections.abc import Sequence
 import numpy as np
 
 from .checks import run_checks
+from .cli_common import (
+    _clean,
+    _fmt_coordinates,
+    _independent,
+    _load,
+    _pose_dict,
+    parse_pose,
+    pose_target,
+)
 from .conventions import DIRECTION_NAMES
-from .description.catalog import bundled_robot_names, load_robot
+from .description.catalog import bundled_robot_names
 from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError, NonFiniteResultError, SpmVibError
 from .kinematics import METRICS
-from .outputs import OutputFiles
-from .pose import COORDINATE_NAMES, Pose, pose_coordinates
-from .vibration.model import MODEL_KINDS, vibration_model
+from .loading import load_robot
+from .outputs import FIGURE_SUFFIXES, OutputFiles
+from .pose import COORDINATE_NAMES
+from .vibration.model import MODEL_KINDS
 from .vibration.modes import NORMALISATIONS
 from .wrench_system import ROW_KINDS
 
@@ -57,7 +67,6 @@ MAX_SAMPLES = 1_000_000
 MAX_DURATION_S = 1e6
 MAX_FREQUENCY_HZ = 1e9
 MAX_VECTOR_ENTRY = 1e12
-FIGURE_SUFFIXES = (".png", ".svg")
 #: Longest error message printed (characters).
 MAX_MESSAGE_CHARS = 500
 
@@ -75,64 +84,7 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
 
-# --- pose arguments ------------------------------------------------------------------------
-
-
-def parse_pose(text: str) -> dict[str, float]:
-    """``"x=0.01,y=0,z=0.8"`` -> ``{"x": 0.01, "y": 0.0, "z": 0.8}`` (names of :data:`COORDINATE_NAMES`).
-
-    Raises:
-        InvalidArgumentError: a malformed item, an unknown or repeated name, a value that is not
-            a finite number.
-    """
-    values: dict[str, float] = {}
-    items = [item.strip() for item in text.split(",")]
-    text = text if len(text) <= 80 else text[:77] + "..."  # as the messages quote it
-    if not text.strip() or any(not item for item in items):
-        raise InvalidArgumentError(f"bad --pose {text!r}: expected name=value pairs separated by commas, e.g. x=0.01,z=0.8")
-    for item in items:
-        name, sep, value = item.partition("=")
-        name = name.strip()
-        if not sep:
-            raise InvalidArgumentError(f"bad --pose {text!r}: {item[:40]!r} is not name=value")
-        if name not in COORDINATE_NAMES:
-            raise InvalidArgumentError(f"bad --pose {text!r}: unknown coordinate {name[:40]!r}; coordinates: {', '.join(COORDINATE_NAMES)}")
-        if name in values:
-            raise InvalidArgumentError(f"bad --pose {text!r}: {name} is given twice")
-        try:
-            number = float(value)
-        except ValueError:
-            number = math.nan
-        if not math.isfinite(number):
-            raise InvalidArgumentError(f"bad --pose {text!r}: {name}={value.strip()[:40]!r} is not a finite number")
-        values[name] = number
-    return values
-
-
-def pose_target(mechanism: Mechanism, values: dict[str, float] | None) -> Pose | dict[str, float] | None:
-    """The assembly target of ``--pose`` values; missing coordinates take their home values.
-
-    A 6-DOF robot takes ``x y z roll pitch yaw`` (a :class:`Pose`); a robot with fewer DOFs
-    takes its independent coordinates (a mapping). ``None`` (no ``--pose``) is the home pose.
-
-    Raises:
-        InvalidArgumentError: a coordinate the robot is not placed by.
-    """
-    if values is None:
-        return None
-    spec = mechanism.spec
-    home = pose_coordinates(mechanism.home.pose, spec.tool_point)
-    if spec.independent_coordinates is None:
-        allowed, what = _SIX_DOF, "a 6-DOF robot: --pose takes"
-    else:
-        allowed, what = tuple(spec.independent_coordinates), f"a {len(spec.independent_coordinates)}-DOF robot: --pose takes its independent coordinates"
-    extra = [name for name in values if name not in allowed]
-    if extra:
-        raise InvalidArgumentError(f"{spec.name} is {what} {', '.join(allowed)}; got {', '.join(extra)}")
-    full = {name: values.get(name, home[name]) for name in allowed}
-    if spec.independent_coordinates is None:
-        return Pose.from_vector([full[name] for name in _SIX_DOF])
-    return full
+# --- pose arguments: spm_vib.cli_common ------------------------------------------------
 
 
 def _vector(text: str, option: str, size: int = 6) -> np.ndarray:
@@ -159,32 +111,6 @@ def _require_finite_report(report: object, what: str, culprit: str, path: str = 
             _require_finite_report(value, what, culprit, path)
     elif isinstance(report, float) and not math.isfinite(report):
         raise NonFiniteResultError(f"{what}: {path} is {report}; it comes from {culprit}")
-
-
-def _clean(value: float) -> float:
-    """Round-off (|v| < 1e-12, and -0) printed as 0."""
-    return 0.0 if abs(value) < 1e-12 else float(value)
-
-
-def _fmt_coordinates(values: dict[str, float]) -> str:
-    return ", ".join(f"{k}={_clean(v):.6g}" for k, v in values.items())
-
-
-def _pose_dict(mechanism: Mechanism, model) -> dict[str, float]:
-    return pose_coordinates(model.configuration.pose, mechanism.spec.tool_point)
-
-
-def _independent(mechanism: Mechanism, pose: dict[str, float]) -> dict[str, float]:
-    names = mechanism.spec.independent_coordinates or _SIX_DOF
-    return {name: pose[name] for name in names}
-
-
-def _load(args) -> tuple[Mechanism, object]:
-    values = parse_pose(args.pose) if args.pose is not None else None
-    mechanism = load_robot(args.robot)
-    target = pose_target(mechanism, values)
-    model = vibration_model(mechanism, target, rows=getattr(args, "rows", "paper"), metric=getattr(args, "metric", "mechanism"))
-    return mechanism, model
 
 
 def dominant_directions(shapes: np.ndarray, length: float) -> list[str]:
@@ -388,7 +314,7 @@ def _map(args, outputs: OutputFiles) -> int:
         from .cli_design import run_quantity_map
 
         return run_quantity_map(args, mechanism, targets, axes, outputs)
-    result = sweep.sweep_poses(mechanism, targets, progress=True if plan.show_progress else None, **options)
+    result = sweep.sweep_poses(mechanism, targets, progress=True if plan.show_progress else None, workers=args.workers, **options)
     names = list(mechanism.spec.independent_coordinates or _SIX_DOF)
     shape = " x ".join(str(a.size) for a in axes.values())
     failures = result.failures()
@@ -623,6 +549,7 @@ def build_parser() -> argparse.ArgumentParser:
     model_options(sub)
     sub.add_argument("--out", metavar="FILE", help="save the sweep to FILE.npz or FILE.csv")
     sub.add_argument("--png", metavar="FILE", help="heat maps of the first frequency and the VRI (PNG or .svg)")
+    sub.add_argument("--workers", type=int, default=1, metavar="N", help="processes sharing the poses (default 1; the map is the same for any N)")
     from .cli_design import add_map_options
 
     add_map_options(sub)

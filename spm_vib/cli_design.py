@@ -63,7 +63,7 @@ def parse_load(text: str) -> np.ndarray:
 
 def stiffness_report(mechanism, model, kind: str) -> dict:
     """Everything ``spm-vib stiffness`` prints, JSON-ready (``null`` = infinite stiffness)."""
-    from .cli import _independent, _pose_dict
+    from .cli_common import _independent, _pose_dict
 
     result = tool_stiffness(model, kind)
     pose = _pose_dict(mechanism, model)
@@ -98,7 +98,7 @@ def _fmt_stiffness(value: float | None, unit: str) -> str:
 
 
 def _cmd_stiffness(args) -> int:
-    from .cli import _fmt_coordinates, _load
+    from .cli_common import _fmt_coordinates, _load
 
     mechanism, model = _load(args)
     report = stiffness_report(mechanism, model, args.model)
@@ -134,7 +134,8 @@ def _cmd_frf(args) -> int:
 
 def _frf(args, outputs) -> int:
     """``spm-vib frf``; its files go through ``outputs`` (checked first, written atomically)."""
-    from .cli import FIGURE_SUFFIXES, _load
+    from .cli_common import _load
+    from .outputs import FIGURE_SUFFIXES
     from .finite import require_finite
 
     csv_target = outputs.request("--csv", args.csv) if args.csv else None
@@ -205,7 +206,7 @@ def print_energy(report: dict) -> None:
 
 
 def _cmd_sensitivity(args) -> int:
-    from .cli import _fmt_coordinates, _independent, _load, _pose_dict
+    from .cli_common import _fmt_coordinates, _independent, _load, _pose_dict
     from .description.builder import ROBOT_NAMES
 
     mechanism, model = _load(args)
@@ -263,7 +264,7 @@ def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
     if outputs is None:
         with OutputFiles() as own:
             return run_quantity_map(args, mechanism, targets, axes, own)
-    from .cli import _fmt_coordinates
+    from .cli_common import _fmt_coordinates
     from .pose import pose_coordinates
     from .vibration.model import vibration_model
 

@@ -18,11 +18,13 @@ import os
 import tempfile
 from pathlib import Path
 from types import TracebackType
-from typing import Self
 
 from .errors import OutputPathError
 
-__all__ = ["OutputFiles"]
+__all__ = ["FIGURE_SUFFIXES", "OutputFiles"]
+
+#: Suffixes of the figure files the commands write (matplotlib picks the format by suffix).
+FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".svg")
 
 
 class OutputFiles:
@@ -94,7 +96,7 @@ class OutputFiles:
                 pass
         self._staged = []
 
-    def __enter__(self) -> Self:
+    def __enter__(self) -> OutputFiles:
         return self
 
     def __exit__(self, kind: type[BaseException] | None, error: BaseException | None, trace: TracebackType | None) -> None:

@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 
 from .conventions import DIRECTION_NAMES
 from .errors import InvalidArgumentError
+from .outputs import FIGURE_SUFFIXES
 
 __all__ = [
     "FIGURE_SUFFIXES", "bode_figure", "check_figure_path", "heat_map_figure", "quantity_map_figure", "response_figure", "save_bode",
@@ -22,7 +23,6 @@ __all__ = [
 ]
 
 #: Suffixes a figure can be written to.
-FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".svg")
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "tool_x": "m", "tool_y": "m", "tool_z": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
 _COORDINATE_LABELS = {

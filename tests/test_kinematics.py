@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from _helpers import (
     FD_STEP,
     FEWER_DOF_ROBOTS,
@@ -16,16 +15,17 @@ from _helpers import (
     finite_differences,
     forward,
     platform_com,
-    read_robot,
     random_followable,
+    read_robot,
     robot,
     swap,
     urdf_joints,
     with_floating_joint_origin,
 )
+
 from spm_vib.assembly import assemble
-from spm_vib.description.catalog import load_description
 from spm_vib.kinematics import mechanism_kinematics
+from spm_vib.loading import load_description
 from spm_vib.pose import Pose
 
 VELOCITY_TOL = 1e-9
@@ -253,7 +253,7 @@ def test_a3_head_has_parasitic_motions():
 
 
 def _chain_with_singular_values(singular_values: list[float], seed: int) -> tuple[object, np.ndarray]:
-    """A 6-screw weld chain whose Jacobian ``U diag(s) V^T`` has the given singular values
+    """A 6-screw weld chain whose screws ``U diag(s) V^T`` have the given singular values
     (random orthogonal ``U``, ``V``): the reference is the construction itself."""
     from types import SimpleNamespace
 
@@ -269,7 +269,7 @@ def _chain_with_singular_values(singular_values: list[float], seed: int) -> tupl
 
 
 #: Frame placements and parent joints for the crafted chain: its weld's chain-side frame is on its last joint.
-_CRAFTED_FRAMES = ([pin.SE3.Identity(), pin.SE3.Identity()], [6, 0])
+_CRAFTED_FRAMES = (np.zeros((2, 3)), np.array([np.eye(3), np.eye(3)]), np.array([6, 0]))
 
 
 @pytest.mark.parametrize("largest, second", [(10.0, 1.0), (1.0, 1.0), (0.1, 0.05)])
@@ -286,7 +286,7 @@ def test_chain_rank_threshold_is_the_smallest_over_the_largest_singular_value(la
     middle = [second, second, second, second]
     chain, jacobians = _chain_with_singular_values([largest, *middle, 0.5 * RANK_RATIO * largest], seed=1)
     with pytest.raises(SingularPoseError, match="'crafted' is singular"):
-        _chain_kinematics(chain, jacobians, *_CRAFTED_FRAMES, np.eye(6), "test")
+        _chain_kinematics(chain, jacobians, *_CRAFTED_FRAMES, np.eye(6), np.eye(6), "test")
     chain, jacobians = _chain_with_singular_values([largest, *middle, 2.0 * RANK_RATIO * largest], seed=2)
-    kinematics = _chain_kinematics(chain, jacobians, *_CRAFTED_FRAMES, np.eye(6), "test")
+    kinematics = _chain_kinematics(chain, jacobians, *_CRAFTED_FRAMES, np.eye(6), np.eye(6), "test")
     assert np.allclose(kinematics.screws @ kinematics.inverse, np.eye(6), atol=1e-6)

@@ -169,7 +169,7 @@ def _independent_coordinates(mechanism, q: np.ndarray, source: str) -> tuple[lis
         raise DescriptionError(source, "", "the closed mechanism cannot move at the source's reference configuration (a structure, or a singular pose)")
     if d == 6:
         return None, d
-    model, data = mechanism.model, mechanism.data
+    model, data = mechanism.model, system.data  # the data the system just evaluated
     J_p = pin.getFrameJacobian(model, data, mechanism.platform_frame_id, pin.LOCAL_WORLD_ALIGNED)[:, system.columns]
     rpy = pin.rpy.matrixToRpy(data.oMf[mechanism.platform_frame_id].rotation)
     rows = np.vstack([J_p[0:3], mechanism.characteristic_length * pin.rpy.computeRpyJacobianInverse(rpy, pin.WORLD) @ J_p[3:6]])
@@ -186,7 +186,7 @@ def write_robot(layout: Layout, out: str | Path, name: str, source: str, descrip
             (naming ``source``); AssemblyError: no closed configuration near the source's q = 0.
     """
     from ..assembly_modes import nearest_configuration
-    from ..description.catalog import load_robot
+    from ..loading import load_robot
     from ..description.mechanism import Mechanism
     from ..description.spec import parse_spec
     from ..wrench_derivation import derived_wrench_system, wrenches_yaml

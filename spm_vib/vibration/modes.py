@@ -11,13 +11,14 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+import scipy.linalg.lapack
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError, UnstableModelError, check_choice
 from ..finite import require_finite
 from ..options import NORMALISATIONS, Normalisation
 
-__all__ = ["DampedModes", "Modes", "NORMALISATIONS", "REPEATED_TOLERANCE", "canonical_repeated_basis", "damped_modes", "orient_columns", "undamped_modes"]
+__all__ = ["NORMALISATIONS", "REPEATED_TOLERANCE", "DampedModes", "Modes", "canonical_repeated_basis", "damped_modes", "orient_columns", "undamped_modes"]
 
 
 
@@ -116,6 +117,21 @@ def canonical_repeated_basis(eigenvalues: np.ndarray, shapes: np.ndarray, rows: 
     return shapes
 
 
+def _generalised_eigh(K: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``K u = w^2 M u`` by LAPACK's ``dsygvd``: the routine ``scipy.linalg.eigh(K, M)`` calls,
+    without its argument checks (the same numbers, bit for bit)."""
+    K, M = np.asarray(K, dtype=float), np.asarray(M, dtype=float)
+    if K.shape != M.shape or not (np.all(np.isfinite(K)) and np.all(np.isfinite(M))):
+        return scipy.linalg.eigh(K, M)  # its errors for bad input
+    eigenvalues, shapes, info = _DSYGVD(K, M, itype=1, jobz="V", uplo="L")
+    if info != 0:
+        return scipy.linalg.eigh(K, M)  # its error (M not positive definite, no convergence)
+    return eigenvalues, shapes
+
+
+_DSYGVD = scipy.linalg.lapack.dsygvd
+
+
 def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: Normalisation = "unit", platform_map: np.ndarray | None = None) -> Modes:
     """Solve ``K u = w^2 M u``; repeated eigenspaces get the basis of :func:`canonical_repeated_basis`.
 
@@ -131,7 +147,7 @@ def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: N
     for label, matrix, source in (("M", M, "the URDF's masses and inertias"), ("K", K, "the wrenches' stiffness"), ("C", C, "the wrenches' damping")):
         require_finite(f"the matrix {label}", matrix, source)
     try:
-        eigenvalues, shapes = scipy.linalg.eigh(K, M)
+        eigenvalues, shapes = _generalised_eigh(K, M)
     except np.linalg.LinAlgError:
         smallest = float(np.linalg.eigvalsh(0.5 * (M + M.T))[0])
         raise ModelError(
