@@ -267,3 +267,72 @@ def test_damped_modes_with_non_proportional_damping_keep_conjugate_pairs_togethe
         reference = np.sort_complex(np.linalg.eigvals(state))
         np.testing.assert_allclose(np.sort_complex(pairs.ravel()), reference, rtol=1e-8)
         assert np.all(np.isfinite(damped.damping_ratio)) and np.all(damped.omega_n > 0)
+
+
+def _repeated_system(seed: int):
+    """``M``, ``K`` (5 x 5) with natural frequencies 3, 3, 3, 5, 5 rad/s (two repeated
+    eigenspaces) and a known mass-normalised modal matrix ``S``: ``M = S^-T S^-1``,
+    ``K = S^-T diag(w^2) S^-1``."""
+    rng = np.random.default_rng(seed)
+    S = rng.normal(size=(5, 5))
+    S_inv = np.linalg.inv(S)
+    w2 = np.array([9.0, 9.0, 9.0, 25.0, 25.0])
+    return S_inv.T @ S_inv, S_inv.T @ np.diag(w2) @ S_inv, S, w2
+
+
+def test_canonical_basis_of_repeated_eigenspaces_ignores_the_solver_basis():
+    """Reference: the canonical form itself. Any M-orthonormal basis of each repeated
+    eigenspace (the solver's, or one turned by a random orthogonal matrix) gives the same modes
+    (1e-10); within each cluster, row i of the first independent coordinate rows is zero beyond
+    column i (lower triangular); the modes stay M-orthonormal eigenvectors."""
+    from spm_vib.vibration.modes import canonical_repeated_basis
+
+    M, K, S, w2 = _repeated_system(4)
+    rows = np.eye(5)
+    rng = np.random.default_rng(9)
+    results = []
+    for turn in range(3):
+        basis = S.copy()
+        if turn:  # another valid eigenbasis: each cluster turned by a random orthogonal matrix
+            for start, end in ((0, 3), (3, 5)):
+                Q = np.linalg.qr(rng.normal(size=(end - start, end - start)))[0]
+                basis[:, start:end] = basis[:, start:end] @ Q
+        results.append(canonical_repeated_basis(w2, basis, rows))
+    for other in results[1:]:
+        np.testing.assert_allclose(np.abs(other), np.abs(results[0]), rtol=0, atol=1e-10)
+        np.testing.assert_allclose(other * np.sign(np.sum(other * results[0], axis=0)), results[0], rtol=0, atol=1e-10)
+    shapes = results[0]
+    np.testing.assert_allclose(shapes.T @ M @ shapes, np.eye(5), atol=1e-10)
+    np.testing.assert_allclose(K @ shapes, M @ shapes * w2, atol=1e-9)
+    # the first cluster on coordinates 0..2, the second on 0..1 (generic: the first rows are independent)
+    assert abs(shapes[0, 1]) < 1e-10 and abs(shapes[0, 2]) < 1e-10 and abs(shapes[1, 2]) < 1e-10
+    assert abs(shapes[0, 4]) < 1e-10
+    assert min(abs(shapes[0, 0]), abs(shapes[1, 1]), abs(shapes[2, 2]), abs(shapes[0, 3]), abs(shapes[1, 4])) > 1e-3
+
+
+def test_undamped_modes_fix_the_basis_of_repeated_frequencies():
+    """``undamped_modes`` returns the canonical basis whatever the input's eigen-decomposition:
+    the same system written in coordinates turned inside the repeated eigenspaces by an
+    M-orthogonal change of basis that leaves M and K unchanged gives the same modes (1e-9)."""
+    from spm_vib.vibration.modes import undamped_modes
+
+    M, K, S, w2 = _repeated_system(6)
+    reference = undamped_modes(M, K, np.zeros((5, 5)), "mass")
+    np.testing.assert_allclose(reference.omega, np.sqrt(w2), rtol=1e-12)
+    # the same physical system through a mass-preserving change that mixes the repeated modes
+    Q = np.eye(5)
+    Q[:3, :3] = np.linalg.qr(np.random.default_rng(2).normal(size=(3, 3)))[0]
+    T = S @ Q @ np.linalg.inv(S)  # maps eigenvectors onto eigenvectors of the same value
+    np.testing.assert_allclose(T.T @ M @ T, M, atol=1e-9)
+    np.testing.assert_allclose(T.T @ K @ T, K, atol=1e-8)
+    turned = undamped_modes(T.T @ M @ T, T.T @ K @ T, np.zeros((5, 5)), "mass")
+    np.testing.assert_allclose(np.abs(turned.shapes), np.abs(reference.shapes), atol=1e-8)
+
+
+def test_a_mass_matrix_that_is_not_positive_definite_names_its_eigenvalue():
+    from spm_vib.errors import ModelError
+    from spm_vib.vibration.modes import undamped_modes
+
+    M = np.diag([1.0, -2.0, 3.0])
+    with pytest.raises(ModelError, match=r"not positive definite \(smallest eigenvalue -2\)"):
+        undamped_modes(M, np.eye(3), np.zeros((3, 3)))
