@@ -36,13 +36,12 @@ from .errors import (
     check_choice,
 )
 from .kinematics import METRICS
-from .finite import finite_number
 from .loading import load_description
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration import vri as vri_module
 from .vibration.model import MODEL_KINDS, vibration_model
 from .vibration.modes import NORMALISATIONS
-from .vibration.vri import OFFSET_MODES
+from .vibration.vri import VriOptions
 from .wrench_system import ROW_KINDS
 
 __all__ = [
@@ -440,7 +439,7 @@ def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, 
     one chunk. The first assembly starts from home, every later one from the configuration of
     the nearest (in the requested independent coordinates) pose of the chunk already solved:
     the neighbour in a grid or along a trajectory."""
-    model, normalisation = options["model"], options["normalisation"]
+    model = options["model"]
     out = _SweepArrays.empty(len(targets), n_modes)
     keys = np.full((len(targets), len(mechanism.spec.independent_coordinates or _SIX_DOF_COORDINATES)), np.nan)
     solved: list[int] = []
@@ -460,8 +459,9 @@ def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, 
             structural = overall.structural(model)
             if structural.n != n_modes:
                 raise ModelError(f"{mechanism.name} at {overall.configuration.pose}: the {model} model has {structural.n} coordinates here, not {n_modes} as at home")
-            modes = structural.modes(normalisation)
-            local_vri = vri_module.free_vri(modes, structural.basis, options["c1"], options["c2"], structural.static_force(options["gravity"], options["clearance"]), options["offset"])
+            settings: VriOptions = options["vri"]
+            modes = structural.modes(settings.normalisation)
+            local_vri = vri_module.free_vri(modes, structural.basis, structural.static_force(settings.gravity, settings.clearance), settings)
         except SpmVibError as error:
             out.reasons[i] = str(error) or type(error).__name__
             out.error_types[i] = type(error).__name__
@@ -577,16 +577,14 @@ def sweep_poses(
     check_choice("model", model, MODEL_KINDS)
     check_choice("rows", rows, ROW_KINDS)
     check_choice("normalisation", normalisation, NORMALISATIONS)
-    check_choice("offset", offset, OFFSET_MODES)
-    c1 = finite_number("c1 (initial displacement size)", c1, "m or rad", minimum=0.0)
-    c2 = finite_number("c2 (initial velocity size)", c2, "m/s or rad/s", minimum=0.0)
+    settings = VriOptions(c1=c1, c2=c2, gravity=bool(gravity), clearance=bool(clearance), offset=offset, normalisation=normalisation)
     check_choice("metric", metric, METRICS)
     workers = _check_workers(workers, client)
     targets = list(targets)
     n_poses = len(targets)
     n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
     arrays = _SweepArrays.empty(n_poses, n_modes)
-    options = {"model": model, "rows": rows, "metric": metric, "normalisation": normalisation, "gravity": gravity, "clearance": clearance, "offset": offset, "c1": c1, "c2": c2}
+    options = {"model": model, "rows": rows, "metric": metric, "vri": settings}
     bar = _Progress(n_poses, f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
     try:
         _run_chunks(mechanism, targets, n_modes, options, arrays, bar, workers, client)

@@ -153,3 +153,13 @@ def test_the_graph_sees_the_imports():
     assert "spm_vib.kinematics" in graph["spm_vib.loading"]
     assert "spm_vib.vibration.vri" in graph["spm_vib.sweep"]
     assert "spm_vib.description.spec" in graph["spm_vib.description.mechanism"]
+
+
+def test_every_subpackage_is_installed():
+    """pyproject's explicit package list names every folder of spm_vib with an __init__.py (a
+    missing one installs without it: the tests pass from a checkout and fail after pip install)."""
+    import tomllib
+
+    listed = set(tomllib.loads((PACKAGE.parent / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    folders = {_module_name(init) for init in PACKAGE.rglob("__init__.py")}
+    assert folders <= listed, f"not in pyproject [tool.setuptools] packages: {sorted(folders - listed)}"

@@ -13,6 +13,9 @@ actuation stiffness only): ``T^T M T``, ``T^T K_act T``, ``T^T C_act T``.
 
 from __future__ import annotations
 
+import dataclasses
+from typing import Any
+
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -23,7 +26,7 @@ from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
 from ..errors import InvalidArgumentError, UnstableModelError, check_choice
 from ..kinematics import MechanismKinematics, mechanism_kinematics
-from ..options import MODEL_KINDS, Metric, ModelKind, Normalisation, Offset, Rows
+from ..options import MODEL_KINDS, Metric, ModelKind, Normalisation, Rows
 from ..wrench_system import deformation_jacobian, missing_stiffness
 from . import response, vri
 from .compliant import compliant_tree, linearise, springs
@@ -91,11 +94,17 @@ class StructuralModel:
         """Direct time integration of the matrix equation (check of the modal responses)."""
         return response.integrate_response(self.M, self.C, self.K, t, x0, v0, self.static_force(gravity, clearance), amplitude, frequency)
 
-    def vri(self, c1: float = 1.0, c2: float = 1.0, gravity: bool = True, clearance: bool = True, offset: Offset = "subtract", normalisation: Normalisation = "unit") -> dict[str, float]:
+    def vri(self, options: vri.VriOptions | None = None, **settings: Any) -> dict[str, float]:
         """Local free-vibration VRI (Eq. 51-52) per platform direction, named
-        ``about_x about_y about_z along_x along_y along_z``."""
-        modes = self.modes(normalisation)
-        return vri.named(vri.free_vri(modes, self.basis, c1, c2, self.static_force(gravity, clearance), offset))
+        ``about_x about_y about_z along_x along_y along_z``.
+
+        Args:
+            options: the VRI settings (:class:`~spm_vib.vibration.vri.VriOptions`); default all defaults.
+            settings: fields of :class:`~spm_vib.vibration.vri.VriOptions` to change
+                (``c1``, ``c2``, ``gravity``, ``clearance``, ``offset``, ``normalisation``).
+        """
+        options = dataclasses.replace(options or vri.VriOptions(), **settings)
+        return vri.named(vri.free_vri(self.modes(options.normalisation), self.basis, self.static_force(options.gravity, options.clearance), options))
 
     def forced_vri(self, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit") -> dict[str, float]:
         """Local forced-vibration VRI (Eq. 54) for a generalised force amplitude at ``frequency`` (rad/s)."""

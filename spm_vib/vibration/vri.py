@@ -18,17 +18,46 @@ so the VRI is reproducible and does not change when the robot is moved or turned
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..conventions import DIRECTION_NAMES
 from ..errors import check_choice
 from ..finite import finite_number, finite_vector, require_finite
-from ..options import OFFSET_MODES, Offset
+from ..options import NORMALISATIONS, OFFSET_MODES, Normalisation, Offset
 from .modes import Modes
 from .response import modal_receptances
 
-__all__ = ["OFFSET_MODES", "forced_vri", "free_vri", "free_vri_from_shapes", "named"]
+__all__ = [
+    "VriOptions","OFFSET_MODES", "forced_vri", "free_vri", "free_vri_from_shapes", "named"]
 
+
+
+@dataclass(frozen=True)
+class VriOptions:
+    """The settings of the free-vibration VRI (Eq. 51-52), validated once and passed as one record.
+
+    Attributes:
+        c1: size of the initial displacement (m or rad), >= 0.
+        c2: size of the initial velocity (m/s or rad/s), >= 0.
+        gravity, clearance: include their static offsets.
+        offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"`` (the bound safe for any phase).
+        normalisation: of the mode shapes the index is computed with, ``"unit"`` or ``"mass"``.
+    """
+
+    c1: float = 1.0
+    c2: float = 1.0
+    gravity: bool = True
+    clearance: bool = True
+    offset: Offset = "subtract"
+    normalisation: Normalisation = "unit"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "c1", finite_number("c1 (initial displacement size)", self.c1, "m or rad", minimum=0.0))
+        object.__setattr__(self, "c2", finite_number("c2 (initial velocity size)", self.c2, "m/s or rad/s", minimum=0.0))
+        check_choice("offset", self.offset, OFFSET_MODES)
+        check_choice("normalisation", self.normalisation, NORMALISATIONS)
 
 
 def named(values: np.ndarray) -> dict[str, float]:
@@ -70,28 +99,21 @@ def free_vri_from_shapes(
     return np.sqrt(lam * np.sum(terms**2, axis=-1, keepdims=True))
 
 
-def free_vri(
-    modes: Modes,
-    basis: np.ndarray,
-    c1: float = 1.0,
-    c2: float = 1.0,
-    static_force: np.ndarray | None = None,
-    offset: Offset = "subtract",
-) -> np.ndarray:
+def free_vri(modes: Modes, basis: np.ndarray, static_force: np.ndarray | None = None, options: VriOptions | None = None) -> np.ndarray:
     """Local free-vibration VRI per platform direction (Eq. 51-52).
 
     Args:
+        modes: in the normalisation of ``options`` (the caller solves them so).
         basis: 6 x n map from the model's coordinates to the platform's ``q``.
-        c1: size of the initial displacement (m or rad); c2: of the initial velocity.
-        static_force: gravity and clearance generalised force (N m, N), or ``None``.
-        offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
+        static_force: gravity and clearance generalised force (N m, N) as ``options`` asks, or ``None``.
+        options: ``c1``, ``c2`` and ``offset`` (default :class:`VriOptions`).
     """
-    check_choice("offset", offset, OFFSET_MODES)
-    c1 = finite_number("c1 (initial displacement size)", c1, "m or rad", minimum=0.0)
-    c2 = finite_number("c2 (initial velocity size)", c2, "m/s or rad/s", minimum=0.0)
+    options = options or VriOptions()
     _check_static(static_force)
-    values = free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, _static_offsets(modes, static_force), c1, c2, offset)
-    require_finite("the free-vibration VRI", values, f"c1={c1:g}, c2={c2:g} and the static force (gravity, clearance)")
+    values = free_vri_from_shapes(
+        basis @ modes.shapes, modes.shapes, modes.omega, _static_offsets(modes, static_force), options.c1, options.c2, options.offset
+    )
+    require_finite("the free-vibration VRI", values, f"c1={options.c1:g}, c2={options.c2:g} and the static force (gravity, clearance)")
     return values
 
 
