@@ -13,26 +13,36 @@ Conventions (SI units, twists ``[w; v]``, platform coordinates) are in
 
 from .assembly import Configuration, assemble
 from .conventions import DIRECTION_NAMES
+from .description.builder import build_robot
 from .description.catalog import bundled_robot_names
 from .description.mechanism import Mechanism
 from .dynamics import mass_matrix, platform_acceleration, velocity_terms
 from .errors import (
     AssemblyError,
     DescriptionError,
+    FileFormatError,
+    ImplausibleValueError,
+    InvalidArgumentError,
     ModelError,
+    NonFiniteResultError,
+    OutputPathError,
     PoseOutsideWorkspaceError,
     ResonanceError,
     SingularPoseError,
     SpmVibError,
+    UnknownKeyError,
     UnknownRobotError,
     UnreachablePoseError,
     UnstableModelError,
+    WorkloadError,
 )
+from .importers import import_robot
 from .kinematics import mechanism_kinematics
 from .loading import load_description, load_robot
 from .pose import Pose
 from .sweep import SweepResult, sweep_design, sweep_poses, workspace_grid
 from .vibration.model import StructuralModel, VibrationModel, vibration_model
+from .vibration.vri import VriOptions
 from .wrench_derivation import derived_wrench_system, wrenches_yaml
 
 __all__ = [
@@ -40,8 +50,13 @@ __all__ = [
     "AssemblyError",
     "Configuration",
     "DescriptionError",
+    "FileFormatError",
+    "ImplausibleValueError",
+    "InvalidArgumentError",
     "Mechanism",
     "ModelError",
+    "NonFiniteResultError",
+    "OutputPathError",
     "Pose",
     "PoseOutsideWorkspaceError",
     "ResonanceError",
@@ -49,13 +64,18 @@ __all__ = [
     "SpmVibError",
     "StructuralModel",
     "SweepResult",
+    "UnknownKeyError",
     "UnknownRobotError",
     "UnreachablePoseError",
     "UnstableModelError",
     "VibrationModel",
+    "VriOptions",
+    "WorkloadError",
     "assemble",
+    "build_robot",
     "bundled_robot_names",
     "derived_wrench_system",
+    "import_robot",
     "load_description",
     "load_robot",
     "mass_matrix",
