@@ -124,6 +124,7 @@ def floor(mechanism, targets, runs: int) -> tuple[float, float]:
 
 def latency(mechanism, target, runs: int) -> dict[str, float]:
     """Median seconds of one vibration_model call (assembly from home) and of model + modes + VRI."""
+
     def best(fn: Callable[[], object], n: int = 50) -> float:
         return statistics.median(timed(fn, 1)[0] for _ in range(n * runs))
 
@@ -202,8 +203,10 @@ def main(argv: list[str] | None = None) -> None:
     for row in memory("tricept", sizes):
         print(f"  {row['n']:7d} {row['rss_growth_mib']:19.1f} {row['result_arrays_mib']:18.2f} {row['rss_mib']:20.1f}")
     print("\nagainst the issue's targets (floors to aim at):")
-    for (name, model), (wall_rate, cpu_rate, ratio) in summary.items():
-        print(f"  {name:14s} {model:9s} {cpu_rate:8.0f} poses/s/core (CPU) vs {TARGET_POSES_PER_SECOND:.0f}; {ratio:.0f} x the floor vs < {TARGET_FLOOR_RATIO:.0f} x")
+    for (name, model), (_wall_rate, cpu_rate, ratio) in summary.items():
+        print(
+            f"  {name:14s} {model:9s} {cpu_rate:8.0f} poses/s/core (CPU) vs {TARGET_POSES_PER_SECOND:.0f}; {ratio:.0f} x the floor vs < {TARGET_FLOOR_RATIO:.0f} x"
+        )
     print(f"  one-pose target <= {TARGET_LATENCY_MS} ms; two-worker target >= {TARGET_SPEEDUP} x")
     if args.profile:
         from pyinstrument import Profiler

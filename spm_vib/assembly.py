@@ -388,8 +388,7 @@ def _check_limits(mechanism: Mechanism, q: np.ndarray, label: str) -> None:
         chain, joint_id, i = tables.limit_joints[int(outside[0])]
         lower, upper = mechanism.model.lowerPositionLimit[i], mechanism.model.upperPositionLimit[i]
         raise UnreachablePoseError(
-            f"{label}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[i]:.6g}, "
-            f"outside its range [{lower:.6g}, {upper:.6g}]"
+            f"{label}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[i]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
         )
 
 
@@ -505,7 +504,9 @@ def nearest_configuration(
     for name, (qi, _) in columns.items():
         lower, upper = model.lowerPositionLimit[qi], model.upperPositionLimit[qi]
         if not lower - LIMIT_SLACK <= q[qi] <= upper + LIMIT_SLACK:
-            raise UnreachablePoseError(f"{label}: the nearest closed configuration needs joint {name!r} at {q[qi]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]")
+            raise UnreachablePoseError(
+                f"{label}: the nearest closed configuration needs joint {name!r} at {q[qi]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
+            )
     pin.forwardKinematics(model, mechanism.data, q)
     pin.updateFramePlacements(model, mechanism.data)
     return Configuration(q=q, pose=Pose.from_placement(mechanism.data.oMf[mechanism.platform_frame_id]), closure_residuals=tuple(chain_errors))

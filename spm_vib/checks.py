@@ -93,11 +93,7 @@ def _kinematics_checks(mechanism: Mechanism, home: Configuration) -> list[Check]
     kinematics = mechanism_kinematics(mechanism, home)
     T = kinematics.followable_basis
     twists = kinematics.J_p @ T
-    follow = max(
-        c.closure_error(twists[:, k]) / max(1.0, np.linalg.norm(twists[:, k]))
-        for c in kinematics.chains
-        for k in range(T.shape[1])
-    )
+    follow = max(c.closure_error(twists[:, k]) / max(1.0, np.linalg.norm(twists[:, k])) for c in kinematics.chains for k in range(T.shape[1]))
     return [Check(f"J_i w_i = V_p (every closure of every chain) on the {T.shape[1]} followable twists (relative)", follow, 1e-10)]
 
 
@@ -146,7 +142,10 @@ def _pinocchio_checks(mechanism: Mechanism, home: Configuration, seed: int) -> l
     forces = rng.normal(scale=50.0, size=len(mechanism.actuated_v_indices))
     a_ours = platform_acceleration(kinematics, q_dot, forces)
     a_ref = tree.platform_acceleration(home.q, q_dot, forces)
-    return [*checks, Check("Pinocchio reference: platform acceleration vs lcaba (relative)", float(np.linalg.norm(a_ours - a_ref) / np.linalg.norm(a_ref)), 1e-6)]
+    return [
+        *checks,
+        Check("Pinocchio reference: platform acceleration vs lcaba (relative)", float(np.linalg.norm(a_ours - a_ref) / np.linalg.norm(a_ref)), 1e-6),
+    ]
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> float:
@@ -198,7 +197,12 @@ def _compliant_checks(model: VibrationModel) -> list[Check]:
     except SpmVibError as error:
         return [_failed("overall vs compliant model", error, COMPLIANT_GAP_WARNING)]
     return [
-        Check(f"overall vs compliant model, mode {mode}: {f_overall:.6g} Hz vs {f_compliant:.6g} Hz (relative gap)", abs(f_overall - f_compliant) / f_compliant, COMPLIANT_GAP_WARNING, warning=True)
+        Check(
+            f"overall vs compliant model, mode {mode}: {f_overall:.6g} Hz vs {f_compliant:.6g} Hz (relative gap)",
+            abs(f_overall - f_compliant) / f_compliant,
+            COMPLIANT_GAP_WARNING,
+            warning=True,
+        )
         for mode, f_overall, f_compliant in gaps
     ]
 

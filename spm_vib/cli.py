@@ -163,7 +163,9 @@ def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", norma
         "mass_matrix": structural.M.tolist(),
         "stiffness_matrix": structural.K.tolist(),
         "damping_matrix": structural.C.tolist(),
-        "matrix_coordinates": {"overall": "platform q", "ideal": "ideal x, q = basis @ x", "compliant": "compliant x = [q; internal], q = basis @ x"}[model_kind],
+        "matrix_coordinates": {"overall": "platform q", "ideal": "ideal x, q = basis @ x", "compliant": "compliant x = [q; internal], q = basis @ x"}[
+            model_kind
+        ],
     }
     if model_kind != "overall":
         report["basis"] = structural.basis.tolist()
@@ -283,7 +285,9 @@ def _response(args, outputs: OutputFiles) -> int:
         print("peak |q|: " + ", ".join(f"{d}={np.max(np.abs(q[k])):.6g}" for k, d in enumerate(DIRECTION_NAMES)))
         return 0
     print(f"# {title}")
-    print(f"# pose {_fmt_coordinates(_independent(mechanism, pose))}; platform displacement q (rad, m; robot axes) from the assembled pose, static offset included")
+    print(
+        f"# pose {_fmt_coordinates(_independent(mechanism, pose))}; platform displacement q (rad, m; robot axes) from the assembled pose, static offset included"
+    )
     print("".join(f"{h:>16}" for h in header))
     for i in range(t.size):
         print(f"{t[i]:>16.8e}" + "".join(f"{v:>16.8e}" for v in q[:, i]))
@@ -321,23 +325,27 @@ def _map(args, outputs: OutputFiles) -> int:
     if result.n_ok == 0:
         first = failures[0][1] if failures else "no pose"
         raise NonFiniteResultError(
-            f"{mechanism.name}: none of the {result.n_poses} poses of the --grid {args.grid} map could be evaluated "
-            f"(pose 0: {' '.join(first.split())[:200]})"
+            f"{mechanism.name}: none of the {result.n_poses} poses of the --grid {args.grid} map could be evaluated (pose 0: {' '.join(first.split())[:200]})"
         )
     finite = result.first_frequency_hz[result.ok]
     _require_finite_report(
         {"frequencies": result.frequencies_hz[result.ok].tolist(), "vri": result.vri[result.ok].tolist()},
-        f"{mechanism.name} map", f"the spec {mechanism.spec.source}",
+        f"{mechanism.name} map",
+        f"the spec {mechanism.spec.source}",
     )
     if out_target is not None:
         result.save(outputs.stage(out_target))
     if png_target is not None:
         from .plots import save_heat_maps
 
-        title = f"{mechanism.name}: {args.model} model over the workspace ({', '.join(f'{k}={v:.4g}' for k, v in sweep.grid_coordinates(mechanism)[1].items())})"
+        title = (
+            f"{mechanism.name}: {args.model} model over the workspace ({', '.join(f'{k}={v:.4g}' for k, v in sweep.grid_coordinates(mechanism)[1].items())})"
+        )
         save_heat_maps(outputs.stage(png_target), axes, result.first_frequency_hz, result.vri, title)
     outputs.commit()
-    print(f"{mechanism.name}: {result.n_poses} poses on a {shape} grid over {', '.join(axes)} ({args.model} model, {args.metric} metric); {len(failures)} failed")
+    print(
+        f"{mechanism.name}: {result.n_poses} poses on a {shape} grid over {', '.join(axes)} ({args.model} model, {args.metric} metric); {len(failures)} failed"
+    )
     for index, reason in failures[:5]:
         print(f"  failed pose {index}: {reason}")
     if len(failures) > 5:
@@ -502,22 +510,32 @@ def build_parser() -> argparse.ArgumentParser:
     def model_options(sub: argparse.ArgumentParser, rows_and_normalisation: bool = True) -> None:
         """``--model`` and, unless ``rows_and_normalisation`` is false, ``--rows`` and ``--normalise``."""
         sub.add_argument(
-            "--model", choices=MODEL_KINDS, default="overall",
+            "--model",
+            choices=MODEL_KINDS,
+            default="overall",
             help="overall model of the paper (6 modes, default), ideal model (rigid constraints, one mode per DOF) or compliant model (virtual joints, Pinocchio)",
         )
         sub.add_argument(
-            "--metric", choices=METRICS, default="mechanism",
+            "--metric",
+            choices=METRICS,
+            default="mechanism",
             help="metric of the chain pseudo-inverse: mechanism (mass centre and characteristic length, default) or world_origin (the paper's literal form, which depends on where the robot sits)",
         )
         if rows_and_normalisation:
             sub.add_argument("--rows", choices=ROW_KINDS, default="paper", help="deformation Jacobian rows (default paper)")
-            sub.add_argument("--normalise", choices=NORMALISATIONS, default="unit", help="mode-shape normalisation, also of the VRI: unit 2-norm (default) or mass")
+            sub.add_argument(
+                "--normalise", choices=NORMALISATIONS, default="unit", help="mode-shape normalisation, also of the VRI: unit 2-norm (default) or mass"
+            )
 
-    sub = commands.add_parser("modes", help="natural frequencies, damping, mode shapes and local VRI at a pose", description="Print the modes of the vibration model at a pose.")
+    sub = commands.add_parser(
+        "modes", help="natural frequencies, damping, mode shapes and local VRI at a pose", description="Print the modes of the vibration model at a pose."
+    )
     common(sub)
     model_options(sub)
     sub.add_argument("--json", action="store_true", help="print one JSON object (frequencies, damping, shapes, VRI, M, K, C)")
-    sub.add_argument("--energy", action="store_true", help="also the modal strain-energy share of every wrench spring and the kinetic-energy share of every body")
+    sub.add_argument(
+        "--energy", action="store_true", help="also the modal strain-energy share of every wrench spring and the kinetic-energy share of every body"
+    )
     sub.set_defaults(run=_cmd_modes)
 
     sub = commands.add_parser(
@@ -528,8 +546,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     common(sub)
     kind = sub.add_mutually_exclusive_group(required=True)
-    kind.add_argument("--free", metavar="X0", help="initial platform displacement q(0): rotation about x, y, z (rad), then mass-centre translation along x, y, z (m), robot axes; six comma-separated values")
-    kind.add_argument("--force", metavar="F", help="generalised force amplitude, in the order of q: moments about x, y, z through the platform mass centre (N m), then forces along x, y, z (N), robot axes; six comma-separated values, applied as F cos(2 pi f t)")
+    kind.add_argument(
+        "--free",
+        metavar="X0",
+        help="initial platform displacement q(0): rotation about x, y, z (rad), then mass-centre translation along x, y, z (m), robot axes; six comma-separated values",
+    )
+    kind.add_argument(
+        "--force",
+        metavar="F",
+        help="generalised force amplitude, in the order of q: moments about x, y, z through the platform mass centre (N m), then forces along x, y, z (N), robot axes; six comma-separated values, applied as F cos(2 pi f t)",
+    )
     sub.add_argument("--frequency", type=float, metavar="HZ", help="excitation frequency of --force (Hz)")
     sub.add_argument("--duration", type=float, metavar="S", help="time span (s); default 10 periods of the first mode (forced: at least 5 excitation periods)")
     sub.add_argument("--samples", type=int, default=201, metavar="N", help="number of time samples (default 201)")
@@ -544,7 +570,9 @@ def build_parser() -> argparse.ArgumentParser:
         "print the global VRI and where it occurs.",
     )
     common(sub, pose=False)
-    sub.add_argument("--grid", type=int, default=5, metavar="N", help="points per grid axis (default 5); a grid whose estimated run time exceeds 5 min is refused")
+    sub.add_argument(
+        "--grid", type=int, default=5, metavar="N", help="points per grid axis (default 5); a grid whose estimated run time exceeds 5 min is refused"
+    )
     sub.add_argument("--allow-long", action="store_true", help="run a grid even if its estimated run time exceeds 5 min (progress is shown on stderr)")
     model_options(sub)
     sub.add_argument("--out", metavar="FILE", help="save the sweep to FILE.npz or FILE.csv")
@@ -568,7 +596,8 @@ def build_parser() -> argparse.ArgumentParser:
     model_options(sub, rows_and_normalisation=False)
     sub.add_argument("--html", metavar="FILE", help="write a static HTML page with the animation (and its caption; meshes embedded) instead of serving it")
     sub.add_argument(
-        "--simple-shapes", action="store_true",
+        "--simple-shapes",
+        action="store_true",
         help="ignore the URDF's visual geometry: draw every link with spm_vib's simple shapes (cylinders, spheres, a disc platform)",
     )
     sub.set_defaults(run=_cmd_show, rows="paper")

@@ -85,7 +85,9 @@ def stiffness_report(mechanism, model, kind: str) -> dict:
         "compliance": result.compliance.tolist(),
         "stiffness": result.stiffness.tolist(),
         "rank": result.rank,
-        "stiffness_note": "full inverse" if result.rank == 6 else f"pseudo-inverse on the {result.rank}-dimensional mobility subspace; infinite against any deflection outside it",
+        "stiffness_note": "full inverse"
+        if result.rank == 6
+        else f"pseudo-inverse on the {result.rank}-dimensional mobility subspace; infinite against any deflection outside it",
         "mobility": result.mobility.T.tolist(),
         "translational_principal": principal(result.translational),
         "rotational_principal": principal(result.rotational),
@@ -105,7 +107,9 @@ def _cmd_stiffness(args) -> int:
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
-    print(f"{report['robot']}: {report['model']} model, stiffness at the tool point {np.round(report['tool_point_platform_frame_m'], 6).tolist()} m (platform frame)")
+    print(
+        f"{report['robot']}: {report['model']} model, stiffness at the tool point {np.round(report['tool_point_platform_frame_m'], 6).tolist()} m (platform frame)"
+    )
     print(f"pose: {_fmt_coordinates(report['independent_coordinates'])}")
     print("frame: robot axes at the tool point; order about_x about_y about_z along_x along_y along_z")
     print("deflection u = [rotation (rad); translation (m)], load L = [moment (N m); force (N)], u = C L, L = K u")
@@ -135,8 +139,8 @@ def _cmd_frf(args) -> int:
 def _frf(args, outputs) -> int:
     """``spm-vib frf``; its files go through ``outputs`` (checked first, written atomically)."""
     from .cli_common import _load
-    from .outputs import FIGURE_SUFFIXES
     from .finite import require_finite
+    from .outputs import FIGURE_SUFFIXES
 
     csv_target = outputs.request("--csv", args.csv) if args.csv else None
     png_target = outputs.request("--png", args.png, FIGURE_SUFFIXES) if args.png else None
@@ -150,7 +154,9 @@ def _frf(args, outputs) -> int:
     require_finite(f"{mechanism.name} frequency response", response.values, f"the spec {mechanism.spec.source} (stiffness, damping) and --fmin/--fmax")
     peak = int(np.argmax(response.magnitude))
     print(title)
-    print(f"{response.frequency_hz.size} frequencies {response.frequency_hz[0]:.4g} .. {response.frequency_hz[-1]:.4g} Hz (log-spaced, refined at the damped natural frequencies)")
+    print(
+        f"{response.frequency_hz.size} frequencies {response.frequency_hz[0]:.4g} .. {response.frequency_hz[-1]:.4g} Hz (log-spaced, refined at the damped natural frequencies)"
+    )
     print(f"damped natural frequencies (Hz): {', '.join(f'{f:.4f}' for f in response.damped_frequencies_hz)}")
     print(f"peak |H| = {response.magnitude[peak]:.6e} {response.unit} at {response.frequency_hz[peak]:.4f} Hz")
     if csv_target is not None:
@@ -216,20 +222,25 @@ def _cmd_sensitivity(args) -> int:
     result = sensitivity(model, args.model, builder=args.robot if bundled and not args.no_builder else None, parameters=args.parameter or None)
     pose = _independent(mechanism, _pose_dict(mechanism, model))
     if args.json:
-        print(json.dumps({
-            "robot": mechanism.name,
-            "model": args.model,
-            "pose": pose,
-            "frequencies_hz": result.frequencies_hz.tolist(),
-            "vri": dict(zip(DIRECTION_NAMES, result.vri.tolist())),
-            "parameters": [{"name": p.name, "kind": p.kind, "value": p.value, "unit": p.unit, "method": p.method} for p in result.parameters],
-            "d_frequency_hz_per_unit": result.d_frequency_hz.tolist(),
-            "relative_frequency_sensitivity": result.relative_frequency.tolist(),
-            "d_vri_per_unit": [[_json_number(v) for v in row] for row in result.d_vri],
-            "repeated_modes": [list(c) for c in result.repeated],
-            "splits_repeated_modes": list(result.splits),
-            "note": "d_vri null: not defined (the parameter splits a repeated eigenspace and the VRI's mode basis jumps)",
-        }, indent=2))
+        print(
+            json.dumps(
+                {
+                    "robot": mechanism.name,
+                    "model": args.model,
+                    "pose": pose,
+                    "frequencies_hz": result.frequencies_hz.tolist(),
+                    "vri": dict(zip(DIRECTION_NAMES, result.vri.tolist())),
+                    "parameters": [{"name": p.name, "kind": p.kind, "value": p.value, "unit": p.unit, "method": p.method} for p in result.parameters],
+                    "d_frequency_hz_per_unit": result.d_frequency_hz.tolist(),
+                    "relative_frequency_sensitivity": result.relative_frequency.tolist(),
+                    "d_vri_per_unit": [[_json_number(v) for v in row] for row in result.d_vri],
+                    "repeated_modes": [list(c) for c in result.repeated],
+                    "splits_repeated_modes": list(result.splits),
+                    "note": "d_vri null: not defined (the parameter splits a repeated eigenspace and the VRI's mode basis jumps)",
+                },
+                indent=2,
+            )
+        )
         return 0
     n = result.frequencies_hz.size
     print(f"{mechanism.name}: {args.model} model, pose {_fmt_coordinates(pose)}")
@@ -278,7 +289,9 @@ def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
         try:
             model = vibration_model(mechanism, target, rows=args.rows, initial_q=initial_q, metric=args.metric)
             result = tool_stiffness(model, args.model)
-            values[i] = result.min_translational_stiffness if args.quantity == "min_translational_stiffness" else float(np.linalg.norm(result.deflection(load)[3:6]))
+            values[i] = (
+                result.min_translational_stiffness if args.quantity == "min_translational_stiffness" else float(np.linalg.norm(result.deflection(load)[3:6]))
+            )
         except SpmVibError as error:
             reasons[i] = str(error) or type(error).__name__
             continue
@@ -291,7 +304,9 @@ def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
     else:
         label, unit = f"tool deflection |dp| under L = {_load_text(load)}", "m"
     ok = np.isfinite(values) | np.isinf(values)
-    print(f"{mechanism.name}: {label} ({args.model} model) on {' x '.join(str(a.size) for a in axes.values())} poses over {', '.join(axes)}; {int(np.sum(~ok))} failed")
+    print(
+        f"{mechanism.name}: {label} ({args.model} model) on {' x '.join(str(a.size) for a in axes.values())} poses over {', '.join(axes)}; {int(np.sum(~ok))} failed"
+    )
     for i in np.flatnonzero(~ok)[:5]:
         print(f"  failed pose {i}: {reasons[i]}")
     finite = np.flatnonzero(np.isfinite(values))
@@ -336,7 +351,8 @@ def _load_text(load: np.ndarray) -> str:
 def add_design_commands(commands, common, model_options) -> None:
     """Add ``stiffness``, ``frf`` and ``sensitivity`` to the ``spm-vib`` sub-parsers."""
     sub = commands.add_parser(
-        "stiffness", help="6x6 stiffness and compliance at the tool point, principal stiffnesses",
+        "stiffness",
+        help="6x6 stiffness and compliance at the tool point, principal stiffnesses",
         description="Static stiffness and compliance at the tool point (robot axes, order about_x .. along_z; "
         "deflection [rotation; translation], load [moment; force]) and the principal stiffnesses under a pure force or moment.",
     )
@@ -346,13 +362,16 @@ def add_design_commands(commands, common, model_options) -> None:
     sub.set_defaults(run=_cmd_stiffness, rows="paper")
 
     sub = commands.add_parser(
-        "frf", help="frequency response at the tool point (Bode plot, CSV)",
+        "frf",
+        help="frequency response at the tool point (Bode plot, CSV)",
         description="Receptance or accelerance from a force (along_*) or moment (about_*) at the tool point to the tool point's "
         "translation (along_*) or rotation (about_*), over log-spaced frequencies refined at the damped natural frequencies.",
     )
     common(sub)
     sub.add_argument("--input", choices=DIRECTION_NAMES, default="along_x", help="load: force along_* (N) or moment about_* (N m) (default along_x)")
-    sub.add_argument("--output", choices=DIRECTION_NAMES, default="along_x", help="response: translation along_* (m) or rotation about_* (rad) (default along_x)")
+    sub.add_argument(
+        "--output", choices=DIRECTION_NAMES, default="along_x", help="response: translation along_* (m) or rotation about_* (rad) (default along_x)"
+    )
     sub.add_argument("--kind", choices=FRF_KINDS, default="receptance", help="receptance (displacement per load, default) or accelerance")
     model_options(sub, rows_and_normalisation=False)
     sub.add_argument("--fmin", type=float, metavar="HZ", help="lowest frequency (default a tenth of the first natural frequency)")
@@ -363,13 +382,19 @@ def add_design_commands(commands, common, model_options) -> None:
     sub.set_defaults(run=_cmd_frf, rows="paper")
 
     sub = commands.add_parser(
-        "sensitivity", help="derivatives of the frequencies and the VRI w.r.t. stiffness, damping, mass, design",
+        "sensitivity",
+        help="derivatives of the frequencies and the VRI w.r.t. stiffness, damping, mass, design",
         description="Analytic frequency derivatives w.r.t. every wrench stiffness and damping and every body mass; VRI derivatives by "
         "central differences; builder parameters of a bundled robot by central differences through the builder.",
     )
     common(sub)
     model_options(sub, rows_and_normalisation=False)
-    sub.add_argument("--parameter", action="append", metavar="NAME", help="builder parameter (top-level or group.leaf, e.g. platform.mass); repeatable; default every top-level number")
+    sub.add_argument(
+        "--parameter",
+        action="append",
+        metavar="NAME",
+        help="builder parameter (top-level or group.leaf, e.g. platform.mass); repeatable; default every top-level number",
+    )
     sub.add_argument("--no-builder", action="store_true", help="skip the builder parameters")
     sub.add_argument("--json", action="store_true", help="print one JSON object")
     sub.set_defaults(run=_cmd_sensitivity, rows="paper")
@@ -378,7 +403,14 @@ def add_design_commands(commands, common, model_options) -> None:
 def add_map_options(sub: argparse.ArgumentParser) -> None:
     """``--quantity`` and ``--load`` of ``spm-vib map``."""
     sub.add_argument(
-        "--quantity", choices=MAP_QUANTITIES, default="first_frequency",
+        "--quantity",
+        choices=MAP_QUANTITIES,
+        default="first_frequency",
         help="what to map: first_frequency or vri (the default map: both, as before), min_translational_stiffness (N/m) or tool_deflection (m, under --load)",
     )
-    sub.add_argument("--load", default=DEFAULT_LOAD, metavar="NAME=VALUE,...", help=f"tool load of tool_deflection: along_* forces (N), about_* moments (N m), robot axes (default {DEFAULT_LOAD})")
+    sub.add_argument(
+        "--load",
+        default=DEFAULT_LOAD,
+        metavar="NAME=VALUE,...",
+        help=f"tool load of tool_deflection: along_* forces (N), about_* moments (N m), robot axes (default {DEFAULT_LOAD})",
+    )

@@ -70,9 +70,7 @@ def platform_twist_map(r_com: np.ndarray, robot_axes: np.ndarray) -> np.ndarray:
     return J_p
 
 
-def platform_velocity_to_pinocchio(
-    placement: pin.SE3, r_com: np.ndarray, q_dot: np.ndarray, robot_axes: np.ndarray
-) -> np.ndarray:
+def platform_velocity_to_pinocchio(placement: pin.SE3, r_com: np.ndarray, q_dot: np.ndarray, robot_axes: np.ndarray) -> np.ndarray:
     """Free-flyer velocity (Pinocchio LOCAL ``[v; w]``) of the platform moving at ``q_dot``.
 
     Args:

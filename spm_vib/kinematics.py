@@ -46,7 +46,6 @@ from .screws import revolute_screw
 __all__ = ["METRICS", "Body", "ChainKinematics", "MechanismKinematics", "mechanism_kinematics", "metric_weight"]
 
 
-
 @dataclass(frozen=True)
 class Body:
     """A rigid body's inertia in the world and its velocity maps onto ``q_dot``.
@@ -304,8 +303,14 @@ def _serial_chain(chain: Chain, screws: np.ndarray, weight: np.ndarray, weight_i
         if inverse is not None and _well_conditioned(weighted, inverse @ weight_inverse):
             # full rank, certified without an SVD: the chain follows every twist
             return ChainKinematics(
-                chain=chain, screws=screws, inverse=inverse, projector=np.eye(6), twist_system=weight_inverse, motions=motions,
-                closure_matrix=screws, closure_platform=np.eye(6),
+                chain=chain,
+                screws=screws,
+                inverse=inverse,
+                projector=np.eye(6),
+                twist_system=weight_inverse,
+                motions=motions,
+                closure_matrix=screws,
+                closure_platform=np.eye(6),
             )
     basis, singular, _ = np.linalg.svd(weighted, full_matrices=False)
     if singular[-1] < RANK_RATIO * singular[0]:
@@ -316,12 +321,27 @@ def _serial_chain(chain: Chain, screws: np.ndarray, weight: np.ndarray, weight_i
     else:
         inverse = np.linalg.solve(weighted.T @ weighted, weighted.T @ weight)
     return ChainKinematics(
-        chain=chain, screws=screws, inverse=inverse, projector=projector, twist_system=weight_inverse @ basis, motions=motions,
-        closure_matrix=screws, closure_platform=np.eye(6),
+        chain=chain,
+        screws=screws,
+        inverse=inverse,
+        projector=projector,
+        twist_system=weight_inverse @ basis,
+        motions=motions,
+        closure_matrix=screws,
+        closure_platform=np.eye(6),
     )
 
 
-def _chain_kinematics(chain: Chain, screws: np.ndarray, positions: np.ndarray, rotations: np.ndarray, frame_joints: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray, label: str) -> ChainKinematics:
+def _chain_kinematics(
+    chain: Chain,
+    screws: np.ndarray,
+    positions: np.ndarray,
+    rotations: np.ndarray,
+    frame_joints: np.ndarray,
+    weight: np.ndarray,
+    weight_inverse: np.ndarray,
+    label: str,
+) -> ChainKinematics:
     """Any chain: every closure, seen as a weld once its closure screws are added, gives six
     equations ``A theta = B V`` (``B = I`` for a closure on the platform, 0 inside the chain)."""
     columns = [screws]
@@ -355,8 +375,14 @@ def _chain_kinematics(chain: Chain, screws: np.ndarray, positions: np.ndarray, r
     projector = weight_inverse @ basis @ basis.T @ weight
     inverse = np.linalg.lstsq(A, B @ projector, rcond=None)[0]
     return ChainKinematics(
-        chain=chain, screws=screws, inverse=inverse, projector=projector, twist_system=weight_inverse @ basis, motions=motions,
-        closure_matrix=A, closure_platform=B,
+        chain=chain,
+        screws=screws,
+        inverse=inverse,
+        projector=projector,
+        twist_system=weight_inverse @ basis,
+        motions=motions,
+        closure_matrix=A,
+        closure_platform=B,
     )
 
 

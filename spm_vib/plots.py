@@ -18,8 +18,17 @@ from .errors import InvalidArgumentError
 from .outputs import FIGURE_SUFFIXES
 
 __all__ = [
-    "FIGURE_SUFFIXES", "bode_figure", "check_figure_path", "heat_map_figure", "quantity_map_figure", "response_figure", "save_bode",
-    "save_figure", "save_heat_maps", "save_quantity_map", "save_response",
+    "FIGURE_SUFFIXES",
+    "bode_figure",
+    "check_figure_path",
+    "heat_map_figure",
+    "quantity_map_figure",
+    "response_figure",
+    "save_bode",
+    "save_figure",
+    "save_heat_maps",
+    "save_quantity_map",
+    "save_response",
 ]
 
 #: Suffixes a figure can be written to.
@@ -111,7 +120,7 @@ def heat_map_figure(
     series += [(f"local VRI {d}", vri[:, k], "VRI", "magma") for k, d in enumerate(DIRECTION_NAMES)]
     for ax, (label, values, unit, cmap) in zip(flat, series):
         _grid_panel(figure, ax, axes, values, label, unit, cmap)
-    for ax in flat[len(series):]:
+    for ax in flat[len(series) :]:
         ax.set_visible(False)
     if title:
         figure.suptitle(title)

@@ -260,9 +260,16 @@ class SweepResult:
 
     def _save_npz(self, path: Path) -> None:
         metadata = {
-            "robot": self.robot, "model": self.model, "rows": self.rows, "metric": self.metric, "gravity": bool(self.gravity),
-            "clearance": bool(self.clearance), "offset": self.offset, "mode_shape_normalisation": self.mode_shape_normalisation,
-            "coordinate_names": list(self.coordinates), "direction_names": list(DIRECTION_NAMES),
+            "robot": self.robot,
+            "model": self.model,
+            "rows": self.rows,
+            "metric": self.metric,
+            "gravity": bool(self.gravity),
+            "clearance": bool(self.clearance),
+            "offset": self.offset,
+            "mode_shape_normalisation": self.mode_shape_normalisation,
+            "coordinate_names": list(self.coordinates),
+            "direction_names": list(DIRECTION_NAMES),
         }
         with path.open("wb") as handle:  # np.savez would append .npz to a name without it
             np.savez(
@@ -284,14 +291,16 @@ class SweepResult:
             writer = csv.writer(handle)
             writer.writerow(header)
             for i in range(self.n_poses):
-                writer.writerow([
-                    *(repr(float(self.coordinates[k][i])) for k in self.coordinates),
-                    int(bool(self.ok[i])),
-                    self.reasons[i],
-                    self.error_types[i],
-                    *(repr(float(v)) for v in self.frequencies_hz[i]),
-                    *(repr(float(v)) for v in self.vri[i]),
-                ])
+                writer.writerow(
+                    [
+                        *(repr(float(self.coordinates[k][i])) for k in self.coordinates),
+                        int(bool(self.ok[i])),
+                        self.reasons[i],
+                        self.error_types[i],
+                        *(repr(float(v)) for v in self.frequencies_hz[i]),
+                        *(repr(float(v)) for v in self.vri[i]),
+                    ]
+                )
 
     @classmethod
     def load_npz(cls, path: str | Path) -> SweepResult:
@@ -458,7 +467,9 @@ def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, 
             overall = vibration_model(mechanism, target, rows=options["rows"], initial_q=initial_q, metric=options["metric"])
             structural = overall.structural(model)
             if structural.n != n_modes:
-                raise ModelError(f"{mechanism.name} at {overall.configuration.pose}: the {model} model has {structural.n} coordinates here, not {n_modes} as at home")
+                raise ModelError(
+                    f"{mechanism.name} at {overall.configuration.pose}: the {model} model has {structural.n} coordinates here, not {n_modes} as at home"
+                )
             settings: VriOptions = options["vri"]
             modes = structural.modes(settings.normalisation)
             local_vri = vri_module.free_vri(modes, structural.basis, structural.static_force(settings.gravity, settings.clearance), settings)
@@ -502,7 +513,16 @@ def _chunk_starts(n_poses: int) -> range:
     return range(0, n_poses, CHUNK_SIZE)
 
 
-def _run_chunks(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, options: dict[str, Any], out: _SweepArrays, bar: _Progress, workers: int, client: Executor | None) -> None:
+def _run_chunks(
+    mechanism: Mechanism,
+    targets: Sequence[Target],
+    n_modes: int,
+    options: dict[str, Any],
+    out: _SweepArrays,
+    bar: _Progress,
+    workers: int,
+    client: Executor | None,
+) -> None:
     """Evaluate every chunk, here (one worker), in a process pool of ``workers`` or on
     ``client``; results are written in pose order whatever order the chunks finish in."""
     starts = _chunk_starts(len(targets))

@@ -82,17 +82,17 @@ SCENE_ROOT = "spm_vib"
 
 _MIN_LENGTH = 1e-6
 _COLOURS = {
-    "link": 0x1f5fbf,
-    "rod": 0x8fb8ef,
-    "barrel": 0x123f80,
+    "link": 0x1F5FBF,
+    "rod": 0x8FB8EF,
+    "barrel": 0x123F80,
     "joint": 0x333333,
-    "platform": 0xf07f0e,
-    "tool": 0xc0392b,
-    "base": 0x9a9a9a,
-    "trace": 0xd62728,
-    "arrow_translation": 0x2ca02c,
-    "arrow_rotation": 0x9467bd,
-    "marker": 0xd62728,
+    "platform": 0xF07F0E,
+    "tool": 0xC0392B,
+    "base": 0x9A9A9A,
+    "trace": 0xD62728,
+    "arrow_translation": 0x2CA02C,
+    "arrow_rotation": 0x9467BD,
+    "marker": 0xD62728,
 }
 
 
@@ -197,7 +197,9 @@ class RobotSketch:
                         if not own(joint_id):  # the stroke moves with the joint's body, the barrel with its parent
                             self.segments.append(_Segment(f"{chain.name}/stroke_{k}", "rod", 0.6 * self.link_radius, ci, ("A", k), ("B", k), stroke))
                         if not own(parent):
-                            self.segments.append(_Segment(f"{chain.name}/barrel_{k}", "barrel", 1.5 * self.link_radius, ci, ("A", k), ("B", k), 0.55 * stroke, 0.55 * stroke))
+                            self.segments.append(
+                                _Segment(f"{chain.name}/barrel_{k}", "barrel", 1.5 * self.link_radius, ci, ("A", k), ("B", k), 0.55 * stroke, 0.55 * stroke)
+                            )
                     add_sphere(("B", k), B[k], (joint_id,))
                 nxt = ("A", k + 1) if k + 1 < n else ("end", 0)
                 nxt_point = A[k + 1] if k + 1 < n else end
@@ -489,7 +491,9 @@ def _arrow(vis: meshcat.Visualizer, origin: np.ndarray, direction: np.ndarray, l
     vis["head"].set_transform(T)
 
 
-def draw_mode(vis: meshcat.Visualizer, model: VibrationModel, animation: ModeAnimation, sketch: RobotSketch | None = None, fps: int = 24, camera: bool = True) -> meshcat.animation.Animation:
+def draw_mode(
+    vis: meshcat.Visualizer, model: VibrationModel, animation: ModeAnimation, sketch: RobotSketch | None = None, fps: int = 24, camera: bool = True
+) -> meshcat.animation.Animation:
     """Draw the robot at home, the mass-centre trace and mode arrow, and set the looping animation.
 
     The scene is shifted so that the robot's bounding box centre is at the meshcat origin (the
@@ -631,7 +635,9 @@ def _draw_caption_hud(vis: meshcat.Visualizer, caption: str) -> None:
     vis[HUD_CAPTION_PATH].set_transform(tf.translation_matrix([0.0, -half_height + 0.5 * height + 0.03, -1.0]))
 
 
-def show_mode(session: MeshcatSession, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True) -> ModeAnimation:
+def show_mode(
+    session: MeshcatSession, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True
+) -> ModeAnimation:
     """Draw mode ``mode`` of ``model`` into a live meshcat session; return its animation.
 
     ``visuals=False`` draws the simple shapes only, ignoring the URDF's visual geometry. The
@@ -662,7 +668,9 @@ def _with_caption(html: str, caption: str) -> str:
     return f"{head}{body}\n{element}{tail}"
 
 
-def static_mode_html(model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True) -> tuple[str, ModeAnimation]:
+def static_mode_html(
+    model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True
+) -> tuple[str, ModeAnimation]:
     """Self-contained HTML (meshcat's ``static_html``, meshes embedded) playing the animation of
     ``mode``, with the caption (:attr:`ModeAnimation.caption`) in the element :data:`CAPTION_ID`."""
     sketch = RobotSketch(model.mechanism, model.configuration.q, visuals)
@@ -673,7 +681,9 @@ def static_mode_html(model: VibrationModel, mode: int = 1, amplitude: float | No
     return _with_caption(html, animation.caption), animation
 
 
-def write_static_html(path: str | Path, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True) -> ModeAnimation:
+def write_static_html(
+    path: str | Path, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True
+) -> ModeAnimation:
     """Write :func:`static_mode_html` to ``path``; return the animation drawn."""
     html, animation = static_mode_html(model, mode, amplitude, model_kind, visuals)
     Path(path).write_text(html, encoding="utf-8")

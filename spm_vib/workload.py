@@ -58,7 +58,9 @@ def _duration(seconds: float) -> str:
     return f"{seconds / 86400:.3g} days"
 
 
-def plan_grid_sweep(mechanism: Mechanism, n: int, allow_long: bool = False, option: str = "--grid", allow_option: str = "--allow-long", **sweep_options) -> GridPlan:
+def plan_grid_sweep(
+    mechanism: Mechanism, n: int, allow_long: bool = False, option: str = "--grid", allow_option: str = "--allow-long", **sweep_options
+) -> GridPlan:
     """Count and time an ``n``-per-axis grid sweep of ``mechanism``.
 
     Args:

@@ -130,10 +130,14 @@ class _Names:
         for name, j in joints:
             self.directions.append(({"along_joint": name}, lambda k, j=j: joint_axis(model, k.tree_jacobians, j)))
         for (n1, j1), (n2, j2) in itertools.combinations(joints, 2):
-            self.directions.append(({"normal_to": [n1, n2]}, lambda k, j1=j1, j2=j2: np.cross(joint_axis(model, k.tree_jacobians, j1), joint_axis(model, k.tree_jacobians, j2))))
+            self.directions.append(
+                ({"normal_to": [n1, n2]}, lambda k, j1=j1, j2=j2: np.cross(joint_axis(model, k.tree_jacobians, j1), joint_axis(model, k.tree_jacobians, j2)))
+            )
         frames = self._frames(mech, chain_index)
         for f1, f2 in itertools.combinations(frames, 2):
-            self.directions.append(({"from": model.frames[f1].name, "to": model.frames[f2].name}, lambda k, f1=f1, f2=f2: k.frame_positions[f2] - k.frame_positions[f1]))
+            self.directions.append(
+                ({"from": model.frames[f1].name, "to": model.frames[f2].name}, lambda k, f1=f1, f2=f2: k.frame_positions[f2] - k.frame_positions[f1])
+            )
         self.points: list[tuple[str, Evaluate]] = [(model.frames[f].name, lambda k, f=f: k.frame_positions[f]) for f in frames]
 
     @staticmethod
@@ -196,7 +200,9 @@ def _unnamed(mech: Mechanism, kinematics: MechanismKinematics, chain_index: int,
     return {"direction": {"vector": [float(v) for v in local], "frame": link}}
 
 
-def _constraint_wrenches(kinematics: MechanismKinematics, chain_index: int, systems: list[tuple[MechanismKinematics, np.ndarray]], names: _Names) -> tuple[DerivedWrench, ...]:
+def _constraint_wrenches(
+    kinematics: MechanismKinematics, chain_index: int, systems: list[tuple[MechanismKinematics, np.ndarray]], names: _Names
+) -> tuple[DerivedWrench, ...]:
     mech = kinematics.mechanism
     chain_name = mech.chains[chain_index].name
     system = systems[0][1]
@@ -211,8 +217,14 @@ def _constraint_wrenches(kinematics: MechanismKinematics, chain_index: int, syst
         U, _, _ = np.linalg.svd(rest, full_matrices=False)
         for k in range(system.shape[1] - len(chosen)):
             wrench = U[:, k] / np.linalg.norm(U[:, k])
-            entry = {"name": f"{chain_name}_constraint_{len(result) + 1}", "chain": chain_name, "kind": "constraint", "type": "torque",
-                     **_unnamed(mech, kinematics, chain_index, wrench), "link": link}
+            entry = {
+                "name": f"{chain_name}_constraint_{len(result) + 1}",
+                "chain": chain_name,
+                "kind": "constraint",
+                "type": "torque",
+                **_unnamed(mech, kinematics, chain_index, wrench),
+                "link": link,
+            }
             result.append(DerivedWrench(entry, wrench, named=False))
     return tuple(result)
 
@@ -227,7 +239,9 @@ def _actuation_system(chain: ChainKinematics, position: int) -> tuple[np.ndarray
     return _reciprocal_basis(twists @ locked), twists @ (row / (row @ row))
 
 
-def _actuation_wrenches(kinematics: MechanismKinematics, chain_index: int, systems: list[tuple[MechanismKinematics, np.ndarray]], names: _Names) -> tuple[DerivedWrench, ...]:
+def _actuation_wrenches(
+    kinematics: MechanismKinematics, chain_index: int, systems: list[tuple[MechanismKinematics, np.ndarray]], names: _Names
+) -> tuple[DerivedWrench, ...]:
     chain = kinematics.chains[chain_index]
     system = systems[0][1]
     result = []
@@ -241,10 +255,7 @@ def _actuation_wrenches(kinematics: MechanismKinematics, chain_index: int, syste
             dual = -dual
         entry = {"name": f"{chain.chain.name}_actuation_{joint}", "chain": chain.chain.name, "kind": "actuation", "joint": joint}
         named = next(
-            (
-                (e, w) for e, w in _named_basis(names.candidates(), locked, candidates.shape[1])
-                if not _in_span(w, system) and abs(wrench_row(w) @ drive) > 1e-6
-            ),
+            ((e, w) for e, w in _named_basis(names.candidates(), locked, candidates.shape[1]) if not _in_span(w, system) and abs(wrench_row(w) @ drive) > 1e-6),
             None,
         )
         result.append(DerivedWrench({**entry, **named[0]}, named[1]) if named else DerivedWrench({**entry, "type": "joint"}, dual))
@@ -280,7 +291,9 @@ def wrenches_yaml(derived: tuple[ChainWrenches, ...]) -> str:
         for wrench in (*chain.actuation, *chain.constraint):
             entry = {**wrench.entry, "stiffness": PLACEHOLDER_STIFFNESS, "damping": PLACEHOLDER_DAMPING}
             body = yaml.safe_dump([entry], sort_keys=False, default_flow_style=None).rstrip().splitlines()
-            note = "  # PLACEHOLDER stiffness and damping: fill in" + ("" if wrench.named else "; no direction form fits this wrench: a fixed vector, valid near this pose only")
+            note = "  # PLACEHOLDER stiffness and damping: fill in" + (
+                "" if wrench.named else "; no direction form fits this wrench: a fixed vector, valid near this pose only"
+            )
             lines.append(body[0] + note)
             lines += body[1:]
     return "\n".join(lines) + "\n"

@@ -27,7 +27,16 @@ from .kinematics import MechanismKinematics, mechanism_kinematics
 from .options import ROW_KINDS, Rows
 from .screws import cross, force_wrench, reciprocal_product, torque_wrench, wrench_row
 
-__all__ = ["ROW_KINDS", "check_distinct_wrenches", "check_wrench_reciprocity", "deformation_jacobian", "joint_axis", "missing_stiffness", "unit_wrench", "unit_wrenches"]
+__all__ = [
+    "ROW_KINDS",
+    "check_distinct_wrenches",
+    "check_wrench_reciprocity",
+    "deformation_jacobian",
+    "joint_axis",
+    "missing_stiffness",
+    "unit_wrench",
+    "unit_wrenches",
+]
 
 RECIPROCITY_TOLERANCE = 1e-9
 
@@ -54,7 +63,9 @@ def _direction(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.nd
         axis = kinematics.frame_positions[wrench.to_frame_id] - kinematics.frame_positions[wrench.from_frame_id]
     norm = np.linalg.norm(axis)
     if norm < 1e-12:
-        raise DescriptionError(mech.spec.source, f"wrenches[{mech.wrenches.index(wrench)}].direction", f"wrench {wrench.name!r} has no direction (zero-length vector)")
+        raise DescriptionError(
+            mech.spec.source, f"wrenches[{mech.wrenches.index(wrench)}].direction", f"wrench {wrench.name!r} has no direction (zero-length vector)"
+        )
     return axis / norm
 
 
@@ -112,7 +123,9 @@ def check_wrench_reciprocity(kinematics: MechanismKinematics) -> None:
             work = float(reciprocal_product(W, twists @ drive))
             if abs(work) < 1e-6:
                 name = names[wrench.joint_position]
-                raise DescriptionError(mech.spec.source, field, f"actuation wrench {wrench.name!r} does no work on its locked {name} (reciprocal product {work:.3g})")
+                raise DescriptionError(
+                    mech.spec.source, field, f"actuation wrench {wrench.name!r} does no work on its locked {name} (reciprocal product {work:.3g})"
+                )
             locked = scipy.linalg.null_space(row[None, :]) if theta.shape[1] > 1 else np.zeros((theta.shape[1], 0))
             theta, twists = theta @ locked, twists @ locked
         products = reciprocal_product(W, twists)
@@ -120,7 +133,8 @@ def check_wrench_reciprocity(kinematics: MechanismKinematics) -> None:
             if abs(product) > RECIPROCITY_TOLERANCE:
                 culprit = names[int(np.argmax(np.abs(theta[:, k])))]
                 raise DescriptionError(
-                    mech.spec.source, field,
+                    mech.spec.source,
+                    field,
                     f"wrench {wrench.name!r} is not reciprocal to {culprit} of chain {chain.chain.name!r} (reciprocal product {product:.3g})",
                 )
 
@@ -136,7 +150,8 @@ def check_distinct_wrenches(kinematics: MechanismKinematics) -> None:
     names = [w.name for w in mech.wrenches]
     for a, b in _duplicates(unit_wrenches(kinematics), names):
         raise DescriptionError(
-            mech.spec.source, f"wrenches[{names.index(b)}]",
+            mech.spec.source,
+            f"wrenches[{names.index(b)}]",
             f"wrench {b!r} is the same wrench as {a!r} (same line and pitch): list it once, with the members combined in series or in parallel",
         )
 

@@ -27,7 +27,6 @@ import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
-
 PARAMETERS = Path(__file__).resolve().parents[1] / "spm_vib" / "description" / "benchmark_parameters.yaml"
 
 
@@ -69,9 +68,11 @@ def _v(x) -> str:
 
 def _inertial(mass: float, offset, inertia: np.ndarray) -> str:
     I = inertia
-    return (f'<inertial><origin xyz="{_v(offset)}" rpy="0 0 0"/><mass value="{float(mass)!r}"/>'
-            f'<inertia ixx="{float(I[0, 0])!r}" ixy="{float(I[0, 1])!r}" ixz="{float(I[0, 2])!r}" '
-            f'iyy="{float(I[1, 1])!r}" iyz="{float(I[1, 2])!r}" izz="{float(I[2, 2])!r}"/></inertial>')
+    return (
+        f'<inertial><origin xyz="{_v(offset)}" rpy="0 0 0"/><mass value="{float(mass)!r}"/>'
+        f'<inertia ixx="{float(I[0, 0])!r}" ixy="{float(I[0, 1])!r}" ixz="{float(I[0, 2])!r}" '
+        f'iyy="{float(I[1, 1])!r}" iyz="{float(I[1, 2])!r}" izz="{float(I[2, 2])!r}"/></inertial>'
+    )
 
 
 def arm_inertia(delta: Delta, a: np.ndarray) -> np.ndarray:
@@ -86,21 +87,29 @@ def rod_inertia(delta: Delta, r: np.ndarray) -> np.ndarray:
 
 def _joint(name, kind, parent, child, xyz, axis, limits="-3 3") -> str:
     lower, upper = limits.split()
-    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
-            f'<origin xyz="{_v(xyz)}" rpy="0 0 0"/><axis xyz="{_v(axis)}"/>'
-            f'<limit lower="{lower}" upper="{upper}" effort="1" velocity="1"/></joint>')
+    return (
+        f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{_v(xyz)}" rpy="0 0 0"/><axis xyz="{_v(axis)}"/>'
+        f'<limit lower="{lower}" upper="{upper}" effort="1" velocity="1"/></joint>'
+    )
 
 
 def _fixed(name, parent, child, xyz) -> str:
-    return f'<link name="{child}"/><joint name="{name}" type="fixed"><parent link="{parent}"/><child link="{child}"/><origin xyz="{_v(xyz)}" rpy="0 0 0"/></joint>'
+    return (
+        f'<link name="{child}"/><joint name="{name}" type="fixed"><parent link="{parent}"/><child link="{child}"/><origin xyz="{_v(xyz)}" rpy="0 0 0"/></joint>'
+    )
 
 
 def urdf_and_spec(delta: Delta) -> tuple[str, dict]:
     legs, origin = delta.legs()
     half = delta.bar_width / 2
-    parts = ['<?xml version="1.0"?>', '<robot name="delta_handmade">', '<link name="base"/>',
-             f'<link name="platform">{_inertial(delta.platform_mass, [0, 0, 0], np.diag([1e-3, 1e-3, 2e-3]))}</link>',
-             '<joint name="platform_joint" type="floating"><parent link="base"/><child link="platform"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>']
+    parts = [
+        '<?xml version="1.0"?>',
+        '<robot name="delta_handmade">',
+        '<link name="base"/>',
+        f'<link name="platform">{_inertial(delta.platform_mass, [0, 0, 0], np.diag([1e-3, 1e-3, 2e-3]))}</link>',
+        '<joint name="platform_joint" type="floating"><parent link="base"/><child link="platform"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>',
+    ]
     chains, wrenches = [], []
     for i, (a, B, E, P, r) in enumerate(legs):
         n = f"leg{i + 1}"
@@ -123,13 +132,32 @@ def urdf_and_spec(delta: Delta) -> tuple[str, dict]:
             closures.append({"type": "point", "chain_frame": f"{n}_{side}_s", "platform_frame": f"platform_{n}_{side}"})
         chains.append({"name": n, "joints": joints, "actuated": [f"{n}_r"], "closures": closures})
         gains = {"damping": 5.0, "clearance": 0.0}
-        wrenches.append({"name": f"{n}_motor", "chain": n, "kind": "actuation", "type": "joint", "joint": f"{n}_r", "stiffness": delta.motor_stiffness, **gains})
-        wrenches.append({"name": f"{n}_couple_b", "chain": n, "kind": "constraint", "type": "torque", "direction": {"along_joint": f"{n}_a_u2"},
-                         "point": f"{n}_elbow", "link": f"{n}_arm", "stiffness": delta.couple_stiffness, **gains})
+        wrenches.append(
+            {"name": f"{n}_motor", "chain": n, "kind": "actuation", "type": "joint", "joint": f"{n}_r", "stiffness": delta.motor_stiffness, **gains}
+        )
+        wrenches.append(
+            {
+                "name": f"{n}_couple_b",
+                "chain": n,
+                "kind": "constraint",
+                "type": "torque",
+                "direction": {"along_joint": f"{n}_a_u2"},
+                "point": f"{n}_elbow",
+                "link": f"{n}_arm",
+                "stiffness": delta.couple_stiffness,
+                **gains,
+            }
+        )
     parts.append("</robot>")
-    spec = {"name": "delta_handmade", "urdf": "delta_handmade.urdf", "platform": "platform",
-            "home_pose": {"position": origin.tolist(), "rpy": [0.0, 0.0, 0.0]}, "independent_coordinates": ["x", "y", "z"],
-            "chains": chains, "wrenches": wrenches}
+    spec = {
+        "name": "delta_handmade",
+        "urdf": "delta_handmade.urdf",
+        "platform": "platform",
+        "home_pose": {"position": origin.tolist(), "rpy": [0.0, 0.0, 0.0]},
+        "independent_coordinates": ["x", "y", "z"],
+        "chains": chains,
+        "wrenches": wrenches,
+    }
     return "\n".join(parts), spec
 
 

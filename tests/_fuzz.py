@@ -109,11 +109,34 @@ class _Workspace:
 # --- spec mutations ---------------------------------------------------------------------------
 
 _SPEC_FAMILIES = {
-    "top level": ("name", "description", "urdf", "platform", "home_pose", "independent_coordinates", "tool_point", "workspace", "initial_joint_positions", "chains", "wrenches"),
+    "top level": (
+        "name",
+        "description",
+        "urdf",
+        "platform",
+        "home_pose",
+        "independent_coordinates",
+        "tool_point",
+        "workspace",
+        "initial_joint_positions",
+        "chains",
+        "wrenches",
+    ),
     "wrench": ("name", "chain", "kind", "type", "joint", "direction", "point", "link", "stiffness", "damping", "clearance"),
     "chain": ("name", "joints", "actuated", "closure"),
 }
-_VALID_KEYS = {k for keys in _SPEC_FAMILIES.values() for k in keys} | {"position", "rpy", "type", "chain_frame", "platform_frame", "along_joint", "from", "to", "normal_to", "characteristic_length"}
+_VALID_KEYS = {k for keys in _SPEC_FAMILIES.values() for k in keys} | {
+    "position",
+    "rpy",
+    "type",
+    "chain_frame",
+    "platform_frame",
+    "along_joint",
+    "from",
+    "to",
+    "normal_to",
+    "characteristic_length",
+}
 
 
 def _typo(rng: random.Random, word: str) -> str:
@@ -122,13 +145,13 @@ def _typo(rng: random.Random, word: str) -> str:
         i = rng.randrange(len(word))
         edit = rng.choice(("drop", "double", "swap", "replace"))
         if edit == "drop" and len(word) > 3:
-            candidate = word[:i] + word[i + 1:]
+            candidate = word[:i] + word[i + 1 :]
         elif edit == "double":
             candidate = word[:i] + word[i] + word[i:]
         elif edit == "swap" and i < len(word) - 1:
-            candidate = word[:i] + word[i + 1] + word[i] + word[i + 2:]
+            candidate = word[:i] + word[i + 1] + word[i] + word[i + 2 :]
         else:
-            candidate = word[:i] + rng.choice("aeiouxz") + word[i + 1:]
+            candidate = word[:i] + rng.choice("aeiouxz") + word[i + 1 :]
         if candidate != word and candidate not in _VALID_KEYS:
             return candidate
     return word + "_x"
@@ -143,7 +166,9 @@ def _case_encoding(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
     elif choice == "utf16":
         data = spec_text.encode("utf-16")
     elif choice == "control":  # valid UTF-8, but a control character YAML does not allow
-        data = spec_text.replace(f"description: {spec['description']}", f"description: {spec['description']}{chr(rng.choice((1, 5, 8, 17, 27, 127)))}", 1).encode()
+        data = spec_text.replace(
+            f"description: {spec['description']}", f"description: {spec['description']}{chr(rng.choice((1, 5, 8, 17, 27, 127)))}", 1
+        ).encode()
         culprit = ("YAML",)
     else:
         data = bytes(rng.randrange(256) for _ in range(rng.randrange(20, 400))) + b"\xff"
@@ -447,18 +472,34 @@ def _case_cli_number(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
         extra = ["--frequency", "10"] if how == "force" else []
         return CliCase(f"cli number --{how}", ["response", name, f"--{how}", ",".join(values), *extra], culprits=[(f"--{how}",)])
     if how == "duration":
-        return CliCase("cli number --duration", ["response", name, "--free", "0,0,0,0,0,0", "--duration", rng.choice((huge, "0", "-1", "2e6"))], culprits=[("--duration",)])
+        return CliCase(
+            "cli number --duration", ["response", name, "--free", "0,0,0,0,0,0", "--duration", rng.choice((huge, "0", "-1", "2e6"))], culprits=[("--duration",)]
+        )
     if how == "samples":
-        return CliCase("cli number --samples", ["response", name, "--free", "0,0,0,0,0,0", "--samples", rng.choice(("0", "1", "-5", "1000000000", str(10**30)))], culprits=[("--samples",)])
+        return CliCase(
+            "cli number --samples",
+            ["response", name, "--free", "0,0,0,0,0,0", "--samples", rng.choice(("0", "1", "-5", "1000000000", str(10**30)))],
+            culprits=[("--samples",)],
+        )
     if how == "amplitude":
         html = ws.folder() / "x.html"
-        return CliCase("cli number --amplitude", ["show", name, "--html", str(html), "--amplitude", rng.choice((huge, "-1", "0", "1e3"))], culprits=[("--amplitude",)], absent=[str(html)])
+        return CliCase(
+            "cli number --amplitude",
+            ["show", name, "--html", str(html), "--amplitude", rng.choice((huge, "-1", "0", "1e3"))],
+            culprits=[("--amplitude",)],
+            absent=[str(html)],
+        )
     if how == "pose":
         coordinate = rng.choice(_independent(name))
         return CliCase("cli number --pose", ["modes", name, "--pose", f"{coordinate}={huge}"], culprits=[(coordinate,)])
     if how == "mode":
         html = ws.folder() / "x.html"
-        return CliCase("cli number --mode", ["show", name, "--html", str(html), "--mode", rng.choice(("0", "-3", "7", str(10**12)))], culprits=[("mode",)], absent=[str(html)])
+        return CliCase(
+            "cli number --mode",
+            ["show", name, "--html", str(html), "--mode", rng.choice(("0", "-3", "7", str(10**12)))],
+            culprits=[("mode",)],
+            absent=[str(html)],
+        )
     grid = rng.choice(("0", "-4", "1001", "5000", "10000", "100000"))
     return CliCase("cli number --grid", ["map", name, "--grid", grid], culprits=[("--grid",)])
 
@@ -512,7 +553,9 @@ def _case_valid(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
     if command == "response":
         out = folder / "r.csv"
         x0 = ",".join(f"{rng.uniform(-1e-4, 1e-4):.3g}" for _ in range(6))
-        return CliCase("valid response", ["response", name, f"--free={x0}", "--samples", str(rng.randrange(2, 60)), "--csv", str(out)], status=0, produced=[str(out)])
+        return CliCase(
+            "valid response", ["response", name, f"--free={x0}", "--samples", str(rng.randrange(2, 60)), "--csv", str(out)], status=0, produced=[str(out)]
+        )
     out = folder / rng.choice(("m.npz", "m.csv"))
     return CliCase("valid map", ["map", name, "--grid", str(rng.randrange(1, 4)), "--out", str(out)], status=0, produced=[str(out)])
 
@@ -536,8 +579,36 @@ def _case_byte_flip(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
     return CliCase(f"byte flip ({which})", ["modes", str(spec_path)], status=ANY_STATUS, culprits=[(str(spec_path), str(urdf_path), name)])
 
 
-_OPTION_VALUES = ("0", "1", "-1", "2", "1e308", "nan", "inf", "-inf", "", " ", "x", "1,2,3", "0,0,0,0,0,0", "1e-300,0,0,0,0,1e300",
-                  "x=1", "z=0.8", "tool_z=1.2", "x=0.01,y=nan", "compliant", "ideal", "mass", "é", "--", "-", "1" * 400, "0x10", "1_000", "10**9")
+_OPTION_VALUES = (
+    "0",
+    "1",
+    "-1",
+    "2",
+    "1e308",
+    "nan",
+    "inf",
+    "-inf",
+    "",
+    " ",
+    "x",
+    "1,2,3",
+    "0,0,0,0,0,0",
+    "1e-300,0,0,0,0,1e300",
+    "x=1",
+    "z=0.8",
+    "tool_z=1.2",
+    "x=0.01,y=nan",
+    "compliant",
+    "ideal",
+    "mass",
+    "é",
+    "--",
+    "-",
+    "1" * 400,
+    "0x10",
+    "1_000",
+    "10**9",
+)
 
 
 def _case_random_argv(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
@@ -658,7 +729,9 @@ def run_cli_batches(cases: list[CliCase], cwd: Path, workers: int = 2, timeout: 
     for w, batch in enumerate(batches):
         todo, done = cwd / f"batch{w}.json", cwd / f"batch{w}.jsonl"
         todo.write_text(json.dumps([cases[i].argv for i in batch]))
-        procs.append(subprocess.Popen([sys.executable, "-c", _WORKER, str(todo), str(done)], cwd=cwd, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE))
+        procs.append(
+            subprocess.Popen([sys.executable, "-c", _WORKER, str(todo), str(done)], cwd=cwd, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        )
     results: list[CliRun | None] = [None] * len(cases)
     for w, (batch, proc) in enumerate(zip(batches, procs)):
         try:
@@ -796,8 +869,20 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
     )
 
     rng = random.Random(seed)
-    kinds = ["vri c1", "vri c2", "forced_vri amplitude", "forced_vri frequency", "free_response x0", "free_response t",
-             "forced_response frequency", "gravity", "sweep c1", "load_description urdf", "load_description key", "valid"]
+    kinds = [
+        "vri c1",
+        "vri c2",
+        "forced_vri amplitude",
+        "forced_vri frequency",
+        "free_response x0",
+        "free_response t",
+        "forced_response frequency",
+        "gravity",
+        "sweep c1",
+        "load_description urdf",
+        "load_description key",
+        "valid",
+    ]
     order = kinds[:n] + [rng.choice(kinds) for _ in range(max(0, n - len(kinds)))]
     cases = []
     t = np.linspace(0.0, 0.05, 11)
@@ -812,10 +897,26 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
             amplitude[rng.randrange(6)] = rng.choice((float("nan"), float("inf"), "x"))
             if rng.random() < 0.3:
                 amplitude = amplitude[:5]
-            cases.append(ApiCase(kind, f"{name} forced_vri({amplitude!r}, 10)", lambda n=name, a=amplitude: _model(n).forced_vri(a, 10.0), InvalidArgumentError, [("amplitude",)]))
+            cases.append(
+                ApiCase(
+                    kind,
+                    f"{name} forced_vri({amplitude!r}, 10)",
+                    lambda n=name, a=amplitude: _model(n).forced_vri(a, 10.0),
+                    InvalidArgumentError,
+                    [("amplitude",)],
+                )
+            )
         elif kind == "forced_vri frequency":
             frequency = rng.choice((float("nan"), float("inf"), -float("inf"), 1e300, 1e13, "10", None))
-            cases.append(ApiCase(kind, f"{name} forced_vri(ones, {frequency!r})", lambda n=name, f=frequency: _model(n).forced_vri(np.ones(6), f), InvalidArgumentError, [("frequency",)]))
+            cases.append(
+                ApiCase(
+                    kind,
+                    f"{name} forced_vri(ones, {frequency!r})",
+                    lambda n=name, f=frequency: _model(n).forced_vri(np.ones(6), f),
+                    InvalidArgumentError,
+                    [("frequency",)],
+                )
+            )
         elif kind == "free_response x0":
             x0 = np.zeros(6)
             x0[rng.randrange(6)] = rng.choice((1e308, -1e308, 1e300))
@@ -824,14 +925,32 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
                 x0 = list(x0)
                 x0[rng.randrange(6)] = rng.choice((float("nan"), float("inf")))
                 error, may_return = InvalidArgumentError, False
-            cases.append(ApiCase(kind, f"{name} free_response(t, x0 with {x0!r})", lambda n=name, x=x0: _model(n).free_response(t, x), error, [("x0",)], may_return))
+            cases.append(
+                ApiCase(kind, f"{name} free_response(t, x0 with {x0!r})", lambda n=name, x=x0: _model(n).free_response(t, x), error, [("x0",)], may_return)
+            )
         elif kind == "free_response t":
             times = t.copy()
             times[rng.randrange(times.size)] = rng.choice((float("nan"), float("inf")))
-            cases.append(ApiCase(kind, f"{name} free_response(t with non-finite, 0)", lambda n=name, s=times: _model(n).free_response(s, np.zeros(6)), InvalidArgumentError, [("t",)]))
+            cases.append(
+                ApiCase(
+                    kind,
+                    f"{name} free_response(t with non-finite, 0)",
+                    lambda n=name, s=times: _model(n).free_response(s, np.zeros(6)),
+                    InvalidArgumentError,
+                    [("t",)],
+                )
+            )
         elif kind == "forced_response frequency":
             frequency = rng.choice((float("nan"), float("inf"), 1e300, -1e300, 1e150))
-            cases.append(ApiCase(kind, f"{name} forced_response(t, ones, {frequency!r})", lambda n=name, f=frequency: _model(n).forced_response(t, np.ones(6), f), InvalidArgumentError, [("frequency",)]))
+            cases.append(
+                ApiCase(
+                    kind,
+                    f"{name} forced_response(t, ones, {frequency!r})",
+                    lambda n=name, f=frequency: _model(n).forced_response(t, np.ones(6), f),
+                    InvalidArgumentError,
+                    [("frequency",)],
+                )
+            )
         elif kind == "gravity":
             choice = rng.choice(("huge", "nan", "short"))
             if choice == "huge":  # a finite gravity whose static force overflows: the VRI must say so
@@ -839,17 +958,27 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
             else:
                 gravity = [0.0, 0.0, float("nan")] if choice == "nan" else [0.0, -9.81]
                 error, then_vri = InvalidArgumentError, False
-            cases.append(ApiCase(kind, f"{name} vibration_model(gravity={gravity!r})", lambda n=name, g=gravity, v=then_vri: _gravity_case(n, g, v), error, [("gravity",)]))
+            cases.append(
+                ApiCase(
+                    kind, f"{name} vibration_model(gravity={gravity!r})", lambda n=name, g=gravity, v=then_vri: _gravity_case(n, g, v), error, [("gravity",)]
+                )
+            )
         elif kind == "sweep c1":
             key = rng.choice(("c1", "c2"))
-            cases.append(ApiCase(kind, f"{name} sweep_poses({key}={bad!r})", lambda n=name, k=key, b=bad: _sweep_home(n, **{k: b}), InvalidArgumentError, [(key,)]))
+            cases.append(
+                ApiCase(kind, f"{name} sweep_poses({key}={bad!r})", lambda n=name, k=key, b=bad: _sweep_home(n, **{k: b}), InvalidArgumentError, [(key,)])
+            )
         elif kind == "load_description urdf":
             root, spec = _tree(name)
             how = rng.choice(("two parents", "mass", "inertia"))
             if how == "two parents":
                 child = rng.choice([j.find("child").get("link") for j in root.findall("joint")])
                 extra = ET.SubElement(root, "joint", name="extra", type="fixed")
-                ET.SubElement(extra, "parent", link=root.findall("link")[0].get("name") if root.findall("link")[0].get("name") != child else root.findall("link")[1].get("name"))
+                ET.SubElement(
+                    extra,
+                    "parent",
+                    link=root.findall("link")[0].get("name") if root.findall("link")[0].get("name") != child else root.findall("link")[1].get("name"),
+                )
                 ET.SubElement(extra, "child", link=child)
                 fragment = child
             else:
@@ -860,14 +989,24 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
                     link.find("inertial/inertia").attrib.update(ixx="1", iyy="1", izz="5", ixy="0", ixz="0", iyz="0")
                 fragment = link.get("name")
             urdf = ET.tostring(root, encoding="unicode")
-            cases.append(ApiCase(kind, f"{name} load_description(URDF with {how})", lambda u=urdf, s=spec: _load_description(u, s), DescriptionError, [(fragment,)]))
+            cases.append(
+                ApiCase(kind, f"{name} load_description(URDF with {how})", lambda u=urdf, s=spec: _load_description(u, s), DescriptionError, [(fragment,)])
+            )
         elif kind == "load_description key":
             urdf, spec, _ = _robot_files(name)
             i = rng.randrange(len(spec["wrenches"]))
             key = _typo(rng, "clearance")
             spec["wrenches"][i].pop("clearance", None)
             spec["wrenches"][i][key] = 1e-3
-            cases.append(ApiCase(kind, f"{name} load_description(wrenches[{i}].{key})", lambda u=urdf, s=spec: _load_description(u, s), UnknownKeyError, [(key,), (f"wrenches[{i}]",)]))
+            cases.append(
+                ApiCase(
+                    kind,
+                    f"{name} load_description(wrenches[{i}].{key})",
+                    lambda u=urdf, s=spec: _load_description(u, s),
+                    UnknownKeyError,
+                    [(key,), (f"wrenches[{i}]",)],
+                )
+            )
         else:
             what = rng.choice(("vri", "forced_vri", "modes", "damped", "free", "forced"))
             c1, c2 = rng.uniform(0.0, 2.0), rng.uniform(0.0, 2.0)
@@ -879,9 +1018,14 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
                 from spm_vib.errors import ResonanceError
 
                 try:
-                    return {"vri": lambda: model.vri(c1=c1, c2=c2), "forced_vri": lambda: model.forced_vri(F, f), "modes": model.modes,
-                            "damped": model.damped_modes, "free": lambda: model.free_response(t, np.array(F) * 1e-7),
-                            "forced": lambda: model.forced_response(t, F, f)}[w]()
+                    return {
+                        "vri": lambda: model.vri(c1=c1, c2=c2),
+                        "forced_vri": lambda: model.forced_vri(F, f),
+                        "modes": model.modes,
+                        "damped": model.damped_modes,
+                        "free": lambda: model.free_response(t, np.array(F) * 1e-7),
+                        "forced": lambda: model.forced_response(t, F, f),
+                    }[w]()
                 except ResonanceError:
                     return None  # an exact resonance is a valid answer too
 

@@ -124,7 +124,13 @@ def upu3(k_act: float = 2.0e7, k_couple: float = 4.0e4) -> Robot:
         d = unit(P - B)
         a1, a2 = tangent(angle), unit(np.cross(P - B, tangent(angle)))
         n = f"leg{i + 1}"
-        joints = [Joint(f"{n}_u1", "R", a1, B), Joint(f"{n}_u2", "R", a2, B), Joint(f"{n}_p", "P", d, B), Joint(f"{n}_u3", "R", a2, P), Joint(f"{n}_u4", "R", a1, P)]
+        joints = [
+            Joint(f"{n}_u1", "R", a1, B),
+            Joint(f"{n}_u2", "R", a2, B),
+            Joint(f"{n}_p", "P", d, B),
+            Joint(f"{n}_u3", "R", a2, P),
+            Joint(f"{n}_u4", "R", a1, P),
+        ]
         bodies = [
             Body(f"{n}_cross", f"{n}_u1", 0.2, B.copy(), 1e-4 * np.eye(3)),
             Body(f"{n}_lower", f"{n}_u2", 2.0, B + 0.18 * d, rod_inertia(2.0, 0.36, 0.025, d)),
@@ -133,17 +139,52 @@ def upu3(k_act: float = 2.0e7, k_couple: float = 4.0e4) -> Robot:
             Body(f"{n}_tip", f"{n}_u4", 0.1, P.copy(), 5e-5 * np.eye(3)),
         ]
         wrenches = [
-            Wrench({"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "force", "joint": f"{n}_p",
-                    "direction": {"from": f"{n}_u1", "to": f"{n}_u3"}, "point": f"{n}_u3", "stiffness": k_act, "damping": 1500.0, "clearance": 1e-5},
-                   "P", d, P, before=f"{n}_p"),
-            Wrench({"name": f"{n}_couple", "chain": n, "kind": "constraint", "type": "torque", "direction": {"normal_to": [f"{n}_u1", f"{n}_u2"]},
-                    "link": f"{n}_tip", "stiffness": k_couple, "damping": 800.0, "clearance": 1e-5},
-                   "R", unit(np.cross(a1, a2)), P, before=None),
+            Wrench(
+                {
+                    "name": f"{n}_actuation",
+                    "chain": n,
+                    "kind": "actuation",
+                    "type": "force",
+                    "joint": f"{n}_p",
+                    "direction": {"from": f"{n}_u1", "to": f"{n}_u3"},
+                    "point": f"{n}_u3",
+                    "stiffness": k_act,
+                    "damping": 1500.0,
+                    "clearance": 1e-5,
+                },
+                "P",
+                d,
+                P,
+                before=f"{n}_p",
+            ),
+            Wrench(
+                {
+                    "name": f"{n}_couple",
+                    "chain": n,
+                    "kind": "constraint",
+                    "type": "torque",
+                    "direction": {"normal_to": [f"{n}_u1", f"{n}_u2"]},
+                    "link": f"{n}_tip",
+                    "stiffness": k_couple,
+                    "damping": 800.0,
+                    "clearance": 1e-5,
+                },
+                "R",
+                unit(np.cross(a1, a2)),
+                P,
+                before=None,
+            ),
         ]
         legs.append(Leg(n, joints, bodies, "weld", P, f"{n}_p", wrenches))
     return Robot(
-        "upu3_handmade", legs, origin, 6.0, origin + np.array([0.0, 0.0, 0.015]), np.diag([0.06, 0.06, 0.11]),
-        independent_coordinates=["x", "y", "z"], workspace={"x": [-0.03, 0.03], "y": [-0.03, 0.03], "z": [0.55, 0.65]},
+        "upu3_handmade",
+        legs,
+        origin,
+        6.0,
+        origin + np.array([0.0, 0.0, 0.015]),
+        np.diag([0.06, 0.06, 0.11]),
+        independent_coordinates=["x", "y", "z"],
+        workspace={"x": [-0.03, 0.03], "y": [-0.03, 0.03], "z": [0.55, 0.65]},
     )
 
 
@@ -170,17 +211,53 @@ def rps3(k_act: float = 3.0e7, k_side: float = 6.0e7) -> Robot:
             Body(f"{n}_upper", f"{n}_p", 1.4, P - 0.15 * d, rod_inertia(1.4, 0.3, 0.02, d)),
         ]
         wrenches = [
-            Wrench({"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "force", "joint": f"{n}_p",
-                    "direction": {"from": f"{n}_r", "to": f"{n}_s"}, "point": f"{n}_s", "stiffness": k_act, "damping": 2000.0, "clearance": 1e-5},
-                   "P", d, P, before=f"{n}_p"),
-            Wrench({"name": f"{n}_side", "chain": n, "kind": "constraint", "type": "force", "direction": {"along_joint": f"{n}_r"},
-                    "point": f"{n}_s", "link": f"{n}_upper", "stiffness": k_side, "damping": 2000.0, "clearance": 1e-5},
-                   "P", a1, P, before=None),
+            Wrench(
+                {
+                    "name": f"{n}_actuation",
+                    "chain": n,
+                    "kind": "actuation",
+                    "type": "force",
+                    "joint": f"{n}_p",
+                    "direction": {"from": f"{n}_r", "to": f"{n}_s"},
+                    "point": f"{n}_s",
+                    "stiffness": k_act,
+                    "damping": 2000.0,
+                    "clearance": 1e-5,
+                },
+                "P",
+                d,
+                P,
+                before=f"{n}_p",
+            ),
+            Wrench(
+                {
+                    "name": f"{n}_side",
+                    "chain": n,
+                    "kind": "constraint",
+                    "type": "force",
+                    "direction": {"along_joint": f"{n}_r"},
+                    "point": f"{n}_s",
+                    "link": f"{n}_upper",
+                    "stiffness": k_side,
+                    "damping": 2000.0,
+                    "clearance": 1e-5,
+                },
+                "P",
+                a1,
+                P,
+                before=None,
+            ),
         ]
         legs.append(Leg(n, joints, bodies, "point", P, f"{n}_p", wrenches))
     return Robot(
-        "rps3_handmade", legs, origin, 12.0, origin + np.array([0.005, 0.0, 0.02]), np.diag([0.09, 0.1, 0.17]),
-        independent_coordinates=["z", "roll", "pitch"], workspace={"z": [0.6, 0.7], "roll": [-0.1, 0.1], "pitch": [-0.1, 0.1]},
+        "rps3_handmade",
+        legs,
+        origin,
+        12.0,
+        origin + np.array([0.005, 0.0, 0.02]),
+        np.diag([0.09, 0.1, 0.17]),
+        independent_coordinates=["z", "roll", "pitch"],
+        workspace={"z": [0.6, 0.7], "roll": [-0.1, 0.1], "pitch": [-0.1, 0.1]},
     )
 
 
@@ -195,7 +272,13 @@ def _disc(plate: dict, origin: np.ndarray) -> tuple[float, np.ndarray, np.ndarra
 
 
 def _gains(name: str, kind: str, numbers: dict) -> dict:
-    return {"name": name, "kind": kind, "stiffness": float(numbers["stiffness"]), "damping": float(numbers["damping"]), "clearance": float(numbers["clearance"])}
+    return {
+        "name": name,
+        "kind": kind,
+        "stiffness": float(numbers["stiffness"]),
+        "damping": float(numbers["damping"]),
+        "clearance": float(numbers["clearance"]),
+    }
 
 
 def _ups_hexapod(name: str, passive: tuple[int, ...] = ()) -> Robot:
@@ -216,13 +299,25 @@ def _ups_hexapod(name: str, passive: tuple[int, ...] = ()) -> Robot:
         joints = [Joint(f"{n}_u1", "R", a1, B), Joint(f"{n}_u2", "R", a2, B), Joint(f"{n}_p", "P", d, B)]
         bodies = [
             Body(f"{n}_lower", f"{n}_u2", lower["mass"], B + lower["com_from_base_joint"] * d, rod_inertia(lower["mass"], lower["length"], lower["radius"], d)),
-            Body(f"{n}_upper", f"{n}_p", upper["mass"], P - upper["com_from_platform_joint"] * d, rod_inertia(upper["mass"], upper["length"], upper["radius"], d)),
+            Body(
+                f"{n}_upper", f"{n}_p", upper["mass"], P - upper["com_from_platform_joint"] * d, rod_inertia(upper["mass"], upper["length"], upper["radius"], d)
+            ),
         ]
         if i + 1 in passive:
             legs.append(Leg(n, joints, bodies, "point", P, None, []))
             continue
-        spec = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "force", "joint": f"{n}_p", "direction": {"from": f"{n}_u1", "to": f"{n}_s"},
-                "point": f"{n}_s", "stiffness": gains["stiffness"], "damping": gains["damping"], "clearance": gains["clearance"]}
+        spec = {
+            "name": f"{n}_actuation",
+            "chain": n,
+            "kind": "actuation",
+            "type": "force",
+            "joint": f"{n}_p",
+            "direction": {"from": f"{n}_u1", "to": f"{n}_s"},
+            "point": f"{n}_s",
+            "stiffness": gains["stiffness"],
+            "damping": gains["damping"],
+            "clearance": gains["clearance"],
+        }
         legs.append(Leg(n, joints, bodies, "point", P, f"{n}_p", [Wrench(spec, "P", d, P, before=f"{n}_p")]))
     mass, com, inertia = _disc(p["platform"], origin)
     return Robot(f"{name}_reference", legs, origin, mass, com, inertia)
@@ -255,10 +350,18 @@ def upu3_bundled() -> Robot:
         a1 = tangent(math.radians(base_deg))
         a2 = unit(np.cross(d, a1))
         n = f"leg{i + 1}"
-        joints = [Joint(f"{n}_u1", "R", a1, B), Joint(f"{n}_u2", "R", a2, B), Joint(f"{n}_p", "P", d, B), Joint(f"{n}_u3", "R", a2, P), Joint(f"{n}_u4", "R", a1, P)]
+        joints = [
+            Joint(f"{n}_u1", "R", a1, B),
+            Joint(f"{n}_u2", "R", a2, B),
+            Joint(f"{n}_p", "P", d, B),
+            Joint(f"{n}_u3", "R", a2, P),
+            Joint(f"{n}_u4", "R", a1, P),
+        ]
         bodies = [
             Body(f"{n}_lower", f"{n}_u2", lower["mass"], B + lower["com_from_base_joint"] * d, rod_inertia(lower["mass"], lower["length"], lower["radius"], d)),
-            Body(f"{n}_upper", f"{n}_p", upper["mass"], P - upper["com_from_platform_joint"] * d, rod_inertia(upper["mass"], upper["length"], upper["radius"], d)),
+            Body(
+                f"{n}_upper", f"{n}_p", upper["mass"], P - upper["com_from_platform_joint"] * d, rod_inertia(upper["mass"], upper["length"], upper["radius"], d)
+            ),
         ]
         wrenches = [
             Wrench(_gains(f"{n}_actuation", "actuation", gains["actuation"]), "P", d, P, before=f"{n}_p"),
@@ -271,7 +374,9 @@ def upu3_bundled() -> Robot:
 
 def _rod(name: str, after: str, numbers: dict, start: np.ndarray, end: np.ndarray) -> Body:
     """A solid rod from joint centre ``start`` to ``end``, its mass centre midway."""
-    return Body(name, after, numbers["mass"], (start + end) / 2, rod_inertia(numbers["mass"], float(np.linalg.norm(end - start)), numbers["radius"], end - start))
+    return Body(
+        name, after, numbers["mass"], (start + end) / 2, rod_inertia(numbers["mass"], float(np.linalg.norm(end - start)), numbers["radius"], end - start)
+    )
 
 
 def rrr3_planar() -> Robot:
@@ -348,8 +453,10 @@ def _vec(v) -> str:
 
 def _inertial(mass: float, offset: np.ndarray, inertia: np.ndarray) -> str:
     I = inertia
-    return (f'<inertial><origin xyz="{_vec(offset)}" rpy="0 0 0"/><mass value="{float(mass)!r}"/>'
-            f'<inertia ixx="{float(I[0, 0])!r}" ixy="{float(I[0, 1])!r}" ixz="{float(I[0, 2])!r}" iyy="{float(I[1, 1])!r}" iyz="{float(I[1, 2])!r}" izz="{float(I[2, 2])!r}"/></inertial>')
+    return (
+        f'<inertial><origin xyz="{_vec(offset)}" rpy="0 0 0"/><mass value="{float(mass)!r}"/>'
+        f'<inertia ixx="{float(I[0, 0])!r}" ixy="{float(I[0, 1])!r}" ixz="{float(I[0, 2])!r}" iyy="{float(I[1, 1])!r}" iyz="{float(I[1, 2])!r}" izz="{float(I[2, 2])!r}"/></inertial>'
+    )
 
 
 def urdf_and_spec(robot: Robot) -> tuple[str, dict]:
@@ -367,24 +474,44 @@ def urdf_and_spec(robot: Robot) -> tuple[str, dict]:
             inertial = _inertial(body.mass, body.com - joint.point, body.inertia) if body else ""
             parts.append(f'<link name="{link}">{inertial}</link>')
             kind = "revolute" if joint.kind == "R" else "prismatic"
-            limit = '<limit lower="-3" upper="3" effort="1" velocity="1"/>' if joint.kind == "R" else '<limit lower="-0.4" upper="0.4" effort="1" velocity="1"/>'
-            parts.append(f'<joint name="{joint.name}" type="{kind}"><parent link="{parent}"/><child link="{link}"/>'
-                         f'<origin xyz="{_vec(joint.point - parent_point)}" rpy="0 0 0"/><axis xyz="{_vec(joint.axis)}"/>{limit}</joint>')
+            limit = (
+                '<limit lower="-3" upper="3" effort="1" velocity="1"/>' if joint.kind == "R" else '<limit lower="-0.4" upper="0.4" effort="1" velocity="1"/>'
+            )
+            parts.append(
+                f'<joint name="{joint.name}" type="{kind}"><parent link="{parent}"/><child link="{link}"/>'
+                f'<origin xyz="{_vec(joint.point - parent_point)}" rpy="0 0 0"/><axis xyz="{_vec(joint.axis)}"/>{limit}</joint>'
+            )
             parent, parent_point = link, joint.point
         chain_frame = f"{leg.name}_s"
         parts.append(f'<link name="{chain_frame}"/>')
-        parts.append(f'<joint name="{chain_frame}_fixed" type="fixed"><parent link="{parent}"/><child link="{chain_frame}"/>'
-                     f'<origin xyz="{_vec(leg.closure_point - parent_point)}" rpy="0 0 0"/></joint>')
+        parts.append(
+            f'<joint name="{chain_frame}_fixed" type="fixed"><parent link="{parent}"/><child link="{chain_frame}"/>'
+            f'<origin xyz="{_vec(leg.closure_point - parent_point)}" rpy="0 0 0"/></joint>'
+        )
         platform_frame = f"platform_{leg.name}"
         parts.append(f'<link name="{platform_frame}"/>')
-        parts.append(f'<joint name="{platform_frame}_fixed" type="fixed"><parent link="platform"/><child link="{platform_frame}"/>'
-                     f'<origin xyz="{_vec(leg.closure_point - robot.platform_origin)}" rpy="0 0 0"/></joint>')
-        chains.append({"name": leg.name, "joints": [j.name for j in leg.joints], "actuated": [leg.actuated] if leg.actuated else [],
-                       "closure": {"type": leg.closure, "chain_frame": chain_frame, "platform_frame": platform_frame}})
+        parts.append(
+            f'<joint name="{platform_frame}_fixed" type="fixed"><parent link="platform"/><child link="{platform_frame}"/>'
+            f'<origin xyz="{_vec(leg.closure_point - robot.platform_origin)}" rpy="0 0 0"/></joint>'
+        )
+        chains.append(
+            {
+                "name": leg.name,
+                "joints": [j.name for j in leg.joints],
+                "actuated": [leg.actuated] if leg.actuated else [],
+                "closure": {"type": leg.closure, "chain_frame": chain_frame, "platform_frame": platform_frame},
+            }
+        )
         wrenches += [w.spec for w in leg.wrenches]
     parts.append("</robot>")
-    spec = {"name": robot.name, "urdf": f"{robot.name}.urdf", "platform": "platform",
-            "home_pose": {"position": robot.platform_origin.tolist(), "rpy": [0.0, 0.0, 0.0]}, "chains": chains, "wrenches": wrenches}
+    spec = {
+        "name": robot.name,
+        "urdf": f"{robot.name}.urdf",
+        "platform": "platform",
+        "home_pose": {"position": robot.platform_origin.tolist(), "rpy": [0.0, 0.0, 0.0]},
+        "chains": chains,
+        "wrenches": wrenches,
+    }
     if robot.independent_coordinates:
         spec["independent_coordinates"] = robot.independent_coordinates
     if robot.workspace:
@@ -462,7 +589,9 @@ def reference(robot: Robot, rigid_constraints: bool = False) -> Reference:
     constraints = []
     for leg, tip, tip_point in tips:
         kind = pin.PointAnchorConstraintModel if leg.closure == "point" else pin.FrameAnchorConstraintModel
-        constraints.append(kind(model, tip, pin.SE3(np.eye(3), leg.closure_point - tip_point), platform, pin.SE3(np.eye(3), leg.closure_point - robot.platform_origin)))
+        constraints.append(
+            kind(model, tip, pin.SE3(np.eye(3), leg.closure_point - tip_point), platform, pin.SE3(np.eye(3), leg.closure_point - robot.platform_origin))
+        )
     q = pin.neutral(model)
     start = model.idx_qs[platform]
     q[start : start + 7] = np.concatenate([robot.platform_origin, [0.0, 0.0, 0.0, 1.0]])

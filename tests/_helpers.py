@@ -57,9 +57,7 @@ def robot(name: str) -> Mechanism:
 #: at collection time (``robot`` caches each model, so this loads nothing twice).
 FEWER_DOF_ROBOTS: tuple[str, ...] = tuple(n for n in ROBOT_NAMES if robot(n).spec.independent_coordinates)
 #: Robots with at least one constraint wrench, read from the loaded specs.
-ROBOTS_WITH_CONSTRAINT_WRENCHES: tuple[str, ...] = tuple(
-    n for n in ROBOT_NAMES if any(w.spec.kind == "constraint" for w in robot(n).wrenches)
-)
+ROBOTS_WITH_CONSTRAINT_WRENCHES: tuple[str, ...] = tuple(n for n in ROBOT_NAMES if any(w.spec.kind == "constraint" for w in robot(n).wrenches))
 # An empty list would turn the tests parametrised over it into an "empty parameter set" skip.
 assert FEWER_DOF_ROBOTS and ROBOTS_WITH_CONSTRAINT_WRENCHES, "no robot to parametrise over"
 
@@ -132,11 +130,13 @@ def forward(model: pin.Model, q: np.ndarray, v: np.ndarray | None = None) -> pin
 
 def rpy_of(R: np.ndarray) -> np.ndarray:
     """URDF roll-pitch-yaw of ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (closed form)."""
-    return np.array([
-        math.atan2(R[2, 1], R[2, 2]),
-        math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0])),
-        math.atan2(R[1, 0], R[0, 0]),
-    ])
+    return np.array(
+        [
+            math.atan2(R[2, 1], R[2, 2]),
+            math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0])),
+            math.atan2(R[1, 0], R[0, 0]),
+        ]
+    )
 
 
 def coordinates_of(placement: pin.SE3, tool_point: np.ndarray) -> dict[str, float]:
@@ -216,9 +216,7 @@ def _com_model(name: str) -> tuple[pin.Model, dict[str, int]]:
             continue
         body_frame = next(i for i, f in enumerate(model.frames) if f.type == pin.BODY and f.parentJoint == joint_id)
         link = model.frames[body_frame].name
-        frames[link] = model.addFrame(
-            pin.Frame(f"{link}__test_com", joint_id, body_frame, pin.SE3(np.eye(3), inertia.lever.copy()), pin.OP_FRAME)
-        )
+        frames[link] = model.addFrame(pin.Frame(f"{link}__test_com", joint_id, body_frame, pin.SE3(np.eye(3), inertia.lever.copy()), pin.OP_FRAME))
     return model, frames
 
 
@@ -305,8 +303,9 @@ def finite_differences(name: str) -> tuple[FiniteDifference, ...]:
             wanted = displaced_placement(M, com, q_dot, sign * FD_STEP)
             config = assemble(mech, target_for_placement(mech, wanted), initial_q=case.config.q)
             reached = platform_placement(mech, config.q)
-            error = max(error, float(np.linalg.norm(reached.translation - wanted.translation)),
-                        float(np.linalg.norm(pin.log3(reached.rotation.T @ wanted.rotation))))
+            error = max(
+                error, float(np.linalg.norm(reached.translation - wanted.translation)), float(np.linalg.norm(pin.log3(reached.rotation.T @ wanted.rotation)))
+            )
             qs.append(config.q)
         v_fd = pin.difference(model, qs[1], qs[0]) / (2.0 * FD_STEP)
         result.append(FiniteDifference(case, q_dot, v_fd, error))
@@ -316,11 +315,13 @@ def finite_differences(name: str) -> tuple[FiniteDifference, ...]:
 def rpy_rate_matrix(rpy: np.ndarray) -> np.ndarray:
     """``E`` with world angular velocity ``w = E @ rpy_dot`` for ``R = Rz(y) Ry(p) Rx(r)``."""
     _, p, y = rpy
-    return np.column_stack([
-        [math.cos(y) * math.cos(p), math.sin(y) * math.cos(p), -math.sin(p)],
-        [-math.sin(y), math.cos(y), 0.0],
-        [0.0, 0.0, 1.0],
-    ])
+    return np.column_stack(
+        [
+            [math.cos(y) * math.cos(p), math.sin(y) * math.cos(p), -math.sin(p)],
+            [-math.sin(y), math.cos(y), 0.0],
+            [0.0, 0.0, 1.0],
+        ]
+    )
 
 
 def coordinate_rate_map(mech: Mechanism, placement: pin.SE3, com: np.ndarray, names: tuple[str, ...] | None = None) -> np.ndarray:

@@ -25,7 +25,9 @@ def target(name: str, where: str):
 
 
 @functools.cache
-def perturbed_model(name: str, where: str, wrench: str | None = None, field: str = "stiffness", body: str | None = None, factor: float = 1.0, density: bool = False):
+def perturbed_model(
+    name: str, where: str, wrench: str | None = None, field: str = "stiffness", body: str | None = None, factor: float = 1.0, density: bool = False
+):
     """The vibration model with ``wrench``'s ``field`` or ``body``'s mass (with its inertia if
     ``density``) multiplied by ``factor``."""
     urdf, spec = read_robot(name)

@@ -15,7 +15,7 @@ import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-__all__ = ["Browser", "CHROMIUM_FLAGS", "find_browser", "launch"]
+__all__ = ["CHROMIUM_FLAGS", "Browser", "find_browser", "launch"]
 
 #: Flags of every launch: headless, no sandbox (root in CI), software WebGL, no network chatter.
 CHROMIUM_FLAGS: tuple[str, ...] = (
@@ -49,7 +49,7 @@ class Browser:
 
 def _first_executable(env: str, candidates: tuple[str, ...]) -> str | None:
     chosen = os.environ.get(env)
-    for candidate in ((chosen,) if chosen else candidates):
+    for candidate in (chosen,) if chosen else candidates:
         path = shutil.which(candidate) if candidate else None
         if path and os.access(path, os.X_OK):
             return path

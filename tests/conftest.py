@@ -8,8 +8,8 @@ assembled exactly once per session even if pytest revisits a parameter.
 from __future__ import annotations
 
 import pytest
-
 from _helpers import ROBOT_NAMES, PoseCase, assembled_poses, robot
+
 from spm_vib.description.mechanism import Mechanism
 
 

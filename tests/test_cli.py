@@ -102,7 +102,19 @@ def test_modes_json_matches_python_api(tmp_path):
     robot = spm_vib.load_robot("gough_stewart")
     model = spm_vib.vibration_model(robot)
     modes = model.modes()
-    for key in ("robot", "model", "pose", "frequencies_hz", "damping_ratios", "mode_shapes", "mode_shape_normalisation", "vri", "mass_matrix", "stiffness_matrix", "damping_matrix"):
+    for key in (
+        "robot",
+        "model",
+        "pose",
+        "frequencies_hz",
+        "damping_ratios",
+        "mode_shapes",
+        "mode_shape_normalisation",
+        "vri",
+        "mass_matrix",
+        "stiffness_matrix",
+        "damping_matrix",
+    ):
         assert key in data, key
     assert data["robot"] == "gough_stewart" and data["model"] == "overall" and data["mode_shape_normalisation"] == "unit"
     frequencies = np.array(data["frequencies_hz"])
@@ -122,11 +134,14 @@ def test_modes_json_matches_python_api(tmp_path):
 
 
 def test_modes_variants_against_python_api(tmp_path):
-    results = run_many([
-        ["modes", "tricept"],
-        ["modes", "tricept", "--pose", "tool_x=0.01,tool_z=1.21", "--model", "ideal", "--normalise", "mass", "--json"],
-        ["modes", "gough_stewart", "--pose", "x=0.01,yaw=0.05", "--rows", "reciprocal", "--json"],
-    ], cwd=tmp_path)
+    results = run_many(
+        [
+            ["modes", "tricept"],
+            ["modes", "tricept", "--pose", "tool_x=0.01,tool_z=1.21", "--model", "ideal", "--normalise", "mass", "--json"],
+            ["modes", "gough_stewart", "--pose", "x=0.01,yaw=0.05", "--rows", "reciprocal", "--json"],
+        ],
+        cwd=tmp_path,
+    )
     human, ideal, reciprocal = results
     # Human table: every frequency, the VRI and the pose are printed.
     assert human.returncode == 0, human.stderr
@@ -167,11 +182,14 @@ def test_modes_variants_against_python_api(tmp_path):
 
 def test_response_free_table_and_forced_files(tmp_path):
     csv_path, png_path, svg_path = tmp_path / "forced.csv", tmp_path / "forced.png", tmp_path / "free.svg"
-    free, forced, free_svg = run_many([
-        ["response", "gough_stewart", "--free", "0,0,0,0,0,1e-4", "--samples", "7", "--duration", "0.01"],
-        ["response", "tricept", "--force", "0,0,0,0,0,100", "--frequency", "50", "--samples", "50", "--csv", csv_path, "--png", png_path],
-        ["response", "a3_head", "--free", "0,0,0,0,0,1e-5", "--png", svg_path],
-    ], cwd=tmp_path)
+    free, forced, free_svg = run_many(
+        [
+            ["response", "gough_stewart", "--free", "0,0,0,0,0,1e-4", "--samples", "7", "--duration", "0.01"],
+            ["response", "tricept", "--force", "0,0,0,0,0,100", "--frequency", "50", "--samples", "50", "--csv", csv_path, "--png", png_path],
+            ["response", "a3_head", "--free", "0,0,0,0,0,1e-5", "--png", svg_path],
+        ],
+        cwd=tmp_path,
+    )
     assert free.returncode == 0, free.stderr
     lines = [line for line in free.stdout.splitlines() if not line.startswith("#")]
     assert lines[0].split() == ["time_s", *(f"{d}_{'rad' if d.startswith('about') else 'm'}" for d in DIRECTION_NAMES)]
@@ -203,10 +221,13 @@ def test_map_prints_global_vri_and_writes_files(tmp_path):
     from spm_vib.sweep import SweepResult, sweep_poses, workspace_grid
 
     npz, csv_path, png = tmp_path / "map.npz", tmp_path / "map.csv", tmp_path / "map.png"
-    result_npz, result_csv = run_many([
-        ["map", "tricept", "--grid", "3", "--out", npz, "--png", png],
-        ["map", "gough_stewart", "--grid", "2", "--out", csv_path],
-    ], cwd=tmp_path)
+    result_npz, result_csv = run_many(
+        [
+            ["map", "tricept", "--grid", "3", "--out", npz, "--png", png],
+            ["map", "gough_stewart", "--grid", "2", "--out", csv_path],
+        ],
+        cwd=tmp_path,
+    )
     assert result_npz.returncode == 0, result_npz.stderr
     out = result_npz.stdout
     assert "9 poses" in out and "0 failed" in out
@@ -279,7 +300,7 @@ def test_show_live_server_until_interrupted(tmp_path):
 
 def test_check_passes_for_bundled_robots(tmp_path):
     names = ("gough_stewart", "tricept")
-    for name, result in zip(names, run_many([["check", n] for n in names], cwd=tmp_path)):
+    for _name, result in zip(names, run_many([["check", n] for n in names], cwd=tmp_path)):
         assert result.returncode == 0, result.stdout + result.stderr
         lines = [line.strip() for line in result.stdout.splitlines() if line.strip().startswith(("PASS", "FAIL"))]
         assert len(lines) >= 9 and all(line.startswith("PASS") for line in lines)

@@ -31,7 +31,20 @@ def test_design_commands(tmp_path):
         ["modes", "tricept", "--energy"],
         ["modes", "tricept"],
         ["sensitivity", "a3_head", "--json", "--parameter", "platform_radius"],
-        ["map", "tricept", "--grid", "2", "--quantity", "tool_deflection", "--load", "along_x=50", "--out", tmp_path / "map.csv", "--png", tmp_path / "map.png"],
+        [
+            "map",
+            "tricept",
+            "--grid",
+            "2",
+            "--quantity",
+            "tool_deflection",
+            "--load",
+            "along_x=50",
+            "--out",
+            tmp_path / "map.csv",
+            "--png",
+            tmp_path / "map.png",
+        ],
         ["frf", "tricept", "--input", "sideways"],
         ["map", "tricept", "--quantity", "tool_deflection", "--load", "along_q=1"],
     ]
@@ -95,6 +108,11 @@ def test_design_commands(tmp_path):
     first = rows[0]
     target = {k: float(first[k]) for k in ("tool_x", "tool_y", "tool_z")}
     at = spm_vib.vibration_model(spm_vib.load_robot("tricept"), target, gravity=np.zeros(3))
-    u = 0.5 * (static_deflection(at, np.array([0, 0, 0, 50.0, 0, 0]), at.mechanism.spec.tool_point) - static_deflection(at, np.array([0, 0, 0, -50.0, 0, 0]), at.mechanism.spec.tool_point))
-    assert float(first["tool_deflection_m"]) == np.float64(np.linalg.norm(u[3:6])) or abs(float(first["tool_deflection_m"]) - np.linalg.norm(u[3:6])) < 1e-6 * np.linalg.norm(u[3:6])
+    u = 0.5 * (
+        static_deflection(at, np.array([0, 0, 0, 50.0, 0, 0]), at.mechanism.spec.tool_point)
+        - static_deflection(at, np.array([0, 0, 0, -50.0, 0, 0]), at.mechanism.spec.tool_point)
+    )
+    assert float(first["tool_deflection_m"]) == np.float64(np.linalg.norm(u[3:6])) or abs(
+        float(first["tool_deflection_m"]) - np.linalg.norm(u[3:6])
+    ) < 1e-6 * np.linalg.norm(u[3:6])
     assert (tmp_path / "map.png").stat().st_size > 10_000

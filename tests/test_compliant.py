@@ -9,10 +9,10 @@ energies ``F^T K^-1 F`` of gravity and clearance 1e-9 relative.
 
 from __future__ import annotations
 
+import _handmade
 import numpy as np
 import pytest
 
-import _handmade
 import spm_vib
 from spm_vib.checks import COMPLIANT_GAP_WARNING, compliant_gaps, run_checks
 
@@ -89,7 +89,7 @@ def test_compliant_model_has_a_virtual_joint_per_constraint_wrench(handmade_robo
     _, mechanism = handmade_robots["rps3"]
     model = spm_vib.vibration_model(mechanism)
     tree = compliant_tree(model.kinematics, springs(model.kinematics, model.stiffness, model.damping, model.clearance))
-    virtual = sorted(n[len(VIRTUAL_JOINT_PREFIX):] for n in tree.model.names if n.startswith(VIRTUAL_JOINT_PREFIX))
+    virtual = sorted(n[len(VIRTUAL_JOINT_PREFIX) :] for n in tree.model.names if n.startswith(VIRTUAL_JOINT_PREFIX))
     assert virtual == sorted(model.wrench_names)
     assert len(tree.locked_v_indices) == 3
     assert tree.model.nv == mechanism.model.nv + len(model.wrench_names)

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, forward, robot_files
+
 from spm_vib.assembly import assemble
 from spm_vib.description.builder import build_robot
 from spm_vib.description.catalog import bundled_robot_names

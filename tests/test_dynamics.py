@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from _helpers import ROBOT_NAMES, assembled_poses, robot
+
 from spm_vib.dynamics import mass_matrix, platform_acceleration, velocity_terms
 from spm_vib.pinocchio_reference import ClosedLoopTree
 

@@ -133,6 +133,7 @@ def test_wrench_direction_frame_that_does_not_exist(tmp_path):
 
 def test_an_actuated_joint_without_an_actuation_wrench(tmp_path):
     """An actuated joint whose wrench is missing is an error, never a silently free joint."""
+
     def mutate(spec):
         del spec["wrenches"][5]
 
@@ -142,6 +143,7 @@ def test_an_actuated_joint_without_an_actuation_wrench(tmp_path):
 
 def test_a_duplicated_wrench(tmp_path):
     """A wrench listed twice (another name, same line): an error naming both."""
+
     def mutate(spec):
         spec["wrenches"].append({**spec["wrenches"][0], "name": "leg1_again"})
 

@@ -54,8 +54,7 @@ def _frequencies(robot, pose):
 
 def _mjcf_inertial(inertia: pin.Inertia) -> str:
     I = inertia.inertia
-    return (f'<inertial pos="{_v(inertia.lever)}" mass="{float(inertia.mass)!r}" '
-            f'fullinertia="{_v([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]])}"/>')
+    return f'<inertial pos="{_v(inertia.lever)}" mass="{float(inertia.mass)!r}" fullinertia="{_v([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]])}"/>'
 
 
 def _quat(R: np.ndarray) -> str:
@@ -80,8 +79,12 @@ def gough_stewart_mjcf(bundled) -> str:
     pin.forwardKinematics(model, data, q)
     pin.updateFramePlacements(model, data)
     P = bundled.platform_joint_id
-    bodies = [(f'<body name="platform" pos="{_v(data.oMi[P].translation)}" quat="{_quat(data.oMi[P].rotation)}">'
-               f'<freejoint name="platform_free"/>{_mjcf_inertial(model.inertias[P])}</body>')]
+    bodies = [
+        (
+            f'<body name="platform" pos="{_v(data.oMi[P].translation)}" quat="{_quat(data.oMi[P].rotation)}">'
+            f'<freejoint name="platform_free"/>{_mjcf_inertial(model.inertias[P])}</body>'
+        )
+    ]
     connects, motors = [], []
     for k in range(1, 7):
         u1, u2, p = (model.getJointId(f"leg{k}_{n}") for n in ("u1", "u2", "p"))
@@ -98,8 +101,10 @@ def gough_stewart_mjcf(bundled) -> str:
         )
         connects.append(f'<connect body1="leg{k}_upper" body2="platform" anchor="0 0 0"/>')
         motors.append(f'<motor joint="leg{k}_p"/>')
-    return (f'<mujoco model="gs"><compiler angle="radian"/><worldbody>{"".join(bodies)}</worldbody>'
-            f'<equality>{"".join(connects)}</equality><actuator>{"".join(motors)}</actuator></mujoco>')
+    return (
+        f'<mujoco model="gs"><compiler angle="radian"/><worldbody>{"".join(bodies)}</worldbody>'
+        f"<equality>{''.join(connects)}</equality><actuator>{''.join(motors)}</actuator></mujoco>"
+    )
 
 
 @pytest.fixture(scope="module")
@@ -132,10 +137,12 @@ def test_mjcf_every_joint_arrives_and_placeholders_are_listed(gough_stewart):
 
 def test_mjcf_several_root_bodies_are_kept(tmp_path):
     """Two root bodies, joints in both: Pinocchio alone keeps the first (checked), the importer all."""
-    xml = ('<mujoco><compiler angle="radian"/><worldbody>'
-           '<body name="a"><joint name="ja" type="hinge" axis="0 0 1"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body>'
-           '<body name="b" pos="1 0 0"><joint name="jb" type="hinge" axis="0 0 1"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body>'
-           '</worldbody></mujoco>')
+    xml = (
+        '<mujoco><compiler angle="radian"/><worldbody>'
+        '<body name="a"><joint name="ja" type="hinge" axis="0 0 1"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body>'
+        '<body name="b" pos="1 0 0"><joint name="jb" type="hinge" axis="0 0 1"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body>'
+        "</worldbody></mujoco>"
+    )
     path = tmp_path / "two.xml"
     path.write_text(xml)
     alone = pin.buildModelAndConstraintsFromMJCF(str(path))[0]
@@ -151,9 +158,11 @@ def test_mjcf_several_root_bodies_are_kept(tmp_path):
 
 def _urdf_inertial(inertia: pin.Inertia) -> str:
     I = inertia.inertia
-    return (f'<inertial><origin xyz="{_v(inertia.lever)}" rpy="0 0 0"/><mass value="{float(inertia.mass)!r}"/>'
-            f'<inertia ixx="{float(I[0, 0])!r}" ixy="{float(I[0, 1])!r}" ixz="{float(I[0, 2])!r}" iyy="{float(I[1, 1])!r}" '
-            f'iyz="{float(I[1, 2])!r}" izz="{float(I[2, 2])!r}"/></inertial>')
+    return (
+        f'<inertial><origin xyz="{_v(inertia.lever)}" rpy="0 0 0"/><mass value="{float(inertia.mass)!r}"/>'
+        f'<inertia ixx="{float(I[0, 0])!r}" ixy="{float(I[0, 1])!r}" ixz="{float(I[0, 2])!r}" iyy="{float(I[1, 1])!r}" '
+        f'iyz="{float(I[1, 2])!r}" izz="{float(I[2, 2])!r}"/></inertial>'
+    )
 
 
 def _origin(M: pin.SE3) -> str:
@@ -172,18 +181,27 @@ def a3_head_gepetto(bundled) -> tuple[str, str]:
     joints = []
     for k in (1, 2, 3):
         r, p = model.getJointId(f"leg{k}_r"), model.getJointId(f"leg{k}_p")
-        links += [f'<link name="leg{k}_lower">{_urdf_inertial(model.inertias[r])}</link>', f'<link name="leg{k}_upper">{_urdf_inertial(model.inertias[p])}</link>']
-        joints.append(f'<joint name="leg{k}_r" type="revolute"><parent link="frame0"/><child link="leg{k}_lower"/>{_origin(model.jointPlacements[r])}'
-                      '<axis xyz="1 0 0"/><limit lower="-1.5707963267948966" upper="1.5707963267948966" effort="1" velocity="1"/></joint>')
-        joints.append(f'<joint name="leg{k}_p" type="prismatic"><parent link="leg{k}_lower"/><child link="leg{k}_upper"/>{_origin(pin.SE3.Identity())}'
-                      '<axis xyz="0 0 1"/><limit lower="0.55" upper="0.95" effort="1" velocity="1"/></joint>')
+        links += [
+            f'<link name="leg{k}_lower">{_urdf_inertial(model.inertias[r])}</link>',
+            f'<link name="leg{k}_upper">{_urdf_inertial(model.inertias[p])}</link>',
+        ]
+        joints.append(
+            f'<joint name="leg{k}_r" type="revolute"><parent link="frame0"/><child link="leg{k}_lower"/>{_origin(model.jointPlacements[r])}'
+            '<axis xyz="1 0 0"/><limit lower="-1.5707963267948966" upper="1.5707963267948966" effort="1" velocity="1"/></joint>'
+        )
+        joints.append(
+            f'<joint name="leg{k}_p" type="prismatic"><parent link="leg{k}_lower"/><child link="leg{k}_upper"/>{_origin(pin.SE3.Identity())}'
+            '<axis xyz="0 0 1"/><limit lower="0.55" upper="0.95" effort="1" velocity="1"/></joint>'
+        )
     upper = data.oMf[model.getFrameId("leg1_upper")]
     platform = data.oMf[bundled.platform_frame_id]
     parent = "leg1_upper"
     for axis, name in zip(("1 0 0", "0 1 0", "0 0 1"), ("leg1_s1", "leg1_s2", "leg1_s3")):
         links.append(f'<link name="{name}_link"/>')
-        joints.append(f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{name}_link"/>{_origin(pin.SE3.Identity())}'
-                      f'<axis xyz="{axis}"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>')
+        joints.append(
+            f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{name}_link"/>{_origin(pin.SE3.Identity())}'
+            f'<axis xyz="{axis}"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
+        )
         parent = f"{name}_link"
     P = bundled.platform_joint_id
     links.append(f'<link name="platform">{_urdf_inertial(model.inertias[P])}</link>')
@@ -193,8 +211,7 @@ def a3_head_gepetto(bundled) -> tuple[str, str]:
         links.append(f'<link name="platform_s{k}"/>')
         joints.append(f'<joint name="platform_s{k}_fix" type="fixed"><parent link="platform"/><child link="platform_s{k}"/>{_origin(frame.placement)}</joint>')
     urdf = '<?xml version="1.0"?>\n<robot name="a3">' + "".join(links + joints) + "</robot>"
-    robot_yaml = ("closed_loop: [['leg2_upper', 'platform_s2'], ['leg3_upper', 'platform_s3']]\n"
-                  "type: ['3d', '3d']\nname_mot: ['leg1_p', 'leg2_p', 'leg3_p']\n")
+    robot_yaml = "closed_loop: [['leg2_upper', 'platform_s2'], ['leg3_upper', 'platform_s3']]\ntype: ['3d', '3d']\nname_mot: ['leg1_p', 'leg2_p', 'leg3_p']\n"
     return urdf, robot_yaml
 
 
@@ -239,22 +256,36 @@ L1, L2, D = 0.25, 0.35, 0.2
 def five_bar_gepetto(marker_mass: float = 1.0e-3) -> tuple[str, str]:
     """A planar five-bar as Gepetto writes it: the distal rods end in marker spheres on coaxial
     revolutes (closedloop1_A, closedloop1_B) welded by a 6d pair; revolute limits absent."""
+
     def inertial(m, x):
         return _urdf_inertial(pin.Inertia(m, np.array([x, 0.0, 0.0]), np.diag([1e-4, 1e-3, 1e-3])))
 
-    links = ['<link name="built"/>', f'<link name="rod">{inertial(1.0, L1 / 2)}</link>', f'<link name="rod_2">{inertial(1.2, L2 / 2)}</link>',
-             f'<link name="rod_3">{inertial(1.0, L1 / 2)}</link>', f'<link name="end_rod">{inertial(1.4, L2 / 2)}</link>',
-             f'<link name="sphere">{inertial(marker_mass, 0.0)}</link>', f'<link name="sphere_2">{inertial(marker_mass, 0.0)}</link>',
-             '<link name="effector"/>']
+    links = [
+        '<link name="built"/>',
+        f'<link name="rod">{inertial(1.0, L1 / 2)}</link>',
+        f'<link name="rod_2">{inertial(1.2, L2 / 2)}</link>',
+        f'<link name="rod_3">{inertial(1.0, L1 / 2)}</link>',
+        f'<link name="end_rod">{inertial(1.4, L2 / 2)}</link>',
+        f'<link name="sphere">{inertial(marker_mass, 0.0)}</link>',
+        f'<link name="sphere_2">{inertial(marker_mass, 0.0)}</link>',
+        '<link name="effector"/>',
+    ]
 
     def revolute(name, parent, child, xyz):
-        return (f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="{_v(xyz)}" rpy="0 0 0"/>'
-                '<axis xyz="0 0 1"/><limit effort="1" velocity="20"/></joint>')
+        return (
+            f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="{_v(xyz)}" rpy="0 0 0"/>'
+            '<axis xyz="0 0 1"/><limit effort="1" velocity="20"/></joint>'
+        )
 
-    joints = [revolute("mot1", "built", "rod", (-D / 2, 0, 0)), revolute("free1", "rod", "rod_2", (L1, 0, 0)),
-              revolute("closedloop1_A", "rod_2", "sphere", (L2, 0, 0)), revolute("mot2", "built", "rod_3", (D / 2, 0, 0)),
-              revolute("free2", "rod_3", "end_rod", (L1, 0, 0)), revolute("closedloop1_B", "end_rod", "sphere_2", (L2, 0, 0)),
-              '<joint name="effector_frame" type="fixed"><parent link="end_rod"/><child link="effector"/><origin xyz="0.4 0 0" rpy="0 0 0"/></joint>']
+    joints = [
+        revolute("mot1", "built", "rod", (-D / 2, 0, 0)),
+        revolute("free1", "rod", "rod_2", (L1, 0, 0)),
+        revolute("closedloop1_A", "rod_2", "sphere", (L2, 0, 0)),
+        revolute("mot2", "built", "rod_3", (D / 2, 0, 0)),
+        revolute("free2", "rod_3", "end_rod", (L1, 0, 0)),
+        revolute("closedloop1_B", "end_rod", "sphere_2", (L2, 0, 0)),
+        '<joint name="effector_frame" type="fixed"><parent link="end_rod"/><child link="effector"/><origin xyz="0.4 0 0" rpy="0 0 0"/></joint>',
+    ]
     urdf = '<?xml version="1.0"?>\n<robot name="onshape">' + "".join(links + joints) + "</robot>"
     return urdf, "closed_loop: [['closedloop1_A', 'closedloop1_B']]\ntype: ['6d']\nname_mot: ['mot1', 'mot2']\n"
 
@@ -299,8 +330,13 @@ def test_cli_import(tmp_path):
     urdf, robot_yaml = five_bar_gepetto()
     (tmp_path / "robot.urdf").write_text(urdf)
     (tmp_path / "robot.yaml").write_text(robot_yaml)
-    result = subprocess.run([sys.executable, "-m", "spm_vib.cli", "import", "gepetto", str(tmp_path), "--out", str(tmp_path / "fb")],
-                            check=False, capture_output=True, text=True, timeout=120)
+    result = subprocess.run(
+        [sys.executable, "-m", "spm_vib.cli", "import", "gepetto", str(tmp_path), "--out", str(tmp_path / "fb")],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert result.returncode == 0, result.stderr
     assert "what you must fill in" in result.stdout and "PLACEHOLDERS" in result.stdout
     assert (tmp_path / "fb" / "fb.yaml").is_file()

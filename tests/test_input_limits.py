@@ -151,14 +151,17 @@ def test_nul_in_urdf_field_names_the_field():
 # --- plausible numbers ------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize(("field", "value", "fragment"), [
-    ("stiffness", 1e300, "outside the sane range"),
-    ("stiffness", 1e-300, "outside the sane range"),
-    ("damping", 1e300, "exceeds the sane limit"),
-    ("damping", 5e9, "damping / stiffness"),  # 5e9 N s/m on 5e7 N/m: a 100 s time constant
-    ("clearance", 1e300, "is not small"),
-    ("clearance", 0.5, "is not small"),  # half a metre of play on a 0.9 m robot
-])
+@pytest.mark.parametrize(
+    ("field", "value", "fragment"),
+    [
+        ("stiffness", 1e300, "outside the sane range"),
+        ("stiffness", 1e-300, "outside the sane range"),
+        ("damping", 1e300, "exceeds the sane limit"),
+        ("damping", 5e9, "damping / stiffness"),  # 5e9 N s/m on 5e7 N/m: a 100 s time constant
+        ("clearance", 1e300, "is not small"),
+        ("clearance", 0.5, "is not small"),  # half a metre of play on a 0.9 m robot
+    ],
+)
 def test_implausible_wrench_numbers_name_file_and_field(field, value, fragment):
     urdf_xml, spec = _spec()
     spec["wrenches"][1][field] = value
@@ -202,8 +205,7 @@ def test_tree_errors_are_named():
     second = '<joint name="k" type="fixed"><parent link="base"/><child link="b"/></joint>'
     with pytest.raises(FileFormatError, match="link 'b' has two parents"):
         check_urdf(_urdf('<link name="b"/>', _JOINT + second), "r.urdf")
-    cycle = ('<joint name="j1" type="fixed"><parent link="c"/><child link="b"/></joint>'
-             '<joint name="j2" type="fixed"><parent link="b"/><child link="c"/></joint>')
+    cycle = '<joint name="j1" type="fixed"><parent link="c"/><child link="b"/></joint><joint name="j2" type="fixed"><parent link="b"/><child link="c"/></joint>'
     with pytest.raises(FileFormatError, match="cycle"):
         check_urdf(_urdf('<link name="b"/><link name="c"/>', cycle), "r.urdf")
     with pytest.raises(FileFormatError, match="2 root links"):
@@ -211,9 +213,11 @@ def test_tree_errors_are_named():
 
 
 def test_tree_extent_sums_joint_offsets_along_the_longest_path():
-    joints = ('<joint name="j1" type="fixed"><parent link="base"/><child link="b"/><origin xyz="3 4 0"/></joint>'
-              '<joint name="j2" type="fixed"><parent link="b"/><child link="c"/><origin xyz="0 0 2"/></joint>'
-              '<joint name="j3" type="fixed"><parent link="base"/><child link="d"/><origin xyz="0 0 6"/></joint>')
+    joints = (
+        '<joint name="j1" type="fixed"><parent link="base"/><child link="b"/><origin xyz="3 4 0"/></joint>'
+        '<joint name="j2" type="fixed"><parent link="b"/><child link="c"/><origin xyz="0 0 2"/></joint>'
+        '<joint name="j3" type="fixed"><parent link="base"/><child link="d"/><origin xyz="0 0 6"/></joint>'
+    )
     assert tree_extent(check_urdf(_urdf('<link name="b"/><link name="c"/><link name="d"/>', joints), "r.urdf")) == pytest.approx(7.0)
 
 

@@ -16,15 +16,15 @@ import dataclasses
 import re
 import xml.etree.ElementTree as ET
 
+import _delta
+import _handmade
 import numpy as np
 import pinocchio as pin
 import pytest
 import yaml
-
-import _delta
-import _handmade
-import spm_vib
 from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, read_robot, robot, write_robot_copy
+
+import spm_vib
 from spm_vib.assembly import Configuration, assemble
 from spm_vib.description.relocation import moved_mechanism, moved_pose, random_placement
 from spm_vib.pose import Pose

@@ -262,7 +262,10 @@ def _chain_with_singular_values(singular_values: list[float], seed: int) -> tupl
     V, _ = np.linalg.qr(rng.standard_normal((6, 6)))
     weld = SimpleNamespace(type="weld", n_screws=0, chain_frame_id=0, other_frame_id=1, on_platform=True)
     chain = SimpleNamespace(
-        name="crafted", v_indices=tuple(range(6)), joint_ids=tuple(range(1, 7)), closures=(weld,),
+        name="crafted",
+        v_indices=tuple(range(6)),
+        joint_ids=tuple(range(1, 7)),
+        closures=(weld,),
         supports=tuple(tuple(range(k + 1)) for k in range(6)),
     )
     return chain, U @ np.diag(singular_values) @ V.T

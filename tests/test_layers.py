@@ -135,7 +135,7 @@ def test_no_import_cycle():
         for target in sorted(graph.get(module, ())):
             if target == "spm_vib" or module == "spm_vib":
                 continue  # the package __init__ re-exports; submodules never import it (upward test)
-            assert state.get(target) != 1, "import cycle: " + " -> ".join([*path[path.index(target):], target])
+            assert state.get(target) != 1, "import cycle: " + " -> ".join([*path[path.index(target) :], target])
             if target not in state:
                 visit(target)
         path.pop()
@@ -160,6 +160,8 @@ def test_every_subpackage_is_installed():
     missing one installs without it: the tests pass from a checkout and fail after pip install)."""
     import tomllib
 
-    listed = set(tomllib.loads((PACKAGE.parent / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
-    folders = {_module_name(init) for init in PACKAGE.rglob("__init__.py")}
+    repository = Path(__file__).resolve().parents[1]  # the checkout (the package under test may be installed elsewhere)
+    listed = set(tomllib.loads((repository / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    source = repository / "spm_vib"
+    folders = {".".join(["spm_vib", *init.parent.relative_to(source).parts]) for init in source.rglob("__init__.py")}
     assert folders <= listed, f"not in pyproject [tool.setuptools] packages: {sorted(folders - listed)}"

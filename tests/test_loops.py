@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import dataclasses
 
+import _delta
 import numpy as np
 import pytest
 import yaml
 
-import _delta
 import spm_vib
 from spm_vib.errors import DescriptionError, UnreachablePoseError
 
@@ -66,22 +66,30 @@ def _with_distal_bar(delta: _delta.Delta) -> tuple[str, dict]:
     legs, origin = delta.legs()
     extra = []
     half = delta.bar_width / 2
-    for i, (a, _, E, P, _) in enumerate(legs):
+    for i, (a, _, _elbow, P, _) in enumerate(legs):
         n = f"leg{i + 1}"
         Pa, Pb = P + half * a, P - half * a
         parent = f"{n}_a_s"
         for k, axis in enumerate(np.eye(3)):
             child = f"{n}_bar_{k}" if k < 2 else f"{n}_bar"
             extra.append(f'<link name="{child}"/>')
-            extra.append(f'<joint name="{n}_bar_s{k}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="0 0 0" rpy="0 0 0"/>'
-                         f'<axis xyz="{" ".join(map(str, axis))}"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>')
+            extra.append(
+                f'<joint name="{n}_bar_s{k}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="0 0 0" rpy="0 0 0"/>'
+                f'<axis xyz="{" ".join(map(str, axis))}"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
+            )
             parent = child
-        extra.append(f'<link name="{n}_bar_b"/><joint name="{n}_bar_b_fixed" type="fixed"><parent link="{n}_bar"/><child link="{n}_bar_b"/>'
-                     f'<origin xyz="{" ".join(map(repr, (Pb - Pa).tolist()))}" rpy="0 0 0"/></joint>')
-        extra.append(f'<link name="{n}_bar_o"/><joint name="{n}_bar_o_fixed" type="fixed"><parent link="{n}_bar"/><child link="{n}_bar_o"/>'
-                     f'<origin xyz="{" ".join(map(repr, (P - Pa).tolist()))}" rpy="0 0 0"/></joint>')
-        extra.append(f'<link name="platform_{n}_o"/><joint name="platform_{n}_o_fixed" type="fixed"><parent link="platform"/><child link="platform_{n}_o"/>'
-                     f'<origin xyz="{" ".join(map(repr, (P - origin).tolist()))}" rpy="0 0 0"/></joint>')
+        extra.append(
+            f'<link name="{n}_bar_b"/><joint name="{n}_bar_b_fixed" type="fixed"><parent link="{n}_bar"/><child link="{n}_bar_b"/>'
+            f'<origin xyz="{" ".join(map(repr, (Pb - Pa).tolist()))}" rpy="0 0 0"/></joint>'
+        )
+        extra.append(
+            f'<link name="{n}_bar_o"/><joint name="{n}_bar_o_fixed" type="fixed"><parent link="{n}_bar"/><child link="{n}_bar_o"/>'
+            f'<origin xyz="{" ".join(map(repr, (P - Pa).tolist()))}" rpy="0 0 0"/></joint>'
+        )
+        extra.append(
+            f'<link name="platform_{n}_o"/><joint name="platform_{n}_o_fixed" type="fixed"><parent link="platform"/><child link="platform_{n}_o"/>'
+            f'<origin xyz="{" ".join(map(repr, (P - origin).tolist()))}" rpy="0 0 0"/></joint>'
+        )
         chain = spec["chains"][i]
         chain["joints"] = chain["joints"][:3] + [f"{n}_bar_s{k}" for k in range(3)] + chain["joints"][3:]
         chain["closures"] = [
@@ -140,10 +148,18 @@ def _delta_from_parameters() -> _delta.Delta:
 
     p = yaml.safe_load(_delta.PARAMETERS.read_text())["delta"]
     return _delta.Delta(
-        base_radius=p["base_radius"], arm=p["arm_length"], rod=p["rod_length"], platform_radius=p["platform_radius"],
-        bar_width=p["bar_width"], arm_angle=_math.radians(p["arm_angle_deg"]), elbow_mass=p["arm"]["elbow_mass"],
-        arm_inertia=p["arm"]["inertia_about_motor_axis"], rod_mass=p["rods"]["mass"], platform_mass=p["platform"]["mass"],
-        motor_stiffness=p["wrenches_per_leg"]["actuation"]["stiffness"], couple_stiffness=p["wrenches_per_leg"]["constraint_couple"]["stiffness"],
+        base_radius=p["base_radius"],
+        arm=p["arm_length"],
+        rod=p["rod_length"],
+        platform_radius=p["platform_radius"],
+        bar_width=p["bar_width"],
+        arm_angle=_math.radians(p["arm_angle_deg"]),
+        elbow_mass=p["arm"]["elbow_mass"],
+        arm_inertia=p["arm"]["inertia_about_motor_axis"],
+        rod_mass=p["rods"]["mass"],
+        platform_mass=p["platform"]["mass"],
+        motor_stiffness=p["wrenches_per_leg"]["actuation"]["stiffness"],
+        couple_stiffness=p["wrenches_per_leg"]["constraint_couple"]["stiffness"],
     )
 
 

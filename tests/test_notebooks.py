@@ -109,7 +109,9 @@ def test_notebook_runs_and_is_well_formed(executed, name):
     for cell in nb.cells:
         if cell.cell_type == "code":
             assert not [o for o in cell.outputs if o.output_type == "error"], f"{name}: a cell raised"
-    assert any(o.output_type == "display_data" and "image/png" in o.data for c in nb.cells if c.cell_type == "code" for o in c.outputs), f"{name}: no inline plot"
+    assert any(o.output_type == "display_data" and "image/png" in o.data for c in nb.cells if c.cell_type == "code" for o in c.outputs), (
+        f"{name}: no inline plot"
+    )
     assert isinstance(results, dict) and results
 
 
@@ -216,9 +218,17 @@ def test_vri_workspace(executed):
 
 
 #: Notebook 04's 3-UPU, as its design table states it (this file's own copy of the numbers).
-UPU = {"base_radius": 0.45, "platform_radius": 0.15, "height": 0.40, "azimuths_deg": (90.0, 210.0, 330.0),
-       "lower": (2.0, 0.15, (0.0153, 0.0153, 0.000625)), "upper": (1.2, 0.36, (0.0079, 0.0079, 0.00024)),
-       "platform": (6.0, 0.02, (0.06, 0.06, 0.11)), "actuator": (2.0e7, 1500.0), "couple": (1.0e5, 800.0)}
+UPU = {
+    "base_radius": 0.45,
+    "platform_radius": 0.15,
+    "height": 0.40,
+    "azimuths_deg": (90.0, 210.0, 330.0),
+    "lower": (2.0, 0.15, (0.0153, 0.0153, 0.000625)),
+    "upper": (1.2, 0.36, (0.0079, 0.0079, 0.00024)),
+    "platform": (6.0, 0.02, (0.06, 0.06, 0.11)),
+    "actuator": (2.0e7, 1500.0),
+    "couple": (1.0e5, 800.0),
+}
 
 
 def _handmade_upu(with_couples: bool = True) -> _handmade.Robot:
@@ -244,14 +254,21 @@ def _handmade_upu(with_couples: bool = True) -> _handmade.Robot:
         n = f"leg{i + 1}"
         J = _handmade.Joint
         joints = [J(f"{n}_u1", "R", a1, B), J(f"{n}_u2", "R", a2, B), J(f"{n}_p", "P", d, B), J(f"{n}_u3", "R", a2, P), J(f"{n}_u4", "R", a1, P)]
-        bodies = [_handmade.Body(f"{n}_{part}", after, mass, B + offset * d, R @ np.diag(inertia) @ R.T)
-                  for part, after, (mass, offset, inertia) in (("lower", f"{n}_u2", UPU["lower"]), ("upper", f"{n}_p", UPU["upper"]))]
+        bodies = [
+            _handmade.Body(f"{n}_{part}", after, mass, B + offset * d, R @ np.diag(inertia) @ R.T)
+            for part, after, (mass, offset, inertia) in (("lower", f"{n}_u2", UPU["lower"]), ("upper", f"{n}_p", UPU["upper"]))
+        ]
         k, c = UPU["actuator"]
-        wrenches = [_handmade.Wrench({"name": f"{n}_actuation", "kind": "actuation", "stiffness": k, "damping": c, "clearance": 0.0}, "P", d, P, before=f"{n}_p")]
+        wrenches = [
+            _handmade.Wrench({"name": f"{n}_actuation", "kind": "actuation", "stiffness": k, "damping": c, "clearance": 0.0}, "P", d, P, before=f"{n}_p")
+        ]
         if with_couples:
             k, c = UPU["couple"]
-            wrenches.append(_handmade.Wrench({"name": f"{n}_couple", "kind": "constraint", "stiffness": k, "damping": c, "clearance": 0.0},
-                                             "R", np.cross(a1, a2), P, before=None))
+            wrenches.append(
+                _handmade.Wrench(
+                    {"name": f"{n}_couple", "kind": "constraint", "stiffness": k, "damping": c, "clearance": 0.0}, "R", np.cross(a1, a2), P, before=None
+                )
+            )
         legs.append(_handmade.Leg(n, joints, bodies, "weld", P, f"{n}_p", wrenches))
     mass, lift, inertia = UPU["platform"]
     return _handmade.Robot("upu_notebook", legs, origin, mass, origin + np.array([0.0, 0.0, lift]), np.diag(inertia))
@@ -275,8 +292,14 @@ def test_your_own_robot(executed):
         expected = np.cross(leg.joints[0].axis, leg.joints[1].axis)
         assert abs(abs(axis @ expected) - 1.0) < 1e-9 and np.linalg.norm(np.cross(axis, expected)) < 1e-9
     for n, entry in enumerate(results["derived_constraint_entries"], start=1):
-        assert entry == {"name": f"leg{n}_constraint_1", "chain": f"leg{n}", "kind": "constraint", "type": "torque",
-                         "direction": {"normal_to": [f"leg{n}_u1", f"leg{n}_u2"]}, "link": f"leg{n}_tip"}
+        assert entry == {
+            "name": f"leg{n}_constraint_1",
+            "chain": f"leg{n}",
+            "kind": "constraint",
+            "type": "torque",
+            "direction": {"normal_to": [f"leg{n}_u1", f"leg{n}_u2"]},
+            "link": f"leg{n}_tip",
+        }
     # the overall model: six modes, the z translation (actuators only) as in the ideal model
     assert len(frequencies["overall"]) == 6 and min(abs(np.array(frequencies["overall"]) - ideal[-1])) < 1e-9 * ideal[-1]
     assert results["home_closure_residual"] < 1e-10
@@ -324,12 +347,14 @@ def test_tricept_designer(executed):
     scale = np.max(np.abs(compliance * weight[:, None] * weight[None, :]))
     error = np.max(np.abs((np.array(tool["compliance"]) - compliance) * weight[:, None] * weight[None, :]))
     assert error < 1e-7 * scale
-    np.testing.assert_allclose(tool["deflection"], compliance @ np.array(tool["load"]), rtol=0, atol=1e-7 * np.max(np.abs(compliance @ np.array(tool["load"]))) * length)
+    np.testing.assert_allclose(
+        tool["deflection"], compliance @ np.array(tool["load"]), rtol=0, atol=1e-7 * np.max(np.abs(compliance @ np.array(tool["load"]))) * length
+    )
     translational = np.sort(1.0 / np.linalg.eigvalsh(0.5 * (compliance[3:6, 3:6] + compliance[3:6, 3:6].T)))
     rotational = np.sort(1.0 / np.linalg.eigvalsh(0.5 * (compliance[0:3, 0:3] + compliance[0:3, 0:3].T)))
     np.testing.assert_allclose(tool["translational_stiffness"], translational, rtol=1e-6)
     np.testing.assert_allclose(tool["rotational_stiffness"], rotational, rtol=1e-6)
-    assert abs(abs(tool["stiffest_translational_direction"][2]) - 1.0) < 1e-9   # along z
+    assert abs(abs(tool["stiffest_translational_direction"][2]) - 1.0) < 1e-9  # along z
     # the static strain shares of the notebook's tool load: k_n (J_n q)^2 / (q^T K q)
     q = np.linalg.solve(model.K, _tool_map(model).T @ np.array(tool["load"]))
     share = model.stiffness * (model.J @ q) ** 2 / (q @ model.K @ q)
@@ -342,7 +367,7 @@ def test_tricept_designer(executed):
     for n, name in enumerate(names):
         plus = _perturbed.omega2("tricept", "home", "overall", wrench=name, factor=1 + eps)
         minus = _perturbed.omega2("tricept", "home", "overall", wrench=name, factor=1 - eps)
-        log_derivative = (plus - minus) / (2 * eps)           # d w^2 / d ln k
+        log_derivative = (plus - minus) / (2 * eps)  # d w^2 / d ln k
         w2 = (2 * np.pi * f) ** 2
         assert energy["strain_mode_1_2_sum"][n] == pytest.approx((log_derivative[0] + log_derivative[1]) / w2[0], abs=2e-6)
         assert energy["strain_mode_3"][n] == pytest.approx(log_derivative[2] / w2[2], abs=2e-6)
@@ -374,7 +399,12 @@ def test_tricept_designer(executed):
     expected = (up[0] - down[0]) / (2e-5 * k_lat)
     assert sens["d_f1_both_lateral"] == pytest.approx(expected, rel=1e-6)
     assert sens["d_f1_both_lateral_central_difference"] == pytest.approx(expected, rel=1e-6)
-    np.testing.assert_allclose(sens["leg4_force_u2_forward_difference_modes_1_2"], ((_perturbed.perturbed_model("tricept", "home", wrench="leg4_force_u2", factor=1 + 1e-5).modes().frequencies_hz - f) / (1e-5 * k_lat))[0:2], rtol=0, atol=1e-9 * expected)
+    np.testing.assert_allclose(
+        sens["leg4_force_u2_forward_difference_modes_1_2"],
+        ((_perturbed.perturbed_model("tricept", "home", wrench="leg4_force_u2", factor=1 + 1e-5).modes().frequencies_hz - f) / (1e-5 * k_lat))[0:2],
+        rtol=0,
+        atol=1e-9 * expected,
+    )
     # at the crossing the lateral pair meets the z mode (which the lateral springs do not move)
     s = sens["lateral_scale_where_the_z_mode_takes_over"]
     crossed = _tricept_with({"leg4_force_u1": s, "leg4_force_u2": s}).modes().frequencies_hz

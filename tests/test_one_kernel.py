@@ -34,7 +34,9 @@ def _key(mechanism, target) -> np.ndarray:
     return np.array([float(values[n]) for n in names])
 
 
-def _per_pose(mechanism, targets, model="overall", rows="paper", metric="mechanism", normalisation="unit", gravity=True, clearance=True, offset="subtract", c1=1.0, c2=1.0):
+def _per_pose(
+    mechanism, targets, model="overall", rows="paper", metric="mechanism", normalisation="unit", gravity=True, clearance=True, offset="subtract", c1=1.0, c2=1.0
+):
     """``vibration_model`` at each target, started as the sweep documents; per pose either
     ``(frequencies, vri, coordinates)`` or ``(error type, message)``."""
     out, solved = [], []
@@ -137,7 +139,15 @@ def _pinocchio_ideal_frequencies(mechanism, q) -> np.ndarray:
     T, M_ref = tree.constrained_mass_matrix(q)
     _, G = tree.velocity_basis(q)
     rates = G[list(mechanism.actuated_v_indices)] @ T
-    stiffness = np.array([w.spec.stiffness for c in mechanism.chains for j in c.spec.actuated for w in mechanism.wrenches if w.spec.kind == "actuation" and w.spec.chain == c.name and w.spec.joint == j])
+    stiffness = np.array(
+        [
+            w.spec.stiffness
+            for c in mechanism.chains
+            for j in c.spec.actuated
+            for w in mechanism.wrenches
+            if w.spec.kind == "actuation" and w.spec.chain == c.name and w.spec.joint == j
+        ]
+    )
     K = rates.T @ np.diag(stiffness) @ rates
     return np.sqrt(scipy.linalg.eigvalsh(K, T.T @ M_ref @ T)) / (2 * np.pi)
 

@@ -60,6 +60,7 @@ def test_any_executor_with_submit(targets, one_worker):
 
 def test_dask_local_cluster_equals_one_process(targets, one_worker):
     import distributed  # a test dependency (pyproject [test]): missing, the test fails rather than skips
+
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, distributed.Client(cluster) as client:
         _same(sweep_poses(robot("tricept"), targets, progress=False, client=client), one_worker)
         design = sweep_design("tricept", "platform_radius", [0.125, 0.135], targets_fn=lambda m: workspace_grid(m, 3)[0], progress=False, client=client)
@@ -69,7 +70,9 @@ def test_dask_local_cluster_equals_one_process(targets, one_worker):
 
 
 def test_design_sweep_with_two_workers():
-    grid = lambda m: workspace_grid(m, 3)[0]
+    def grid(mechanism):
+        return workspace_grid(mechanism, 3)[0]
+
     a = sweep_design("tricept", "platform_radius", [0.13], targets_fn=grid, progress=False, workers=2)
     b = sweep_design("tricept", "platform_radius", [0.13], targets_fn=grid, progress=False)
     _same(a[0], b[0])

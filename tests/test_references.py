@@ -66,7 +66,9 @@ def measured_period(M: np.ndarray, C: np.ndarray, K: np.ndarray, shape: np.ndarr
     return 2.0 * float(np.mean(np.diff(crossings)))
 
 
-def eq51(M: np.ndarray, K: np.ndarray, static_force: np.ndarray, c1: float, c2: float, normalisation: str, offset: str, basis: np.ndarray | None = None) -> np.ndarray:
+def eq51(
+    M: np.ndarray, K: np.ndarray, static_force: np.ndarray, c1: float, c2: float, normalisation: str, offset: str, basis: np.ndarray | None = None
+) -> np.ndarray:
     """Eq. 51 worked from ``scipy.linalg.eigh(K, M)``: ``Phi`` with unit 2-norm or
     mass-normalised columns, ``lam_i = ||row i of basis Phi||^2``, ``lam_-j = ||row j of
     Phi^-1||^2``, ``s_j = (Phi^T F)_j / (Phi^T K Phi)_jj``,
@@ -289,7 +291,7 @@ def actuation_geometry(mechanism: Mechanism, spec: dict, q: np.ndarray) -> tuple
         assert wrench["type"] == "force"
         base = _frame_position(model, data, wrench["direction"]["from"])
         point = _frame_position(model, data, wrench["point"])
-        u = (_frame_position(model, data, wrench["direction"]["to"]) - base)
+        u = _frame_position(model, data, wrench["direction"]["to"]) - base
         u /= np.linalg.norm(u)
         row = np.concatenate([np.cross(point - com, u), u])
         wrenches.append({"base": base, "point": point, "row": row, "k": float(wrench["stiffness"]), "l": float(wrench["clearance"])})
@@ -356,7 +358,9 @@ def test_ideal_clearance_force_has_the_actuation_stiffness(distinct_clearance_ro
 # --- 5. a platform load against Pinocchio's constrained forward dynamics ----------------------
 
 
-def pinocchio_loaded_acceleration(mechanism: Mechanism, tree: ClosedLoopTree, q: np.ndarray, q_dot: np.ndarray, forces: np.ndarray, load: np.ndarray) -> np.ndarray:
+def pinocchio_loaded_acceleration(
+    mechanism: Mechanism, tree: ClosedLoopTree, q: np.ndarray, q_dot: np.ndarray, forces: np.ndarray, load: np.ndarray
+) -> np.ndarray:
     """``q_ddot = [alpha; a_c]`` of the platform from Pinocchio's constrained forward dynamics
     (``lcaba``) with the load ``[f; m_o]`` (world axes, moment about the world origin) as an
     external force on the platform joint, expressed in its LOCAL frame. ``lcaba`` takes no
@@ -424,9 +428,28 @@ CLI_POSE = {"tool_x": 0.011, "tool_y": -0.007, "tool_z": 1.21}  # off the symmet
 CLI_NORMALISATIONS = ("unit", "mass")
 #: Every field of ``modes --json`` (besides the ideal model's ``basis``), each checked below.
 JSON_FIELDS = {
-    "robot", "model", "rows", "pose", "independent_coordinates", "coordinates", "frequencies_hz", "damped_frequencies_hz",
-    "damping_ratios", "overdamped", "dominant_directions", "mode_shapes", "mode_shape_normalisation", "vri", "mass_matrix",
-    "stiffness_matrix", "damping_matrix", "matrix_coordinates", "metric", "metric_note", "characteristic_length_m", "coordinate_axes",
+    "robot",
+    "model",
+    "rows",
+    "pose",
+    "independent_coordinates",
+    "coordinates",
+    "frequencies_hz",
+    "damped_frequencies_hz",
+    "damping_ratios",
+    "overdamped",
+    "dominant_directions",
+    "mode_shapes",
+    "mode_shape_normalisation",
+    "vri",
+    "mass_matrix",
+    "stiffness_matrix",
+    "damping_matrix",
+    "matrix_coordinates",
+    "metric",
+    "metric_note",
+    "characteristic_length_m",
+    "coordinate_axes",
 }
 MATRIX_COORDINATES = {"overall": "platform q", "ideal": "ideal x, q = basis @ x", "compliant": "compliant x = [q; internal], q = basis @ x"}
 
@@ -547,10 +570,9 @@ def test_cli_map_normalise_changes_the_vri(cli_runs, model_kind):
         saved = SweepResult.load_npz(result.npz)
         assert saved.mode_shape_normalisation == normalisation and saved.model == model_kind
         assert np.all(saved.ok) and saved.n_poses == 4
-        expected = np.array([
-            list(spm_vib.vibration_model(mechanism, target).structural(model_kind).vri(normalisation=normalisation).values())
-            for target in saved.targets
-        ])
+        expected = np.array(
+            [list(spm_vib.vibration_model(mechanism, target).structural(model_kind).vri(normalisation=normalisation).values()) for target in saved.targets]
+        )
         np.testing.assert_allclose(saved.vri, expected, rtol=0, atol=1e-7 * expected.max())
         for column, direction in enumerate(DIRECTION_NAMES):
             line = next(line for line in result.stdout.splitlines() if line.strip().startswith(direction))

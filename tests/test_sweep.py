@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 import pytest
-
 from _helpers import robot
+
 from spm_vib import (
     DIRECTION_NAMES,
     Pose,

@@ -8,10 +8,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import scipy.linalg
+from _helpers import ROBOT_NAMES, robot
 from scipy.optimize import curve_fit
 
 import spm_vib
-from _helpers import ROBOT_NAMES, robot
 from spm_vib.description.builder import build_robot
 from spm_vib.description.serial import serial_arm_description
 from spm_vib.errors import InvalidArgumentError, ResonanceError, UnstableModelError
@@ -86,7 +86,10 @@ def test_modal_superposition_equals_time_integration_with_proportional_damping()
     frequency = 2 * np.pi * 50.0
     steady = model.forced_response(t, amplitude, frequency)
     start = steady.coordinates[:, 0]
-    start_rate = (model.forced_response(np.array([1e-7]), amplitude, frequency).coordinates[:, 0] - model.forced_response(np.array([-1e-7]), amplitude, frequency).coordinates[:, 0]) / 2e-7
+    start_rate = (
+        model.forced_response(np.array([1e-7]), amplitude, frequency).coordinates[:, 0]
+        - model.forced_response(np.array([-1e-7]), amplitude, frequency).coordinates[:, 0]
+    ) / 2e-7
     direct_forced = model.integrate(t, start, start_rate, amplitude=amplitude, frequency=frequency)
     assert np.abs(steady.coordinates - direct_forced).max() <= 1e-6 * np.abs(direct_forced).max()
 

@@ -243,6 +243,7 @@ def test_live_viewer_in_chromium(gough, browser):
             assert driver.execute_script(f"return {panel}.type") == "Mesh"
             assert driver.execute_script(f"return {panel}.parent.parent.isCamera") is True
             assert driver.execute_script(f"return {panel}.material.map.image.width") > 400
+
             # The caption's dark text in the bottom band of the page, gone when the panel is hidden.
             def dark_in_bottom_band(png: bytes) -> int:
                 image, _ = _robot_pixels(png)
@@ -401,6 +402,7 @@ def test_static_html_with_meshes_in_chromium(mesh_robot, browser, tmp_path):
     obj = objects[f"{root}/visual/leg2_upper/0"]
     vertices = np.frombuffer(obj["geometries"][0]["data"]["attributes"]["position"]["array"].data, dtype=np.float32).reshape(-1, 3)
     expected_vertices = np.array([[float(v) for v in line.split()[1:]] for line in OBJ_TEXT.splitlines() if line.startswith("v ")])
+
     def rows(a):
         return a[np.lexsort(a.T[::-1])]
 

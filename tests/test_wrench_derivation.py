@@ -12,14 +12,14 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import _delta
 import numpy as np
 import pytest
 import scipy.linalg
 import yaml
-
-import _delta
-import spm_vib
 from _helpers import ROBOT_NAMES, read_robot, robot, write_robot_copy
+
+import spm_vib
 from spm_vib.pinocchio_reference import ClosedLoopTree
 from spm_vib.wrench_derivation import derived_wrench_system, wrenches_yaml
 
@@ -147,7 +147,9 @@ def test_derived_forms_hold_away_from_home():
 
 def test_cli_wrenches_prints_and_writes_the_block(tmp_path):
     out = tmp_path / "wrenches.yaml"
-    result = subprocess.run([sys.executable, "-m", "spm_vib.cli", "wrenches", "tricept", "--yaml", str(out)], capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    result = subprocess.run(
+        [sys.executable, "-m", "spm_vib.cli", "wrenches", "tricept", "--yaml", str(out)], capture_output=True, text=True, cwd=tmp_path, timeout=120
+    )
     assert result.returncode == 0, result.stderr
     assert "chain leg4: twist system of rank 3; 3 constraint wrenches" in result.stdout
     block = yaml.safe_load(out.read_text())["wrenches"]

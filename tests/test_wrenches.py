@@ -31,7 +31,6 @@ RECIPROCITY_TOL = 1e-9
 ROW_TOL = 1e-9
 
 
-
 def _power(wrench: np.ndarray, twists: np.ndarray) -> np.ndarray:
     """Reciprocal product ``f . v_o + m_o . w`` of a wrench ``[f; m_o]`` and twists ``[w; v_o]``."""
     return wrench[0:3] @ twists[3:6] + wrench[3:6] @ twists[0:3]

@@ -49,12 +49,30 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Test files run for each module's mutants, most specific first (``-x`` stops at the first failure).
 SELECTION: dict[str, list[str]] = {
     "spm_vib/screws.py": ["tests/test_kinematics.py", "tests/test_dynamics.py", "tests/test_wrenches.py", "tests/test_vibration.py"],
-    "spm_vib/conventions.py": ["tests/test_kinematics.py", "tests/test_dynamics.py", "tests/test_wrenches.py", "tests/test_vibration.py",
-                               "tests/test_compliant.py", "tests/test_batched.py"],
-    "spm_vib/kinematics.py": ["tests/test_kinematics.py", "tests/test_dynamics.py", "tests/test_wrenches.py", "tests/test_vibration.py",
-                              "tests/test_invariance.py", "tests/test_compliant.py", "tests/test_errors.py"],
-    "spm_vib/wrench_system.py": ["tests/test_wrenches.py", "tests/test_vibration.py", "tests/test_compliant.py", "tests/test_invariance.py",
-                                "tests/test_batched.py"],
+    "spm_vib/conventions.py": [
+        "tests/test_kinematics.py",
+        "tests/test_dynamics.py",
+        "tests/test_wrenches.py",
+        "tests/test_vibration.py",
+        "tests/test_compliant.py",
+        "tests/test_batched.py",
+    ],
+    "spm_vib/kinematics.py": [
+        "tests/test_kinematics.py",
+        "tests/test_dynamics.py",
+        "tests/test_wrenches.py",
+        "tests/test_vibration.py",
+        "tests/test_invariance.py",
+        "tests/test_compliant.py",
+        "tests/test_errors.py",
+    ],
+    "spm_vib/wrench_system.py": [
+        "tests/test_wrenches.py",
+        "tests/test_vibration.py",
+        "tests/test_compliant.py",
+        "tests/test_invariance.py",
+        "tests/test_batched.py",
+    ],
     "spm_vib/dynamics.py": ["tests/test_dynamics.py", "tests/test_vibration.py", "tests/test_references.py"],
     "spm_vib/vibration/model.py": ["tests/test_vibration.py", "tests/test_references.py", "tests/test_compliant.py", "tests/test_errors.py"],
     "spm_vib/vibration/modes.py": ["tests/test_vibration.py", "tests/test_compliant.py", "tests/test_references.py", "tests/test_batched.py"],
@@ -64,8 +82,20 @@ SELECTION: dict[str, list[str]] = {
     "spm_vib/vibration/equivalent.py": ["tests/test_errors.py"],
 }
 PYTEST_ARGS = ["-x", "-q", "-p", "no:cacheprovider", "-k", "not cli", "-W", "ignore"]
-PRELOAD = ["numpy", "scipy", "scipy.linalg", "scipy.optimize", "scipy.integrate", "pinocchio", "yaml", "pytest", "matplotlib",
-           "matplotlib.pyplot", "yourdfpy", "meshcat"]
+PRELOAD = [
+    "numpy",
+    "scipy",
+    "scipy.linalg",
+    "scipy.optimize",
+    "scipy.integrate",
+    "pinocchio",
+    "yaml",
+    "pytest",
+    "matplotlib",
+    "matplotlib.pyplot",
+    "yourdfpy",
+    "meshcat",
+]
 
 
 def module_name(path: str) -> str:
@@ -109,8 +139,7 @@ def generate(path: str) -> list[dict]:
     code = (ROOT / path).read_text()
     trampolined = set(mutate_file_contents(path, code).mutant_names)
     module, mutations, _, _ = create_mutations(path, code)
-    classes = {id(f): c.name.value for c in module.body if isinstance(c, cst.ClassDef)
-               for f in c.body.body if isinstance(f, cst.FunctionDef)}
+    classes = {id(f): c.name.value for c in module.body if isinstance(c, cst.ClassDef) for f in c.body.body if isinstance(f, cst.FunctionDef)}
     skip_lines, export_lines = _raise_lines(code), _all_lines(code)
     counters: dict[str, int] = {}
     result = []
@@ -132,8 +161,14 @@ def generate(path: str) -> list[dict]:
             how = "trampoline"
         else:
             how = "file"
-        entry = {"id": f"{module_name(path)}.{name}" if how == "trampoline" else f"{module_name(path)}:{n}", "path": path, "line": line,
-                 "function": function.name.value if function is not None else None, "diff": diff, "how": how}
+        entry = {
+            "id": f"{module_name(path)}.{name}" if how == "trampoline" else f"{module_name(path)}:{n}",
+            "path": path,
+            "line": line,
+            "function": function.name.value if function is not None else None,
+            "diff": diff,
+            "how": how,
+        }
         if how == "file":
             entry["source"] = mutated
         result.append(entry)

@@ -29,7 +29,7 @@ import yaml
 
 from ..errors import InvalidArgumentError
 
-__all__ = ["GeneratedRobot", "ROBOT_NAMES", "build_robot", "main", "write_robot"]
+__all__ = ["ROBOT_NAMES", "GeneratedRobot", "build_robot", "main", "write_robot"]
 
 ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept", "upu3", "rrr3_planar", "rrr3_spherical", "ups8", "delta")
 
@@ -74,6 +74,7 @@ _TRICEPT_TOOL_Z_HALF_WIDTH = 0.05  # m, around the yaml's workspace tool_height
 _REVOLUTE_LIMITS = (-math.pi / 2, math.pi / 2)  # rad
 _EFFORT = 1.0e4  # N or N m; URDF requires one, the vibration model does not use it
 _VELOCITY = 1.0  # m/s or rad/s; as above
+
 
 @dataclass(frozen=True)
 class GeneratedRobot:
@@ -159,10 +160,7 @@ def build_robot(name: str, **overrides: Any) -> GeneratedRobot:
     params = dict(_load_parameters()[name])
     unknown = sorted(set(overrides) - set(params))
     if unknown:
-        raise InvalidArgumentError(
-            f"unknown parameter(s) {', '.join(unknown)} for robot {name!r}; "
-            f"valid names: {', '.join(params)}"
-        )
+        raise InvalidArgumentError(f"unknown parameter(s) {', '.join(unknown)} for robot {name!r}; valid names: {', '.join(params)}")
     for key, value in overrides.items():
         _check_override(key, params[key], value)
     params.update(overrides)
@@ -170,11 +168,9 @@ def build_robot(name: str, **overrides: Any) -> GeneratedRobot:
         return _delta(params)
     if "RRR" in _chain_kinds(params):
         chains = _rrr_chains(name, params)
-        return GeneratedRobot(name=name, urdf_xml=_rrr_urdf(name, params, chains),
-                              spec=_rrr_spec(name, params, chains))
+        return GeneratedRobot(name=name, urdf_xml=_rrr_urdf(name, params, chains), spec=_rrr_spec(name, params, chains))
     legs = _legs(params)
-    return GeneratedRobot(name=name, urdf_xml=_urdf(name, params, legs),
-                          spec=_spec(name, params, legs))
+    return GeneratedRobot(name=name, urdf_xml=_urdf(name, params, legs), spec=_spec(name, params, legs))
 
 
 def write_robot(robot: GeneratedRobot, directory: Path) -> tuple[Path, Path]:
@@ -191,8 +187,7 @@ def write_robot(robot: GeneratedRobot, directory: Path) -> tuple[Path, Path]:
 def main(argv: Sequence[str] | None = None) -> None:
     """Regenerate every benchmark robot into ``<out>/<name>/``."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("robots"),
-                        help="output folder (default: robots)")
+    parser.add_argument("--out", type=Path, default=Path("robots"), help="output folder (default: robots)")
     args = parser.parse_args(argv)
     for name in ROBOT_NAMES:
         for path in write_robot(build_robot(name), args.out / name):
@@ -241,13 +236,18 @@ def _legs(params: dict[str, Any]) -> list[_Leg]:
     for index, kind in enumerate(_chain_kinds(params), start=1):
         if kind == "PU":
             continue
-        platform_point = _circle_point(params["platform_radius"],
-                                       params["platform_angles"][index - 1])
+        platform_point = _circle_point(params["platform_radius"], params["platform_angles"][index - 1])
         base_angle = params["base_angles"][index - 1]
-        legs.append(_Leg(index=index, kind=kind,
-                         base_point=_circle_point(params["base_radius"], base_angle),
-                         platform_point=platform_point, home_point=home + platform_point,
-                         tangent=_tangent(base_angle)))
+        legs.append(
+            _Leg(
+                index=index,
+                kind=kind,
+                base_point=_circle_point(params["base_radius"], base_angle),
+                platform_point=platform_point,
+                home_point=home + platform_point,
+                tangent=_tangent(base_angle),
+            )
+        )
     return legs
 
 
@@ -268,11 +268,13 @@ def _lower_link_rotation(leg: _Leg) -> np.ndarray:
 
 def _rpy(rotation: np.ndarray) -> np.ndarray:
     """URDF roll-pitch-yaw (rad) of ``rotation`` = Rz(yaw) Ry(pitch) Rx(roll); pitch != +-pi/2."""
-    return np.array([
-        math.atan2(rotation[2, 1], rotation[2, 2]),
-        math.atan2(-rotation[2, 0], math.hypot(rotation[0, 0], rotation[1, 0])),
-        math.atan2(rotation[1, 0], rotation[0, 0]),
-    ])
+    return np.array(
+        [
+            math.atan2(rotation[2, 1], rotation[2, 2]),
+            math.atan2(-rotation[2, 0], math.hypot(rotation[0, 0], rotation[1, 0])),
+            math.atan2(rotation[1, 0], rotation[0, 0]),
+        ]
+    )
 
 
 # --- URDF --------------------------------------------------------------------------------
@@ -289,8 +291,7 @@ def _vec(values: Sequence[float]) -> str:
     return " ".join(_fmt(v) for v in values)
 
 
-def _add_link(robot: ET.Element, name: str, cylinder: dict[str, float] | None = None,
-              com: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+def _add_link(robot: ET.Element, name: str, cylinder: dict[str, float] | None = None, com: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
     """Add a link; with ``cylinder`` (mass kg, length m, radius m) a solid cylinder along z
     with its mass centre at ``com`` (m, link frame), otherwise a massless link."""
     link = ET.SubElement(robot, "link", name=name)
@@ -302,14 +303,21 @@ def _add_link(robot: ET.Element, name: str, cylinder: dict[str, float] | None = 
     inertial = ET.SubElement(link, "inertial")
     ET.SubElement(inertial, "origin", xyz=_vec(com), rpy=_vec((0.0, 0.0, 0.0)))
     ET.SubElement(inertial, "mass", value=_fmt(mass))
-    ET.SubElement(inertial, "inertia", ixx=_fmt(transverse), ixy=_fmt(0.0), ixz=_fmt(0.0),
-                  iyy=_fmt(transverse), iyz=_fmt(0.0), izz=_fmt(axial))
+    ET.SubElement(inertial, "inertia", ixx=_fmt(transverse), ixy=_fmt(0.0), ixz=_fmt(0.0), iyy=_fmt(transverse), iyz=_fmt(0.0), izz=_fmt(axial))
 
 
-def _add_joint(robot: ET.Element, name: str, joint_type: str, parent: str, child: str, *,
-               xyz: Sequence[float] = (0.0, 0.0, 0.0), rpy: Sequence[float] = (0.0, 0.0, 0.0),
-               axis: Sequence[float] | None = None,
-               limits: Sequence[float] | None = None) -> None:
+def _add_joint(
+    robot: ET.Element,
+    name: str,
+    joint_type: str,
+    parent: str,
+    child: str,
+    *,
+    xyz: Sequence[float] = (0.0, 0.0, 0.0),
+    rpy: Sequence[float] = (0.0, 0.0, 0.0),
+    axis: Sequence[float] | None = None,
+    limits: Sequence[float] | None = None,
+) -> None:
     """Add a joint with origin ``xyz`` (m) / ``rpy`` (rad) in the parent link frame, ``axis``
     in the child frame and ``limits`` [lower, upper] (m or rad)."""
     joint = ET.SubElement(robot, "joint", name=name, type=joint_type)
@@ -319,28 +327,31 @@ def _add_joint(robot: ET.Element, name: str, joint_type: str, parent: str, child
     if axis is not None:
         ET.SubElement(joint, "axis", xyz=_vec(axis))
     if limits is not None:
-        ET.SubElement(joint, "limit", lower=_fmt(limits[0]), upper=_fmt(limits[1]),
-                      effort=_fmt(_EFFORT), velocity=_fmt(_VELOCITY))
+        ET.SubElement(joint, "limit", lower=_fmt(limits[0]), upper=_fmt(limits[1]), effort=_fmt(_EFFORT), velocity=_fmt(_VELOCITY))
 
 
 def _add_platform(robot: ET.Element, params: dict[str, Any], legs: list[_Leg]) -> None:
     """Add the floating platform (a disc) and one massless frame per S centre (per U centre of a
     UPU leg: ``platform_u<i>``, turned as the leg's links at home, for the weld)."""
     platform = params["platform"]
-    disc = {"mass": platform["mass"], "length": platform["thickness"],
-            "radius": platform["radius"]}
+    disc = {"mass": platform["mass"], "length": platform["thickness"], "radius": platform["radius"]}
     _add_link(robot, "platform", disc, com=platform["com"])
     _add_joint(robot, "platform_joint", "floating", "base", "platform")
     for leg in legs:
         if leg.kind == "UPU":
             _add_link(robot, f"platform_u{leg.index}")
-            _add_joint(robot, f"platform_u{leg.index}_joint", "fixed", "platform",
-                       f"platform_u{leg.index}", xyz=leg.platform_point,
-                       rpy=_rpy(_lower_link_rotation(leg)))
+            _add_joint(
+                robot,
+                f"platform_u{leg.index}_joint",
+                "fixed",
+                "platform",
+                f"platform_u{leg.index}",
+                xyz=leg.platform_point,
+                rpy=_rpy(_lower_link_rotation(leg)),
+            )
             continue
         _add_link(robot, f"platform_s{leg.index}")
-        _add_joint(robot, f"platform_s{leg.index}_joint", "fixed", "platform",
-                   f"platform_s{leg.index}", xyz=leg.platform_point)
+        _add_joint(robot, f"platform_s{leg.index}_joint", "fixed", "platform", f"platform_s{leg.index}", xyz=leg.platform_point)
 
 
 def _add_leg(robot: ET.Element, params: dict[str, Any], leg: _Leg) -> None:
@@ -350,25 +361,19 @@ def _add_leg(robot: ET.Element, params: dict[str, Any], leg: _Leg) -> None:
     rpy = _rpy(_lower_link_rotation(leg))
     if leg.kind in ("UPS", "UPU"):
         _add_link(robot, f"leg{i}_cross")
-        _add_joint(robot, f"leg{i}_u1", "revolute", "base", f"leg{i}_cross",
-                   xyz=leg.base_point, axis=leg.tangent, limits=_REVOLUTE_LIMITS)
-        _add_joint(robot, f"leg{i}_u2", "revolute", f"leg{i}_cross", f"leg{i}_lower",
-                   rpy=rpy, axis=(0.0, 1.0, 0.0), limits=_REVOLUTE_LIMITS)
+        _add_joint(robot, f"leg{i}_u1", "revolute", "base", f"leg{i}_cross", xyz=leg.base_point, axis=leg.tangent, limits=_REVOLUTE_LIMITS)
+        _add_joint(robot, f"leg{i}_u2", "revolute", f"leg{i}_cross", f"leg{i}_lower", rpy=rpy, axis=(0.0, 1.0, 0.0), limits=_REVOLUTE_LIMITS)
     else:
-        _add_joint(robot, f"leg{i}_r", "revolute", "base", f"leg{i}_lower",
-                   xyz=leg.base_point, rpy=rpy, axis=(1.0, 0.0, 0.0), limits=_REVOLUTE_LIMITS)
+        _add_joint(robot, f"leg{i}_r", "revolute", "base", f"leg{i}_lower", xyz=leg.base_point, rpy=rpy, axis=(1.0, 0.0, 0.0), limits=_REVOLUTE_LIMITS)
     lower, upper = params["lower_link"], params["upper_link"]
     _add_link(robot, f"leg{i}_lower", lower, com=(0.0, 0.0, lower["com_from_base_joint"]))
-    _add_joint(robot, f"leg{i}_p", "prismatic", f"leg{i}_lower", f"leg{i}_upper",
-               axis=(0.0, 0.0, 1.0), limits=params["stroke"])
+    _add_joint(robot, f"leg{i}_p", "prismatic", f"leg{i}_lower", f"leg{i}_upper", axis=(0.0, 0.0, 1.0), limits=params["stroke"])
     _add_link(robot, f"leg{i}_upper", upper, com=(0.0, 0.0, -upper["com_from_platform_joint"]))
     if leg.kind == "UPU":  # leg frames: x = a1, y = a2 (docstring of _lower_link_rotation)
         _add_link(robot, f"leg{i}_cross2")
-        _add_joint(robot, f"leg{i}_u3", "revolute", f"leg{i}_upper", f"leg{i}_cross2",
-                   axis=(0.0, 1.0, 0.0), limits=_REVOLUTE_LIMITS)
+        _add_joint(robot, f"leg{i}_u3", "revolute", f"leg{i}_upper", f"leg{i}_cross2", axis=(0.0, 1.0, 0.0), limits=_REVOLUTE_LIMITS)
         _add_link(robot, f"leg{i}_tip")
-        _add_joint(robot, f"leg{i}_u4", "revolute", f"leg{i}_cross2", f"leg{i}_tip",
-                   axis=(1.0, 0.0, 0.0), limits=_REVOLUTE_LIMITS)
+        _add_joint(robot, f"leg{i}_u4", "revolute", f"leg{i}_cross2", f"leg{i}_tip", axis=(1.0, 0.0, 0.0), limits=_REVOLUTE_LIMITS)
 
 
 def _add_pu_chain(robot: ET.Element, params: dict[str, Any]) -> None:
@@ -378,14 +383,11 @@ def _add_pu_chain(robot: ET.Element, params: dict[str, Any]) -> None:
     _add_link(robot, "leg4_guide", guide, com=(0.0, 0.0, guide["length"] / 2.0))
     _add_joint(robot, "leg4_guide_joint", "fixed", "base", "leg4_guide")
     _add_link(robot, "leg4_slider", slider, com=(0.0, 0.0, -slider["com_below_U"]))
-    _add_joint(robot, "leg4_p", "prismatic", "leg4_guide", "leg4_slider",
-               axis=(0.0, 0.0, 1.0), limits=chain["stroke"])
+    _add_joint(robot, "leg4_p", "prismatic", "leg4_guide", "leg4_slider", axis=(0.0, 0.0, 1.0), limits=chain["stroke"])
     _add_link(robot, "leg4_cross")
-    _add_joint(robot, "leg4_u1", "revolute", "leg4_slider", "leg4_cross",
-               axis=chain["U_axes"]["first"], limits=_REVOLUTE_LIMITS)
+    _add_joint(robot, "leg4_u1", "revolute", "leg4_slider", "leg4_cross", axis=chain["U_axes"]["first"], limits=_REVOLUTE_LIMITS)
     _add_link(robot, "leg4_tip")
-    _add_joint(robot, "leg4_u2", "revolute", "leg4_cross", "leg4_tip",
-               axis=chain["U_axes"]["second"], limits=_REVOLUTE_LIMITS)
+    _add_joint(robot, "leg4_u2", "revolute", "leg4_cross", "leg4_tip", axis=chain["U_axes"]["second"], limits=_REVOLUTE_LIMITS)
 
 
 def _urdf(name: str, params: dict[str, Any], legs: list[_Leg]) -> str:
@@ -417,16 +419,14 @@ def _chain(leg: _Leg) -> dict[str, Any]:
             "name": f"leg{i}",
             "joints": [f"leg{i}_u1", f"leg{i}_u2", f"leg{i}_p", f"leg{i}_u3", f"leg{i}_u4"],
             "actuated": [f"leg{i}_p"],
-            "closure": {"type": "weld", "chain_frame": f"leg{i}_tip",
-                        "platform_frame": f"platform_u{i}"},
+            "closure": {"type": "weld", "chain_frame": f"leg{i}_tip", "platform_frame": f"platform_u{i}"},
         }
     joints = [f"leg{i}_u1", f"leg{i}_u2"] if leg.kind == "UPS" else [f"leg{i}_r"]
     return {
         "name": f"leg{i}",
         "joints": joints + [f"leg{i}_p"],
         "actuated": [f"leg{i}_p"],
-        "closure": {"type": "point", "chain_frame": f"leg{i}_upper",
-                    "platform_frame": f"platform_s{i}"},
+        "closure": {"type": "point", "chain_frame": f"leg{i}_upper", "platform_frame": f"platform_s{i}"},
     }
 
 
@@ -442,34 +442,52 @@ def _pu_chain() -> dict[str, Any]:
 
 def _gains(source: dict[str, Any], clearance: float) -> dict[str, float]:
     """Stiffness, damping and clearance of a wrench, as floats (SI)."""
-    return {"stiffness": float(source["stiffness"]), "damping": float(source["damping"]),
-            "clearance": float(clearance)}
+    return {"stiffness": float(source["stiffness"]), "damping": float(source["damping"]), "clearance": float(clearance)}
 
 
 def _actuation_wrench(leg: _Leg, gains: dict[str, float]) -> dict[str, Any]:
     """Locked-actuator force along the leg axis through the S centre."""
     i = leg.index
-    return {"name": f"leg{i}_actuation", "chain": f"leg{i}", "kind": "actuation",
-            "type": "force", "joint": f"leg{i}_p",
-            "direction": {"from": _first_joint(leg), "to": f"leg{i}_upper"},
-            "point": f"leg{i}_upper", **gains}
+    return {
+        "name": f"leg{i}_actuation",
+        "chain": f"leg{i}",
+        "kind": "actuation",
+        "type": "force",
+        "joint": f"leg{i}_p",
+        "direction": {"from": _first_joint(leg), "to": f"leg{i}_upper"},
+        "point": f"leg{i}_upper",
+        **gains,
+    }
 
 
 def _rps_constraint_wrench(leg: _Leg, gains: dict[str, float]) -> dict[str, Any]:
     """RPS constraint force along the R axis through the S centre."""
     i = leg.index
-    return {"name": f"leg{i}_constraint", "chain": f"leg{i}", "kind": "constraint",
-            "type": "force", "direction": {"along_joint": f"leg{i}_r"},
-            "point": f"leg{i}_upper", "link": f"leg{i}_upper", **gains}
+    return {
+        "name": f"leg{i}_constraint",
+        "chain": f"leg{i}",
+        "kind": "constraint",
+        "type": "force",
+        "direction": {"along_joint": f"leg{i}_r"},
+        "point": f"leg{i}_upper",
+        "link": f"leg{i}_upper",
+        **gains,
+    }
 
 
 def _upu_constraint_wrench(leg: _Leg, gains: dict[str, float]) -> dict[str, Any]:
     """UPU constraint couple normal to both U axes (along the leg at home), on the tip link;
     its virtual revolute passes through the platform U centre (the closure frame)."""
     i = leg.index
-    return {"name": f"leg{i}_couple", "chain": f"leg{i}", "kind": "constraint",
-            "type": "torque", "direction": {"normal_to": [f"leg{i}_u1", f"leg{i}_u2"]},
-            "link": f"leg{i}_tip", **gains}
+    return {
+        "name": f"leg{i}_couple",
+        "chain": f"leg{i}",
+        "kind": "constraint",
+        "type": "torque",
+        "direction": {"normal_to": [f"leg{i}_u1", f"leg{i}_u2"]},
+        "link": f"leg{i}_tip",
+        **gains,
+    }
 
 
 def _leg_wrenches(params: dict[str, Any], legs: list[_Leg]) -> list[dict[str, Any]]:
@@ -501,12 +519,9 @@ def _pu_constraint_wrenches() -> list[dict[str, Any]]:
     """
     common = {"chain": "leg4", "kind": "constraint"}
     return [
-        {"name": "leg4_force_u1", **common, "type": "force",
-         "direction": {"along_joint": "leg4_u1"}, "point": "leg4_u1", "link": "leg4_slider"},
-        {"name": "leg4_force_u2", **common, "type": "force",
-         "direction": {"normal_to": ["leg4_p", "leg4_u1"]}, "point": "leg4_u1", "link": "leg4_slider"},
-        {"name": "leg4_torque_p", **common, "type": "torque",
-         "direction": {"normal_to": ["leg4_u1", "leg4_u2"]}, "link": "leg4_slider"},
+        {"name": "leg4_force_u1", **common, "type": "force", "direction": {"along_joint": "leg4_u1"}, "point": "leg4_u1", "link": "leg4_slider"},
+        {"name": "leg4_force_u2", **common, "type": "force", "direction": {"normal_to": ["leg4_p", "leg4_u1"]}, "point": "leg4_u1", "link": "leg4_slider"},
+        {"name": "leg4_torque_p", **common, "type": "torque", "direction": {"normal_to": ["leg4_u1", "leg4_u2"]}, "link": "leg4_slider"},
     ]
 
 
@@ -516,11 +531,9 @@ def _tricept_wrenches(params: dict[str, Any], legs: list[_Leg]) -> list[dict[str
     clearance = params["clearance_each_wrench"]
     legs_by_chain = {leg.index: leg for leg in legs}
     entries = params["wrenches"]
-    wrenches = [_actuation_wrench(legs_by_chain[e["chain"]], _gains(e, clearance))
-                for e in entries if e["kind"] == "actuation"]
+    wrenches = [_actuation_wrench(legs_by_chain[e["chain"]], _gains(e, clearance)) for e in entries if e["kind"] == "actuation"]
     constraints = [e for e in entries if e["kind"] != "actuation"]
-    wrenches += [{**wrench, **_gains(entry, clearance)}
-                 for wrench, entry in zip(_pu_constraint_wrenches(), constraints, strict=True)]
+    wrenches += [{**wrench, **_gains(entry, clearance)} for wrench, entry in zip(_pu_constraint_wrenches(), constraints, strict=True)]
     return wrenches
 
 
@@ -529,15 +542,12 @@ def _workspace(name: str, params: dict[str, Any]) -> dict[str, list[float]]:
     if name == "tricept":
         half_side = params["workspace"]["side"] / 2.0
         height = params["workspace"]["tool_height"]
-        bounds = {"tool_x": (0.0, half_side), "tool_y": (0.0, half_side),
-                  "tool_z": (height, _TRICEPT_TOOL_Z_HALF_WIDTH)}
+        bounds = {"tool_x": (0.0, half_side), "tool_y": (0.0, half_side), "tool_z": (height, _TRICEPT_TOOL_Z_HALF_WIDTH)}
     else:
         home = {"z": params["home_height"]} if "home_height" in params else {}
-        bounds = {coordinate: (home.get(coordinate, 0.0), half_width)
-                  for coordinate, half_width in _WORKSPACE_HALF_WIDTHS[name].items()}
+        bounds = {coordinate: (home.get(coordinate, 0.0), half_width) for coordinate, half_width in _WORKSPACE_HALF_WIDTHS[name].items()}
     # Rounded so that e.g. 0.7 - 0.05 is written as 0.65, not 0.6499999999999999.
-    return {coordinate: [round(centre - half, 12), round(centre + half, 12)]
-            for coordinate, (centre, half) in bounds.items()}
+    return {coordinate: [round(centre - half, 12), round(centre + half, 12)] for coordinate, (centre, half) in bounds.items()}
 
 
 def _independent_coordinates(name: str) -> list[str] | None:
@@ -553,8 +563,7 @@ def _spec(name: str, params: dict[str, Any], legs: list[_Leg]) -> dict[str, Any]
         "description": _DESCRIPTIONS[name],
         "urdf": f"{name}.urdf",
         "platform": "platform",
-        "home_pose": {"position": [0.0, 0.0, float(params["home_height"])],
-                      "rpy": [0.0, 0.0, 0.0]},
+        "home_pose": {"position": [0.0, 0.0, float(params["home_height"])], "rpy": [0.0, 0.0, 0.0]},
         "independent_coordinates": _independent_coordinates(name),
     }
     if "tool_point" in params:
@@ -617,8 +626,7 @@ def _rrr_chains(name: str, params: dict[str, Any]) -> list[_RRRChain]:
     e = [_cube_corner_axis(angle) for angle in params["axis_angles"]]
     for k in range(3):
         u, w, v = e[k], e[(k + 1) % 3], e[(k + 2) % 3]
-        points = (origin + params["motor_radius"] * u, origin - params["elbow_radius"] * w,
-                  origin - params["platform_joint_radius"] * v)
+        points = (origin + params["motor_radius"] * u, origin - params["elbow_radius"] * w, origin - params["platform_joint_radius"] * v)
         chains.append(_RRRChain(k + 1, points, (u, w, v)))
     return chains
 
@@ -638,31 +646,35 @@ def _rrr_urdf(name: str, params: dict[str, Any], chains: list[_RRRChain]) -> str
     robot = ET.Element("robot", name=name)
     _add_link(robot, "base")
     platform = params["platform"]
-    _add_link(robot, "platform", {"mass": platform["mass"], "length": platform["thickness"],
-                                  "radius": platform["radius"]}, com=platform["com"])
+    _add_link(robot, "platform", {"mass": platform["mass"], "length": platform["thickness"], "radius": platform["radius"]}, com=platform["com"])
     _add_joint(robot, "platform_joint", "floating", "base", "platform")
     origin = _rrr_origin(params)
     for chain in chains:
         i = chain.index
         _add_link(robot, f"platform_c{i}")
-        _add_joint(robot, f"platform_c{i}_joint", "fixed", "platform", f"platform_c{i}",
-                   xyz=chain.points[2] - origin)
+        _add_joint(robot, f"platform_c{i}_joint", "fixed", "platform", f"platform_c{i}", xyz=chain.points[2] - origin)
     for chain in chains:
         i = chain.index
         A, B, C = chain.points
         frames = [_rod_frame(A, B, chain.axes[0]), _rod_frame(B, C, chain.axes[1]), np.eye(3)]
-        rods = [{**params["proximal_link"], "length": float(np.linalg.norm(B - A))},
-                {**params["distal_link"], "length": float(np.linalg.norm(C - B))}, None]
+        rods = [{**params["proximal_link"], "length": float(np.linalg.norm(B - A))}, {**params["distal_link"], "length": float(np.linalg.norm(C - B))}, None]
         links = [f"leg{i}_proximal", f"leg{i}_distal", f"leg{i}_tip"]
         parent, parent_rotation, parent_point = "base", np.eye(3), np.zeros(3)
         for k in range(3):
             rotation, point = frames[k], chain.points[k]
             rod = rods[k]
             _add_link(robot, links[k], rod, com=(0.0, 0.0, rod["length"] / 2.0) if rod else (0.0, 0.0, 0.0))
-            _add_joint(robot, f"leg{i}_r{k + 1}", "revolute", parent, links[k],
-                       xyz=parent_rotation.T @ (point - parent_point),
-                       rpy=_rpy(parent_rotation.T @ rotation),
-                       axis=rotation.T @ chain.axes[k], limits=_REVOLUTE_LIMITS)
+            _add_joint(
+                robot,
+                f"leg{i}_r{k + 1}",
+                "revolute",
+                parent,
+                links[k],
+                xyz=parent_rotation.T @ (point - parent_point),
+                rpy=_rpy(parent_rotation.T @ rotation),
+                axis=rotation.T @ chain.axes[k],
+                limits=_REVOLUTE_LIMITS,
+            )
             parent, parent_rotation, parent_point = links[k], rotation, point
     ET.indent(robot)
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
@@ -687,25 +699,48 @@ def _rrr_wrenches(name: str, params: dict[str, Any], chain: _RRRChain) -> list[d
 
     constraint = {"chain": n, "kind": "constraint"}
     if name == "rrr3_planar":
-        actuation = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "joint",
-                     "joint": f"{n}_r1", **gains("actuation")}
+        actuation = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "joint", "joint": f"{n}_r1", **gains("actuation")}
         return [
             actuation,
-            {"name": f"{n}_force_z", **constraint, "type": "force", "direction": {"along_joint": f"{n}_r3"},
-             "point": f"{n}_r3", "link": f"{n}_distal", **gains("constraint_force_z")},
-            {"name": f"{n}_couple_along", **constraint, "type": "torque",
-             "direction": {"vector": [0.0, 0.0, 1.0], "frame": f"{n}_distal"}, "link": f"{n}_distal",
-             **gains("constraint_couple_along_link")},
-            {"name": f"{n}_couple_across", **constraint, "type": "torque",
-             "direction": {"vector": [1.0, 0.0, 0.0], "frame": f"{n}_distal"}, "link": f"{n}_distal",
-             **gains("constraint_couple_across_link")},
+            {
+                "name": f"{n}_force_z",
+                **constraint,
+                "type": "force",
+                "direction": {"along_joint": f"{n}_r3"},
+                "point": f"{n}_r3",
+                "link": f"{n}_distal",
+                **gains("constraint_force_z"),
+            },
+            {
+                "name": f"{n}_couple_along",
+                **constraint,
+                "type": "torque",
+                "direction": {"vector": [0.0, 0.0, 1.0], "frame": f"{n}_distal"},
+                "link": f"{n}_distal",
+                **gains("constraint_couple_along_link"),
+            },
+            {
+                "name": f"{n}_couple_across",
+                **constraint,
+                "type": "torque",
+                "direction": {"vector": [1.0, 0.0, 0.0], "frame": f"{n}_distal"},
+                "link": f"{n}_distal",
+                **gains("constraint_couple_across_link"),
+            },
         ]
-    actuation = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "joint",
-                 "joint": f"{n}_r1", **gains("actuation")}
-    forces = [{"name": f"{n}_force_{axis}", **constraint, "type": "force",
-               "direction": {"vector": vector, "frame": f"{n}_distal"}, "point": "platform",
-               "link": f"{n}_distal", **gains("constraint_forces")}
-              for axis, vector in zip("xyz", ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]))]
+    actuation = {"name": f"{n}_actuation", "chain": n, "kind": "actuation", "type": "joint", "joint": f"{n}_r1", **gains("actuation")}
+    forces = [
+        {
+            "name": f"{n}_force_{axis}",
+            **constraint,
+            "type": "force",
+            "direction": {"vector": vector, "frame": f"{n}_distal"},
+            "point": "platform",
+            "link": f"{n}_distal",
+            **gains("constraint_forces"),
+        }
+        for axis, vector in zip("xyz", ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]))
+    ]
     return [actuation, *forces]
 
 
@@ -720,11 +755,15 @@ def _rrr_spec(name: str, params: dict[str, Any], chains: list[_RRRChain]) -> dic
         "home_pose": {"position": [float(v) for v in origin], "rpy": [0.0, 0.0, 0.0]},
         "independent_coordinates": _independent_coordinates(name),
         "workspace": _workspace(name, params),
-        "chains": [{"name": f"leg{c.index}", "joints": [f"leg{c.index}_r{k}" for k in (1, 2, 3)],
-                    "actuated": [f"leg{c.index}_r1"],
-                    "closure": {"type": "weld", "chain_frame": f"leg{c.index}_tip",
-                                "platform_frame": f"platform_c{c.index}"}}
-                   for c in chains],
+        "chains": [
+            {
+                "name": f"leg{c.index}",
+                "joints": [f"leg{c.index}_r{k}" for k in (1, 2, 3)],
+                "actuated": [f"leg{c.index}_r1"],
+                "closure": {"type": "weld", "chain_frame": f"leg{c.index}_tip", "platform_frame": f"platform_c{c.index}"},
+            }
+            for c in chains
+        ],
         "wrenches": [w for c in chains for w in _rrr_wrenches(name, params, c)],
     }
     return spec
@@ -739,8 +778,16 @@ def _add_mass_link(robot: ET.Element, name: str, mass: float, com: Sequence[floa
     inertial = ET.SubElement(link, "inertial")
     ET.SubElement(inertial, "origin", xyz=_vec(com), rpy=_vec((0.0, 0.0, 0.0)))
     ET.SubElement(inertial, "mass", value=_fmt(mass))
-    ET.SubElement(inertial, "inertia", ixx=_fmt(inertia[0, 0]), ixy=_fmt(inertia[0, 1]), ixz=_fmt(inertia[0, 2]),
-                  iyy=_fmt(inertia[1, 1]), iyz=_fmt(inertia[1, 2]), izz=_fmt(inertia[2, 2]))
+    ET.SubElement(
+        inertial,
+        "inertia",
+        ixx=_fmt(inertia[0, 0]),
+        ixy=_fmt(inertia[0, 1]),
+        ixz=_fmt(inertia[0, 2]),
+        iyy=_fmt(inertia[1, 1]),
+        iyz=_fmt(inertia[1, 2]),
+        izz=_fmt(inertia[2, 2]),
+    )
 
 
 def _delta_geometry(params: dict[str, Any]) -> tuple[list[tuple[np.ndarray, ...]], np.ndarray]:
@@ -802,19 +849,36 @@ def _delta(params: dict[str, Any]) -> GeneratedRobot:
             closures.append({"type": "point", "chain_frame": f"{n}_{side}_s", "platform_frame": f"platform_{n}_{side}"})
         chains.append({"name": n, "joints": joints, "actuated": [f"{n}_r"], "closures": closures})
         actuation, couple = per_leg["actuation"], per_leg["constraint_couple"]
-        wrenches.append({"name": f"{n}_motor", "chain": n, "kind": "actuation", "type": "joint", "joint": f"{n}_r",
-                         **_gains(actuation, actuation["clearance"])})
-        wrenches.append({"name": f"{n}_couple_b", "chain": n, "kind": "constraint", "type": "torque",
-                         "direction": {"along_joint": f"{n}_a_u2"}, "point": f"{n}_elbow", "link": f"{n}_arm",
-                         **_gains(couple, couple["clearance"])})
+        wrenches.append(
+            {"name": f"{n}_motor", "chain": n, "kind": "actuation", "type": "joint", "joint": f"{n}_r", **_gains(actuation, actuation["clearance"])}
+        )
+        wrenches.append(
+            {
+                "name": f"{n}_couple_b",
+                "chain": n,
+                "kind": "constraint",
+                "type": "torque",
+                "direction": {"along_joint": f"{n}_a_u2"},
+                "point": f"{n}_elbow",
+                "link": f"{n}_arm",
+                **_gains(couple, couple["clearance"]),
+            }
+        )
     ET.indent(robot)
     urdf = '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
     home = {"x": 0.0, "y": 0.0, "z": float(origin[2])}
     workspace = {k: [round(home[k] - h, 12), round(home[k] + h, 12)] for k, h in _WORKSPACE_HALF_WIDTHS["delta"].items()}
-    spec = {"name": "delta", "description": _DESCRIPTIONS["delta"], "urdf": "delta.urdf", "platform": "platform",
-            "home_pose": {"position": [float(v) for v in origin], "rpy": [0.0, 0.0, 0.0]},
-            "independent_coordinates": _independent_coordinates("delta"), "workspace": workspace,
-            "chains": chains, "wrenches": wrenches}
+    spec = {
+        "name": "delta",
+        "description": _DESCRIPTIONS["delta"],
+        "urdf": "delta.urdf",
+        "platform": "platform",
+        "home_pose": {"position": [float(v) for v in origin], "rpy": [0.0, 0.0, 0.0]},
+        "independent_coordinates": _independent_coordinates("delta"),
+        "workspace": workspace,
+        "chains": chains,
+        "wrenches": wrenches,
+    }
     return GeneratedRobot(name="delta", urdf_xml=urdf, spec=spec)
 
 

@@ -44,6 +44,7 @@ def _restore(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mec
     mechanism._home = home
     return mechanism
 
+
 #: Name of the frame spm_vib adds to the platform at the spec's tool point.
 TOOL_FRAME = "spm_vib_tool"
 ONE_DOF_JOINTS = ("JointModelR", "JointModelP")
@@ -330,14 +331,17 @@ class Mechanism:
             if parent != 0 and parent not in joint_ids:
                 listed = f"joint {self.joint_name(parent)!r}"
                 raise DescriptionError(
-                    self._source, f"{field}.joints[{k}]",
+                    self._source,
+                    f"{field}.joints[{k}]",
                     f"chain {spec.name!r} is not a branch of the tree from the base: joint {joint_name!r} hangs from {listed}, "
                     "which is not listed before it in the chain",
                 )
             joint_ids.append(joint_id)
         if sum(self.model.parents[j] == 0 for j in joint_ids) != 1:
             roots = [self.joint_name(j) for j in joint_ids if self.model.parents[j] == 0]
-            raise DescriptionError(self._source, f"{field}.joints", f"chain {spec.name!r} must leave the base through one joint, it has {len(roots)}: {', '.join(roots)}")
+            raise DescriptionError(
+                self._source, f"{field}.joints", f"chain {spec.name!r} must leave the base through one joint, it has {len(roots)}: {', '.join(roots)}"
+            )
         supports = []
         for joint_id in joint_ids:
             path, j = [], joint_id
@@ -359,7 +363,8 @@ class Mechanism:
         equations = sum(c.n_equations for c in closures)
         if chain.n_joints + sum(c.n_screws for c in closures) > 6 * len(closures):
             raise DescriptionError(
-                self._source, f"{field}.joints",
+                self._source,
+                f"{field}.joints",
                 f"chain {spec.name!r} has an internal motion: {chain.n_joints} joints against {equations} closure equations leave it moving "
                 "with the platform held (e.g. a rod spinning between two spherical joints); replace a spherical joint by a universal joint",
             )
@@ -389,7 +394,9 @@ class Mechanism:
         for chain in self.chains:
             for joint_id in chain.joint_ids:
                 if joint_id in seen:
-                    raise DescriptionError(self._source, f"chains[{chain.index}].joints", f"joint {self.joint_name(joint_id)!r} is also in chain {seen[joint_id]!r}")
+                    raise DescriptionError(
+                        self._source, f"chains[{chain.index}].joints", f"joint {self.joint_name(joint_id)!r} is also in chain {seen[joint_id]!r}"
+                    )
                 seen[joint_id] = chain.name
 
     def _check_every_joint_in_a_chain(self) -> None:
@@ -403,7 +410,8 @@ class Mechanism:
             for joint in chain.spec.actuated:
                 if not any(w.spec.kind == "actuation" and w.spec.chain == chain.name and w.spec.joint == joint for w in self.wrenches):
                     raise DescriptionError(
-                        self._source, f"chains[{chain.index}].actuated",
+                        self._source,
+                        f"chains[{chain.index}].actuated",
                         f"actuated joint {joint!r} of chain {chain.name!r} has no actuation wrench (a locked actuator needs its stiffness); "
                         "add a wrench with kind: actuation, joint: " + joint,
                     )
@@ -441,7 +449,9 @@ class Mechanism:
             from_frame_id=self._frame(direction.from_frame, f"{field}.direction.from") if direction.from_frame else None,
             to_frame_id=self._frame(direction.to_frame, f"{field}.direction.to") if direction.to_frame else None,
             point_frame_id=self._frame(spec.point, f"{field}.point") if spec.point else None,
-            plane_frame_ids=tuple(self._frame(f, f"{field}.direction.normal_to_plane") for f in direction.normal_to_plane) if direction.normal_to_plane else None,
+            plane_frame_ids=tuple(self._frame(f, f"{field}.direction.normal_to_plane") for f in direction.normal_to_plane)
+            if direction.normal_to_plane
+            else None,
             vector_frame_id=self._frame(direction.frame, f"{field}.direction.frame") if direction.frame else None,
             vector=np.array(direction.vector, dtype=float) if direction.vector is not None else None,
         )

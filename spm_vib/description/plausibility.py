@@ -66,14 +66,16 @@ def check_wrench_numbers(source: str, wrenches: Sequence[WrenchSpec]) -> None:
         k_unit, c_unit = _units(w)
         if not MIN_STIFFNESS <= w.stiffness <= MAX_STIFFNESS:
             raise ImplausibleValueError(
-                source, f"wrenches[{i}].stiffness",
+                source,
+                f"wrenches[{i}].stiffness",
                 f"{w.stiffness:g} {k_unit} (wrench {w.name!r}) is outside the sane range {MIN_STIFFNESS:g} .. {MAX_STIFFNESS:g}",
             )
         if w.damping > MAX_DAMPING:
             raise ImplausibleValueError(source, f"wrenches[{i}].damping", f"{w.damping:g} {c_unit} (wrench {w.name!r}) exceeds the sane limit {MAX_DAMPING:g}")
         if w.damping > MAX_DAMPING_TIME * w.stiffness:
             raise ImplausibleValueError(
-                source, f"wrenches[{i}].damping",
+                source,
+                f"wrenches[{i}].damping",
                 f"{w.damping:g} {c_unit} is {w.damping / w.stiffness:.3g} s times the stiffness {w.stiffness:g} {k_unit} "
                 f"(wrench {w.name!r}); damping / stiffness may be at most {MAX_DAMPING_TIME:g} s",
             )
@@ -83,7 +85,8 @@ def check_wrench_numbers(source: str, wrenches: Sequence[WrenchSpec]) -> None:
         ratio = wrenches[stiffest].stiffness / wrenches[softest].stiffness
         if ratio > MAX_STIFFNESS_SPREAD:
             raise ImplausibleValueError(
-                source, f"wrenches[{stiffest}].stiffness",
+                source,
+                f"wrenches[{stiffest}].stiffness",
                 f"{wrenches[stiffest].stiffness:g} is {ratio:.3g} times wrenches[{softest}].stiffness {wrenches[softest].stiffness:g}; "
                 f"the stiffest wrench may be at most {MAX_STIFFNESS_SPREAD:g} times the softest",
             )

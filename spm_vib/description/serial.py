@@ -90,12 +90,14 @@ def serial_arm_description(
         "platform": PLATFORM,
         "home_pose": {"position": home.translation.tolist(), "rpy": pin.rpy.matrixToRpy(home.rotation).tolist()},
         "initial_joint_positions": {j: float(v) for j, v in zip(joint_names, joint_positions)},
-        "chains": [{
-            "name": "arm",
-            "joints": list(joint_names),
-            "actuated": list(joint_names),
-            "closure": {"type": "weld", "chain_frame": tip_link, "platform_frame": PLATFORM},
-        }],
+        "chains": [
+            {
+                "name": "arm",
+                "joints": list(joint_names),
+                "actuated": list(joint_names),
+                "closure": {"type": "weld", "chain_frame": tip_link, "platform_frame": PLATFORM},
+            }
+        ],
         "wrenches": [
             {"name": f"{j}_stiffness", "chain": "arm", "kind": "actuation", "type": "joint", "joint": j, "stiffness": float(k), "damping": float(c)}
             for j, k, c in zip(joint_names, stiffness, damping)

@@ -49,8 +49,18 @@ WRENCH_TYPES = ("force", "torque", "joint")
 #: wrenches). ``characteristic_length`` and a torque's ``point`` are read by newer parsers.
 SPEC_KEYS: dict[str, tuple[str, ...]] = {
     "top level": (
-        "name", "description", "urdf", "platform", "home_pose", "independent_coordinates", "tool_point",
-        "workspace", "initial_joint_positions", "chains", "wrenches", "characteristic_length",
+        "name",
+        "description",
+        "urdf",
+        "platform",
+        "home_pose",
+        "independent_coordinates",
+        "tool_point",
+        "workspace",
+        "initial_joint_positions",
+        "chains",
+        "wrenches",
+        "characteristic_length",
     ),
     "home_pose": ("position", "rpy"),
     "chain": ("name", "joints", "actuated", "closure", "closures"),
@@ -60,8 +70,14 @@ SPEC_KEYS: dict[str, tuple[str, ...]] = {
 }
 #: Mapping kind of a key's value (``None``: a mapping whose keys are names the user picks).
 _KIND_OF: dict[str, str | None] = {
-    "chains": "chain", "wrenches": "wrench", "closure": "closure", "closures": "closure", "direction": "direction",
-    "home_pose": "home_pose", "workspace": None, "initial_joint_positions": None,
+    "chains": "chain",
+    "wrenches": "wrench",
+    "closure": "closure",
+    "closures": "closure",
+    "direction": "direction",
+    "home_pose": "home_pose",
+    "workspace": None,
+    "initial_joint_positions": None,
 }
 #: Longest name or text field accepted (characters).
 MAX_TEXT_CHARS = 10_000
@@ -223,7 +239,9 @@ class _Fields:
         for key in self._unread():
             if key in family:
                 used = ", ".join(str(k) for k in self.data if k in self.read) or "none"
-                raise UnknownKeyError(self.source, self.where(key), f"is not used in this {self.kind} (its other keys: {used}); remove it or check the {self.kind}'s type")
+                raise UnknownKeyError(
+                    self.source, self.where(key), f"is not used in this {self.kind} (its other keys: {used}); remove it or check the {self.kind}'s type"
+                )
             close = difflib.get_close_matches(str(key), family, n=1, cutoff=0.6)
             hint = f"did you mean {close[0]!r}? " if close else ""
             raise UnknownKeyError(self.source, self.where(key), f"unknown key; {hint}valid keys of a {self.kind}: {', '.join(family)}")
@@ -386,7 +404,8 @@ def _parse_direction(fields: _Fields) -> DirectionSpec:
             raise fields.fail("vector", "must not be zero")
         return DirectionSpec(vector=tuple(float(v) for v in vector), frame=fields.text("frame"))
     raise DescriptionError(
-        fields.source, fields.path,
+        fields.source,
+        fields.path,
         "must be {along_joint: JOINT}, {from: FRAME, to: FRAME}, {normal_to: [JOINT, JOINT]}, "
         "{normal_to_plane: [FRAME, FRAME, FRAME]} or {vector: [X, Y, Z], frame: FRAME}",
     )

@@ -91,11 +91,13 @@ def _check_inertial(inertial: ET.Element, source: str, link: str) -> None:
     values = {}
     for name in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
         values[name] = float(_numbers(element.get(name), 1, source, f"{where} inertia {name}", "0")[0])
-    matrix = np.array([
-        [values["ixx"], values["ixy"], values["ixz"]],
-        [values["ixy"], values["iyy"], values["iyz"]],
-        [values["ixz"], values["iyz"], values["izz"]],
-    ])
+    matrix = np.array(
+        [
+            [values["ixx"], values["ixy"], values["ixz"]],
+            [values["ixy"], values["iyy"], values["iyz"]],
+            [values["ixz"], values["iyz"], values["izz"]],
+        ]
+    )
     scale = float(np.max(np.abs(matrix)))
     if not math.isfinite(scale) or scale > 1e12:
         raise ImplausibleValueError(source, f"{where} inertia", f"entries up to {scale:g} kg m^2 are beyond the sane limit 1e12")
@@ -106,12 +108,14 @@ def _check_inertial(inertial: ET.Element, source: str, link: str) -> None:
     principal = np.linalg.eigvalsh(matrix)
     if principal[0] <= 0.0:
         raise ImplausibleValueError(
-            source, f"{where} inertia",
+            source,
+            f"{where} inertia",
             f"must be positive definite; principal moments {', '.join(f'{v:.4g}' for v in principal)} kg m^2",
         )
     if principal[0] + principal[1] < (1.0 - TRIANGLE_TOLERANCE) * principal[2]:
         raise ImplausibleValueError(
-            source, f"{where} inertia",
+            source,
+            f"{where} inertia",
             f"violates the triangle inequality I1 + I2 >= I3 of a rigid body: principal moments {', '.join(f'{v:.4g}' for v in principal)} kg m^2",
         )
 
@@ -200,7 +204,8 @@ def check_urdf(urdf: str | bytes, source: str) -> UrdfSummary:
             raise FileFormatError(source, f"joint {name!r}", f"joins link {ends['child']!r} to itself")
         if ends["child"] in parent_joint:
             raise FileFormatError(
-                source, f"joint {name!r}",
+                source,
+                f"joint {name!r}",
                 f"link {ends['child']!r} has two parents (joints {parent_joint[ends['child']]!r} and {name!r}); a URDF must be a tree "
                 "(close loops in the spec's closures instead)",
             )

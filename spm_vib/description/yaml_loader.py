@@ -127,7 +127,8 @@ class _StrictLoader(yaml.SafeLoader):
                     continue  # SafeConstructor reports an unhashable key itself
                 if key in seen and key_node.tag != "tag:yaml.org,2002:merge":
                     raise UnknownKeyError(
-                        self.source, _short(str(key), 60),
+                        self.source,
+                        _short(str(key), 60),
                         f"key given twice in one mapping (lines {seen[key] + 1} and {key_node.start_mark.line + 1}); YAML would keep only the last",
                     )
                 seen[key] = key_node.start_mark.line

@@ -155,7 +155,8 @@ class Graph:
         return [
             f"link {b.name!r}: mass {b.inertia.mass:.6g} kg, {b.inertia.mass / median:.3g} times the median body mass "
             f"({median:.3g} kg): a marker link? give its real mass and inertia in the URDF"
-            for b in self.bodies[1:] if b.inertia.mass > MARKER_MASS_RATIO * median
+            for b in self.bodies[1:]
+            if b.inertia.mass > MARKER_MASS_RATIO * median
         ]
 
     def _merge_welds(self, notes: list[str]) -> tuple[list[Body], list[Edge]]:
@@ -235,8 +236,15 @@ class Graph:
                     continue
                 C = e1.Eb.inverse() * e2.Ea
                 merged = Edge(
-                    e1.name, "revolute", e1.a, e2.b, e1.Ea, e2.Eb * C.inverse(), e1.axis,
-                    limits=None, actuated=e1.actuated or e2.actuated,
+                    e1.name,
+                    "revolute",
+                    e1.a,
+                    e2.b,
+                    e1.Ea,
+                    e2.Eb * C.inverse(),
+                    e1.axis,
+                    limits=None,
+                    actuated=e1.actuated or e2.actuated,
                 )
                 if e1.name not in self.missing_limits:
                     self.missing_limits.append(e1.name)
@@ -310,8 +318,9 @@ class Graph:
             if len(base_edges) != 1:
                 listed = ", ".join(repr(e.name) for e in base_edges) or "none"
                 raise self.fail(
-                    "", f"the links {names} form a chain that must leave the base through one joint, it has {len(base_edges)}: {listed}; "
-                    "choose another platform with --platform"
+                    "",
+                    f"the links {names} form a chain that must leave the base through one joint, it has {len(base_edges)}: {listed}; "
+                    "choose another platform with --platform",
                 )
             first = base_edges[0] if base_edges[0].a == 0 else base_edges[0].reversed()
             if first.kind not in _JOINT_KINDS:
@@ -340,9 +349,14 @@ class Graph:
                     continue
                 oriented = e if e.a in group else e.reversed()
                 if oriented.actuated:
-                    raise self.fail(e.name, f"actuated joint {e.name!r} would become a loop closure of chain {chain_name!r}; choose another platform with --platform")
+                    raise self.fail(
+                        e.name, f"actuated joint {e.name!r} would become a loop closure of chain {chain_name!r}; choose another platform with --platform"
+                    )
                 if oriented.kind == "prismatic":
-                    raise self.fail(e.name, f"prismatic joint {e.name!r} would become a loop closure of chain {chain_name!r} (closures are point, weld or revolute); choose another platform with --platform")
+                    raise self.fail(
+                        e.name,
+                        f"prismatic joint {e.name!r} would become a loop closure of chain {chain_name!r} (closures are point, weld or revolute); choose another platform with --platform",
+                    )
                 closures.append(self._closure(oriented, oriented.b == P))
             if not any(c.on_platform for c in closures):
                 raise self.fail("", f"chain {chain_name!r} (links {names}) does not reach the platform {bodies[P].name!r}")

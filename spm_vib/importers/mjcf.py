@@ -121,5 +121,7 @@ def read_mjcf(source: str | Path) -> Graph:
             k += 1
             kind = "spherical" if type(c).__name__.startswith("Point") else "weld"
             name = c.name if getattr(c, "name", "") else f"{'connect' if kind == 'spherical' else 'weld'}{k}"
-            graph.edges.append(Edge(name, kind, body_of_joint[c.joint1_id], body_of_joint[c.joint2_id], pin.SE3(c.joint1_placement), pin.SE3(c.joint2_placement)))
+            graph.edges.append(
+                Edge(name, kind, body_of_joint[c.joint1_id], body_of_joint[c.joint2_id], pin.SE3(c.joint1_placement), pin.SE3(c.joint2_placement))
+            )
     return graph

@@ -130,12 +130,14 @@ def _urdf_and_chains(layout: Layout, name: str) -> tuple[str, list[dict], dict[s
             a = marker(f"{c.name}_chain", c.body, c.frame)
             b = marker(f"{c.name}_{'platform' if c.on_platform else 'link'}", c.other, c.other_frame)
             closures.append({"type": c.type, "chain_frame": a, ("platform_frame" if c.on_platform else "link_frame"): b})
-        chains.append({
-            "name": chain.name,
-            "joints": [e.name for e in chain.edges],
-            "actuated": [e.name for e in chain.edges if e.actuated],
-            "closures": closures,
-        })
+        chains.append(
+            {
+                "name": chain.name,
+                "joints": [e.name for e in chain.edges],
+                "actuated": [e.name for e in chain.edges if e.actuated],
+                "closures": closures,
+            }
+        )
     parts.append("</robot>\n")
     return "\n".join(parts), chains, link
 
@@ -144,12 +146,23 @@ def _dummy_wrenches(chains: list[dict], link_names: list[str]) -> list[dict]:
     """Stand-ins so that the spec parses before its wrenches are derived."""
     wrenches = [
         {"name": f"{c['name']}_{j}_stand_in", "chain": c["name"], "kind": "actuation", "type": "joint", "joint": j, "stiffness": 1.0, "damping": 0.0}
-        for c in chains for j in c["actuated"]
+        for c in chains
+        for j in c["actuated"]
     ]
     if not wrenches:
         c = chains[0]
-        wrenches.append({"name": "stand_in", "chain": c["name"], "kind": "constraint", "type": "torque",
-                         "direction": {"vector": [0.0, 0.0, 1.0], "frame": link_names[0]}, "link": link_names[0], "stiffness": 1.0, "damping": 0.0})
+        wrenches.append(
+            {
+                "name": "stand_in",
+                "chain": c["name"],
+                "kind": "constraint",
+                "type": "torque",
+                "direction": {"vector": [0.0, 0.0, 1.0], "frame": link_names[0]},
+                "link": link_names[0],
+                "stiffness": 1.0,
+                "damping": 0.0,
+            }
+        )
     return wrenches
 
 
@@ -186,9 +199,9 @@ def write_robot(layout: Layout, out: str | Path, name: str, source: str, descrip
             (naming ``source``); AssemblyError: no closed configuration near the source's q = 0.
     """
     from ..assembly_modes import nearest_configuration
-    from ..loading import load_robot
     from ..description.mechanism import Mechanism
     from ..description.spec import parse_spec
+    from ..loading import load_robot
     from ..wrench_derivation import derived_wrench_system, wrenches_yaml
 
     out = Path(out)
@@ -231,7 +244,9 @@ def write_robot(layout: Layout, out: str | Path, name: str, source: str, descrip
         f"platform at {closed.pose}; kept by assembly_mode (the q = 0 values)"
     )
     for joint in layout.missing_limits:
-        report.todo.append(f"joint {joint!r}: no limits in the source (Pinocchio reads [0, 0]); written as +-2 pi rad (revolute) or +-10 m (prismatic): give the real range in {urdf_path.name}")
+        report.todo.append(
+            f"joint {joint!r}: no limits in the source (Pinocchio reads [0, 0]); written as +-2 pi rad (revolute) or +-10 m (prismatic): give the real range in {urdf_path.name}"
+        )
     n_wrenches = sum(len(c.actuation) + len(c.constraint) for c in derived)
     report.todo.append(f"wrenches: stiffness and damping of all {n_wrenches} wrenches are PLACEHOLDERS (1e7, 1e3) in {spec_path.name}: fill in each one")
     for chain in derived:

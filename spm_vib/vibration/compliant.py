@@ -39,8 +39,8 @@ import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
-from ..conventions import RANK_RATIO, platform_state_from_pinocchio
 from ..assembly import closure_equations
+from ..conventions import RANK_RATIO, platform_state_from_pinocchio
 from ..description.mechanism import Chain, Closure, Mechanism
 from ..errors import ModelError
 from ..kinematics import MechanismKinematics
@@ -231,7 +231,9 @@ def compliant_tree(kinematics: MechanismKinematics, spring_set: tuple[Spring, ..
         return extended.addFrame(pin.Frame(f"spm_vib_closure_{label}", host, 0, host_frame.inverse() * source.placement, pin.OP_FRAME))
 
     closures = tuple(
-        dataclasses.replace(c, chain_frame_id=reattached(c.chain_frame_id, f"{chain.name}_{k}_a"), other_frame_id=reattached(c.other_frame_id, f"{chain.name}_{k}_b"))
+        dataclasses.replace(
+            c, chain_frame_id=reattached(c.chain_frame_id, f"{chain.name}_{k}_a"), other_frame_id=reattached(c.other_frame_id, f"{chain.name}_{k}_b")
+        )
         for chain in mech.chains
         for k, c in enumerate(chain.closures)
     )

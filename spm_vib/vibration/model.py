@@ -14,10 +14,9 @@ actuation stiffness only): ``T^T M T``, ``T^T K_act T``, ``T^T C_act T``.
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
-
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -33,7 +32,6 @@ from .compliant import compliant_tree, linearise, springs
 from .modes import DampedModes, Modes, damped_modes, undamped_modes
 
 __all__ = ["MODEL_KINDS", "StructuralModel", "VibrationModel", "vibration_model"]
-
 
 
 @dataclass(frozen=True)
@@ -82,15 +80,28 @@ class StructuralModel:
         """Mode shapes as platform motions ``q`` (6 x n)."""
         return self.basis @ self.modes(normalisation).shapes
 
-    def free_response(self, t: np.ndarray, x0: np.ndarray, v0: np.ndarray | None = None, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit") -> response.ModalResponse:
+    def free_response(
+        self, t: np.ndarray, x0: np.ndarray, v0: np.ndarray | None = None, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
+    ) -> response.ModalResponse:
         """Free vibration by modal superposition (Eq. 42) about the static equilibrium."""
         return response.free_response(self.modes(normalisation), t, x0, v0, self.static_force(gravity, clearance))
 
-    def forced_response(self, t: np.ndarray, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit") -> response.ModalResponse:
+    def forced_response(
+        self, t: np.ndarray, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
+    ) -> response.ModalResponse:
         """Steady response to ``amplitude cos(frequency t)`` (rad/s) plus the static forces (Eq. 43)."""
         return response.forced_steady_state(self.modes(normalisation), t, amplitude, frequency, self.static_force(gravity, clearance))
 
-    def integrate(self, t: np.ndarray, x0: np.ndarray, v0: np.ndarray | None = None, gravity: bool = True, clearance: bool = True, amplitude: np.ndarray | None = None, frequency: float = 0.0) -> np.ndarray:
+    def integrate(
+        self,
+        t: np.ndarray,
+        x0: np.ndarray,
+        v0: np.ndarray | None = None,
+        gravity: bool = True,
+        clearance: bool = True,
+        amplitude: np.ndarray | None = None,
+        frequency: float = 0.0,
+    ) -> np.ndarray:
         """Direct time integration of the matrix equation (check of the modal responses)."""
         return response.integrate_response(self.M, self.C, self.K, t, x0, v0, self.static_force(gravity, clearance), amplitude, frequency)
 
@@ -106,7 +117,9 @@ class StructuralModel:
         options = dataclasses.replace(options or vri.VriOptions(), **settings)
         return vri.named(vri.free_vri(self.modes(options.normalisation), self.basis, self.static_force(options.gravity, options.clearance), options))
 
-    def forced_vri(self, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit") -> dict[str, float]:
+    def forced_vri(
+        self, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
+    ) -> dict[str, float]:
         """Local forced-vibration VRI (Eq. 54) for a generalised force amplitude at ``frequency`` (rad/s)."""
         modes = self.modes(normalisation)
         return vri.named(vri.forced_vri(modes, self.basis, amplitude, frequency, self.static_force(gravity, clearance)))

@@ -21,7 +21,6 @@ from ..options import NORMALISATIONS, Normalisation
 __all__ = ["NORMALISATIONS", "REPEATED_TOLERANCE", "DampedModes", "Modes", "canonical_repeated_basis", "damped_modes", "orient_columns", "undamped_modes"]
 
 
-
 @dataclass(frozen=True)
 class Modes:
     """Undamped modes, ascending.

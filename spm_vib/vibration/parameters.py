@@ -66,7 +66,9 @@ class ParametrisedModel:
     gravity: np.ndarray
     basis: np.ndarray
 
-    def matrices(self, stiffness: np.ndarray | None = None, damping: np.ndarray | None = None, masses: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def matrices(
+        self, stiffness: np.ndarray | None = None, damping: np.ndarray | None = None, masses: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(M, K, C)`` with the given parameters (default the model's)."""
         k = self.stiffness if stiffness is None else np.asarray(stiffness, dtype=float)
         c = self.damping if damping is None else np.asarray(damping, dtype=float)

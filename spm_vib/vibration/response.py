@@ -82,10 +82,9 @@ def free_response(
     n = modes.omega.size
     p0 = np.linalg.solve(Phi, _vector("x0", x0, n)) - static_modal
     pdot0 = np.linalg.solve(Phi, _vector("v0", v0, n))
-    modal = np.array([
-        oscillator_free_response(m, c, k, a, b, t)
-        for m, c, k, a, b in zip(modes.modal_mass, modes.modal_damping, modes.modal_stiffness, p0, pdot0)
-    ])
+    modal = np.array(
+        [oscillator_free_response(m, c, k, a, b, t) for m, c, k, a, b in zip(modes.modal_mass, modes.modal_damping, modes.modal_stiffness, p0, pdot0)]
+    )
     result = ModalResponse(t, modal + static_modal[:, None], Phi @ (modal + static_modal[:, None]), Phi @ static_modal)
     require_finite("the free response", result.coordinates, "the initial state x0, v0 and the static force (gravity, clearance)")
     return result

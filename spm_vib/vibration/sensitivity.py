@@ -245,9 +245,7 @@ def sensitivity(model, kind: str = "overall", builder: str | None = None, parame
             if any(s.n != n for s in sides):
                 raise InvalidArgumentError(f"builder parameter {parameter!r} changes the number of modes of the {kind} model")
             f = [s.modes().frequencies_hz for s in sides]
-            split = any(
-                len(c) > 1 and np.ptp(fs[c] ** 2) > REPEATED_TOLERANCE * np.max(fs[c] ** 2) for c in clusters for fs in f
-            )
+            split = any(len(c) > 1 and np.ptp(fs[c] ** 2) > REPEATED_TOLERANCE * np.max(fs[c] ** 2) for c in clusters for fs in f)
             name = f"builder:{parameter}"
             rows.append(Parameter(name, "builder", value, "builder units", "central difference"))
             d_frequency.append((f[0] - f[1]) / (2 * h))

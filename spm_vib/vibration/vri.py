@@ -30,8 +30,13 @@ from .modes import Modes
 from .response import modal_receptances
 
 __all__ = [
-    "VriOptions","OFFSET_MODES", "forced_vri", "free_vri", "free_vri_from_shapes", "named"]
-
+    "OFFSET_MODES",
+    "VriOptions",
+    "forced_vri",
+    "free_vri",
+    "free_vri_from_shapes",
+    "named",
+]
 
 
 @dataclass(frozen=True)
@@ -110,9 +115,7 @@ def free_vri(modes: Modes, basis: np.ndarray, static_force: np.ndarray | None = 
     """
     options = options or VriOptions()
     _check_static(static_force)
-    values = free_vri_from_shapes(
-        basis @ modes.shapes, modes.shapes, modes.omega, _static_offsets(modes, static_force), options.c1, options.c2, options.offset
-    )
+    values = free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, _static_offsets(modes, static_force), options.c1, options.c2, options.offset)
     require_finite("the free-vibration VRI", values, f"c1={options.c1:g}, c2={options.c2:g} and the static force (gravity, clearance)")
     return values
 
