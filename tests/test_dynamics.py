@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from _helpers import ROBOT_NAMES, assembled_poses, robot
 
@@ -57,6 +58,29 @@ def test_forward_dynamics_match_pinocchio(name):
             # sign is really tested (the opposite sign would fail by that much).
             f = velocity_terms(kinematics, q_dot)
             assert np.linalg.norm(np.linalg.solve(mass_matrix(kinematics), f)) > 1e3 * np.linalg.norm(ours - reference)
+
+
+@pytest.mark.parametrize("name", ["gough_stewart", "tricept"])
+def test_forward_dynamics_with_another_gravity_match_pinocchio(name):
+    """The ``gravity`` argument reaches the dynamics: with a tilted gravity (1, -2, -9) m/s^2,
+    platform accelerations at rest under actuator forces equal Pinocchio's lcaba with the
+    model's gravity set to it (1e-6 relative), and differ from those with the default gravity
+    by far more than that."""
+    mechanism = robot(name)
+    tree = ClosedLoopTree(mechanism)
+    case = assembled_poses(name)[0]
+    tilted = np.array([1.0, -2.0, -9.0])
+    forces = np.random.default_rng(3).normal(scale=200.0, size=len(mechanism.actuated_v_indices))
+    saved = tree.model.gravity.copy()
+    try:
+        tree.model.gravity = pin.Motion(tilted, np.zeros(3))
+        reference = tree.platform_acceleration(case.config.q, np.zeros(6), forces)
+    finally:
+        tree.model.gravity = saved
+    ours = platform_acceleration(case.kin, np.zeros(6), forces, gravity=tilted)
+    assert np.linalg.norm(ours - reference) <= 1e-6 * np.linalg.norm(reference)
+    default = platform_acceleration(case.kin, np.zeros(6), forces)
+    assert np.linalg.norm(default - reference) > 1e3 * np.linalg.norm(ours - reference)
 
 
 def test_constraint_dynamics_agrees_with_lcaba_on_point_closures():
