@@ -382,3 +382,14 @@ def test_equivalent_members_closed_forms_and_bad_input():
             equivalent.series_stiffness(bad)
     with pytest.raises(InvalidArgumentError):
         equivalent.parallel_clearance([])
+
+
+@pytest.mark.parametrize("gravity", [[0.0, 0.0, 1e308], [0.0, 2000.0, 0.0]])
+def test_implausible_gravity_is_refused(gravity):
+    """A gravity beyond 100 g (981 m/s^2) is refused with the value and the bound, not carried
+    into infinite static forces."""
+    from spm_vib.errors import InvalidArgumentError
+    from spm_vib.vibration.model import vibration_model
+
+    with pytest.raises(InvalidArgumentError, match=r"gravity of .* m/s\^2 is implausible \(at most 981 m/s\^2"):
+        vibration_model(robot("tricept"), gravity=gravity)

@@ -181,6 +181,10 @@ class VibrationModel(StructuralModel):
         return StructuralModel("ideal", T.T @ self.M @ T, T.T @ K_act @ T, T.T @ C_act @ T, T, T.T @ self.gravity_force, T.T @ clearance_act)
 
 
+#: Largest gravity acceleration (m/s^2) a model accepts: 100 g, beyond any robot's test rig.
+MAX_GRAVITY = 981.0
+
+
 def vibration_model(
     mechanism: Mechanism,
     pose: Target | None = None,
@@ -212,6 +216,8 @@ def vibration_model(
     gravity = np.asarray(gravity, dtype=float)
     if gravity.shape != (3,) or not np.all(np.isfinite(gravity)):
         raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}")
+    if np.linalg.norm(gravity) > MAX_GRAVITY:
+        raise InvalidArgumentError(f"gravity of {np.linalg.norm(gravity):.3g} m/s^2 is implausible (at most {MAX_GRAVITY:g} m/s^2, 100 g)")
     if not (np.isfinite(constraint_stiffness_scale) and constraint_stiffness_scale > 0.0):
         raise InvalidArgumentError(f"constraint_stiffness_scale must be a finite positive number, got {constraint_stiffness_scale!r}")
     if configuration is None:
