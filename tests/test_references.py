@@ -155,6 +155,31 @@ def test_forced_vri_closed_form_and_steady_state_bound():
         assert np.all(steady <= bound * (1 + 1e-12))
 
 
+def test_forced_vri_and_response_take_gravity_and_clearance_separately():
+    """With a gravity force and a clearance force that differ, each flag of ``forced_vri`` and
+    ``forced_response`` selects its own static force: the forced VRI equals Eq. 54 worked with
+    that force alone (1e-10 relative), the default includes both, and the response's static
+    offset is ``K^-1`` times that force (direct solve, 1e-10)."""
+    M, K = coupled_system()
+    Fg = np.array([0.3, -0.2, 0.5, 0.1, -0.4, 0.2])
+    Fc = np.array([0.05, 0.1, -0.05, 0.2, 0.0, -0.1])
+    model = spm_vib.StructuralModel("overall", M, K, 0.01 * K, np.eye(6), Fg, Fc)
+    w2, Phi = scipy.linalg.eigh(K, M)
+    shapes = Phi / np.linalg.norm(Phi, axis=0)
+    lam = np.sum(shapes**2, axis=1)
+    Mjj, Kjj = np.diag(shapes.T @ M @ shapes), np.diag(shapes.T @ K @ shapes)
+    F, W = np.array([1.0, 0.5, -0.3, 0.2, 0.1, -0.6]), 0.7 * np.sqrt(w2[2])
+    t = np.linspace(0.0, 0.1, 5)
+    for flags, static in (((True, False), Fg), ((False, True), Fc), ((True, True), Fg + Fc)):
+        terms = np.abs(shapes.T @ F / (Kjj - Mjj * W**2)) + np.abs(shapes.T @ static) / Kjj
+        expected = np.sqrt(lam * np.sum(terms**2))
+        kwargs = dict(zip(("gravity", "clearance"), flags))
+        np.testing.assert_allclose(list(model.forced_vri(F, W, **kwargs).values()), expected, rtol=1e-10, atol=0)
+        response = model.forced_response(t, F, W, **kwargs)
+        np.testing.assert_allclose(response.static, np.linalg.solve(K, static), rtol=1e-10, atol=1e-14)
+    np.testing.assert_allclose(list(model.forced_vri(F, W).values()), list(model.forced_vri(F, W, gravity=True, clearance=True).values()), rtol=0, atol=0)
+
+
 def test_vri_bounds_the_free_response_of_a_time_integration():
     """The physical meaning of Eq. 51 (no static force, no damping): from initial conditions
     of the stated sizes, ``||x0|| = c1``, ``||v0|| = c2``, the free response obeys
