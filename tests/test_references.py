@@ -180,6 +180,30 @@ def test_forced_vri_and_response_take_gravity_and_clearance_separately():
     np.testing.assert_allclose(list(model.forced_vri(F, W).values()), list(model.forced_vri(F, W, gravity=True, clearance=True).values()), rtol=0, atol=0)
 
 
+def test_modal_responses_report_consistent_fields():
+    """Every field of a modal response is the one it says: ``time`` is the sampled times,
+    ``coordinates = Phi @ modal`` (eigenvectors from scipy, 1e-12 relative), ``static`` is
+    ``K^-1 F_static`` (direct solve, 1e-10), and the free response starts at ``x0`` and the
+    forced one oscillates about ``static`` (the mean over whole periods, 1e-6)."""
+    M, K = coupled_system()
+    Fg = np.array([0.3, -0.2, 0.5, 0.1, -0.4, 0.2])
+    model = spm_vib.StructuralModel("overall", M, K, 0.02 * K, np.eye(6), Fg, np.zeros(6))
+    Phi = model.modes().shapes
+    x0 = np.array([1e-3, -2e-3, 0.5e-3, 1e-3, 0.0, -1e-3])
+    t = np.linspace(0.0, 0.5, 2001)
+    W = 2.0 * np.pi * 8.0
+    for response in (model.free_response(t, x0), model.forced_response(t, np.ones(6), W)):
+        np.testing.assert_array_equal(response.time, t)
+        np.testing.assert_allclose(response.coordinates, Phi @ response.modal, rtol=0, atol=1e-12 * np.abs(response.coordinates).max())
+        np.testing.assert_allclose(response.static, np.linalg.solve(K, Fg), rtol=1e-10, atol=0)
+    np.testing.assert_allclose(model.free_response(t, x0).coordinates[:, 0], x0, rtol=0, atol=1e-15)
+    forced = model.forced_response(t, np.ones(6), W)
+    periods = int(t[-1] * W / (2.0 * np.pi))
+    window = t <= periods * 2.0 * np.pi / W
+    mean = np.trapezoid(forced.coordinates[:, window], t[window], axis=1) / t[window][-1]
+    np.testing.assert_allclose(mean, forced.static, rtol=0, atol=1e-6 * np.abs(forced.coordinates).max())
+
+
 def test_vri_bounds_the_free_response_of_a_time_integration():
     """The physical meaning of Eq. 51 (no static force, no damping): from initial conditions
     of the stated sizes, ``||x0|| = c1``, ``||v0|| = c2``, the free response obeys
