@@ -525,12 +525,26 @@ def urdf_and_spec(robot: Robot) -> tuple[str, dict]:
 @dataclass
 class Reference:
     """The compliant mechanism on the closure null space: ``M = N^T M_tree N``, ``K = N^T K N``,
-    gravity ``N^T (-g(q))`` (``computeGeneralizedGravity``) and clearance preload ``N^T (k l)``."""
+    ``C = N^T C N``, gravity ``N^T (-g(q))`` (``computeGeneralizedGravity``) and clearance
+    preload ``N^T (k l)``; and the same in the platform coordinates (:meth:`in_platform_coordinates`)."""
 
     M: np.ndarray
     K: np.ndarray
     gravity_force: np.ndarray
     clearance_force: np.ndarray
+    C: np.ndarray | None = None
+    N: np.ndarray | None = None
+    M_tree: np.ndarray | None = None
+    stiffness: np.ndarray | None = None
+    damping: np.ndarray | None = None
+    platform_map: np.ndarray | None = None
+
+    def in_platform_coordinates(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(M, K, C)`` in the platform coordinates ``q`` (``G = N (P N)^-1``), for a closed tree
+        whose motions are the platform's six (no internal freedom)."""
+        assert self.N.shape[1] == 6, "internal freedoms: the platform coordinates are not a basis"
+        G = self.N @ np.linalg.inv(self.platform_map @ self.N)
+        return G.T @ self.M_tree @ G, (G.T * self.stiffness) @ G, (G.T * self.damping) @ G
 
     def static_energy(self, force: np.ndarray) -> float:
         """``F^T K^-1 F``: twice the strain energy of the static deflection (independent of coordinates)."""
@@ -552,7 +566,7 @@ def reference(robot: Robot, rigid_constraints: bool = False) -> Reference:
     ``rigid_constraints``: leave out every constraint wrench's virtual joint (the real chains,
     only the locked actuators replaced by their springs): the ideal mechanism."""
     model = pin.Model()
-    springs: list[tuple[int, float, float]] = []
+    springs: list[tuple[int, float, float, float]] = []
     tips = []
     for leg in robot.legs:
         bodies = {b.after: b for b in leg.bodies}
@@ -567,11 +581,11 @@ def reference(robot: Robot, rigid_constraints: bool = False) -> Reference:
             for w in ahead.get(joint.name, []):
                 parent = _add(model, parent, parent_point, w.kind, w.axis, w.point, f"virtual_{w.spec['name']}")
                 parent_point = w.point
-                springs.append((parent, w.spec["stiffness"], w.spec["clearance"]))
+                springs.append((parent, w.spec["stiffness"], w.spec["clearance"], w.spec["damping"]))
             if joint.name in replaced:  # the locked actuator: its virtual joint instead
                 w = replaced[joint.name]
                 jid = _add(model, parent, parent_point, w.kind, w.axis, joint.point, f"virtual_{w.spec['name']}")
-                springs.append((jid, w.spec["stiffness"], w.spec["clearance"]))
+                springs.append((jid, w.spec["stiffness"], w.spec["clearance"], w.spec["damping"]))
             else:
                 jid = _add(model, parent, parent_point, joint.kind, joint.axis, joint.point, joint.name)
             if joint.name in bodies:
@@ -582,7 +596,7 @@ def reference(robot: Robot, rigid_constraints: bool = False) -> Reference:
             if w.before is None:
                 parent = _add(model, parent, parent_point, w.kind, w.axis, w.point, f"virtual_{w.spec['name']}")
                 parent_point = w.point
-                springs.append((parent, w.spec["stiffness"], w.spec["clearance"]))
+                springs.append((parent, w.spec["stiffness"], w.spec["clearance"], w.spec["damping"]))
         tips.append((leg, parent, parent_point))
     platform = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "platform")
     model.appendBodyToJoint(platform, pin.Inertia(robot.platform_mass, robot.platform_com - robot.platform_origin, robot.platform_inertia), pin.SE3.Identity())
@@ -606,13 +620,20 @@ def reference(robot: Robot, rigid_constraints: bool = False) -> Reference:
     N = scipy.linalg.null_space(np.vstack(rows))
     M_tree = pin.crba(model, data, q)
     M_tree = np.triu(M_tree) + np.triu(M_tree, 1).T
-    stiffness, preload = np.zeros(model.nv), np.zeros(model.nv)
-    for jid, k, gap in springs:
+    stiffness, preload, damping = np.zeros(model.nv), np.zeros(model.nv), np.zeros(model.nv)
+    for jid, k, gap, c in springs:
         stiffness[model.idx_vs[jid]] = k
         preload[model.idx_vs[jid]] = k * gap
+        damping[model.idx_vs[jid]] = c
     model.gravity = pin.Motion(np.array([0.0, 0.0, -9.81]), np.zeros(3))
     holding = pin.computeGeneralizedGravity(model, data, q)
-    return Reference(N.T @ M_tree @ N, (N.T * stiffness) @ N, N.T @ -holding, N.T @ preload)
+    # the platform coordinates q = [w; v_c] of a tree velocity (the platform at home: identity rotation)
+    P = np.zeros((6, model.nv))
+    start = model.idx_vs[platform]
+    P[0:3, start + 3 : start + 6] = np.eye(3)
+    P[3:6, start : start + 3] = np.eye(3)
+    P[3:6, start + 3 : start + 6] = -pin.skew(robot.platform_com - robot.platform_origin)
+    return Reference(N.T @ M_tree @ N, (N.T * stiffness) @ N, N.T @ -holding, N.T @ preload, (N.T * damping) @ N, N, M_tree, stiffness, damping, P)
 
 
 def write(robot: Robot, directory: Path) -> Path:

@@ -93,3 +93,17 @@ def test_compliant_model_has_a_virtual_joint_per_constraint_wrench(handmade_robo
     assert virtual == sorted(model.wrench_names)
     assert len(tree.locked_v_indices) == 3
     assert tree.model.nv == mechanism.model.nv + len(model.wrench_names)
+
+
+@pytest.mark.parametrize("name", [*HANDMADE, "gough_stewart"])
+def test_compliant_matrices_in_platform_coordinates_equal_the_reference(handmade_robots, name):
+    """With no internal freedom the compliant model's coordinates are the platform's ``q``:
+    its M, K and C equal the reference's in those coordinates (``G = N (P N)^-1``, ``P`` the
+    free-flyer's velocity map written in the test), 1e-9 relative; so its VRI (which depends on
+    the coordinates) and its damping are pinned too."""
+    description, mechanism = handmade_robots[name]
+    M, K, C = _handmade.reference(description).in_platform_coordinates()
+    compliant = spm_vib.vibration_model(mechanism).compliant()
+    np.testing.assert_allclose(compliant.basis, np.eye(6), atol=0)
+    for ours, theirs in ((compliant.M, M), (compliant.K, K), (compliant.C, C)):
+        np.testing.assert_allclose(ours, theirs, rtol=0, atol=TOLERANCE * np.abs(theirs).max())
