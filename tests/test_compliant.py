@@ -107,3 +107,15 @@ def test_compliant_matrices_in_platform_coordinates_equal_the_reference(handmade
     np.testing.assert_allclose(compliant.basis, np.eye(6), atol=0)
     for ours, theirs in ((compliant.M, M), (compliant.K, K), (compliant.C, C)):
         np.testing.assert_allclose(ours, theirs, rtol=0, atol=TOLERANCE * np.abs(theirs).max())
+
+
+@pytest.mark.parametrize("name", [*HANDMADE, "gough_stewart"])
+def test_reciprocal_rows_give_the_compliant_stiffness(handmade_robots, name):
+    """Each virtual joint is dual to its wrench, so the overall model with reciprocal-product
+    rows (``rows="reciprocal"``, ``J = W o J_p``) has the compliant mechanism's stiffness: its K
+    equals the joint-by-joint reference's K in platform coordinates (1e-9)."""
+    description, mechanism = handmade_robots[name]
+    _, K, _ = _handmade.reference(description).in_platform_coordinates()
+    model = spm_vib.vibration_model(mechanism, rows="reciprocal")
+    assert model.rows == "reciprocal"
+    np.testing.assert_allclose(model.K, K, rtol=0, atol=TOLERANCE * np.abs(K).max())
