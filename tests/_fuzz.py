@@ -953,8 +953,8 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
             )
         elif kind == "gravity":
             choice = rng.choice(("huge", "nan", "short"))
-            if choice == "huge":  # a finite gravity whose static force overflows: the VRI must say so
-                gravity, error, then_vri = [0.0, 0.0, rng.choice((1e308, -1e308, 1.7e308))], NonFiniteResultError, True
+            if choice == "huge":  # a finite but absurd gravity: refused up front, naming the bound
+                gravity, error, then_vri = [0.0, 0.0, rng.choice((1e308, -1e308, 1.7e308))], InvalidArgumentError, False
             else:
                 gravity = [0.0, 0.0, float("nan")] if choice == "nan" else [0.0, -9.81]
                 error, then_vri = InvalidArgumentError, False

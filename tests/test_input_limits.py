@@ -22,7 +22,7 @@ from spm_vib.errors import (
     DescriptionError,
     FileFormatError,
     ImplausibleValueError,
-    NonFiniteResultError,
+    InvalidArgumentError,
     OutputPathError,
     UnknownKeyError,
     WorkloadError,
@@ -246,10 +246,10 @@ def test_parser_output_is_folded_into_the_message(capfd):
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the overflow itself
 def test_gravity_overflow_is_named():
+    """A gravity whose static force would overflow is refused before any model is built."""
     robot = spm_vib.load_robot("tricept")
-    model = spm_vib.vibration_model(robot, gravity=[0.0, 0.0, 1e308])
-    with pytest.raises(NonFiniteResultError, match="gravity"):
-        model.vri()
+    with pytest.raises(InvalidArgumentError, match=r"gravity of 1e\+308 m/s\^2 is implausible"):
+        spm_vib.vibration_model(robot, gravity=[0.0, 0.0, 1e308])
 
 
 def test_outputs_are_all_or_nothing(tmp_path):

@@ -216,8 +216,10 @@ def vibration_model(
     gravity = np.asarray(gravity, dtype=float)
     if gravity.shape != (3,) or not np.all(np.isfinite(gravity)):
         raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}")
-    if np.linalg.norm(gravity) > MAX_GRAVITY:
-        raise InvalidArgumentError(f"gravity of {np.linalg.norm(gravity):.3g} m/s^2 is implausible (at most {MAX_GRAVITY:g} m/s^2, 100 g)")
+    largest = float(np.max(np.abs(gravity)))
+    size = largest * float(np.linalg.norm(gravity / largest)) if largest > 0.0 else 0.0  # |g| without overflow
+    if size > MAX_GRAVITY:
+        raise InvalidArgumentError(f"gravity of {size:.3g} m/s^2 is implausible (at most {MAX_GRAVITY:g} m/s^2, 100 g)")
     if not (np.isfinite(constraint_stiffness_scale) and constraint_stiffness_scale > 0.0):
         raise InvalidArgumentError(f"constraint_stiffness_scale must be a finite positive number, got {constraint_stiffness_scale!r}")
     if configuration is None:
