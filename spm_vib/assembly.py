@@ -10,8 +10,6 @@ rank; otherwise an :class:`~spm_vib.errors.AssemblyError` names the pose and the
 
 from __future__ import annotations
 
-import threading
-import weakref
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -27,6 +25,7 @@ from .errors import (
     SingularPoseError,
     UnreachablePoseError,
 )
+from .per_mechanism import ThreadData, per_mechanism
 from .pose import (
     ANGLE_NAMES,
     COORDINATE_NAMES,
@@ -198,8 +197,7 @@ class _AssemblyTables:
 
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
-        self._model = model
-        self._local = threading.local()  # one pin.Data per thread: a sweep may run chunks in threads
+        self._data = ThreadData(model)
         self.limit_joints = [(chain, joint_id, i) for chain in mechanism.chains for joint_id, i in zip(chain.joint_ids, chain.q_indices)]
         self.q_indices = np.array([i for _, _, i in self.limit_joints], dtype=int)
         self.lower = model.lowerPositionLimit[self.q_indices] - LIMIT_SLACK
@@ -208,20 +206,10 @@ class _AssemblyTables:
     @property
     def data(self) -> pin.Data:
         """This module's own pin.Data for the mechanism (one per thread)."""
-        data = getattr(self._local, "data", None)
-        if data is None:
-            data = self._local.data = self._model.createData()
-        return data
+        return self._data.get()
 
 
-_TABLES: weakref.WeakKeyDictionary[Mechanism, _AssemblyTables] = weakref.WeakKeyDictionary()
-
-
-def _tables(mechanism: Mechanism) -> _AssemblyTables:
-    tables = _TABLES.get(mechanism)
-    if tables is None:
-        tables = _TABLES[mechanism] = _AssemblyTables(mechanism)
-    return tables
+_tables = per_mechanism(_AssemblyTables)
 
 
 class _ClosureSystem:

@@ -21,8 +21,6 @@ On twists a chain can follow, and for chains with six screws, both give the same
 
 from __future__ import annotations
 
-import threading
-import weakref
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -41,6 +39,7 @@ from .conventions import (
 from .description.mechanism import Chain, Closure, Mechanism
 from .errors import SingularPoseError, check_choice
 from .options import METRICS, Metric
+from .per_mechanism import ThreadData, per_mechanism
 from .screws import revolute_screw
 
 __all__ = ["METRICS", "Body", "ChainKinematics", "MechanismKinematics", "mechanism_kinematics", "metric_weight"]
@@ -210,8 +209,7 @@ class _Tables:
 
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
-        self._model = model
-        self._local = threading.local()  # one pin.Data per thread: a sweep may run chunks in threads
+        self._data = ThreadData(model)
         self.frame_parents = np.array([f.parentJoint for f in model.frames])
         self.frame_rotations = np.array([f.placement.rotation for f in model.frames])
         self.frame_translations = np.array([f.placement.translation for f in model.frames])
@@ -235,20 +233,10 @@ class _Tables:
     @property
     def data(self) -> pin.Data:
         """This module's own pin.Data for the mechanism (one per thread)."""
-        data = getattr(self._local, "data", None)
-        if data is None:
-            data = self._local.data = self._model.createData()
-        return data
+        return self._data.get()
 
 
-_TABLES: weakref.WeakKeyDictionary[Mechanism, _Tables] = weakref.WeakKeyDictionary()
-
-
-def _tables(mechanism: Mechanism) -> _Tables:
-    tables = _TABLES.get(mechanism)
-    if tables is None:
-        tables = _TABLES[mechanism] = _Tables(mechanism)
-    return tables
+_tables = per_mechanism(_Tables)
 
 
 def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) -> np.ndarray:

@@ -26,6 +26,7 @@ LAYERS: dict[str, int] = {
     "spm_vib.finite": 0,
     "spm_vib.outputs": 0,
     "spm_vib.description": 1,
+    "spm_vib.per_mechanism": 1,
     "spm_vib.assembly": 2,
     "spm_vib.kinematics": 3,
     "spm_vib.wrench_system": 4,
