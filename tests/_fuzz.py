@@ -33,6 +33,8 @@ from typing import Any
 
 import yaml
 
+from spm_vib.description import spec as spec_module
+
 ROBOTS_ROOT = Path(__file__).resolve().parents[1] / "robots"
 ROBOT_NAMES = ("a3_head", "gough_stewart", "rps2_ups2", "tricept")
 #: Longest error line accepted (characters): a few hundred plus the temporary paths it names.
@@ -108,35 +110,10 @@ class _Workspace:
 
 # --- spec mutations ---------------------------------------------------------------------------
 
-_SPEC_FAMILIES = {
-    "top level": (
-        "name",
-        "description",
-        "urdf",
-        "platform",
-        "home_pose",
-        "independent_coordinates",
-        "tool_point",
-        "workspace",
-        "initial_joint_positions",
-        "chains",
-        "wrenches",
-    ),
-    "wrench": ("name", "chain", "kind", "type", "joint", "direction", "point", "link", "stiffness", "damping", "clearance"),
-    "chain": ("name", "joints", "actuated", "closure"),
-}
-_VALID_KEYS = {k for keys in _SPEC_FAMILIES.values() for k in keys} | {
-    "position",
-    "rpy",
-    "type",
-    "chain_frame",
-    "platform_frame",
-    "along_joint",
-    "from",
-    "to",
-    "normal_to",
-    "characteristic_length",
-}
+#: The keys each kind of spec mapping accepts: the parser's own list (tests/test_input_limits.py
+#: checks that it holds every key the parser reads), so a misspelling is never a valid key.
+_SPEC_FAMILIES = spec_module.SPEC_KEYS
+_VALID_KEYS = {k for keys in _SPEC_FAMILIES.values() for k in keys}
 
 
 def _typo(rng: random.Random, word: str) -> str:
