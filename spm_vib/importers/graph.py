@@ -118,13 +118,6 @@ class Graph:
     def fail(self, field: str, problem: str) -> DescriptionError:
         return DescriptionError(self.source, field, problem)
 
-    def body_of(self, name: str) -> int:
-        """The body with this name, or carrying a frame of this name."""
-        for i, body in enumerate(self.bodies):
-            if body.name == name or name in body.frames:
-                return i
-        raise self.fail("", f"no link or frame {name!r}; links: {', '.join(b.name for b in self.bodies)}")
-
     # --- layout ---------------------------------------------------------------------------
 
     def layout(self, platform: str | None = None) -> Layout:
