@@ -495,6 +495,5 @@ def nearest_configuration(
             raise UnreachablePoseError(
                 f"{label}: the nearest closed configuration needs joint {name!r} at {q[qi]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
             )
-    pin.forwardKinematics(model, mechanism.data, q)
-    pin.updateFramePlacements(model, mechanism.data)
-    return Configuration(q=q, pose=Pose.from_placement(mechanism.data.oMf[mechanism.platform_frame_id]), closure_residuals=tuple(chain_errors))
+    # the last evaluation placed the frames at q in the assembly's own data
+    return Configuration(q=q, pose=Pose.from_placement(system.data.oMf[mechanism.platform_frame_id]), closure_residuals=tuple(chain_errors))
