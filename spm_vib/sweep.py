@@ -40,7 +40,6 @@ from .loading import load_description
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .vibration import vri as vri_module
 from .vibration.model import MODEL_KINDS, vibration_model
-from .vibration.modes import NORMALISATIONS
 from .vibration.vri import VriOptions
 from .wrench_system import ROW_KINDS
 
@@ -596,7 +595,6 @@ def sweep_poses(
     """
     check_choice("model", model, MODEL_KINDS)
     check_choice("rows", rows, ROW_KINDS)
-    check_choice("normalisation", normalisation, NORMALISATIONS)
     settings = VriOptions(c1=c1, c2=c2, gravity=bool(gravity), clearance=bool(clearance), offset=offset, normalisation=normalisation)
     check_choice("metric", metric, METRICS)
     workers = _check_workers(workers, client)
