@@ -2,10 +2,13 @@
 
 Every chain's joint positions, and for a robot with fewer than six DOFs the dependent platform
 coordinates, are solved by a damped Gauss-Newton iteration on the closure equations (spherical
-point closures: 3 equations, welds: 6) plus the coordinates that fix the pose. Jacobians are
-Pinocchio frame Jacobians; steps go through ``pin.integrate``. The result is checked: closure
-residual below :data:`RESIDUAL_TOLERANCE`, joints inside their URDF limits, equations of full
-rank; otherwise an :class:`~spm_vib.errors.AssemblyError` names the pose and the chain.
+point closures: 3 equations, welds: 6, revolute: 5) plus the coordinates that fix the pose.
+Placements, frame Jacobians and steps (``pin.integrate``) come from the stacked forward
+kinematics of the Pinocchio tree (:mod:`spm_vib.tree_kinematics`), so many targets are solved at
+once (:func:`assemble_stack`) and one target is a stack of one (:func:`assemble`). The result is
+checked: closure residual below :data:`RESIDUAL_TOLERANCE`, joints inside their URDF limits,
+equations of full rank; otherwise an :class:`~spm_vib.errors.AssemblyError` names the pose and
+the chain.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
-from .conventions import RANK_RATIO
+from .conventions import RANK_RATIO, twist_from_pinocchio
 from .description.mechanism import ASSEMBLY_HOOKS, Closure, Mechanism
 from .errors import (
     AssemblyError,
@@ -25,7 +28,7 @@ from .errors import (
     SingularPoseError,
     UnreachablePoseError,
 )
-from .per_mechanism import ThreadData, per_mechanism
+from .per_mechanism import per_mechanism
 from .pose import (
     ANGLE_NAMES,
     COORDINATE_NAMES,
@@ -34,16 +37,25 @@ from .pose import (
     pose_coordinates,
     wrap_angle,
 )
+from .rotations import log3, rotation_from_rpy, rpy_from_rotation, rpy_rates_from_world_angular_velocity
+from .screws import cross
+from .tree_kinematics import tree_kinematics
 
 __all__ = [
     "LIMIT_SLACK",
     "MAX_ITERATIONS",
     "NEWTON_TOLERANCE",
     "RESIDUAL_TOLERANCE",
+    "AssemblyStack",
+    "ClosureState",
+    "ClosureSystem",
     "Configuration",
     "assemble",
+    "assemble_stack",
     "check_target",
     "closure_equations",
+    "closure_errors",
+    "closure_rows",
     "home_configuration",
     "initial_guess",
     "nearest_configuration",
@@ -166,120 +178,247 @@ def check_target(mechanism: Mechanism, target: Target) -> dict[str, float]:
     return {name: float(values[name]) for name in needed}
 
 
-def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> tuple[np.ndarray, np.ndarray | None]:
-    """Residual (m, rad) of one closure at ``data``'s frame placements, and its Jacobian rows
-    from ``frame_jacobian(frame_id)`` (6 x nv, LOCAL_WORLD_ALIGNED) if given.
+def closure_errors(kind: str, R_a: np.ndarray, p_a: np.ndarray, R_b: np.ndarray, p_b: np.ndarray) -> np.ndarray:
+    """Residual (m, rad) of closures of type ``kind`` between their frames ``a`` (on the chain)
+    and ``b``, for stacks of world placements (rotations (..., 3, 3), positions (..., 3)):
+    (..., n_equations).
 
     ``point``: ``p_a - p_b``; ``weld``: and ``log3(R_a R_b^T)``; ``revolute``: ``p_a - p_b`` and
-    ``z_a . x_b``, ``z_a . y_b`` (the z axes aligned), whose rates are ``(z_a x x_b) . (w_a - w_b)``
-    and ``(z_a x y_b) . (w_a - w_b)``.
+    ``z_a . x_b``, ``z_a . y_b`` (the z axes aligned).
     """
+    error = p_a - p_b
+    if kind == "weld":
+        return np.concatenate([error, log3(R_a @ np.swapaxes(R_b, -1, -2))], axis=-1)
+    if kind == "revolute":
+        z = R_a[..., :, 2]
+        return np.concatenate([error, np.sum(z * R_b[..., :, 0], axis=-1)[..., None], np.sum(z * R_b[..., :, 1], axis=-1)[..., None]], axis=-1)
+    return error
+
+
+def closure_rows(kind: str, R_a: np.ndarray, R_b: np.ndarray, J_a: np.ndarray, J_b: np.ndarray) -> np.ndarray:
+    """Jacobian rows (..., n_equations, nv) of :func:`closure_errors` from the frames' Jacobians
+    ``[w; v_f]`` (..., 6, nv) (angular velocity and frame-origin velocity per velocity column).
+
+    A weld's rotation rows are ``w_a - w_b`` (the rate of ``log3`` at the closed configuration);
+    a revolute's are ``(z_a x x_b) . (w_a - w_b)`` and ``(z_a x y_b) . (w_a - w_b)``.
+    """
+    J = J_a - J_b
+    if kind == "point":
+        return J[..., 3:6, :]
+    if kind == "weld":
+        return np.concatenate([J[..., 3:6, :], J[..., 0:3, :]], axis=-2)
+    z = R_a[..., :, 2]
+    tilt = np.stack([cross(z, R_b[..., :, 0], axis=-1), cross(z, R_b[..., :, 1], axis=-1)], axis=-2)  # (..., 2, 3)
+    return np.concatenate([J[..., 3:6, :], tilt @ J[..., 0:3, :]], axis=-2)
+
+
+def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> tuple[np.ndarray, np.ndarray | None]:
+    """:func:`closure_errors` and :func:`closure_rows` of one closure at ``data``'s frame
+    placements (a Pinocchio tree of one configuration, e.g. the compliant model's), with the
+    rows from ``frame_jacobian(frame_id)`` (6 x nv, ``LOCAL_WORLD_ALIGNED``) if given."""
     a, b = data.oMf[closure.chain_frame_id], data.oMf[closure.other_frame_id]
-    error = a.translation - b.translation
-    if closure.type == "weld":
-        error = np.concatenate([error, pin.log3(a.rotation @ b.rotation.T)])
-    elif closure.type == "revolute":
-        z, x, y = a.rotation[:, 2], b.rotation[:, 0], b.rotation[:, 1]
-        error = np.concatenate([error, [z @ x, z @ y]])
+    error = closure_errors(closure.type, a.rotation, a.translation, b.rotation, b.translation)
     if frame_jacobian is None:
         return error, None
-    J = frame_jacobian(closure.chain_frame_id) - frame_jacobian(closure.other_frame_id)
-    if closure.type == "point":
-        return error, J[:3]
-    if closure.type == "weld":
-        return error, J
-    return error, np.vstack([J[:3], np.cross(z, x) @ J[3:6], np.cross(z, y) @ J[3:6]])
+    J_a, J_b = (twist_from_pinocchio(frame_jacobian(f)) for f in (closure.chain_frame_id, closure.other_frame_id))
+    return error, closure_rows(closure.type, a.rotation, b.rotation, J_a, J_b)
 
 
 class _AssemblyTables:
-    """What the model fixes for the assembly, read once per mechanism: the pin.Data this module
-    owns (the kinematics has its own), the chain joints' configuration indices and limits."""
+    """What the model fixes for the limit checks, read once per mechanism: the chain joints'
+    configuration indices and limits."""
 
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
-        self._data = ThreadData(model)
         self.limit_joints = [(chain, joint_id, i) for chain in mechanism.chains for joint_id, i in zip(chain.joint_ids, chain.q_indices)]
         self.q_indices = np.array([i for _, _, i in self.limit_joints], dtype=int)
         self.lower = model.lowerPositionLimit[self.q_indices] - LIMIT_SLACK
         self.upper = model.upperPositionLimit[self.q_indices] + LIMIT_SLACK
 
-    @property
-    def data(self) -> pin.Data:
-        """This module's own pin.Data for the mechanism (one per thread)."""
-        return self._data.get()
-
 
 _tables = per_mechanism(_AssemblyTables)
 
 
-class _ClosureSystem:
-    """Residual and Jacobian of the assembly equations at a configuration."""
+@dataclass(frozen=True)
+class ClosureState:
+    """The assembly equations of N configurations.
 
-    def __init__(self, mechanism: Mechanism, coordinates: Mapping[str, float], platform_fixed: bool) -> None:
+    Attributes:
+        residual: (N, r), m or rad; jacobian: (N, r, c) over :attr:`ClosureSystem.columns`, or ``None``.
+        chain_errors: (N, chains), the largest closure error of each chain.
+        platform_rotation, platform_position: the platform frame in the world (N, 3, 3), (N, 3).
+    """
+
+    residual: np.ndarray
+    jacobian: np.ndarray | None
+    chain_errors: np.ndarray
+    platform_rotation: np.ndarray
+    platform_position: np.ndarray
+
+
+class ClosureSystem:
+    """Residual and Jacobian of the assembly equations (closures, then the coordinates that fix
+    the pose) over a stack of configurations.
+
+    Each closure's rows involve only the columns that move its two frames, so they are formed
+    on those columns alone; equations and unknowns that share no column form independent
+    :attr:`blocks` (with the platform placed, one per chain), solved and rank-checked apart.
+
+    Args:
+        coordinates: names of the coordinates the equations fix (:data:`~spm_vib.pose.COORDINATE_NAMES`),
+            in order; their target values are given to :meth:`evaluate`.
+        platform_fixed: the platform is placed, so its free-flyer is not an unknown.
+
+    Attributes:
+        columns: the velocity columns of the unknowns (chain joints, and the free-flyer if not fixed).
+        blocks: ``(rows, columns)`` index pairs (into the residual and :attr:`columns`) of the
+            independent sub-systems.
+    """
+
+    def __init__(self, mechanism: Mechanism, coordinates: Sequence[str], platform_fixed: bool) -> None:
         self.mechanism = mechanism
-        self.coordinates = coordinates
-        self.data = _tables(mechanism).data
+        self.coordinates = tuple(coordinates)
+        self.tree = tree = tree_kinematics(mechanism)
         model = mechanism.model
         chain_columns = [i for c in mechanism.chains for i in c.v_indices]
-        if platform_fixed:
-            self.columns = np.array(chain_columns)
-        else:
-            start = model.idx_vs[mechanism.platform_joint_id]
-            self.columns = np.array(list(range(start, start + 6)) + chain_columns)
+        start = model.idx_vs[mechanism.platform_joint_id]
+        self.columns = np.array(chain_columns if platform_fixed else list(range(start, start + 6)) + chain_columns)
+        self.closures = [closure for chain in mechanism.chains for closure in chain.closures]
+        self.closure_chain = np.array([c for c, chain in enumerate(mechanism.chains) for _ in chain.closures])
+        frames = [mechanism.platform_frame_id, mechanism.tool_frame_id]
+        for closure in self.closures:
+            frames += [closure.chain_frame_id, closure.other_frame_id]
+        self.frame_ids = np.array(frames)  # platform, tool, then a and b of every closure
+        supports = tree.frame_supports[:, self.columns]
+        # per closure: its rows, the columns moving either frame, and each frame's mask on them
+        layout = []
+        row = 0
+        for closure in self.closures:
+            a, b = supports[closure.chain_frame_id], supports[closure.other_frame_id]
+            cols = np.flatnonzero(a | b)
+            layout.append((np.arange(row, row + closure.n_equations), cols, a[cols], b[cols]))
+            row += closure.n_equations
+        platform_cols = np.flatnonzero(supports[mechanism.platform_frame_id] | supports[mechanism.tool_frame_id])
+        self.coordinate_layout = (np.arange(row, row + len(self.coordinates)), platform_cols)
+        self.n_rows = row + len(self.coordinates)
+        # closures of one type on as many columns are evaluated together: one array step per group
+        self.closure_groups = []
+        for key in dict.fromkeys((c.type, layout[k][1].size) for k, c in enumerate(self.closures)):
+            members = [k for k, c in enumerate(self.closures) if (c.type, layout[k][1].size) == key]
+            self.closure_groups.append(
+                (
+                    key[0],
+                    np.array(members),
+                    np.array([layout[k][0] for k in members]),
+                    np.array([layout[k][1] for k in members]),
+                    np.array([layout[k][2] for k in members], dtype=float),
+                    np.array([layout[k][3] for k in members], dtype=float),
+                )
+            )
+        self.chain_starts = np.searchsorted(self.closure_chain, np.arange(len(mechanism.chains)))
+        self.block_groups = self._block_groups([(rows, cols) for rows, cols, _, _ in layout])
 
-    def evaluate(self, q: np.ndarray, with_jacobian: bool = True) -> tuple[np.ndarray, np.ndarray | None, list[float]]:
-        mech = self.mechanism
-        model, data = mech.model, self.data
-        if with_jacobian:
-            pin.computeJointJacobians(model, data, q)
-        else:
-            pin.forwardKinematics(model, data, q)
-        pin.updateFramePlacements(model, data)
-        rows, jac_rows, chain_errors = [], [], []
-        frame_jacobian = (lambda f: pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)) if with_jacobian else None
-        for chain in mech.chains:
-            worst = 0.0
-            for closure in chain.closures:
-                error, jac = closure_equations(closure, data, frame_jacobian)
-                rows.append(error)
-                worst = max(worst, float(np.max(np.abs(error))))
-                if with_jacobian:
-                    jac_rows.append(jac)
-            chain_errors.append(worst)
+    def _block_groups(self, closure_layout: list[tuple[np.ndarray, np.ndarray]]) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The independent sub-systems (connected components of the rows and columns that share
+        a nonzero), those of one shape stacked: ``(rows (g, r), columns (g, c))`` per shape."""
+        groups = list(closure_layout)
         if self.coordinates:
-            values, jacobian = self._coordinates(q, with_jacobian, frame_jacobian)
-            rows.append(values)
-            jac_rows.append(jacobian)
-        residual = np.concatenate(rows)
-        jacobian = np.vstack(jac_rows)[:, self.columns] if with_jacobian else None
-        return residual, jacobian, chain_errors
+            groups.append(self.coordinate_layout)
+        blocks: list[tuple[set, set]] = []
+        for rows, cols in groups:
+            rows, cols = set(rows.tolist()), set(cols.tolist())
+            for block in [b for b in blocks if b[1] & cols]:
+                blocks.remove(block)
+                rows |= block[0]
+                cols |= block[1]
+            blocks.append((rows, cols))
+        used = set().union(*(b[1] for b in blocks)) if blocks else set()
+        if len(used) < self.columns.size:  # unknowns no equation moves: one block with all, so the rank check sees them
+            blocks = [(set(range(self.n_rows)), set(range(self.columns.size)))]
+        shapes: dict[tuple[int, int], list] = {}
+        for rows, cols in blocks:
+            shapes.setdefault((len(rows), len(cols)), []).append((sorted(rows), sorted(cols)))
+        return [(np.array([r for r, _ in members]), np.array([c for _, c in members])) for members in shapes.values()]
 
-    def _coordinates(self, q, with_jacobian, frame_jacobian) -> tuple[np.ndarray, np.ndarray | None]:
-        mech = self.mechanism
-        platform = self.data.oMf[mech.platform_frame_id]
-        rpy = pin.rpy.matrixToRpy(platform.rotation)
+    def blocks(self, jacobian: np.ndarray) -> list[np.ndarray]:
+        """``jacobian`` (N, r, c) cut into its independent sub-systems, per shape (N, g, r_b, c_b)."""
+        return [jacobian[:, rows[:, :, None], cols[:, None, :]] for rows, cols in self.block_groups]
+
+    def evaluate(self, q: np.ndarray, targets: np.ndarray | None = None, with_jacobian: bool = True) -> ClosureState:
+        """The equations at configurations ``q`` (N, nq) for coordinate targets (N, len(coordinates))."""
+        tree = self.tree
+        n = q.shape[0]
+        placements = tree.placements(q)
+        frames = tree.frames(placements, self.frame_ids)
+        R, p = frames.rotations, frames.positions
+        screws = tree.joint_screws(placements)[:, :, self.columns] if with_jacobian else None
+        residual = np.empty((n, self.n_rows))
+        jacobian = np.zeros((n, self.n_rows, self.columns.size)) if with_jacobian else None
+        closure_max = np.zeros((n, len(self.closures)))
+        for kind, members, rows, cols, mask_a, mask_b in self.closure_groups:
+            a, b = 2 + 2 * members, 3 + 2 * members
+            error = closure_errors(kind, R[:, a], p[:, a], R[:, b], p[:, b])  # (N, g, e)
+            residual[:, rows] = error
+            closure_max[:, members] = np.max(np.abs(error), axis=2)
+            if with_jacobian:
+                S = np.swapaxes(screws[:, :, cols], 1, 2)  # (N, g, 6, c)
+                J_a, J_b = _point_jacobian(S * mask_a[:, None, :], p[:, a]), _point_jacobian(S * mask_b[:, None, :], p[:, b])
+                jacobian[:, rows[:, :, None], cols[:, None, :]] = closure_rows(kind, R[:, a], R[:, b], J_a, J_b)
+        errors = np.maximum.reduceat(closure_max, self.chain_starts, axis=1) if self.closures else np.zeros((n, 0))
+        if self.coordinates:
+            rows, cols = self.coordinate_layout
+            J_frames = _point_jacobian(np.repeat(screws[:, None, :, cols], 2, axis=1), p[:, 0:2]) if with_jacobian else None  # platform, tool
+            values, coordinate_rows = self._coordinates(R, p, J_frames, targets)
+            residual[:, rows] = values
+            if with_jacobian:
+                jacobian[:, rows[:, None], cols[None, :]] = coordinate_rows
+        return ClosureState(residual, jacobian, errors, R[:, 0], p[:, 0])
+
+    def _coordinates(self, R: np.ndarray, p: np.ndarray, J: np.ndarray | None, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """Values and rows of the coordinates; ``J`` (N, 2, 6, c): the platform and tool frames' ``[w; v_f]``."""
+        rpy = rpy_from_rotation(R[:, 0])
+        rates = rpy_rates_from_world_angular_velocity(rpy) if J is not None else None
         values, rows = [], []
-        J_platform = frame_jacobian(mech.platform_frame_id) if with_jacobian else None
-        J_tool = frame_jacobian(mech.tool_frame_id) if with_jacobian and any(n.startswith("tool") for n in self.coordinates) else None
-        rpy_rates = pin.rpy.computeRpyJacobianInverse(rpy, pin.WORLD) if with_jacobian else None
-        for name, target in self.coordinates.items():
-            if name in ("x", "y", "z"):
-                axis = "xyz".index(name)
-                values.append(platform.translation[axis] - target)
-                rows.append(J_platform[axis] if with_jacobian else None)
-            elif name in ANGLE_NAMES:
+        for k, name in enumerate(self.coordinates):
+            if name in ANGLE_NAMES:
                 axis = ("roll", "pitch", "yaw").index(name)
-                values.append(wrap_angle(rpy[axis] - target))
-                rows.append(rpy_rates[axis] @ J_platform[3:6] if with_jacobian else None)
+                values.append(wrap_angle(rpy[:, axis] - targets[:, k]))
+                rows.append(np.einsum("nj,njc->nc", rates[:, axis], J[:, 0, 0:3]) if J is not None else None)
             else:
+                frame = 1 if name.startswith("tool") else 0
                 axis = "xyz".index(name[-1])
-                values.append(self.data.oMf[mech.tool_frame_id].translation[axis] - target)
-                rows.append(J_tool[axis] if with_jacobian else None)
-        return np.array(values, dtype=float), (np.vstack(rows) if with_jacobian else None)
+                values.append(p[:, frame, axis] - targets[:, k])
+                rows.append(J[:, frame, 3 + axis] if J is not None else None)
+        return np.stack(values, axis=1), (np.stack(rows, axis=1) if J is not None else None)
+
+
+def _point_jacobian(screws: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """``[w; v_o + w x p]`` (..., 6, c): angular and point velocity per column, for screws
+    (..., 6, c) and points (..., 3)."""
+    w = screws[..., 0:3, :]
+    return np.concatenate([w, screws[..., 3:6, :] - cross(point[..., :, None], w, axis=-2)], axis=-2)
+
+
+@dataclass(frozen=True)
+class AssemblyStack:
+    """The assembly of N targets.
+
+    Attributes:
+        configurations: per target its :class:`Configuration`, or ``None`` where it failed.
+        failures: per target ``None``, or the :class:`~spm_vib.errors.AssemblyError` (not
+            raised) that :func:`assemble` raises for it.
+    """
+
+    configurations: tuple[Configuration | None, ...]
+    failures: tuple[AssemblyError | None, ...]
+
+    @property
+    def ok(self) -> np.ndarray:
+        return np.array([f is None for f in self.failures], dtype=bool)
 
 
 def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.ndarray | None = None) -> Configuration:
-    """Assemble ``mechanism`` at ``target`` (default: its home pose).
+    """Assemble ``mechanism`` at ``target`` (default: its home pose): :func:`assemble_stack` of one.
 
     Args:
         target: a :class:`Pose` or the independent coordinates (see :func:`check_target`).
@@ -290,94 +429,207 @@ def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.n
         PoseOutsideWorkspaceError, UnreachablePoseError, SingularPoseError: naming the pose and,
         where one is at fault, the chain and joint.
     """
+    target = mechanism.spec.home_pose if target is None else target
+    stack = assemble_stack(mechanism, [target], None if initial_q is None else np.asarray(initial_q, dtype=float)[None])
+    if stack.failures[0] is not None:
+        raise stack.failures[0]
+    return stack.configurations[0]
+
+
+def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: np.ndarray | None = None) -> AssemblyStack:
+    """Assemble ``mechanism`` at every target at once (N Newton iterations as array operations).
+
+    Each target is solved exactly as :func:`assemble` documents; a target that fails keeps its
+    error (naming the pose and, where one is at fault, the chain and joint) and does not stop
+    the others.
+
+    Args:
+        targets: :class:`Pose` objects or mappings of the independent coordinates.
+        initial_q: (N, nq) starting configurations; default the home configuration (or, before
+            home is known, :func:`initial_guess`) for all.
+    """
     spec = mechanism.spec
-    target = spec.home_pose if target is None else target
-    coordinates = check_target(mechanism, target)
-    label = f"{spec.name} at ({format_coordinates(coordinates)})"
-    q = np.array(initial_q if initial_q is not None else mechanism.warm_start(), dtype=float)
+    n = len(targets)
+    failures: list[AssemblyError | None] = [None] * n
     six_dof = spec.independent_coordinates is None
-    if six_dof:
-        _set_platform(mechanism, q, Pose.from_vector([coordinates[n] for n in COORDINATE_NAMES[:6]]))
-    system = _ClosureSystem(mechanism, {} if six_dof else coordinates, platform_fixed=six_dof)
-    q, jacobian, chain_errors = _newton(mechanism, system, q, label)
-    _check_rank(mechanism, system, jacobian, label)
-    _check_limits(mechanism, q, label)
-    configuration = Configuration(q=q, pose=Pose.from_placement(system.data.oMf[mechanism.platform_frame_id]), closure_residuals=tuple(chain_errors))
-    if isinstance(target, Pose) and not six_dof:
-        _check_dependent_coordinates(mechanism, target, configuration, label)
-    return configuration
-
-
-def _newton(mechanism: Mechanism, system: _ClosureSystem, q: np.ndarray, label: str) -> tuple[np.ndarray, np.ndarray, list[float]]:
-    model = mechanism.model
-    dv = np.zeros(model.nv)
-    residual, jacobian, chain_errors = system.evaluate(q)
-    for _ in range(MAX_ITERATIONS):
-        if np.max(np.abs(residual)) < NEWTON_TOLERANCE:
-            return q, jacobian, chain_errors
-        if jacobian.shape[0] == jacobian.shape[1]:
-            try:
-                step = np.linalg.solve(jacobian, -residual)
-            except np.linalg.LinAlgError:
-                step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
-        else:
-            step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
-        norm, scale = np.linalg.norm(residual), 1.0
-        while scale > 1e-6:
-            dv[:] = 0.0
-            dv[system.columns] = scale * step
-            q_trial = pin.integrate(model, q, dv)
-            trial = system.evaluate(q_trial)  # with its Jacobian: the next iteration's, if accepted
-            if np.linalg.norm(trial[0]) < norm or np.max(np.abs(trial[0])) < NEWTON_TOLERANCE:
-                break
-            scale *= 0.5
-        else:
-            break
-        q = q_trial
-        residual, jacobian, chain_errors = trial
-    worst = int(np.argmax(chain_errors))
-    if max(chain_errors) < RESIDUAL_TOLERANCE and np.max(np.abs(residual)) < RESIDUAL_TOLERANCE:
-        return q, jacobian, chain_errors
-    raise UnreachablePoseError(
-        f"{label}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} "
-        f"left with a closure error of {chain_errors[worst]:.3g})"
-    )
-
-
-def _check_rank(mechanism: Mechanism, system: _ClosureSystem, jacobian: np.ndarray, label: str) -> None:
-    """The closure equations keep full rank (smallest singular value at least
-    :data:`RANK_RATIO` times the largest). A square Jacobian is first certified by the bound
-    ``s_min / s_max >= 1 / (|J|_F |J^-1|_F)``; the SVD decides only where that bound does not."""
-    if jacobian.shape[0] == jacobian.shape[1]:
+    names = COORDINATE_NAMES[:6] if six_dof else tuple(spec.independent_coordinates)
+    values = np.zeros((n, len(names)))
+    for i, target in enumerate(targets):
         try:
-            bound = 1.0 / (np.linalg.norm(jacobian) * np.linalg.norm(np.linalg.inv(jacobian)))
+            coordinates = check_target(mechanism, target)
+        except AssemblyError as error:
+            failures[i] = error
+            continue
+        values[i] = [coordinates[name] for name in names]
+    q = np.array(np.broadcast_to(mechanism.warm_start() if initial_q is None else initial_q, (n, mechanism.model.nq)), dtype=float)
+    tree = tree_kinematics(mechanism)
+    if six_dof:
+        platform = _platform_joint_placement(mechanism, rotation_from_rpy(values[:, 3:6]), values[:, 0:3])
+        i = tree.ff_q
+        q[:, i : i + 7] = tree.free_flyer_configuration(*platform)
+    system = ClosureSystem(mechanism, () if six_dof else names, platform_fixed=six_dof)
+    active = np.array([f is None for f in failures], dtype=bool)
+    q_active, state, converged = _newton(system, q[active], values[active])
+    index = np.flatnonzero(active)
+    q[index] = q_active
+    labels = {}
+
+    def fail(k: int, error: AssemblyError) -> None:
+        failures[index[k]] = error
+
+    def label(k: int) -> str:
+        if k not in labels:
+            labels[k] = f"{spec.name} at ({format_coordinates(dict(zip(names, values[index[k]])))})"
+        return labels[k]
+
+    for k in np.flatnonzero(~converged):
+        errors = state.chain_errors[k]
+        worst = int(np.argmax(errors))
+        fail(
+            k,
+            UnreachablePoseError(
+                f"{label(k)}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} "
+                f"left with a closure error of {errors[worst]:.3g})"
+            ),
+        )
+    good = np.flatnonzero(converged)
+    for k, error in _rank_failures(mechanism, system, state.jacobian[good], [lambda j=j: label(j) for j in good]).items():
+        fail(good[k], error)
+    good = [k for k in good if failures[index[k]] is None]
+    for k, error in _limit_failures(mechanism, q_active[good], [lambda j=j: label(j) for j in good]).items():
+        fail(good[k], error)
+    configurations: list[Configuration | None] = [None] * n
+    for k in range(index.size):
+        i = index[k]
+        if failures[i] is not None:
+            continue
+        pose = Pose(state.platform_position[k].copy(), pin.rpy.matrixToRpy(state.platform_rotation[k]))
+        configurations[i] = Configuration(q=q_active[k].copy(), pose=pose, closure_residuals=tuple(float(e) for e in state.chain_errors[k]))
+        if isinstance(targets[i], Pose) and not six_dof:
+            try:
+                _check_dependent_coordinates(mechanism, targets[i], configurations[i], label(k))
+            except AssemblyError as error:
+                configurations[i], failures[i] = None, error
+    return AssemblyStack(tuple(configurations), tuple(failures))
+
+
+def _platform_joint_placement(mechanism: Mechanism, rotations: np.ndarray, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World placement of the platform's joint frame that puts the platform frame at
+    ``(rotations, positions)`` (``oMi = oMf * frame placement^-1``)."""
+    frame = mechanism.model.frames[mechanism.platform_frame_id].placement
+    R = rotations @ frame.rotation.T
+    return R, positions - R @ frame.translation
+
+
+def _solve(system: ClosureSystem, jacobian: np.ndarray, residual: np.ndarray) -> np.ndarray:
+    """Gauss-Newton steps ``-J^+ r`` (N, c) for a stack, independent block by block:
+    ``solve`` where a block is square and regular, the least-squares (minimum-norm) solution
+    otherwise."""
+    step = np.zeros((residual.shape[0], jacobian.shape[2]))
+    for (rows, cols), J in zip(system.block_groups, system.blocks(jacobian)):
+        r = residual[:, rows]  # (N, g, r_b)
+        if rows.shape[1] == cols.shape[1]:
+            try:
+                step[:, cols] = -np.linalg.solve(J, r[..., None])[..., 0]
+                continue
+            except np.linalg.LinAlgError:
+                pass  # one singular matrix fails the whole stack: pose by pose below
+        step[:, cols] = np.array([[-np.linalg.lstsq(Jb, rb, rcond=None)[0] for Jb, rb in zip(Jn, rn)] for Jn, rn in zip(J, r)]).reshape(step[:, cols].shape)
+    return step
+
+
+def _newton(system: ClosureSystem, q: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, ClosureState, np.ndarray]:
+    """Damped Gauss-Newton on every configuration of the stack: full steps, halved (down to
+    1e-6) until the residual norm decreases. Returns the configurations, their last state and
+    whether each converged (residual below :data:`NEWTON_TOLERANCE`, or stalled below
+    :data:`RESIDUAL_TOLERANCE`)."""
+    tree = system.tree
+    state = system.evaluate(q, targets)
+    residual, jacobian, errors = state.residual, state.jacobian, state.chain_errors
+    R, p = state.platform_rotation, state.platform_position
+    active = np.max(np.abs(residual), axis=1, initial=0.0) >= NEWTON_TOLERANCE
+    for _ in range(MAX_ITERATIONS):
+        if not np.any(active):
+            break
+        rows = np.flatnonzero(active)
+        step = _solve(system, jacobian[rows], residual[rows])
+        norm = np.linalg.norm(residual[rows], axis=1)
+        scale = np.ones(rows.size)
+        pending = np.ones(rows.size, dtype=bool)
+        while np.any(pending):
+            at = np.flatnonzero(pending)
+            dv = np.zeros((at.size, tree.nv))
+            dv[:, system.columns] = scale[at, None] * step[at]
+            q_trial = tree.integrate(q[rows[at]], dv)
+            trial = system.evaluate(q_trial, targets[rows[at]])  # with its Jacobian: the next iteration's, if accepted
+            accepted = (np.linalg.norm(trial.residual, axis=1) < norm[at]) | (np.max(np.abs(trial.residual), axis=1) < NEWTON_TOLERANCE)
+            took = rows[at[accepted]]
+            q[took], residual[took], jacobian[took], errors[took] = (
+                q_trial[accepted],
+                trial.residual[accepted],
+                trial.jacobian[accepted],
+                trial.chain_errors[accepted],
+            )
+            R[took], p[took] = trial.platform_rotation[accepted], trial.platform_position[accepted]
+            pending[at[accepted]] = False
+            scale[at[~accepted]] *= 0.5
+            stalled = pending & (scale <= 1e-6)
+            active[rows[stalled]] = False
+            pending &= ~stalled
+        active &= np.max(np.abs(residual), axis=1) >= NEWTON_TOLERANCE
+    largest = np.max(np.abs(residual), axis=1, initial=0.0)
+    converged = (largest < NEWTON_TOLERANCE) | ((np.max(errors, axis=1, initial=0.0) < RESIDUAL_TOLERANCE) & (largest < RESIDUAL_TOLERANCE))
+    return q, ClosureState(residual, jacobian, errors, R, p), converged
+
+
+def _rank_failures(mechanism: Mechanism, system: ClosureSystem, jacobians: np.ndarray, labels: Sequence) -> dict[int, SingularPoseError]:
+    """The poses whose closure equations lose rank (smallest singular value below
+    :data:`RANK_RATIO` times the largest), each with its error naming the chain that carries
+    the lost motion. A square Jacobian is first certified by the bound
+    ``s_min / s_max >= 1 / (|J|_F |J^-1|_F)``; the SVD decides only where that bound does not."""
+    n, r, c = jacobians.shape
+    uncertified = np.ones(n, dtype=bool)
+    if r == c and n and all(rows.shape[1] == cols.shape[1] for rows, cols in system.block_groups):
+        # |J|_F^2 and |J^-1|_F^2 are sums over the blocks of a block-diagonal J
+        norms, inverse_norms = np.zeros(n), np.zeros(n)
+        try:
+            for block in system.blocks(jacobians):
+                norms += np.sum(block**2, axis=(1, 2, 3))
+                inverse_norms += np.sum(np.linalg.inv(block) ** 2, axis=(1, 2, 3))
         except np.linalg.LinAlgError:
-            bound = 0.0
-        if np.isfinite(bound) and bound >= RANK_RATIO:
-            return
-    singular_values = np.linalg.svd(jacobian, compute_uv=False)
-    if singular_values[-1] < RANK_RATIO * singular_values[0] or jacobian.shape[0] < jacobian.shape[1]:
-        # Name the chain whose joints carry the lost direction.
-        _, _, vt = np.linalg.svd(jacobian)
-        lost = np.zeros(mechanism.model.nv)
-        lost[system.columns] = vt[-1]
-        chain = max(mechanism.chains, key=lambda c: np.linalg.norm(lost[list(c.v_indices)]))
-        raise SingularPoseError(
-            f"{label}: singular configuration (closure equations lose rank, smallest singular value "
-            f"{singular_values[-1]:.3g}); the lost motion is mostly in chain {chain.name!r}"
-        )
+            inverse_norms[:] = np.inf  # one singular matrix fails the stack: every pose goes to the SVD
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            bound = 1.0 / np.sqrt(norms * inverse_norms)
+        uncertified = ~(np.isfinite(bound) & (bound >= RANK_RATIO))
+    failures = {}
+    for k in np.flatnonzero(uncertified):
+        singular_values = np.linalg.svd(jacobians[k], compute_uv=False)
+        if singular_values[-1] < RANK_RATIO * singular_values[0] or r < c:
+            _, _, vt = np.linalg.svd(jacobians[k])
+            lost = np.zeros(mechanism.model.nv)
+            lost[system.columns] = vt[-1]
+            chain = max(mechanism.chains, key=lambda ch: np.linalg.norm(lost[list(ch.v_indices)]))
+            failures[int(k)] = SingularPoseError(
+                f"{labels[k]()}: singular configuration (closure equations lose rank, smallest singular value "
+                f"{singular_values[-1]:.3g}); the lost motion is mostly in chain {chain.name!r}"
+            )
+    return failures
 
 
-def _check_limits(mechanism: Mechanism, q: np.ndarray, label: str) -> None:
+def _limit_failures(mechanism: Mechanism, q: np.ndarray, labels: Sequence) -> dict[int, UnreachablePoseError]:
+    """The poses with a chain joint outside its URDF range (beyond :data:`LIMIT_SLACK`), each
+    with its error naming the first such joint."""
     tables = _tables(mechanism)
-    values = q[tables.q_indices]
-    outside = np.flatnonzero(~((tables.lower <= values) & (values <= tables.upper)))
-    if outside.size:
-        chain, joint_id, i = tables.limit_joints[int(outside[0])]
+    values = q[:, tables.q_indices] if len(q) else np.zeros((0, tables.q_indices.size))
+    outside = ~((tables.lower <= values) & (values <= tables.upper))
+    failures = {}
+    for k in np.flatnonzero(np.any(outside, axis=1)):
+        chain, joint_id, i = tables.limit_joints[int(np.argmax(outside[k]))]
         lower, upper = mechanism.model.lowerPositionLimit[i], mechanism.model.upperPositionLimit[i]
-        raise UnreachablePoseError(
-            f"{label}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[i]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
+        failures[int(k)] = UnreachablePoseError(
+            f"{labels[k]()}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[k, i]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
         )
+    return failures
 
 
 def _check_dependent_coordinates(mechanism: Mechanism, target: Pose, configuration: Configuration, label: str) -> None:
@@ -445,7 +697,8 @@ def nearest_configuration(
         if spec.independent_coordinates is None:
             _set_platform(mechanism, q, Pose.from_vector([coordinates[n] for n in COORDINATE_NAMES[:6]]))
             coordinates, platform_fixed = {}, True
-    system = _ClosureSystem(mechanism, coordinates, platform_fixed=platform_fixed)
+    system = ClosureSystem(mechanism, tuple(coordinates), platform_fixed=platform_fixed)
+    targets = np.array([list(coordinates.values())], dtype=float)
     position = {int(v): k for k, v in enumerate(system.columns)}
     wanted = [(columns[n][0], position[columns[n][1]], float(v)) for n, v in joint_values.items()]
     held = [position[columns[n][1]] for n in hold]
@@ -460,7 +713,8 @@ def nearest_configuration(
     dv = np.zeros(model.nv)
     rng = np.random.default_rng(0)
     for _ in range(_MAX_STEPS):
-        residual, J, chain_errors = system.evaluate(q)
+        state = system.evaluate(q[None], targets)
+        residual, J = state.residual[0], state.jacobian[0]
         gap = np.array([value - q[qi] for qi, _, value in wanted])
         residual = np.concatenate([residual, -gap[held_rows]]) if held else residual
         J = np.vstack([J, H]) if held else J
@@ -480,10 +734,11 @@ def nearest_configuration(
             step[held] = 0.0
         dv[:] = 0.0
         dv[system.columns] = step
-        q = pin.integrate(model, q, dv)
+        q = system.tree.integrate(q[None], dv[None])[0]
         if largest < 1e-12 and np.max(np.abs(residual)) < NEWTON_TOLERANCE:
             break
-    residual, _, chain_errors = system.evaluate(q, with_jacobian=False)
+    state = system.evaluate(q[None], targets, with_jacobian=False)
+    residual, chain_errors = state.residual[0], state.chain_errors[0]
     if np.max(np.abs(residual)) > RESIDUAL_TOLERANCE:
         worst = int(np.argmax(chain_errors))
         raise UnreachablePoseError(
@@ -495,5 +750,5 @@ def nearest_configuration(
             raise UnreachablePoseError(
                 f"{label}: the nearest closed configuration needs joint {name!r} at {q[qi]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
             )
-    # the last evaluation placed the frames at q in the assembly's own data
-    return Configuration(q=q, pose=Pose.from_placement(system.data.oMf[mechanism.platform_frame_id]), closure_residuals=tuple(chain_errors))
+    pose = Pose(state.platform_position[0].copy(), pin.rpy.matrixToRpy(state.platform_rotation[0]))
+    return Configuration(q=q, pose=pose, closure_residuals=tuple(float(e) for e in chain_errors))

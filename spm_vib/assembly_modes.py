@@ -27,9 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assembly import (
+    ClosureSystem,
     Configuration,
     Target,
-    _ClosureSystem,
     _is_revolute,
     _joint_columns,
     check_target,
@@ -162,8 +162,8 @@ def conditioning(mechanism: Mechanism, configuration: Configuration, kinematics=
     L = mechanism.characteristic_length
     six_dof = spec.independent_coordinates is None
     coordinates = {} if six_dof else check_target(mechanism, configuration.pose)
-    system = _ClosureSystem(mechanism, coordinates, platform_fixed=six_dof)
-    _, J, _ = system.evaluate(configuration.q)
+    system = ClosureSystem(mechanism, tuple(coordinates), platform_fixed=six_dof)
+    J = system.evaluate(configuration.q[None], np.array([list(coordinates.values())], dtype=float)).jacobian[0]
     row_scale = []
     for chain in mechanism.chains:
         for closure in chain.closures:

@@ -7,9 +7,16 @@ import numpy as np
 __all__ = ["cross", "force_wrench", "lie_product", "reciprocal_product", "revolute_screw", "torque_wrench", "wrench_row"]
 
 
-def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a x b`` of two 3-vectors (``np.cross`` costs ~15 us a call, this ~2 us)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+def cross(a: np.ndarray, b: np.ndarray, axis: int = 0) -> np.ndarray:
+    """``a x b`` along ``axis`` (the 3-vectors' axis; other axes broadcast, as in a stack of
+    vectors). ``np.cross`` costs ~15 us a call, this ~2 us."""
+    if axis == 0:
+        return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    lead = (slice(None),) * (axis % a.ndim)
+    a0, a1, a2 = a[lead + (0,)], a[lead + (1,)], a[lead + (2,)]
+    lead = (slice(None),) * (axis % b.ndim)
+    b0, b1, b2 = b[lead + (0,)], b[lead + (1,)], b[lead + (2,)]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=axis)
 
 
 def revolute_screw(axis: np.ndarray, point: np.ndarray) -> np.ndarray:

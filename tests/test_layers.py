@@ -25,8 +25,10 @@ LAYERS: dict[str, int] = {
     "spm_vib.options": 0,
     "spm_vib.finite": 0,
     "spm_vib.outputs": 0,
+    "spm_vib.rotations": 0,
     "spm_vib.description": 1,
     "spm_vib.per_mechanism": 1,
+    "spm_vib.tree_kinematics": 2,  # the stacked forward kinematics of the Pinocchio tree (assembly and kinematics read it)
     "spm_vib.assembly": 2,
     "spm_vib.kinematics": 3,
     "spm_vib.wrench_system": 4,

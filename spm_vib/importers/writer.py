@@ -172,20 +172,24 @@ def _pose_dict(pose: Pose) -> dict:
 
 def _independent_coordinates(mechanism, q: np.ndarray, source: str) -> tuple[list[str] | None, int]:
     """The platform coordinates (of ``x y z roll pitch yaw``) that best fix the closed mechanism's motion at ``q``."""
-    from ..assembly import _ClosureSystem
+    from ..assembly import ClosureSystem
+    from ..rotations import rpy_from_rotation, rpy_rates_from_world_angular_velocity
 
-    system = _ClosureSystem(mechanism, {}, platform_fixed=False)
-    _, J, _ = system.evaluate(q)
+    system = ClosureSystem(mechanism, (), platform_fixed=False)
+    J = system.evaluate(q[None]).jacobian[0]
     N = scipy.linalg.null_space(J, rcond=1e-9)
     d = N.shape[1]
     if d == 0:
         raise DescriptionError(source, "", "the closed mechanism cannot move at the source's reference configuration (a structure, or a singular pose)")
     if d == 6:
         return None, d
-    model, data = mechanism.model, system.data  # the data the system just evaluated
-    J_p = pin.getFrameJacobian(model, data, mechanism.platform_frame_id, pin.LOCAL_WORLD_ALIGNED)[:, system.columns]
-    rpy = pin.rpy.matrixToRpy(data.oMf[mechanism.platform_frame_id].rotation)
-    rows = np.vstack([J_p[0:3], mechanism.characteristic_length * pin.rpy.computeRpyJacobianInverse(rpy, pin.WORLD) @ J_p[3:6]])
+    # the platform frame's [w; v] per unknown: the first six columns are the platform free-flyer's
+    tree = system.tree
+    placements = tree.placements(q[None])
+    frame = tree.frames(placements, [mechanism.platform_frame_id])
+    J_p = tree.frame_jacobians(tree.joint_screws(placements)[:, :, system.columns], frame.positions, [mechanism.platform_frame_id], system.columns)[0, 0]
+    rpy = rpy_from_rotation(frame.rotations[0, 0])
+    rows = np.vstack([J_p[3:6], mechanism.characteristic_length * rpy_rates_from_world_angular_velocity(rpy) @ J_p[0:3]])
     _, _, pivots = scipy.linalg.qr((rows @ N).T, pivoting=True)
     chosen = sorted(pivots[:d])
     return [COORDINATE_NAMES[k] for k in chosen], d

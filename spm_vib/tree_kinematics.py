@@ -1,0 +1,263 @@
+"""Forward kinematics of a mechanism's Pinocchio tree over a stack of configurations.
+
+What the Pinocchio model fixes (each joint's parent, placement on its parent and motion axis,
+each frame's placement on its joint) is read once per mechanism into arrays; placements,
+joint screws and frame placements of N configurations then follow by array operations over the
+stack, one tree depth at a time. Pinocchio stays the source of every number; this module only
+evaluates its kinematics for many configurations at once. ``tests/test_tree_kinematics.py``
+checks it against Pinocchio's own ``forwardKinematics``, ``computeJointJacobians``,
+``updateFramePlacements``, ``getFrameJacobian`` and ``integrate``.
+
+Conventions: placements are world-from-joint (``data.oMi``) as rotations ``(N, njoints, 3, 3)``
+and translations ``(N, njoints, 3)`` (m); screws are ``[w; v_o]`` (angular first, velocity of
+the point at the world origin), the paper's order; Pinocchio's free-flyer velocity is ``[v; w]``
+in the joint's own frame, as in ``pin.integrate``.
+
+The tree holds one free-flyer (the platform) and 1-DOF revolute or prismatic joints about any
+axis (what :class:`~spm_vib.description.mechanism.Mechanism` accepts).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .conventions import skew
+from .description.mechanism import Mechanism
+from .per_mechanism import per_mechanism
+from .rotations import quaternion_from_rotation, rotation_from_quaternion
+from .screws import cross
+
+__all__ = ["FramePlacements", "TreeKinematics", "TreePlacements", "tree_kinematics"]
+
+
+@dataclass(frozen=True)
+class TreePlacements:
+    """World placements of every joint of N configurations.
+
+    Attributes:
+        rotations: ``(N, njoints, 3, 3)``, world-from-joint axes.
+        translations: ``(N, njoints, 3)``, joint origins in the world (m).
+    """
+
+    rotations: np.ndarray
+    translations: np.ndarray
+
+    def homogeneous(self) -> np.ndarray:
+        """``(N, njoints, 4, 4)`` homogeneous matrices (as ``data.oMi[j].homogeneous``)."""
+        n, nj = self.translations.shape[:2]
+        out = np.zeros((n, nj, 4, 4))
+        out[..., 0:3, 0:3] = self.rotations
+        out[..., 0:3, 3] = self.translations
+        out[..., 3, 3] = 1.0
+        return out
+
+
+@dataclass(frozen=True)
+class FramePlacements:
+    """World placements of every Pinocchio frame of N configurations.
+
+    Attributes:
+        rotations: ``(N, nframes, 3, 3)``; positions: ``(N, nframes, 3)`` (m).
+    """
+
+    rotations: np.ndarray
+    positions: np.ndarray
+
+
+def _rodrigues(axes: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """``exp(skew(a) t)`` for unit axes ``(k, 3)`` and angles ``(N, k)``: ``(N, k, 3, 3)``."""
+    K = skew(axes)
+    s, c = np.sin(angles)[..., None, None], np.cos(angles)[..., None, None]
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+def _so3_exp_and_left_jacobian(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``exp(skew(w))`` and ``V = I + (1 - cos t)/t^2 K + (t - sin t)/t^3 K^2`` (``K = skew(w)``,
+    ``t = |w|``) for rotation vectors ``(N, 3)``; series below ``t = 1e-6``."""
+    t = np.linalg.norm(w, axis=-1)
+    K = skew(w)
+    K2 = K @ K
+    small = t < 1e-6
+    safe = np.where(small, 1.0, t)
+    a = np.where(small, 1.0 - t**2 / 6.0, np.sin(safe) / safe)
+    b = np.where(small, 0.5 - t**2 / 24.0, (1.0 - np.cos(safe)) / safe**2)
+    c = np.where(small, 1.0 / 6.0 - t**2 / 120.0, (safe - np.sin(safe)) / safe**3)
+    eye = np.eye(3)
+    R = eye + a[:, None, None] * K + b[:, None, None] * K2
+    V = eye + b[:, None, None] * K + c[:, None, None] * K2
+    return R, V
+
+
+class TreeKinematics:
+    """The kinematic tables of one mechanism's tree, and its stacked forward kinematics.
+
+    Attributes:
+        nq, nv, njoints, nframes: sizes of the Pinocchio model.
+        parents: parent joint of every joint (``model.parents``).
+        frame_parents: parent joint of every frame.
+        free_flyer: joint id of the free-flyer (the platform joint).
+        supports: ``(njoints, nv)`` booleans: velocity columns that move joint ``j``'s frame.
+    """
+
+    def __init__(self, mechanism: Mechanism) -> None:
+        model = mechanism.model
+        self.nq, self.nv, self.njoints, self.nframes = model.nq, model.nv, model.njoints, len(model.frames)
+        self.parents = np.array(model.parents, dtype=int)
+        self.free_flyer = mechanism.platform_joint_id
+        self.frame_parents = np.array([f.parentJoint for f in model.frames], dtype=int)
+        self.frame_rotations = np.array([f.placement.rotation for f in model.frames])
+        self.frame_translations = np.array([f.placement.translation for f in model.frames])
+        self.placement_rotations = np.array([M.rotation for M in model.jointPlacements])
+        self.placement_translations = np.array([M.translation for M in model.jointPlacements])
+        self.idx_q = np.array([j.idx_q for j in model.joints], dtype=int)
+        self.idx_v = np.array([j.idx_v for j in model.joints], dtype=int)
+        self.ff_q = int(model.idx_qs[self.free_flyer])
+        self.ff_v = int(model.idx_vs[self.free_flyer])
+        self.one_dof = np.array([j for j in range(1, model.njoints) if j != self.free_flyer], dtype=int)
+        self.axes, self.revolute = self._motion_axes(model)
+        self.one_dof_q = self.idx_q[self.one_dof]
+        self.one_dof_v = self.idx_v[self.one_dof]
+        depth = np.zeros(model.njoints, dtype=int)
+        for j in range(1, model.njoints):
+            depth[j] = depth[self.parents[j]] + 1
+        # the 1-DOF joints by depth (parents before children): one array step per depth
+        position = {int(j): k for k, j in enumerate(self.one_dof)}
+        self.levels = [
+            np.array([position[j] for j in self.one_dof if depth[j] == d], dtype=int)
+            for d in range(1, int(depth.max()) + 1)
+            if np.any(depth[self.one_dof] == d)
+        ]
+        self.supports = np.zeros((model.njoints, model.nv), dtype=bool)
+        for j in range(1, model.njoints):
+            self.supports[j] = self.supports[self.parents[j]]
+            start = self.idx_v[j]
+            self.supports[j, start : start + model.joints[j].nv] = True
+        self.frame_supports = self.supports[self.frame_parents]
+        self.lower = model.lowerPositionLimit
+        self.upper = model.upperPositionLimit
+
+    def _motion_axes(self, model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
+        """Each 1-DOF joint's unit axis in its own frame and whether it is revolute, read from
+        Pinocchio's joint Jacobian at the neutral configuration."""
+        data = model.createData()
+        q = pin.neutral(model)
+        pin.computeJointJacobians(model, data, q)
+        axes, revolute = [], []
+        for j in self.one_dof:
+            local = data.oMi[int(j)].actInv(pin.Motion(data.J[:, self.idx_v[j]]))
+            is_revolute = np.linalg.norm(local.angular) > 0.5
+            axes.append(local.angular if is_revolute else local.linear)
+            revolute.append(is_revolute)
+        return np.array(axes).reshape(-1, 3), np.array(revolute, dtype=bool)
+
+    # -- placements ----------------------------------------------------------------------
+
+    def placements(self, q: np.ndarray) -> TreePlacements:
+        """World placement of every joint for configurations ``q`` (N, nq): ``data.oMi``."""
+        q = np.asarray(q, dtype=float)
+        n = q.shape[0]
+        rotations = np.empty((n, self.njoints, 3, 3))
+        translations = np.empty((n, self.njoints, 3))
+        rotations[:, 0], translations[:, 0] = np.eye(3), 0.0
+        ff = self.free_flyer
+        ff_rotation = rotation_from_quaternion(q[:, self.ff_q + 3 : self.ff_q + 7])
+        parent = self.parents[ff]  # the universe: the free-flyer hangs from the world
+        rotations[:, ff] = rotations[:, parent] @ self.placement_rotations[ff] @ ff_rotation
+        translations[:, ff] = np.einsum("nij,j->ni", rotations[:, parent], self.placement_translations[ff]) + translations[:, parent]
+        translations[:, ff] += np.einsum("nij,nj->ni", rotations[:, parent] @ self.placement_rotations[ff], q[:, self.ff_q : self.ff_q + 3])
+        values = q[:, self.one_dof_q]
+        for level in self.levels:
+            joints = self.one_dof[level]
+            parents = self.parents[joints]
+            R_place, t_place = self.placement_rotations[joints], self.placement_translations[joints]
+            revolute = self.revolute[level]
+            motion = _rodrigues(self.axes[level], values[:, level] * revolute)  # identity for prismatic joints
+            slide = self.axes[level] * (values[:, level] * ~revolute)[..., None]  # zero for revolute joints
+            R_parent, t_parent = rotations[:, parents], translations[:, parents]
+            R_local = R_place @ motion
+            t_local = t_place + np.einsum("kij,nkj->nki", R_place, slide)
+            rotations[:, joints] = R_parent @ R_local
+            translations[:, joints] = np.einsum("nkij,nkj->nki", R_parent, t_local) + t_parent
+        return TreePlacements(rotations, translations)
+
+    def frames(self, placements: TreePlacements, frame_ids: np.ndarray | None = None) -> FramePlacements:
+        """World placement of the frames ``frame_ids`` (default every frame): ``data.oMf``
+        after ``updateFramePlacements``, as ``(N, k, 3, 3)`` and ``(N, k, 3)``."""
+        frame_ids = np.arange(self.nframes) if frame_ids is None else np.asarray(frame_ids)
+        parents = self.frame_parents[frame_ids]
+        R_joint = placements.rotations[:, parents]
+        rotations = R_joint @ self.frame_rotations[frame_ids]
+        positions = np.einsum("nfij,fj->nfi", R_joint, self.frame_translations[frame_ids]) + placements.translations[:, parents]
+        return FramePlacements(rotations, positions)
+
+    # -- screws and Jacobians ------------------------------------------------------------
+
+    def joint_screws(self, placements: TreePlacements) -> np.ndarray:
+        """Every velocity column's world unit screw ``[w; v_o]`` (N, 6, nv): Pinocchio's
+        ``data.J`` after ``computeJointJacobians``, angular part first.
+
+        A revolute joint about world axis ``a`` through ``p`` has ``[a; p x a]``, a prismatic
+        joint ``[0; a]``; the free-flyer's six columns are its local ``[v; w]`` basis moved to the world.
+        """
+        n = placements.rotations.shape[0]
+        screws = np.zeros((n, 6, self.nv))
+        joints = self.one_dof
+        world_axes = np.einsum("nkij,kj->nki", placements.rotations[:, joints], self.axes)
+        moment = cross(placements.translations[:, joints], world_axes, axis=-1)
+        revolute = self.revolute
+        screws[:, 0:3, self.one_dof_v] = np.swapaxes(world_axes * revolute[:, None], 1, 2)
+        screws[:, 3:6, self.one_dof_v] = np.swapaxes(np.where(revolute[:, None], moment, world_axes), 1, 2)
+        R, p = placements.rotations[:, self.free_flyer], placements.translations[:, self.free_flyer]
+        v = self.ff_v
+        screws[:, 3:6, v : v + 3] = R  # local linear velocity: pure translation
+        screws[:, 0:3, v + 3 : v + 6] = R  # local angular velocity: rotation about the joint origin
+        screws[:, 3:6, v + 3 : v + 6] = skew(p) @ R
+        return screws
+
+    def frame_jacobians(self, screws: np.ndarray, positions: np.ndarray, frame_ids: np.ndarray, columns: np.ndarray | None = None) -> np.ndarray:
+        """``[w; v_f]`` (N, k, 6, c): angular and frame-origin velocity of frames ``frame_ids``
+        per velocity column (Pinocchio's ``LOCAL_WORLD_ALIGNED`` frame Jacobian, angular part first).
+
+        Args:
+            screws: :meth:`joint_screws` (N, 6, nv), or its columns ``columns`` (N, 6, c).
+            positions: ``(N, k, 3)`` world origins of the frames (m).
+            columns: the velocity columns ``screws`` holds (default all).
+        """
+        masks = self.frame_supports[np.asarray(frame_ids)]  # (k, nv)
+        if columns is not None:
+            masks = masks[:, columns]
+        w = screws[:, None, 0:3, :] * masks[None, :, None, :]
+        v = screws[:, None, 3:6, :] * masks[None, :, None, :]
+        v = v - cross(positions[:, :, :, None], w, axis=2)  # v_f = v_o + w x p_f
+        return np.concatenate([w, v], axis=2)
+
+    # -- configuration space -------------------------------------------------------------
+
+    def integrate(self, q: np.ndarray, dv: np.ndarray) -> np.ndarray:
+        """``pin.integrate(model, q, dv)`` for every row: 1-DOF joints add, the free-flyer moves
+        by ``exp6`` of its local ``[v; w]`` (N, nq) <- (N, nq), (N, nv)."""
+        out = np.array(q, dtype=float)
+        out[:, self.one_dof_q] += dv[:, self.one_dof_v]
+        linear, angular = dv[:, self.ff_v : self.ff_v + 3], dv[:, self.ff_v + 3 : self.ff_v + 6]
+        if np.any(linear) or np.any(angular):
+            i = self.ff_q
+            R = rotation_from_quaternion(q[:, i + 3 : i + 7])
+            R_step, V = _so3_exp_and_left_jacobian(angular)
+            out[:, i : i + 3] = q[:, i : i + 3] + np.einsum("nij,nj->ni", R @ V, linear)
+            out[:, i + 3 : i + 7] = quaternion_from_rotation(R @ R_step)
+        return out
+
+    def free_flyer_configuration(self, rotations: np.ndarray, translations: np.ndarray) -> np.ndarray:
+        """The free-flyer's XYZQUAT (N, 7) that puts its joint frame at world placements
+        ``(rotations (N, 3, 3), translations (N, 3))`` (its parent is the world)."""
+        R0, t0 = self.placement_rotations[self.free_flyer], self.placement_translations[self.free_flyer]
+        R = R0.T @ rotations
+        t = np.einsum("ij,nj->ni", R0.T, translations - t0)
+        return np.concatenate([t, quaternion_from_rotation(R)], axis=1)
+
+
+tree_kinematics = per_mechanism(TreeKinematics)
+"""The :class:`TreeKinematics` of a mechanism, built once and kept for it."""
