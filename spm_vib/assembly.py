@@ -34,7 +34,6 @@ from .pose import (
     COORDINATE_NAMES,
     Pose,
     format_coordinates,
-    pose_coordinates,
     wrap_angle,
 )
 from .rotations import log3, rotation_from_rpy, rpy_from_rotation, rpy_rates_from_world_angular_velocity
@@ -53,6 +52,7 @@ __all__ = [
     "assemble",
     "assemble_stack",
     "check_target",
+    "check_targets",
     "closure_equations",
     "closure_errors",
     "closure_rows",
@@ -60,6 +60,7 @@ __all__ = [
     "initial_guess",
     "nearest_configuration",
     "platform_configuration",
+    "target_coordinate_names",
     "warm_start",
 ]
 
@@ -146,7 +147,8 @@ def _set_platform(mechanism: Mechanism, q: np.ndarray, pose: Pose) -> None:
 
 
 def check_target(mechanism: Mechanism, target: Target) -> dict[str, float]:
-    """Validate a target against the robot's DOFs and workspace; return its coordinates.
+    """Validate a target against the robot's DOFs and workspace; return its coordinates
+    (:func:`check_targets` of one).
 
     A 6-DOF robot takes a :class:`Pose` or a mapping of ``x y z roll pitch yaw``. A robot with
     fewer DOFs takes a mapping of exactly its independent coordinates, or a :class:`Pose` from
@@ -156,26 +158,68 @@ def check_target(mechanism: Mechanism, target: Target) -> dict[str, float]:
         AssemblyError: wrong coordinates or a value that is not finite.
         PoseOutsideWorkspaceError: a coordinate outside the spec's workspace box.
     """
+    values, failures = check_targets(mechanism, [target])
+    if failures[0] is not None:
+        raise failures[0]
+    return dict(zip(target_coordinate_names(mechanism), (float(v) for v in values[0])))
+
+
+def target_coordinate_names(mechanism: Mechanism) -> tuple[str, ...]:
+    """The coordinates a target gives: ``x y z roll pitch yaw`` for a 6-DOF robot, else the
+    spec's independent coordinates."""
+    return tuple(mechanism.spec.independent_coordinates or COORDINATE_NAMES[:6])
+
+
+def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.ndarray, list[AssemblyError | None]]:
+    """Validate targets as :func:`check_target` does, all at once.
+
+    Returns:
+        The coordinates of :func:`target_coordinate_names` (N, k), m and rad (NaN where a
+        target failed), and per target ``None`` or its error (not raised).
+    """
     spec = mechanism.spec
-    needed = spec.independent_coordinates or COORDINATE_NAMES[:6]
-    if isinstance(target, Pose):
-        values = pose_coordinates(target, spec.tool_point)
-    elif not isinstance(target, Mapping):
-        raise AssemblyError(f"{spec.name}: a pose target is a Pose or a mapping of the coordinates {', '.join(needed)}; got {type(target).__name__}")
-    else:
+    needed = target_coordinate_names(mechanism)
+    n = len(targets)
+    every = np.full((n, len(COORDINATE_NAMES)), np.nan)  # all nine coordinates where the target gives them
+    failures: list[AssemblyError | None] = [None] * n
+    poses = [i for i, t in enumerate(targets) if isinstance(t, Pose)]
+    if poses:
+        position = np.array([targets[i].position for i in poses])
+        rpy = np.array([targets[i].rpy for i in poses])
+        tool = position + rotation_from_rpy(rpy) @ np.asarray(spec.tool_point, dtype=float)
+        every[poses] = np.concatenate([position, rpy, tool], axis=1)
+    columns = [COORDINATE_NAMES.index(name) for name in needed]
+    for i, target in enumerate(targets):
+        if isinstance(target, Pose):
+            continue
+        if not isinstance(target, Mapping):
+            failures[i] = AssemblyError(
+                f"{spec.name}: a pose target is a Pose or a mapping of the coordinates {', '.join(needed)}; got {type(target).__name__}"
+            )
+            continue
         values = {str(k): v for k, v in target.items()}
         if set(values) != set(needed):
-            raise AssemblyError(f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; got {', '.join(values) or 'none'}")
+            failures[i] = AssemblyError(f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; got {', '.join(values) or 'none'}")
+            continue
         for name, value in values.items():
             if not isinstance(value, (int, float, np.floating, np.integer)) or not np.isfinite(value):
-                raise AssemblyError(f"{spec.name}: pose coordinate {name}={value!r} is not a finite number")
+                failures[i] = AssemblyError(f"{spec.name}: pose coordinate {name}={value!r} is not a finite number")
+                break
+        else:
+            every[i, columns] = [values[name] for name in needed]
     for name, (lower, upper) in (spec.workspace or {}).items():
-        if name in values and not lower - 1e-12 <= values[name] <= upper + 1e-12:
-            raise PoseOutsideWorkspaceError(
-                f"{spec.name}: pose ({format_coordinates({k: values[k] for k in needed if k in values})}) is outside the workspace: "
-                f"{name}={values[name]:.6g} not in [{lower:.6g}, {upper:.6g}]"
-            )
-    return {name: float(values[name]) for name in needed}
+        column = every[:, COORDINATE_NAMES.index(name)]
+        with np.errstate(invalid="ignore"):
+            outside = ~np.isnan(column) & ~((lower - 1e-12 <= column) & (column <= upper + 1e-12))
+        for i in np.flatnonzero(outside):
+            if failures[i] is None:
+                given = {k: float(every[i, COORDINATE_NAMES.index(k)]) for k in needed if not np.isnan(every[i, COORDINATE_NAMES.index(k)])}
+                failures[i] = PoseOutsideWorkspaceError(
+                    f"{spec.name}: pose ({format_coordinates(given)}) is outside the workspace: {name}={column[i]:.6g} not in [{lower:.6g}, {upper:.6g}]"
+                )
+    values = every[:, columns]
+    values[[f is not None for f in failures]] = np.nan
+    return values, failures
 
 
 def closure_errors(kind: str, R_a: np.ndarray, p_a: np.ndarray, R_b: np.ndarray, p_b: np.ndarray) -> np.ndarray:
@@ -401,20 +445,35 @@ def _point_jacobian(screws: np.ndarray, point: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class AssemblyStack:
-    """The assembly of N targets.
+    """The assembly of N targets, as arrays.
 
     Attributes:
-        configurations: per target its :class:`Configuration`, or ``None`` where it failed.
+        mechanism: the mechanism assembled.
+        q: (N, nq) configurations (rows of failed targets: where their solve stopped).
+        platform_rotations, platform_positions: the platform frame in the world, (N, 3, 3), (N, 3) m.
+        closure_residuals: (N, chains), each chain's largest closure error (m or rad).
         failures: per target ``None``, or the :class:`~spm_vib.errors.AssemblyError` (not
             raised) that :func:`assemble` raises for it.
     """
 
-    configurations: tuple[Configuration | None, ...]
+    mechanism: Mechanism
+    q: np.ndarray
+    platform_rotations: np.ndarray
+    platform_positions: np.ndarray
+    closure_residuals: np.ndarray
     failures: tuple[AssemblyError | None, ...]
 
     @property
     def ok(self) -> np.ndarray:
+        """(N,) True where the target assembled."""
         return np.array([f is None for f in self.failures], dtype=bool)
+
+    def configuration(self, i: int) -> Configuration:
+        """The :class:`Configuration` of target ``i`` (raises its failure if it has one)."""
+        if self.failures[i] is not None:
+            raise self.failures[i]
+        pose = Pose(self.platform_positions[i].copy(), pin.rpy.matrixToRpy(self.platform_rotations[i]))
+        return Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(float(e) for e in self.closure_residuals[i]))
 
 
 def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.ndarray | None = None) -> Configuration:
@@ -430,14 +489,12 @@ def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.n
         where one is at fault, the chain and joint.
     """
     target = mechanism.spec.home_pose if target is None else target
-    stack = assemble_stack(mechanism, [target], None if initial_q is None else np.asarray(initial_q, dtype=float)[None])
-    if stack.failures[0] is not None:
-        raise stack.failures[0]
-    return stack.configurations[0]
+    return assemble_stack(mechanism, [target], None if initial_q is None else np.asarray(initial_q, dtype=float)[None]).configuration(0)
 
 
 def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: np.ndarray | None = None) -> AssemblyStack:
-    """Assemble ``mechanism`` at every target at once (N Newton iterations as array operations).
+    """Assemble ``mechanism`` at every target at once (the Newton iterations of all targets as
+    array operations).
 
     Each target is solved exactly as :func:`assemble` documents; a target that fails keeps its
     error (naming the pose and, where one is at fault, the chain and joint) and does not stop
@@ -450,67 +507,44 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     """
     spec = mechanism.spec
     n = len(targets)
-    failures: list[AssemblyError | None] = [None] * n
+    values, failures = check_targets(mechanism, targets)
+    names = target_coordinate_names(mechanism)
     six_dof = spec.independent_coordinates is None
-    names = COORDINATE_NAMES[:6] if six_dof else tuple(spec.independent_coordinates)
-    values = np.zeros((n, len(names)))
-    for i, target in enumerate(targets):
-        try:
-            coordinates = check_target(mechanism, target)
-        except AssemblyError as error:
-            failures[i] = error
-            continue
-        values[i] = [coordinates[name] for name in names]
     q = np.array(np.broadcast_to(mechanism.warm_start() if initial_q is None else initial_q, (n, mechanism.model.nq)), dtype=float)
     tree = tree_kinematics(mechanism)
-    if six_dof:
-        platform = _platform_joint_placement(mechanism, rotation_from_rpy(values[:, 3:6]), values[:, 0:3])
-        i = tree.ff_q
-        q[:, i : i + 7] = tree.free_flyer_configuration(*platform)
-    system = ClosureSystem(mechanism, () if six_dof else names, platform_fixed=six_dof)
     active = np.array([f is None for f in failures], dtype=bool)
-    q_active, state, converged = _newton(system, q[active], values[active])
     index = np.flatnonzero(active)
+    if six_dof and index.size:
+        platform = _platform_joint_placement(mechanism, rotation_from_rpy(values[index, 3:6]), values[index, 0:3])
+        q[index, tree.ff_q : tree.ff_q + 7] = tree.free_flyer_configuration(*platform)
+    system = ClosureSystem(mechanism, () if six_dof else names, platform_fixed=six_dof)
+    q_active, state, converged = _newton(system, q[index], values[index])
     q[index] = q_active
-    labels = {}
-
-    def fail(k: int, error: AssemblyError) -> None:
-        failures[index[k]] = error
+    rotations, positions = np.full((n, 3, 3), np.nan), np.full((n, 3), np.nan)
+    residuals = np.full((n, len(mechanism.chains)), np.nan)
+    rotations[index], positions[index], residuals[index] = state.platform_rotation, state.platform_position, state.chain_errors
 
     def label(k: int) -> str:
-        if k not in labels:
-            labels[k] = f"{spec.name} at ({format_coordinates(dict(zip(names, values[index[k]])))})"
-        return labels[k]
+        return f"{spec.name} at ({format_coordinates(dict(zip(names, values[index[k]])))})"
 
     for k in np.flatnonzero(~converged):
         errors = state.chain_errors[k]
         worst = int(np.argmax(errors))
-        fail(
-            k,
-            UnreachablePoseError(
-                f"{label(k)}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} "
-                f"left with a closure error of {errors[worst]:.3g})"
-            ),
+        failures[index[k]] = UnreachablePoseError(
+            f"{label(k)}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} left with a closure error of {errors[worst]:.3g})"
         )
     good = np.flatnonzero(converged)
     for k, error in _rank_failures(mechanism, system, state.jacobian[good], [lambda j=j: label(j) for j in good]).items():
-        fail(good[k], error)
-    good = [k for k in good if failures[index[k]] is None]
+        failures[index[good[k]]] = error
+    good = np.array([k for k in good if failures[index[k]] is None], dtype=int)
     for k, error in _limit_failures(mechanism, q_active[good], [lambda j=j: label(j) for j in good]).items():
-        fail(good[k], error)
-    configurations: list[Configuration | None] = [None] * n
-    for k in range(index.size):
-        i = index[k]
-        if failures[i] is not None:
-            continue
-        pose = Pose(state.platform_position[k].copy(), pin.rpy.matrixToRpy(state.platform_rotation[k]))
-        configurations[i] = Configuration(q=q_active[k].copy(), pose=pose, closure_residuals=tuple(float(e) for e in state.chain_errors[k]))
-        if isinstance(targets[i], Pose) and not six_dof:
-            try:
-                _check_dependent_coordinates(mechanism, targets[i], configurations[i], label(k))
-            except AssemblyError as error:
-                configurations[i], failures[i] = None, error
-    return AssemblyStack(tuple(configurations), tuple(failures))
+        failures[index[good[k]]] = error
+    if not six_dof:
+        for k in good:
+            i = index[k]
+            if failures[i] is None and isinstance(targets[i], Pose):
+                failures[i] = _dependent_coordinates_failure(mechanism, targets[i], rotations[i], positions[i], label(k))
+    return AssemblyStack(mechanism, q, rotations, positions, residuals, tuple(failures))
 
 
 def _platform_joint_placement(mechanism: Mechanism, rotations: np.ndarray, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -632,14 +666,17 @@ def _limit_failures(mechanism: Mechanism, q: np.ndarray, labels: Sequence) -> di
     return failures
 
 
-def _check_dependent_coordinates(mechanism: Mechanism, target: Pose, configuration: Configuration, label: str) -> None:
-    requested, reached = target.vector(), configuration.pose.vector()
-    error = np.abs(np.concatenate([requested[:3] - reached[:3], wrap_angle(requested[3:] - reached[3:])]))
-    if np.max(error) > 1e-9:
-        raise UnreachablePoseError(
-            f"{label}: the requested pose {target} is not reachable; its independent coordinates "
-            f"{', '.join(mechanism.spec.independent_coordinates)} give {configuration.pose}"
-        )
+def _dependent_coordinates_failure(mechanism: Mechanism, target: Pose, rotation: np.ndarray, position: np.ndarray, label: str) -> UnreachablePoseError | None:
+    """For a robot with fewer than six DOFs given a whole :class:`Pose`: the error if the
+    assembled platform (from the independent coordinates) is not at that pose."""
+    reached = Pose(position.copy(), pin.rpy.matrixToRpy(rotation))
+    requested = target.vector()
+    error = np.abs(np.concatenate([requested[:3] - reached.position, wrap_angle(requested[3:] - reached.rpy)]))
+    if np.max(error) <= 1e-9:
+        return None
+    return UnreachablePoseError(
+        f"{label}: the requested pose {target} is not reachable; its independent coordinates {', '.join(mechanism.spec.independent_coordinates)} give {reached}"
+    )
 
 
 #: Gauss-Newton steps of :func:`nearest_configuration` before it gives up.

@@ -67,13 +67,6 @@ class FramePlacements:
     positions: np.ndarray
 
 
-def _rodrigues(axes: np.ndarray, angles: np.ndarray) -> np.ndarray:
-    """``exp(skew(a) t)`` for unit axes ``(k, 3)`` and angles ``(N, k)``: ``(N, k, 3, 3)``."""
-    K = skew(axes)
-    s, c = np.sin(angles)[..., None, None], np.cos(angles)[..., None, None]
-    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
-
-
 def _so3_exp_and_left_jacobian(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``exp(skew(w))`` and ``V = I + (1 - cos t)/t^2 K + (t - sin t)/t^3 K^2`` (``K = skew(w)``,
     ``t = |w|``) for rotation vectors ``(N, 3)``; series below ``t = 1e-6``."""
@@ -89,6 +82,26 @@ def _so3_exp_and_left_jacobian(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     R = eye + a[:, None, None] * K + b[:, None, None] * K2
     V = eye + b[:, None, None] * K + c[:, None, None] * K2
     return R, V
+
+
+@dataclass(frozen=True)
+class _Step:
+    """One array step of the forward kinematics: joints of one depth and one kind.
+
+    ``A0 = R_place``, ``A1 = R_place K``, ``A2 = R_place K^2`` with ``K = skew(axis)`` (so a
+    revolute joint's local rotation is ``A0 + sin t A1 + (1 - cos t) A2``); ``slide = R_place a``.
+    """
+
+    joints: np.ndarray
+    parents: np.ndarray
+    q_indices: np.ndarray
+    revolute: bool
+    from_world: bool
+    A0: np.ndarray
+    A1: np.ndarray
+    A2: np.ndarray
+    t_place: np.ndarray
+    slide: np.ndarray
 
 
 class TreeKinematics:
@@ -130,6 +143,7 @@ class TreeKinematics:
             for d in range(1, int(depth.max()) + 1)
             if np.any(depth[self.one_dof] == d)
         ]
+        self._steps = [step for level in self.levels for step in self._level_steps(level)]
         self.supports = np.zeros((model.njoints, model.nv), dtype=bool)
         for j in range(1, model.njoints):
             self.supports[j] = self.supports[self.parents[j]]
@@ -138,6 +152,34 @@ class TreeKinematics:
         self.frame_supports = self.supports[self.frame_parents]
         self.lower = model.lowerPositionLimit
         self.upper = model.upperPositionLimit
+
+    def _level_steps(self, level: np.ndarray) -> list[_Step]:
+        """The joints of one depth as array steps: revolute and prismatic apart, those hanging
+        from the world apart (their parent placement is the identity)."""
+        steps = []
+        for revolute in (True, False):
+            for from_world in (True, False):
+                members = level[(self.revolute[level] == revolute) & ((self.parents[self.one_dof[level]] == 0) == from_world)]
+                if not members.size:
+                    continue
+                joints = self.one_dof[members]
+                R_place, axes = self.placement_rotations[joints], self.axes[members]
+                K = skew(axes)
+                steps.append(
+                    _Step(
+                        joints=joints,
+                        parents=self.parents[joints],
+                        q_indices=self.one_dof_q[members],
+                        revolute=revolute,
+                        from_world=from_world,
+                        A0=R_place,
+                        A1=R_place @ K,
+                        A2=R_place @ K @ K,
+                        t_place=self.placement_translations[joints],
+                        slide=np.einsum("kij,kj->ki", R_place, axes),
+                    )
+                )
+        return steps
 
     def _motion_axes(self, model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
         """Each 1-DOF joint's unit axis in its own frame and whether it is revolute, read from
@@ -162,25 +204,25 @@ class TreeKinematics:
         rotations = np.empty((n, self.njoints, 3, 3))
         translations = np.empty((n, self.njoints, 3))
         rotations[:, 0], translations[:, 0] = np.eye(3), 0.0
-        ff = self.free_flyer
-        ff_rotation = rotation_from_quaternion(q[:, self.ff_q + 3 : self.ff_q + 7])
-        parent = self.parents[ff]  # the universe: the free-flyer hangs from the world
-        rotations[:, ff] = rotations[:, parent] @ self.placement_rotations[ff] @ ff_rotation
-        translations[:, ff] = np.einsum("nij,j->ni", rotations[:, parent], self.placement_translations[ff]) + translations[:, parent]
-        translations[:, ff] += np.einsum("nij,nj->ni", rotations[:, parent] @ self.placement_rotations[ff], q[:, self.ff_q : self.ff_q + 3])
-        values = q[:, self.one_dof_q]
-        for level in self.levels:
-            joints = self.one_dof[level]
-            parents = self.parents[joints]
-            R_place, t_place = self.placement_rotations[joints], self.placement_translations[joints]
-            revolute = self.revolute[level]
-            motion = _rodrigues(self.axes[level], values[:, level] * revolute)  # identity for prismatic joints
-            slide = self.axes[level] * (values[:, level] * ~revolute)[..., None]  # zero for revolute joints
-            R_parent, t_parent = rotations[:, parents], translations[:, parents]
-            R_local = R_place @ motion
-            t_local = t_place + np.einsum("kij,nkj->nki", R_place, slide)
-            rotations[:, joints] = R_parent @ R_local
-            translations[:, joints] = np.einsum("nkij,nkj->nki", R_parent, t_local) + t_parent
+        ff, i = self.free_flyer, self.ff_q  # the free-flyer hangs from the world
+        R0, t0 = self.placement_rotations[ff], self.placement_translations[ff]
+        rotations[:, ff] = R0 @ rotation_from_quaternion(q[:, i + 3 : i + 7])
+        translations[:, ff] = t0 + q[:, i : i + 3] @ R0.T
+        for step in self._steps:
+            values = q[:, step.q_indices]
+            if step.revolute:  # R_local = R_place exp(K t) = A0 + sin t A1 + (1 - cos t) A2; t_local = t_place
+                s, c = np.sin(values)[..., None, None], np.cos(values)[..., None, None]
+                R_local = step.A0 + s * step.A1 + (1.0 - c) * step.A2
+                t_local = np.broadcast_to(step.t_place, (n,) + step.t_place.shape)
+            else:  # R_local = R_place; t_local = t_place + (R_place a) t
+                R_local = np.broadcast_to(step.A0, (n,) + step.A0.shape)
+                t_local = step.t_place + values[..., None] * step.slide
+            if step.from_world:
+                rotations[:, step.joints], translations[:, step.joints] = R_local, t_local
+            else:
+                R_parent = rotations[:, step.parents]
+                rotations[:, step.joints] = R_parent @ R_local
+                translations[:, step.joints] = np.einsum("nkij,nkj->nki", R_parent, t_local) + translations[:, step.parents]
         return TreePlacements(rotations, translations)
 
     def frames(self, placements: TreePlacements, frame_ids: np.ndarray | None = None) -> FramePlacements:

@@ -1,0 +1,106 @@
+"""Assembly of a stack of targets (spm_vib.assembly.assemble_stack).
+
+Each assembled configuration is checked with Pinocchio's own forward kinematics (closure
+residual, requested coordinates, joint limits), for every bundled robot; a stack that mixes
+good targets with bad ones (outside the workspace, not a number, unreachable, the wrong kind)
+keeps each target's own error, with the message the one-target call raises, and solves the
+others as if they were alone.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from _helpers import coordinate_error, coordinates_of, forward, robot, sample_targets
+
+import spm_vib
+from spm_vib.assembly import assemble, assemble_stack, check_targets
+from spm_vib.errors import AssemblyError, PoseOutsideWorkspaceError, SpmVibError
+from spm_vib.pose import Pose
+
+RESIDUAL = 1e-10
+
+
+def _bad_targets(mechanism) -> list:
+    """Targets that must fail: outside the workspace, a NaN, a wrong key set, the wrong type, far away."""
+    spec = mechanism.spec
+    names = spec.independent_coordinates or ("x", "y", "z", "roll", "pitch", "yaw")
+    home = dict(zip(("x", "y", "z", "roll", "pitch", "yaw"), spec.home_pose.vector()))
+    first = names[0]
+    lower, upper = spec.workspace[first]
+    outside = {**{n: home.get(n, 0.5 * sum(spec.workspace[n])) for n in names}, first: upper + 0.5 * (upper - lower) + 0.01}
+    for name in names:
+        if name.startswith("tool"):
+            outside.setdefault(name, 0.5 * sum(spec.workspace[name]))
+    not_a_number = {**{n: 0.5 * sum(spec.workspace[n]) for n in names}, first: float("nan")}
+    wrong_keys = {"nonsense": 1.0}
+    far = Pose(spec.home_pose.position + np.array([0.0, 0.0, 50.0]), spec.home_pose.rpy)
+    return [outside, not_a_number, wrong_keys, "not a pose", far]
+
+
+@pytest.mark.parametrize("name", spm_vib.bundled_robot_names())
+def test_stacked_configurations_close_every_loop_with_pinocchio(name):
+    mechanism = robot(name)
+    targets = sample_targets(mechanism, 6, seed=11)
+    stack = assemble_stack(mechanism, [t for t, _ in targets])
+    assert stack.ok.sum() >= 4, [str(f) for f in stack.failures if f is not None]
+    model = mechanism.model
+    for i, (_, requested) in enumerate(targets):
+        if not stack.ok[i]:
+            continue
+        q = stack.q[i]
+        data = forward(model, q)
+        for chain in mechanism.chains:
+            for closure in chain.closures:
+                a, b = data.oMf[closure.chain_frame_id], data.oMf[closure.other_frame_id]
+                assert np.linalg.norm(a.translation - b.translation) < RESIDUAL
+                if closure.type == "weld":
+                    assert np.linalg.norm(pin.log3(a.rotation @ b.rotation.T)) < RESIDUAL
+                elif closure.type == "revolute":
+                    assert abs(a.rotation[:, 2] @ b.rotation[:, 0]) < RESIDUAL and abs(a.rotation[:, 2] @ b.rotation[:, 1]) < RESIDUAL
+            for qi in chain.q_indices:
+                assert model.lowerPositionLimit[qi] - 1e-12 <= q[qi] <= model.upperPositionLimit[qi] + 1e-12
+        placement = data.oMf[mechanism.platform_frame_id]
+        assert coordinate_error(requested, coordinates_of(placement, mechanism.spec.tool_point)) < 1e-10
+        configuration = stack.configuration(i)
+        np.testing.assert_allclose(configuration.pose.position, placement.translation, atol=1e-12)
+        np.testing.assert_allclose(configuration.pose.rotation, placement.rotation, atol=1e-12)
+        assert configuration.residual < RESIDUAL
+
+
+@pytest.mark.parametrize("name", ["tricept", "gough_stewart", "delta", "rrr3_planar"])
+def test_a_mixed_stack_keeps_each_targets_own_error_and_solves_the_rest(name):
+    mechanism = robot(name)
+    good = [t for t, _ in sample_targets(mechanism, 3, seed=4)]
+    bad = _bad_targets(mechanism)
+    targets = [good[0], *bad[:2], good[1], *bad[2:], good[2]]
+    stack = assemble_stack(mechanism, targets)
+    for i, target in enumerate(targets):
+        try:
+            alone = assemble(mechanism, target)
+        except SpmVibError as error:
+            failure = stack.failures[i]
+            assert type(failure) is type(error) and str(failure) == str(error), (i, failure, error)
+            with pytest.raises(type(error)):
+                stack.configuration(i)
+            continue
+        assert stack.failures[i] is None
+        np.testing.assert_allclose(stack.q[i], alone.q, atol=1e-12)
+    assert isinstance(stack.failures[1], PoseOutsideWorkspaceError)
+    assert all(isinstance(stack.failures[k], AssemblyError) for k in (1, 2, 4, 5, 6))
+
+
+def test_check_targets_messages_name_the_coordinate_and_the_workspace():
+    mechanism = robot("tricept")
+    values, failures = check_targets(mechanism, _bad_targets(mechanism))
+    assert "outside the workspace: tool_x=" in str(failures[0])
+    assert "tool_x=nan is not a finite number" in str(failures[1])
+    assert "got nonsense" in str(failures[2])
+    assert "got str" in str(failures[3])
+    assert np.all(np.isnan(values[:4]))
+
+
+def test_an_empty_stack_is_empty():
+    stack = assemble_stack(robot("gough_stewart"), [])
+    assert stack.q.shape == (0, robot("gough_stewart").model.nq) and stack.failures == ()
