@@ -50,12 +50,14 @@ __all__ = [
     "ClosureSystem",
     "Configuration",
     "assemble",
+    "assemble_from_neighbours",
     "assemble_stack",
     "check_target",
     "check_targets",
     "closure_equations",
     "closure_errors",
     "closure_rows",
+    "closure_system",
     "home_configuration",
     "initial_guess",
     "nearest_configuration",
@@ -239,14 +241,14 @@ def closure_errors(kind: str, R_a: np.ndarray, p_a: np.ndarray, R_b: np.ndarray,
     return error
 
 
-def closure_rows(kind: str, R_a: np.ndarray, R_b: np.ndarray, J_a: np.ndarray, J_b: np.ndarray) -> np.ndarray:
-    """Jacobian rows (..., n_equations, nv) of :func:`closure_errors` from the frames' Jacobians
-    ``[w; v_f]`` (..., 6, nv) (angular velocity and frame-origin velocity per velocity column).
+def closure_rows(kind: str, R_a: np.ndarray, R_b: np.ndarray, J: np.ndarray) -> np.ndarray:
+    """Jacobian rows (..., n_equations, nv) of :func:`closure_errors` from the frames' relative
+    Jacobian ``J = J_a - J_b`` (..., 6, nv), each ``[w; v_f]`` (angular velocity and
+    frame-origin velocity per velocity column).
 
     A weld's rotation rows are ``w_a - w_b`` (the rate of ``log3`` at the closed configuration);
     a revolute's are ``(z_a x x_b) . (w_a - w_b)`` and ``(z_a x y_b) . (w_a - w_b)``.
     """
-    J = J_a - J_b
     if kind == "point":
         return J[..., 3:6, :]
     if kind == "weld":
@@ -265,7 +267,7 @@ def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> 
     if frame_jacobian is None:
         return error, None
     J_a, J_b = (twist_from_pinocchio(frame_jacobian(f)) for f in (closure.chain_frame_id, closure.other_frame_id))
-    return error, closure_rows(closure.type, a.rotation, b.rotation, J_a, J_b)
+    return error, closure_rows(closure.type, a.rotation, b.rotation, J_a - J_b)
 
 
 class _AssemblyTables:
@@ -406,8 +408,7 @@ class ClosureSystem:
             closure_max[:, members] = np.max(np.abs(error), axis=2)
             if with_jacobian:
                 S = np.swapaxes(screws[:, :, cols], 1, 2)  # (N, g, 6, c)
-                J_a, J_b = _point_jacobian(S * mask_a[:, None, :], p[:, a]), _point_jacobian(S * mask_b[:, None, :], p[:, b])
-                jacobian[:, rows[:, :, None], cols[:, None, :]] = closure_rows(kind, R[:, a], R[:, b], J_a, J_b)
+                jacobian[:, rows[:, :, None], cols[:, None, :]] = closure_rows(kind, R[:, a], R[:, b], _relative_jacobian(S, p[:, a], p[:, b], mask_a, mask_b))
         errors = np.maximum.reduceat(closure_max, self.chain_starts, axis=1) if self.closures else np.zeros((n, 0))
         if self.coordinates:
             rows, cols = self.coordinate_layout
@@ -441,6 +442,28 @@ def _point_jacobian(screws: np.ndarray, point: np.ndarray) -> np.ndarray:
     (..., 6, c) and points (..., 3)."""
     w = screws[..., 0:3, :]
     return np.concatenate([w, screws[..., 3:6, :] - cross(point[..., :, None], w, axis=-2)], axis=-2)
+
+
+def _relative_jacobian(screws: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, mask_a: np.ndarray, mask_b: np.ndarray) -> np.ndarray:
+    """``J_a - J_b`` (N, g, 6, c) of frames ``a`` and ``b`` at ``p_a``, ``p_b`` (N, g, 3), moved by
+    the columns of masks ``mask_a``, ``mask_b`` (g, c) of the screws (N, g, 6, c). A frame that
+    no column moves (the platform's, when it is placed) contributes nothing."""
+    J = _point_jacobian(screws if np.all(mask_a) else screws * mask_a[:, None, :], p_a)
+    if np.any(mask_b):
+        J = J - _point_jacobian(screws * mask_b[:, None, :], p_b)
+    return J
+
+
+_closure_systems = per_mechanism(lambda mechanism: {})
+
+
+def closure_system(mechanism: Mechanism, coordinates: Sequence[str], platform_fixed: bool) -> ClosureSystem:
+    """The :class:`ClosureSystem` of ``mechanism`` for these unknowns, built once and kept."""
+    key = (tuple(coordinates), bool(platform_fixed))
+    systems = _closure_systems(mechanism)
+    if key not in systems:
+        systems[key] = ClosureSystem(mechanism, coordinates, platform_fixed)
+    return systems[key]
 
 
 @dataclass(frozen=True)
@@ -517,7 +540,7 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     if six_dof and index.size:
         platform = _platform_joint_placement(mechanism, rotation_from_rpy(values[index, 3:6]), values[index, 0:3])
         q[index, tree.ff_q : tree.ff_q + 7] = tree.free_flyer_configuration(*platform)
-    system = ClosureSystem(mechanism, () if six_dof else names, platform_fixed=six_dof)
+    system = closure_system(mechanism, () if six_dof else names, platform_fixed=six_dof)
     q_active, state, converged = _newton(system, q[index], values[index])
     q[index] = q_active
     rotations, positions = np.full((n, 3, 3), np.nan), np.full((n, 3), np.nan)
@@ -544,6 +567,43 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
             i = index[k]
             if failures[i] is None and isinstance(targets[i], Pose):
                 failures[i] = _dependent_coordinates_failure(mechanism, targets[i], rotations[i], positions[i], label(k))
+    return AssemblyStack(mechanism, q, rotations, positions, residuals, tuple(failures))
+
+
+def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target]) -> AssemblyStack:
+    """:func:`assemble_stack` from home, then continuation: a target that is unreachable from
+    home is started again from the configuration of the nearest target already assembled (in
+    the requested coordinates, m and rad alike), as long as that assembles more of them. A
+    target that stays unreachable keeps the error of its start from home.
+
+    For a grid or a trajectory this closes poses that a start from home misses (a far corner
+    of the workspace), and gives the same configuration where both starts reach one.
+    """
+    stack = assemble_stack(mechanism, targets)
+    keys, _ = check_targets(mechanism, targets)
+    q, failures = stack.q.copy(), list(stack.failures)
+    rotations, positions, residuals = stack.platform_rotations.copy(), stack.platform_positions.copy(), stack.closure_residuals.copy()
+    while True:
+        solved = np.array([f is None for f in failures])
+        retry = np.array([isinstance(f, UnreachablePoseError) for f in failures])
+        if not solved.any() or not retry.any():
+            break
+        solved_index, retry_index = np.flatnonzero(solved), np.flatnonzero(retry)
+        distances = np.sum((keys[retry_index, None, :] - keys[None, solved_index, :]) ** 2, axis=2)
+        starts = q[solved_index[np.argmin(distances, axis=1)]]
+        again = assemble_stack(mechanism, [targets[i] for i in retry_index], starts)
+        closed = np.flatnonzero(again.ok)
+        if not closed.size:
+            break
+        for k in closed:
+            i = retry_index[k]
+            q[i], rotations[i], positions[i], residuals[i], failures[i] = (
+                again.q[k],
+                again.platform_rotations[k],
+                again.platform_positions[k],
+                again.closure_residuals[k],
+                None,
+            )
     return AssemblyStack(mechanism, q, rotations, positions, residuals, tuple(failures))
 
 
@@ -734,7 +794,7 @@ def nearest_configuration(
         if spec.independent_coordinates is None:
             _set_platform(mechanism, q, Pose.from_vector([coordinates[n] for n in COORDINATE_NAMES[:6]]))
             coordinates, platform_fixed = {}, True
-    system = ClosureSystem(mechanism, tuple(coordinates), platform_fixed=platform_fixed)
+    system = closure_system(mechanism, tuple(coordinates), platform_fixed=platform_fixed)
     targets = np.array([list(coordinates.values())], dtype=float)
     position = {int(v): k for k, v in enumerate(system.columns)}
     wanted = [(columns[n][0], position[columns[n][1]], float(v)) for n, v in joint_values.items()]

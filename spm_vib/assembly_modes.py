@@ -27,12 +27,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assembly import (
-    ClosureSystem,
     Configuration,
     Target,
     _is_revolute,
     _joint_columns,
     check_target,
+    closure_system,
     nearest_configuration,
 )
 from .description.mechanism import Mechanism
@@ -162,7 +162,7 @@ def conditioning(mechanism: Mechanism, configuration: Configuration, kinematics=
     L = mechanism.characteristic_length
     six_dof = spec.independent_coordinates is None
     coordinates = {} if six_dof else check_target(mechanism, configuration.pose)
-    system = ClosureSystem(mechanism, tuple(coordinates), platform_fixed=six_dof)
+    system = closure_system(mechanism, tuple(coordinates), platform_fixed=six_dof)
     J = system.evaluate(configuration.q[None], np.array([list(coordinates.values())], dtype=float)).jacobian[0]
     row_scale = []
     for chain in mechanism.chains:

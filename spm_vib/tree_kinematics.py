@@ -24,13 +24,18 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .conventions import skew
+from .conventions import skew, twist_from_pinocchio
 from .description.mechanism import Mechanism
-from .per_mechanism import per_mechanism
+from .per_mechanism import ThreadData, per_mechanism
 from .rotations import quaternion_from_rotation, rotation_from_quaternion
 from .screws import cross
 
-__all__ = ["FramePlacements", "TreeKinematics", "TreePlacements", "tree_kinematics"]
+__all__ = ["SMALL_STACK", "FramePlacements", "TreeKinematics", "TreePlacements", "tree_kinematics"]
+
+
+#: Stacks up to this size are read from Pinocchio configuration by configuration (a call costs
+#: about a microsecond; the array steps cost more than that in Python overhead for so few).
+SMALL_STACK = 4
 
 
 @dataclass(frozen=True)
@@ -40,10 +45,13 @@ class TreePlacements:
     Attributes:
         rotations: ``(N, njoints, 3, 3)``, world-from-joint axes.
         translations: ``(N, njoints, 3)``, joint origins in the world (m).
+        screws: the joint screws (:meth:`TreeKinematics.joint_screws`) where they came with
+            the placements (small stacks, from Pinocchio), else ``None``.
     """
 
     rotations: np.ndarray
     translations: np.ndarray
+    screws: np.ndarray | None = None
 
     def homogeneous(self) -> np.ndarray:
         """``(N, njoints, 4, 4)`` homogeneous matrices (as ``data.oMi[j].homogeneous``)."""
@@ -117,6 +125,7 @@ class TreeKinematics:
 
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
+        self._model, self._data = model, ThreadData(model)
         self.nq, self.nv, self.njoints, self.nframes = model.nq, model.nv, model.njoints, len(model.frames)
         self.parents = np.array(model.parents, dtype=int)
         self.free_flyer = mechanism.platform_joint_id
@@ -198,9 +207,15 @@ class TreeKinematics:
     # -- placements ----------------------------------------------------------------------
 
     def placements(self, q: np.ndarray) -> TreePlacements:
-        """World placement of every joint for configurations ``q`` (N, nq): ``data.oMi``."""
+        """World placement of every joint for configurations ``q`` (N, nq): ``data.oMi``.
+
+        Stacks of at most :data:`SMALL_STACK` are read from Pinocchio's own
+        ``computeJointJacobians`` (with the screws), larger ones computed by the array steps.
+        """
         q = np.asarray(q, dtype=float)
         n = q.shape[0]
+        if n <= SMALL_STACK:
+            return self._pinocchio_placements(q)
         rotations = np.empty((n, self.njoints, 3, 3))
         translations = np.empty((n, self.njoints, 3))
         rotations[:, 0], translations[:, 0] = np.eye(3), 0.0
@@ -225,6 +240,19 @@ class TreeKinematics:
                 translations[:, step.joints] = np.einsum("nkij,nkj->nki", R_parent, t_local) + translations[:, step.parents]
         return TreePlacements(rotations, translations)
 
+    def _pinocchio_placements(self, q: np.ndarray) -> TreePlacements:
+        model, data = self._model, self._data.get()
+        n = q.shape[0]
+        rotations = np.empty((n, self.njoints, 3, 3))
+        translations = np.empty((n, self.njoints, 3))
+        jacobians = np.empty((n, 6, self.nv))
+        for k in range(n):
+            pin.computeJointJacobians(model, data, q[k])
+            for j, placement in enumerate(data.oMi):
+                rotations[k, j], translations[k, j] = placement.rotation, placement.translation
+            jacobians[k] = data.J
+        return TreePlacements(rotations, translations, twist_from_pinocchio(jacobians, axis=1))
+
     def frames(self, placements: TreePlacements, frame_ids: np.ndarray | None = None) -> FramePlacements:
         """World placement of the frames ``frame_ids`` (default every frame): ``data.oMf``
         after ``updateFramePlacements``, as ``(N, k, 3, 3)`` and ``(N, k, 3)``."""
@@ -244,6 +272,8 @@ class TreeKinematics:
         A revolute joint about world axis ``a`` through ``p`` has ``[a; p x a]``, a prismatic
         joint ``[0; a]``; the free-flyer's six columns are its local ``[v; w]`` basis moved to the world.
         """
+        if placements.screws is not None:
+            return placements.screws
         n = placements.rotations.shape[0]
         screws = np.zeros((n, 6, self.nv))
         joints = self.one_dof

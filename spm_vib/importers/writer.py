@@ -172,10 +172,10 @@ def _pose_dict(pose: Pose) -> dict:
 
 def _independent_coordinates(mechanism, q: np.ndarray, source: str) -> tuple[list[str] | None, int]:
     """The platform coordinates (of ``x y z roll pitch yaw``) that best fix the closed mechanism's motion at ``q``."""
-    from ..assembly import ClosureSystem
+    from ..assembly import closure_system
     from ..rotations import rpy_from_rotation, rpy_rates_from_world_angular_velocity
 
-    system = ClosureSystem(mechanism, (), platform_fixed=False)
+    system = closure_system(mechanism, (), platform_fixed=False)
     J = system.evaluate(q[None]).jacobian[0]
     N = scipy.linalg.null_space(J, rcond=1e-9)
     d = N.shape[1]
