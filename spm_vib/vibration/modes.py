@@ -7,18 +7,28 @@ sign is fixed so that its largest-magnitude entry is positive.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
-import scipy.linalg.lapack
 from scipy.optimize import linear_sum_assignment
 
-from ..errors import ModelError, UnstableModelError, check_choice
+from ..errors import InvalidArgumentError, ModelError, SpmVibError, UnstableModelError, check_choice
 from ..finite import require_finite
 from ..options import NORMALISATIONS, Normalisation
 
-__all__ = ["NORMALISATIONS", "REPEATED_TOLERANCE", "DampedModes", "Modes", "canonical_repeated_basis", "damped_modes", "orient_columns", "undamped_modes"]
+__all__ = [
+    "NORMALISATIONS",
+    "REPEATED_TOLERANCE",
+    "DampedModes",
+    "Modes",
+    "ModesStack",
+    "canonical_repeated_basis",
+    "damped_modes",
+    "orient_columns",
+    "undamped_modes",
+    "undamped_modes_stack",
+]
 
 
 @dataclass(frozen=True)
@@ -116,70 +126,226 @@ def canonical_repeated_basis(eigenvalues: np.ndarray, shapes: np.ndarray, rows: 
     return shapes
 
 
-def _generalised_eigh(K: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``K u = w^2 M u`` by LAPACK's ``dsygvd``: the routine ``scipy.linalg.eigh(K, M)`` calls,
-    without its argument checks (the same numbers, bit for bit)."""
-    K, M = np.asarray(K, dtype=float), np.asarray(M, dtype=float)
-    if K.shape != M.shape or not (np.all(np.isfinite(K)) and np.all(np.isfinite(M))):
-        return scipy.linalg.eigh(K, M)  # its errors for bad input
-    eigenvalues, shapes, info = _DSYGVD(K, M, itype=1, jobz="V", uplo="L")
-    if info != 0:
-        return scipy.linalg.eigh(K, M)  # its error (M not positive definite, no convergence)
-    return eigenvalues, shapes
+@dataclass(frozen=True)
+class ModesStack:
+    """Undamped modes of a stack of ``N`` poses (Eq. 39-41), ascending per pose.
+
+    Attributes:
+        omega: natural frequencies (N, n), rad/s.
+        shapes: ``Phi`` per pose (N, n, n), one mode per column.
+        normalisation: ``"unit"`` or ``"mass"``.
+        modal_mass, modal_stiffness, modal_damping: diagonals of ``Phi^T M Phi`` (kg, kg m^2),
+            ``Phi^T K Phi`` (N/m, N m/rad), ``Phi^T C Phi`` (N s/m, N m s/rad), (N, n).
+        damping_coupling: per pose (N,), as :attr:`Modes.damping_coupling`.
+        failures: per pose, ``None`` or the error (not raised) that :func:`undamped_modes`
+            raises for that pose alone; every entry of a failed pose is NaN.
+    """
+
+    omega: np.ndarray
+    shapes: np.ndarray
+    normalisation: Normalisation
+    modal_mass: np.ndarray
+    modal_stiffness: np.ndarray
+    modal_damping: np.ndarray
+    damping_coupling: np.ndarray
+    failures: tuple[SpmVibError | None, ...]
+
+    def __len__(self) -> int:
+        return len(self.failures)
+
+    @property
+    def ok(self) -> np.ndarray:
+        """True (N,) for the poses whose modes were solved."""
+        return np.array([failure is None for failure in self.failures], dtype=bool)
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """Natural frequencies (N, n), Hz."""
+        return self.omega / (2.0 * np.pi)
+
+    def pose(self, index: int) -> Modes:
+        """The modes of pose ``index``.
+
+        Raises:
+            SpmVibError: the pose's failure (see :attr:`failures`).
+        """
+        failure = self.failures[index]
+        if failure is not None:
+            raise failure.with_traceback(None)
+        return Modes(
+            omega=self.omega[index],
+            shapes=self.shapes[index],
+            normalisation=self.normalisation,
+            modal_mass=self.modal_mass[index],
+            modal_stiffness=self.modal_stiffness[index],
+            modal_damping=self.modal_damping[index],
+            damping_coupling=float(self.damping_coupling[index]),
+        )
+
+    @classmethod
+    def of(cls, modes: Sequence[Modes]) -> ModesStack:
+        """The stack of already solved modes (of one normalisation), none failed."""
+        normalisations = {m.normalisation for m in modes}
+        if len(normalisations) != 1:
+            raise InvalidArgumentError(f"a stack of modes needs one normalisation, got {sorted(normalisations) or 'no modes'}")
+        return cls(
+            omega=np.stack([m.omega for m in modes]),
+            shapes=np.stack([m.shapes for m in modes]),
+            normalisation=modes[0].normalisation,
+            modal_mass=np.stack([m.modal_mass for m in modes]),
+            modal_stiffness=np.stack([m.modal_stiffness for m in modes]),
+            modal_damping=np.stack([m.modal_damping for m in modes]),
+            damping_coupling=np.array([m.damping_coupling for m in modes], dtype=float),
+            failures=(None,) * len(modes),
+        )
 
 
-_DSYGVD = scipy.linalg.lapack.dsygvd
+def _caught(check: Callable[..., object], *args: object) -> SpmVibError | None:
+    """The error ``check(*args)`` raises, or ``None``."""
+    try:
+        check(*args)
+    except SpmVibError as error:
+        return error
+    return None
+
+
+def _lower_symmetric(A: np.ndarray) -> np.ndarray:
+    """The symmetric matrices (stack) read from the lower triangles, as LAPACK (``uplo="L"``) reads them."""
+    lower = np.tril(A)
+    return lower + np.swapaxes(np.tril(A, -1), -1, -2)
+
+
+def _inverse_cholesky(M: np.ndarray, failures: list[SpmVibError | None]) -> np.ndarray:
+    """``L^-1`` (N, n, n) with ``M = L L^T`` for the poses not failed yet; a pose whose ``M`` is
+    not positive definite gets its :class:`ModelError` in ``failures`` (and the identity)."""
+    eye = np.eye(M.shape[-1])
+    lower = _lower_symmetric(M)
+    lower[[failure is not None for failure in failures]] = eye
+    try:
+        L = np.linalg.cholesky(lower)
+    except np.linalg.LinAlgError:  # some pose's M is not positive definite: find which, one by one
+        L = np.empty_like(lower)
+        for i, matrix in enumerate(lower):
+            try:
+                L[i] = np.linalg.cholesky(matrix)
+            except np.linalg.LinAlgError:
+                smallest = float(np.linalg.eigvalsh(0.5 * (M[i] + M[i].T))[0])
+                failures[i] = ModelError(
+                    f"the mass matrix is not positive definite (smallest eigenvalue {smallest:.3g}): a motion of the model moves no mass, "
+                    "or the inertias are not physical"
+                )
+                L[i] = eye
+    return np.linalg.inv(L)
+
+
+def _repeated(eigenvalues: np.ndarray) -> np.ndarray:
+    """True (N,) for the poses with a repeated eigenspace in the sense of :func:`canonical_repeated_basis`
+    (two neighbouring ``w^2`` within :data:`REPEATED_TOLERANCE`)."""
+    return np.any(np.diff(eigenvalues, axis=-1) <= REPEATED_TOLERANCE * np.abs(eigenvalues[..., 1:]), axis=-1)
+
+
+_MODES_SOURCE = "the mass, stiffness and damping of the robot (URDF inertias, spec wrenches)"
+
+
+def undamped_modes_stack(
+    M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: Normalisation = "unit", platform_map: np.ndarray | None = None
+) -> ModesStack:
+    """Solve ``K u = w^2 M u`` (Eq. 39-41) for each of ``N`` poses; a pose that fails gets NaN and its error.
+
+    ``M = L L^T`` (Cholesky), ``A = L^-1 K L^-T`` is symmetric with the eigenvalues ``w^2`` and
+    the eigenvectors ``v``, and ``u = L^-T v`` are the mass-normalised modes, all batched over
+    the stack. Repeated eigenspaces get the basis of :func:`canonical_repeated_basis`, then the
+    columns are scaled (``normalisation``) and oriented (:func:`orient_columns`). ``M`` and ``K``
+    are read from their lower triangles.
+
+    Args:
+        M, K, C: mass (kg, kg m^2), stiffness (N/m, N m/rad) and damping (N s/m, N m s/rad)
+            matrices, (N, n, n).
+        platform_map: the model's ``basis`` (6 x n, or N x 6 x n: the platform motion of each
+            coordinate), used to fix the basis of repeated eigenspaces; default the identity.
+
+    Returns:
+        the modes; ``failures[i]`` is the error of pose ``i``, in the order the checks run:
+        :class:`~spm_vib.errors.NonFiniteResultError` for a non-finite ``M``, ``K`` or ``C``
+        (then for non-finite modes), :class:`~spm_vib.errors.ModelError` for an ``M`` that is
+        not positive definite, :class:`~spm_vib.errors.UnstableModelError` for a ``K`` that
+        leaves a motion without stiffness (naming it, oriented as the modes are).
+
+    Raises:
+        InvalidArgumentError: ``normalisation`` unknown, or the matrices not one stack of square matrices.
+    """
+    check_choice("normalisation", normalisation, NORMALISATIONS)
+    M, K, C = (np.asarray(matrix, dtype=float) for matrix in (M, K, C))
+    if M.ndim != 3 or M.shape[1] != M.shape[2] or K.shape != M.shape or C.shape != M.shape:
+        raise InvalidArgumentError(f"M, K and C must be stacks of square matrices of one shape (N, n, n), got {M.shape}, {K.shape} and {C.shape}")
+    N, n = M.shape[:2]
+    failures: list[SpmVibError | None] = [None] * N
+    for label, matrix, source in (("M", M, "the URDF's masses and inertias"), ("K", K, "the wrenches' stiffness"), ("C", C, "the wrenches' damping")):
+        for i in np.flatnonzero(~np.all(np.isfinite(matrix), axis=(1, 2))):
+            failures[i] = failures[i] or _caught(require_finite, f"the matrix {label}", matrix[i], source)
+    L_inv = _inverse_cholesky(M, failures)
+    A = L_inv @ _lower_symmetric(K) @ np.swapaxes(L_inv, 1, 2)
+    solvable = np.array([failure is None for failure in failures]) & np.all(np.isfinite(A), axis=(1, 2))
+    A[~solvable] = np.eye(n)
+    eigenvalues, vectors = np.linalg.eigh(A)
+    shapes = np.swapaxes(L_inv, 1, 2) @ vectors  # mass-normalised: Phi^T M Phi = I
+    eigenvalues[~solvable] = np.nan  # A overflowed: the modes are not finite (reported below)
+    scale = np.maximum(1.0, np.max(np.abs(eigenvalues), axis=1))
+    for i in np.flatnonzero(solvable & (eigenvalues[:, 0] <= 1e-12 * scale)):
+        direction = orient_columns(shapes[i, :, :1] / np.linalg.norm(shapes[i, :, 0]))[:, 0]
+        failures[i] = UnstableModelError(
+            f"the stiffness matrix leaves a motion without stiffness (K u = {eigenvalues[i, 0]:.3g} M u along "
+            f"u = {np.array2string(direction, precision=3)}); the pose is singular"
+        )
+    failed = np.array([failure is not None for failure in failures])
+    eigenvalues[failed] = np.nan
+    shapes[failed | ~solvable] = np.nan
+    platform = np.eye(n) if platform_map is None else np.asarray(platform_map, dtype=float)
+    platform = np.broadcast_to(platform, (N, *platform.shape[-2:]))
+    for i in np.flatnonzero(~failed & _repeated(eigenvalues)):
+        shapes[i] = canonical_repeated_basis(eigenvalues[i], shapes[i], np.vstack([platform[i], np.eye(n)]))
+    modal_C = np.swapaxes(shapes, 1, 2) @ C @ shapes
+    diagonal = np.linalg.norm(np.diagonal(modal_C, axis1=1, axis2=2), axis=1)
+    off_diagonal = np.linalg.norm(modal_C * (1.0 - np.eye(n)), axis=(1, 2))
+    coupling = np.where(diagonal > 0, off_diagonal / np.where(diagonal > 0, diagonal, 1.0), 0.0)
+    if normalisation == "unit":
+        shapes = shapes / np.linalg.norm(shapes, axis=1, keepdims=True)
+    shapes = orient_columns(shapes)
+    fields = {
+        "omega": np.sqrt(eigenvalues),
+        "shapes": shapes,
+        "modal_mass": np.einsum("pij,pik,pkj->pj", shapes, M, shapes),
+        "modal_stiffness": np.einsum("pij,pik,pkj->pj", shapes, K, shapes),
+        "modal_damping": np.einsum("pij,pik,pkj->pj", shapes, C, shapes),
+        "damping_coupling": coupling,
+    }
+    for name, values in fields.items():
+        for i in np.flatnonzero(~failed & ~np.all(np.isfinite(values.reshape(N, -1)), axis=1)):
+            failures[i] = failures[i] or _caught(require_finite, f"the undamped modes ({name})", values[i], _MODES_SOURCE)
+    failed = np.array([failure is not None for failure in failures])
+    for values in fields.values():
+        values[failed] = np.nan
+    return ModesStack(normalisation=normalisation, failures=tuple(failures), **fields)
 
 
 def undamped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, normalisation: Normalisation = "unit", platform_map: np.ndarray | None = None) -> Modes:
-    """Solve ``K u = w^2 M u``; repeated eigenspaces get the basis of :func:`canonical_repeated_basis`.
+    """Solve ``K u = w^2 M u`` (Eq. 39-41) for one pose: :func:`undamped_modes_stack` of a stack of one.
 
     Args:
+        M, K, C: mass (kg, kg m^2), stiffness (N/m, N m/rad), damping (N s/m, N m s/rad), n x n.
         platform_map: the model's ``basis`` (6 x n, platform motion of each coordinate), used
             to fix the basis of repeated eigenspaces; default the identity.
 
     Raises:
+        NonFiniteResultError: ``M``, ``K`` or ``C`` (or the modes) not finite.
+        ModelError: ``M`` is not positive definite, naming its smallest eigenvalue.
         UnstableModelError: ``K`` is not positive definite on the coordinates (a motion with
             no stiffness), naming the weakest direction.
     """
-    check_choice("normalisation", normalisation, NORMALISATIONS)
-    for label, matrix, source in (("M", M, "the URDF's masses and inertias"), ("K", K, "the wrenches' stiffness"), ("C", C, "the wrenches' damping")):
-        require_finite(f"the matrix {label}", matrix, source)
-    try:
-        eigenvalues, shapes = _generalised_eigh(K, M)
-    except np.linalg.LinAlgError:
-        smallest = float(np.linalg.eigvalsh(0.5 * (M + M.T))[0])
-        raise ModelError(
-            f"the mass matrix is not positive definite (smallest eigenvalue {smallest:.3g}): a motion of the model moves no mass, "
-            "or the inertias are not physical"
-        ) from None
-    scale = max(1.0, float(np.max(np.abs(eigenvalues))))
-    if eigenvalues[0] <= 1e-12 * scale:
-        raise UnstableModelError(
-            f"the stiffness matrix leaves a motion without stiffness (K u = {eigenvalues[0]:.3g} M u along "
-            f"u = {np.array2string(shapes[:, 0] / np.linalg.norm(shapes[:, 0]), precision=3)}); the pose is singular"
-        )
-    n = M.shape[0]
-    rows = np.vstack([np.eye(n) if platform_map is None else platform_map, np.eye(n)])
-    shapes = canonical_repeated_basis(eigenvalues, shapes, rows)
-    modal_C = shapes.T @ C @ shapes
-    diagonal = np.linalg.norm(np.diag(modal_C))
-    coupling = float(np.linalg.norm(modal_C - np.diag(np.diag(modal_C))) / diagonal) if diagonal > 0 else 0.0
-    if normalisation == "unit":
-        shapes = shapes / np.linalg.norm(shapes, axis=0)
-    shapes = orient_columns(shapes)
-    result = Modes(
-        omega=np.sqrt(eigenvalues),
-        shapes=shapes,
-        normalisation=normalisation,
-        modal_mass=np.einsum("ij,ik,kj->j", shapes, M, shapes),
-        modal_stiffness=np.einsum("ij,ik,kj->j", shapes, K, shapes),
-        modal_damping=np.einsum("ij,ik,kj->j", shapes, C, shapes),
-        damping_coupling=coupling,
+    stack = undamped_modes_stack(
+        np.asarray(M, dtype=float)[None], np.asarray(K, dtype=float)[None], np.asarray(C, dtype=float)[None], normalisation, platform_map
     )
-    for name in ("omega", "shapes", "modal_mass", "modal_stiffness", "modal_damping", "damping_coupling"):
-        require_finite(f"the undamped modes ({name})", getattr(result, name), "the mass, stiffness and damping of the robot (URDF inertias, spec wrenches)")
-    return result
+    return stack.pose(0)
 
 
 def damped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, modes: Modes) -> DampedModes:
