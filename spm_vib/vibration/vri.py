@@ -23,18 +23,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..conventions import DIRECTION_NAMES
-from ..errors import check_choice
+from ..errors import SpmVibError, check_choice
 from ..finite import finite_number, finite_vector, require_finite
 from ..options import NORMALISATIONS, OFFSET_MODES, Normalisation, Offset
-from .modes import Modes
+from .modes import Modes, ModesStack, _caught
 from .response import modal_receptances
 
 __all__ = [
     "OFFSET_MODES",
     "VriOptions",
+    "VriStack",
     "forced_vri",
     "free_vri",
     "free_vri_from_shapes",
+    "free_vri_stack",
     "named",
 ]
 
@@ -75,10 +77,11 @@ def _direction_weights(platform_shapes: np.ndarray) -> np.ndarray:
     return np.sum(platform_shapes**2, axis=-1)
 
 
-def _static_offsets(modes: Modes, static_force: np.ndarray | None) -> np.ndarray:
+def _static_offsets(shapes: np.ndarray, modal_stiffness: np.ndarray, static_force: np.ndarray | None) -> np.ndarray:
+    """``|s_j| = |(Phi^T F_static)_j / K_jj|`` (Eq. 51) in modal coordinates, for one pose or a stack."""
     if static_force is None:
-        return np.zeros(modes.omega.size)
-    return np.abs(modes.shapes.T @ static_force / modes.modal_stiffness)
+        return np.zeros(modal_stiffness.shape)
+    return np.abs(np.einsum("...ij,...i->...j", shapes, static_force) / modal_stiffness)
 
 
 def free_vri_from_shapes(
@@ -104,25 +107,84 @@ def free_vri_from_shapes(
     return np.sqrt(lam * np.sum(terms**2, axis=-1, keepdims=True))
 
 
+_STATIC_SOURCE = "gravity (m/s^2) times the masses, and the clearances times the stiffness"
+
+
+def _check_static(static_force: np.ndarray | None) -> None:
+    if static_force is not None:
+        require_finite("the static force", static_force, _STATIC_SOURCE)
+
+
+@dataclass(frozen=True)
+class VriStack:
+    """The free-vibration VRI of a stack of ``N`` poses (Eq. 51-52).
+
+    Attributes:
+        values: (N, 6), per platform direction (the units of ``q``: m, rad); NaN for a failed pose.
+        failures: per pose, ``None`` or the error (not raised) that :func:`free_vri` raises for
+            that pose alone, or the pose's failure of the modes.
+    """
+
+    values: np.ndarray
+    failures: tuple[SpmVibError | None, ...]
+
+    def pose(self, index: int) -> np.ndarray:
+        """The six values of pose ``index``.
+
+        Raises:
+            SpmVibError: the pose's failure (see :attr:`failures`).
+        """
+        failure = self.failures[index]
+        if failure is not None:
+            raise failure.with_traceback(None)
+        return self.values[index]
+
+
+def free_vri_stack(modes: ModesStack, basis: np.ndarray, static_force: np.ndarray | None = None, options: VriOptions | None = None) -> VriStack:
+    """Local free-vibration VRI per platform direction (Eq. 51-52) for each of ``N`` poses.
+
+    Args:
+        modes: of the ``N`` poses, in the normalisation of ``options`` (the caller solves them so).
+        basis: 6 x n (or N x 6 x n) map from the model's coordinates to the platform's ``q``.
+        static_force: gravity and clearance generalised force (N, n; N m, N) as ``options`` asks, or ``None``.
+        options: ``c1``, ``c2`` and ``offset`` (default :class:`VriOptions`).
+
+    Returns:
+        the values and, per pose, the failure of its modes, else a
+        :class:`~spm_vib.errors.NonFiniteResultError` for a non-finite static force or VRI.
+    """
+    options = options or VriOptions()
+    failures = list(modes.failures)
+    if static_force is not None:
+        static_force = np.asarray(static_force, dtype=float)
+        for i in np.flatnonzero(~np.all(np.isfinite(static_force), axis=1)):
+            failures[i] = failures[i] or _caught(_check_static, static_force[i])
+    offsets = _static_offsets(modes.shapes, modes.modal_stiffness, static_force)
+    values = free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, offsets, options.c1, options.c2, options.offset)
+    inputs = f"c1={options.c1:g}, c2={options.c2:g} and the static force (gravity, clearance)"
+    for i in np.flatnonzero(~np.all(np.isfinite(values), axis=1)):
+        failures[i] = failures[i] or _caught(require_finite, "the free-vibration VRI", values[i], inputs)
+    values[[failure is not None for failure in failures]] = np.nan
+    return VriStack(values=values, failures=tuple(failures))
+
+
 def free_vri(modes: Modes, basis: np.ndarray, static_force: np.ndarray | None = None, options: VriOptions | None = None) -> np.ndarray:
-    """Local free-vibration VRI per platform direction (Eq. 51-52).
+    """Local free-vibration VRI per platform direction (Eq. 51-52): :func:`free_vri_stack` of a stack of one.
 
     Args:
         modes: in the normalisation of ``options`` (the caller solves them so).
         basis: 6 x n map from the model's coordinates to the platform's ``q``.
         static_force: gravity and clearance generalised force (N m, N) as ``options`` asks, or ``None``.
         options: ``c1``, ``c2`` and ``offset`` (default :class:`VriOptions`).
+
+    Returns:
+        the six values (the units of ``q``: m, rad).
+
+    Raises:
+        NonFiniteResultError: the static force or the VRI not finite.
     """
-    options = options or VriOptions()
-    _check_static(static_force)
-    values = free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, _static_offsets(modes, static_force), options.c1, options.c2, options.offset)
-    require_finite("the free-vibration VRI", values, f"c1={options.c1:g}, c2={options.c2:g} and the static force (gravity, clearance)")
-    return values
-
-
-def _check_static(static_force: np.ndarray | None) -> None:
-    if static_force is not None:
-        require_finite("the static force", static_force, "gravity (m/s^2) times the masses, and the clearances times the stiffness")
+    static = None if static_force is None else np.asarray(static_force, dtype=float)[None]
+    return free_vri_stack(ModesStack.of([modes]), basis, static, options).pose(0)
 
 
 def forced_vri(
@@ -146,7 +208,7 @@ def forced_vri(
     _check_static(static_force)
     lam = _direction_weights(basis @ modes.shapes)
     receptances = np.real(modal_receptances(modes, frequency, damped=False))
-    terms = np.abs(modes.shapes.T @ amplitude * receptances) + _static_offsets(modes, static_force)
+    terms = np.abs(modes.shapes.T @ amplitude * receptances) + _static_offsets(modes.shapes, modes.modal_stiffness, static_force)
     values = np.sqrt(lam * np.sum(terms**2))
     require_finite("the forced-vibration VRI", values, f"the amplitude (largest |F| {np.max(np.abs(amplitude)):g}) at {float(frequency):g} rad/s")
     return values
