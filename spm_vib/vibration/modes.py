@@ -284,7 +284,8 @@ def undamped_modes_stack(
         for i in np.flatnonzero(~np.all(np.isfinite(matrix), axis=(1, 2))):
             failures[i] = failures[i] or _caught(require_finite, f"the matrix {label}", matrix[i], source)
     L_inv = _inverse_cholesky(M, failures)
-    A = L_inv @ _lower_symmetric(K) @ np.swapaxes(L_inv, 1, 2)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is a failure of its pose, reported below
+        A = L_inv @ _lower_symmetric(K) @ np.swapaxes(L_inv, 1, 2)
     solvable = np.array([failure is None for failure in failures]) & np.all(np.isfinite(A), axis=(1, 2))
     A[~solvable] = np.eye(n)
     eigenvalues, vectors = np.linalg.eigh(A)

@@ -159,8 +159,9 @@ def free_vri_stack(modes: ModesStack, basis: np.ndarray, static_force: np.ndarra
         static_force = np.asarray(static_force, dtype=float)
         for i in np.flatnonzero(~np.all(np.isfinite(static_force), axis=1)):
             failures[i] = failures[i] or _caught(_check_static, static_force[i])
-    offsets = _static_offsets(modes.shapes, modes.modal_stiffness, static_force)
-    values = free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, offsets, options.c1, options.c2, options.offset)
+    with np.errstate(over="ignore", invalid="ignore"):  # a non-finite value is a failure of its pose, reported below
+        offsets = _static_offsets(modes.shapes, modes.modal_stiffness, static_force)
+        values = free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, offsets, options.c1, options.c2, options.offset)
     inputs = f"c1={options.c1:g}, c2={options.c2:g} and the static force (gravity, clearance)"
     for i in np.flatnonzero(~np.all(np.isfinite(values), axis=1)):
         failures[i] = failures[i] or _caught(require_finite, "the free-vibration VRI", values[i], inputs)
