@@ -172,6 +172,7 @@ def _mixed_stack() -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, int]]:
     K[2] = Q @ np.diag([0.0, 1.0, 2.0, 3.0, 4.0, 5.0]) @ Q.T  # no stiffness along Q[:, 0]
     K[2] = 0.5 * (K[2] + K[2].T)
     K[3, 2, 4] = np.nan
+    C[3, 0, 0] = np.inf  # checked after K: the pose's error names K
     M[4] = np.eye(n)
     K[4] = np.diag([9.0, 9.0, 16.0, 25.0, 36.0, 49.0])
     M[6] = 1e-200 * np.eye(n)

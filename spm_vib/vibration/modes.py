@@ -209,27 +209,19 @@ def _caught(check: Callable[..., object], *args: object) -> SpmVibError | None:
     return None
 
 
-def _lower_symmetric(A: np.ndarray) -> np.ndarray:
-    """The symmetric matrices (stack) read from the lower triangles, as LAPACK (``uplo="L"``) reads them."""
-    lower = np.tril(A)
-    return lower + np.swapaxes(np.tril(A, -1), -1, -2)
-
-
 def _inverse_cholesky(M: np.ndarray, failures: list[SpmVibError | None]) -> np.ndarray:
-    """``L^-1`` (N, n, n) with ``M = L L^T`` for the poses not failed yet; a pose whose ``M`` is
-    not positive definite gets its :class:`ModelError` in ``failures`` (and the identity)."""
+    """``L^-1`` (N, n, n) with ``M = L L^T`` (read from the lower triangles); a pose whose ``M``
+    is not positive definite gets its :class:`ModelError` in ``failures``, and the identity."""
     eye = np.eye(M.shape[-1])
-    lower = _lower_symmetric(M)
-    lower[[failure is not None for failure in failures]] = eye
     try:
-        L = np.linalg.cholesky(lower)
+        L = np.linalg.cholesky(M)
     except np.linalg.LinAlgError:  # some pose's M is not positive definite: find which, one by one
-        L = np.empty_like(lower)
-        for i, matrix in enumerate(lower):
+        L = np.empty_like(M)
+        for i, matrix in enumerate(M):
             try:
                 L[i] = np.linalg.cholesky(matrix)
             except np.linalg.LinAlgError:
-                smallest = float(np.linalg.eigvalsh(0.5 * (M[i] + M[i].T))[0])
+                smallest = float(np.linalg.eigvalsh(0.5 * (matrix + matrix.T))[0])
                 failures[i] = ModelError(
                     f"the mass matrix is not positive definite (smallest eigenvalue {smallest:.3g}): a motion of the model moves no mass, "
                     "or the inertias are not physical"
@@ -255,8 +247,8 @@ def undamped_modes_stack(
     ``M = L L^T`` (Cholesky), ``A = L^-1 K L^-T`` is symmetric with the eigenvalues ``w^2`` and
     the eigenvectors ``v``, and ``u = L^-T v`` are the mass-normalised modes, all batched over
     the stack. Repeated eigenspaces get the basis of :func:`canonical_repeated_basis`, then the
-    columns are scaled (``normalisation``) and oriented (:func:`orient_columns`). ``M`` and ``K``
-    are read from their lower triangles.
+    columns are scaled (``normalisation``) and oriented (:func:`orient_columns`). ``M``, ``K``
+    and ``C`` are symmetric (``M`` is read from its lower triangle).
 
     Args:
         M, K, C: mass (kg, kg m^2), stiffness (N/m, N m/rad) and damping (N s/m, N m s/rad)
@@ -280,17 +272,22 @@ def undamped_modes_stack(
         raise InvalidArgumentError(f"M, K and C must be stacks of square matrices of one shape (N, n, n), got {M.shape}, {K.shape} and {C.shape}")
     N, n = M.shape[:2]
     failures: list[SpmVibError | None] = [None] * N
-    for label, matrix, source in (("M", M, "the URDF's masses and inertias"), ("K", K, "the wrenches' stiffness"), ("C", C, "the wrenches' damping")):
-        for i in np.flatnonzero(~np.all(np.isfinite(matrix), axis=(1, 2))):
-            failures[i] = failures[i] or _caught(require_finite, f"the matrix {label}", matrix[i], source)
+    inputs = (("M", M, "the URDF's masses and inertias"), ("K", K, "the wrenches' stiffness"), ("C", C, "the wrenches' damping"))
+    finite = [np.isfinite(matrix).all(axis=(1, 2)) for _, matrix, _ in inputs]
+    if not np.all(finite):
+        for (label, matrix, source), ok in zip(inputs, finite):
+            for i in np.flatnonzero(~ok):
+                failures[i] = failures[i] or _caught(require_finite, f"the matrix {label}", matrix[i], source)
+        bad = ~np.logical_and.reduce(finite)
+        M, K, C = (np.where(bad[:, None, None], np.eye(n), matrix) for matrix in (M, K, C))  # solved, then NaN
     L_inv = _inverse_cholesky(M, failures)
     with np.errstate(over="ignore", invalid="ignore"):  # an overflow is a failure of its pose, reported below
-        A = L_inv @ _lower_symmetric(K) @ np.swapaxes(L_inv, 1, 2)
-    solvable = np.array([failure is None for failure in failures]) & np.all(np.isfinite(A), axis=(1, 2))
+        A = L_inv @ K @ np.swapaxes(L_inv, 1, 2)
+    solvable = np.array([failure is None for failure in failures]) & np.isfinite(A).all(axis=(1, 2))
     A[~solvable] = np.eye(n)
     eigenvalues, vectors = np.linalg.eigh(A)
     shapes = np.swapaxes(L_inv, 1, 2) @ vectors  # mass-normalised: Phi^T M Phi = I
-    eigenvalues[~solvable] = np.nan  # A overflowed: the modes are not finite (reported below)
+    eigenvalues[~solvable] = np.nan  # failed, or A overflowed: the modes are not finite (reported below)
     scale = np.maximum(1.0, np.max(np.abs(eigenvalues), axis=1))
     for i in np.flatnonzero(solvable & (eigenvalues[:, 0] <= 1e-12 * scale)):
         direction = orient_columns(shapes[i, :, :1] / np.linalg.norm(shapes[i, :, 0]))[:, 0]
@@ -298,13 +295,12 @@ def undamped_modes_stack(
             f"the stiffness matrix leaves a motion without stiffness (K u = {eigenvalues[i, 0]:.3g} M u along "
             f"u = {np.array2string(direction, precision=3)}); the pose is singular"
         )
-    failed = np.array([failure is not None for failure in failures])
-    eigenvalues[failed] = np.nan
-    shapes[failed | ~solvable] = np.nan
-    platform = np.eye(n) if platform_map is None else np.asarray(platform_map, dtype=float)
-    platform = np.broadcast_to(platform, (N, *platform.shape[-2:]))
-    for i in np.flatnonzero(~failed & _repeated(eigenvalues)):
-        shapes[i] = canonical_repeated_basis(eigenvalues[i], shapes[i], np.vstack([platform[i], np.eye(n)]))
+        eigenvalues[i] = np.nan
+    shapes[np.isnan(eigenvalues[:, 0])] = np.nan
+    for i in np.flatnonzero(_repeated(eigenvalues)):
+        platform = np.eye(n) if platform_map is None else np.asarray(platform_map, dtype=float)
+        rows = np.vstack([platform if platform.ndim == 2 else platform[i], np.eye(n)])
+        shapes[i] = canonical_repeated_basis(eigenvalues[i], shapes[i], rows)
     modal_C = np.swapaxes(shapes, 1, 2) @ C @ shapes
     diagonal = np.linalg.norm(np.diagonal(modal_C, axis1=1, axis2=2), axis=1)
     off_diagonal = np.linalg.norm(modal_C * (1.0 - np.eye(n)), axis=(1, 2))
@@ -315,15 +311,18 @@ def undamped_modes_stack(
     fields = {
         "omega": np.sqrt(eigenvalues),
         "shapes": shapes,
-        "modal_mass": np.einsum("pij,pik,pkj->pj", shapes, M, shapes),
-        "modal_stiffness": np.einsum("pij,pik,pkj->pj", shapes, K, shapes),
-        "modal_damping": np.einsum("pij,pik,pkj->pj", shapes, C, shapes),
+        "modal_mass": np.sum(shapes * (M @ shapes), axis=1),
+        "modal_stiffness": np.sum(shapes * (K @ shapes), axis=1),
+        "modal_damping": np.sum(shapes * (C @ shapes), axis=1),
         "damping_coupling": coupling,
     }
-    for name, values in fields.items():
-        for i in np.flatnonzero(~failed & ~np.all(np.isfinite(values.reshape(N, -1)), axis=1)):
-            failures[i] = failures[i] or _caught(require_finite, f"the undamped modes ({name})", values[i], _MODES_SOURCE)
     failed = np.array([failure is not None for failure in failures])
+    finite = [np.isfinite(values.reshape(N, -1)).all(axis=1) for values in fields.values()]
+    if not np.all(failed | np.logical_and.reduce(finite)):
+        for (name, values), ok in zip(fields.items(), finite):
+            for i in np.flatnonzero(~failed & ~ok):
+                failures[i] = failures[i] or _caught(require_finite, f"the undamped modes ({name})", values[i], _MODES_SOURCE)
+        failed = np.array([failure is not None for failure in failures])
     for values in fields.values():
         values[failed] = np.nan
     return ModesStack(normalisation=normalisation, failures=tuple(failures), **fields)
