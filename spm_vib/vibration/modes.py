@@ -1,6 +1,9 @@
 """Natural frequencies, mode shapes and damped modes of ``M x'' + C x' + K x = F`` (Eq. 39-41).
 
-Mode shapes are the columns of ``Phi``; their scaling is declared by ``normalisation``:
+The undamped modes are solved for a stack of poses at once (:func:`undamped_modes_stack`,
+batched numpy linear algebra, each pose's failure kept as its error); one pose
+(:func:`undamped_modes`) is a stack of one. Mode shapes are the columns of ``Phi``; their
+scaling is declared by ``normalisation``:
 ``"unit"`` (unit 2-norm columns, the default) or ``"mass"`` (``Phi^T M Phi = I``). Each column's
 sign is fixed so that its largest-magnitude entry is positive.
 """
