@@ -61,12 +61,13 @@ def platform_twist_map(r_com: np.ndarray, robot_axes: np.ndarray) -> np.ndarray:
     """``J_p`` of paper Eq. 5: world platform twist ``[w; v_o] = J_p q_dot``.
 
     Args:
-        r_com: platform mass centre in the world (m).
+        r_com: platform mass centre in the world (m), or a stack (..., 3) giving (..., 6, 6).
         robot_axes: ``R0``, the robot axes in the world (3x3); ``q_dot = [w; v_c]`` in them.
     """
-    J_p = np.zeros((6, 6))
-    J_p[0:3, 0:3] = J_p[3:6, 3:6] = robot_axes
-    J_p[3:6, 0:3] = skew(r_com) @ robot_axes
+    r_com = np.asarray(r_com, dtype=float)
+    J_p = np.zeros(r_com.shape[:-1] + (6, 6))
+    J_p[..., 0:3, 0:3] = J_p[..., 3:6, 3:6] = robot_axes
+    J_p[..., 3:6, 0:3] = skew(r_com) @ robot_axes
     return J_p
 
 

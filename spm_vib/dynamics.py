@@ -21,7 +21,7 @@ import numpy as np
 
 from .conventions import skew
 from .errors import ModelError
-from .kinematics import Body, ChainKinematics, MechanismKinematics
+from .kinematics import Body, ChainKinematics, KinematicsStack, MechanismKinematics
 from .screws import cross, lie_product, wrench_row
 
 __all__ = [
@@ -38,16 +38,24 @@ __all__ = [
 GRAVITY = np.array([0.0, 0.0, -9.81])
 
 
-def mass_matrix(kinematics: MechanismKinematics) -> np.ndarray:
-    """``M = sum m J_v^T J_v + J_w^T I_w J_w`` over the platform and every link (Eq. 21-26), kg and kg m^2."""
+def mass_matrix(kinematics: MechanismKinematics | KinematicsStack) -> np.ndarray:
+    """``M = sum m J_v^T J_v + J_w^T I_w J_w`` over the platform and every link (Eq. 21-26), kg and kg m^2.
+
+    6 x 6 for one pose, N x 6 x 6 for a :class:`~spm_vib.kinematics.KinematicsStack`.
+    """
     mass, J_v, J_w, inertia = kinematics.body_arrays
-    return J_v.reshape(-1, 6).T @ (mass[:, None, None] * J_v).reshape(-1, 6) + J_w.reshape(-1, 6).T @ (inertia @ J_w).reshape(-1, 6)
+    lead = J_v.shape[:-3]
+    rows_v, rows_w = J_v.reshape(*lead, -1, 6), J_w.reshape(*lead, -1, 6)
+    return rows_v.swapaxes(-1, -2) @ (mass[:, None, None] * J_v).reshape(*lead, -1, 6) + rows_w.swapaxes(-1, -2) @ (inertia @ J_w).reshape(*lead, -1, 6)
 
 
-def gravity_vector(kinematics: MechanismKinematics, gravity: np.ndarray = GRAVITY) -> np.ndarray:
-    """Generalised gravity force ``G g = sum m J_v^T g`` (N m, N), for gravity ``g`` (m/s^2)."""
+def gravity_vector(kinematics: MechanismKinematics | KinematicsStack, gravity: np.ndarray = GRAVITY) -> np.ndarray:
+    """Generalised gravity force ``G g = sum m J_v^T g`` (N m, N), for gravity ``g`` (m/s^2, world).
+
+    6 for one pose, N x 6 for a :class:`~spm_vib.kinematics.KinematicsStack`.
+    """
     mass, J_v, _, _ = kinematics.body_arrays
-    return np.einsum("b,bki,k->i", mass, J_v, np.asarray(gravity, dtype=float))
+    return np.einsum("b,...bki,k->...i", mass, J_v, np.asarray(gravity, dtype=float))
 
 
 def load_vector(kinematics: MechanismKinematics, wrench: np.ndarray) -> np.ndarray:

@@ -1,10 +1,17 @@
-"""Chain-wise kinematics (paper Eq. 5-10, docs/method.md section 2).
+"""Chain-wise kinematics (paper Eq. 5-10, docs/method.md section 2), over a stack of poses.
 
 At an assembled configuration, every chain's unit screws are read from Pinocchio's joint
 Jacobians in the world frame (converted to ``[w; v_o]``); a point closure adds three unit
 revolute screws through the spherical joint's centre. ``J_i`` (6 x s) is inverted (s = 6) or
 pseudo-inverted (s < 6, full column rank required), and each link's twist, angular-velocity and
 mass-centre-velocity maps onto the platform coordinates ``q_dot = [w; v_c]`` follow.
+
+One implementation serves one pose and many: :func:`kinematics_stack` computes everything for
+N poses at once, as array operations over a leading pose axis, from the joint placements and
+joint screws of every pose (:func:`tree_arrays`); :func:`mechanism_kinematics` is a stack of
+one. A pose at which a chain is singular does not stop the stack: its
+:class:`~spm_vib.errors.SingularPoseError` is kept in :attr:`KinematicsStack.failures` and the
+pose's arrays hold finite placeholders (see :class:`KinematicsStack`).
 
 The pseudo-inverse is a least-squares solution, so it depends on a metric on twists. The paper
 takes the Euclidean norm of ``[w; v_o]`` about the world origin, which mixes rad and m and moves
@@ -21,14 +28,15 @@ On twists a chain can follow, and for chains with six screws, both give the same
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
-import scipy.linalg
 
 from .assembly import Configuration
+from .batched import certified, full_rank_by_svd, inverses, null_space
 from .conventions import (
     RANK_RATIO,
     platform_twist_map,
@@ -37,12 +45,31 @@ from .conventions import (
     twist_from_pinocchio,
 )
 from .description.mechanism import Chain, Closure, Mechanism
-from .errors import SingularPoseError, check_choice
+from .errors import InvalidArgumentError, NonFiniteResultError, SingularPoseError, SpmVibError, check_choice
 from .options import METRICS, Metric
 from .per_mechanism import ThreadData, per_mechanism
 from .screws import revolute_screw
 
-__all__ = ["METRICS", "Body", "ChainKinematics", "MechanismKinematics", "mechanism_kinematics", "metric_weight"]
+__all__ = [
+    "METRICS",
+    "Body",
+    "ChainKinematics",
+    "ChainStack",
+    "KinematicsStack",
+    "MechanismKinematics",
+    "com_velocity_maps",
+    "kinematics_stack",
+    "mechanism_kinematics",
+    "metric_weight",
+    "tree_arrays",
+]
+
+
+def com_velocity_maps(twist_maps: np.ndarray, coms: np.ndarray) -> np.ndarray:
+    """``J_v`` (..., 3, 6) of bodies with twist maps ``J`` (..., 6, 6) and mass centres ``r_c``
+    (..., 3): ``J_v = rows 4-6 of J - skew(r_c) J_w``, i.e. ``v_c = v_o + w x r_c``
+    (docs/method.md section 2)."""
+    return twist_maps[..., 3:6, :] - skew(coms) @ twist_maps[..., 0:3, :]
 
 
 @dataclass(frozen=True)
@@ -74,8 +101,7 @@ class Body:
 
     @cached_property
     def com_velocity_map(self) -> np.ndarray:
-        # v_c = v_o + w x r_c (docs/method.md section 2)
-        return self.twist_map[3:6] - skew(self.com) @ self.twist_map[0:3]
+        return com_velocity_maps(self.twist_map, self.com)
 
 
 @dataclass(frozen=True)
@@ -98,9 +124,11 @@ class ChainKinematics:
         projector: 6 x 6, ``P``: the twist the chain follows for a platform twist, the projection
             (orthogonal in the metric) on its twist system.
         twist_system: 6 x d, a basis of the platform twists the chain can follow.
-        motions: (s + 6) x d, a basis of the chain's motions ``[theta; V]`` (one per twist of
-            :attr:`twist_system`).
+        motions: (s + 6) x d', a basis of the chain's motions ``[theta; V]``.
         closure_matrix, closure_platform: ``A`` (6c x s) and ``B`` (6c x 6) of its closures.
+        link_maps: n_joints x 6 x 6, per joint position ``k`` the map ``sum_{j in support(k)}
+            $_ij e_j J_i^+`` (Eq. 9) from the platform twist to the twist of the link joint
+            ``k`` carries.
     """
 
     chain: Chain
@@ -111,6 +139,7 @@ class ChainKinematics:
     motions: np.ndarray
     closure_matrix: np.ndarray
     closure_platform: np.ndarray
+    link_maps: np.ndarray
 
     def closure_error(self, twist: np.ndarray) -> float:
         """``|A J_i^+ V - B V|`` (m/s or rad/s): zero when the chain's rates close every loop for ``V``."""
@@ -127,8 +156,7 @@ class ChainKinematics:
     def link_twist_map(self, position: int) -> np.ndarray:
         """``sum_j $_ij e_j J_i^+`` over the joints from the base to joint ``position`` (6x6, Eq. 9):
         twist of the link it carries per platform twist."""
-        support = list(self.chain.supports[position])
-        return self.screws[:, support] @ self.inverse[support]
+        return self.link_maps[position]
 
 
 @dataclass(frozen=True)
@@ -136,6 +164,8 @@ class MechanismKinematics:
     """Chain-wise kinematics of a whole mechanism at one configuration.
 
     Attributes:
+        configuration: the configuration (``None`` for a pose of a :class:`KinematicsStack`
+            built without configurations).
         platform: the platform as a :class:`Body` (``twist_map = J_p``).
         chains: one :class:`ChainKinematics` per chain.
         links: every chain link with mass, as :class:`Body`.
@@ -145,10 +175,11 @@ class MechanismKinematics:
         frame_positions: origin of every Pinocchio frame in the world (nframes x 3, m).
         frame_rotations: axes of every Pinocchio frame in the world (nframes x 3 x 3).
         metric: the pseudo-inverse metric, one of :data:`METRICS`.
+        label: names the robot and pose in messages.
     """
 
     mechanism: Mechanism
-    configuration: Configuration
+    configuration: Configuration | None
     platform: Body
     chains: tuple[ChainKinematics, ...]
     links: tuple[Body, ...]
@@ -157,6 +188,7 @@ class MechanismKinematics:
     frame_positions: np.ndarray
     frame_rotations: np.ndarray
     metric: Metric = "mechanism"
+    label: str = ""
 
     @property
     def J_p(self) -> np.ndarray:
@@ -179,17 +211,14 @@ class MechanismKinematics:
         ``J_v`` (b x 3 x 6), angular maps ``J_w`` (b x 3 x 6), world inertias (b x 3 x 3, kg m^2)."""
         bodies = self.bodies
         maps = np.array([b.twist_map for b in bodies])
-        J_w = maps[:, 0:3]
-        J_v = maps[:, 3:6] - skew(np.array([b.com for b in bodies])) @ J_w  # v_c = v_o + w x r_c
-        return np.array([b.mass for b in bodies]), J_v, J_w, np.array([b.inertia for b in bodies])
+        coms = np.array([b.com for b in bodies])
+        return np.array([b.mass for b in bodies]), com_velocity_maps(maps, coms), maps[:, 0:3], np.array([b.inertia for b in bodies])
 
     @cached_property
     def followable_basis(self) -> np.ndarray:
         """``T`` (6 x d, orthonormal columns): platform velocities ``q_dot`` every chain can follow."""
-        blocks = [(np.eye(6) - c.projector) @ self.J_p for c in self.chains]
-        _, s, vt = np.linalg.svd(np.vstack(blocks))
-        rank = int(np.sum(s > RANK_RATIO * max(1.0, s[0])))
-        return vt[rank:].T
+        basis, _ = _followable_basis(self.J_p[None], [c.projector[None] for c in self.chains])
+        return basis[0]
 
     def tree_velocity(self, q_dot: np.ndarray) -> np.ndarray:
         """Pinocchio tree velocity (nv) driven by a followable ``q_dot``: free-flyer plus chain joint rates."""
@@ -200,6 +229,50 @@ class MechanismKinematics:
         for chain, rates in zip(self.chains, self.joint_rates(q_dot)):
             v[list(chain.chain.v_indices)] = rates[: chain.chain.n_joints]
         return v
+
+
+@dataclass(frozen=True)
+class ChainStack:
+    """One chain at N poses: the arrays of :class:`ChainKinematics` with a leading pose axis.
+
+    A basis whose size may change from pose to pose (the twist system and the motions of a
+    chain with loops inside, at special poses) is zero padded to the largest size in the stack,
+    its columns at pose ``n`` being the first ``twist_dims[n]`` (``motion_dims[n]``) ones. At a
+    pose where the chain is singular the arrays hold finite placeholders: ``inverse = 0`` (so
+    every link map is 0), ``projector = I``, no twist system nor motion (dims 0).
+
+    Attributes:
+        screws: N x 6 x s. inverse: N x s x 6. projector: N x 6 x 6.
+        twist_system: N x 6 x d_max, twist_dims: N. motions: N x (s + 6) x d'_max, motion_dims: N.
+        closure_matrix: N x 6c x s. closure_platform: N x 6c x 6 (a read-only broadcast view).
+        link_maps: N x n_joints x 6 x 6.
+    """
+
+    chain: Chain
+    screws: np.ndarray
+    inverse: np.ndarray
+    projector: np.ndarray
+    twist_system: np.ndarray
+    twist_dims: np.ndarray
+    motions: np.ndarray
+    motion_dims: np.ndarray
+    closure_matrix: np.ndarray
+    closure_platform: np.ndarray
+    link_maps: np.ndarray
+
+    def at(self, i: int) -> ChainKinematics:
+        """The chain at pose ``i`` (views of the stack's arrays)."""
+        return ChainKinematics(
+            chain=self.chain,
+            screws=self.screws[i],
+            inverse=self.inverse[i],
+            projector=self.projector[i],
+            twist_system=self.twist_system[i, :, : self.twist_dims[i]],
+            motions=self.motions[i, :, : self.motion_dims[i]],
+            closure_matrix=self.closure_matrix[i],
+            closure_platform=self.closure_platform[i],
+            link_maps=self.link_maps[i],
+        )
 
 
 class _Tables:
@@ -221,14 +294,12 @@ class _Tables:
         self.inertia = np.array([model.inertias[j].inertia for j in joints])
         self.names = [mechanism.link_name(j) for j in joints]
         self.columns = [np.array(c.v_indices) for c in mechanism.chains]
-        self.serial = [c.is_serial_with_one_closure and c.primary_closure.on_platform for c in mechanism.chains]
-        # per chain: supports as a 0/1 matrix (joint position x screw), for every link's map at once
-        self.support_masks = []
-        for chain in mechanism.chains:
-            mask = np.zeros((chain.n_joints, chain.n_joints))
-            for k, support in enumerate(chain.supports):
-                mask[k, list(support)] = 1.0
-            self.support_masks.append(mask)
+        self.support_masks = [_support_mask(c) for c in mechanism.chains]
+        # per chain: the joint positions of its massive links, and their body indices
+        self.massive = [
+            (np.array([k for c2, k, _ in self.links if c2 == c], dtype=int), np.array([b for b, (c2, _, _) in enumerate(self.links, 1) if c2 == c], dtype=int))
+            for c in range(len(mechanism.chains))
+        ]
 
     @property
     def data(self) -> pin.Data:
@@ -239,85 +310,216 @@ class _Tables:
 _tables = per_mechanism(_Tables)
 
 
+def _support_mask(chain: Chain) -> np.ndarray:
+    """The chain's supports as a 0/1 matrix (joint position x joint), for every link's map at once."""
+    n = len(chain.joint_ids)
+    mask = np.zeros((n, n))
+    for k, support in enumerate(chain.supports):
+        mask[k, list(support)] = 1.0
+    return mask
+
+
 def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) -> np.ndarray:
     """``B`` (6x6) with ``|B V|`` the twist norm of ``metric`` for world twists ``V = [w; v_o]``.
 
     ``"mechanism"``: ``B V = [w; (v_o + w x c) / L]``, the twist about ``reference_point`` ``c``
-    (m) with its linear part over ``length`` ``L`` (m). ``"world_origin"``: ``B = I``.
+    (m) with its linear part over ``length`` ``L`` (m). ``"world_origin"``: ``B = I``. A stack
+    of reference points (..., 3) gives a stack (..., 6, 6).
     """
     check_choice("metric", metric, METRICS)
+    reference_point = np.asarray(reference_point, dtype=float)
+    B = np.zeros(reference_point.shape[:-1] + (6, 6))
+    B[..., 0:3, 0:3] = np.eye(3)
     if metric == "world_origin":
-        return np.eye(6)
-    B = np.zeros((6, 6))
-    B[0:3, 0:3] = np.eye(3)
-    B[3:6, 0:3] = -skew(reference_point) / length
-    B[3:6, 3:6] = np.eye(3) / length
+        B[..., 3:6, 3:6] = np.eye(3)
+        return B
+    B[..., 3:6, 0:3] = -skew(reference_point) / length
+    B[..., 3:6, 3:6] = np.eye(3) / length
     return B
 
 
-def _closure_screws(closure: Closure, position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
-    """The closure screws (6 x n) of a closure whose chain-side frame is at ``position`` with
-    axes ``rotation`` in the world: a point closure's revolute triad about world x, y, z
-    (``[e_k; p x e_k]``), a revolute closure's revolute about the frame's z axis."""
+def _metric_inverse(metric: str, reference_point: np.ndarray, length: float) -> np.ndarray:
+    """``B^-1`` of :func:`metric_weight` in closed form: ``[[I, 0], [skew(c), L I]]`` (stacked like it)."""
+    inverse = np.zeros(reference_point.shape[:-1] + (6, 6))
+    inverse[..., 0:3, 0:3] = np.eye(3)
+    if metric == "world_origin":
+        inverse[..., 3:6, 3:6] = np.eye(3)
+        return inverse
+    inverse[..., 3:6, 0:3] = skew(reference_point)
+    inverse[..., 3:6, 3:6] = length * np.eye(3)
+    return inverse
+
+
+def _followable_basis(J_p: np.ndarray, projectors: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """``T`` (N x 6 x d_max) and ``d`` (N): the null space of the stacked ``(I - P_i) J_p`` over
+    every chain (docs/method.md section 2), zero padded as :func:`null_space` pads."""
+    blocks = np.concatenate([(np.eye(6) - P) @ J_p for P in projectors], axis=-2)
+    return null_space(blocks, RANK_RATIO, floor=1.0)
+
+
+def _closure_screws(closure: Closure, positions: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+    """The closure screws (N x 6 x n) of a closure whose chain-side frame is at ``positions``
+    (N x 3) with axes ``rotations`` (N x 3 x 3) in the world: a point closure's revolute triad
+    about world x, y, z (``[e_k; p x e_k]``), a revolute closure's revolute about the frame's z axis."""
     if closure.type == "point":
-        return np.vstack([np.eye(3), skew(position)])
+        screws = np.zeros((len(positions), 6, 3))
+        screws[:, 0:3] = np.eye(3)
+        screws[:, 3:6] = skew(positions)
+        return screws
     if closure.type == "revolute":
-        return revolute_screw(rotation[:, 2], position)[:, None]
-    return np.zeros((6, 0))
+        return revolute_screw(rotations[:, :, 2], positions)[:, :, None]
+    return np.zeros((len(positions), 6, 0))
 
 
-def _well_conditioned(matrix: np.ndarray, inverse: np.ndarray) -> bool:
-    """A certified bound: ``s_min / s_max >= 1 / (|A|_F |A^-1|_F)``; True when that bound is
-    at least :data:`RANK_RATIO` (so the SVD's rank test would pass too). False says nothing:
-    the caller then decides by the SVD."""
-    bound = 1.0 / (np.linalg.norm(matrix) * np.linalg.norm(inverse))
-    return bool(np.isfinite(bound) and bound >= RANK_RATIO)
+def _singular(label: str, chain: Chain, smallest: float) -> SingularPoseError:
+    return SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {smallest:.3g})")
 
 
-def _singular(label: str, chain: Chain, singular: np.ndarray) -> SingularPoseError:
-    return SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {singular[-1]:.3g})")
+@dataclass
+class _Solved:
+    """A chain's inverse, projector and twist system at N poses, and per pose the smallest
+    singular value where the chain is singular (NaN where it is regular)."""
+
+    inverse: np.ndarray
+    projector: np.ndarray
+    twist_system: np.ndarray
+    twist_dims: np.ndarray
+    smallest: np.ndarray
 
 
-def _serial_chain(chain: Chain, screws: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray, label: str) -> ChainKinematics:
-    """A serial chain closed once on the platform: ``J_i theta = V``, ``J_i = screws``."""
-    s = screws.shape[1]
-    motions = np.vstack([np.eye(s), screws])
+def _serial_chain(screws: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray) -> _Solved:
+    """A serial chain closed once on the platform: ``J_i theta = V``, ``J_i = screws`` (N x 6 x s).
+
+    ``s = 6`` and the certified bound of :func:`~spm_vib.batched.certified` holds: ``J_i^-1``, the
+    chain follows every twist. Otherwise the SVD ``W J_i = U S V^T`` decides the rank and gives
+    ``J_i^+ = V S^-1 U^T W`` and ``P = W^-1 U U^T W`` (docs/method.md section 2).
+    """
+    n_poses, _, s = screws.shape
     weighted = weight @ screws
+    solved = _Solved(
+        np.zeros((n_poses, s, 6)),
+        np.tile(np.eye(6), (n_poses, 1, 1)),
+        np.zeros((n_poses, 6, min(s, 6))),
+        np.zeros(n_poses, dtype=int),
+        np.full(n_poses, np.nan),
+    )
+    pending = np.ones(n_poses, dtype=bool)
     if s == 6:
-        try:
-            inverse = np.linalg.inv(screws)
-        except np.linalg.LinAlgError:
-            inverse = None
-        if inverse is not None and _well_conditioned(weighted, inverse @ weight_inverse):
-            # full rank, certified without an SVD: the chain follows every twist
-            return ChainKinematics(
-                chain=chain,
-                screws=screws,
-                inverse=inverse,
-                projector=np.eye(6),
-                twist_system=weight_inverse,
-                motions=motions,
-                closure_matrix=screws,
-                closure_platform=np.eye(6),
-            )
-    basis, singular, _ = np.linalg.svd(weighted, full_matrices=False)
-    if singular[-1] < RANK_RATIO * singular[0]:
-        raise _singular(label, chain, singular)
-    projector = weight_inverse @ basis @ basis.T @ weight
-    if s == 6:
-        inverse = np.linalg.inv(screws)
+        inverse, invertible = inverses(screws)
+        sure = certified(weighted, inverse @ weight_inverse, invertible)
+        solved.inverse[sure], solved.twist_system[sure], solved.twist_dims[sure] = inverse[sure], weight_inverse[sure], 6
+        pending = ~sure
+    if pending.any():
+        poses = np.flatnonzero(pending)
+        basis, singular, vt = np.linalg.svd(weighted[poses], full_matrices=False)
+        regular = full_rank_by_svd(singular)
+        solved.smallest[poses[~regular]] = singular[~regular, -1]
+        poses, basis, singular, vt = poses[regular], basis[regular], singular[regular], vt[regular]
+        W, W_inverse = weight[poses], weight_inverse[poses]
+        spread = basis.transpose(0, 2, 1) @ W
+        solved.projector[poses] = W_inverse @ basis @ spread
+        solved.inverse[poses] = vt.transpose(0, 2, 1) @ (spread / singular[:, :, None])
+        solved.twist_system[poses], solved.twist_dims[poses] = W_inverse @ basis, basis.shape[2]
+    return solved
+
+
+def _general_chain(A: np.ndarray, B: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray, n_closures: int) -> tuple[_Solved, np.ndarray, np.ndarray]:
+    """Any chain from its closure equations ``A theta = B V`` (A: N x 6c x s, B: 6c x 6): the
+    rank of ``diag(W) A`` decides; the motions are the null space of ``[A, -B]``, the twist
+    system the span of their twists, ``P`` its projector in the metric ``W``, and
+    ``theta = A^+ B P V`` (docs/method.md section 2, chains with loops inside).
+
+    Returns:
+        the solved chain, the motions (N x (s + 6) x d'_max, padded) and their dims.
+    """
+    n_poses, _, s = A.shape
+    weights = np.zeros((n_poses, 6 * n_closures, 6 * n_closures))
+    for k in range(n_closures):
+        weights[:, 6 * k : 6 * k + 6, 6 * k : 6 * k + 6] = weight
+    singular = np.linalg.svd(weights @ A, compute_uv=False)
+    regular = full_rank_by_svd(singular)
+    smallest = np.where(regular, np.nan, singular[:, -1])
+    motions, motion_dims = null_space(np.concatenate([A, np.broadcast_to(-B, (n_poses, *B.shape))], axis=2), RANK_RATIO)
+    twists = weight @ motions[:, s:]
+    if twists.shape[2]:
+        basis, singular, _ = np.linalg.svd(twists, full_matrices=False)
+        kept = singular > RANK_RATIO * singular[:, :1]
+        twist_dims = np.sum(kept, axis=1)
+        basis = (basis * kept[:, None, :])[:, :, : int(twist_dims.max())]
     else:
-        inverse = np.linalg.solve(weighted.T @ weighted, weighted.T @ weight)
-    return ChainKinematics(
+        basis, twist_dims = np.zeros((n_poses, 6, 0)), np.zeros(n_poses, dtype=int)
+    projector = weight_inverse @ basis @ basis.transpose(0, 2, 1) @ weight
+    Q, R = np.linalg.qr(A)
+    R[~regular] = np.eye(s)  # placeholders: a singular chain's R may not be invertible
+    inverse = np.linalg.solve(R, Q.transpose(0, 2, 1) @ (B @ projector))  # A^+ B P, A of full column rank
+    inverse[~regular] = 0.0
+    projector[~regular] = np.eye(6)
+    twist_system = weight_inverse @ basis
+    twist_system[~regular], twist_dims[~regular], motion_dims[~regular] = 0.0, 0, 0
+    return _Solved(inverse, projector, twist_system, twist_dims, smallest), motions, motion_dims
+
+
+def _chain_stack(
+    chain: Chain,
+    screws: np.ndarray,
+    positions: np.ndarray,
+    rotations: np.ndarray,
+    frame_joints: np.ndarray,
+    weight: np.ndarray,
+    weight_inverse: np.ndarray,
+    mask: np.ndarray,
+) -> tuple[ChainStack, np.ndarray]:
+    """One chain at N poses from its joint screws (N x 6 x n_joints), the frames (N x nframes x
+    3, N x nframes x 3 x 3) and the metric (N x 6 x 6). Every closure, seen as a weld once its
+    closure screws are added, gives six equations ``A theta = B V`` (``B = I`` for a closure on
+    the platform, 0 inside the chain).
+
+    Returns:
+        the chain, and per pose the smallest singular value where it is singular (NaN elsewhere).
+    """
+    n_poses = len(screws)
+    columns = [screws]
+    blocks: list[tuple[list[int], list[int], int]] = []  # per closure: (its screws, other side's joints, on platform)
+    s = screws.shape[2]
+    for closure in chain.closures:
+        own = list(range(s, s + closure.n_screws))
+        columns.append(_closure_screws(closure, positions[:, closure.chain_frame_id], rotations[:, closure.chain_frame_id]))
+        s += closure.n_screws
+        a = list(chain.supports[chain.joint_ids.index(frame_joints[closure.chain_frame_id])]) + own
+        b = [] if closure.on_platform else list(chain.supports[chain.joint_ids.index(frame_joints[closure.other_frame_id])])
+        blocks.append((a, b, closure.on_platform))
+    screws = np.concatenate(columns, axis=2)
+    if len(blocks) == 1 and blocks[0][2] and len(blocks[0][0]) == s:
+        solved = _serial_chain(screws, weight, weight_inverse)
+        A, B = screws, np.eye(6)
+        motions, motion_dims = np.concatenate([np.broadcast_to(np.eye(s), (n_poses, s, s)), screws], axis=1), np.full(n_poses, s)
+        motion_dims[np.isfinite(solved.smallest)] = 0
+    else:
+        A, B = np.zeros((n_poses, 6 * len(blocks), s)), np.zeros((6 * len(blocks), 6))
+        for k, (a, b, on_platform) in enumerate(blocks):
+            rows = slice(6 * k, 6 * k + 6)
+            A[:, rows, a] += screws[:, :, a]
+            A[:, rows, b] -= screws[:, :, b]
+            if on_platform:
+                B[rows] = np.eye(6)
+        solved, motions, motion_dims = _general_chain(A, B, weight, weight_inverse, len(blocks))
+    n = mask.shape[1]
+    # every link's map at once: sum over its supports of $_j e_j J_i^+ (Eq. 9)
+    link_maps = np.einsum("nij,kj,njl->nkil", screws[:, :, :n], mask, solved.inverse[:, :n])
+    stack = ChainStack(
         chain=chain,
         screws=screws,
-        inverse=inverse,
-        projector=projector,
-        twist_system=weight_inverse @ basis,
+        inverse=solved.inverse,
+        projector=solved.projector,
+        twist_system=solved.twist_system,
+        twist_dims=solved.twist_dims,
         motions=motions,
-        closure_matrix=screws,
-        closure_platform=np.eye(6),
+        motion_dims=motion_dims,
+        closure_matrix=A,
+        closure_platform=np.broadcast_to(B, (n_poses, *B.shape)),
+        link_maps=link_maps,
     )
+    return stack, solved.smallest
 
 
 def _chain_kinematics(
@@ -330,67 +532,237 @@ def _chain_kinematics(
     weight_inverse: np.ndarray,
     label: str,
 ) -> ChainKinematics:
-    """Any chain: every closure, seen as a weld once its closure screws are added, gives six
-    equations ``A theta = B V`` (``B = I`` for a closure on the platform, 0 inside the chain)."""
-    columns = [screws]
-    blocks: list[tuple[list[int], list[int], int]] = []  # per closure: (its screws, other side's joints, on platform)
-    s = screws.shape[1]
-    for closure in chain.closures:
-        own = list(range(s, s + closure.n_screws))
-        columns.append(_closure_screws(closure, positions[closure.chain_frame_id], rotations[closure.chain_frame_id]))
-        s += closure.n_screws
-        a = list(chain.supports[chain.joint_ids.index(frame_joints[closure.chain_frame_id])]) + own
-        b = [] if closure.on_platform else list(chain.supports[chain.joint_ids.index(frame_joints[closure.other_frame_id])])
-        blocks.append((a, b, closure.on_platform))
-    screws = np.hstack(columns)
-    if len(blocks) == 1 and blocks[0][2] and len(blocks[0][0]) == s:
-        return _serial_chain(chain, screws, weight, weight_inverse, label)
-    A, B = np.zeros((6 * len(blocks), s)), np.zeros((6 * len(blocks), 6))
-    for k, (a, b, on_platform) in enumerate(blocks):
-        rows = slice(6 * k, 6 * k + 6)
-        A[rows, a] += screws[:, a]
-        A[rows, b] -= screws[:, b]
-        if on_platform:
-            B[rows] = np.eye(6)
-    weights = np.kron(np.eye(len(blocks)), weight)
-    singular = np.linalg.svd(weights @ A, compute_uv=False)
-    if singular[-1] < RANK_RATIO * singular[0]:
-        raise _singular(label, chain, singular)
-    motions = scipy.linalg.null_space(np.hstack([A, -B]), rcond=RANK_RATIO)
-    twists = motions[s:]
-    basis, sv, _ = np.linalg.svd(weight @ twists, full_matrices=False)
-    basis = basis[:, sv > RANK_RATIO * sv[0]]
-    projector = weight_inverse @ basis @ basis.T @ weight
-    inverse = np.linalg.lstsq(A, B @ projector, rcond=None)[0]
-    return ChainKinematics(
-        chain=chain,
+    """One chain at one pose: :func:`_chain_stack` on a stack of one.
+
+    Raises:
+        SingularPoseError: the chain loses rank (naming it and ``label``).
+    """
+    stack, smallest = _chain_stack(
+        chain, screws[None], positions[None], rotations[None], frame_joints, weight[None], weight_inverse[None], _support_mask(chain)
+    )
+    if np.isfinite(smallest[0]):
+        raise _singular(label, chain, smallest[0])
+    return stack.at(0)
+
+
+@dataclass(frozen=True)
+class KinematicsStack:
+    """Chain-wise kinematics of a mechanism at N poses, every array with a leading pose axis.
+
+    Failed poses (:attr:`failures`) hold finite placeholders, so that every later stage runs on
+    the whole stack without raising: a singular chain has ``inverse = 0`` (its links' maps are
+    0), ``projector = I`` and no twist system; a pose with non-finite input is computed from
+    identity placements and zero screws. Their values mean nothing: read :attr:`failures`.
+
+    Attributes:
+        labels: per pose, the robot and pose as messages name them.
+        configurations: per pose, the configuration, or ``None``.
+        placements: N x njoints x 4 x 4, every Pinocchio joint's placement in the world.
+        screws: N x 6 x nv, every tree joint's unit screw ``[w; v_o]`` (world).
+        frame_positions: N x nframes x 3 (m). frame_rotations: N x nframes x 3 x 3.
+        masses: b (kg), the platform then every massive chain link (the order of
+            :attr:`MechanismKinematics.bodies`).
+        coms: N x b x 3 (m). inertias: N x b x 3 x 3 (kg m^2, about the mass centres, world axes).
+        twist_maps: N x b x 6 x 6, body twist per ``q_dot`` (``twist_maps[:, 0] = J_p``, Eq. 5, 9).
+        chains: one :class:`ChainStack` per chain.
+        failures: per pose ``None``, or the error the one-pose path raises
+            (:class:`~spm_vib.errors.SingularPoseError`, or
+            :class:`~spm_vib.errors.NonFiniteResultError` for non-finite input).
+    """
+
+    mechanism: Mechanism
+    metric: Metric
+    labels: tuple[str, ...]
+    configurations: tuple[Configuration | None, ...]
+    placements: np.ndarray
+    screws: np.ndarray
+    frame_positions: np.ndarray
+    frame_rotations: np.ndarray
+    masses: np.ndarray
+    coms: np.ndarray
+    inertias: np.ndarray
+    twist_maps: np.ndarray
+    chains: tuple[ChainStack, ...]
+    failures: tuple[SpmVibError | None, ...]
+
+    @property
+    def n_poses(self) -> int:
+        return len(self.placements)
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Per pose (N, bool): no failure."""
+        return np.array([f is None for f in self.failures], dtype=bool)
+
+    @property
+    def J_p(self) -> np.ndarray:
+        """N x 6 x 6, paper Eq. 5: ``V_p = J_p q_dot``."""
+        return self.twist_maps[:, 0]
+
+    @cached_property
+    def tree_jacobians(self) -> np.ndarray:
+        """N x 6 x nv, Pinocchio's world joint Jacobians ``[v; w]`` (for the wrench geometry)."""
+        return twist_from_pinocchio(self.screws, axis=1)
+
+    @cached_property
+    def body_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """As :attr:`MechanismKinematics.body_arrays`, stacked: masses (b), ``J_v`` (N x b x 3 x 6),
+        ``J_w`` (N x b x 3 x 6), inertias (N x b x 3 x 3)."""
+        return self.masses, com_velocity_maps(self.twist_maps, self.coms), self.twist_maps[:, :, 0:3], self.inertias
+
+    @cached_property
+    def followable(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(T, d)``: :attr:`MechanismKinematics.followable_basis` at every pose, T (N x 6 x
+        d_max) zero padded beyond the ``d[i]`` columns of pose ``i`` (d may differ from pose to
+        pose only where the degrees of freedom change, at singular poses)."""
+        return _followable_basis(self.J_p, [c.projector for c in self.chains])
+
+    def at(self, i: int) -> MechanismKinematics:
+        """The kinematics at pose ``i`` (views of the stack's arrays).
+
+        Raises:
+            SpmVibError: the pose's failure, if it failed.
+        """
+        if self.failures[i] is not None:
+            raise self.failures[i]
+        mech, tables = self.mechanism, _tables(self.mechanism)
+        names, masses = tables.names, self.masses
+        platform = Body(name=names[0], mass=float(masses[0]), com=self.coms[i, 0], inertia=self.inertias[i, 0], twist_map=self.twist_maps[i, 0])
+        links = tuple(
+            Body(name=names[b], mass=float(masses[b]), com=self.coms[i, b], inertia=self.inertias[i, b], twist_map=self.twist_maps[i, b], chain=c, position=k)
+            for b, (c, k, _) in enumerate(tables.links, start=1)
+        )
+        placement = self.placements[i, mech.platform_joint_id]
+        return MechanismKinematics(
+            mechanism=mech,
+            configuration=self.configurations[i],
+            platform=platform,
+            chains=tuple(c.at(i) for c in self.chains),
+            links=links,
+            tree_jacobians=twist_from_pinocchio(self.screws[i]),
+            platform_placement=pin.SE3(placement[0:3, 0:3].copy(), placement[0:3, 3].copy()),
+            frame_positions=self.frame_positions[i],
+            frame_rotations=self.frame_rotations[i],
+            metric=self.metric,
+            label=self.labels[i],
+        )
+
+
+def tree_arrays(mechanism: Mechanism, q_stack: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Every joint's world placement and unit screw at each configuration of ``q_stack`` (N x nq).
+
+    Returns:
+        ``(placements, screws)``: N x njoints x 4 x 4 (Pinocchio's ``data.oMi``) and N x 6 x nv
+        (``twist_from_pinocchio(data.J)``, unit screws ``[w; v_o]`` in the world), the input of
+        :func:`kinematics_stack`.
+    """
+    tables = _tables(mechanism)
+    model, data = mechanism.model, tables.data
+    q_stack = np.atleast_2d(np.asarray(q_stack, dtype=float))
+    placements = np.empty((len(q_stack), model.njoints, 4, 4))
+    jacobians = np.empty((len(q_stack), 6, model.nv))
+    for n, q in enumerate(q_stack):  # Pinocchio pose by pose
+        pin.computeJointJacobians(model, data, q)
+        jacobians[n] = data.J
+        placements[n] = [m.homogeneous for m in data.oMi]
+    return placements, twist_from_pinocchio(jacobians, axis=1)
+
+
+def kinematics_stack(
+    mechanism: Mechanism,
+    placements: np.ndarray,
+    screws: np.ndarray,
+    metric: Metric = "mechanism",
+    labels: Sequence[str] | None = None,
+    configurations: Sequence[Configuration] | None = None,
+) -> KinematicsStack:
+    """Chain-wise kinematics of ``mechanism`` at N assembled poses, all at once.
+
+    Every frame placement, inertia, chain inverse and link map follows from the joint
+    placements and screws of each pose and from the tables the model fixes (joint placements of
+    the frames, inertias, supports), read once per mechanism: array operations over the poses,
+    Python loops only over chains, closures and bodies.
+
+    Args:
+        placements: N x njoints x 4 x 4, world placement of every Pinocchio joint (``data.oMi``).
+        screws: N x 6 x nv, every joint's world unit screw ``[w; v_o]``
+            (``twist_from_pinocchio(data.J)``); see :func:`tree_arrays`.
+        metric: the pseudo-inverse metric, one of :data:`METRICS` (module docstring).
+        labels: per pose, how messages name it (default from ``configurations``, else
+            ``"<robot> at pose <n>"``).
+        configurations: per pose, the assembled configuration (kept for :meth:`KinematicsStack.at`).
+
+    Returns:
+        the stack; a pose where a chain Jacobian loses rank has its
+        :class:`~spm_vib.errors.SingularPoseError` in ``failures`` (the message the one-pose
+        path raises), the other poses are unaffected.
+    """
+    check_choice("metric", metric, METRICS)
+    tables = _tables(mechanism)
+    model = mechanism.model
+    placements = np.array(placements, dtype=float)
+    screws = np.array(screws, dtype=float)
+    n_poses = len(placements)
+    if placements.shape != (n_poses, model.njoints, 4, 4) or screws.shape != (n_poses, 6, model.nv):
+        raise InvalidArgumentError(
+            f"{mechanism.name}: placements must be N x {model.njoints} x 4 x 4 and screws N x 6 x {model.nv}, got {placements.shape} and {screws.shape}"
+        )
+    configurations = tuple(configurations) if configurations is not None else (None,) * n_poses
+    if labels is None:
+        labels = [f"{mechanism.name} at {c.pose}" if c is not None else f"{mechanism.name} at pose {n}" for n, c in enumerate(configurations)]
+    labels = tuple(labels)
+    if len(configurations) != n_poses or len(labels) != n_poses:
+        raise InvalidArgumentError(f"{mechanism.name}: {n_poses} poses but {len(configurations)} configurations and {len(labels)} labels")
+    failures: list[SpmVibError | None] = [None] * n_poses
+    finite = np.isfinite(placements).all(axis=(1, 2, 3)) & np.isfinite(screws).all(axis=(1, 2))
+    for n in np.flatnonzero(~finite):
+        failures[n] = NonFiniteResultError(f"{labels[n]}: non-finite joint placements or screws (was the pose assembled?)")
+    placements[~finite], screws[~finite] = np.eye(4), 0.0
+    joint_rotations, joint_positions = placements[:, :, 0:3, 0:3], placements[:, :, 0:3, 3]
+    parents = tables.frame_parents
+    frame_rotations = joint_rotations[:, parents] @ tables.frame_rotations
+    frame_positions = np.einsum("nfij,fj->nfi", joint_rotations[:, parents], tables.frame_translations) + joint_positions[:, parents]
+    # bodies: mass centres and inertias in the world
+    body_rotations = joint_rotations[:, tables.body_joints]
+    coms = np.einsum("nbij,bj->nbi", body_rotations, tables.lever) + joint_positions[:, tables.body_joints]
+    inertias = body_rotations @ tables.inertia @ body_rotations.transpose(0, 1, 3, 2)
+    r_p = coms[:, 0]
+    J_p = platform_twist_map(r_p, mechanism.robot_axes)
+    weight = metric_weight(metric, r_p, mechanism.characteristic_length)
+    weight_inverse = _metric_inverse(metric, r_p, mechanism.characteristic_length)
+    chains = []
+    for chain, columns, mask in zip(mechanism.chains, tables.columns, tables.support_masks):
+        stack, smallest = _chain_stack(chain, screws[:, :, columns], frame_positions, frame_rotations, parents, weight, weight_inverse, mask)
+        for n in np.flatnonzero(np.isfinite(smallest)):  # the singular poses only
+            if failures[n] is None:
+                failures[n] = _singular(labels[n], chain, smallest[n])
+        chains.append(stack)
+    twist_maps = np.empty((n_poses, len(tables.mass), 6, 6))
+    twist_maps[:, 0] = J_p
+    for stack, (positions, bodies) in zip(chains, tables.massive):
+        twist_maps[:, bodies] = stack.link_maps[:, positions] @ J_p[:, None]
+    return KinematicsStack(
+        mechanism=mechanism,
+        metric=metric,
+        labels=labels,
+        configurations=configurations,
+        placements=placements,
         screws=screws,
-        inverse=inverse,
-        projector=projector,
-        twist_system=weight_inverse @ basis,
-        motions=motions,
-        closure_matrix=A,
-        closure_platform=B,
+        frame_positions=frame_positions,
+        frame_rotations=frame_rotations,
+        masses=tables.mass,
+        coms=coms,
+        inertias=inertias,
+        twist_maps=twist_maps,
+        chains=tuple(chains),
+        failures=tuple(failures),
     )
 
 
-def _metric_inverse(metric: str, reference_point: np.ndarray, length: float) -> np.ndarray:
-    """``B^-1`` of :func:`metric_weight` in closed form: ``[[I, 0], [skew(c), L I]]``."""
-    if metric == "world_origin":
-        return np.eye(6)
-    inverse = np.zeros((6, 6))
-    inverse[0:3, 0:3] = np.eye(3)
-    inverse[3:6, 0:3] = skew(reference_point)
-    inverse[3:6, 3:6] = length * np.eye(3)
-    return inverse
-
-
 def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, metric: Metric = "mechanism") -> MechanismKinematics:
-    """Chain-wise kinematics of ``mechanism`` at an assembled ``configuration``.
-
-    One ``computeJointJacobians`` call; the joint placements are read once and every frame
-    placement, screw, inertia and link map follows from them and from the tables the model
-    fixes (joint placements of the frames, inertias, supports), read once per mechanism.
+    """Chain-wise kinematics of ``mechanism`` at an assembled ``configuration``: one
+    ``computeJointJacobians`` call (:func:`tree_arrays`), then :func:`kinematics_stack` on a
+    stack of one.
 
     Args:
         metric: the pseudo-inverse metric, one of :data:`METRICS` (module docstring).
@@ -398,35 +770,6 @@ def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, met
     Raises:
         SingularPoseError: a chain Jacobian ``J_i`` loses rank (naming the chain and pose).
     """
-    tables = _tables(mechanism)
-    model, data = mechanism.model, tables.data
-    pin.computeJointJacobians(model, data, configuration.q)
-    jacobians = data.J.copy()
-    placements = np.array([m.homogeneous for m in data.oMi])  # (njoints, 4, 4)
-    joint_rotations, joint_positions = placements[:, 0:3, 0:3], placements[:, 0:3, 3]
-    parents = tables.frame_parents
-    frame_rotations = joint_rotations[parents] @ tables.frame_rotations
-    frame_positions = np.einsum("fij,fj->fi", joint_rotations[parents], tables.frame_translations) + joint_positions[parents]
-    # bodies: mass centres and inertias in the world
-    body_rotations = joint_rotations[tables.body_joints]
-    coms = np.einsum("bij,bj->bi", body_rotations, tables.lever) + joint_positions[tables.body_joints]
-    inertias = body_rotations @ tables.inertia @ body_rotations.transpose(0, 2, 1)
-    r_p = coms[0]
-    J_p = platform_twist_map(r_p, mechanism.robot_axes)
-    label = f"{mechanism.name} at {configuration.pose}"
-    weight = metric_weight(metric, r_p, mechanism.characteristic_length)
-    weight_inverse = _metric_inverse(metric, r_p, mechanism.characteristic_length)
-    screws = twist_from_pinocchio(jacobians)  # every joint's unit screw [w; v_o], world
-    chains = tuple(
-        _chain_kinematics(c, screws[:, columns], frame_positions, frame_rotations, parents, weight, weight_inverse, label)
-        for c, columns in zip(mechanism.chains, tables.columns)
-    )
-    # every link's twist map at once, chain by chain: sum over its supports of $_j e_j J_i^+
-    link_maps = [np.einsum("ij,kj,jl->kil", ck.screws[:, : mask.shape[1]], mask, ck.inverse[: mask.shape[1]]) for ck, mask in zip(chains, tables.support_masks)]
-    platform = Body(name=tables.names[0], mass=float(tables.mass[0]), com=r_p, inertia=inertias[0], twist_map=J_p)
-    links = tuple(
-        Body(name=tables.names[b], mass=float(tables.mass[b]), com=coms[b], inertia=inertias[b], twist_map=link_maps[c][k] @ J_p, chain=c, position=k)
-        for b, (c, k, _) in enumerate(tables.links, start=1)
-    )
-    placement = data.oMi[mechanism.platform_joint_id].copy()
-    return MechanismKinematics(mechanism, configuration, platform, chains, links, jacobians, placement, frame_positions, frame_rotations, metric)
+    placements, screws = tree_arrays(mechanism, configuration.q[None])
+    stack = kinematics_stack(mechanism, placements, screws, metric, configurations=(configuration,))
+    return stack.at(0)

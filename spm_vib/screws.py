@@ -1,4 +1,8 @@
-"""Screw algebra in the paper's order (twists ``[w; v_o]``, wrenches ``[f; m_o]``)."""
+"""Screw algebra in the paper's order (twists ``[w; v_o]``, wrenches ``[f; m_o]``).
+
+The constructors and :func:`wrench_row` take one screw or a stack of them along the leading
+axes (``(..., 6)``, ``(..., 3)``), broadcast as numpy does; :func:`lie_product` takes one pair.
+"""
 
 from __future__ import annotations
 
@@ -8,32 +12,35 @@ __all__ = ["cross", "force_wrench", "lie_product", "reciprocal_product", "revolu
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a x b`` of two 3-vectors (``np.cross`` costs ~15 us a call, this ~2 us)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    """``a x b`` of two 3-vectors (``np.cross`` costs ~15 us a call, this ~2 us), or of two
+    stacks (..., 3) (``np.cross``, whose cost is then shared by the stack)."""
+    if a.ndim == 1 and b.ndim == 1:
+        return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    return np.cross(a, b)
 
 
 def revolute_screw(axis: np.ndarray, point: np.ndarray) -> np.ndarray:
     """Unit twist of a revolute joint about unit ``axis`` through ``point`` (m): ``[a; r x a]``."""
-    return np.concatenate([axis, cross(point, axis)])
+    return np.concatenate(np.broadcast_arrays(axis, cross(point, axis)), axis=-1)
 
 
 def force_wrench(direction: np.ndarray, point: np.ndarray) -> np.ndarray:
     """Unit force along ``direction`` through ``point`` (m): ``[f; r x f]``."""
-    return np.concatenate([direction, cross(point, direction)])
+    return np.concatenate(np.broadcast_arrays(direction, cross(point, direction)), axis=-1)
 
 
 def torque_wrench(axis: np.ndarray) -> np.ndarray:
     """Unit pure torque about ``axis``: ``[0; t]``."""
-    return np.concatenate([np.zeros(3), axis])
+    return np.concatenate([np.zeros_like(axis), axis], axis=-1)
 
 
 def wrench_row(wrench: np.ndarray) -> np.ndarray:
     """Row ``r`` with ``r @ V == W o V`` for twists ``V = [w; v_o]``: ``[m_o, f]``."""
-    return np.concatenate([wrench[3:6], wrench[0:3]], axis=0)
+    return np.concatenate([wrench[..., 3:6], wrench[..., 0:3]], axis=-1)
 
 
 def reciprocal_product(wrench: np.ndarray, twist: np.ndarray) -> np.ndarray:
-    """``W o V = f . v_o + m_o . w`` (W, power per unit twist); ``twist`` may be 6 x n."""
+    """``W o V = f . v_o + m_o . w`` (W, power per unit twist) of one wrench; ``twist`` may be 6 x n."""
     return wrench_row(wrench) @ twist
 
 

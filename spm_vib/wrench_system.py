@@ -16,14 +16,17 @@ deformation Jacobian ``J`` (docs/method.md section 5):
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
+from .batched import certified, full_rank_by_svd, inverses
 from .conventions import RANK_RATIO, skew, twist_from_pinocchio
 from .description.mechanism import Mechanism, ResolvedWrench
-from .errors import DescriptionError, check_choice
-from .kinematics import MechanismKinematics, mechanism_kinematics
+from .errors import DescriptionError, SpmVibError, UnstableModelError, check_choice
+from .kinematics import KinematicsStack, MechanismKinematics, mechanism_kinematics
 from .options import ROW_KINDS, Rows
 from .screws import cross, force_wrench, reciprocal_product, torque_wrench, wrench_row
 
@@ -32,13 +35,22 @@ __all__ = [
     "check_distinct_wrenches",
     "check_wrench_reciprocity",
     "deformation_jacobian",
+    "deformation_jacobians",
+    "full_rank",
     "joint_axis",
     "missing_stiffness",
+    "stiffness_failures",
     "unit_wrench",
     "unit_wrenches",
 ]
 
 RECIPROCITY_TOLERANCE = 1e-9
+
+#: One pose (:class:`MechanismKinematics`) or N (:class:`KinematicsStack`): the private row
+#: functions read the same attributes of both, with a leading pose axis for the stack.
+Kinematics = MechanismKinematics | KinematicsStack
+#: Direction of a wrench where it has none (a failure of that pose): any finite unit vector.
+_PLACEHOLDER_AXIS = np.array([1.0, 0.0, 0.0])
 
 
 def joint_axis(model: pin.Model, jacobians: np.ndarray, joint_id: int) -> np.ndarray:
@@ -48,38 +60,57 @@ def joint_axis(model: pin.Model, jacobians: np.ndarray, joint_id: int) -> np.nda
     return screw[..., 3:6] if model.joints[joint_id].shortname().startswith("JointModelP") else screw[..., 0:3]
 
 
-def _direction(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.ndarray:
+def _direction(kinematics: Kinematics, wrench: ResolvedWrench) -> tuple[np.ndarray, np.ndarray]:
+    """The wrench's unit direction (..., 3) at the pose(s) of ``kinematics``, and where it has
+    none (a zero-length vector; ..., bool; the direction there is the placeholder x axis)."""
     mech = kinematics.mechanism
+    positions, rotations = kinematics.frame_positions, kinematics.frame_rotations
     if wrench.axis_joint_id is not None:
         axis = joint_axis(mech.model, kinematics.tree_jacobians, wrench.axis_joint_id)
     elif wrench.normal_joint_ids is not None:
         axis = cross(*(joint_axis(mech.model, kinematics.tree_jacobians, j) for j in wrench.normal_joint_ids))
     elif wrench.plane_frame_ids is not None:
-        p1, p2, p3 = (kinematics.frame_positions[f] for f in wrench.plane_frame_ids)
+        p1, p2, p3 = (positions[..., f, :] for f in wrench.plane_frame_ids)
         axis = cross(p2 - p1, p3 - p1)
     elif wrench.vector_frame_id is not None:
-        axis = kinematics.frame_rotations[wrench.vector_frame_id] @ wrench.vector
+        axis = rotations[..., wrench.vector_frame_id, :, :] @ wrench.vector
     else:
-        axis = kinematics.frame_positions[wrench.to_frame_id] - kinematics.frame_positions[wrench.from_frame_id]
-    norm = np.linalg.norm(axis)
-    if norm < 1e-12:
-        raise DescriptionError(
-            mech.spec.source, f"wrenches[{mech.wrenches.index(wrench)}].direction", f"wrench {wrench.name!r} has no direction (zero-length vector)"
-        )
-    return axis / norm
+        axis = positions[..., wrench.to_frame_id, :] - positions[..., wrench.from_frame_id, :]
+    norm = np.linalg.norm(axis, axis=-1)
+    zero = norm < 1e-12
+    return np.where(zero[..., None], _PLACEHOLDER_AXIS, axis / np.where(zero, 1.0, norm)[..., None]), zero
+
+
+def _no_direction(mechanism: Mechanism, wrench: ResolvedWrench) -> DescriptionError:
+    return DescriptionError(
+        mechanism.spec.source, f"wrenches[{mechanism.wrenches.index(wrench)}].direction", f"wrench {wrench.name!r} has no direction (zero-length vector)"
+    )
+
+
+def _unit_wrench(kinematics: Kinematics, wrench: ResolvedWrench) -> tuple[np.ndarray, np.ndarray]:
+    """The unit wrench ``[f; m_o]`` (..., 6) of one spec wrench at the pose(s) of
+    ``kinematics``, and where it has no direction (..., bool)."""
+    if wrench.spec.type == "joint":
+        row = kinematics.chains[wrench.chain].inverse[..., wrench.joint_position, :]
+        return wrench_row(row), np.zeros(row.shape[:-1], dtype=bool)  # wrench_row is its own inverse
+    direction, zero = _direction(kinematics, wrench)
+    if wrench.is_force:
+        return force_wrench(direction, kinematics.frame_positions[..., wrench.point_frame_id, :]), zero
+    return torque_wrench(direction), zero
 
 
 def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.ndarray:
     """The unit wrench ``[f; m_o]`` (world, paper order) of one spec wrench at this configuration.
 
     A ``joint`` wrench is row ``j`` of ``J_i^+`` read as a wrench (``W o V = e_j J_i^+ V``).
+
+    Raises:
+        DescriptionError: the wrench's direction vector has zero length here.
     """
-    if wrench.spec.type == "joint":
-        return wrench_row(kinematics.chains[wrench.chain].inverse[wrench.joint_position])  # its own inverse
-    direction = _direction(kinematics, wrench)
-    if wrench.is_force:
-        return force_wrench(direction, kinematics.frame_positions[wrench.point_frame_id])
-    return torque_wrench(direction)
+    W, zero = _unit_wrench(kinematics, wrench)
+    if zero:
+        raise _no_direction(kinematics.mechanism, wrench)
+    return W
 
 
 def unit_wrenches(kinematics: MechanismKinematics) -> np.ndarray:
@@ -156,17 +187,35 @@ def check_distinct_wrenches(kinematics: MechanismKinematics) -> None:
         )
 
 
-def _paper_row(kinematics: MechanismKinematics, wrench: ResolvedWrench, W: np.ndarray) -> np.ndarray:
+def _times(row: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+    """``row @ matrix`` pose by pose: (..., k) and (..., k, 6) give (..., 6)."""
+    return (row[..., None, :] @ matrix)[..., 0, :]
+
+
+def _paper_row(kinematics: Kinematics, wrench: ResolvedWrench, W: np.ndarray) -> np.ndarray:
+    """The ``"paper"`` row (..., 6) of one wrench (docs/method.md section 5, Eq. 58/64/69/74)."""
     chain = kinematics.chains[wrench.chain]
     J_p = kinematics.J_p
     if wrench.spec.kind == "actuation":
-        return chain.inverse[wrench.joint_position] @ J_p
-    relative = J_p - chain.link_twist_map(wrench.link_position) @ J_p  # platform twist minus link twist
+        return _times(chain.inverse[..., wrench.joint_position, :], J_p)
+    relative = J_p - chain.link_maps[..., wrench.link_position, :, :] @ J_p  # platform twist minus link twist
     if wrench.is_force:
-        r = kinematics.frame_positions[wrench.point_frame_id]
-        velocity_at_r = np.hstack([-skew(r), np.eye(3)])  # v_r = v_o + w x r
-        return W[0:3] @ velocity_at_r @ relative
-    return W[3:6] @ relative[0:3]
+        r = kinematics.frame_positions[..., wrench.point_frame_id, :]
+        velocity_at_r = np.concatenate([-skew(r), np.broadcast_to(np.eye(3), r.shape[:-1] + (3, 3))], axis=-1)  # v_r = v_o + w x r
+        return _times(W[..., 0:3], velocity_at_r @ relative)
+    return _times(W[..., 3:6], relative[..., 0:3, :])
+
+
+def _deformation_rows(kinematics: Kinematics, rows: Rows) -> tuple[np.ndarray, np.ndarray]:
+    """The deformation Jacobian (..., m, 6) at the pose(s) of ``kinematics`` and, per wrench,
+    where it has no direction (..., m)."""
+    check_choice("rows", rows, ROW_KINDS)
+    result, zeros = [], []
+    for wrench in kinematics.mechanism.wrenches:
+        W, zero = _unit_wrench(kinematics, wrench)
+        result.append(_paper_row(kinematics, wrench, W) if rows == "paper" else _times(wrench_row(W), kinematics.J_p))
+        zeros.append(zero)
+    return np.stack(result, axis=-2), np.stack(zeros, axis=-1)
 
 
 def deformation_jacobian(kinematics: MechanismKinematics, rows: Rows = "paper") -> np.ndarray:
@@ -177,13 +226,31 @@ def deformation_jacobian(kinematics: MechanismKinematics, rows: Rows = "paper") 
 
     Args:
         rows: ``"paper"`` or ``"reciprocal"`` (see the module docstring).
+
+    Raises:
+        DescriptionError: a wrench's direction vector has zero length here.
     """
-    check_choice("rows", rows, ROW_KINDS)
-    result = []
-    for wrench in kinematics.mechanism.wrenches:
-        W = unit_wrench(kinematics, wrench)
-        result.append(_paper_row(kinematics, wrench, W) if rows == "paper" else wrench_row(W) @ kinematics.J_p)
-    return np.vstack(result)
+    J, zero = _deformation_rows(kinematics, rows)
+    if zero.any():
+        raise _no_direction(kinematics.mechanism, kinematics.mechanism.wrenches[int(np.argmax(zero))])
+    return J
+
+
+def deformation_jacobians(stack: KinematicsStack, rows: Rows = "paper") -> tuple[np.ndarray, tuple[SpmVibError | None, ...]]:
+    """:func:`deformation_jacobian` at every pose of ``stack`` (Eq. 32).
+
+    Returns:
+        ``(J, failures)``: J (N x m x 6; m/s or rad/s per ``q_dot``), and per pose the stack's
+        failure, else the :class:`~spm_vib.errors.DescriptionError` the one-pose path raises
+        for the first wrench without direction there, else ``None``. Failed poses' rows are
+        finite placeholders.
+    """
+    J, zero = _deformation_rows(stack, rows)
+    failures = list(stack.failures)
+    for n in np.flatnonzero(zero.any(axis=1)):  # poses with a wrench without direction only
+        if failures[n] is None:
+            failures[n] = _no_direction(stack.mechanism, stack.mechanism.wrenches[int(np.argmax(zero[n]))])
+    return J, tuple(failures)
 
 
 def _rank(matrix: np.ndarray) -> int:
@@ -191,16 +258,22 @@ def _rank(matrix: np.ndarray) -> int:
     return int(np.sum(s > RANK_RATIO * s[0])) if s.size and s[0] > 0 else 0
 
 
-def _certified_full_rank(J: np.ndarray) -> bool:
-    """True when ``J`` (m x 6, m >= 6) certainly has ``s_min >= RANK_RATIO s_max``, by the bound
-    ``s_min / s_max >= 1 / (|R|_F |R^-1|_F)`` on the triangular factor ``R`` of ``J = Q R`` (the
-    same singular values), ``R = J`` for a square ``J``. False says nothing: the SVD decides."""
-    R = J if J.shape[0] == 6 else np.linalg.qr(J, mode="r")
-    try:
-        bound = 1.0 / (np.linalg.norm(R) * np.linalg.norm(np.linalg.inv(R)))
-    except np.linalg.LinAlgError:
-        return False
-    return bool(np.isfinite(bound) and bound >= RANK_RATIO)
+def full_rank(J: np.ndarray) -> np.ndarray:
+    """Per pose (N, bool): ``J`` (N x m x 6) has rank 6, ``s_min >= RANK_RATIO s_max``.
+
+    Certified for every pose at once by the bound of :func:`~spm_vib.batched.certified` on the
+    triangular factor ``R`` of ``J = Q R`` (the same singular values; ``R = J`` for a square
+    ``J``); the SVD decides only the poses it does not certify.
+    """
+    n_poses, m, _ = J.shape
+    if m < 6:
+        return np.zeros(n_poses, dtype=bool)
+    R = J if m == 6 else np.linalg.qr(J, mode="r")
+    result = certified(R, *inverses(R))
+    pending = np.flatnonzero(~result)
+    if pending.size:
+        result[pending] = full_rank_by_svd(np.linalg.svd(J[pending], compute_uv=False))
+    return result
 
 
 def _duplicates(wrenches: np.ndarray, names: list[str]) -> list[tuple[str, str]]:
@@ -219,16 +292,13 @@ def missing_stiffness(kinematics: MechanismKinematics, J: np.ndarray) -> str | N
     """
     from .conventions import DIRECTION_NAMES
 
-    if J.shape[0] >= 6 and _certified_full_rank(J):
-        return None
-    if J.shape[0] >= 6 and _rank(J) == 6:
+    if full_rank(J[None])[0]:
         return None
     mech = kinematics.mechanism
     motion = np.linalg.svd(J)[2][-1]
     scores = np.abs(motion) * np.array([mech.characteristic_length] * 3 + [1.0] * 3)
-    where = f"{mech.name} at {kinematics.configuration.pose}"
     head = (
-        f"{where}: the {J.shape[0]} wrenches leave the platform motion q = [{', '.join(f'{v:.3g}' for v in motion)}] "
+        f"{kinematics.label}: the {J.shape[0]} wrenches leave the platform motion q = [{', '.join(f'{v:.3g}' for v in motion)}] "
         f"(mostly {DIRECTION_NAMES[int(np.argmax(scores))]}) without stiffness"
     )
     names = [w.name for w in mech.wrenches]
@@ -247,3 +317,21 @@ def missing_stiffness(kinematics: MechanismKinematics, J: np.ndarray) -> str | N
             "or a design that is singular at every pose)"
         )
     return f"{head}: the wrench set has full rank at home, so this pose is singular"
+
+
+def stiffness_failures(stack: KinematicsStack, J: np.ndarray, failures: Sequence[SpmVibError | None] | None = None) -> tuple[SpmVibError | None, ...]:
+    """:func:`missing_stiffness` at every pose of ``stack`` where ``J`` (N x m x 6) is not of
+    rank 6 (:func:`full_rank`: certified for all poses at once, the SVD for the others).
+
+    Args:
+        failures: per pose, a failure found before (default the stack's), kept as it is.
+
+    Returns:
+        per pose the earlier failure, else :class:`~spm_vib.errors.UnstableModelError` with the
+        message of :func:`missing_stiffness` where ``J`` lacks rank 6, else ``None``.
+    """
+    result = list(stack.failures if failures is None else failures)
+    for n in np.flatnonzero(~full_rank(J)):  # the rank-deficient poses only: their messages
+        if result[n] is None:
+            result[n] = UnstableModelError(missing_stiffness(stack.at(n), J[n]))
+    return tuple(result)
