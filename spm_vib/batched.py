@@ -40,9 +40,8 @@ def certified(matrices: np.ndarray, inverse: np.ndarray, invertible: np.ndarray)
     :data:`RANK_RATIO`, so the SVD's rank test would pass too. ``inverse`` (N x n x n) is the
     inverse of ``matrices`` (or of a matrix with the same singular values) where ``invertible``.
     False says nothing: the caller then decides by the SVD."""
-    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-        bound = 1.0 / (np.linalg.norm(matrices, axis=(-2, -1)) * np.linalg.norm(inverse, axis=(-2, -1)))
-    return invertible & np.isfinite(bound) & (bound >= RANK_RATIO)
+    product = np.linalg.norm(matrices, axis=(-2, -1)) * np.linalg.norm(inverse, axis=(-2, -1))  # 1 / bound
+    return invertible & (product > 0.0) & (product <= 1.0 / RANK_RATIO)  # False for NaN and inf
 
 
 def full_rank_by_svd(singular: np.ndarray) -> np.ndarray:

@@ -57,19 +57,19 @@ __all__ = [
     "ChainStack",
     "KinematicsStack",
     "MechanismKinematics",
-    "com_velocity_maps",
     "kinematics_stack",
     "mechanism_kinematics",
     "metric_weight",
+    "point_velocity_maps",
     "tree_arrays",
 ]
 
 
-def com_velocity_maps(twist_maps: np.ndarray, coms: np.ndarray) -> np.ndarray:
-    """``J_v`` (..., 3, 6) of bodies with twist maps ``J`` (..., 6, 6) and mass centres ``r_c``
-    (..., 3): ``J_v = rows 4-6 of J - skew(r_c) J_w``, i.e. ``v_c = v_o + w x r_c``
-    (docs/method.md section 2)."""
-    return twist_maps[..., 3:6, :] - skew(coms) @ twist_maps[..., 0:3, :]
+def point_velocity_maps(twist_maps: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Velocity maps (..., 3, k) of body points ``r`` (..., 3; m) from the bodies' twist maps
+    ``J`` (..., 6, k): ``rows 4-6 of J - skew(r) J_w``, i.e. ``v_r = v_o + w x r``
+    (docs/method.md section 2); for the mass centres, ``J_v``."""
+    return twist_maps[..., 3:6, :] - skew(points) @ twist_maps[..., 0:3, :]
 
 
 @dataclass(frozen=True)
@@ -101,7 +101,7 @@ class Body:
 
     @cached_property
     def com_velocity_map(self) -> np.ndarray:
-        return com_velocity_maps(self.twist_map, self.com)
+        return point_velocity_maps(self.twist_map, self.com)
 
 
 @dataclass(frozen=True)
@@ -212,7 +212,7 @@ class MechanismKinematics:
         bodies = self.bodies
         maps = np.array([b.twist_map for b in bodies])
         coms = np.array([b.com for b in bodies])
-        return np.array([b.mass for b in bodies]), com_velocity_maps(maps, coms), maps[:, 0:3], np.array([b.inertia for b in bodies])
+        return np.array([b.mass for b in bodies]), point_velocity_maps(maps, coms), maps[:, 0:3], np.array([b.inertia for b in bodies])
 
     @cached_property
     def followable_basis(self) -> np.ndarray:
@@ -244,7 +244,7 @@ class ChainStack:
     Attributes:
         screws: N x 6 x s. inverse: N x s x 6. projector: N x 6 x 6.
         twist_system: N x 6 x d_max, twist_dims: N. motions: N x (s + 6) x d'_max, motion_dims: N.
-        closure_matrix: N x 6c x s. closure_platform: N x 6c x 6 (a read-only broadcast view).
+        closure_matrix: N x 6c x s. closure_platform: 6c x 6, the same at every pose.
         link_maps: N x n_joints x 6 x 6.
     """
 
@@ -270,14 +270,14 @@ class ChainStack:
             twist_system=self.twist_system[i, :, : self.twist_dims[i]],
             motions=self.motions[i, :, : self.motion_dims[i]],
             closure_matrix=self.closure_matrix[i],
-            closure_platform=self.closure_platform[i],
+            closure_platform=self.closure_platform,
             link_maps=self.link_maps[i],
         )
 
 
 class _Tables:
     """What the model fixes, read once per mechanism: frame placements on their joints, the
-    massive bodies' inertias, each chain's columns and support masks; and the pin.Data this
+    massive bodies' inertias, each chain's columns and closure layout; and the pin.Data this
     module owns (the assembly has its own)."""
 
     def __init__(self, mechanism: Mechanism) -> None:
@@ -294,7 +294,7 @@ class _Tables:
         self.inertia = np.array([model.inertias[j].inertia for j in joints])
         self.names = [mechanism.link_name(j) for j in joints]
         self.columns = [np.array(c.v_indices) for c in mechanism.chains]
-        self.support_masks = [_support_mask(c) for c in mechanism.chains]
+        self.layouts = [_layout(c, self.frame_parents) for c in mechanism.chains]
         # per chain: the joint positions of its massive links, and their body indices
         self.massive = [
             (np.array([k for c2, k, _ in self.links if c2 == c], dtype=int), np.array([b for b, (c2, _, _) in enumerate(self.links, 1) if c2 == c], dtype=int))
@@ -308,15 +308,6 @@ class _Tables:
 
 
 _tables = per_mechanism(_Tables)
-
-
-def _support_mask(chain: Chain) -> np.ndarray:
-    """The chain's supports as a 0/1 matrix (joint position x joint), for every link's map at once."""
-    n = len(chain.joint_ids)
-    mask = np.zeros((n, n))
-    for k, support in enumerate(chain.supports):
-        mask[k, list(support)] = 1.0
-    return mask
 
 
 def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) -> np.ndarray:
@@ -407,6 +398,8 @@ def _serial_chain(screws: np.ndarray, weight: np.ndarray, weight_inverse: np.nda
     if s == 6:
         inverse, invertible = inverses(screws)
         sure = certified(weighted, inverse @ weight_inverse, invertible)
+        if sure.all():  # the usual case: every pose certified, nothing to mask
+            return _Solved(inverse, solved.projector, weight_inverse, np.full(n_poses, 6), solved.smallest)
         solved.inverse[sure], solved.twist_system[sure], solved.twist_dims[sure] = inverse[sure], weight_inverse[sure], 6
         pending = ~sure
     if pending.any():
@@ -459,15 +452,55 @@ def _general_chain(A: np.ndarray, B: np.ndarray, weight: np.ndarray, weight_inve
     return _Solved(inverse, projector, twist_system, twist_dims, smallest), motions, motion_dims
 
 
+@dataclass(frozen=True)
+class _Layout:
+    """What a chain's closure equations look like, fixed by the model (docs/method.md section 2).
+
+    Attributes:
+        blocks: per closure, the chain screws in its chain-side rows (the supports of its
+            chain-side frame's joint, then its own closure screws), the joints of its other
+            side's link (none on the platform), and whether it closes on the platform.
+        serial: one closure, on the platform, using every screw: ``A = J_i``, ``B = I``.
+        B: ``B`` (6c x 6).
+        mask: the supports as a 0/1 matrix (joint position x joint), for every link's map at once.
+    """
+
+    blocks: tuple[tuple[list[int], list[int], bool], ...]
+    serial: bool
+    B: np.ndarray
+    mask: np.ndarray
+
+
+def _layout(chain: Chain, frame_joints: np.ndarray) -> _Layout:
+    """The :class:`_Layout` of ``chain``; ``frame_joints``: every frame's parent joint."""
+    blocks = []
+    s = len(chain.joint_ids)
+    for closure in chain.closures:
+        own = list(range(s, s + closure.n_screws))
+        s += closure.n_screws
+        a = list(chain.supports[chain.joint_ids.index(frame_joints[closure.chain_frame_id])]) + own
+        b = [] if closure.on_platform else list(chain.supports[chain.joint_ids.index(frame_joints[closure.other_frame_id])])
+        blocks.append((a, b, bool(closure.on_platform)))
+    B = np.zeros((6 * len(blocks), 6))
+    for k, (_, _, on_platform) in enumerate(blocks):
+        if on_platform:
+            B[6 * k : 6 * k + 6] = np.eye(6)
+    n = len(chain.joint_ids)
+    mask = np.zeros((n, n))
+    for k, support in enumerate(chain.supports):
+        mask[k, list(support)] = 1.0
+    serial = len(blocks) == 1 and blocks[0][2] and len(blocks[0][0]) == s
+    return _Layout(tuple(blocks), serial, B, mask)
+
+
 def _chain_stack(
     chain: Chain,
+    layout: _Layout,
     screws: np.ndarray,
     positions: np.ndarray,
     rotations: np.ndarray,
-    frame_joints: np.ndarray,
     weight: np.ndarray,
     weight_inverse: np.ndarray,
-    mask: np.ndarray,
 ) -> tuple[ChainStack, np.ndarray]:
     """One chain at N poses from its joint screws (N x 6 x n_joints), the frames (N x nframes x
     3, N x nframes x 3 x 3) and the metric (N x 6 x 6). Every closure, seen as a weld once its
@@ -478,34 +511,26 @@ def _chain_stack(
         the chain, and per pose the smallest singular value where it is singular (NaN elsewhere).
     """
     n_poses = len(screws)
-    columns = [screws]
-    blocks: list[tuple[list[int], list[int], int]] = []  # per closure: (its screws, other side's joints, on platform)
-    s = screws.shape[2]
-    for closure in chain.closures:
-        own = list(range(s, s + closure.n_screws))
-        columns.append(_closure_screws(closure, positions[:, closure.chain_frame_id], rotations[:, closure.chain_frame_id]))
-        s += closure.n_screws
-        a = list(chain.supports[chain.joint_ids.index(frame_joints[closure.chain_frame_id])]) + own
-        b = [] if closure.on_platform else list(chain.supports[chain.joint_ids.index(frame_joints[closure.other_frame_id])])
-        blocks.append((a, b, closure.on_platform))
-    screws = np.concatenate(columns, axis=2)
-    if len(blocks) == 1 and blocks[0][2] and len(blocks[0][0]) == s:
+    if chain.closures:
+        closure_screws = [_closure_screws(c, positions[:, c.chain_frame_id], rotations[:, c.chain_frame_id]) for c in chain.closures]
+        screws = np.concatenate([screws, *closure_screws], axis=2)
+    s, B = screws.shape[2], layout.B
+    if layout.serial:
         solved = _serial_chain(screws, weight, weight_inverse)
-        A, B = screws, np.eye(6)
-        motions, motion_dims = np.concatenate([np.broadcast_to(np.eye(s), (n_poses, s, s)), screws], axis=1), np.full(n_poses, s)
+        A = screws
+        motions, motion_dims = np.zeros((n_poses, s + 6, s)), np.full(n_poses, s)
+        motions[:, :s], motions[:, s:] = np.eye(s), screws
         motion_dims[np.isfinite(solved.smallest)] = 0
     else:
-        A, B = np.zeros((n_poses, 6 * len(blocks), s)), np.zeros((6 * len(blocks), 6))
-        for k, (a, b, on_platform) in enumerate(blocks):
+        A = np.zeros((n_poses, len(B), s))
+        for k, (a, b, _) in enumerate(layout.blocks):
             rows = slice(6 * k, 6 * k + 6)
             A[:, rows, a] += screws[:, :, a]
             A[:, rows, b] -= screws[:, :, b]
-            if on_platform:
-                B[rows] = np.eye(6)
-        solved, motions, motion_dims = _general_chain(A, B, weight, weight_inverse, len(blocks))
-    n = mask.shape[1]
+        solved, motions, motion_dims = _general_chain(A, B, weight, weight_inverse, len(layout.blocks))
+    n = layout.mask.shape[1]
     # every link's map at once: sum over its supports of $_j e_j J_i^+ (Eq. 9)
-    link_maps = np.einsum("nij,kj,njl->nkil", screws[:, :, :n], mask, solved.inverse[:, :n])
+    link_maps = (screws[:, None, :, :n] * layout.mask[None, :, None, :]) @ solved.inverse[:, None, :n]
     stack = ChainStack(
         chain=chain,
         screws=screws,
@@ -516,7 +541,7 @@ def _chain_stack(
         motions=motions,
         motion_dims=motion_dims,
         closure_matrix=A,
-        closure_platform=np.broadcast_to(B, (n_poses, *B.shape)),
+        closure_platform=B,
         link_maps=link_maps,
     )
     return stack, solved.smallest
@@ -537,9 +562,7 @@ def _chain_kinematics(
     Raises:
         SingularPoseError: the chain loses rank (naming it and ``label``).
     """
-    stack, smallest = _chain_stack(
-        chain, screws[None], positions[None], rotations[None], frame_joints, weight[None], weight_inverse[None], _support_mask(chain)
-    )
+    stack, smallest = _chain_stack(chain, _layout(chain, frame_joints), screws[None], positions[None], rotations[None], weight[None], weight_inverse[None])
     if np.isfinite(smallest[0]):
         raise _singular(label, chain, smallest[0])
     return stack.at(0)
@@ -555,7 +578,8 @@ class KinematicsStack:
     identity placements and zero screws. Their values mean nothing: read :attr:`failures`.
 
     Attributes:
-        labels: per pose, the robot and pose as messages name them.
+        labels: per pose, how messages name the robot and pose, or ``None``: from the
+            configurations, on demand (:meth:`label`).
         configurations: per pose, the configuration, or ``None``.
         placements: N x njoints x 4 x 4, every Pinocchio joint's placement in the world.
         screws: N x 6 x nv, every tree joint's unit screw ``[w; v_o]`` (world).
@@ -572,7 +596,7 @@ class KinematicsStack:
 
     mechanism: Mechanism
     metric: Metric
-    labels: tuple[str, ...]
+    labels: tuple[str, ...] | None
     configurations: tuple[Configuration | None, ...]
     placements: np.ndarray
     screws: np.ndarray
@@ -588,6 +612,10 @@ class KinematicsStack:
     @property
     def n_poses(self) -> int:
         return len(self.placements)
+
+    def label(self, i: int) -> str:
+        """How messages name the robot and pose ``i``: ``"<robot> at <pose>"`` (``"<robot> at pose <i>"`` without configuration)."""
+        return _label(self.mechanism, self.labels, self.configurations, i)
 
     @property
     def ok(self) -> np.ndarray:
@@ -608,7 +636,7 @@ class KinematicsStack:
     def body_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """As :attr:`MechanismKinematics.body_arrays`, stacked: masses (b), ``J_v`` (N x b x 3 x 6),
         ``J_w`` (N x b x 3 x 6), inertias (N x b x 3 x 3)."""
-        return self.masses, com_velocity_maps(self.twist_maps, self.coms), self.twist_maps[:, :, 0:3], self.inertias
+        return self.masses, point_velocity_maps(self.twist_maps, self.coms), self.twist_maps[:, :, 0:3], self.inertias
 
     @cached_property
     def followable(self) -> tuple[np.ndarray, np.ndarray]:
@@ -644,8 +672,15 @@ class KinematicsStack:
             frame_positions=self.frame_positions[i],
             frame_rotations=self.frame_rotations[i],
             metric=self.metric,
-            label=self.labels[i],
+            label=self.label(i),
         )
+
+
+def _label(mechanism: Mechanism, labels: tuple[str, ...] | None, configurations: tuple[Configuration | None, ...], i: int) -> str:
+    if labels is not None:
+        return labels[i]
+    configuration = configurations[i]
+    return f"{mechanism.name} at {configuration.pose}" if configuration is not None else f"{mechanism.name} at pose {i}"
 
 
 def tree_arrays(mechanism: Mechanism, q_stack: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -688,8 +723,8 @@ def kinematics_stack(
         screws: N x 6 x nv, every joint's world unit screw ``[w; v_o]``
             (``twist_from_pinocchio(data.J)``); see :func:`tree_arrays`.
         metric: the pseudo-inverse metric, one of :data:`METRICS` (module docstring).
-        labels: per pose, how messages name it (default from ``configurations``, else
-            ``"<robot> at pose <n>"``).
+        labels: per pose, how messages name it (default ``"<robot> at <pose>"`` from
+            ``configurations``, else ``"<robot> at pose <n>"``), made only for failing poses.
         configurations: per pose, the assembled configuration (kept for :meth:`KinematicsStack.at`).
 
     Returns:
@@ -708,34 +743,32 @@ def kinematics_stack(
             f"{mechanism.name}: placements must be N x {model.njoints} x 4 x 4 and screws N x 6 x {model.nv}, got {placements.shape} and {screws.shape}"
         )
     configurations = tuple(configurations) if configurations is not None else (None,) * n_poses
-    if labels is None:
-        labels = [f"{mechanism.name} at {c.pose}" if c is not None else f"{mechanism.name} at pose {n}" for n, c in enumerate(configurations)]
-    labels = tuple(labels)
-    if len(configurations) != n_poses or len(labels) != n_poses:
-        raise InvalidArgumentError(f"{mechanism.name}: {n_poses} poses but {len(configurations)} configurations and {len(labels)} labels")
+    labels = tuple(labels) if labels is not None else None
+    if len(configurations) != n_poses or (labels is not None and len(labels) != n_poses):
+        raise InvalidArgumentError(f"{mechanism.name}: {n_poses} poses but {len(configurations)} configurations and {len(labels or ())} labels")
     failures: list[SpmVibError | None] = [None] * n_poses
     finite = np.isfinite(placements).all(axis=(1, 2, 3)) & np.isfinite(screws).all(axis=(1, 2))
     for n in np.flatnonzero(~finite):
-        failures[n] = NonFiniteResultError(f"{labels[n]}: non-finite joint placements or screws (was the pose assembled?)")
+        failures[n] = NonFiniteResultError(f"{_label(mechanism, labels, configurations, n)}: non-finite joint placements or screws (was the pose assembled?)")
     placements[~finite], screws[~finite] = np.eye(4), 0.0
     joint_rotations, joint_positions = placements[:, :, 0:3, 0:3], placements[:, :, 0:3, 3]
     parents = tables.frame_parents
     frame_rotations = joint_rotations[:, parents] @ tables.frame_rotations
-    frame_positions = np.einsum("nfij,fj->nfi", joint_rotations[:, parents], tables.frame_translations) + joint_positions[:, parents]
+    frame_positions = (joint_rotations[:, parents] @ tables.frame_translations[:, :, None])[..., 0] + joint_positions[:, parents]
     # bodies: mass centres and inertias in the world
     body_rotations = joint_rotations[:, tables.body_joints]
-    coms = np.einsum("nbij,bj->nbi", body_rotations, tables.lever) + joint_positions[:, tables.body_joints]
+    coms = (body_rotations @ tables.lever[:, :, None])[..., 0] + joint_positions[:, tables.body_joints]
     inertias = body_rotations @ tables.inertia @ body_rotations.transpose(0, 1, 3, 2)
     r_p = coms[:, 0]
     J_p = platform_twist_map(r_p, mechanism.robot_axes)
     weight = metric_weight(metric, r_p, mechanism.characteristic_length)
     weight_inverse = _metric_inverse(metric, r_p, mechanism.characteristic_length)
     chains = []
-    for chain, columns, mask in zip(mechanism.chains, tables.columns, tables.support_masks):
-        stack, smallest = _chain_stack(chain, screws[:, :, columns], frame_positions, frame_rotations, parents, weight, weight_inverse, mask)
+    for chain, columns, layout in zip(mechanism.chains, tables.columns, tables.layouts):
+        stack, smallest = _chain_stack(chain, layout, screws[:, :, columns], frame_positions, frame_rotations, weight, weight_inverse)
         for n in np.flatnonzero(np.isfinite(smallest)):  # the singular poses only
             if failures[n] is None:
-                failures[n] = _singular(labels[n], chain, smallest[n])
+                failures[n] = _singular(_label(mechanism, labels, configurations, n), chain, smallest[n])
         chains.append(stack)
     twist_maps = np.empty((n_poses, len(tables.mass), 6, 6))
     twist_maps[:, 0] = J_p

@@ -23,10 +23,10 @@ import pinocchio as pin
 import scipy.linalg
 
 from .batched import certified, full_rank_by_svd, inverses
-from .conventions import RANK_RATIO, skew, twist_from_pinocchio
+from .conventions import RANK_RATIO, twist_from_pinocchio
 from .description.mechanism import Mechanism, ResolvedWrench
 from .errors import DescriptionError, SpmVibError, UnstableModelError, check_choice
-from .kinematics import KinematicsStack, MechanismKinematics, mechanism_kinematics
+from .kinematics import KinematicsStack, MechanismKinematics, mechanism_kinematics, point_velocity_maps
 from .options import ROW_KINDS, Rows
 from .screws import cross, force_wrench, reciprocal_product, torque_wrench, wrench_row
 
@@ -201,8 +201,7 @@ def _paper_row(kinematics: Kinematics, wrench: ResolvedWrench, W: np.ndarray) ->
     relative = J_p - chain.link_maps[..., wrench.link_position, :, :] @ J_p  # platform twist minus link twist
     if wrench.is_force:
         r = kinematics.frame_positions[..., wrench.point_frame_id, :]
-        velocity_at_r = np.concatenate([-skew(r), np.broadcast_to(np.eye(3), r.shape[:-1] + (3, 3))], axis=-1)  # v_r = v_o + w x r
-        return _times(W[..., 0:3], velocity_at_r @ relative)
+        return _times(W[..., 0:3], point_velocity_maps(relative, r))  # v_r = v_o + w x r
     return _times(W[..., 3:6], relative[..., 0:3, :])
 
 
