@@ -28,6 +28,7 @@ On twists a chain can follow, and for chains with six screws, both give the same
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -293,8 +294,19 @@ class _Tables:
         self.lever = np.array([model.inertias[j].lever for j in joints])
         self.inertia = np.array([model.inertias[j].inertia for j in joints])
         self.names = [mechanism.link_name(j) for j in joints]
-        self.columns = [np.array(c.v_indices) for c in mechanism.chains]
-        self.layouts = [_layout(c, self.frame_parents) for c in mechanism.chains]
+        # chains of the same layout (the legs of a symmetric robot) are solved as one stack
+        groups: dict[_Layout, list[int]] = {}
+        for c, chain in enumerate(mechanism.chains):
+            groups.setdefault(_layout(chain, self.frame_parents), []).append(c)
+        self.groups = [
+            (
+                layout,
+                members,
+                np.array([mechanism.chains[c].v_indices for c in members]),
+                np.array([[closure.chain_frame_id for closure in mechanism.chains[c].closures] for c in members], dtype=int),
+            )
+            for layout, members in groups.items()
+        ]
         # per chain: the joint positions of its massive links, and their body indices
         self.massive = [
             (np.array([k for c2, k, _ in self.links if c2 == c], dtype=int), np.array([b for b, (c2, _, _) in enumerate(self.links, 1) if c2 == c], dtype=int))
@@ -454,21 +466,41 @@ def _general_chain(A: np.ndarray, B: np.ndarray, weight: np.ndarray, weight_inve
 
 @dataclass(frozen=True)
 class _Layout:
-    """What a chain's closure equations look like, fixed by the model (docs/method.md section 2).
+    """What a chain's closure equations look like, fixed by the model (docs/method.md section 2);
+    chains with equal layouts are solved as one stack.
 
     Attributes:
+        n_joints: the chain's joints.
+        closure_types: per closure, ``"point"``, ``"revolute"`` or ``"weld"``.
         blocks: per closure, the chain screws in its chain-side rows (the supports of its
             chain-side frame's joint, then its own closure screws), the joints of its other
             side's link (none on the platform), and whether it closes on the platform.
         serial: one closure, on the platform, using every screw: ``A = J_i``, ``B = I``.
-        B: ``B`` (6c x 6).
-        mask: the supports as a 0/1 matrix (joint position x joint), for every link's map at once.
+        supports: per joint position, the joint positions from the base to it.
     """
 
-    blocks: tuple[tuple[list[int], list[int], bool], ...]
+    n_joints: int
+    closure_types: tuple[str, ...]
+    blocks: tuple[tuple[tuple[int, ...], tuple[int, ...], bool], ...]
     serial: bool
-    B: np.ndarray
-    mask: np.ndarray
+    supports: tuple[tuple[int, ...], ...]
+
+    @cached_property
+    def B(self) -> np.ndarray:
+        """``B`` (6c x 6): ``I`` in the rows of a closure on the platform."""
+        B = np.zeros((6 * len(self.blocks), 6))
+        for k, (_, _, on_platform) in enumerate(self.blocks):
+            if on_platform:
+                B[6 * k : 6 * k + 6] = np.eye(6)
+        return B
+
+    @cached_property
+    def mask(self) -> np.ndarray:
+        """The supports as a 0/1 matrix (joint position x joint), for every link's map at once."""
+        mask = np.zeros((self.n_joints, self.n_joints))
+        for k, support in enumerate(self.supports):
+            mask[k, list(support)] = 1.0
+        return mask
 
 
 def _layout(chain: Chain, frame_joints: np.ndarray) -> _Layout:
@@ -476,63 +508,70 @@ def _layout(chain: Chain, frame_joints: np.ndarray) -> _Layout:
     blocks = []
     s = len(chain.joint_ids)
     for closure in chain.closures:
-        own = list(range(s, s + closure.n_screws))
+        own = tuple(range(s, s + closure.n_screws))
         s += closure.n_screws
-        a = list(chain.supports[chain.joint_ids.index(frame_joints[closure.chain_frame_id])]) + own
-        b = [] if closure.on_platform else list(chain.supports[chain.joint_ids.index(frame_joints[closure.other_frame_id])])
+        a = tuple(chain.supports[chain.joint_ids.index(frame_joints[closure.chain_frame_id])]) + own
+        b = () if closure.on_platform else tuple(chain.supports[chain.joint_ids.index(frame_joints[closure.other_frame_id])])
         blocks.append((a, b, bool(closure.on_platform)))
-    B = np.zeros((6 * len(blocks), 6))
-    for k, (_, _, on_platform) in enumerate(blocks):
-        if on_platform:
-            B[6 * k : 6 * k + 6] = np.eye(6)
-    n = len(chain.joint_ids)
-    mask = np.zeros((n, n))
-    for k, support in enumerate(chain.supports):
-        mask[k, list(support)] = 1.0
     serial = len(blocks) == 1 and blocks[0][2] and len(blocks[0][0]) == s
-    return _Layout(tuple(blocks), serial, B, mask)
+    supports = tuple(tuple(int(j) for j in support) for support in chain.supports)
+    return _Layout(len(chain.joint_ids), tuple(c.type for c in chain.closures), tuple(blocks), serial, supports)
+
+
+def _closure_screws(kind: str, positions: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+    """The closure screws (M x 6 x n) of a closure of type ``kind`` whose chain-side frame is at
+    ``positions`` (M x 3) with axes ``rotations`` (M x 3 x 3) in the world: a point closure's
+    revolute triad about world x, y, z (``[e_k; p x e_k]``), a revolute closure's revolute about
+    the frame's z axis, none for a weld."""
+    if kind == "point":
+        screws = np.zeros((len(positions), 6, 3))
+        screws[:, 0:3] = np.eye(3)
+        screws[:, 3:6] = skew(positions)
+        return screws
+    if kind == "revolute":
+        return revolute_screw(rotations[:, :, 2], positions)[:, :, None]
+    return np.zeros((len(positions), 6, 0))
 
 
 def _chain_stack(
-    chain: Chain,
     layout: _Layout,
     screws: np.ndarray,
-    positions: np.ndarray,
-    rotations: np.ndarray,
+    closure_positions: np.ndarray,
+    closure_rotations: np.ndarray,
     weight: np.ndarray,
     weight_inverse: np.ndarray,
 ) -> tuple[ChainStack, np.ndarray]:
-    """One chain at N poses from its joint screws (N x 6 x n_joints), the frames (N x nframes x
-    3, N x nframes x 3 x 3) and the metric (N x 6 x 6). Every closure, seen as a weld once its
-    closure screws are added, gives six equations ``A theta = B V`` (``B = I`` for a closure on
-    the platform, 0 inside the chain).
+    """M chains of one layout (M = poses x chains) from their joint screws (M x 6 x n_joints),
+    their closures' chain-side frames (M x c x 3, M x c x 3 x 3) and the metric (M x 6 x 6).
+    Every closure, seen as a weld once its closure screws are added, gives six equations
+    ``A theta = B V`` (``B = I`` for a closure on the platform, 0 inside the chain).
 
     Returns:
-        the chain, and per pose the smallest singular value where it is singular (NaN elsewhere).
+        the chains (as one :class:`ChainStack` of M, ``chain`` unset), and per chain the smallest
+        singular value where it is singular (NaN elsewhere).
     """
-    n_poses = len(screws)
-    if chain.closures:
-        closure_screws = [_closure_screws(c, positions[:, c.chain_frame_id], rotations[:, c.chain_frame_id]) for c in chain.closures]
-        screws = np.concatenate([screws, *closure_screws], axis=2)
+    n = len(screws)
+    closure_screws = [_closure_screws(kind, closure_positions[:, k], closure_rotations[:, k]) for k, kind in enumerate(layout.closure_types)]
+    screws = np.concatenate([screws, *closure_screws], axis=2)
     s, B = screws.shape[2], layout.B
     if layout.serial:
         solved = _serial_chain(screws, weight, weight_inverse)
         A = screws
-        motions, motion_dims = np.zeros((n_poses, s + 6, s)), np.full(n_poses, s)
+        motions, motion_dims = np.zeros((n, s + 6, s)), np.full(n, s)
         motions[:, :s], motions[:, s:] = np.eye(s), screws
         motion_dims[np.isfinite(solved.smallest)] = 0
     else:
-        A = np.zeros((n_poses, len(B), s))
+        A = np.zeros((n, len(B), s))
         for k, (a, b, _) in enumerate(layout.blocks):
             rows = slice(6 * k, 6 * k + 6)
-            A[:, rows, a] += screws[:, :, a]
-            A[:, rows, b] -= screws[:, :, b]
+            A[:, rows, list(a)] += screws[:, :, list(a)]
+            A[:, rows, list(b)] -= screws[:, :, list(b)]
         solved, motions, motion_dims = _general_chain(A, B, weight, weight_inverse, len(layout.blocks))
-    n = layout.mask.shape[1]
+    joints = layout.n_joints
     # every link's map at once: sum over its supports of $_j e_j J_i^+ (Eq. 9)
-    link_maps = (screws[:, None, :, :n] * layout.mask[None, :, None, :]) @ solved.inverse[:, None, :n]
+    link_maps = (screws[:, None, :, :joints] * layout.mask[None, :, None, :]) @ solved.inverse[:, None, :joints]
     stack = ChainStack(
-        chain=chain,
+        chain=None,
         screws=screws,
         inverse=solved.inverse,
         projector=solved.projector,
@@ -545,6 +584,16 @@ def _chain_stack(
         link_maps=link_maps,
     )
     return stack, solved.smallest
+
+
+def _member(group: ChainStack, n_poses: int, size: int, j: int, chain: Chain) -> ChainStack:
+    """Chain ``j`` of a group of ``size`` chains solved as one stack (poses major): views."""
+    arrays = {
+        field.name: getattr(group, field.name).reshape(n_poses, size, *getattr(group, field.name).shape[1:])[:, j]
+        for field in dataclasses.fields(ChainStack)
+        if field.name not in ("chain", "closure_platform")
+    }
+    return ChainStack(chain=chain, closure_platform=group.closure_platform, **arrays)
 
 
 def _chain_kinematics(
@@ -562,10 +611,13 @@ def _chain_kinematics(
     Raises:
         SingularPoseError: the chain loses rank (naming it and ``label``).
     """
-    stack, smallest = _chain_stack(chain, _layout(chain, frame_joints), screws[None], positions[None], rotations[None], weight[None], weight_inverse[None])
+    frames = [c.chain_frame_id for c in chain.closures]
+    stack, smallest = _chain_stack(
+        _layout(chain, frame_joints), screws[None], positions[None, frames], rotations[None, frames], weight[None], weight_inverse[None]
+    )
     if np.isfinite(smallest[0]):
         raise _singular(label, chain, smallest[0])
-    return stack.at(0)
+    return dataclasses.replace(stack, chain=chain).at(0)
 
 
 @dataclass(frozen=True)
@@ -763,13 +815,25 @@ def kinematics_stack(
     J_p = platform_twist_map(r_p, mechanism.robot_axes)
     weight = metric_weight(metric, r_p, mechanism.characteristic_length)
     weight_inverse = _metric_inverse(metric, r_p, mechanism.characteristic_length)
-    chains = []
-    for chain, columns, layout in zip(mechanism.chains, tables.columns, tables.layouts):
-        stack, smallest = _chain_stack(chain, layout, screws[:, :, columns], frame_positions, frame_rotations, weight, weight_inverse)
-        for n in np.flatnonzero(np.isfinite(smallest)):  # the singular poses only
+    chains: list[ChainStack] = [None] * len(mechanism.chains)
+    smallest: list[np.ndarray] = [None] * len(mechanism.chains)
+    for layout, members, columns, frames in tables.groups:
+        c = len(members)
+        group, group_smallest = _chain_stack(
+            layout,
+            screws[:, :, columns].transpose(0, 2, 1, 3).reshape(n_poses * c, 6, -1),
+            frame_positions[:, frames].reshape(n_poses * c, -1, 3),
+            frame_rotations[:, frames].reshape(n_poses * c, -1, 3, 3),
+            np.repeat(weight, c, axis=0),
+            np.repeat(weight_inverse, c, axis=0),
+        )
+        for j, member in enumerate(members):
+            chains[member] = _member(group, n_poses, c, j, mechanism.chains[member])
+            smallest[member] = group_smallest.reshape(n_poses, c)[:, j]
+    for chain, chain_smallest in zip(mechanism.chains, smallest):  # in chain order, as the one-pose path raises
+        for n in np.flatnonzero(np.isfinite(chain_smallest)):  # the singular poses only
             if failures[n] is None:
-                failures[n] = _singular(_label(mechanism, labels, configurations, n), chain, smallest[n])
-        chains.append(stack)
+                failures[n] = _singular(_label(mechanism, labels, configurations, n), chain, chain_smallest[n])
     twist_maps = np.empty((n_poses, len(tables.mass), 6, 6))
     twist_maps[:, 0] = J_p
     for stack, (positions, bodies) in zip(chains, tables.massive):
