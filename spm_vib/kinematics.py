@@ -287,6 +287,8 @@ class _Tables:
         self.frame_parents = np.array([f.parentJoint for f in model.frames])
         self.frame_rotations = np.array([f.placement.rotation for f in model.frames])
         self.frame_translations = np.array([f.placement.translation for f in model.frames])
+        self.turned_frames = np.flatnonzero([not np.array_equal(r, np.eye(3)) for r in self.frame_rotations])
+        self.offset_frames = np.flatnonzero(np.any(self.frame_translations != 0.0, axis=1))
         self.links = [(c, k, j) for c, chain in enumerate(mechanism.chains) for k, j in enumerate(chain.joint_ids) if model.inertias[j].mass > 0.0]
         joints = [mechanism.platform_joint_id] + [j for _, _, j in self.links]
         self.body_joints = np.array(joints)
@@ -393,38 +395,40 @@ class _Solved:
 def _serial_chain(screws: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray) -> _Solved:
     """A serial chain closed once on the platform: ``J_i theta = V``, ``J_i = screws`` (N x 6 x s).
 
-    ``s = 6`` and the certified bound of :func:`~spm_vib.batched.certified` holds: ``J_i^-1``, the
-    chain follows every twist. Otherwise the SVD ``W J_i = U S V^T`` decides the rank and gives
-    ``J_i^+ = V S^-1 U^T W`` and ``P = W^-1 U U^T W`` (docs/method.md section 2).
+    Where the certified bound of :func:`~spm_vib.batched.certified` holds: for ``s = 6``,
+    ``J_i^-1`` (the chain follows every twist); for ``s < 6``, from ``W J_i = Q R``,
+    ``J_i^+ = R^-1 Q^T W`` and ``P = W^-1 Q Q^T W``. Elsewhere the SVD ``W J_i = U S V^T``
+    decides the rank and gives ``J_i^+ = V S^-1 U^T W``, ``P = W^-1 U U^T W`` (docs/method.md
+    section 2).
     """
     n_poses, _, s = screws.shape
     weighted = weight @ screws
-    solved = _Solved(
-        np.zeros((n_poses, s, 6)),
-        np.tile(np.eye(6), (n_poses, 1, 1)),
-        np.zeros((n_poses, 6, min(s, 6))),
-        np.zeros(n_poses, dtype=int),
-        np.full(n_poses, np.nan),
-    )
-    pending = np.ones(n_poses, dtype=bool)
     if s == 6:
         inverse, invertible = inverses(screws)
         sure = certified(weighted, inverse @ weight_inverse, invertible)
-        if sure.all():  # the usual case: every pose certified, nothing to mask
-            return _Solved(inverse, solved.projector, weight_inverse, np.full(n_poses, 6), solved.smallest)
-        solved.inverse[sure], solved.twist_system[sure], solved.twist_dims[sure] = inverse[sure], weight_inverse[sure], 6
-        pending = ~sure
-    if pending.any():
-        poses = np.flatnonzero(pending)
-        basis, singular, vt = np.linalg.svd(weighted[poses], full_matrices=False)
-        regular = full_rank_by_svd(singular)
-        solved.smallest[poses[~regular]] = singular[~regular, -1]
-        poses, basis, singular, vt = poses[regular], basis[regular], singular[regular], vt[regular]
-        W, W_inverse = weight[poses], weight_inverse[poses]
-        spread = basis.transpose(0, 2, 1) @ W
-        solved.projector[poses] = W_inverse @ basis @ spread
-        solved.inverse[poses] = vt.transpose(0, 2, 1) @ (spread / singular[:, :, None])
-        solved.twist_system[poses], solved.twist_dims[poses] = W_inverse @ basis, basis.shape[2]
+        projector, twist_system = np.tile(np.eye(6), (n_poses, 1, 1)), weight_inverse
+    else:
+        basis, R = np.linalg.qr(weighted)
+        R_inverse, invertible = inverses(R)
+        sure = certified(R, R_inverse, invertible)  # R has the singular values of W J_i
+        spread = basis.transpose(0, 2, 1) @ weight
+        inverse, projector, twist_system = R_inverse @ spread, weight_inverse @ basis @ spread, weight_inverse @ basis
+    solved = _Solved(inverse, projector, twist_system, np.full(n_poses, twist_system.shape[2]), np.full(n_poses, np.nan))
+    if sure.all():  # the usual case
+        return solved
+    solved.twist_system = twist_system.copy()  # not the caller's weight_inverse
+    poses = np.flatnonzero(~sure)
+    basis, singular, vt = np.linalg.svd(weighted[poses], full_matrices=False)
+    regular = full_rank_by_svd(singular)
+    failed = poses[~regular]
+    solved.smallest[failed] = singular[~regular, -1]
+    solved.inverse[failed], solved.projector[failed], solved.twist_system[failed], solved.twist_dims[failed] = 0.0, np.eye(6), 0.0, 0
+    poses, basis, singular, vt = poses[regular], basis[regular], singular[regular], vt[regular]
+    W, W_inverse = weight[poses], weight_inverse[poses]
+    spread = basis.transpose(0, 2, 1) @ W
+    solved.projector[poses] = W_inverse @ basis @ spread
+    solved.inverse[poses] = vt.transpose(0, 2, 1) @ (spread / singular[:, :, None])
+    solved.twist_system[poses] = W_inverse @ basis
     return solved
 
 
@@ -588,12 +592,14 @@ def _chain_stack(
 
 def _member(group: ChainStack, n_poses: int, size: int, j: int, chain: Chain) -> ChainStack:
     """Chain ``j`` of a group of ``size`` chains solved as one stack (poses major): views."""
-    arrays = {
-        field.name: getattr(group, field.name).reshape(n_poses, size, *getattr(group, field.name).shape[1:])[:, j]
-        for field in dataclasses.fields(ChainStack)
-        if field.name not in ("chain", "closure_platform")
-    }
+    arrays = {name: getattr(group, name) for name in _PER_CHAIN_FIELDS}
+    if size > 1:
+        arrays = {name: array.reshape(n_poses, size, *array.shape[1:])[:, j] for name, array in arrays.items()}
     return ChainStack(chain=chain, closure_platform=group.closure_platform, **arrays)
+
+
+#: The arrays of a :class:`ChainStack` with one entry per pose and chain.
+_PER_CHAIN_FIELDS = tuple(f.name for f in dataclasses.fields(ChainStack) if f.name not in ("chain", "closure_platform"))
 
 
 def _chain_kinematics(
@@ -800,13 +806,21 @@ def kinematics_stack(
         raise InvalidArgumentError(f"{mechanism.name}: {n_poses} poses but {len(configurations)} configurations and {len(labels or ())} labels")
     failures: list[SpmVibError | None] = [None] * n_poses
     finite = np.isfinite(placements).all(axis=(1, 2, 3)) & np.isfinite(screws).all(axis=(1, 2))
-    for n in np.flatnonzero(~finite):
-        failures[n] = NonFiniteResultError(f"{_label(mechanism, labels, configurations, n)}: non-finite joint placements or screws (was the pose assembled?)")
-    placements[~finite], screws[~finite] = np.eye(4), 0.0
+    if not finite.all():
+        for n in np.flatnonzero(~finite):
+            failures[n] = NonFiniteResultError(
+                f"{_label(mechanism, labels, configurations, n)}: non-finite joint placements or screws (was the pose assembled?)"
+            )
+        placements[~finite], screws[~finite] = np.eye(4), 0.0
     joint_rotations, joint_positions = placements[:, :, 0:3, 0:3], placements[:, :, 0:3, 3]
     parents = tables.frame_parents
-    frame_rotations = joint_rotations[:, parents] @ tables.frame_rotations
-    frame_positions = (joint_rotations[:, parents] @ tables.frame_translations[:, :, None])[..., 0] + joint_positions[:, parents]
+    # frames: R_joint R_frame and p_joint + R_joint t_frame, multiplied out only where R_frame != I, t_frame != 0
+    frame_rotations, frame_positions = joint_rotations[:, parents], joint_positions[:, parents]
+    turned, offset = tables.turned_frames, tables.offset_frames
+    if turned.size:
+        frame_rotations[:, turned] = frame_rotations[:, turned] @ tables.frame_rotations[turned]
+    if offset.size:
+        frame_positions[:, offset] += (joint_rotations[:, parents[offset]] @ tables.frame_translations[offset, :, None])[..., 0]
     # bodies: mass centres and inertias in the world
     body_rotations = joint_rotations[:, tables.body_joints]
     coms = (body_rotations @ tables.lever[:, :, None])[..., 0] + joint_positions[:, tables.body_joints]
@@ -824,8 +838,8 @@ def kinematics_stack(
             screws[:, :, columns].transpose(0, 2, 1, 3).reshape(n_poses * c, 6, -1),
             frame_positions[:, frames].reshape(n_poses * c, -1, 3),
             frame_rotations[:, frames].reshape(n_poses * c, -1, 3, 3),
-            np.repeat(weight, c, axis=0),
-            np.repeat(weight_inverse, c, axis=0),
+            np.repeat(weight, c, axis=0) if c > 1 else weight,
+            np.repeat(weight_inverse, c, axis=0) if c > 1 else weight_inverse,
         )
         for j, member in enumerate(members):
             chains[member] = _member(group, n_poses, c, j, mechanism.chains[member])

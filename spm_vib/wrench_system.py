@@ -76,9 +76,11 @@ def _direction(kinematics: Kinematics, wrench: ResolvedWrench) -> tuple[np.ndarr
         axis = rotations[..., wrench.vector_frame_id, :, :] @ wrench.vector
     else:
         axis = positions[..., wrench.to_frame_id, :] - positions[..., wrench.from_frame_id, :]
-    norm = np.linalg.norm(axis, axis=-1)
+    norm = np.sqrt(np.sum(axis * axis, axis=-1))
     zero = norm < 1e-12
-    return np.where(zero[..., None], _PLACEHOLDER_AXIS, axis / np.where(zero, 1.0, norm)[..., None]), zero
+    if zero.any():
+        axis, norm = np.where(zero[..., None], _PLACEHOLDER_AXIS, axis), np.where(zero, 1.0, norm)
+    return axis / norm[..., None], zero
 
 
 def _no_direction(mechanism: Mechanism, wrench: ResolvedWrench) -> DescriptionError:
