@@ -1,4 +1,8 @@
-"""Screw algebra in the paper's order (twists ``[w; v_o]``, wrenches ``[f; m_o]``)."""
+"""Screw algebra in the paper's order (twists ``[w; v_o]``, wrenches ``[f; m_o]``).
+
+The constructors and :func:`wrench_row` take one screw or a stack of them along the leading
+axes (``(..., 6)``, ``(..., 3)``), broadcast as numpy does; :func:`lie_product` takes one pair.
+"""
 
 from __future__ import annotations
 
@@ -7,10 +11,10 @@ import numpy as np
 __all__ = ["cross", "force_wrench", "lie_product", "reciprocal_product", "revolute_screw", "torque_wrench", "wrench_row"]
 
 
-def cross(a: np.ndarray, b: np.ndarray, axis: int = 0) -> np.ndarray:
-    """``a x b`` along ``axis`` (the 3-vectors' axis; other axes broadcast, as in a stack of
-    vectors). ``np.cross`` costs ~15 us a call, this ~2 us."""
-    if axis == 0:
+def cross(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
+    """``a x b`` along ``axis`` (the 3-vectors' axis; the other axes broadcast, as for stacks
+    of vectors). ``np.cross`` costs ~15 us a call, this ~2 us."""
+    if a.ndim == 1 and b.ndim == 1:
         return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
     lead = (slice(None),) * (axis % a.ndim)
     a0, a1, a2 = a[lead + (0,)], a[lead + (1,)], a[lead + (2,)]
@@ -21,26 +25,26 @@ def cross(a: np.ndarray, b: np.ndarray, axis: int = 0) -> np.ndarray:
 
 def revolute_screw(axis: np.ndarray, point: np.ndarray) -> np.ndarray:
     """Unit twist of a revolute joint about unit ``axis`` through ``point`` (m): ``[a; r x a]``."""
-    return np.concatenate([axis, cross(point, axis)])
+    return np.concatenate(np.broadcast_arrays(axis, cross(point, axis)), axis=-1)
 
 
 def force_wrench(direction: np.ndarray, point: np.ndarray) -> np.ndarray:
     """Unit force along ``direction`` through ``point`` (m): ``[f; r x f]``."""
-    return np.concatenate([direction, cross(point, direction)])
+    return np.concatenate(np.broadcast_arrays(direction, cross(point, direction)), axis=-1)
 
 
 def torque_wrench(axis: np.ndarray) -> np.ndarray:
     """Unit pure torque about ``axis``: ``[0; t]``."""
-    return np.concatenate([np.zeros(3), axis])
+    return np.concatenate([np.zeros_like(axis), axis], axis=-1)
 
 
 def wrench_row(wrench: np.ndarray) -> np.ndarray:
     """Row ``r`` with ``r @ V == W o V`` for twists ``V = [w; v_o]``: ``[m_o, f]``."""
-    return np.concatenate([wrench[3:6], wrench[0:3]], axis=0)
+    return np.concatenate([wrench[..., 3:6], wrench[..., 0:3]], axis=-1)
 
 
 def reciprocal_product(wrench: np.ndarray, twist: np.ndarray) -> np.ndarray:
-    """``W o V = f . v_o + m_o . w`` (W, power per unit twist); ``twist`` may be 6 x n."""
+    """``W o V = f . v_o + m_o . w`` (W, power per unit twist) of one wrench; ``twist`` may be 6 x n."""
     return wrench_row(wrench) @ twist
 
 
