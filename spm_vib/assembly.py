@@ -491,12 +491,40 @@ class AssemblyStack:
         """(N,) True where the target assembled."""
         return np.array([f is None for f in self.failures], dtype=bool)
 
+    @classmethod
+    def of(cls, mechanism: Mechanism, configurations: Sequence[Configuration]) -> AssemblyStack:
+        """The stack of configurations already assembled."""
+        rotations = np.array([c.pose.rotation for c in configurations]).reshape(-1, 3, 3)
+        positions = np.array([c.pose.position for c in configurations]).reshape(-1, 3)
+        residuals = np.array([c.closure_residuals for c in configurations], dtype=float).reshape(len(configurations), -1)
+        q = np.array([c.q for c in configurations], dtype=float).reshape(len(configurations), -1)
+        return cls(mechanism, q, rotations, positions, residuals, (None,) * len(configurations))
+
+    def configurations(self, index: Sequence[int]) -> Sequence[Configuration]:
+        """The configurations of targets ``index`` as a sequence made on demand (each one when read)."""
+        return _Configurations(self, np.asarray(index, dtype=int))
+
     def configuration(self, i: int) -> Configuration:
         """The :class:`Configuration` of target ``i`` (raises its failure if it has one)."""
         if self.failures[i] is not None:
             raise self.failures[i]
         pose = Pose(self.platform_positions[i].copy(), pin.rpy.matrixToRpy(self.platform_rotations[i]))
         return Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(float(e) for e in self.closure_residuals[i]))
+
+
+class _Configurations(Sequence):
+    """Configurations of an :class:`AssemblyStack`, each made when it is read."""
+
+    def __init__(self, stack: AssemblyStack, index: np.ndarray) -> None:
+        self._stack, self._index = stack, index
+
+    def __len__(self) -> int:
+        return self._index.size
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return [self[j] for j in range(*k.indices(len(self)))]
+        return self._stack.configuration(int(self._index[k]))
 
 
 def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.ndarray | None = None) -> Configuration:

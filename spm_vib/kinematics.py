@@ -800,7 +800,7 @@ def kinematics_stack(
         raise InvalidArgumentError(
             f"{mechanism.name}: placements must be N x {model.njoints} x 4 x 4 and screws N x 6 x {model.nv}, got {placements.shape} and {screws.shape}"
         )
-    configurations = tuple(configurations) if configurations is not None else (None,) * n_poses
+    configurations = configurations if configurations is not None else (None,) * n_poses  # a sequence; each read on demand
     labels = tuple(labels) if labels is not None else None
     if len(configurations) != n_poses or (labels is not None and len(labels) != n_poses):
         raise InvalidArgumentError(f"{mechanism.name}: {n_poses} poses but {len(configurations)} configurations and {len(labels or ())} labels")

@@ -77,8 +77,8 @@ class Pose:
         return np.concatenate([self.position, self.rpy])
 
     def __repr__(self) -> str:
-        x, y, z = self.position
-        r, p, yw = self.rpy
+        # round-off (below 1e-12 m or rad) prints as 0, so that a message does not depend on it
+        x, y, z, r, p, yw = (0.0 if abs(v) < 1e-12 else v for v in (*self.position, *self.rpy))
         return f"Pose(x={x:.6g}, y={y:.6g}, z={z:.6g}, roll={r:.6g}, pitch={p:.6g}, yaw={yw:.6g})"
 
 

@@ -25,22 +25,22 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from .assembly import Target
+from .assembly import Target, assemble_from_neighbours
 from .conventions import DIRECTION_NAMES
 from .description.mechanism import Mechanism
 from .errors import (
     InvalidArgumentError,
     ModelError,
     PoseOutsideWorkspaceError,
-    SpmVibError,
     check_choice,
 )
 from .kinematics import METRICS
 from .loading import load_description
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
-from .vibration import vri as vri_module
-from .vibration.model import MODEL_KINDS, vibration_model
-from .vibration.vri import VriOptions
+from .rotations import rpy_from_rotation
+from .vibration.model import MODEL_KINDS, vibration_model, vibration_model_stack
+from .vibration.modes import undamped_modes_stack
+from .vibration.vri import VriOptions, free_vri_stack
 from .wrench_system import ROW_KINDS
 
 __all__ = [
@@ -429,65 +429,59 @@ class _SweepArrays:
         self.vri[start:stop] = chunk.vri
 
 
-#: Poses per chunk: the unit of work of a sweep. Each chunk's first assembly starts from home
-#: and every later one from the nearest pose of the chunk already solved, so the results do not
+#: Poses per chunk: the unit of work of a sweep, evaluated as one stack. Every assembly of a
+#: chunk starts from home, and a pose unreachable from there from the nearest pose of the chunk
+#: that assembled (:func:`~spm_vib.assembly.assemble_from_neighbours`), so the results do not
 #: depend on how many workers share the chunks (they are bit-identical for any ``workers``).
 CHUNK_SIZE = 256
 
 
-def _warm_start_key(mechanism: Mechanism, requested: dict[str, float]) -> np.ndarray:
-    """The requested independent coordinates (m, rad) as a vector, for the nearest-neighbour
-    warm start (NaN where a coordinate is missing or not a number)."""
-    names = mechanism.spec.independent_coordinates or _SIX_DOF_COORDINATES
-    return np.array([requested.get(name, np.nan) for name in names], dtype=float)
-
-
 def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, options: dict[str, Any], bar: _Progress | None = None) -> _SweepArrays:
-    """The per-pose model (:func:`~spm_vib.vibration.model.vibration_model`) at each target of
-    one chunk. The first assembly starts from home, every later one from the configuration of
-    the nearest (in the requested independent coordinates) pose of the chunk already solved:
-    the neighbour in a grid or along a trajectory."""
-    model = options["model"]
+    """The vibration model, modes and free-vibration VRI at every target of one chunk, as one
+    stack (:func:`~spm_vib.vibration.model.vibration_model_stack`,
+    :func:`~spm_vib.vibration.modes.undamped_modes_stack`, :func:`~spm_vib.vibration.vri.free_vri_stack`).
+    Each pose's reason is the first failure on its way (assembly, model, modes, VRI)."""
     out = _SweepArrays.empty(len(targets), n_modes)
-    keys = np.full((len(targets), len(mechanism.spec.independent_coordinates or _SIX_DOF_COORDINATES)), np.nan)
-    solved: list[int] = []
-    solved_q: list[np.ndarray] = []
-    for i, target in enumerate(targets):
-        requested = _requested_coordinates(mechanism, target)
-        for name, value in requested.items():
-            if name in out.coordinates:
-                out.coordinates[name][i] = value
-        keys[i] = _warm_start_key(mechanism, requested)
-        initial_q = None
-        if solved:
-            distances = np.sum((keys[solved] - keys[i]) ** 2, axis=1)
-            initial_q = solved_q[int(np.argmin(distances))] if np.all(np.isfinite(distances)) else solved_q[-1]
-        try:
-            overall = vibration_model(mechanism, target, rows=options["rows"], initial_q=initial_q, metric=options["metric"])
-            structural = overall.structural(model)
-            if structural.n != n_modes:
-                raise ModelError(
-                    f"{mechanism.name} at {overall.configuration.pose}: the {model} model has {structural.n} coordinates here, not {n_modes} as at home"
+    settings: VriOptions = options["vri"]
+    assembly = assemble_from_neighbours(mechanism, targets)
+    models = vibration_model_stack(mechanism, assembly, rows=options["rows"], metric=options["metric"])
+    structural = models.structural(options["model"])
+    failures = list(structural.failures)
+    if structural.M.shape[1] != n_modes:
+        for i, failure in enumerate(failures):
+            if failure is None:
+                failures[i] = ModelError(
+                    f"{mechanism.name} at {assembly.configuration(i).pose}: the {options['model']} model has {structural.M.shape[1]} coordinates here, not {n_modes} as at home"
                 )
-            settings: VriOptions = options["vri"]
-            modes = structural.modes(settings.normalisation)
-            local_vri = vri_module.free_vri(modes, structural.basis, structural.static_force(settings.gravity, settings.clearance), settings)
-        except SpmVibError as error:
-            out.reasons[i] = str(error) or type(error).__name__
-            out.error_types[i] = type(error).__name__
-            if bar is not None:
-                bar.update(False)
-            continue
-        solved.append(i)
-        solved_q.append(overall.configuration.q)
-        out.ok[i] = True
-        out.frequencies[i] = modes.frequencies_hz
-        out.vri[i] = local_vri
-        for name, value in pose_coordinates(overall.configuration.pose, mechanism.spec.tool_point).items():
-            out.coordinates[name][i] = value
-        if bar is not None:
-            bar.update(True)
+    else:
+        modes = undamped_modes_stack(structural.M, structural.K, structural.C, settings.normalisation, structural.basis)
+        local_vri = free_vri_stack(modes, structural.basis, structural.static_force(settings.gravity, settings.clearance), settings)
+        failures = [f if f is not None else g if g is not None else h for f, g, h in zip(failures, modes.failures, local_vri.failures)]
+        ok = np.array([f is None for f in failures], dtype=bool)
+        out.ok[:] = ok
+        out.frequencies[ok] = modes.frequencies_hz[ok]
+        out.vri[ok] = local_vri.values[ok]
+        reached = _reached_coordinates(mechanism, assembly.platform_rotations[ok], assembly.platform_positions[ok])
+        for k, name in enumerate(COORDINATE_NAMES):
+            out.coordinates[name][ok] = reached[:, k]
+    for i, failure in enumerate(failures):
+        if failure is not None:
+            out.reasons[i] = str(failure) or type(failure).__name__
+            out.error_types[i] = type(failure).__name__
+            for name, value in _requested_coordinates(mechanism, targets[i]).items():
+                if name in out.coordinates:
+                    out.coordinates[name][i] = value
+    if bar is not None:
+        for ok in out.ok:
+            bar.update(bool(ok))
     return out
+
+
+def _reached_coordinates(mechanism: Mechanism, rotations: np.ndarray, positions: np.ndarray) -> np.ndarray:
+    """Every coordinate of :data:`~spm_vib.pose.COORDINATE_NAMES` (N, 9) of the platform frames
+    at ``(rotations, positions)``, as :func:`~spm_vib.pose.pose_coordinates` gives them."""
+    tool = positions + rotations @ np.asarray(mechanism.spec.tool_point, dtype=float)
+    return np.concatenate([positions, rpy_from_rotation(rotations), tool], axis=1)
 
 
 class Executor(Protocol):

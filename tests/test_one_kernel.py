@@ -1,10 +1,11 @@
-"""One physics implementation: a sweep is the per-pose API, pose after pose.
+"""One physics implementation: a sweep (a stack of poses) is the per-pose API (a stack of one).
 
 ``sweep_poses`` must give, at every pose, what ``vibration_model`` gives for that pose when it
-is started from the configuration the sweep documents (home for a chunk's first pose, else the
-nearest pose of the chunk already solved): the same poses ok, the same reasons word for word,
-the same frequencies, VRI and coordinates (1e-9 relative; they are in fact bit-identical), for
-every bundled robot, every model and options, and failing poses. Independently of the screw
+is started from the configuration the sweep documents (home, or for a pose unreachable from
+home the nearest pose of the chunk that assembled): the same poses ok, the same reasons word for
+word, the same frequencies, VRI and coordinates (1e-9 relative; VRI directions a model cannot
+move, at round-off, to 1e-9 of the largest), for every bundled robot, every model and options,
+and failing poses. Independently of the screw
 path, the sweep's ideal-model frequencies equal those of Pinocchio's own closed-loop tree
 (``G^T M_tree G`` and the actuated joint rates of ``G``, spm_vib.pinocchio_reference) to 1e-9.
 """
@@ -20,7 +21,7 @@ import spm_vib
 from spm_vib.assembly import assemble
 from spm_vib.conventions import DIRECTION_NAMES
 from spm_vib.description.builder import build_robot
-from spm_vib.errors import SpmVibError
+from spm_vib.errors import SpmVibError, UnreachablePoseError
 from spm_vib.pinocchio_reference import ClosedLoopTree
 from spm_vib.pose import COORDINATE_NAMES, Pose, pose_coordinates
 from spm_vib.sweep import CHUNK_SIZE, sweep_poses
@@ -34,19 +35,45 @@ def _key(mechanism, target) -> np.ndarray:
     return np.array([float(values[n]) for n in names])
 
 
+def _starts(mechanism, targets) -> list:
+    """The start of each target's assembly as the sweep documents: home for every pose of a
+    chunk; a pose unreachable from home is retried, wave after wave, from the configuration of
+    the nearest (requested coordinates) pose of the chunk assembled before the wave."""
+    starts: list = [None] * len(targets)
+    for first in range(0, len(targets), CHUNK_SIZE):
+        chunk = range(first, min(first + CHUNK_SIZE, len(targets)))
+        solved, retry = {}, []
+        for i in chunk:
+            try:
+                solved[i] = assemble(mechanism, targets[i]).q
+            except UnreachablePoseError:
+                retry.append(i)
+            except SpmVibError:
+                pass
+        while retry and solved:
+            keys = {i: _key(mechanism, targets[i]) for i in solved}
+            wave = {i: solved[min(keys, key=lambda j: float(np.sum((keys[j] - _key(mechanism, targets[i])) ** 2)))] for i in retry}
+            closed = {}
+            for i, start in wave.items():
+                try:
+                    closed[i] = assemble(mechanism, targets[i], initial_q=start).q
+                    starts[i] = start
+                except SpmVibError:
+                    pass
+            if not closed:
+                break
+            solved.update(closed)
+            retry = [i for i in retry if i not in closed]
+    return starts
+
+
 def _per_pose(
     mechanism, targets, model="overall", rows="paper", metric="mechanism", normalisation="unit", gravity=True, clearance=True, offset="subtract", c1=1.0, c2=1.0
 ):
     """``vibration_model`` at each target, started as the sweep documents; per pose either
     ``(frequencies, vri, coordinates)`` or ``(error type, message)``."""
-    out, solved = [], []
-    for i, target in enumerate(targets):
-        if i % CHUNK_SIZE == 0:
-            solved = []
-        start = None
-        if solved:
-            distances = [np.sum((k - _key(mechanism, target)) ** 2) for k, _ in solved]
-            start = solved[int(np.argmin(distances))][1]
+    out = []
+    for target, start in zip(targets, _starts(mechanism, targets)):
         try:
             overall = spm_vib.vibration_model(mechanism, target, rows=rows, metric=metric, initial_q=start)
             structural = overall.structural(model)
@@ -55,7 +82,6 @@ def _per_pose(
         except SpmVibError as error:
             out.append((type(error).__name__, str(error)))
             continue
-        solved.append((_key(mechanism, target), overall.configuration.q))
         out.append((frequencies, np.array([vri[d] for d in DIRECTION_NAMES]), pose_coordinates(overall.configuration.pose, mechanism.spec.tool_point)))
     return out
 
@@ -70,7 +96,7 @@ def _compare(result, expected) -> None:
             continue
         assert result.ok[i] and result.reasons[i] == "" and result.error_types[i] == "", (i, result.reasons[i])
         np.testing.assert_allclose(result.frequencies_hz[i], case[0], rtol=TIGHT, atol=0)
-        np.testing.assert_allclose(result.vri[i], case[1], rtol=TIGHT, atol=0)
+        np.testing.assert_allclose(result.vri[i], case[1], rtol=TIGHT, atol=TIGHT * np.max(case[1]))  # directions a model cannot move: round-off
         for name, value in case[2].items():
             assert result.coordinates[name][i] == pytest.approx(value, rel=0, abs=TIGHT)
 

@@ -139,7 +139,7 @@ def test_ideal_model_sweep(tricept):
     frequencies, vri = _per_pose(tricept, targets, model="ideal")
     assert result.frequencies_hz.shape == (4, 3)
     np.testing.assert_allclose(result.frequencies_hz, frequencies, rtol=TIGHT)
-    np.testing.assert_allclose(result.vri, vri, rtol=TIGHT)
+    np.testing.assert_allclose(result.vri, vri, rtol=TIGHT, atol=TIGHT * np.max(vri))  # unmoved directions: round-off
 
 
 def test_invalid_options(tricept):

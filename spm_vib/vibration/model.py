@@ -20,18 +20,19 @@ from typing import Any
 
 import numpy as np
 
-from ..assembly import Configuration, Target, assemble
+from ..assembly import AssemblyStack, Configuration, Target, assemble_stack
 from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
-from ..errors import InvalidArgumentError, UnstableModelError, check_choice
-from ..kinematics import MechanismKinematics, mechanism_kinematics
-from ..options import MODEL_KINDS, Metric, ModelKind, Normalisation, Rows
-from ..wrench_system import deformation_jacobian, missing_stiffness
+from ..errors import InvalidArgumentError, ModelError, SpmVibError, check_choice
+from ..kinematics import KinematicsStack, MechanismKinematics, kinematics_stack
+from ..options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
+from ..tree_kinematics import tree_kinematics
+from ..wrench_system import deformation_jacobians, stiffness_failures
 from . import response, vri
 from .compliant import compliant_tree, linearise, springs
 from .modes import DampedModes, Modes, damped_modes, undamped_modes
 
-__all__ = ["MODEL_KINDS", "StructuralModel", "VibrationModel", "vibration_model"]
+__all__ = ["MODEL_KINDS", "ModelStack", "StructuralModel", "StructuralStack", "VibrationModel", "vibration_model", "vibration_model_stack"]
 
 
 @dataclass(frozen=True)
@@ -173,12 +174,180 @@ class VibrationModel(StructuralModel):
 
     def ideal(self) -> StructuralModel:
         """Ideal model with fewer DOFs: rigid constraints, actuation stiffness only (section 3)."""
-        T = self.kinematics.followable_basis
-        J_act = self.J[self.is_actuation]
-        K_act = J_act.T @ np.diag(self.stiffness[self.is_actuation]) @ J_act
-        C_act = J_act.T @ np.diag(self.damping[self.is_actuation]) @ J_act
-        clearance_act = J_act.T @ (self.stiffness[self.is_actuation] * self.clearance[self.is_actuation])
-        return StructuralModel("ideal", T.T @ self.M @ T, T.T @ K_act @ T, T.T @ C_act @ T, T, T.T @ self.gravity_force, T.T @ clearance_act)
+        parts = _ideal_parts(
+            self.kinematics.followable_basis, self.M, self.J, self.stiffness, self.damping, self.clearance, self.is_actuation, self.gravity_force
+        )
+        return StructuralModel("ideal", *parts)
+
+
+def _spring_matrix(J: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """``J^T diag(w) J`` for ``J`` (..., m, 6) and per-wrench weights ``w`` (m,): K or C (Eq. 33)."""
+    return np.swapaxes(J, -1, -2) @ (weights[:, None] * J)
+
+
+def _ideal_parts(
+    T: np.ndarray,
+    M: np.ndarray,
+    J: np.ndarray,
+    stiffness: np.ndarray,
+    damping: np.ndarray,
+    clearance: np.ndarray,
+    is_actuation: np.ndarray,
+    gravity_force: np.ndarray,
+) -> tuple[np.ndarray, ...]:
+    """The ideal model on the followable basis ``T`` (..., 6, d): ``T^T M T``, ``T^T K_act T``,
+    ``T^T C_act T``, ``T``, ``T^T G g`` and ``T^T J_act^T diag(k) l`` (the actuation wrenches only)."""
+    J_act = J[..., is_actuation, :]
+    k, c, l = stiffness[is_actuation], damping[is_actuation], clearance[is_actuation]
+    Tt = np.swapaxes(T, -1, -2)
+    clearance_act = np.einsum("...mi,m->...i", J_act, k * l)
+    return (
+        Tt @ M @ T,
+        Tt @ _spring_matrix(J_act, k) @ T,
+        Tt @ _spring_matrix(J_act, c) @ T,
+        T,
+        (Tt @ gravity_force[..., None])[..., 0],
+        (Tt @ clearance_act[..., None])[..., 0],
+    )
+
+
+@dataclass(frozen=True)
+class StructuralStack:
+    """One kind of structural model (:class:`StructuralModel`) at N poses, every array with a
+    leading pose axis; a failed pose holds NaN and its error in ``failures``."""
+
+    kind: str
+    M: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+    basis: np.ndarray
+    gravity_force: np.ndarray
+    clearance_force: np.ndarray
+    failures: tuple[SpmVibError | None, ...]
+
+    def static_force(self, gravity: bool = True, clearance: bool = True) -> np.ndarray:
+        """Gravity and/or clearance generalised force (N, n)."""
+        return gravity * self.gravity_force + clearance * self.clearance_force
+
+
+@dataclass(frozen=True)
+class ModelStack:
+    """The overall vibration model (:func:`vibration_model`) at N poses, every array with a
+    leading pose axis.
+
+    Attributes:
+        assembly: the configurations (:class:`~spm_vib.assembly.AssemblyStack`).
+        kinematics: the chain kinematics of the assembled poses (``kinematics_index`` maps a
+            pose to its row there, -1 where the assembly failed); ``None`` if none assembled.
+        M, K, C: (N, 6, 6); gravity_force, clearance_force: (N, 6); J: (N, m, 6). NaN where a pose failed.
+        stiffness, damping, clearance, is_actuation: per wrench (m,), as in :class:`VibrationModel`.
+        failures: per pose ``None`` or the error (not raised) that :func:`vibration_model` raises there.
+    """
+
+    mechanism: Mechanism
+    assembly: AssemblyStack
+    kinematics: KinematicsStack | None
+    kinematics_index: np.ndarray
+    rows: Rows
+    metric: Metric
+    M: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+    gravity_force: np.ndarray
+    clearance_force: np.ndarray
+    J: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    clearance: np.ndarray
+    is_actuation: np.ndarray
+    gravity: np.ndarray
+    failures: tuple[SpmVibError | None, ...]
+
+    def __len__(self) -> int:
+        return len(self.failures)
+
+    @property
+    def ok(self) -> np.ndarray:
+        return np.array([f is None for f in self.failures], dtype=bool)
+
+    def at(self, i: int) -> VibrationModel:
+        """The :class:`VibrationModel` of pose ``i`` (raises its failure if it has one)."""
+        if self.failures[i] is not None:
+            raise self.failures[i]
+        return VibrationModel(
+            kind="overall",
+            M=self.M[i],
+            K=self.K[i],
+            C=self.C[i],
+            basis=np.eye(6),
+            gravity_force=self.gravity_force[i],
+            clearance_force=self.clearance_force[i],
+            mechanism=self.mechanism,
+            configuration=self.assembly.configuration(i),
+            kinematics=self.kinematics.at(int(self.kinematics_index[i])),
+            rows=self.rows,
+            metric=self.metric,
+            J=self.J[i],
+            stiffness=self.stiffness,
+            damping=self.damping,
+            clearance=self.clearance,
+            is_actuation=self.is_actuation,
+            gravity=self.gravity,
+        )
+
+    def structural(self, kind: ModelKind) -> StructuralStack:
+        """The ``"overall"``, ``"ideal"`` or ``"compliant"`` model at every pose.
+
+        The ideal model has the robot's DOFs as coordinates; a pose where the followable twists
+        have another dimension (a singular pose) fails with a :class:`~spm_vib.errors.ModelError`.
+        The compliant model is linearised pose by pose on Pinocchio's extended tree
+        (:meth:`VibrationModel.compliant`).
+        """
+        check_choice("model", kind, MODEL_KINDS)
+        n = len(self)
+        if kind == "overall":
+            return StructuralStack(
+                "overall", self.M, self.K, self.C, np.broadcast_to(np.eye(6), (n, 6, 6)), self.gravity_force, self.clearance_force, self.failures
+            )
+        failures = list(self.failures)
+        if kind == "ideal":
+            dof = self.mechanism.spec.dof
+            T = np.full((n, 6, dof), np.nan)
+            done = self.kinematics_index >= 0
+            basis, d = self.kinematics.followable if done.any() else (np.zeros((0, 6, dof)), np.zeros(0, dtype=int))
+            rows = self.kinematics_index[done]
+            T[done] = basis[rows, :, :dof] if basis.shape[2] >= dof else np.nan
+            for i in np.flatnonzero(done):
+                if failures[i] is None and d[self.kinematics_index[i]] != dof:
+                    failures[i] = ModelError(
+                        f"{self.kinematics.label(int(self.kinematics_index[i]))}: the ideal model has {int(d[self.kinematics_index[i]])} coordinates here, not {dof} as at home"
+                    )
+            parts = _ideal_parts(T, self.M, self.J, self.stiffness, self.damping, self.clearance, self.is_actuation, self.gravity_force)
+            return StructuralStack("ideal", *parts, tuple(failures))
+        models = []
+        for i in range(n):
+            try:
+                models.append(self.at(i).compliant() if failures[i] is None else None)
+            except SpmVibError as error:
+                failures[i] = error
+                models.append(None)
+        size = next((m.n for m in models if m is not None), 0)
+        arrays = {
+            name: np.full((n,) + shape, np.nan)
+            for name, shape in (
+                ("M", (size, size)),
+                ("K", (size, size)),
+                ("C", (size, size)),
+                ("basis", (6, size)),
+                ("gravity_force", (size,)),
+                ("clearance_force", (size,)),
+            )
+        }
+        for i, model in enumerate(models):
+            if model is not None:
+                for name, values in arrays.items():
+                    values[i] = getattr(model, name)
+        return StructuralStack("compliant", *arrays.values(), tuple(failures))
 
 
 #: Largest gravity acceleration (m/s^2) a model accepts: 100 g, beyond any robot's test rig.
@@ -213,6 +382,23 @@ def vibration_model(
         UnstableModelError: the wrenches leave a platform motion without stiffness (the
             message names the motion and whether the wrench set or the pose is at fault).
     """
+    _checked_arguments(gravity, constraint_stiffness_scale, rows)
+    if configuration is not None:
+        assembly = AssemblyStack.of(mechanism, [configuration])
+    else:
+        assembly = assemble_stack(
+            mechanism, [mechanism.spec.home_pose if pose is None else pose], None if initial_q is None else np.asarray(initial_q, dtype=float)[None]
+        )
+    return vibration_model_stack(mechanism, assembly, rows=rows, gravity=gravity, constraint_stiffness_scale=constraint_stiffness_scale, metric=metric).at(0)
+
+
+def _checked_arguments(gravity: np.ndarray, constraint_stiffness_scale: float, rows: Rows) -> np.ndarray:
+    """Gravity (3,) as an array, after checking it and the other whole-model arguments.
+
+    Raises:
+        InvalidArgumentError: gravity not three finite numbers or above :data:`MAX_GRAVITY`, a
+            stiffness scale that is not a finite positive number, unknown rows.
+    """
     gravity = np.asarray(gravity, dtype=float)
     if gravity.shape != (3,) or not np.all(np.isfinite(gravity)):
         raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}")
@@ -222,35 +408,75 @@ def vibration_model(
         raise InvalidArgumentError(f"gravity of {size:.3g} m/s^2 is implausible (at most {MAX_GRAVITY:g} m/s^2, 100 g)")
     if not (np.isfinite(constraint_stiffness_scale) and constraint_stiffness_scale > 0.0):
         raise InvalidArgumentError(f"constraint_stiffness_scale must be a finite positive number, got {constraint_stiffness_scale!r}")
-    if configuration is None:
-        configuration = assemble(mechanism, pose, initial_q)
-    kinematics = mechanism_kinematics(mechanism, configuration, metric)
-    J = deformation_jacobian(kinematics, rows)
+    check_choice("rows", rows, ROW_KINDS)
+    return gravity
+
+
+def vibration_model_stack(
+    mechanism: Mechanism,
+    assembly: AssemblyStack,
+    rows: Rows = "paper",
+    gravity: np.ndarray = GRAVITY,
+    constraint_stiffness_scale: float = 1.0,
+    metric: Metric = "mechanism",
+) -> ModelStack:
+    """The overall vibration model at every assembled pose of ``assembly``, all at once:
+    what :func:`vibration_model` forms at one pose (its arguments), as array operations over the
+    poses. A pose that fails keeps the error :func:`vibration_model` raises there.
+
+    Raises:
+        InvalidArgumentError: gravity or the stiffness scale out of range (for the whole stack).
+    """
+    gravity = _checked_arguments(gravity, constraint_stiffness_scale, rows)
+    n = len(assembly.failures)
+    done = np.flatnonzero(assembly.ok)
+    m = len(mechanism.wrenches)
+    kinematics = None
+    J_done, failures_done, M_done, G_done = np.zeros((0, m, 6)), (), np.zeros((0, 6, 6)), np.zeros((0, 6))
+    if done.size:
+        tree = tree_kinematics(mechanism)
+        placements = tree.placements(assembly.q[done])
+        kinematics = kinematics_stack(mechanism, placements.homogeneous(), tree.joint_screws(placements), metric, configurations=assembly.configurations(done))
+        J_done, failures_done = deformation_jacobians(kinematics, rows)
+        failures_done = stiffness_failures(kinematics, J_done, failures_done)
+        M_done, G_done = mass_matrix(kinematics), gravity_vector(kinematics, gravity)
     specs = [w.spec for w in mechanism.wrenches]
-    is_actuation = np.array([s.kind == "actuation" for s in specs])
+    is_actuation = np.array([s.kind == "actuation" for s in specs], dtype=bool)
     stiffness = np.array([s.stiffness for s in specs]) * np.where(is_actuation, 1.0, constraint_stiffness_scale)
     damping = np.array([s.damping for s in specs])
     clearance = np.array([s.clearance for s in specs])
-    problem = missing_stiffness(kinematics, J)
-    if problem is not None:
-        raise UnstableModelError(problem)
-    return VibrationModel(
-        kind="overall",
-        M=mass_matrix(kinematics),
-        K=J.T @ np.diag(stiffness) @ J,
-        C=J.T @ np.diag(damping) @ J,
-        basis=np.eye(6),
-        gravity_force=gravity_vector(kinematics, gravity),
-        clearance_force=J.T @ (stiffness * clearance),
+
+    def spread(values: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+        full = np.full((n,) + shape, np.nan)
+        full[done] = values
+        return full
+
+    J = spread(J_done, (m, 6))
+    failures = list(assembly.failures)
+    for k, i in enumerate(done):
+        failures[i] = failures_done[k]
+    index = np.full(n, -1)
+    index[done] = np.arange(done.size)
+    for i in range(n):
+        if failures[i] is not None:
+            J[i] = np.nan
+    return ModelStack(
         mechanism=mechanism,
-        configuration=configuration,
+        assembly=assembly,
         kinematics=kinematics,
+        kinematics_index=index,
         rows=rows,
         metric=metric,
+        M=spread(M_done, (6, 6)),
+        K=_spring_matrix(J, stiffness),
+        C=_spring_matrix(J, damping),
+        gravity_force=spread(G_done, (6,)),
+        clearance_force=np.einsum("nmi,m->ni", J, stiffness * clearance),
         J=J,
         stiffness=stiffness,
         damping=damping,
         clearance=clearance,
         is_actuation=is_actuation,
         gravity=gravity,
+        failures=tuple(failures),
     )
