@@ -13,6 +13,7 @@ the chain.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -184,27 +185,28 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
     n = len(targets)
     every = np.full((n, len(COORDINATE_NAMES)), np.nan)  # all nine coordinates where the target gives them
     failures: list[AssemblyError | None] = [None] * n
-    poses = [i for i, t in enumerate(targets) if isinstance(t, Pose)]
+    poses = [i for i, t in enumerate(targets) if type(t) is Pose or (type(t) is not dict and isinstance(t, Pose))]
     if poses:
         position = np.array([targets[i].position for i in poses])
         rpy = np.array([targets[i].rpy for i in poses])
         tool = position + rotation_from_rpy(rpy) @ np.asarray(spec.tool_point, dtype=float)
         every[poses] = np.concatenate([position, rpy, tool], axis=1)
     columns = [COORDINATE_NAMES.index(name) for name in needed]
+    needed_set = set(needed)
     for i, target in enumerate(targets):
-        if isinstance(target, Pose):
+        if type(target) is Pose or (type(target) is not dict and isinstance(target, Pose)):
             continue
-        if not isinstance(target, Mapping):
+        if type(target) is not dict and not isinstance(target, Mapping):
             failures[i] = AssemblyError(
                 f"{spec.name}: a pose target is a Pose or a mapping of the coordinates {', '.join(needed)}; got {type(target).__name__}"
             )
             continue
         values = {str(k): v for k, v in target.items()}
-        if set(values) != set(needed):
+        if values.keys() != needed_set:
             failures[i] = AssemblyError(f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; got {', '.join(values) or 'none'}")
             continue
         for name, value in values.items():
-            if not isinstance(value, (int, float, np.floating, np.integer)) or not np.isfinite(value):
+            if not (type(value) is float or isinstance(value, (int, float, np.floating, np.integer))) or not math.isfinite(value):
                 failures[i] = AssemblyError(f"{spec.name}: pose coordinate {name}={value!r} is not a finite number")
                 break
         else:
@@ -440,8 +442,9 @@ class ClosureSystem:
 def _point_jacobian(screws: np.ndarray, point: np.ndarray) -> np.ndarray:
     """``[w; v_o + w x p]`` (..., 6, c): angular and point velocity per column, for screws
     (..., 6, c) and points (..., 3)."""
-    w = screws[..., 0:3, :]
-    return np.concatenate([w, screws[..., 3:6, :] - cross(point[..., :, None], w, axis=-2)], axis=-2)
+    J = np.array(screws)
+    J[..., 3:6, :] -= cross(point[..., :, None], screws[..., 0:3, :], axis=-2)
+    return J
 
 
 def _relative_jacobian(screws: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, mask_a: np.ndarray, mask_b: np.ndarray) -> np.ndarray:
@@ -472,6 +475,8 @@ class AssemblyStack:
 
     Attributes:
         mechanism: the mechanism assembled.
+        coordinates: (N, k) the coordinates each target asks for (:func:`target_coordinate_names`;
+            m, rad; NaN where a target is not valid).
         q: (N, nq) configurations (rows of failed targets: where their solve stopped).
         platform_rotations, platform_positions: the platform frame in the world, (N, 3, 3), (N, 3) m.
         closure_residuals: (N, chains), each chain's largest closure error (m or rad).
@@ -480,6 +485,7 @@ class AssemblyStack:
     """
 
     mechanism: Mechanism
+    coordinates: np.ndarray
     q: np.ndarray
     platform_rotations: np.ndarray
     platform_positions: np.ndarray
@@ -498,7 +504,8 @@ class AssemblyStack:
         positions = np.array([c.pose.position for c in configurations]).reshape(-1, 3)
         residuals = np.array([c.closure_residuals for c in configurations], dtype=float).reshape(len(configurations), -1)
         q = np.array([c.q for c in configurations], dtype=float).reshape(len(configurations), -1)
-        return cls(mechanism, q, rotations, positions, residuals, (None,) * len(configurations))
+        values, _ = check_targets(mechanism, [c.pose for c in configurations])
+        return cls(mechanism, values, q, rotations, positions, residuals, (None,) * len(configurations))
 
     def configurations(self, index: Sequence[int]) -> Sequence[Configuration]:
         """The configurations of targets ``index`` as a sequence made on demand (each one when read)."""
@@ -595,7 +602,7 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
             i = index[k]
             if failures[i] is None and isinstance(targets[i], Pose):
                 failures[i] = _dependent_coordinates_failure(mechanism, targets[i], rotations[i], positions[i], label(k))
-    return AssemblyStack(mechanism, q, rotations, positions, residuals, tuple(failures))
+    return AssemblyStack(mechanism, values, q, rotations, positions, residuals, tuple(failures))
 
 
 def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target]) -> AssemblyStack:
@@ -608,7 +615,7 @@ def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target]) ->
     of the workspace), and gives the same configuration where both starts reach one.
     """
     stack = assemble_stack(mechanism, targets)
-    keys, _ = check_targets(mechanism, targets)
+    keys = stack.coordinates
     q, failures = stack.q.copy(), list(stack.failures)
     rotations, positions, residuals = stack.platform_rotations.copy(), stack.platform_positions.copy(), stack.closure_residuals.copy()
     while True:
@@ -632,7 +639,7 @@ def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target]) ->
                 again.closure_residuals[k],
                 None,
             )
-    return AssemblyStack(mechanism, q, rotations, positions, residuals, tuple(failures))
+    return AssemblyStack(mechanism, keys, q, rotations, positions, residuals, tuple(failures))
 
 
 def _platform_joint_placement(mechanism: Mechanism, rotations: np.ndarray, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

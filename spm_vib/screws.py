@@ -13,14 +13,20 @@ __all__ = ["cross", "force_wrench", "lie_product", "reciprocal_product", "revolu
 
 def cross(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
     """``a x b`` along ``axis`` (the 3-vectors' axis; the other axes broadcast, as for stacks
-    of vectors). ``np.cross`` costs ~15 us a call, this ~2 us."""
+    of vectors; give a negative ``axis`` when ``a`` and ``b`` differ in dimensions).
+    ``np.cross`` costs ~15 us a call, this ~2 us."""
     if a.ndim == 1 and b.ndim == 1:
         return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-    lead = (slice(None),) * (axis % a.ndim)
-    a0, a1, a2 = a[lead + (0,)], a[lead + (1,)], a[lead + (2,)]
-    lead = (slice(None),) * (axis % b.ndim)
-    b0, b1, b2 = b[lead + (0,)], b[lead + (1,)], b[lead + (2,)]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=axis)
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+
+    def part(array: np.ndarray, k: int) -> np.ndarray:
+        return array[(slice(None),) * (axis % array.ndim) + (k,)]
+
+    for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
+        target = part(out, k)
+        np.multiply(part(a, i), part(b, j), out=target)
+        target -= part(a, j) * part(b, i)
+    return out
 
 
 def revolute_screw(axis: np.ndarray, point: np.ndarray) -> np.ndarray:
