@@ -193,6 +193,8 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
         every[poses] = np.concatenate([position, rpy, tool], axis=1)
     columns = [COORDINATE_NAMES.index(name) for name in needed]
     needed_set = set(needed)
+    given_index: list[int] = []  # mapping targets that passed, and their values in the order of needed
+    given: list[list[float]] = []
     for i, target in enumerate(targets):
         if type(target) is Pose or (type(target) is not dict and isinstance(target, Pose)):
             continue
@@ -210,7 +212,10 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
                 failures[i] = AssemblyError(f"{spec.name}: pose coordinate {name}={value!r} is not a finite number")
                 break
         else:
-            every[i, columns] = [values[name] for name in needed]
+            given_index.append(i)
+            given.append([values[name] for name in needed])
+    if given:
+        every[np.array(given_index)[:, None], columns] = given
     for name, (lower, upper) in (spec.workspace or {}).items():
         column = every[:, COORDINATE_NAMES.index(name)]
         with np.errstate(invalid="ignore"):
