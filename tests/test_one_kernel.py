@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg
-from _helpers import ROBOT_NAMES, read_robot, robot, sample_targets
+from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, read_robot, robot, sample_targets
 
 import spm_vib
 from spm_vib.assembly import assemble
@@ -109,7 +109,8 @@ def _bad_targets(mechanism) -> list:
         return [Pose(spec.home_pose.position + np.array([0.0, 0.0, 1.0]))]
     inside = dict(sample_targets(mechanism, 1, 0)[0][1])
     outside = dict(inside, **{name: upper + 1.0})
-    unreachable = Pose(spec.home_pose.position + np.array([0.0, 0.003, 0.0]), np.array([0.0, 0.0, 0.02]))
+    # off every fewer-DOF robot's motion: moved in y and z and turned about x and z at once
+    unreachable = Pose(spec.home_pose.position + np.array([0.0, 0.003, 0.003]), np.array([0.02, 0.0, 0.02]))
     return [outside, unreachable]
 
 
@@ -122,7 +123,10 @@ OPTIONS = [
 ]
 
 
-@pytest.mark.parametrize("name", ROBOT_NAMES)
+ALL_ROBOTS = ROBOT_NAMES + MORE_ROBOT_NAMES + LOOP_ROBOT_NAMES
+
+
+@pytest.mark.parametrize("name", ALL_ROBOTS)
 @pytest.mark.parametrize("options", OPTIONS, ids=lambda o: ",".join(f"{k}={v}" for k, v in o.items()) or "default")
 def test_sweep_is_the_per_pose_api(name, options):
     mechanism = robot(name)
@@ -178,7 +182,7 @@ def _pinocchio_ideal_frequencies(mechanism, q) -> np.ndarray:
     return np.sqrt(scipy.linalg.eigvalsh(K, T.T @ M_ref @ T)) / (2 * np.pi)
 
 
-@pytest.mark.parametrize("name", ROBOT_NAMES)
+@pytest.mark.parametrize("name", ALL_ROBOTS)
 def test_sweep_equals_pinocchio_references(name):
     mechanism = robot(name)
     targets = [t for t, _ in sample_targets(mechanism, 4, seed=3)]
