@@ -1,5 +1,5 @@
-"""Benchmark of the one physics implementation: sweeps, the arithmetic floor, one-pose latency,
-two workers, memory.
+"""Benchmark of the one physics implementation: sweeps, the arithmetic floor, the stages of the
+stacked pipeline, one-pose latency, two workers, memory.
 
 In one run, printed with the machine and its load (the project's machine has 2 cores shared
 with other engineers' work, so every timing is the median of ``--runs`` runs, and CPU-time
@@ -12,6 +12,7 @@ rates, less sensitive to other loads, are printed beside wall-clock ones):
   (Pinocchio's forward kinematics and joint Jacobians), ``J^T diag(k) J`` and the generalised
   6 x 6 eigenproblem ``K u = w^2 M u`` of all poses stacked (numpy, batched Cholesky + eigh),
   and the ratio pipeline / floor;
+- the CPU time per pose of each stage of one chunk (assembly, model, modes, VRI);
 - the latency of one ``vibration_model`` call (and of model + modes + VRI) at a pose off home;
 - the two-worker speed-up (``workers=2`` against one worker, wall clock);
 - peak memory of a sweep at 10^2 .. 10^5 poses (each in a fresh process: max resident set
@@ -44,8 +45,12 @@ import pinocchio as pin
 import scipy
 
 import spm_vib
+from spm_vib.assembly import assemble_from_neighbours
 from spm_vib.pose import Pose
 from spm_vib.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
+from spm_vib.vibration.model import vibration_model_stack
+from spm_vib.vibration.modes import undamped_modes_stack
+from spm_vib.vibration.vri import VriOptions, free_vri_stack
 
 #: The issue's targets (floors to aim at, not asserted).
 TARGET_POSES_PER_SECOND = 20000.0
@@ -122,6 +127,23 @@ def floor(mechanism, targets, runs: int) -> tuple[float, float]:
     return wall / len(targets), cpu / len(targets)
 
 
+def stages(mechanism, targets, runs: int) -> dict[str, float]:
+    """CPU seconds per pose of each stage of one chunk of the stacked pipeline (the first
+    ``CHUNK_SIZE`` targets): assembly, model (kinematics, J, M, K, C), modes, VRI."""
+    chunk = targets[:CHUNK_SIZE]
+    assembly = assemble_from_neighbours(mechanism, chunk)
+    models = vibration_model_stack(mechanism, assembly)
+    overall = models.structural("overall")
+    modes = undamped_modes_stack(overall.M, overall.K, overall.C, "unit", overall.basis)
+    runs_of = {
+        "assembly": lambda: assemble_from_neighbours(mechanism, chunk),
+        "model": lambda: vibration_model_stack(mechanism, assembly),
+        "modes": lambda: undamped_modes_stack(overall.M, overall.K, overall.C, "unit", overall.basis),
+        "vri": lambda: free_vri_stack(modes, overall.basis, overall.static_force(True, True), VriOptions()),
+    }
+    return {stage: timed(run, runs)[1] / len(chunk) for stage, run in runs_of.items()}
+
+
 def latency(mechanism, target, runs: int) -> dict[str, float]:
     """Median seconds of one vibration_model call (assembly from home) and of model + modes + VRI."""
 
@@ -187,6 +209,10 @@ def main(argv: list[str] | None = None) -> None:
             n = len(targets)
             summary[name, model] = (n / wall, n / cpu, cpu / n / floor_cpu)
             print(f"{label:36s} {model:9s} {n / wall:13.0f} {n / cpu:12.0f} {1e6 * cpu / n:12.1f} {1e6 * floor_cpu:14.2f} {cpu / n / floor_cpu:7.1f}")
+    print(f"\nstages of one chunk of {CHUNK_SIZE} poses (CPU us/pose, overall model):")
+    for name, (label, targets) in cases.items():
+        parts = stages(robots[name], targets, args.runs)
+        print(f"  {label:36s} " + ", ".join(f"{stage} {1e6 * seconds:.1f}" for stage, seconds in parts.items()))
     print("\none pose (median wall time, off home, assembly from home):")
     for name, (label, targets) in cases.items():
         for what, seconds in latency(robots[name], targets[len(targets) // 3], args.runs).items():
