@@ -44,9 +44,8 @@ def mass_matrix(kinematics: MechanismKinematics | KinematicsStack) -> np.ndarray
     6 x 6 for one pose, N x 6 x 6 for a :class:`~spm_vib.kinematics.KinematicsStack`.
     """
     mass, J_v, J_w, inertia = kinematics.body_arrays
-    lead = J_v.shape[:-3]
-    rows_v, rows_w = J_v.reshape(*lead, -1, 6), J_w.reshape(*lead, -1, 6)
-    return rows_v.swapaxes(-1, -2) @ (mass[:, None, None] * J_v).reshape(*lead, -1, 6) + rows_w.swapaxes(-1, -2) @ (inertia @ J_w).reshape(*lead, -1, 6)
+    rows = J_v.shape[:-3] + (3 * len(mass), 6)  # every body's three rows, stacked
+    return J_v.reshape(rows).swapaxes(-1, -2) @ (mass[:, None, None] * J_v).reshape(rows) + J_w.reshape(rows).swapaxes(-1, -2) @ (inertia @ J_w).reshape(rows)
 
 
 def gravity_vector(kinematics: MechanismKinematics | KinematicsStack, gravity: np.ndarray = GRAVITY) -> np.ndarray:

@@ -835,9 +835,9 @@ def kinematics_stack(
         c = len(members)
         group, group_smallest = _chain_stack(
             layout,
-            screws[:, :, columns].transpose(0, 2, 1, 3).reshape(n_poses * c, 6, -1),
-            frame_positions[:, frames].reshape(n_poses * c, -1, 3),
-            frame_rotations[:, frames].reshape(n_poses * c, -1, 3, 3),
+            screws[:, :, columns].transpose(0, 2, 1, 3).reshape(n_poses * c, 6, columns.shape[1]),
+            frame_positions[:, frames].reshape(n_poses * c, frames.shape[1], 3),
+            frame_rotations[:, frames].reshape(n_poses * c, frames.shape[1], 3, 3),
             np.repeat(weight, c, axis=0) if c > 1 else weight,
             np.repeat(weight_inverse, c, axis=0) if c > 1 else weight_inverse,
         )
