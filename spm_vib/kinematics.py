@@ -45,7 +45,7 @@ from .conventions import (
     skew,
     twist_from_pinocchio,
 )
-from .description.mechanism import Chain, Closure, Mechanism
+from .description.mechanism import Chain, Mechanism
 from .errors import InvalidArgumentError, NonFiniteResultError, SingularPoseError, SpmVibError, check_choice
 from .options import METRICS, Metric
 from .per_mechanism import ThreadData, per_mechanism
@@ -362,20 +362,6 @@ def _followable_basis(J_p: np.ndarray, projectors: Sequence[np.ndarray]) -> tupl
     return null_space(blocks, RANK_RATIO, floor=1.0)
 
 
-def _closure_screws(closure: Closure, positions: np.ndarray, rotations: np.ndarray) -> np.ndarray:
-    """The closure screws (N x 6 x n) of a closure whose chain-side frame is at ``positions``
-    (N x 3) with axes ``rotations`` (N x 3 x 3) in the world: a point closure's revolute triad
-    about world x, y, z (``[e_k; p x e_k]``), a revolute closure's revolute about the frame's z axis."""
-    if closure.type == "point":
-        screws = np.zeros((len(positions), 6, 3))
-        screws[:, 0:3] = np.eye(3)
-        screws[:, 3:6] = skew(positions)
-        return screws
-    if closure.type == "revolute":
-        return revolute_screw(rotations[:, :, 2], positions)[:, :, None]
-    return np.zeros((len(positions), 6, 0))
-
-
 def _singular(label: str, chain: Chain, smallest: float) -> SingularPoseError:
     return SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {smallest:.3g})")
 
@@ -454,7 +440,7 @@ def _general_chain(A: np.ndarray, B: np.ndarray, weight: np.ndarray, weight_inve
         basis, singular, _ = np.linalg.svd(twists, full_matrices=False)
         kept = singular > RANK_RATIO * singular[:, :1]
         twist_dims = np.sum(kept, axis=1)
-        basis = (basis * kept[:, None, :])[:, :, : int(twist_dims.max())]
+        basis = (basis * kept[:, None, :])[:, :, : int(twist_dims.max()) if n_poses else 0]
     else:
         basis, twist_dims = np.zeros((n_poses, 6, 0)), np.zeros(n_poses, dtype=int)
     projector = weight_inverse @ basis @ basis.transpose(0, 2, 1) @ weight

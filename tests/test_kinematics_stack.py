@@ -323,9 +323,9 @@ def test_stiffness_failures_give_the_one_pose_message_where_the_rows_lose_rank()
     assert list(full_rank(J)) == [np.linalg.svd(j, compute_uv=False)[-1] >= RANK_RATIO * np.linalg.svd(j, compute_uv=False)[0] for j in J]
 
 
-def test_stack_of_zero_poses_and_default_labels():
+@pytest.mark.parametrize("name", ["tricept", "delta"])
+def test_stack_of_zero_poses_and_default_labels(name):
     """An empty stack gives empty arrays; without configurations a pose is named by its index."""
-    name = "tricept"
     mechanism = _robot(name)
     placements, screws = tree_arrays(mechanism, np.array([c.q for c in _configurations(name)[:2]]))
     empty = kinematics_stack(mechanism, placements[:0], screws[:0])
