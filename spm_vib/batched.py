@@ -40,7 +40,7 @@ def certified(matrices: np.ndarray, inverse: np.ndarray, invertible: np.ndarray)
     :data:`RANK_RATIO`, so the SVD's rank test would pass too. ``inverse`` (N x n x n) is the
     inverse of ``matrices`` (or of a matrix with the same singular values) where ``invertible``.
     False says nothing: the caller then decides by the SVD."""
-    product = np.linalg.norm(matrices, axis=(-2, -1)) * np.linalg.norm(inverse, axis=(-2, -1))  # 1 / bound
+    product = np.sqrt(np.einsum("...ij,...ij->...", matrices, matrices) * np.einsum("...ij,...ij->...", inverse, inverse))  # 1 / bound
     return invertible & (product > 0.0) & (product <= 1.0 / RANK_RATIO)  # False for NaN and inf
 
 

@@ -176,7 +176,7 @@ class MechanismKinematics:
         frame_positions: origin of every Pinocchio frame in the world (nframes x 3, m).
         frame_rotations: axes of every Pinocchio frame in the world (nframes x 3 x 3).
         metric: the pseudo-inverse metric, one of :data:`METRICS`.
-        label: names the robot and pose in messages.
+        given_label: how messages name the robot and pose, or ``None`` for :attr:`label`'s default.
     """
 
     mechanism: Mechanism
@@ -189,7 +189,12 @@ class MechanismKinematics:
     frame_positions: np.ndarray
     frame_rotations: np.ndarray
     metric: Metric = "mechanism"
-    label: str = ""
+    given_label: str | None = None
+
+    @property
+    def label(self) -> str:
+        """How messages name the robot and pose: ``"<robot> at <pose>"`` unless given."""
+        return self.given_label if self.given_label is not None else f"{self.mechanism.name} at {self.configuration.pose}"
 
     @property
     def J_p(self) -> np.ndarray:
@@ -285,10 +290,9 @@ class _Tables:
         model = mechanism.model
         self._data = ThreadData(model)
         self.frame_parents = np.array([f.parentJoint for f in model.frames])
-        self.frame_rotations = np.array([f.placement.rotation for f in model.frames])
-        self.frame_translations = np.array([f.placement.translation for f in model.frames])
-        self.turned_frames = np.flatnonzero([not np.array_equal(r, np.eye(3)) for r in self.frame_rotations])
-        self.offset_frames = np.flatnonzero(np.any(self.frame_translations != 0.0, axis=1))
+        placements = np.array([f.placement.homogeneous for f in model.frames])
+        self.moved_frames = np.flatnonzero([not np.array_equal(m, np.eye(4)) for m in placements])  # not on their joint's frame
+        self.frame_placements = placements[self.moved_frames]
         self.links = [(c, k, j) for c, chain in enumerate(mechanism.chains) for k, j in enumerate(chain.joint_ids) if model.inertias[j].mass > 0.0]
         joints = [mechanism.platform_joint_id] + [j for _, _, j in self.links]
         self.body_joints = np.array(joints)
@@ -559,7 +563,8 @@ def _chain_stack(
         solved, motions, motion_dims = _general_chain(A, B, weight, weight_inverse, len(layout.blocks))
     joints = layout.n_joints
     # every link's map at once: sum over its supports of $_j e_j J_i^+ (Eq. 9)
-    link_maps = (screws[:, None, :, :joints] * layout.mask[None, :, None, :]) @ solved.inverse[:, None, :joints]
+    supported = (screws[:, None, :, :joints] * layout.mask[None, :, None, :]).reshape(n, 6 * joints, joints)  # per link, its supports' screws
+    link_maps = (supported @ solved.inverse[:, :joints]).reshape(n, joints, 6, 6)
     stack = ChainStack(
         chain=None,
         screws=screws,
@@ -716,7 +721,7 @@ class KinematicsStack:
             frame_positions=self.frame_positions[i],
             frame_rotations=self.frame_rotations[i],
             metric=self.metric,
-            label=self.label(i),
+            given_label=None if self.labels is None and self.configurations[i] is not None else self.label(i),
         )
 
 
@@ -763,7 +768,8 @@ def kinematics_stack(
     Python loops only over chains, closures and bodies.
 
     Args:
-        placements: N x njoints x 4 x 4, world placement of every Pinocchio joint (``data.oMi``).
+        placements: N x njoints x 4 x 4, world placement of every Pinocchio joint (``data.oMi``);
+            kept by the stack, not copied (as ``screws``): do not write into them afterwards.
         screws: N x 6 x nv, every joint's world unit screw ``[w; v_o]``
             (``twist_from_pinocchio(data.J)``); see :func:`tree_arrays`.
         metric: the pseudo-inverse metric, one of :data:`METRICS` (module docstring).
@@ -779,8 +785,8 @@ def kinematics_stack(
     check_choice("metric", metric, METRICS)
     tables = _tables(mechanism)
     model = mechanism.model
-    placements = np.array(placements, dtype=float)
-    screws = np.array(screws, dtype=float)
+    placements = np.asarray(placements, dtype=float)
+    screws = np.asarray(screws, dtype=float)
     n_poses = len(placements)
     if placements.shape != (n_poses, model.njoints, 4, 4) or screws.shape != (n_poses, 6, model.nv):
         raise InvalidArgumentError(
@@ -797,26 +803,25 @@ def kinematics_stack(
             failures[n] = NonFiniteResultError(
                 f"{_label(mechanism, labels, configurations, n)}: non-finite joint placements or screws (was the pose assembled?)"
             )
+        placements, screws = placements.copy(), screws.copy()  # not the caller's
         placements[~finite], screws[~finite] = np.eye(4), 0.0
-    joint_rotations, joint_positions = placements[:, :, 0:3, 0:3], placements[:, :, 0:3, 3]
     parents = tables.frame_parents
-    # frames: R_joint R_frame and p_joint + R_joint t_frame, multiplied out only where R_frame != I, t_frame != 0
-    frame_rotations, frame_positions = joint_rotations[:, parents], joint_positions[:, parents]
-    turned, offset = tables.turned_frames, tables.offset_frames
-    if turned.size:
-        frame_rotations[:, turned] = frame_rotations[:, turned] @ tables.frame_rotations[turned]
-    if offset.size:
-        frame_positions[:, offset] += (joint_rotations[:, parents[offset]] @ tables.frame_translations[offset, :, None])[..., 0]
+    # frames: joint placement times the frame's placement on it, multiplied out only where that is not the identity
+    world_frames = np.take(placements, parents, axis=1)
+    if tables.moved_frames.size:
+        world_frames[:, tables.moved_frames] = world_frames[:, tables.moved_frames] @ tables.frame_placements
+    frame_rotations, frame_positions = world_frames[..., 0:3, 0:3], world_frames[..., 0:3, 3]
     # bodies: mass centres and inertias in the world
-    body_rotations = joint_rotations[:, tables.body_joints]
-    coms = (body_rotations @ tables.lever[:, :, None])[..., 0] + joint_positions[:, tables.body_joints]
+    bodies = np.take(placements, tables.body_joints, axis=1)
+    body_rotations = bodies[..., 0:3, 0:3]
+    coms = (body_rotations @ tables.lever[:, :, None])[..., 0] + bodies[..., 0:3, 3]
     inertias = body_rotations @ tables.inertia @ body_rotations.transpose(0, 1, 3, 2)
     r_p = coms[:, 0]
     J_p = platform_twist_map(r_p, mechanism.robot_axes)
     weight = metric_weight(metric, r_p, mechanism.characteristic_length)
     weight_inverse = _metric_inverse(metric, r_p, mechanism.characteristic_length)
     chains: list[ChainStack] = [None] * len(mechanism.chains)
-    smallest: list[np.ndarray] = [None] * len(mechanism.chains)
+    smallest = np.empty((len(mechanism.chains), n_poses))
     for layout, members, columns, frames in tables.groups:
         c = len(members)
         group, group_smallest = _chain_stack(
@@ -830,10 +835,10 @@ def kinematics_stack(
         for j, member in enumerate(members):
             chains[member] = _member(group, n_poses, c, j, mechanism.chains[member])
             smallest[member] = group_smallest.reshape(n_poses, c)[:, j]
-    for chain, chain_smallest in zip(mechanism.chains, smallest):  # in chain order, as the one-pose path raises
-        for n in np.flatnonzero(np.isfinite(chain_smallest)):  # the singular poses only
-            if failures[n] is None:
-                failures[n] = _singular(_label(mechanism, labels, configurations, n), chain, chain_smallest[n])
+    singular = np.isfinite(smallest)  # chains x poses
+    for c, n in zip(*np.nonzero(singular)):  # the singular poses only, in chain order as the one-pose path raises
+        if failures[n] is None:
+            failures[n] = _singular(_label(mechanism, labels, configurations, n), mechanism.chains[c], smallest[c, n])
     twist_maps = np.empty((n_poses, len(tables.mass), 6, 6))
     twist_maps[:, 0] = J_p
     for stack, (positions, bodies) in zip(chains, tables.massive):
