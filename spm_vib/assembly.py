@@ -21,7 +21,7 @@ import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
-from .conventions import RANK_RATIO, twist_from_pinocchio
+from .conventions import RANK_RATIO, format_singular_value, twist_from_pinocchio
 from .description.mechanism import ASSEMBLY_HOOKS, Closure, Mechanism
 from .errors import (
     AssemblyError,
@@ -745,7 +745,7 @@ def _rank_failures(mechanism: Mechanism, system: ClosureSystem, jacobians: np.nd
             chain = max(mechanism.chains, key=lambda ch: np.linalg.norm(lost[list(ch.v_indices)]))
             failures[int(k)] = SingularPoseError(
                 f"{labels[k]()}: singular configuration (closure equations lose rank, smallest singular value "
-                f"{singular_values[-1]:.3g}); the lost motion is mostly in chain {chain.name!r}"
+                f"{format_singular_value(singular_values[-1], singular_values[0])}); the lost motion is mostly in chain {chain.name!r}"
             )
     return failures
 

@@ -29,6 +29,7 @@ from .screws import cross
 __all__ = [
     "DIRECTION_NAMES",
     "RANK_RATIO",
+    "format_singular_value",
     "platform_state_from_pinocchio",
     "platform_twist_map",
     "platform_velocity_to_pinocchio",
@@ -42,6 +43,12 @@ DIRECTION_NAMES: tuple[str, ...] = ("about_x", "about_y", "about_z", "along_x", 
 #: Relative singular-value threshold of a rank drop.
 RANK_RATIO = 1e-9
 _SWAPPED_HALVES = np.array([3, 4, 5, 0, 1, 2])
+
+
+def format_singular_value(smallest: float, largest: float = 1.0) -> str:
+    """A smallest singular value for a message: ``"0 (round-off)"`` below 1e-12 of ``largest``
+    (its digits there are noise, and differ from one evaluation order to another)."""
+    return "0 (round-off)" if abs(smallest) < 1e-12 * abs(largest) else f"{smallest:.3g}"
 
 
 def skew(r: np.ndarray) -> np.ndarray:

@@ -37,9 +37,9 @@ import numpy as np
 import pinocchio as pin
 
 from .assembly import Configuration
-from .batched import certified, full_rank_by_svd, inverses, null_space
 from .conventions import (
     RANK_RATIO,
+    format_singular_value,
     platform_twist_map,
     platform_velocity_to_pinocchio,
     skew,
@@ -48,8 +48,10 @@ from .conventions import (
 from .description.mechanism import Chain, Mechanism
 from .errors import InvalidArgumentError, NonFiniteResultError, SingularPoseError, SpmVibError, check_choice
 from .options import METRICS, Metric
-from .per_mechanism import ThreadData, per_mechanism
+from .per_mechanism import per_mechanism
 from .screws import revolute_screw
+from .stacked_linalg import certified, full_rank_by_svd, inverses, null_space
+from .tree_kinematics import tree_kinematics
 
 __all__ = [
     "METRICS",
@@ -283,12 +285,10 @@ class ChainStack:
 
 class _Tables:
     """What the model fixes, read once per mechanism: frame placements on their joints, the
-    massive bodies' inertias, each chain's columns and closure layout; and the pin.Data this
-    module owns (the assembly has its own)."""
+    massive bodies' inertias, each chain's columns and closure layout."""
 
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
-        self._data = ThreadData(model)
         self.frame_parents = np.array([f.parentJoint for f in model.frames])
         placements = np.array([f.placement.homogeneous for f in model.frames])
         self.moved_frames = np.flatnonzero([not np.array_equal(m, np.eye(4)) for m in placements])  # not on their joint's frame
@@ -318,11 +318,6 @@ class _Tables:
             (np.array([k for c2, k, _ in self.links if c2 == c], dtype=int), np.array([b for b, (c2, _, _) in enumerate(self.links, 1) if c2 == c], dtype=int))
             for c in range(len(mechanism.chains))
         ]
-
-    @property
-    def data(self) -> pin.Data:
-        """This module's own pin.Data for the mechanism (one per thread)."""
-        return self._data.get()
 
 
 _tables = per_mechanism(_Tables)
@@ -367,7 +362,7 @@ def _followable_basis(J_p: np.ndarray, projectors: Sequence[np.ndarray]) -> tupl
 
 
 def _singular(label: str, chain: Chain, smallest: float) -> SingularPoseError:
-    return SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {smallest:.3g})")
+    return SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {format_singular_value(smallest)})")
 
 
 @dataclass
@@ -385,7 +380,7 @@ class _Solved:
 def _serial_chain(screws: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray) -> _Solved:
     """A serial chain closed once on the platform: ``J_i theta = V``, ``J_i = screws`` (N x 6 x s).
 
-    Where the certified bound of :func:`~spm_vib.batched.certified` holds: for ``s = 6``,
+    Where the certified bound of :func:`~spm_vib.stacked_linalg.certified` holds: for ``s = 6``,
     ``J_i^-1`` (the chain follows every twist); for ``s < 6``, from ``W J_i = Q R``,
     ``J_i^+ = R^-1 Q^T W`` and ``P = W^-1 Q Q^T W``. Elsewhere the SVD ``W J_i = U S V^T``
     decides the rank and gives ``J_i^+ = V S^-1 U^T W``, ``P = W^-1 U U^T W`` (docs/method.md
@@ -733,23 +728,17 @@ def _label(mechanism: Mechanism, labels: tuple[str, ...] | None, configurations:
 
 
 def tree_arrays(mechanism: Mechanism, q_stack: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Every joint's world placement and unit screw at each configuration of ``q_stack`` (N x nq).
+    """Every joint's world placement and unit screw at each configuration of ``q_stack`` (N x nq),
+    from the stacked forward kinematics of the tree (:mod:`spm_vib.tree_kinematics`).
 
     Returns:
         ``(placements, screws)``: N x njoints x 4 x 4 (Pinocchio's ``data.oMi``) and N x 6 x nv
         (``twist_from_pinocchio(data.J)``, unit screws ``[w; v_o]`` in the world), the input of
         :func:`kinematics_stack`.
     """
-    tables = _tables(mechanism)
-    model, data = mechanism.model, tables.data
-    q_stack = np.atleast_2d(np.asarray(q_stack, dtype=float))
-    placements = np.empty((len(q_stack), model.njoints, 4, 4))
-    jacobians = np.empty((len(q_stack), 6, model.nv))
-    for n, q in enumerate(q_stack):  # Pinocchio pose by pose
-        pin.computeJointJacobians(model, data, q)
-        jacobians[n] = data.J
-        placements[n] = [m.homogeneous for m in data.oMi]
-    return placements, twist_from_pinocchio(jacobians, axis=1)
+    tree = tree_kinematics(mechanism)
+    placements = tree.placements(np.atleast_2d(np.asarray(q_stack, dtype=float)))
+    return placements.homogeneous(), tree.joint_screws(placements)
 
 
 def kinematics_stack(

@@ -22,13 +22,13 @@ import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
-from .batched import certified, full_rank_by_svd, inverses
 from .conventions import RANK_RATIO, twist_from_pinocchio
 from .description.mechanism import Mechanism, ResolvedWrench
 from .errors import DescriptionError, SpmVibError, UnstableModelError, check_choice
 from .kinematics import KinematicsStack, MechanismKinematics, mechanism_kinematics, point_velocity_maps
 from .options import ROW_KINDS, Rows
 from .screws import cross, force_wrench, reciprocal_product, torque_wrench, wrench_row
+from .stacked_linalg import certified, full_rank_by_svd, inverses
 
 __all__ = [
     "ROW_KINDS",
@@ -262,7 +262,7 @@ def _rank(matrix: np.ndarray) -> int:
 def full_rank(J: np.ndarray) -> np.ndarray:
     """Per pose (N, bool): ``J`` (N x m x 6) has rank 6, ``s_min >= RANK_RATIO s_max``.
 
-    Certified for every pose at once by the bound of :func:`~spm_vib.batched.certified` on the
+    Certified for every pose at once by the bound of :func:`~spm_vib.stacked_linalg.certified` on the
     triangular factor ``R`` of ``J = Q R`` (the same singular values; ``R = J`` for a square
     ``J``); the SVD decides only the poses it does not certify.
     """

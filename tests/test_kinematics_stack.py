@@ -22,12 +22,12 @@ from _helpers import sample_targets
 
 import spm_vib
 from spm_vib.assembly import Configuration, assemble
-from spm_vib.batched import full_rank_by_svd, inverses, null_space
 from spm_vib.conventions import RANK_RATIO
 from spm_vib.dynamics import gravity_vector, mass_matrix
 from spm_vib.errors import NonFiniteResultError, SingularPoseError, SpmVibError, UnstableModelError
 from spm_vib.kinematics import KinematicsStack, kinematics_stack, mechanism_kinematics, tree_arrays
 from spm_vib.pinocchio_reference import ClosedLoopTree
+from spm_vib.stacked_linalg import full_rank_by_svd, inverses, null_space
 from spm_vib.wrench_system import deformation_jacobian, deformation_jacobians, full_rank, missing_stiffness, stiffness_failures
 
 NAMES = spm_vib.bundled_robot_names()

@@ -24,7 +24,7 @@ LAYERS: dict[str, int] = {
     "spm_vib.screws": 0,
     "spm_vib.options": 0,
     "spm_vib.finite": 0,
-    "spm_vib.batched": 0,
+    "spm_vib.stacked_linalg": 0,
     "spm_vib.outputs": 0,
     "spm_vib.rotations": 0,
     "spm_vib.description": 1,
