@@ -249,20 +249,20 @@ def closure_errors(kind: str, R_a: np.ndarray, p_a: np.ndarray, R_b: np.ndarray,
 
 
 def closure_rows(kind: str, R_a: np.ndarray, R_b: np.ndarray, J: np.ndarray) -> np.ndarray:
-    """Jacobian rows (..., n_equations, nv) of :func:`closure_errors` from the frames' relative
-    Jacobian ``J = J_a - J_b`` (..., 6, nv), each ``[w; v_f]`` (angular velocity and
-    frame-origin velocity per velocity column).
+    """Jacobian rows of :func:`closure_errors`, one per velocity column, from a frame Jacobian
+    ``J`` (..., c, 6): each column's ``[w; v_f]`` (angular velocity and frame-origin velocity),
+    for frame ``a`` or, negated, ``b`` (the rows are linear in ``J``). Returns (..., c, n_equations).
 
-    A weld's rotation rows are ``w_a - w_b`` (the rate of ``log3`` at the closed configuration);
-    a revolute's are ``(z_a x x_b) . (w_a - w_b)`` and ``(z_a x y_b) . (w_a - w_b)``.
+    A weld's rotation rows are ``w`` (the rate of ``log3`` at the closed configuration); a
+    revolute's are ``(z_a x x_b) . w`` and ``(z_a x y_b) . w``.
     """
     if kind == "point":
-        return J[..., 3:6, :]
+        return J[..., 3:6]
     if kind == "weld":
-        return np.concatenate([J[..., 3:6, :], J[..., 0:3, :]], axis=-2)
+        return np.concatenate([J[..., 3:6], J[..., 0:3]], axis=-1)
     z = R_a[..., :, 2]
-    tilt = np.stack([cross(z, R_b[..., :, 0], axis=-1), cross(z, R_b[..., :, 1], axis=-1)], axis=-2)  # (..., 2, 3)
-    return np.concatenate([J[..., 3:6, :], tilt @ J[..., 0:3, :]], axis=-2)
+    tilt = np.stack([cross(z, R_b[..., :, 0], axis=-1), cross(z, R_b[..., :, 1], axis=-1)], axis=-1)  # (..., 3, 2)
+    return np.concatenate([J[..., 3:6], J[..., 0:3] @ tilt], axis=-1)
 
 
 def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> tuple[np.ndarray, np.ndarray | None]:
@@ -274,7 +274,7 @@ def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> 
     if frame_jacobian is None:
         return error, None
     J_a, J_b = (twist_from_pinocchio(frame_jacobian(f)) for f in (closure.chain_frame_id, closure.other_frame_id))
-    return error, closure_rows(closure.type, a.rotation, b.rotation, J_a - J_b)
+    return error, closure_rows(closure.type, a.rotation, b.rotation, (J_a - J_b).T).T
 
 
 class _AssemblyTables:
@@ -343,33 +343,24 @@ class ClosureSystem:
             frames += [closure.chain_frame_id, closure.other_frame_id]
         self.frame_ids = np.array(frames)  # platform, tool, then a and b of every closure
         supports = tree.frame_supports[:, self.columns]
-        # per closure: its rows, the columns moving either frame, and each frame's mask on them
+        # per closure: its rows, and the columns moving its frame a and its frame b
         layout = []
         row = 0
         for closure in self.closures:
-            a, b = supports[closure.chain_frame_id], supports[closure.other_frame_id]
-            cols = np.flatnonzero(a | b)
-            layout.append((np.arange(row, row + closure.n_equations), cols, a[cols], b[cols]))
+            a, b = np.flatnonzero(supports[closure.chain_frame_id]), np.flatnonzero(supports[closure.other_frame_id])
+            layout.append((np.arange(row, row + closure.n_equations), a, b))
             row += closure.n_equations
         platform_cols = np.flatnonzero(supports[mechanism.platform_frame_id] | supports[mechanism.tool_frame_id])
         self.coordinate_layout = (np.arange(row, row + len(self.coordinates)), platform_cols)
         self.n_rows = row + len(self.coordinates)
-        # closures of one type on as many columns are evaluated together: one array step per group
+        # closures of one type whose frames move with as many columns are evaluated together
         self.closure_groups = []
-        for key in dict.fromkeys((c.type, layout[k][1].size) for k, c in enumerate(self.closures)):
-            members = [k for k, c in enumerate(self.closures) if (c.type, layout[k][1].size) == key]
-            self.closure_groups.append(
-                (
-                    key[0],
-                    np.array(members),
-                    np.array([layout[k][0] for k in members]),
-                    np.array([layout[k][1] for k in members]),
-                    np.array([layout[k][2] for k in members], dtype=float),
-                    np.array([layout[k][3] for k in members], dtype=float),
-                )
-            )
+        shape = lambda k: (self.closures[k].type, layout[k][1].size, layout[k][2].size)  # noqa: E731
+        for key in dict.fromkeys(shape(k) for k in range(len(self.closures))):
+            members = [k for k in range(len(self.closures)) if shape(k) == key]
+            self.closure_groups.append((key[0], np.array(members), *(np.array([layout[k][i] for k in members]).reshape(len(members), -1) for i in range(3))))
         self.chain_starts = np.searchsorted(self.closure_chain, np.arange(len(mechanism.chains)))
-        self.block_groups = self._block_groups([(rows, cols) for rows, cols, _, _ in layout])
+        self.block_groups = self._block_groups([(rows, np.union1d(a, b)) for rows, a, b in layout])
 
     def _block_groups(self, closure_layout: list[tuple[np.ndarray, np.ndarray]]) -> list[tuple[np.ndarray, np.ndarray]]:
         """The independent sub-systems (connected components of the rows and columns that share
@@ -404,22 +395,24 @@ class ClosureSystem:
         placements = tree.placements(q)
         frames = tree.frames(placements, self.frame_ids)
         R, p = frames.rotations, frames.positions
-        screws = tree.joint_screws(placements)[:, :, self.columns] if with_jacobian else None
+        screws = np.swapaxes(tree.joint_screws(placements), 1, 2)[:, self.columns] if with_jacobian else None  # (N, c, 6)
         residual = np.empty((n, self.n_rows))
         jacobian = np.zeros((n, self.n_rows, self.columns.size)) if with_jacobian else None
         closure_max = np.zeros((n, len(self.closures)))
-        for kind, members, rows, cols, mask_a, mask_b in self.closure_groups:
+        for kind, members, rows, cols_a, cols_b in self.closure_groups:
             a, b = 2 + 2 * members, 3 + 2 * members
             error = closure_errors(kind, R[:, a], p[:, a], R[:, b], p[:, b])  # (N, g, e)
             residual[:, rows] = error
             closure_max[:, members] = np.max(np.abs(error), axis=2)
             if with_jacobian:
-                S = np.swapaxes(screws[:, :, cols], 1, 2)  # (N, g, 6, c)
-                jacobian[:, rows[:, :, None], cols[:, None, :]] = closure_rows(kind, R[:, a], R[:, b], _relative_jacobian(S, p[:, a], p[:, b], mask_a, mask_b))
+                for cols, frame, sign in ((cols_a, a, 1.0), (cols_b, b, -1.0)):
+                    if cols.shape[1]:
+                        J = _point_jacobian(screws[:, cols], p[:, frame])  # (N, g, c, 6)
+                        jacobian[:, rows[:, None, :], cols[:, :, None]] += sign * closure_rows(kind, R[:, a], R[:, b], J)
         errors = np.maximum.reduceat(closure_max, self.chain_starts, axis=1) if self.closures else np.zeros((n, 0))
         if self.coordinates:
             rows, cols = self.coordinate_layout
-            J_frames = _point_jacobian(np.repeat(screws[:, None, :, cols], 2, axis=1), p[:, 0:2]) if with_jacobian else None  # platform, tool
+            J_frames = np.swapaxes(_point_jacobian(screws[:, None, cols], p[:, 0:2]), -1, -2) if with_jacobian else None  # platform, tool: (N, 2, 6, c)
             values, coordinate_rows = self._coordinates(R, p, J_frames, targets)
             residual[:, rows] = values
             if with_jacobian:
@@ -445,20 +438,10 @@ class ClosureSystem:
 
 
 def _point_jacobian(screws: np.ndarray, point: np.ndarray) -> np.ndarray:
-    """``[w; v_o + w x p]`` (..., 6, c): angular and point velocity per column, for screws
-    (..., 6, c) and points (..., 3)."""
-    J = np.array(screws)
-    J[..., 3:6, :] -= cross(point[..., :, None], screws[..., 0:3, :], axis=-2)
-    return J
-
-
-def _relative_jacobian(screws: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, mask_a: np.ndarray, mask_b: np.ndarray) -> np.ndarray:
-    """``J_a - J_b`` (N, g, 6, c) of frames ``a`` and ``b`` at ``p_a``, ``p_b`` (N, g, 3), moved by
-    the columns of masks ``mask_a``, ``mask_b`` (g, c) of the screws (N, g, 6, c). A frame that
-    no column moves (the platform's, when it is placed) contributes nothing."""
-    J = _point_jacobian(screws if np.all(mask_a) else screws * mask_a[:, None, :], p_a)
-    if np.any(mask_b):
-        J = J - _point_jacobian(screws * mask_b[:, None, :], p_b)
+    """``[w; v_o + w x p]`` (..., c, 6): angular and point velocity per column, for screws
+    (..., c, 6) and points (..., 3)."""
+    J = np.array(np.broadcast_to(screws, np.broadcast_shapes(screws.shape, point.shape[:-1] + (1, 6))))
+    J[..., 3:6] -= cross(point[..., None, :], screws[..., 0:3], axis=-1)
     return J
 
 
