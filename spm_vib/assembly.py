@@ -359,6 +359,9 @@ class ClosureSystem:
         for key in dict.fromkeys(shape(k) for k in range(len(self.closures))):
             members = [k for k in range(len(self.closures)) if shape(k) == key]
             self.closure_groups.append((key[0], np.array(members), *(np.array([layout[k][i] for k in members]).reshape(len(members), -1) for i in range(3))))
+        chain_q = [i for c in mechanism.chains for i in c.q_indices]
+        platform_read = not platform_fixed or any(c.type == "revolute" for c in self.closures)
+        self.jacobian_coordinates = np.arange(model.nq) if platform_read else np.array(chain_q, dtype=int)
         self.chain_starts = np.searchsorted(self.closure_chain, np.arange(len(mechanism.chains)))
         self.block_groups = self._block_groups([(rows, np.union1d(a, b)) for rows, a, b in layout])
 
@@ -383,6 +386,15 @@ class ClosureSystem:
         for rows, cols in blocks:
             shapes.setdefault((len(rows), len(cols)), []).append((sorted(rows), sorted(cols)))
         return [(np.array([r for r, _ in members]), np.array([c for _, c in members])) for members in shapes.values()]
+
+    def shares_jacobian(self, q: np.ndarray) -> bool:
+        """True when every configuration of ``q`` (N > 1) has the same Jacobian: the same values
+        of every coordinate it depends on (all of ``q``; with the platform placed, its chain
+        joints, unless a revolute closure's rows read the platform's axes)."""
+        if q.shape[0] < 2:
+            return False
+        moving = self.jacobian_coordinates
+        return bool(np.all(q[:, moving] == q[:1, moving]))
 
     def blocks(self, jacobian: np.ndarray) -> list[np.ndarray]:
         """``jacobian`` (N, r, c) cut into its independent sub-systems, per shape (N, g, r_b, c_b)."""
@@ -641,17 +653,23 @@ def _platform_joint_placement(mechanism: Mechanism, rotations: np.ndarray, posit
 def _solve(system: ClosureSystem, jacobian: np.ndarray, residual: np.ndarray) -> np.ndarray:
     """Gauss-Newton steps ``-J^+ r`` (N, c) for a stack, independent block by block:
     ``solve`` where a block is square and regular, the least-squares (minimum-norm) solution
-    otherwise."""
-    step = np.zeros((residual.shape[0], jacobian.shape[2]))
+    otherwise. A ``jacobian`` of one pose (1, r, c) serves every residual (one factorisation)."""
+    n = residual.shape[0]
+    shared = jacobian.shape[0] == 1 and n > 1
+    step = np.zeros((n, jacobian.shape[2]))
     for (rows, cols), J in zip(system.block_groups, system.blocks(jacobian)):
         r = residual[:, rows]  # (N, g, r_b)
         if rows.shape[1] == cols.shape[1]:
             try:
-                step[:, cols] = -np.linalg.solve(J, r[..., None])[..., 0]
+                if shared:  # the blocks (g, r_b, r_b) against N right-hand sides (g, r_b, N)
+                    step[:, cols] = -np.moveaxis(np.linalg.solve(J[0], np.moveaxis(r, 0, -1)), -1, 0)
+                else:
+                    step[:, cols] = -np.linalg.solve(J, r[..., None])[..., 0]
                 continue
             except np.linalg.LinAlgError:
                 pass  # one singular matrix fails the whole stack: pose by pose below
-        step[:, cols] = np.array([[-np.linalg.lstsq(Jb, rb, rcond=None)[0] for Jb, rb in zip(Jn, rn)] for Jn, rn in zip(J, r)]).reshape(step[:, cols].shape)
+        J = np.broadcast_to(J, (n,) + J.shape[1:])
+        step[:, cols] = np.array([[-np.linalg.lstsq(Jb, rb, rcond=None)[0] for Jb, rb in zip(Jn, rn)] for Jn, rn in zip(J, r)]).reshape(n, *cols.shape)
     return step
 
 
@@ -661,15 +679,22 @@ def _newton(system: ClosureSystem, q: np.ndarray, targets: np.ndarray) -> tuple[
     whether each converged (residual below :data:`NEWTON_TOLERANCE`, or stalled below
     :data:`RESIDUAL_TOLERANCE`)."""
     tree = system.tree
-    state = system.evaluate(q, targets)
-    residual, jacobian, errors = state.residual, state.jacobian, state.chain_errors
+    shared = system.shares_jacobian(q)
+    if shared:  # one start for all (home): its Jacobian is formed and factored once
+        state = system.evaluate(q, targets, with_jacobian=False)
+        start = system.evaluate(q[:1], targets[:1]).jacobian
+        jacobian = np.repeat(start, q.shape[0], axis=0)
+    else:
+        state = system.evaluate(q, targets)
+        jacobian = state.jacobian
+    residual, errors = state.residual, state.chain_errors
     R, p = state.platform_rotation, state.platform_position
     active = np.max(np.abs(residual), axis=1, initial=0.0) >= NEWTON_TOLERANCE
-    for _ in range(MAX_ITERATIONS):
+    for iteration in range(MAX_ITERATIONS):
         if not np.any(active):
             break
         rows = np.flatnonzero(active)
-        step = _solve(system, jacobian[rows], residual[rows])
+        step = _solve(system, start if shared and iteration == 0 else jacobian[rows], residual[rows])
         norm = np.linalg.norm(residual[rows], axis=1)
         scale = np.ones(rows.size)
         pending = np.ones(rows.size, dtype=bool)
