@@ -14,7 +14,7 @@ rates, less sensitive to other loads, are printed beside wall-clock ones):
   and the ratio pipeline / floor;
 - the CPU time per pose of each stage of one chunk (assembly, model, modes, VRI);
 - the latency of one ``vibration_model`` call (and of model + modes + VRI) at a pose off home;
-- the two-worker speed-up (``workers=2`` against one worker, wall clock);
+- the two-worker speed-up (``workers=2`` against one worker, wall clock, on 20,000 poses);
 - peak memory of a sweep at 10^2 .. 10^5 poses (each in a fresh process: max resident set
   size growth over the loaded robot; the poses go in chunks of ``spm_vib.sweep.CHUNK_SIZE``).
 
@@ -57,6 +57,9 @@ TARGET_POSES_PER_SECOND = 20000.0
 TARGET_FLOOR_RATIO = 10.0
 TARGET_LATENCY_MS = 1.0
 TARGET_SPEEDUP = 1.7
+#: Poses of the two-worker comparison: enough that the pool's start-up (a process per worker
+#: rebuilding the robot) is a small part of the run.
+SPEEDUP_POSES = 20000
 
 
 def machine() -> dict[str, str]:
@@ -217,10 +220,11 @@ def main(argv: list[str] | None = None) -> None:
     for name, (label, targets) in cases.items():
         for what, seconds in latency(robots[name], targets[len(targets) // 3], args.runs).items():
             print(f"  {label:36s} {what:18s} {1e3 * seconds:7.3f} ms")
-    print("\ntwo workers (processes) against one, wall clock, Tricept 41 x 41 grid and Gough-Stewart 1,000 poses:")
+    print(f"\ntwo workers (processes) against one, wall clock, each case repeated to {SPEEDUP_POSES:,} poses (a process pool's start-up is then small):")
     for name, (label, targets) in cases.items():
-        one = timed(lambda m=robots[name], t=targets: sweep_poses(m, t, progress=False), args.runs)[0]
-        two = timed(lambda m=robots[name], t=targets: sweep_poses(m, t, progress=False, workers=2), args.runs)[0]
+        many = (targets * (-(-SPEEDUP_POSES // len(targets))))[:SPEEDUP_POSES]
+        one = timed(lambda m=robots[name], t=many: sweep_poses(m, t, progress=False), args.runs)[0]
+        two = timed(lambda m=robots[name], t=many: sweep_poses(m, t, progress=False, workers=2), args.runs)[0]
         print(f"  {label:36s} 1 worker {one:6.3f} s, 2 workers {two:6.3f} s: speed-up {one / two:.2f} x")
     print(f"  (load average now {', '.join(f'{x:.2f}' for x in os.getloadavg())}: a speed-up needs a second idle core)")
     sizes = [n for n in (100, 1000, 10000, 100000) if n <= args.memory_max]
