@@ -21,7 +21,8 @@ import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
-from .conventions import RANK_RATIO, format_singular_value, twist_from_pinocchio
+from . import kernels
+from .conventions import RANK_RATIO, format_singular_value
 from .description.mechanism import ASSEMBLY_HOOKS, Closure, Mechanism
 from .errors import (
     AssemblyError,
@@ -31,14 +32,12 @@ from .errors import (
 )
 from .per_mechanism import per_mechanism
 from .pose import (
-    ANGLE_NAMES,
     COORDINATE_NAMES,
     Pose,
     format_coordinates,
     wrap_angle,
 )
-from .rotations import log3, rotation_from_rpy, rpy_from_rotation, rpy_rates_from_world_angular_velocity
-from .screws import cross
+from .rotations import rotation_from_rpy
 from .tree_kinematics import tree_kinematics
 
 __all__ = [
@@ -56,8 +55,6 @@ __all__ = [
     "check_target",
     "check_targets",
     "closure_equations",
-    "closure_errors",
-    "closure_rows",
     "closure_system",
     "home_configuration",
     "initial_guess",
@@ -231,50 +228,28 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
     return values, failures
 
 
-def closure_errors(kind: str, R_a: np.ndarray, p_a: np.ndarray, R_b: np.ndarray, p_b: np.ndarray) -> np.ndarray:
-    """Residual (m, rad) of closures of type ``kind`` between their frames ``a`` (on the chain)
-    and ``b``, for stacks of world placements (rotations (..., 3, 3), positions (..., 3)):
-    (..., n_equations).
+def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> tuple[np.ndarray, np.ndarray | None]:
+    """Residual (m, rad) of one closure at ``data``'s frame placements (a Pinocchio tree of one
+    configuration, e.g. the compliant model's), and its Jacobian rows from
+    ``frame_jacobian(frame_id)`` (6 x nv, ``LOCAL_WORLD_ALIGNED``) if given: the formulas of
+    :func:`spm_vib.kernels.closure_error` and :func:`spm_vib.kernels.add_closure_rows`.
 
     ``point``: ``p_a - p_b``; ``weld``: and ``log3(R_a R_b^T)``; ``revolute``: ``p_a - p_b`` and
     ``z_a . x_b``, ``z_a . y_b`` (the z axes aligned).
     """
-    error = p_a - p_b
-    if kind == "weld":
-        return np.concatenate([error, log3(R_a @ np.swapaxes(R_b, -1, -2))], axis=-1)
-    if kind == "revolute":
-        z = R_a[..., :, 2]
-        return np.concatenate([error, np.sum(z * R_b[..., :, 0], axis=-1)[..., None], np.sum(z * R_b[..., :, 1], axis=-1)[..., None]], axis=-1)
-    return error
-
-
-def closure_rows(kind: str, R_a: np.ndarray, R_b: np.ndarray, J: np.ndarray) -> np.ndarray:
-    """Jacobian rows of :func:`closure_errors`, one per velocity column, from a frame Jacobian
-    ``J`` (..., c, 6): each column's ``[w; v_f]`` (angular velocity and frame-origin velocity),
-    for frame ``a`` or, negated, ``b`` (the rows are linear in ``J``). Returns (..., c, n_equations).
-
-    A weld's rotation rows are ``w`` (the rate of ``log3`` at the closed configuration); a
-    revolute's are ``(z_a x x_b) . w`` and ``(z_a x y_b) . w``.
-    """
-    if kind == "point":
-        return J[..., 3:6]
-    if kind == "weld":
-        return np.concatenate([J[..., 3:6], J[..., 0:3]], axis=-1)
-    z = R_a[..., :, 2]
-    tilt = np.stack([cross(z, R_b[..., :, 0], axis=-1), cross(z, R_b[..., :, 1], axis=-1)], axis=-1)  # (..., 3, 2)
-    return np.concatenate([J[..., 3:6], J[..., 0:3] @ tilt], axis=-1)
-
-
-def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> tuple[np.ndarray, np.ndarray | None]:
-    """:func:`closure_errors` and :func:`closure_rows` of one closure at ``data``'s frame
-    placements (a Pinocchio tree of one configuration, e.g. the compliant model's), with the
-    rows from ``frame_jacobian(frame_id)`` (6 x nv, ``LOCAL_WORLD_ALIGNED``) if given."""
+    kind = kernels.CLOSURE_KINDS[closure.type]
     a, b = data.oMf[closure.chain_frame_id], data.oMf[closure.other_frame_id]
-    error = closure_errors(closure.type, a.rotation, a.translation, b.rotation, b.translation)
+    error = np.zeros(6)
+    kernels.closure_error(kind, a.rotation, a.translation, b.rotation, b.translation, error)
+    error = error[: closure.n_equations]
     if frame_jacobian is None:
         return error, None
-    J_a, J_b = (twist_from_pinocchio(frame_jacobian(f)) for f in (closure.chain_frame_id, closure.other_frame_id))
-    return error, closure_rows(closure.type, a.rotation, b.rotation, (J_a - J_b).T).T
+    rows = np.zeros((closure.n_equations, frame_jacobian(closure.chain_frame_id).shape[1]))
+    for frame, sign in ((closure.chain_frame_id, 1.0), (closure.other_frame_id, -1.0)):
+        J = frame_jacobian(frame)  # [v; w] per column
+        for column in range(J.shape[1]):
+            kernels.add_closure_rows(kind, a.rotation, b.rotation, J[3:6, column].copy(), J[0:3, column].copy(), sign, rows[:, column])
+    return error, rows
 
 
 class _AssemblyTables:
@@ -343,7 +318,7 @@ class ClosureSystem:
             frames += [closure.chain_frame_id, closure.other_frame_id]
         self.frame_ids = np.array(frames)  # platform, tool, then a and b of every closure
         supports = tree.frame_supports[:, self.columns]
-        # per closure: its rows, and the columns moving its frame a and its frame b
+        # per closure: its rows, and the columns (positions in self.columns) moving its frame a and its frame b
         layout = []
         row = 0
         for closure in self.closures:
@@ -353,17 +328,36 @@ class ClosureSystem:
         platform_cols = np.flatnonzero(supports[mechanism.platform_frame_id] | supports[mechanism.tool_frame_id])
         self.coordinate_layout = (np.arange(row, row + len(self.coordinates)), platform_cols)
         self.n_rows = row + len(self.coordinates)
-        # closures of one type whose frames move with as many columns are evaluated together
-        self.closure_groups = []
-        shape = lambda k: (self.closures[k].type, layout[k][1].size, layout[k][2].size)  # noqa: E731
-        for key in dict.fromkeys(shape(k) for k in range(len(self.closures))):
-            members = [k for k in range(len(self.closures)) if shape(k) == key]
-            self.closure_groups.append((key[0], np.array(members), *(np.array([layout[k][i] for k in members]).reshape(len(members), -1) for i in range(3))))
         chain_q = [i for c in mechanism.chains for i in c.q_indices]
         platform_read = not platform_fixed or any(c.type == "revolute" for c in self.closures)
         self.jacobian_coordinates = np.arange(model.nq) if platform_read else np.array(chain_q, dtype=int)
-        self.chain_starts = np.searchsorted(self.closure_chain, np.arange(len(mechanism.chains)))
         self.block_groups = self._block_groups([(rows, np.union1d(a, b)) for rows, a, b in layout])
+        self._kernel_tables = self._tables(layout, platform_cols)
+
+    def _tables(self, layout: list[tuple[np.ndarray, np.ndarray, np.ndarray]], platform_cols: np.ndarray) -> tuple:
+        """The arrays :func:`spm_vib.kernels.closure_system` reads."""
+        tree, n = self.tree, len(self.closures)
+        frames = (
+            tree.frame_parents[self.frame_ids].astype(np.int64),
+            np.ascontiguousarray(tree.frame_rotations[self.frame_ids]),
+            np.ascontiguousarray(tree.frame_translations[self.frame_ids]),
+        )
+        width = max([1] + [max(a.size, b.size) for _, a, b in layout])
+        cols_a, cols_b = np.zeros((n, width), dtype=np.int64), np.zeros((n, width), dtype=np.int64)
+        for k, (_, a, b) in enumerate(layout):
+            cols_a[k, : a.size], cols_b[k, : b.size] = a, b
+        closures = (
+            np.array([kernels.CLOSURE_KINDS[c.type] for c in self.closures], dtype=np.int64),
+            self.closure_chain.astype(np.int64).reshape(n),
+            np.array([rows[0] for rows, _, _ in layout], dtype=np.int64).reshape(n),
+            cols_a,
+            np.array([a.size for _, a, _ in layout], dtype=np.int64).reshape(n),
+            cols_b,
+            np.array([b.size for _, _, b in layout], dtype=np.int64).reshape(n),
+        )
+        codes = np.array([COORDINATE_NAMES.index(name) for name in self.coordinates], dtype=np.int64)
+        coordinates = (codes, int(self.n_rows - len(self.coordinates)), platform_cols.astype(np.int64))
+        return frames, self.columns.astype(np.int64), closures, coordinates
 
     def _block_groups(self, closure_layout: list[tuple[np.ndarray, np.ndarray]]) -> list[tuple[np.ndarray, np.ndarray]]:
         """The independent sub-systems (connected components of the rows and columns that share
@@ -401,60 +395,33 @@ class ClosureSystem:
         return [jacobian[:, rows[:, :, None], cols[:, None, :]] for rows, cols in self.block_groups]
 
     def evaluate(self, q: np.ndarray, targets: np.ndarray | None = None, with_jacobian: bool = True) -> ClosureState:
-        """The equations at configurations ``q`` (N, nq) for coordinate targets (N, len(coordinates))."""
-        tree = self.tree
+        """The equations at configurations ``q`` (N, nq) for coordinate targets (N, len(coordinates)),
+        by the compiled loop :func:`spm_vib.kernels.closure_system`."""
+        q = np.ascontiguousarray(q, dtype=float)
         n = q.shape[0]
-        placements = tree.placements(q)
-        frames = tree.frames(placements, self.frame_ids)
-        R, p = frames.rotations, frames.positions
-        screws = np.swapaxes(tree.joint_screws(placements), 1, 2)[:, self.columns] if with_jacobian else None  # (N, c, 6)
+        targets = np.zeros((n, 0)) if targets is None else np.ascontiguousarray(targets, dtype=float)
         residual = np.empty((n, self.n_rows))
-        jacobian = np.zeros((n, self.n_rows, self.columns.size)) if with_jacobian else None
-        closure_max = np.zeros((n, len(self.closures)))
-        for kind, members, rows, cols_a, cols_b in self.closure_groups:
-            a, b = 2 + 2 * members, 3 + 2 * members
-            error = closure_errors(kind, R[:, a], p[:, a], R[:, b], p[:, b])  # (N, g, e)
-            residual[:, rows] = error
-            closure_max[:, members] = np.max(np.abs(error), axis=2)
-            if with_jacobian:
-                for cols, frame, sign in ((cols_a, a, 1.0), (cols_b, b, -1.0)):
-                    if cols.shape[1]:
-                        J = _point_jacobian(screws[:, cols], p[:, frame])  # (N, g, c, 6)
-                        jacobian[:, rows[:, None, :], cols[:, :, None]] += sign * closure_rows(kind, R[:, a], R[:, b], J)
-        errors = np.maximum.reduceat(closure_max, self.chain_starts, axis=1) if self.closures else np.zeros((n, 0))
-        if self.coordinates:
-            rows, cols = self.coordinate_layout
-            J_frames = np.swapaxes(_point_jacobian(screws[:, None, cols], p[:, 0:2]), -1, -2) if with_jacobian else None  # platform, tool: (N, 2, 6, c)
-            values, coordinate_rows = self._coordinates(R, p, J_frames, targets)
-            residual[:, rows] = values
-            if with_jacobian:
-                jacobian[:, rows[:, None], cols[None, :]] = coordinate_rows
-        return ClosureState(residual, jacobian, errors, R[:, 0], p[:, 0])
-
-    def _coordinates(self, R: np.ndarray, p: np.ndarray, J: np.ndarray | None, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-        """Values and rows of the coordinates; ``J`` (N, 2, 6, c): the platform and tool frames' ``[w; v_f]``."""
-        rpy = rpy_from_rotation(R[:, 0])
-        rates = rpy_rates_from_world_angular_velocity(rpy) if J is not None else None
-        values, rows = [], []
-        for k, name in enumerate(self.coordinates):
-            if name in ANGLE_NAMES:
-                axis = ("roll", "pitch", "yaw").index(name)
-                values.append(wrap_angle(rpy[:, axis] - targets[:, k]))
-                rows.append(np.einsum("nj,njc->nc", rates[:, axis], J[:, 0, 0:3]) if J is not None else None)
-            else:
-                frame = 1 if name.startswith("tool") else 0
-                axis = "xyz".index(name[-1])
-                values.append(p[:, frame, axis] - targets[:, k])
-                rows.append(J[:, frame, 3 + axis] if J is not None else None)
-        return np.stack(values, axis=1), (np.stack(rows, axis=1) if J is not None else None)
-
-
-def _point_jacobian(screws: np.ndarray, point: np.ndarray) -> np.ndarray:
-    """``[w; v_o + w x p]`` (..., c, 6): angular and point velocity per column, for screws
-    (..., c, 6) and points (..., 3)."""
-    J = np.array(np.broadcast_to(screws, np.broadcast_shapes(screws.shape, point.shape[:-1] + (1, 6))))
-    J[..., 3:6] -= cross(point[..., None, :], screws[..., 0:3], axis=-1)
-    return J
+        jacobian = np.zeros((n, self.n_rows, self.columns.size) if with_jacobian else (1, 1, 1))
+        chain_errors = np.empty((n, len(self.mechanism.chains)))
+        rotation, position = np.empty((n, 3, 3)), np.empty((n, 3))
+        frames, columns, closures, coordinates = self._kernel_tables
+        kernels.closure_system(
+            q,
+            self.tree.nv,
+            targets,
+            self.tree.tables,
+            frames,
+            columns,
+            closures,
+            coordinates,
+            with_jacobian,
+            residual,
+            jacobian,
+            chain_errors,
+            rotation,
+            position,
+        )
+        return ClosureState(residual, jacobian if with_jacobian else None, chain_errors, rotation, position)
 
 
 _closure_systems = per_mechanism(lambda mechanism: {})

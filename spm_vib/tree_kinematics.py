@@ -1,9 +1,9 @@
 """Forward kinematics of a mechanism's Pinocchio tree over a stack of configurations.
 
 What the Pinocchio model fixes (each joint's parent, placement on its parent and motion axis,
-each frame's placement on its joint) is read once per mechanism into arrays; placements,
-joint screws and frame placements of N configurations then follow by array operations over the
-stack, one tree depth at a time. Pinocchio stays the source of every number; this module only
+each frame's placement on its joint) is read once per mechanism into arrays; placements and
+joint screws of N configurations then follow by compiled loops (:mod:`spm_vib.kernels`), frame
+placements and Jacobians by array operations over the stack. Pinocchio stays the source of every number; this module only
 evaluates its kinematics for many configurations at once. ``tests/test_tree_kinematics.py``
 checks it against Pinocchio's own ``forwardKinematics``, ``computeJointJacobians``,
 ``updateFramePlacements``, ``getFrameJacobian`` and ``integrate``.
@@ -24,18 +24,14 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .conventions import skew, twist_from_pinocchio
+from . import kernels
+from .conventions import skew
 from .description.mechanism import Mechanism
-from .per_mechanism import ThreadData, per_mechanism
+from .per_mechanism import per_mechanism
 from .rotations import quaternion_from_rotation, rotation_from_quaternion
 from .screws import cross
 
-__all__ = ["SMALL_STACK", "FramePlacements", "TreeKinematics", "TreePlacements", "tree_kinematics"]
-
-
-#: Stacks up to this size are read from Pinocchio configuration by configuration (a call costs
-#: about a microsecond; the array steps cost more than that in Python overhead for so few).
-SMALL_STACK = 4
+__all__ = ["FramePlacements", "TreeKinematics", "TreePlacements", "tree_kinematics"]
 
 
 @dataclass(frozen=True)
@@ -45,13 +41,10 @@ class TreePlacements:
     Attributes:
         rotations: ``(N, njoints, 3, 3)``, world-from-joint axes.
         translations: ``(N, njoints, 3)``, joint origins in the world (m).
-        screws: the joint screws (:meth:`TreeKinematics.joint_screws`) where they came with
-            the placements (small stacks, from Pinocchio), else ``None``.
     """
 
     rotations: np.ndarray
     translations: np.ndarray
-    screws: np.ndarray | None = None
 
     def homogeneous(self) -> np.ndarray:
         """``(N, njoints, 4, 4)`` homogeneous matrices (as ``data.oMi[j].homogeneous``)."""
@@ -101,26 +94,6 @@ def _quaternion_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.concatenate([wa * vb + wb * va + cross(va, vb), wa * wb - np.sum(va * vb, axis=1, keepdims=True)], axis=1)
 
 
-@dataclass(frozen=True)
-class _Step:
-    """One array step of the forward kinematics: joints of one depth and one kind.
-
-    ``A0 = R_place``, ``A1 = R_place K``, ``A2 = R_place K^2`` with ``K = skew(axis)`` (so a
-    revolute joint's local rotation is ``A0 + sin t A1 + (1 - cos t) A2``); ``slide = R_place a``.
-    """
-
-    joints: np.ndarray
-    parents: np.ndarray
-    q_indices: np.ndarray
-    revolute: bool
-    from_world: bool
-    A0: np.ndarray
-    A1: np.ndarray
-    A2: np.ndarray
-    t_place: np.ndarray
-    slide: np.ndarray
-
-
 class TreeKinematics:
     """The kinematic tables of one mechanism's tree, and its stacked forward kinematics.
 
@@ -134,7 +107,6 @@ class TreeKinematics:
 
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
-        self._model, self._data = model, ThreadData(model)
         self.nq, self.nv, self.njoints, self.nframes = model.nq, model.nv, model.njoints, len(model.frames)
         self.parents = np.array(model.parents, dtype=int)
         self.free_flyer = mechanism.platform_joint_id
@@ -151,17 +123,12 @@ class TreeKinematics:
         self.axes, self.revolute = self._motion_axes(model)
         self.one_dof_q = self.idx_q[self.one_dof]
         self.one_dof_v = self.idx_v[self.one_dof]
-        depth = np.zeros(model.njoints, dtype=int)
-        for j in range(1, model.njoints):
-            depth[j] = depth[self.parents[j]] + 1
-        # the 1-DOF joints by depth (parents before children): one array step per depth
-        position = {int(j): k for k, j in enumerate(self.one_dof)}
-        self.levels = [
-            np.array([position[j] for j in self.one_dof if depth[j] == d], dtype=int)
-            for d in range(1, int(depth.max()) + 1)
-            if np.any(depth[self.one_dof] == d)
-        ]
-        self._steps = [step for level in self.levels for step in self._level_steps(level)]
+        self.kinds = np.zeros(model.njoints, dtype=np.int64)  # kernels.FREE_FLYER, REVOLUTE, PRISMATIC
+        self.kinds[self.free_flyer] = kernels.FREE_FLYER
+        self.kinds[self.one_dof] = np.where(self.revolute, kernels.REVOLUTE, kernels.PRISMATIC)
+        self.joint_axes = np.zeros((model.njoints, 3))
+        self.joint_axes[self.one_dof] = self.axes
+        self.tables = (self.parents, self.kinds, self.placement_rotations, self.placement_translations, self.joint_axes, self.idx_q, self.idx_v)
         self.supports = np.zeros((model.njoints, model.nv), dtype=bool)
         for j in range(1, model.njoints):
             self.supports[j] = self.supports[self.parents[j]]
@@ -170,34 +137,6 @@ class TreeKinematics:
         self.frame_supports = self.supports[self.frame_parents]
         self.lower = model.lowerPositionLimit
         self.upper = model.upperPositionLimit
-
-    def _level_steps(self, level: np.ndarray) -> list[_Step]:
-        """The joints of one depth as array steps: revolute and prismatic apart, those hanging
-        from the world apart (their parent placement is the identity)."""
-        steps = []
-        for revolute in (True, False):
-            for from_world in (True, False):
-                members = level[(self.revolute[level] == revolute) & ((self.parents[self.one_dof[level]] == 0) == from_world)]
-                if not members.size:
-                    continue
-                joints = self.one_dof[members]
-                R_place, axes = self.placement_rotations[joints], self.axes[members]
-                K = skew(axes)
-                steps.append(
-                    _Step(
-                        joints=joints,
-                        parents=self.parents[joints],
-                        q_indices=self.one_dof_q[members],
-                        revolute=revolute,
-                        from_world=from_world,
-                        A0=R_place,
-                        A1=R_place @ K,
-                        A2=R_place @ K @ K,
-                        t_place=self.placement_translations[joints],
-                        slide=np.einsum("kij,kj->ki", R_place, axes),
-                    )
-                )
-        return steps
 
     def _motion_axes(self, model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
         """Each 1-DOF joint's unit axis in its own frame and whether it is revolute, read from
@@ -216,51 +155,13 @@ class TreeKinematics:
     # -- placements ----------------------------------------------------------------------
 
     def placements(self, q: np.ndarray) -> TreePlacements:
-        """World placement of every joint for configurations ``q`` (N, nq): ``data.oMi``.
-
-        Stacks of at most :data:`SMALL_STACK` are read from Pinocchio's own
-        ``computeJointJacobians`` (with the screws), larger ones computed by the array steps.
-        """
-        q = np.asarray(q, dtype=float)
-        n = q.shape[0]
-        if n <= SMALL_STACK:
-            return self._pinocchio_placements(q)
-        rotations = np.empty((n, self.njoints, 3, 3))
-        translations = np.empty((n, self.njoints, 3))
-        rotations[:, 0], translations[:, 0] = np.eye(3), 0.0
-        ff, i = self.free_flyer, self.ff_q  # the free-flyer hangs from the world
-        R0, t0 = self.placement_rotations[ff], self.placement_translations[ff]
-        rotations[:, ff] = R0 @ rotation_from_quaternion(q[:, i + 3 : i + 7])
-        translations[:, ff] = t0 + q[:, i : i + 3] @ R0.T
-        for step in self._steps:
-            values = q[:, step.q_indices]
-            if step.revolute:  # R_local = R_place exp(K t) = A0 + sin t A1 + (1 - cos t) A2; t_local = t_place
-                s, c = np.sin(values)[..., None, None], np.cos(values)[..., None, None]
-                R_local = step.A0 + s * step.A1 + (1.0 - c) * step.A2
-                t_local = np.broadcast_to(step.t_place, (n,) + step.t_place.shape)
-            else:  # R_local = R_place; t_local = t_place + (R_place a) t
-                R_local = np.broadcast_to(step.A0, (n,) + step.A0.shape)
-                t_local = step.t_place + values[..., None] * step.slide
-            if step.from_world:
-                rotations[:, step.joints], translations[:, step.joints] = R_local, t_local
-            else:
-                R_parent = rotations[:, step.parents]
-                rotations[:, step.joints] = R_parent @ R_local
-                translations[:, step.joints] = np.einsum("nkij,nkj->nki", R_parent, t_local) + translations[:, step.parents]
+        """World placement of every joint for configurations ``q`` (N, nq): ``data.oMi``."""
+        q = np.ascontiguousarray(q, dtype=float)
+        rotations = np.empty((q.shape[0], self.njoints, 3, 3))
+        translations = np.empty((q.shape[0], self.njoints, 3))
+        parents, kinds, R_place, t_place, axes, idx_q, _ = self.tables
+        kernels.placements(q, parents, kinds, R_place, t_place, axes, idx_q, rotations, translations)
         return TreePlacements(rotations, translations)
-
-    def _pinocchio_placements(self, q: np.ndarray) -> TreePlacements:
-        model, data = self._model, self._data.get()
-        n = q.shape[0]
-        rotations = np.empty((n, self.njoints, 3, 3))
-        translations = np.empty((n, self.njoints, 3))
-        jacobians = np.empty((n, 6, self.nv))
-        for k in range(n):
-            pin.computeJointJacobians(model, data, q[k])
-            for j, placement in enumerate(data.oMi):
-                rotations[k, j], translations[k, j] = placement.rotation, placement.translation
-            jacobians[k] = data.J
-        return TreePlacements(rotations, translations, twist_from_pinocchio(jacobians, axis=1))
 
     def frames(self, placements: TreePlacements, frame_ids: np.ndarray | None = None) -> FramePlacements:
         """World placement of the frames ``frame_ids`` (default every frame): ``data.oMf``
@@ -281,21 +182,8 @@ class TreeKinematics:
         A revolute joint about world axis ``a`` through ``p`` has ``[a; p x a]``, a prismatic
         joint ``[0; a]``; the free-flyer's six columns are its local ``[v; w]`` basis moved to the world.
         """
-        if placements.screws is not None:
-            return placements.screws
-        n = placements.rotations.shape[0]
-        screws = np.zeros((n, 6, self.nv))
-        joints = self.one_dof
-        world_axes = np.einsum("nkij,kj->nki", placements.rotations[:, joints], self.axes)
-        moment = cross(placements.translations[:, joints], world_axes, axis=-1)
-        revolute = self.revolute
-        screws[:, 0:3, self.one_dof_v] = np.swapaxes(world_axes * revolute[:, None], 1, 2)
-        screws[:, 3:6, self.one_dof_v] = np.swapaxes(np.where(revolute[:, None], moment, world_axes), 1, 2)
-        R, p = placements.rotations[:, self.free_flyer], placements.translations[:, self.free_flyer]
-        v = self.ff_v
-        screws[:, 3:6, v : v + 3] = R  # local linear velocity: pure translation
-        screws[:, 0:3, v + 3 : v + 6] = R  # local angular velocity: rotation about the joint origin
-        screws[:, 3:6, v + 3 : v + 6] = skew(p) @ R
+        screws = np.empty((placements.rotations.shape[0], 6, self.nv))
+        kernels.joint_screws(placements.rotations, placements.translations, self.kinds, self.joint_axes, self.idx_v, screws)
         return screws
 
     def frame_jacobians(self, screws: np.ndarray, positions: np.ndarray, frame_ids: np.ndarray, columns: np.ndarray | None = None) -> np.ndarray:

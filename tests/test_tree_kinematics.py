@@ -1,4 +1,4 @@
-"""The stacked forward kinematics (spm_vib.tree_kinematics) and rotation conversions
+"""The stacked forward kinematics (spm_vib.tree_kinematics, compiled loops of spm_vib.kernels) and rotation conversions
 (spm_vib.rotations) against Pinocchio's own algorithms, configuration by configuration.
 
 References: ``forwardKinematics`` / ``computeJointJacobians`` (``data.oMi``, ``data.J``),
@@ -24,7 +24,7 @@ from spm_vib.rotations import (
     rpy_from_rotation,
     rpy_rates_from_world_angular_velocity,
 )
-from spm_vib.tree_kinematics import SMALL_STACK, tree_kinematics
+from spm_vib.tree_kinematics import tree_kinematics
 
 TIGHT = 1e-12
 
@@ -39,9 +39,8 @@ def test_placements_screws_frames_and_jacobians_match_pinocchio(name):
     mechanism = robot(name)
     model, data = mechanism.model, mechanism.model.createData()
     tree = tree_kinematics(mechanism)
-    q = _random_configurations(model, SMALL_STACK + 3, seed=3)  # the array steps (small stacks are Pinocchio's own)
+    q = _random_configurations(model, 5, seed=3)
     placements = tree.placements(q)
-    assert placements.screws is None
     homogeneous = placements.homogeneous()
     frames = tree.frames(placements)
     screws = tree.joint_screws(placements)
@@ -74,22 +73,10 @@ def test_integrate_matches_pinocchio(name):
         np.testing.assert_allclose(pin.difference(model, reference, moved[n]), 0.0, atol=TIGHT)
 
 
-def test_small_stacks_are_read_from_pinocchio_and_agree_with_the_array_steps():
-    mechanism = robot("delta")
-    tree = tree_kinematics(mechanism)
-    q = _random_configurations(mechanism.model, SMALL_STACK + 2, seed=9)
-    large = tree.placements(q)
-    small = tree.placements(q[:SMALL_STACK])
-    assert small.screws is not None
-    np.testing.assert_allclose(small.rotations, large.rotations[:SMALL_STACK], atol=TIGHT)
-    np.testing.assert_allclose(small.translations, large.translations[:SMALL_STACK], atol=TIGHT)
-    np.testing.assert_allclose(tree.joint_screws(small), tree.joint_screws(large)[:SMALL_STACK], atol=TIGHT)
-
-
 def test_subsets_of_frames_and_columns_are_the_full_arrays_sliced():
     mechanism = robot("tricept")
     tree = tree_kinematics(mechanism)
-    q = _random_configurations(mechanism.model, SMALL_STACK + 1, seed=1)
+    q = _random_configurations(mechanism.model, 3, seed=1)
     placements = tree.placements(q)
     ids = np.array([mechanism.platform_frame_id, mechanism.tool_frame_id, 2])
     columns = np.array([0, 3, 7, 12])

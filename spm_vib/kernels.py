@@ -1,0 +1,339 @@
+"""Compiled loops over a stack of configurations: the tree's forward kinematics and the
+assembly's closure equations (numba, ``cache=True``).
+
+The Pinocchio model's fixed data (joint parents, placements, axes; frame placements) comes in
+as arrays (:class:`~spm_vib.tree_kinematics.TreeKinematics` reads it once per robot); each
+function here loops over the configurations, and per configuration over the joints, with
+3-vectors and 3x3 matrices written out. Conventions as in :mod:`spm_vib.tree_kinematics`:
+world-from-joint placements, screws ``[w; v_o]``, quaternions ``[x, y, z, w]``.
+
+The closure formulas (:func:`closure_error`, :func:`add_closure_rows`) are the one statement
+of the equations of docs/method.md section 1: the assembly's kernel and
+:func:`~spm_vib.assembly.closure_equations` (one Pinocchio configuration, the compliant
+model's tree) both call them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "CLOSURE_KINDS",
+    "FREE_FLYER",
+    "PRISMATIC",
+    "REVOLUTE",
+    "add_closure_rows",
+    "closure_error",
+    "closure_system",
+    "joint_screws",
+    "placements",
+]
+
+#: Joint kinds of the tables (index 0, the universe, has none).
+FREE_FLYER, REVOLUTE, PRISMATIC = 1, 2, 3
+#: Closure kinds, by the spec's names.
+CLOSURE_KINDS = {"point": 0, "weld": 1, "revolute": 2}
+
+
+@njit(cache=True)
+def _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragma: no cover - compiled
+    """World placement of every joint of one configuration ``q`` into ``R`` (nj, 3, 3), ``t`` (nj, 3)."""
+    nj = parents.shape[0]
+    M = np.empty((3, 3))
+    m = np.empty(3)
+    Rl = np.empty((3, 3))
+    tl = np.empty(3)
+    for a in range(3):
+        t[0, a] = 0.0
+        for b in range(3):
+            R[0, a, b] = 1.0 if a == b else 0.0
+    for j in range(1, nj):
+        kind = kinds[j]
+        i = idx_q[j]
+        if kind == FREE_FLYER:
+            x, y, z, w = q[i + 3], q[i + 4], q[i + 5], q[i + 6]
+            norm = np.sqrt(x * x + y * y + z * z + w * w)
+            x, y, z, w = x / norm, y / norm, z / norm, w / norm
+            M[0, 0], M[0, 1], M[0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
+            M[1, 0], M[1, 1], M[1, 2] = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
+            M[2, 0], M[2, 1], M[2, 2] = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
+            m[0], m[1], m[2] = q[i], q[i + 1], q[i + 2]
+        elif kind == REVOLUTE:
+            ax, ay, az = axes[j, 0], axes[j, 1], axes[j, 2]
+            c, s = np.cos(q[i]), np.sin(q[i])
+            v = 1.0 - c
+            M[0, 0], M[0, 1], M[0, 2] = c + ax * ax * v, ax * ay * v - az * s, ax * az * v + ay * s
+            M[1, 0], M[1, 1], M[1, 2] = ay * ax * v + az * s, c + ay * ay * v, ay * az * v - ax * s
+            M[2, 0], M[2, 1], M[2, 2] = az * ax * v - ay * s, az * ay * v + ax * s, c + az * az * v
+            m[0] = m[1] = m[2] = 0.0
+        else:
+            for a in range(3):
+                for b in range(3):
+                    M[a, b] = 1.0 if a == b else 0.0
+                m[a] = axes[j, a] * q[i]
+        p = parents[j]
+        for a in range(3):  # local = placement * motion: Rl = R_place M, tl = t_place + R_place m
+            tl[a] = t_place[j, a] + R_place[j, a, 0] * m[0] + R_place[j, a, 1] * m[1] + R_place[j, a, 2] * m[2]
+            for b in range(3):
+                Rl[a, b] = R_place[j, a, 0] * M[0, b] + R_place[j, a, 1] * M[1, b] + R_place[j, a, 2] * M[2, b]
+        for a in range(3):  # world = parent * local
+            t[j, a] = R[p, a, 0] * tl[0] + R[p, a, 1] * tl[1] + R[p, a, 2] * tl[2] + t[p, a]
+            for b in range(3):
+                R[j, a, b] = R[p, a, 0] * Rl[0, b] + R[p, a, 1] * Rl[1, b] + R[p, a, 2] * Rl[2, b]
+
+
+@njit(cache=True)
+def placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragma: no cover - compiled
+    """World placement of every joint of each configuration of ``q`` (N, nq) into ``R``
+    (N, nj, 3, 3) and ``t`` (N, nj, 3): Pinocchio's ``data.oMi``."""
+    for k in range(q.shape[0]):
+        _pose_placements(q[k], parents, kinds, R_place, t_place, axes, idx_q, R[k], t[k])
+
+
+@njit(cache=True)
+def _pose_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
+    """Every velocity column's world unit screw ``[w; v_o]`` of one configuration into ``S`` (6, nv)."""
+    for j in range(1, kinds.shape[0]):
+        i = idx_v[j]
+        if kinds[j] == FREE_FLYER:  # local [v; w] basis: translations, then rotations about the joint origin
+            for k in range(3):
+                for a in range(3):
+                    S[a, i + k] = 0.0
+                    S[3 + a, i + k] = R[j, a, k]
+                    S[a, i + 3 + k] = R[j, a, k]
+                wx, wy, wz = R[j, 0, k], R[j, 1, k], R[j, 2, k]
+                S[3, i + 3 + k] = t[j, 1] * wz - t[j, 2] * wy
+                S[4, i + 3 + k] = t[j, 2] * wx - t[j, 0] * wz
+                S[5, i + 3 + k] = t[j, 0] * wy - t[j, 1] * wx
+            continue
+        wx = R[j, 0, 0] * axes[j, 0] + R[j, 0, 1] * axes[j, 1] + R[j, 0, 2] * axes[j, 2]
+        wy = R[j, 1, 0] * axes[j, 0] + R[j, 1, 1] * axes[j, 1] + R[j, 1, 2] * axes[j, 2]
+        wz = R[j, 2, 0] * axes[j, 0] + R[j, 2, 1] * axes[j, 1] + R[j, 2, 2] * axes[j, 2]
+        if kinds[j] == REVOLUTE:
+            S[0, i], S[1, i], S[2, i] = wx, wy, wz
+            S[3, i] = t[j, 1] * wz - t[j, 2] * wy
+            S[4, i] = t[j, 2] * wx - t[j, 0] * wz
+            S[5, i] = t[j, 0] * wy - t[j, 1] * wx
+        else:
+            S[0, i] = S[1, i] = S[2, i] = 0.0
+            S[3, i], S[4, i], S[5, i] = wx, wy, wz
+
+
+@njit(cache=True)
+def joint_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
+    """Every velocity column's world unit screw of each configuration into ``S`` (N, 6, nv),
+    from the placements ``R`` (N, nj, 3, 3), ``t`` (N, nj, 3): Pinocchio's ``data.J``, ``[w; v]``."""
+    for k in range(R.shape[0]):
+        _pose_screws(R[k], t[k], kinds, axes, idx_v, S[k])
+
+
+@njit(cache=True)
+def _log3(R, out):  # pragma: no cover - compiled
+    """``out = log3(R)`` (rad), ``|out| <= pi``; the axis from the symmetric part near a half turn."""
+    sx, sy, sz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
+    cos = (R[0, 0] + R[1, 1] + R[2, 2] - 1.0) / 2.0
+    theta = np.arctan2(0.5 * np.sqrt(sx * sx + sy * sy + sz * sz), cos)
+    if theta < 1e-4:
+        factor = 0.5 + theta * theta / 12.0
+    else:
+        factor = theta / (2.0 * np.sin(theta))
+    out[0], out[1], out[2] = factor * sx, factor * sy, factor * sz
+    if theta > np.pi - 1e-3:
+        c = min(max(cos, -1.0), 1.0)
+        axis = np.empty(3)
+        for a in range(3):
+            axis[a] = np.sqrt(max((R[a, a] - c) / (1.0 - c), 0.0))
+        largest = 0
+        for a in range(1, 3):
+            if axis[a] > axis[largest]:
+                largest = a
+        for a in range(3):  # a_l a_j (1 - cos) = (R + R^T)_lj / 2 off the diagonal
+            if a != largest and R[largest, a] + R[a, largest] < 0.0:
+                axis[a] = -axis[a]
+        if axis[0] * sx + axis[1] * sy + axis[2] * sz < 0.0:
+            for a in range(3):
+                axis[a] = -axis[a]
+        for a in range(3):
+            out[a] = theta * axis[a]
+
+
+@njit(cache=True)
+def closure_error(kind, R_a, p_a, R_b, p_b, out):  # pragma: no cover - compiled
+    """Residual (m, rad) of a closure of ``kind`` (:data:`CLOSURE_KINDS`) between its frame
+    ``a`` (on the chain) at ``(R_a, p_a)`` and ``b`` at ``(R_b, p_b)``, into ``out``.
+
+    ``point``: ``p_a - p_b``; ``weld``: and ``log3(R_a R_b^T)``; ``revolute``: ``p_a - p_b`` and
+    ``z_a . x_b``, ``z_a . y_b`` (the z axes aligned).
+    """
+    for a in range(3):
+        out[a] = p_a[a] - p_b[a]
+    if kind == 1:
+        relative = np.empty((3, 3))
+        for a in range(3):
+            for b in range(3):
+                relative[a, b] = R_a[a, 0] * R_b[b, 0] + R_a[a, 1] * R_b[b, 1] + R_a[a, 2] * R_b[b, 2]
+        _log3(relative, out[3:6])
+    elif kind == 2:
+        out[3] = R_a[0, 2] * R_b[0, 0] + R_a[1, 2] * R_b[1, 0] + R_a[2, 2] * R_b[2, 0]
+        out[4] = R_a[0, 2] * R_b[0, 1] + R_a[1, 2] * R_b[1, 1] + R_a[2, 2] * R_b[2, 1]
+
+
+@njit(cache=True)
+def add_closure_rows(kind, R_a, R_b, w, v, sign, out):  # pragma: no cover - compiled
+    """Add ``sign`` times one velocity column's rows of :func:`closure_error` to ``out``
+    (n_equations), for the column's angular velocity ``w`` and velocity ``v`` of the frame's
+    origin (``sign`` +1 for frame ``a``, -1 for ``b``).
+
+    A weld's rotation rows are ``w`` (the rate of ``log3`` at the closed configuration); a
+    revolute's are ``(z_a x x_b) . w`` and ``(z_a x y_b) . w``.
+    """
+    for a in range(3):
+        out[a] += sign * v[a]
+    if kind == 1:
+        for a in range(3):
+            out[3 + a] += sign * w[a]
+    elif kind == 2:
+        zx, zy, zz = R_a[0, 2], R_a[1, 2], R_a[2, 2]
+        for row in range(2):
+            ux, uy, uz = R_b[0, row], R_b[1, row], R_b[2, row]
+            tx, ty, tz = zy * uz - zz * uy, zz * ux - zx * uz, zx * uy - zy * ux  # z_a x (x_b or y_b)
+            out[3 + row] += sign * (tx * w[0] + ty * w[1] + tz * w[2])
+
+
+@njit(cache=True)
+def _frame(R, t, joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - compiled
+    for a in range(3):
+        p_out[a] = t[joint, a]
+        for b in range(3):
+            p_out[a] += R[joint, a, b] * t_frame[b]
+            R_out[a, b] = R[joint, a, 0] * R_frame[0, b] + R[joint, a, 1] * R_frame[1, b] + R[joint, a, 2] * R_frame[2, b]
+
+
+@njit(cache=True)
+def _point_velocity(S, column, p, w, v):  # pragma: no cover - compiled
+    """The angular velocity and the velocity of point ``p`` of screw column ``column`` of ``S``."""
+    w[0], w[1], w[2] = S[0, column], S[1, column], S[2, column]
+    v[0] = S[3, column] + w[1] * p[2] - w[2] * p[1]
+    v[1] = S[4, column] + w[2] * p[0] - w[0] * p[2]
+    v[2] = S[5, column] + w[0] * p[1] - w[1] * p[0]
+
+
+@njit(cache=True)
+def closure_system(  # pragma: no cover - compiled
+    q,
+    nv,
+    targets,
+    tree,
+    frames,
+    columns,
+    closures,
+    coordinates,
+    with_jacobian,
+    residual,
+    jacobian,
+    chain_errors,
+    platform_R,
+    platform_p,
+):
+    """The assembly equations of every configuration of ``q`` (N, nq) (see
+    :class:`~spm_vib.assembly.ClosureSystem`, which builds the tables and documents them).
+
+    Args:
+        nv: the tree's velocity size.
+        targets: (N, k) coordinate targets.
+        tree: (parents, kinds, R_place, t_place, axes, idx_q, idx_v).
+        frames: (joint, R_frame, t_frame) of the frames the equations read: the platform's, the
+            tool's, then frames a and b of every closure.
+        columns: the unknowns' velocity columns (c,).
+        closures: (kind, chain, first row, columns of a (padded), count, columns of b, count).
+        coordinates: (code, first row, columns moving the platform frame): code 0-2 platform
+            x y z, 3-5 roll pitch yaw, 6-8 tool x y z.
+    Writes residual (N, r), jacobian (N, r, c) (zeroed by the caller), chain_errors (N, chains),
+    platform_R (N, 3, 3), platform_p (N, 3).
+    """
+    parents, kinds, R_place, t_place, axes, idx_q, idx_v = tree
+    frame_joint, R_frame, t_frame = frames
+    kind, chain, first, cols_a, n_a, cols_b, n_b = closures
+    codes, coordinate_row, platform_cols = coordinates
+    nj, nf = parents.shape[0], frame_joint.shape[0]
+    R = np.empty((nj, 3, 3))
+    t = np.empty((nj, 3))
+    RF = np.empty((nf, 3, 3))
+    pF = np.empty((nf, 3))
+    S = np.zeros((6, nv))
+    error = np.empty(6)
+    w = np.empty(3)
+    v = np.empty(3)
+    rows = np.empty(6)
+    for n in range(q.shape[0]):
+        _pose_placements(q[n], parents, kinds, R_place, t_place, axes, idx_q, R, t)
+        for f in range(nf):
+            _frame(R, t, frame_joint[f], R_frame[f], t_frame[f], RF[f], pF[f])
+        if with_jacobian:
+            _pose_screws(R, t, kinds, axes, idx_v, S)
+        for c in range(chain_errors.shape[1]):
+            chain_errors[n, c] = 0.0
+        for k in range(kind.shape[0]):
+            a, b = 2 + 2 * k, 3 + 2 * k
+            closure_error(kind[k], RF[a], pF[a], RF[b], pF[b], error)
+            size = 3 if kind[k] == 0 else (6 if kind[k] == 1 else 5)
+            for e in range(size):
+                residual[n, first[k] + e] = error[e]
+                if abs(error[e]) > chain_errors[n, chain[k]]:
+                    chain_errors[n, chain[k]] = abs(error[e])
+            if not with_jacobian:
+                continue
+            for side in range(2):
+                count = n_a[k] if side == 0 else n_b[k]
+                frame = a if side == 0 else b
+                for m in range(count):
+                    col = cols_a[k, m] if side == 0 else cols_b[k, m]
+                    _point_velocity(S, columns[col], pF[frame], w, v)
+                    for e in range(size):
+                        rows[e] = 0.0
+                    add_closure_rows(kind[k], RF[a], RF[b], w, v, 1.0 if side == 0 else -1.0, rows)
+                    for e in range(size):
+                        jacobian[n, first[k] + e, col] += rows[e]
+        if codes.shape[0]:
+            _coordinates(n, targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v)
+        for a in range(3):
+            platform_p[n, a] = pF[0, a]
+            for b in range(3):
+                platform_R[n, a, b] = RF[0, a, b]
+
+
+@njit(cache=True)
+def _coordinates(n, targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v):  # pragma: no cover - compiled
+    """The coordinates that fix the pose: values ``coordinate - target`` (angles wrapped) and rows."""
+    R = RF[0]
+    pitch = np.arctan2(-R[2, 0], np.sqrt(R[0, 0] * R[0, 0] + R[1, 0] * R[1, 0]))
+    rpy = (np.arctan2(R[2, 1], R[2, 2]), pitch, np.arctan2(R[1, 0], R[0, 0]))
+    cp, sp, cy, sy = np.cos(pitch), np.sin(pitch), np.cos(rpy[2]), np.sin(rpy[2])
+    for k in range(codes.shape[0]):
+        code = codes[k]
+        row = coordinate_row + k
+        if code < 3:
+            residual[n, row] = pF[0, code] - targets[n, k]
+        elif code < 6:
+            angle = rpy[code - 3] - targets[n, k]
+            residual[n, row] = (angle + np.pi) % (2.0 * np.pi) - np.pi
+        else:
+            residual[n, row] = pF[1, code - 6] - targets[n, k]
+        if not with_jacobian:
+            continue
+        for m in range(platform_cols.shape[0]):
+            col = platform_cols[m]
+            frame = 1 if code >= 6 else 0
+            _point_velocity(S, columns[col], pF[frame], w, v)
+            if code < 3:
+                value = v[code]
+            elif code >= 6:
+                value = v[code - 6]
+            elif code == 3:  # rows of computeRpyJacobianInverse(rpy, WORLD)
+                value = (cy * w[0] + sy * w[1]) / cp
+            elif code == 4:
+                value = -sy * w[0] + cy * w[1]
+            else:
+                value = (cy * w[0] + sy * w[1]) * sp / cp + w[2]
+            jacobian[n, row, col] = value
