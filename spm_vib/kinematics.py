@@ -49,9 +49,9 @@ from .description.mechanism import Chain, Mechanism
 from .errors import InvalidArgumentError, NonFiniteResultError, SingularPoseError, SpmVibError, check_choice
 from .options import METRICS, Metric
 from .per_mechanism import per_mechanism
-from .screws import revolute_screw
+from .screws import cross, revolute_screw
 from .stacked_linalg import certified, full_rank_by_svd, inverses, null_space
-from .tree_kinematics import tree_kinematics
+from .tree_kinematics import TreePlacements, tree_kinematics
 
 __all__ = [
     "METRICS",
@@ -290,9 +290,11 @@ class _Tables:
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
         self.frame_parents = np.array([f.parentJoint for f in model.frames])
-        placements = np.array([f.placement.homogeneous for f in model.frames])
-        self.moved_frames = np.flatnonzero([not np.array_equal(m, np.eye(4)) for m in placements])  # not on their joint's frame
-        self.frame_placements = placements[self.moved_frames]
+        self.frame_rotations = np.array([f.placement.rotation for f in model.frames])
+        self.rotated_frames = np.array([not np.array_equal(R, np.eye(3)) for R in self.frame_rotations], dtype=bool)  # axes not their joint's
+        translations = np.array([f.placement.translation for f in model.frames])
+        self.offset_frames = np.flatnonzero(np.any(translations != 0.0, axis=1))  # origin not their joint's
+        self.frame_offsets = translations[self.offset_frames]
         self.links = [(c, k, j) for c, chain in enumerate(mechanism.chains) for k, j in enumerate(chain.joint_ids) if model.inertias[j].mass > 0.0]
         joints = [mechanism.platform_joint_id] + [j for _, _, j in self.links]
         self.body_joints = np.array(joints)
@@ -321,6 +323,26 @@ class _Tables:
 
 
 _tables = per_mechanism(_Tables)
+
+
+def _frame_positions(tables: _Tables, rotations: np.ndarray, translations: np.ndarray) -> np.ndarray:
+    """Origins (N x nframes x 3, m) of every frame: its joint's origin ``t_j`` plus
+    ``R_j t_f`` where the frame sits off it (``data.oMf`` translations)."""
+    positions = translations[:, tables.frame_parents]
+    if tables.offset_frames.size:
+        offset = tables.offset_frames
+        positions[:, offset] += (rotations[:, tables.frame_parents[offset]] @ tables.frame_offsets[:, :, None])[..., 0]
+    return positions
+
+
+def _frame_rotations(tables: _Tables, rotations: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """Axes (N x k x 3 x 3) of the frames ``frames`` (k): their joint's axes ``R_j`` times
+    ``R_f`` where the frame is turned on it (``data.oMf`` rotations)."""
+    result = rotations[:, tables.frame_parents[frames]]
+    turned = tables.rotated_frames[frames]
+    if turned.any():
+        result[:, turned] = result[:, turned] @ tables.frame_rotations[frames[turned]]
+    return result
 
 
 def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) -> np.ndarray:
@@ -377,19 +399,46 @@ class _Solved:
     smallest: np.ndarray
 
 
-def _serial_chain(screws: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray) -> _Solved:
-    """A serial chain closed once on the platform: ``J_i theta = V``, ``J_i = screws`` (N x 6 x s).
+def _triad_inverse(screws: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``J_i^-1`` (N x 6 x 6) of chains ``J_i = [a, T]`` whose last three screws are a point
+    closure's triad ``T = [I; skew(p)]`` about ``centre`` ``p`` (N x 3, m), and which exist (N, bool).
+
+    ``J_i [t_a; t_T] = [w; v_o]`` gives ``t_T = w - a_w t_a`` and ``S t_a = v_o - p x w`` with
+    ``S = a_v - skew(p) a_w`` (3 x 3: the first three screws' velocities at ``p``), so
+    ``J_i^-1 = [[-X skew(p), X], [I + a_w X skew(p), -a_w X]]``, ``X = S^-1`` in closed form
+    (rows ``s_1 x s_2``, ``s_2 x s_0``, ``s_0 x s_1`` over ``det S``, ``s_k`` the columns of
+    ``S``). Where ``det S = 0`` (or is not finite) the inverse is left zero.
+    """
+    p = centre[:, None, :]
+    a_w = screws[:, 0:3, 0:3]
+    columns = screws[:, 3:6, 0:3].transpose(0, 2, 1) + cross(a_w.transpose(0, 2, 1), p)  # s_k as rows: v_k + w_k x p
+    X = cross(columns[:, [1, 2, 0]], columns[:, [2, 0, 1]])
+    det = np.sum(columns[:, 0] * X[:, 0], axis=1)
+    invertible = np.isfinite(det) & (det != 0.0)
+    X /= np.where(invertible, det, np.inf)[:, None, None]  # 0 where not invertible
+    a_w_X = a_w @ X
+    inverse = np.empty(screws.shape)
+    inverse[:, 0:3, 0:3], inverse[:, 0:3, 3:6] = cross(p, X), X  # rows of -X skew(p): p x x_r
+    lower = cross(a_w_X, p)  # rows of a_w X skew(p)
+    lower.reshape(-1, 9)[:, ::4] += 1.0  # + I
+    inverse[:, 3:6, 0:3], inverse[:, 3:6, 3:6] = lower, -a_w_X
+    return inverse, invertible
+
+
+def _serial_chain(screws: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray, centre: np.ndarray | None) -> _Solved:
+    """A serial chain closed once on the platform: ``J_i theta = V``, ``J_i = screws`` (N x 6 x s);
+    ``centre`` (N x 3) when the closure is a point closure (its triad the last three screws).
 
     Where the certified bound of :func:`~spm_vib.stacked_linalg.certified` holds: for ``s = 6``,
-    ``J_i^-1`` (the chain follows every twist); for ``s < 6``, from ``W J_i = Q R``,
-    ``J_i^+ = R^-1 Q^T W`` and ``P = W^-1 Q Q^T W``. Elsewhere the SVD ``W J_i = U S V^T``
-    decides the rank and gives ``J_i^+ = V S^-1 U^T W``, ``P = W^-1 U U^T W`` (docs/method.md
-    section 2).
+    ``J_i^-1`` (the chain follows every twist; by :func:`_triad_inverse` for a point closure);
+    for ``s < 6``, from ``W J_i = Q R``, ``J_i^+ = R^-1 Q^T W`` and ``P = W^-1 Q Q^T W``.
+    Elsewhere the SVD ``W J_i = U S V^T`` decides the rank and gives ``J_i^+ = V S^-1 U^T W``,
+    ``P = W^-1 U U^T W`` (docs/method.md section 2).
     """
     n_poses, _, s = screws.shape
     weighted = weight @ screws
     if s == 6:
-        inverse, invertible = inverses(screws)
+        inverse, invertible = inverses(screws) if centre is None else _triad_inverse(screws, centre)
         sure = certified(weighted, inverse @ weight_inverse, invertible)
         projector, twist_system = np.tile(np.eye(6), (n_poses, 1, 1)), weight_inverse
     else:
@@ -507,9 +556,9 @@ def _layout(chain: Chain, frame_joints: np.ndarray) -> _Layout:
     return _Layout(len(chain.joint_ids), tuple(c.type for c in chain.closures), tuple(blocks), serial, supports)
 
 
-def _closure_screws(kind: str, positions: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+def _closure_screws(kind: str, positions: np.ndarray, rotations: np.ndarray | None) -> np.ndarray:
     """The closure screws (M x 6 x n) of a closure of type ``kind`` whose chain-side frame is at
-    ``positions`` (M x 3) with axes ``rotations`` (M x 3 x 3) in the world: a point closure's
+    ``positions`` (M x 3) with axes ``rotations`` (M x 3 x 3; read by a revolute closure only) in the world: a point closure's
     revolute triad about world x, y, z (``[e_k; p x e_k]``), a revolute closure's revolute about
     the frame's z axis, none for a weld."""
     if kind == "point":
@@ -526,12 +575,13 @@ def _chain_stack(
     layout: _Layout,
     screws: np.ndarray,
     closure_positions: np.ndarray,
-    closure_rotations: np.ndarray,
+    closure_rotations: np.ndarray | None,
     weight: np.ndarray,
     weight_inverse: np.ndarray,
 ) -> tuple[ChainStack, np.ndarray]:
     """M chains of one layout (M = poses x chains) from their joint screws (M x 6 x n_joints),
-    their closures' chain-side frames (M x c x 3, M x c x 3 x 3) and the metric (M x 6 x 6).
+    their closures' chain-side frames (M x c x 3, and M x c x 3 x 3 or ``None`` without a
+    revolute closure) and the metric (M x 6 x 6).
     Every closure, seen as a weld once its closure screws are added, gives six equations
     ``A theta = B V`` (``B = I`` for a closure on the platform, 0 inside the chain).
 
@@ -540,11 +590,14 @@ def _chain_stack(
         singular value where it is singular (NaN elsewhere).
     """
     n = len(screws)
-    closure_screws = [_closure_screws(kind, closure_positions[:, k], closure_rotations[:, k]) for k, kind in enumerate(layout.closure_types)]
+    closure_screws = [
+        _closure_screws(kind, closure_positions[:, k], None if closure_rotations is None else closure_rotations[:, k])
+        for k, kind in enumerate(layout.closure_types)
+    ]
     screws = np.concatenate([screws, *closure_screws], axis=2)
     s, B = screws.shape[2], layout.B
     if layout.serial:
-        solved = _serial_chain(screws, weight, weight_inverse)
+        solved = _serial_chain(screws, weight, weight_inverse, closure_positions[:, 0] if layout.closure_types == ("point",) else None)
         A = screws
         motions, motion_dims = np.zeros((n, s + 6, s)), np.full(n, s)
         motions[:, :s], motions[:, s:] = np.eye(s), screws
@@ -625,9 +678,10 @@ class KinematicsStack:
         labels: per pose, how messages name the robot and pose, or ``None``: from the
             configurations, on demand (:meth:`label`).
         configurations: per pose, the configuration, or ``None``.
-        placements: N x njoints x 4 x 4, every Pinocchio joint's placement in the world.
+        joint_rotations: N x njoints x 3 x 3, joint_translations: N x njoints x 3 (m): every
+            Pinocchio joint's placement in the world (``data.oMi``).
         screws: N x 6 x nv, every tree joint's unit screw ``[w; v_o]`` (world).
-        frame_positions: N x nframes x 3 (m). frame_rotations: N x nframes x 3 x 3.
+        frame_positions: N x nframes x 3 (m). :attr:`frame_rotations` (on demand).
         masses: b (kg), the platform then every massive chain link (the order of
             :attr:`MechanismKinematics.bodies`).
         coms: N x b x 3 (m). inertias: N x b x 3 x 3 (kg m^2, about the mass centres, world axes).
@@ -642,10 +696,10 @@ class KinematicsStack:
     metric: Metric
     labels: tuple[str, ...] | None
     configurations: tuple[Configuration | None, ...]
-    placements: np.ndarray
+    joint_rotations: np.ndarray
+    joint_translations: np.ndarray
     screws: np.ndarray
     frame_positions: np.ndarray
-    frame_rotations: np.ndarray
     masses: np.ndarray
     coms: np.ndarray
     inertias: np.ndarray
@@ -655,7 +709,12 @@ class KinematicsStack:
 
     @property
     def n_poses(self) -> int:
-        return len(self.placements)
+        return len(self.joint_rotations)
+
+    @cached_property
+    def frame_rotations(self) -> np.ndarray:
+        """N x nframes x 3 x 3, the axes of every Pinocchio frame in the world."""
+        return _frame_rotations(_tables(self.mechanism), self.joint_rotations, np.arange(len(self.mechanism.model.frames)))
 
     def label(self, i: int) -> str:
         """How messages name the robot and pose ``i``: ``"<robot> at <pose>"`` (``"<robot> at pose <i>"`` without configuration)."""
@@ -704,7 +763,7 @@ class KinematicsStack:
             Body(name=names[b], mass=float(masses[b]), com=self.coms[i, b], inertia=self.inertias[i, b], twist_map=self.twist_maps[i, b], chain=c, position=k)
             for b, (c, k, _) in enumerate(tables.links, start=1)
         )
-        placement = self.placements[i, mech.platform_joint_id]
+        joint = mech.platform_joint_id
         return MechanismKinematics(
             mechanism=mech,
             configuration=self.configurations[i],
@@ -712,7 +771,7 @@ class KinematicsStack:
             chains=tuple(c.at(i) for c in self.chains),
             links=links,
             tree_jacobians=twist_from_pinocchio(self.screws[i]),
-            platform_placement=pin.SE3(placement[0:3, 0:3].copy(), placement[0:3, 3].copy()),
+            platform_placement=pin.SE3(self.joint_rotations[i, joint].copy(), self.joint_translations[i, joint].copy()),
             frame_positions=self.frame_positions[i],
             frame_rotations=self.frame_rotations[i],
             metric=self.metric,
@@ -743,7 +802,7 @@ def tree_arrays(mechanism: Mechanism, q_stack: np.ndarray) -> tuple[np.ndarray, 
 
 def kinematics_stack(
     mechanism: Mechanism,
-    placements: np.ndarray,
+    placements: np.ndarray | TreePlacements,
     screws: np.ndarray,
     metric: Metric = "mechanism",
     labels: Sequence[str] | None = None,
@@ -757,8 +816,10 @@ def kinematics_stack(
     Python loops only over chains, closures and bodies.
 
     Args:
-        placements: N x njoints x 4 x 4, world placement of every Pinocchio joint (``data.oMi``);
-            kept by the stack, not copied (as ``screws``): do not write into them afterwards.
+        placements: world placement of every Pinocchio joint (``data.oMi``), N x njoints x 4 x 4
+            or as the rotations and translations of :meth:`TreeKinematics.placements
+            <spm_vib.tree_kinematics.TreeKinematics.placements>` (no 4 x 4 matrices then); kept
+            by the stack, not copied (as ``screws``): do not write into them afterwards.
         screws: N x 6 x nv, every joint's world unit screw ``[w; v_o]``
             (``twist_from_pinocchio(data.J)``); see :func:`tree_arrays`.
         metric: the pseudo-inverse metric, one of :data:`METRICS` (module docstring).
@@ -774,36 +835,37 @@ def kinematics_stack(
     check_choice("metric", metric, METRICS)
     tables = _tables(mechanism)
     model = mechanism.model
-    placements = np.asarray(placements, dtype=float)
     screws = np.asarray(screws, dtype=float)
-    n_poses = len(placements)
-    if placements.shape != (n_poses, model.njoints, 4, 4) or screws.shape != (n_poses, 6, model.nv):
-        raise InvalidArgumentError(
-            f"{mechanism.name}: placements must be N x {model.njoints} x 4 x 4 and screws N x 6 x {model.nv}, got {placements.shape} and {screws.shape}"
-        )
+    if isinstance(placements, TreePlacements):
+        given, shape = (placements.rotations, placements.translations), (placements.rotations.shape, placements.translations.shape)
+        expected = ((len(screws), model.njoints, 3, 3), (len(screws), model.njoints, 3))
+    else:
+        placements = np.asarray(placements, dtype=float)
+        given, shape, expected = (placements,), placements.shape, (len(placements), model.njoints, 4, 4)
+    n_poses = len(given[0])
+    if shape != expected or screws.shape != (n_poses, 6, model.nv):
+        form = f"rotations N x {model.njoints} x 3 x 3 and translations N x {model.njoints} x 3" if len(given) == 2 else f"N x {model.njoints} x 4 x 4"
+        raise InvalidArgumentError(f"{mechanism.name}: placements must be {form} and screws N x 6 x {model.nv}, got {shape} and {screws.shape}")
     configurations = configurations if configurations is not None else (None,) * n_poses  # a sequence; each read on demand
     labels = tuple(labels) if labels is not None else None
     if len(configurations) != n_poses or (labels is not None and len(labels) != n_poses):
         raise InvalidArgumentError(f"{mechanism.name}: {n_poses} poses but {len(configurations)} configurations and {len(labels or ())} labels")
     failures: list[SpmVibError | None] = [None] * n_poses
-    finite = np.isfinite(placements).all(axis=(1, 2, 3)) & np.isfinite(screws).all(axis=(1, 2))
+    finite = np.isfinite(screws).all(axis=(1, 2))
+    for array in given:
+        finite &= np.isfinite(array).all(axis=tuple(range(1, array.ndim)))
+    rotations, translations = (given[0][..., 0:3, 0:3], given[0][..., 0:3, 3]) if len(given) == 1 else given
     if not finite.all():
         for n in np.flatnonzero(~finite):
             failures[n] = NonFiniteResultError(
                 f"{_label(mechanism, labels, configurations, n)}: non-finite joint placements or screws (was the pose assembled?)"
             )
-        placements, screws = placements.copy(), screws.copy()  # not the caller's
-        placements[~finite], screws[~finite] = np.eye(4), 0.0
-    parents = tables.frame_parents
-    # frames: joint placement times the frame's placement on it, multiplied out only where that is not the identity
-    world_frames = np.take(placements, parents, axis=1)
-    if tables.moved_frames.size:
-        world_frames[:, tables.moved_frames] = world_frames[:, tables.moved_frames] @ tables.frame_placements
-    frame_rotations, frame_positions = world_frames[..., 0:3, 0:3], world_frames[..., 0:3, 3]
+        rotations, translations, screws = rotations.copy(), translations.copy(), screws.copy()  # not the caller's
+        rotations[~finite], translations[~finite], screws[~finite] = np.eye(3), 0.0, 0.0
+    frame_positions = _frame_positions(tables, rotations, translations)
     # bodies: mass centres and inertias in the world
-    bodies = np.take(placements, tables.body_joints, axis=1)
-    body_rotations = bodies[..., 0:3, 0:3]
-    coms = (body_rotations @ tables.lever[:, :, None])[..., 0] + bodies[..., 0:3, 3]
+    body_rotations = rotations[:, tables.body_joints]
+    coms = (body_rotations @ tables.lever[:, :, None])[..., 0] + translations[:, tables.body_joints]
     inertias = body_rotations @ tables.inertia @ body_rotations.transpose(0, 1, 3, 2)
     r_p = coms[:, 0]
     J_p = platform_twist_map(r_p, mechanism.robot_axes)
@@ -817,7 +879,7 @@ def kinematics_stack(
             layout,
             screws[:, :, columns].transpose(0, 2, 1, 3).reshape(n_poses * c, 6, columns.shape[1]),
             frame_positions[:, frames].reshape(n_poses * c, frames.shape[1], 3),
-            frame_rotations[:, frames].reshape(n_poses * c, frames.shape[1], 3, 3),
+            _frame_rotations(tables, rotations, frames.ravel()).reshape(n_poses * c, frames.shape[1], 3, 3) if "revolute" in layout.closure_types else None,
             np.repeat(weight, c, axis=0) if c > 1 else weight,
             np.repeat(weight_inverse, c, axis=0) if c > 1 else weight_inverse,
         )
@@ -837,10 +899,10 @@ def kinematics_stack(
         metric=metric,
         labels=labels,
         configurations=configurations,
-        placements=placements,
+        joint_rotations=rotations,
+        joint_translations=translations,
         screws=screws,
         frame_positions=frame_positions,
-        frame_rotations=frame_rotations,
         masses=tables.mass,
         coms=coms,
         inertias=inertias,
@@ -852,8 +914,9 @@ def kinematics_stack(
 
 def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, metric: Metric = "mechanism") -> MechanismKinematics:
     """Chain-wise kinematics of ``mechanism`` at an assembled ``configuration``: one
-    ``computeJointJacobians`` call (:func:`tree_arrays`), then :func:`kinematics_stack` on a
-    stack of one.
+    ``computeJointJacobians`` call (:meth:`TreeKinematics.placements
+    <spm_vib.tree_kinematics.TreeKinematics.placements>` of a stack of one), then
+    :func:`kinematics_stack` on a stack of one.
 
     Args:
         metric: the pseudo-inverse metric, one of :data:`METRICS` (module docstring).
@@ -861,6 +924,7 @@ def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, met
     Raises:
         SingularPoseError: a chain Jacobian ``J_i`` loses rank (naming the chain and pose).
     """
-    placements, screws = tree_arrays(mechanism, configuration.q[None])
-    stack = kinematics_stack(mechanism, placements, screws, metric, configurations=(configuration,))
+    tree = tree_kinematics(mechanism)
+    placements = tree.placements(configuration.q[None])
+    stack = kinematics_stack(mechanism, placements, tree.joint_screws(placements), metric, configurations=(configuration,))
     return stack.at(0)
