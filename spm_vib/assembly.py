@@ -328,11 +328,9 @@ class ClosureSystem:
         platform_cols = np.flatnonzero(supports[mechanism.platform_frame_id] | supports[mechanism.tool_frame_id])
         self.coordinate_layout = (np.arange(row, row + len(self.coordinates)), platform_cols)
         self.n_rows = row + len(self.coordinates)
-        chain_q = [i for c in mechanism.chains for i in c.q_indices]
-        platform_read = not platform_fixed or any(c.type == "revolute" for c in self.closures)
-        self.jacobian_coordinates = np.arange(model.nq) if platform_read else np.array(chain_q, dtype=int)
         self.block_groups = self._block_groups([(rows, np.union1d(a, b)) for rows, a, b in layout])
         self._kernel_tables = self._tables(layout, platform_cols)
+        self.newton_tables = self._newton_tables()
 
     def _tables(self, layout: list[tuple[np.ndarray, np.ndarray, np.ndarray]], platform_cols: np.ndarray) -> tuple:
         """The arrays :func:`spm_vib.kernels.closure_system` reads."""
@@ -359,6 +357,24 @@ class ClosureSystem:
         coordinates = (codes, int(self.n_rows - len(self.coordinates)), platform_cols.astype(np.int64))
         return frames, self.columns.astype(np.int64), closures, coordinates
 
+    def _newton_tables(self) -> tuple:
+        """The blocks and the integration tables :func:`spm_vib.kernels.newton` reads."""
+        flat = [(r, c) for rows, cols in self.block_groups for r, c in zip(rows, cols)]
+        width_r, width_c = max(r.size for r, _ in flat), max(c.size for _, c in flat)
+        rows, cols = np.zeros((len(flat), width_r), dtype=np.int64), np.zeros((len(flat), width_c), dtype=np.int64)
+        for b, (r, c) in enumerate(flat):
+            rows[b, : r.size], cols[b, : c.size] = r, c
+        blocks = (rows, np.array([r.size for r, _ in flat], dtype=np.int64), cols, np.array([c.size for _, c in flat], dtype=np.int64))
+        tree = self.tree
+        q_of_v = {int(tree.idx_v[j]): int(tree.idx_q[j]) for j in tree.one_dof}
+        column_q = np.array([q_of_v.get(int(v), -1) for v in self.columns], dtype=np.int64)
+        ff_pos = np.full(6, -1, dtype=np.int64)
+        for k in range(6):
+            where = np.flatnonzero(self.columns == tree.ff_v + k)
+            if where.size:
+                ff_pos[k] = where[0]
+        return blocks, (column_q, np.int64(tree.ff_q), ff_pos)
+
     def _block_groups(self, closure_layout: list[tuple[np.ndarray, np.ndarray]]) -> list[tuple[np.ndarray, np.ndarray]]:
         """The independent sub-systems (connected components of the rows and columns that share
         a nonzero), those of one shape stacked: ``(rows (g, r), columns (g, c))`` per shape."""
@@ -380,19 +396,6 @@ class ClosureSystem:
         for rows, cols in blocks:
             shapes.setdefault((len(rows), len(cols)), []).append((sorted(rows), sorted(cols)))
         return [(np.array([r for r, _ in members]), np.array([c for _, c in members])) for members in shapes.values()]
-
-    def shares_jacobian(self, q: np.ndarray) -> bool:
-        """True when every configuration of ``q`` (N > 1) has the same Jacobian: the same values
-        of every coordinate it depends on (all of ``q``; with the platform placed, its chain
-        joints, unless a revolute closure's rows read the platform's axes)."""
-        if q.shape[0] < 2:
-            return False
-        moving = self.jacobian_coordinates
-        return bool(np.all(q[:, moving] == q[:1, moving]))
-
-    def blocks(self, jacobian: np.ndarray) -> list[np.ndarray]:
-        """``jacobian`` (N, r, c) cut into its independent sub-systems, per shape (N, g, r_b, c_b)."""
-        return [jacobian[:, rows[:, :, None], cols[:, None, :]] for rows, cols in self.block_groups]
 
     def evaluate(self, q: np.ndarray, targets: np.ndarray | None = None, with_jacobian: bool = True) -> ClosureState:
         """The equations at configurations ``q`` (N, nq) for coordinate targets (N, len(coordinates)),
@@ -543,7 +546,7 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
         platform = _platform_joint_placement(mechanism, rotation_from_rpy(values[index, 3:6]), values[index, 0:3])
         q[index, tree.ff_q : tree.ff_q + 7] = tree.free_flyer_configuration(*platform)
     system = closure_system(mechanism, () if six_dof else names, platform_fixed=six_dof)
-    q_active, state, converged = _newton(system, q[index], values[index])
+    q_active, state, converged, certified = _newton(system, q[index], values[index])
     q[index] = q_active
     rotations, positions = np.full((n, 3, 3), np.nan), np.full((n, 3), np.nan)
     residuals = np.full((n, len(mechanism.chains)), np.nan)
@@ -559,7 +562,7 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
             f"{label(k)}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} left with a closure error of {errors[worst]:.3g})"
         )
     good = np.flatnonzero(converged)
-    for k, error in _rank_failures(mechanism, system, state.jacobian[good], [lambda j=j: label(j) for j in good]).items():
+    for k, error in _rank_failures(mechanism, system, state.jacobian[good], certified[good], [lambda j=j: label(j) for j in good]).items():
         failures[index[good[k]]] = error
     good = np.array([k for k in good if failures[index[k]] is None], dtype=int)
     for k, error in _limit_failures(mechanism, q_active[good], [lambda j=j: label(j) for j in good]).items():
@@ -617,103 +620,38 @@ def _platform_joint_placement(mechanism: Mechanism, rotations: np.ndarray, posit
     return R, positions - R @ frame.translation
 
 
-def _solve(system: ClosureSystem, jacobian: np.ndarray, residual: np.ndarray) -> np.ndarray:
-    """Gauss-Newton steps ``-J^+ r`` (N, c) for a stack, independent block by block:
-    ``solve`` where a block is square and regular, the least-squares (minimum-norm) solution
-    otherwise. A ``jacobian`` of one pose (1, r, c) serves every residual (one factorisation)."""
-    n = residual.shape[0]
-    shared = jacobian.shape[0] == 1 and n > 1
-    step = np.zeros((n, jacobian.shape[2]))
-    for (rows, cols), J in zip(system.block_groups, system.blocks(jacobian)):
-        r = residual[:, rows]  # (N, g, r_b)
-        if rows.shape[1] == cols.shape[1]:
-            try:
-                if shared:  # the blocks (g, r_b, r_b) against N right-hand sides (g, r_b, N)
-                    step[:, cols] = -np.moveaxis(np.linalg.solve(J[0], np.moveaxis(r, 0, -1)), -1, 0)
-                else:
-                    step[:, cols] = -np.linalg.solve(J, r[..., None])[..., 0]
-                continue
-            except np.linalg.LinAlgError:
-                pass  # one singular matrix fails the whole stack: pose by pose below
-        J = np.broadcast_to(J, (n,) + J.shape[1:])
-        step[:, cols] = np.array([[-np.linalg.lstsq(Jb, rb, rcond=None)[0] for Jb, rb in zip(Jn, rn)] for Jn, rn in zip(J, r)]).reshape(n, *cols.shape)
-    return step
+def _newton(system: ClosureSystem, q: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, ClosureState, np.ndarray, np.ndarray]:
+    """Damped Gauss-Newton on every configuration of the stack (:func:`spm_vib.kernels.newton`):
+    full steps, halved (down to 1e-6) until the residual norm decreases. Returns the
+    configurations, their last state, whether each converged (residual below
+    :data:`NEWTON_TOLERANCE`, or stalled below :data:`RESIDUAL_TOLERANCE`) and whether its
+    closure equations are certainly of full rank (the bound of :func:`_rank_failures`)."""
+    q = np.array(q, dtype=float)
+    n, r, c = q.shape[0], system.n_rows, system.columns.size
+    targets = np.ascontiguousarray(targets, dtype=float)
+    residual, jacobian = np.empty((n, r)), np.zeros((n, r, c))
+    chain_errors = np.empty((n, len(system.mechanism.chains)))
+    rotation, position = np.empty((n, 3, 3)), np.empty((n, 3))
+    converged, certified = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    frames, columns, closures, coordinates = system._kernel_tables
+    blocks, integration = system.newton_tables
+    settings = (MAX_ITERATIONS, NEWTON_TOLERANCE, RESIDUAL_TOLERANCE, RANK_RATIO)
+    kernels.newton(
+        q, system.tree.nv, targets, system.tree.tables, frames, columns, closures, coordinates, blocks, integration, settings,
+        residual, jacobian, chain_errors, rotation, position, converged, certified,
+    )  # fmt: skip
+    return q, ClosureState(residual, jacobian, chain_errors, rotation, position), converged, certified
 
 
-def _newton(system: ClosureSystem, q: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, ClosureState, np.ndarray]:
-    """Damped Gauss-Newton on every configuration of the stack: full steps, halved (down to
-    1e-6) until the residual norm decreases. Returns the configurations, their last state and
-    whether each converged (residual below :data:`NEWTON_TOLERANCE`, or stalled below
-    :data:`RESIDUAL_TOLERANCE`)."""
-    tree = system.tree
-    shared = system.shares_jacobian(q)
-    if shared:  # one start for all (home): its Jacobian is formed and factored once
-        state = system.evaluate(q, targets, with_jacobian=False)
-        start = system.evaluate(q[:1], targets[:1]).jacobian
-        jacobian = np.repeat(start, q.shape[0], axis=0)
-    else:
-        state = system.evaluate(q, targets)
-        jacobian = state.jacobian
-    residual, errors = state.residual, state.chain_errors
-    R, p = state.platform_rotation, state.platform_position
-    active = np.max(np.abs(residual), axis=1, initial=0.0) >= NEWTON_TOLERANCE
-    for iteration in range(MAX_ITERATIONS):
-        if not np.any(active):
-            break
-        rows = np.flatnonzero(active)
-        step = _solve(system, start if shared and iteration == 0 else jacobian[rows], residual[rows])
-        norm = np.linalg.norm(residual[rows], axis=1)
-        scale = np.ones(rows.size)
-        pending = np.ones(rows.size, dtype=bool)
-        while np.any(pending):
-            at = np.flatnonzero(pending)
-            dv = np.zeros((at.size, tree.nv))
-            dv[:, system.columns] = scale[at, None] * step[at]
-            q_trial = tree.integrate(q[rows[at]], dv)
-            trial = system.evaluate(q_trial, targets[rows[at]])  # with its Jacobian: the next iteration's, if accepted
-            accepted = (np.linalg.norm(trial.residual, axis=1) < norm[at]) | (np.max(np.abs(trial.residual), axis=1) < NEWTON_TOLERANCE)
-            took = rows[at[accepted]]
-            q[took], residual[took], jacobian[took], errors[took] = (
-                q_trial[accepted],
-                trial.residual[accepted],
-                trial.jacobian[accepted],
-                trial.chain_errors[accepted],
-            )
-            R[took], p[took] = trial.platform_rotation[accepted], trial.platform_position[accepted]
-            pending[at[accepted]] = False
-            scale[at[~accepted]] *= 0.5
-            stalled = pending & (scale <= 1e-6)
-            active[rows[stalled]] = False
-            pending &= ~stalled
-        active &= np.max(np.abs(residual), axis=1) >= NEWTON_TOLERANCE
-    largest = np.max(np.abs(residual), axis=1, initial=0.0)
-    converged = (largest < NEWTON_TOLERANCE) | ((np.max(errors, axis=1, initial=0.0) < RESIDUAL_TOLERANCE) & (largest < RESIDUAL_TOLERANCE))
-    return q, ClosureState(residual, jacobian, errors, R, p), converged
-
-
-def _rank_failures(mechanism: Mechanism, system: ClosureSystem, jacobians: np.ndarray, labels: Sequence) -> dict[int, SingularPoseError]:
+def _rank_failures(mechanism: Mechanism, system: ClosureSystem, jacobians: np.ndarray, certified: np.ndarray, labels: Sequence) -> dict[int, SingularPoseError]:
     """The poses whose closure equations lose rank (smallest singular value below
     :data:`RANK_RATIO` times the largest), each with its error naming the chain that carries
-    the lost motion. A square Jacobian is first certified by the bound
-    ``s_min / s_max >= 1 / (|J|_F |J^-1|_F)``; the SVD decides only where that bound does not."""
-    n, r, c = jacobians.shape
-    uncertified = np.ones(n, dtype=bool)
-    if r == c and n and all(rows.shape[1] == cols.shape[1] for rows, cols in system.block_groups):
-        # |J|_F^2 and |J^-1|_F^2 are sums over the blocks of a block-diagonal J
-        norms, inverse_norms = np.zeros(n), np.zeros(n)
-        try:
-            for block in system.blocks(jacobians):
-                norms += np.sum(block**2, axis=(1, 2, 3))
-                inverse_norms += np.sum(np.linalg.inv(block) ** 2, axis=(1, 2, 3))
-        except np.linalg.LinAlgError:
-            inverse_norms[:] = np.inf  # one singular matrix fails the stack: every pose goes to the SVD
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            bound = 1.0 / np.sqrt(norms * inverse_norms)
-        uncertified = ~(np.isfinite(bound) & (bound >= RANK_RATIO))
+    the lost motion. The Newton kernel certified the square ones it could by the bound
+    ``s_min / s_max >= 1 / (|J|_F |J^-1|_F)``; the SVD decides only for the others."""
     failures = {}
-    for k in np.flatnonzero(uncertified):
+    for k in np.flatnonzero(~certified):
         singular_values = np.linalg.svd(jacobians[k], compute_uv=False)
-        if singular_values[-1] < RANK_RATIO * singular_values[0] or r < c:
+        if singular_values[-1] < RANK_RATIO * singular_values[0] or jacobians.shape[1] < jacobians.shape[2]:
             _, _, vt = np.linalg.svd(jacobians[k])
             lost = np.zeros(mechanism.model.nv)
             lost[system.columns] = vt[-1]

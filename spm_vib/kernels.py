@@ -36,7 +36,7 @@ FREE_FLYER, REVOLUTE, PRISMATIC = 1, 2, 3
 CLOSURE_KINDS = {"point": 0, "weld": 1, "revolute": 2}
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragma: no cover - compiled
     """World placement of every joint of one configuration ``q`` into ``R`` (nj, 3, 3), ``t`` (nj, 3)."""
     nj = parents.shape[0]
@@ -91,7 +91,7 @@ def placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragm
         _pose_placements(q[k], parents, kinds, R_place, t_place, axes, idx_q, R[k], t[k])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pose_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
     """Every velocity column's world unit screw ``[w; v_o]`` of one configuration into ``S`` (6, nv)."""
     for j in range(1, kinds.shape[0]):
@@ -128,7 +128,7 @@ def joint_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
         _pose_screws(R[k], t[k], kinds, axes, idx_v, S[k])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _log3(R, out):  # pragma: no cover - compiled
     """``out = log3(R)`` (rad), ``|out| <= pi``; the axis from the symmetric part near a half turn."""
     sx, sy, sz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
@@ -158,7 +158,7 @@ def _log3(R, out):  # pragma: no cover - compiled
             out[a] = theta * axis[a]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def closure_error(kind, R_a, p_a, R_b, p_b, out):  # pragma: no cover - compiled
     """Residual (m, rad) of a closure of ``kind`` (:data:`CLOSURE_KINDS`) between its frame
     ``a`` (on the chain) at ``(R_a, p_a)`` and ``b`` at ``(R_b, p_b)``, into ``out``.
@@ -179,7 +179,7 @@ def closure_error(kind, R_a, p_a, R_b, p_b, out):  # pragma: no cover - compiled
         out[4] = R_a[0, 2] * R_b[0, 1] + R_a[1, 2] * R_b[1, 1] + R_a[2, 2] * R_b[2, 1]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def add_closure_rows(kind, R_a, R_b, w, v, sign, out):  # pragma: no cover - compiled
     """Add ``sign`` times one velocity column's rows of :func:`closure_error` to ``out``
     (n_equations), for the column's angular velocity ``w`` and velocity ``v`` of the frame's
@@ -201,7 +201,7 @@ def add_closure_rows(kind, R_a, R_b, w, v, sign, out):  # pragma: no cover - com
             out[3 + row] += sign * (tx * w[0] + ty * w[1] + tz * w[2])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _frame(R, t, joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - compiled
     for a in range(3):
         p_out[a] = t[joint, a]
@@ -210,13 +210,66 @@ def _frame(R, t, joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - c
             R_out[a, b] = R[joint, a, 0] * R_frame[0, b] + R[joint, a, 1] * R_frame[1, b] + R[joint, a, 2] * R_frame[2, b]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _point_velocity(S, column, p, w, v):  # pragma: no cover - compiled
     """The angular velocity and the velocity of point ``p`` of screw column ``column`` of ``S``."""
     w[0], w[1], w[2] = S[0, column], S[1, column], S[2, column]
     v[0] = S[3, column] + w[1] * p[2] - w[2] * p[1]
     v[1] = S[4, column] + w[2] * p[0] - w[0] * p[2]
     v[2] = S[5, column] + w[0] * p[1] - w[1] * p[0]
+
+
+@njit(cache=True, inline="always")
+def _evaluate_pose(
+    q, targets, tree, frames, columns, closures, coordinates, with_jacobian, work, residual, jacobian, chain_errors, platform_R, platform_p
+):  # pragma: no cover - compiled
+    """The assembly equations of one configuration (see :func:`closure_system`): residual (r,),
+    jacobian (r, c) (written when ``with_jacobian``), chain_errors (chains,), the platform frame."""
+    parents, kinds, R_place, t_place, axes, idx_q, idx_v = tree
+    frame_joint, R_frame, t_frame = frames
+    kind, chain, first, cols_a, n_a, cols_b, n_b = closures
+    codes, coordinate_row, platform_cols = coordinates
+    R, t, RF, pF, S = work
+    error = np.empty(6)
+    w = np.empty(3)
+    v = np.empty(3)
+    rows = np.empty(6)
+    _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t)
+    for f in range(frame_joint.shape[0]):
+        _frame(R, t, frame_joint[f], R_frame[f], t_frame[f], RF[f], pF[f])
+    if with_jacobian:
+        _pose_screws(R, t, kinds, axes, idx_v, S)
+        jacobian[:, :] = 0.0
+    chain_errors[:] = 0.0
+    for k in range(kind.shape[0]):
+        a, b = 2 + 2 * k, 3 + 2 * k
+        closure_error(kind[k], RF[a], pF[a], RF[b], pF[b], error)
+        size = 3 if kind[k] == 0 else (6 if kind[k] == 1 else 5)
+        for e in range(size):
+            residual[first[k] + e] = error[e]
+            if abs(error[e]) > chain_errors[chain[k]]:
+                chain_errors[chain[k]] = abs(error[e])
+        if not with_jacobian:
+            continue
+        for side in range(2):
+            count = n_a[k] if side == 0 else n_b[k]
+            frame = a if side == 0 else b
+            for m in range(count):
+                col = cols_a[k, m] if side == 0 else cols_b[k, m]
+                _point_velocity(S, columns[col], pF[frame], w, v)
+                rows[:] = 0.0
+                add_closure_rows(kind[k], RF[a], RF[b], w, v, 1.0 if side == 0 else -1.0, rows)
+                for e in range(size):
+                    jacobian[first[k] + e, col] += rows[e]
+    if codes.shape[0]:
+        _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v)
+    platform_p[:] = pF[0]
+    platform_R[:, :] = RF[0]
+
+
+@njit(cache=True, inline="always")
+def _work(nj, nf, nv):  # pragma: no cover - compiled
+    return np.empty((nj, 3, 3)), np.empty((nj, 3)), np.empty((nf, 3, 3)), np.empty((nf, 3)), np.zeros((6, nv))
 
 
 @njit(cache=True)
@@ -249,62 +302,31 @@ def closure_system(  # pragma: no cover - compiled
         closures: (kind, chain, first row, columns of a (padded), count, columns of b, count).
         coordinates: (code, first row, columns moving the platform frame): code 0-2 platform
             x y z, 3-5 roll pitch yaw, 6-8 tool x y z.
-    Writes residual (N, r), jacobian (N, r, c) (zeroed by the caller), chain_errors (N, chains),
-    platform_R (N, 3, 3), platform_p (N, 3).
+    Writes residual (N, r), jacobian (N, r, c) (a (1, 1, 1) placeholder without the Jacobian),
+    chain_errors (N, chains), platform_R (N, 3, 3), platform_p (N, 3).
     """
-    parents, kinds, R_place, t_place, axes, idx_q, idx_v = tree
-    frame_joint, R_frame, t_frame = frames
-    kind, chain, first, cols_a, n_a, cols_b, n_b = closures
-    codes, coordinate_row, platform_cols = coordinates
-    nj, nf = parents.shape[0], frame_joint.shape[0]
-    R = np.empty((nj, 3, 3))
-    t = np.empty((nj, 3))
-    RF = np.empty((nf, 3, 3))
-    pF = np.empty((nf, 3))
-    S = np.zeros((6, nv))
-    error = np.empty(6)
-    w = np.empty(3)
-    v = np.empty(3)
-    rows = np.empty(6)
+    work = _work(tree[0].shape[0], frames[0].shape[0], nv)
     for n in range(q.shape[0]):
-        _pose_placements(q[n], parents, kinds, R_place, t_place, axes, idx_q, R, t)
-        for f in range(nf):
-            _frame(R, t, frame_joint[f], R_frame[f], t_frame[f], RF[f], pF[f])
-        if with_jacobian:
-            _pose_screws(R, t, kinds, axes, idx_v, S)
-        for c in range(chain_errors.shape[1]):
-            chain_errors[n, c] = 0.0
-        for k in range(kind.shape[0]):
-            a, b = 2 + 2 * k, 3 + 2 * k
-            closure_error(kind[k], RF[a], pF[a], RF[b], pF[b], error)
-            size = 3 if kind[k] == 0 else (6 if kind[k] == 1 else 5)
-            for e in range(size):
-                residual[n, first[k] + e] = error[e]
-                if abs(error[e]) > chain_errors[n, chain[k]]:
-                    chain_errors[n, chain[k]] = abs(error[e])
-            if not with_jacobian:
-                continue
-            for side in range(2):
-                count = n_a[k] if side == 0 else n_b[k]
-                frame = a if side == 0 else b
-                for m in range(count):
-                    col = cols_a[k, m] if side == 0 else cols_b[k, m]
-                    _point_velocity(S, columns[col], pF[frame], w, v)
-                    for e in range(size):
-                        rows[e] = 0.0
-                    add_closure_rows(kind[k], RF[a], RF[b], w, v, 1.0 if side == 0 else -1.0, rows)
-                    for e in range(size):
-                        jacobian[n, first[k] + e, col] += rows[e]
-        if codes.shape[0]:
-            _coordinates(n, targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v)
-        for a in range(3):
-            platform_p[n, a] = pF[0, a]
-            for b in range(3):
-                platform_R[n, a, b] = RF[0, a, b]
+        _evaluate_pose(
+            q[n],
+            targets[n],
+            tree,
+            frames,
+            columns,
+            closures,
+            coordinates,
+            with_jacobian,
+            work,
+            residual[n],
+            jacobian[n if with_jacobian else 0],
+            chain_errors[n],
+            platform_R[n],
+            platform_p[n],
+        )
 
 
-@njit(cache=True)
-def _coordinates(n, targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v):  # pragma: no cover - compiled
+@njit(cache=True, inline="always")
+def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v):  # pragma: no cover - compiled
     """The coordinates that fix the pose: values ``coordinate - target`` (angles wrapped) and rows."""
     R = RF[0]
     pitch = np.arctan2(-R[2, 0], np.sqrt(R[0, 0] * R[0, 0] + R[1, 0] * R[1, 0]))
@@ -314,12 +336,12 @@ def _coordinates(n, targets, codes, coordinate_row, platform_cols, columns, S, R
         code = codes[k]
         row = coordinate_row + k
         if code < 3:
-            residual[n, row] = pF[0, code] - targets[n, k]
+            residual[row] = pF[0, code] - targets[k]
         elif code < 6:
-            angle = rpy[code - 3] - targets[n, k]
-            residual[n, row] = (angle + np.pi) % (2.0 * np.pi) - np.pi
+            angle = rpy[code - 3] - targets[k]
+            residual[row] = (angle + np.pi) % (2.0 * np.pi) - np.pi
         else:
-            residual[n, row] = pF[1, code - 6] - targets[n, k]
+            residual[row] = pF[1, code - 6] - targets[k]
         if not with_jacobian:
             continue
         for m in range(platform_cols.shape[0]):
@@ -336,4 +358,243 @@ def _coordinates(n, targets, codes, coordinate_row, platform_cols, columns, S, R
                 value = -sy * w[0] + cy * w[1]
             else:
                 value = (cy * w[0] + sy * w[1]) * sp / cp + w[2]
-            jacobian[n, row, col] = value
+            jacobian[row, col] = value
+
+
+@njit(cache=True, inline="always")
+def _max_abs(x):  # pragma: no cover - compiled
+    largest = 0.0
+    for value in x:
+        largest = max(largest, abs(value))
+    return largest
+
+
+@njit(cache=True, inline="always")
+def _lu_factor(A, pivots):  # pragma: no cover - compiled
+    """``A = P L U`` in place (Gaussian elimination with partial pivoting, row swaps in
+    ``pivots``); False where a pivot is exactly zero (``A`` singular), as LAPACK's ``getrf``."""
+    n = A.shape[0]
+    for k in range(n):
+        pivot = k
+        for i in range(k + 1, n):
+            if abs(A[i, k]) > abs(A[pivot, k]):
+                pivot = i
+        pivots[k] = pivot
+        if A[pivot, k] == 0.0:
+            return False
+        if pivot != k:
+            for j in range(n):
+                A[k, j], A[pivot, j] = A[pivot, j], A[k, j]
+        for i in range(k + 1, n):
+            A[i, k] /= A[k, k]
+            factor = A[i, k]
+            if factor != 0.0:
+                for j in range(k + 1, n):
+                    A[i, j] -= factor * A[k, j]
+    return True
+
+
+@njit(cache=True, inline="always")
+def _lu_substitute(LU, pivots, b, out):  # pragma: no cover - compiled
+    """``out = A^-1 b`` from :func:`_lu_factor`'s factors (``b`` is overwritten)."""
+    n = LU.shape[0]
+    for k in range(n):
+        p = pivots[k]
+        if p != k:
+            b[k], b[p] = b[p], b[k]
+    for i in range(n):
+        total = b[i]
+        for j in range(i):
+            total -= LU[i, j] * b[j]
+        b[i] = total
+    for i in range(n - 1, -1, -1):
+        total = b[i]
+        for j in range(i + 1, n):
+            total -= LU[i, j] * out[j]
+        out[i] = total / LU[i, i]
+
+
+@njit(cache=True, inline="always")
+def _block(J, r, rows, n_rows, cols, n_cols, b):  # pragma: no cover - compiled
+    A = np.empty((n_rows[b], n_cols[b]))
+    rhs = np.empty(n_rows[b])
+    for i in range(n_rows[b]):
+        rhs[i] = r[rows[b, i]]
+        for j in range(n_cols[b]):
+            A[i, j] = J[rows[b, i], cols[b, j]]
+    return A, rhs
+
+
+@njit(cache=True, inline="always")
+def _solve_blocks(J, r, blocks, step):  # pragma: no cover - compiled
+    """The Gauss-Newton step ``-J^+ r`` block by independent block: Gaussian elimination where a
+    block is square and regular, the least-squares (minimum-norm) solution otherwise."""
+    rows, n_rows, cols, n_cols = blocks
+    for b in range(n_rows.shape[0]):
+        A, rhs = _block(J, r, rows, n_rows, cols, n_cols, b)
+        x = np.empty(n_cols[b])
+        solved = False
+        if n_rows[b] == n_cols[b]:
+            LU, pivots = A.copy(), np.empty(n_rows[b], dtype=np.int64)
+            solved = _lu_factor(LU, pivots)
+            if solved:
+                _lu_substitute(LU, pivots, rhs.copy(), x)
+        if not solved:
+            x = np.linalg.lstsq(A, rhs, rcond=np.finfo(np.float64).eps * max(n_rows[b], n_cols[b]))[0]
+        for j in range(n_cols[b]):
+            step[cols[b, j]] = -x[j]
+
+
+@njit(cache=True, inline="always")
+def _certified(J, blocks, ratio):  # pragma: no cover - compiled
+    """True when ``J`` certainly has ``s_min >= ratio s_max``: ``1 / (|J|_F |J^-1|_F) >= ratio``,
+    the norms summed over the square blocks of a block-diagonal ``J``. False says nothing."""
+    rows, n_rows, cols, n_cols = blocks
+    norm, inverse_norm = 0.0, 0.0
+    for b in range(n_rows.shape[0]):
+        if n_rows[b] != n_cols[b]:
+            return False
+        A, _ = _block(J, J[:, 0], rows, n_rows, cols, n_cols, b)
+        size = n_rows[b]
+        for i in range(size):
+            for j in range(size):
+                norm += A[i, j] * A[i, j]
+        pivots = np.empty(size, dtype=np.int64)
+        if not _lu_factor(A, pivots):
+            return False
+        column = np.empty(size)
+        for j in range(size):  # |A^-1|_F^2 column by column, from one factorisation
+            unit = np.zeros(size)
+            unit[j] = 1.0
+            _lu_substitute(A, pivots, unit, column)
+            for i in range(size):
+                inverse_norm += column[i] * column[i]
+    bound = 1.0 / np.sqrt(norm * inverse_norm)
+    return np.isfinite(bound) and bound >= ratio
+
+
+@njit(cache=True, inline="always")
+def _integrate(q, step, scale, integration, out):  # pragma: no cover - compiled
+    """``out = pin.integrate(q, dv)`` for the unknowns' step ``scale * step``: 1-DOF joints add,
+    the free-flyer (if an unknown) moves by ``exp6`` of its local ``[v; w]``."""
+    column_q, ff_q, ff_pos = integration
+    out[:] = q
+    for m in range(column_q.shape[0]):
+        if column_q[m] >= 0:
+            out[column_q[m]] += scale * step[m]
+    if ff_pos[0] < 0:
+        return
+    v = np.empty(3)
+    w = np.empty(3)
+    for a in range(3):
+        v[a] = scale * step[ff_pos[a]]
+        w[a] = scale * step[ff_pos[3 + a]]
+    x, y, z, qw = q[ff_q + 3], q[ff_q + 4], q[ff_q + 5], q[ff_q + 6]
+    norm = np.sqrt(x * x + y * y + z * z + qw * qw)
+    x, y, z, qw = x / norm, y / norm, z / norm, qw / norm
+    theta = np.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+    if theta < 1e-6:
+        b, c, half_sinc = 0.5 - theta * theta / 24.0, 1.0 / 6.0 - theta * theta / 120.0, 0.5 - theta * theta / 48.0
+    else:
+        b, c, half_sinc = (1.0 - np.cos(theta)) / theta**2, (theta - np.sin(theta)) / theta**3, np.sin(0.5 * theta) / theta
+    # V v = v + b (w x v) + c (w x (w x v)): the origin's move in the joint frame
+    wv = np.array([w[1] * v[2] - w[2] * v[1], w[2] * v[0] - w[0] * v[2], w[0] * v[1] - w[1] * v[0]])
+    wwv = np.array([w[1] * wv[2] - w[2] * wv[1], w[2] * wv[0] - w[0] * wv[2], w[0] * wv[1] - w[1] * wv[0]])
+    local = v + b * wv + c * wwv
+    R = np.empty((3, 3))
+    R[0, 0], R[0, 1], R[0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * qw), 2 * (x * z + y * qw)
+    R[1, 0], R[1, 1], R[1, 2] = 2 * (x * y + z * qw), 1 - 2 * (x * x + z * z), 2 * (y * z - x * qw)
+    R[2, 0], R[2, 1], R[2, 2] = 2 * (x * z - y * qw), 2 * (y * z + x * qw), 1 - 2 * (x * x + y * y)
+    for a in range(3):
+        out[ff_q + a] = q[ff_q + a] + R[a, 0] * local[0] + R[a, 1] * local[1] + R[a, 2] * local[2]
+    ex, ey, ez, ew = half_sinc * w[0], half_sinc * w[1], half_sinc * w[2], np.cos(0.5 * theta)  # exp(w) as a quaternion
+    px = qw * ex + ew * x + (y * ez - z * ey)
+    py = qw * ey + ew * y + (z * ex - x * ez)
+    pz = qw * ez + ew * z + (x * ey - y * ex)
+    pw = qw * ew - (x * ex + y * ey + z * ez)
+    norm = np.sqrt(px * px + py * py + pz * pz + pw * pw)
+    out[ff_q + 3], out[ff_q + 4], out[ff_q + 5], out[ff_q + 6] = px / norm, py / norm, pz / norm, pw / norm
+
+
+@njit(cache=True)
+def newton(  # pragma: no cover - compiled
+    q,
+    nv,
+    targets,
+    tree,
+    frames,
+    columns,
+    closures,
+    coordinates,
+    blocks,
+    integration,
+    settings,
+    residual,
+    jacobian,
+    chain_errors,
+    platform_R,
+    platform_p,
+    converged,
+    certified,
+):
+    """The damped Gauss-Newton iteration of :func:`spm_vib.assembly.assemble_stack` for every
+    configuration of ``q`` (N, nq), in place: full steps, halved (down to 1e-6) until the
+    residual norm decreases.
+
+    Args:
+        blocks: (rows (B, r_max), row counts, columns (B, c_max), column counts) of the
+            independent sub-systems.
+        integration: (q index of each unknown's column, -1 for the free-flyer's; the free-flyer's
+            q index; the positions of its six columns among the unknowns, -1 if it is placed).
+        settings: (iterations, Newton tolerance, residual tolerance, rank ratio).
+    Writes the last state of each configuration (as :func:`closure_system`), ``converged``
+    (residual below the Newton tolerance, or stalled below the residual tolerance) and
+    ``certified`` (its Jacobian certainly of full rank, see :func:`_certified`).
+    """
+    iterations, tolerance, residual_tolerance, ratio = settings
+    work = _work(tree[0].shape[0], frames[0].shape[0], nv)
+    r, c = residual.shape[1], jacobian.shape[2]
+    trial_residual, trial_jacobian = np.empty(r), np.empty((r, c))
+    trial_errors = np.empty(chain_errors.shape[1])
+    trial_R, trial_p = np.empty((3, 3)), np.empty(3)
+    step = np.zeros(c)
+    q_trial = np.empty(q.shape[1])
+    for n in range(q.shape[0]):
+        _evaluate_pose(
+            q[n], targets[n], tree, frames, columns, closures, coordinates, True, work, residual[n], jacobian[n], chain_errors[n], platform_R[n], platform_p[n]
+        )
+        for _ in range(iterations):
+            if _max_abs(residual[n]) < tolerance:
+                break
+            _solve_blocks(jacobian[n], residual[n], blocks, step)
+            norm = np.sqrt(np.sum(residual[n] ** 2))
+            scale, accepted = 1.0, False
+            while scale > 1e-6:
+                _integrate(q[n], step, scale, integration, q_trial)
+                _evaluate_pose(
+                    q_trial,
+                    targets[n],
+                    tree,
+                    frames,
+                    columns,
+                    closures,
+                    coordinates,
+                    True,
+                    work,
+                    trial_residual,
+                    trial_jacobian,
+                    trial_errors,
+                    trial_R,
+                    trial_p,
+                )
+                if np.sqrt(np.sum(trial_residual**2)) < norm or _max_abs(trial_residual) < tolerance:
+                    q[n], residual[n], jacobian[n], chain_errors[n] = q_trial, trial_residual, trial_jacobian, trial_errors
+                    platform_R[n], platform_p[n] = trial_R, trial_p
+                    accepted = True
+                    break
+                scale *= 0.5
+            if not accepted:
+                break
+        largest = _max_abs(residual[n])
+        converged[n] = largest < tolerance or (_max_abs(chain_errors[n]) < residual_tolerance and largest < residual_tolerance)
+        certified[n] = converged[n] and _certified(jacobian[n], blocks, ratio)

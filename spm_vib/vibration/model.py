@@ -24,8 +24,9 @@ from ..assembly import AssemblyStack, Configuration, Target, assemble_stack
 from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
 from ..errors import InvalidArgumentError, ModelError, SpmVibError, check_choice
-from ..kinematics import KinematicsStack, MechanismKinematics, kinematics_stack, tree_arrays
+from ..kinematics import KinematicsStack, MechanismKinematics, kinematics_stack
 from ..options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
+from ..tree_kinematics import tree_kinematics
 from ..wrench_system import deformation_jacobians, stiffness_failures
 from . import response, vri
 from .compliant import compliant_tree, linearise, springs
@@ -433,8 +434,9 @@ def vibration_model_stack(
     kinematics = None
     J_done, failures_done, M_done, G_done = np.zeros((0, m, 6)), (), np.zeros((0, 6, 6)), np.zeros((0, 6))
     if done.size:
-        placements, screws = tree_arrays(mechanism, assembly.q[done])
-        kinematics = kinematics_stack(mechanism, placements, screws, metric, configurations=assembly.configurations(done))
+        tree = tree_kinematics(mechanism)
+        placements = tree.placements(assembly.q[done])
+        kinematics = kinematics_stack(mechanism, placements, tree.joint_screws(placements), metric, configurations=assembly.configurations(done))
         J_done, failures_done = deformation_jacobians(kinematics, rows)
         failures_done = stiffness_failures(kinematics, J_done, failures_done)
         M_done, G_done = mass_matrix(kinematics), gravity_vector(kinematics, gravity)
