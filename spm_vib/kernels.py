@@ -36,7 +36,7 @@ FREE_FLYER, REVOLUTE, PRISMATIC = 1, 2, 3
 CLOSURE_KINDS = {"point": 0, "weld": 1, "revolute": 2}
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragma: no cover - compiled
     """World placement of every joint of one configuration ``q`` into ``R`` (nj, 3, 3), ``t`` (nj, 3)."""
     nj = parents.shape[0]
@@ -91,7 +91,7 @@ def placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragm
         _pose_placements(q[k], parents, kinds, R_place, t_place, axes, idx_q, R[k], t[k])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _pose_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
     """Every velocity column's world unit screw ``[w; v_o]`` of one configuration into ``S`` (6, nv)."""
     for j in range(1, kinds.shape[0]):
@@ -219,7 +219,7 @@ def _point_velocity(S, column, p, w, v):  # pragma: no cover - compiled
     v[2] = S[5, column] + w[0] * p[1] - w[1] * p[0]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _evaluate_pose(
     q, targets, tree, frames, columns, closures, coordinates, with_jacobian, work, residual, jacobian, chain_errors, platform_R, platform_p
 ):  # pragma: no cover - compiled
@@ -267,7 +267,7 @@ def _evaluate_pose(
     platform_R[:, :] = RF[0]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _work(nj, nf, nv):  # pragma: no cover - compiled
     return np.empty((nj, 3, 3)), np.empty((nj, 3)), np.empty((nf, 3, 3)), np.empty((nf, 3)), np.zeros((6, nv))
 
@@ -325,7 +325,7 @@ def closure_system(  # pragma: no cover - compiled
         )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v):  # pragma: no cover - compiled
     """The coordinates that fix the pose: values ``coordinate - target`` (angles wrapped) and rows."""
     R = RF[0]
@@ -425,7 +425,7 @@ def _block(J, r, rows, n_rows, cols, n_cols, b):  # pragma: no cover - compiled
     return A, rhs
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _solve_blocks(J, r, blocks, step):  # pragma: no cover - compiled
     """The Gauss-Newton step ``-J^+ r`` block by independent block: Gaussian elimination where a
     block is square and regular, the least-squares (minimum-norm) solution otherwise."""
@@ -445,7 +445,7 @@ def _solve_blocks(J, r, blocks, step):  # pragma: no cover - compiled
             step[cols[b, j]] = -x[j]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _certified(J, blocks, ratio):  # pragma: no cover - compiled
     """True when ``J`` certainly has ``s_min >= ratio s_max``: ``1 / (|J|_F |J^-1|_F) >= ratio``,
     the norms summed over the square blocks of a block-diagonal ``J``. False says nothing."""
@@ -473,7 +473,7 @@ def _certified(J, blocks, ratio):  # pragma: no cover - compiled
     return np.isfinite(bound) and bound >= ratio
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _integrate(q, step, scale, integration, out):  # pragma: no cover - compiled
     """``out = pin.integrate(q, dv)`` for the unknowns' step ``scale * step``: 1-DOF joints add,
     the free-flyer (if an unknown) moves by ``exp6`` of its local ``[v; w]``."""
