@@ -8,7 +8,9 @@ model offers.
 
 from __future__ import annotations
 
+import hashlib
 import io
+import pickle
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -39,9 +41,22 @@ def _hook(name: str) -> Callable[[Mechanism], Any]:
         raise RuntimeError(f"Mechanism.{name} needs spm_vib.assembly: import spm_vib (or spm_vib.assembly) first") from None
 
 
+#: Mechanisms this process has unpickled, by a digest of their spec and URDF: a worker that
+#: receives the same robot with every chunk of a sweep builds its Pinocchio model (and the
+#: tables the algorithms keep per mechanism) once, not once per chunk.
+_RESTORED: dict[bytes, Mechanism] = {}
+_RESTORED_MAX = 8
+
+
 def _restore(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mechanism:
-    mechanism = Mechanism(spec, urdf_xml, urdf_source)
-    mechanism._home = home
+    key = hashlib.sha256(pickle.dumps((spec, urdf_xml, urdf_source))).digest()
+    mechanism = _RESTORED.get(key)
+    if mechanism is None:
+        mechanism = Mechanism(spec, urdf_xml, urdf_source)
+        mechanism._home = home
+        if len(_RESTORED) >= _RESTORED_MAX:
+            _RESTORED.pop(next(iter(_RESTORED)))
+        _RESTORED[key] = mechanism
     return mechanism
 
 
