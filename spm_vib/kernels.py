@@ -26,7 +26,9 @@ __all__ = [
     "add_closure_rows",
     "closure_error",
     "closure_system",
+    "integrate",
     "joint_screws",
+    "log3",
     "placements",
 ]
 
@@ -34,6 +36,18 @@ __all__ = [
 FREE_FLYER, REVOLUTE, PRISMATIC = 1, 2, 3
 #: Closure kinds, by the spec's names.
 CLOSURE_KINDS = {"point": 0, "weld": 1, "revolute": 2}
+
+
+@njit(cache=True, inline="always")
+def _quaternion_rotation(quaternion, M):  # pragma: no cover - compiled
+    """``M`` = the rotation of ``quaternion`` ``[x, y, z, w]`` (normalised first); returns the unit quaternion."""
+    x, y, z, w = quaternion[0], quaternion[1], quaternion[2], quaternion[3]
+    norm = np.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    M[0, 0], M[0, 1], M[0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
+    M[1, 0], M[1, 1], M[1, 2] = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
+    M[2, 0], M[2, 1], M[2, 2] = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
+    return x, y, z, w
 
 
 @njit(cache=True)
@@ -52,12 +66,7 @@ def _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  #
         kind = kinds[j]
         i = idx_q[j]
         if kind == FREE_FLYER:
-            x, y, z, w = q[i + 3], q[i + 4], q[i + 5], q[i + 6]
-            norm = np.sqrt(x * x + y * y + z * z + w * w)
-            x, y, z, w = x / norm, y / norm, z / norm, w / norm
-            M[0, 0], M[0, 1], M[0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
-            M[1, 0], M[1, 1], M[1, 2] = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
-            M[2, 0], M[2, 1], M[2, 2] = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
+            _quaternion_rotation(q[i + 3 : i + 7], M)
             m[0], m[1], m[2] = q[i], q[i + 1], q[i + 2]
         elif kind == REVOLUTE:
             ax, ay, az = axes[j, 0], axes[j, 1], axes[j, 2]
@@ -128,9 +137,9 @@ def joint_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
         _pose_screws(R[k], t[k], kinds, axes, idx_v, S[k])
 
 
-@njit(cache=True, inline="always")
-def _log3(R, out):  # pragma: no cover - compiled
-    """``out = log3(R)`` (rad), ``|out| <= pi``; the axis from the symmetric part near a half turn."""
+@njit(cache=True)
+def log3(R, out):  # pragma: no cover - compiled
+    """``out = log3(R)`` (rad, Pinocchio's ``log3``), ``|out| <= pi``; the axis from the symmetric part near a half turn."""
     sx, sy, sz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
     cos = (R[0, 0] + R[1, 1] + R[2, 2] - 1.0) / 2.0
     theta = np.arctan2(0.5 * np.sqrt(sx * sx + sy * sy + sz * sz), cos)
@@ -173,7 +182,7 @@ def closure_error(kind, R_a, p_a, R_b, p_b, out):  # pragma: no cover - compiled
         for a in range(3):
             for b in range(3):
                 relative[a, b] = R_a[a, 0] * R_b[b, 0] + R_a[a, 1] * R_b[b, 1] + R_a[a, 2] * R_b[b, 2]
-        _log3(relative, out[3:6])
+        log3(relative, out[3:6])
     elif kind == 2:
         out[3] = R_a[0, 2] * R_b[0, 0] + R_a[1, 2] * R_b[1, 0] + R_a[2, 2] * R_b[2, 0]
         out[4] = R_a[0, 2] * R_b[0, 1] + R_a[1, 2] * R_b[1, 1] + R_a[2, 2] * R_b[2, 1]
@@ -489,9 +498,8 @@ def _integrate(q, step, scale, integration, out):  # pragma: no cover - compiled
     for a in range(3):
         v[a] = scale * step[ff_pos[a]]
         w[a] = scale * step[ff_pos[3 + a]]
-    x, y, z, qw = q[ff_q + 3], q[ff_q + 4], q[ff_q + 5], q[ff_q + 6]
-    norm = np.sqrt(x * x + y * y + z * z + qw * qw)
-    x, y, z, qw = x / norm, y / norm, z / norm, qw / norm
+    R = np.empty((3, 3))
+    x, y, z, qw = _quaternion_rotation(q[ff_q + 3 : ff_q + 7], R)
     theta = np.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
     if theta < 1e-6:
         b, c, half_sinc = 0.5 - theta * theta / 24.0, 1.0 / 6.0 - theta * theta / 120.0, 0.5 - theta * theta / 48.0
@@ -501,10 +509,6 @@ def _integrate(q, step, scale, integration, out):  # pragma: no cover - compiled
     wv = np.array([w[1] * v[2] - w[2] * v[1], w[2] * v[0] - w[0] * v[2], w[0] * v[1] - w[1] * v[0]])
     wwv = np.array([w[1] * wv[2] - w[2] * wv[1], w[2] * wv[0] - w[0] * wv[2], w[0] * wv[1] - w[1] * wv[0]])
     local = v + b * wv + c * wwv
-    R = np.empty((3, 3))
-    R[0, 0], R[0, 1], R[0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * qw), 2 * (x * z + y * qw)
-    R[1, 0], R[1, 1], R[1, 2] = 2 * (x * y + z * qw), 1 - 2 * (x * x + z * z), 2 * (y * z - x * qw)
-    R[2, 0], R[2, 1], R[2, 2] = 2 * (x * z - y * qw), 2 * (y * z + x * qw), 1 - 2 * (x * x + y * y)
     for a in range(3):
         out[ff_q + a] = q[ff_q + a] + R[a, 0] * local[0] + R[a, 1] * local[1] + R[a, 2] * local[2]
     ex, ey, ez, ew = half_sinc * w[0], half_sinc * w[1], half_sinc * w[2], np.cos(0.5 * theta)  # exp(w) as a quaternion
@@ -514,6 +518,14 @@ def _integrate(q, step, scale, integration, out):  # pragma: no cover - compiled
     pw = qw * ew - (x * ex + y * ey + z * ez)
     norm = np.sqrt(px * px + py * py + pz * pz + pw * pw)
     out[ff_q + 3], out[ff_q + 4], out[ff_q + 5], out[ff_q + 6] = px / norm, py / norm, pz / norm, pw / norm
+
+
+@njit(cache=True)
+def integrate(q, dv, integration, out):  # pragma: no cover - compiled
+    """``out[k] = pin.integrate(q[k], dv[k])`` for every row: ``integration`` as in :func:`newton`
+    with every velocity column an unknown."""
+    for k in range(q.shape[0]):
+        _integrate(q[k], dv[k], 1.0, integration, out[k])
 
 
 @njit(cache=True)

@@ -1,10 +1,10 @@
-"""Rotation conversions over stacks: quaternions, roll-pitch-yaw, the rotation logarithm.
+"""Rotation conversions over stacks: quaternions and roll-pitch-yaw.
 
 Every function takes arrays with any leading axes (``(..., 3, 3)`` matrices). The conventions
 are Pinocchio's: quaternions stored ``[x, y, z, w]`` (its XYZQUAT order); roll-pitch-yaw with
-``R = Rz(yaw) Ry(pitch) Rx(roll)``, pitch in ``[-pi/2, pi/2]``; ``log3`` the rotation vector
-(rad) of ``R``, ``|log3| <= pi``. ``tests/test_tree_kinematics.py`` checks them against
-``pin.rpy`` and ``pin.log3``.
+``R = Rz(yaw) Ry(pitch) Rx(roll)``, pitch in ``[-pi/2, pi/2]``. ``tests/test_tree_kinematics.py``
+checks them against ``pin.Quaternion`` and ``pin.rpy``. (The compiled loops of
+:mod:`spm_vib.kernels` have their own scalar quaternion and ``log3``, checked there too.)
 """
 
 from __future__ import annotations
@@ -12,31 +12,11 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
-    "log3",
     "quaternion_from_rotation",
-    "rotation_from_quaternion",
     "rotation_from_rpy",
     "rpy_from_rotation",
     "rpy_rates_from_world_angular_velocity",
 ]
-
-
-def rotation_from_quaternion(quaternion: np.ndarray) -> np.ndarray:
-    """Rotation matrices ``(..., 3, 3)`` of quaternions ``(..., 4)`` stored ``[x, y, z, w]``
-    (Pinocchio's XYZQUAT order); the quaternions are normalised first."""
-    q = quaternion / np.linalg.norm(quaternion, axis=-1, keepdims=True)
-    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    R = np.empty(q.shape[:-1] + (3, 3))
-    R[..., 0, 0] = 1 - 2 * (y * y + z * z)
-    R[..., 0, 1] = 2 * (x * y - z * w)
-    R[..., 0, 2] = 2 * (x * z + y * w)
-    R[..., 1, 0] = 2 * (x * y + z * w)
-    R[..., 1, 1] = 1 - 2 * (x * x + z * z)
-    R[..., 1, 2] = 2 * (y * z - x * w)
-    R[..., 2, 0] = 2 * (x * z - y * w)
-    R[..., 2, 1] = 2 * (y * z + x * w)
-    R[..., 2, 2] = 1 - 2 * (x * x + y * y)
-    return R
 
 
 def quaternion_from_rotation(R: np.ndarray) -> np.ndarray:
@@ -95,32 +75,3 @@ def rpy_rates_from_world_angular_velocity(rpy: np.ndarray) -> np.ndarray:
     E[..., 1, 0], E[..., 1, 1] = -sy, cy
     E[..., 2, 0], E[..., 2, 1], E[..., 2, 2] = cy * sp / cp, sy * sp / cp, 1.0
     return E
-
-
-def log3(R: np.ndarray) -> np.ndarray:
-    """Rotation vectors (..., 3), rad, ``|log3(R)| <= pi``, with ``exp(skew(log3(R))) = R``.
-
-    Near the identity the series of ``theta / (2 sin theta)``; near ``theta = pi`` the axis from
-    the symmetric part of ``R`` (where the skew part vanishes), signed by the skew part.
-    """
-    skew_part = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], axis=-1)
-    cos = (np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0
-    theta = np.arctan2(0.5 * np.linalg.norm(skew_part, axis=-1), cos)  # accurate near 0 and pi, unlike arccos
-    small = theta < 1e-4
-    factor = np.where(small, 0.5 + theta**2 / 12.0, theta / (2.0 * np.sin(np.where(small, 1.0, theta))))
-    result = factor[..., None] * skew_part
-    near_pi = theta > np.pi - 1e-3
-    if np.any(near_pi):
-        Rn, tn, cn = R[near_pi], theta[near_pi], np.clip(cos[near_pi], -1.0, 1.0)
-        diagonal = np.stack([Rn[..., 0, 0], Rn[..., 1, 1], Rn[..., 2, 2]], axis=-1)
-        axis = np.sqrt(np.maximum((diagonal - cn[..., None]) / (1.0 - cn[..., None]), 0.0))
-        largest = np.argmax(axis, axis=-1)
-        # a_l a_j (1 - cos) = (R + R^T)_lj / 2 off the diagonal: each sign relative to the largest component
-        symmetric = Rn + np.swapaxes(Rn, -1, -2)
-        reference = np.take_along_axis(symmetric, largest[:, None, None].repeat(3, axis=-1), axis=-2)[:, 0, :]
-        signs = np.where(reference >= 0.0, 1.0, -1.0)
-        signs[np.arange(largest.size), largest] = 1.0
-        axis = axis * signs
-        overall = np.where(np.sum(axis * skew_part[near_pi], axis=-1) < 0.0, -1.0, 1.0)  # the skew part's side
-        result[near_pi] = (tn * overall)[:, None] * axis
-    return result

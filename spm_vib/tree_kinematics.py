@@ -25,10 +25,9 @@ import numpy as np
 import pinocchio as pin
 
 from . import kernels
-from .conventions import skew
 from .description.mechanism import Mechanism
 from .per_mechanism import per_mechanism
-from .rotations import quaternion_from_rotation, rotation_from_quaternion
+from .rotations import quaternion_from_rotation
 from .screws import cross
 
 __all__ = ["FramePlacements", "TreeKinematics", "TreePlacements", "tree_kinematics"]
@@ -68,32 +67,6 @@ class FramePlacements:
     positions: np.ndarray
 
 
-def _so3_left_jacobian(w: np.ndarray) -> np.ndarray:
-    """``V = I + (1 - cos t)/t^2 K + (t - sin t)/t^3 K^2`` (``K = skew(w)``, ``t = |w|``) for
-    rotation vectors ``(N, 3)``: ``exp6`` moves the origin by ``R V v``. Series below ``t = 1e-6``."""
-    t = np.linalg.norm(w, axis=-1)
-    K = skew(w)
-    small = t < 1e-6
-    safe = np.where(small, 1.0, t)
-    b = np.where(small, 0.5 - t**2 / 24.0, (1.0 - np.cos(safe)) / safe**2)
-    c = np.where(small, 1.0 / 6.0 - t**2 / 120.0, (safe - np.sin(safe)) / safe**3)
-    return np.eye(3) + b[:, None, None] * K + c[:, None, None] * (K @ K)
-
-
-def _quaternion_exp(w: np.ndarray) -> np.ndarray:
-    """Unit quaternions ``[x, y, z, w]`` (N, 4) of the rotations ``exp(skew(w))``, ``w`` (N, 3) rad."""
-    t = np.linalg.norm(w, axis=-1)
-    small = t < 1e-6
-    half_sinc = np.where(small, 0.5 - t**2 / 48.0, np.sin(0.5 * t) / np.where(small, 1.0, t))  # sin(t/2) / t
-    return np.concatenate([half_sinc[:, None] * w, np.cos(0.5 * t)[:, None]], axis=1)
-
-
-def _quaternion_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton products ``a b`` (N, 4) of quaternions stored ``[x, y, z, w]``: the rotation ``R_a R_b``."""
-    va, wa, vb, wb = a[:, 0:3], a[:, 3:4], b[:, 0:3], b[:, 3:4]
-    return np.concatenate([wa * vb + wb * va + cross(va, vb), wa * wb - np.sum(va * vb, axis=1, keepdims=True)], axis=1)
-
-
 class TreeKinematics:
     """The kinematic tables of one mechanism's tree, and its stacked forward kinematics.
 
@@ -128,6 +101,9 @@ class TreeKinematics:
         self.kinds[self.one_dof] = np.where(self.revolute, kernels.REVOLUTE, kernels.PRISMATIC)
         self.joint_axes = np.zeros((model.njoints, 3))
         self.joint_axes[self.one_dof] = self.axes
+        column_q = np.full(model.nv, -1, dtype=np.int64)  # the q index of each 1-DOF joint's velocity column
+        column_q[self.one_dof_v] = self.one_dof_q
+        self.integration = (column_q, np.int64(self.ff_q), np.arange(self.ff_v, self.ff_v + 6, dtype=np.int64))
         self.tables = (self.parents, self.kinds, self.placement_rotations, self.placement_translations, self.joint_axes, self.idx_q, self.idx_v)
         self.supports = np.zeros((model.njoints, model.nv), dtype=bool)
         for j in range(1, model.njoints):
@@ -206,18 +182,11 @@ class TreeKinematics:
     # -- configuration space -------------------------------------------------------------
 
     def integrate(self, q: np.ndarray, dv: np.ndarray) -> np.ndarray:
-        """``pin.integrate(model, q, dv)`` for every row: 1-DOF joints add, the free-flyer moves
-        by ``exp6`` of its local ``[v; w]`` (N, nq) <- (N, nq), (N, nv): the translation by
-        ``R V(w) v``, the quaternion times that of ``exp(w)`` (then normalised)."""
-        out = np.array(q, dtype=float)
-        out[:, self.one_dof_q] += dv[:, self.one_dof_v]
-        linear, angular = dv[:, self.ff_v : self.ff_v + 3], dv[:, self.ff_v + 3 : self.ff_v + 6]
-        if np.any(linear) or np.any(angular):
-            i = self.ff_q
-            quaternion = q[:, i + 3 : i + 7]
-            out[:, i : i + 3] = q[:, i : i + 3] + np.einsum("nij,nj->ni", rotation_from_quaternion(quaternion) @ _so3_left_jacobian(angular), linear)
-            product = _quaternion_product(quaternion, _quaternion_exp(angular))
-            out[:, i + 3 : i + 7] = product / np.linalg.norm(product, axis=1, keepdims=True)
+        """``pin.integrate(model, q, dv)`` for every row (N, nq) <- (N, nq), (N, nv): 1-DOF joints
+        add, the free-flyer moves by ``exp6`` of its local ``[v; w]`` (:func:`spm_vib.kernels.integrate`)."""
+        q, dv = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(dv, dtype=float)
+        out = np.empty_like(q)
+        kernels.integrate(q, dv, self.integration, out)
         return out
 
     def free_flyer_configuration(self, rotations: np.ndarray, translations: np.ndarray) -> np.ndarray:

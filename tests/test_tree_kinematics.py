@@ -16,10 +16,9 @@ from _helpers import robot
 
 import spm_vib
 from spm_vib.conventions import twist_from_pinocchio
+from spm_vib.kernels import log3
 from spm_vib.rotations import (
-    log3,
     quaternion_from_rotation,
-    rotation_from_quaternion,
     rotation_from_rpy,
     rpy_from_rotation,
     rpy_rates_from_world_angular_velocity,
@@ -101,7 +100,9 @@ def _rotations(seed: int) -> np.ndarray:
 
 def test_log3_matches_pinocchio_and_inverts_exp():
     R = _rotations(2)
-    w = log3(R)
+    w = np.zeros((len(R), 3))
+    for Rn, wn in zip(R, w):
+        log3(np.ascontiguousarray(Rn), wn)
     for Rn, wn in zip(R, w):
         np.testing.assert_allclose(pin.exp3(wn), Rn, atol=1e-12)
         assert np.linalg.norm(wn) <= np.pi + 1e-12
@@ -112,8 +113,8 @@ def test_log3_matches_pinocchio_and_inverts_exp():
 def test_quaternions_round_trip_and_match_pinocchio_up_to_sign():
     R = _rotations(4)
     quaternion = quaternion_from_rotation(R)
-    np.testing.assert_allclose(rotation_from_quaternion(quaternion), R, atol=TIGHT)
     for Rn, qn in zip(R, quaternion):
+        np.testing.assert_allclose(pin.Quaternion(qn[3], *qn[:3]).toRotationMatrix(), Rn, atol=TIGHT)
         reference = pin.Quaternion(Rn).coeffs()
         assert min(np.abs(reference - qn).max(), np.abs(reference + qn).max()) < TIGHT
 
