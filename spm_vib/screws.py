@@ -18,14 +18,13 @@ def cross(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
     if a.ndim == 1 and b.ndim == 1:
         return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
     out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-
-    def part(array: np.ndarray, k: int) -> np.ndarray:
-        return array[(slice(None),) * (axis % array.ndim) + (k,)]
-
-    for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
-        target = part(out, k)
-        np.multiply(part(a, i), part(b, j), out=target)
-        target -= part(a, j) * part(b, i)
+    lead_a, lead_b, lead_out = ((slice(None),) * (axis % x.ndim) for x in (a, b, out))
+    a0, a1, a2 = a[lead_a + (0,)], a[lead_a + (1,)], a[lead_a + (2,)]
+    b0, b1, b2 = b[lead_b + (0,)], b[lead_b + (1,)], b[lead_b + (2,)]
+    for k, (p, q, r, s) in enumerate(((a1, b2, a2, b1), (a2, b0, a0, b2), (a0, b1, a1, b0))):
+        target = out[lead_out + (k,)]
+        np.multiply(p, q, out=target)
+        target -= r * s
     return out
 
 
