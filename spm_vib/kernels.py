@@ -238,11 +238,7 @@ def _evaluate_pose(
     frame_joint, R_frame, t_frame = frames
     kind, chain, first, cols_a, n_a, cols_b, n_b = closures
     codes, coordinate_row, platform_cols = coordinates
-    R, t, RF, pF, S = work
-    error = np.empty(6)
-    w = np.empty(3)
-    v = np.empty(3)
-    rows = np.empty(6)
+    R, t, RF, pF, S, error, w, v, rows = work
     _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t)
     for f in range(frame_joint.shape[0]):
         _frame(R, t, frame_joint[f], R_frame[f], t_frame[f], RF[f], pF[f])
@@ -278,7 +274,18 @@ def _evaluate_pose(
 
 @njit(cache=True)
 def _work(nj, nf, nv):  # pragma: no cover - compiled
-    return np.empty((nj, 3, 3)), np.empty((nj, 3)), np.empty((nf, 3, 3)), np.empty((nf, 3)), np.zeros((6, nv))
+    """Workspaces of :func:`_evaluate_pose`: joint and frame placements, screws, and 6- and 3-vectors."""
+    return (
+        np.empty((nj, 3, 3)),
+        np.empty((nj, 3)),
+        np.empty((nf, 3, 3)),
+        np.empty((nf, 3)),
+        np.zeros((6, nv)),
+        np.empty(6),
+        np.empty(3),
+        np.empty(3),
+        np.empty(6),
+    )
 
 
 @njit(cache=True)
@@ -424,9 +431,9 @@ def _lu_substitute(LU, pivots, b, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _block(J, r, rows, n_rows, cols, n_cols, b):  # pragma: no cover - compiled
-    A = np.empty((n_rows[b], n_cols[b]))
-    rhs = np.empty(n_rows[b])
+def _block(J, r, rows, n_rows, cols, n_cols, b, A, rhs):  # pragma: no cover - compiled
+    """Block ``b`` of ``J`` and ``r`` into the leading part of the workspaces ``A``, ``rhs``; returns those views."""
+    A, rhs = A[: n_rows[b], : n_cols[b]], rhs[: n_rows[b]]
     for i in range(n_rows[b]):
         rhs[i] = r[rows[b, i]]
         for j in range(n_cols[b]):
@@ -435,21 +442,21 @@ def _block(J, r, rows, n_rows, cols, n_cols, b):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _solve_blocks(J, r, blocks, step):  # pragma: no cover - compiled
+def _solve_blocks(J, r, blocks, step, work):  # pragma: no cover - compiled
     """The Gauss-Newton step ``-J^+ r`` block by independent block: Gaussian elimination where a
-    block is square and regular, the least-squares (minimum-norm) solution otherwise."""
+    block is square and regular, the least-squares (minimum-norm) solution otherwise.
+    ``work``: (matrix, vector, solution, pivots) workspaces of the largest block."""
     rows, n_rows, cols, n_cols = blocks
+    work_A, work_r, work_x, pivots = work
     for b in range(n_rows.shape[0]):
-        A, rhs = _block(J, r, rows, n_rows, cols, n_cols, b)
-        x = np.empty(n_cols[b])
-        solved = False
-        if n_rows[b] == n_cols[b]:
-            LU, pivots = A.copy(), np.empty(n_rows[b], dtype=np.int64)
-            solved = _lu_factor(LU, pivots)
-            if solved:
-                _lu_substitute(LU, pivots, rhs.copy(), x)
-        if not solved:
-            x = np.linalg.lstsq(A, rhs, rcond=np.finfo(np.float64).eps * max(n_rows[b], n_cols[b]))[0]
+        A, rhs = _block(J, r, rows, n_rows, cols, n_cols, b, work_A, work_r)
+        x = work_x[: n_cols[b]]
+        solved = n_rows[b] == n_cols[b] and _lu_factor(A, pivots)
+        if solved:
+            _lu_substitute(A, pivots, rhs, x)
+        else:  # singular or not square: least squares on the block read again (the factorisation overwrote it)
+            A, rhs = _block(J, r, rows, n_rows, cols, n_cols, b, work_A, work_r)
+            x = np.linalg.lstsq(A.copy(), rhs.copy(), rcond=np.finfo(np.float64).eps * max(n_rows[b], n_cols[b]))[0]
         for j in range(n_cols[b]):
             step[cols[b, j]] = -x[j]
 
@@ -463,7 +470,7 @@ def _certified(J, blocks, ratio):  # pragma: no cover - compiled
     for b in range(n_rows.shape[0]):
         if n_rows[b] != n_cols[b]:
             return False
-        A, _ = _block(J, J[:, 0], rows, n_rows, cols, n_cols, b)
+        A, _ = _block(J, J[:, 0], rows, n_rows, cols, n_cols, b, np.empty((n_rows[b], n_cols[b])), np.empty(n_rows[b]))
         size = n_rows[b]
         for i in range(size):
             for j in range(size):
@@ -571,6 +578,8 @@ def newton(  # pragma: no cover - compiled
     trial_R, trial_p = np.empty((3, 3)), np.empty(3)
     step = np.zeros(c)
     q_trial = np.empty(q.shape[1])
+    r_max, c_max = max(blocks[1].max(), 1), max(blocks[3].max(), 1)
+    solve_work = (np.empty((r_max, c_max)), np.empty(r_max), np.empty(c_max), np.empty(r_max, dtype=np.int64))
     for n in range(q.shape[0]):
         _evaluate_pose(
             q[n], targets[n], tree, frames, columns, closures, coordinates, True, work, residual[n], jacobian[n], chain_errors[n], platform_R[n], platform_p[n]
@@ -578,7 +587,7 @@ def newton(  # pragma: no cover - compiled
         for _ in range(iterations):
             if _max_abs(residual[n]) < tolerance:
                 break
-            _solve_blocks(jacobian[n], residual[n], blocks, step)
+            _solve_blocks(jacobian[n], residual[n], blocks, step, solve_work)
             norm = np.sqrt(np.sum(residual[n] ** 2))
             scale, accepted = 1.0, False
             while scale > 1e-6:
