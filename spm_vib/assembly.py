@@ -26,6 +26,7 @@ from .conventions import RANK_RATIO, format_singular_value
 from .description.mechanism import ASSEMBLY_HOOKS, Closure, Mechanism
 from .errors import (
     AssemblyError,
+    InvalidArgumentError,
     PoseOutsideWorkspaceError,
     SingularPoseError,
     UnreachablePoseError,
@@ -517,7 +518,7 @@ def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.n
         where one is at fault, the chain and joint.
     """
     target = mechanism.spec.home_pose if target is None else target
-    return assemble_stack(mechanism, [target], None if initial_q is None else np.asarray(initial_q, dtype=float)[None]).configuration(0)
+    return assemble_stack(mechanism, [target], initial_q).configuration(0)
 
 
 def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: np.ndarray | None = None) -> AssemblyStack:
@@ -538,7 +539,9 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     values, failures = check_targets(mechanism, targets)
     names = target_coordinate_names(mechanism)
     six_dof = spec.independent_coordinates is None
-    q = np.array(np.broadcast_to(mechanism.warm_start() if initial_q is None else initial_q, (n, mechanism.model.nq)), dtype=float)
+    q = np.array(
+        np.broadcast_to(mechanism.warm_start() if initial_q is None else _checked_start(mechanism, initial_q, n), (n, mechanism.model.nq)), dtype=float
+    )
     tree = tree_kinematics(mechanism)
     active = np.array([f is None for f in failures], dtype=bool)
     index = np.flatnonzero(active)
@@ -573,6 +576,24 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
             if failures[i] is None and isinstance(targets[i], Pose):
                 failures[i] = _dependent_coordinates_failure(mechanism, targets[i], rotations[i], positions[i], label(k))
     return AssemblyStack(mechanism, values, q, rotations, positions, residuals, tuple(failures))
+
+
+def _checked_start(mechanism: Mechanism, initial_q: object, n: int) -> np.ndarray:
+    """``initial_q`` as finite numbers of shape (nq,) or (N, nq).
+
+    Raises:
+        InvalidArgumentError: naming the shape expected, or the value that is not finite.
+    """
+    nq = mechanism.model.nq
+    try:
+        q = np.asarray(initial_q, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"{mechanism.name}: initial_q must be {nq} numbers (a Pinocchio configuration), got {type(initial_q).__name__}") from None
+    if q.shape not in ((nq,), (n, nq), (1, nq)):
+        raise InvalidArgumentError(f"{mechanism.name}: initial_q must have {nq} values (a Pinocchio configuration) per target, got shape {q.shape}")
+    if not np.all(np.isfinite(q)):
+        raise InvalidArgumentError(f"{mechanism.name}: initial_q holds values that are not finite")
+    return q
 
 
 def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target]) -> AssemblyStack:

@@ -379,9 +379,11 @@ def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, 
 
 @njit(cache=True, inline="always")
 def _max_abs(x):  # pragma: no cover - compiled
+    """``max |x|``, infinite where ``x`` holds a NaN (so that NaN never passes a tolerance)."""
     largest = 0.0
     for value in x:
-        largest = max(largest, abs(value))
+        if not abs(value) <= largest:  # also true for NaN
+            largest = abs(value) if value == value else np.inf
     return largest
 
 

@@ -9,6 +9,8 @@ others as if they were alone.
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -104,3 +106,24 @@ def test_check_targets_messages_name_the_coordinate_and_the_workspace():
 def test_an_empty_stack_is_empty():
     stack = assemble_stack(robot("gough_stewart"), [])
     assert stack.q.shape == (0, robot("gough_stewart").model.nq) and stack.failures == ()
+
+
+@pytest.mark.parametrize(
+    ("start", "message"),
+    [
+        (np.zeros(3), "initial_q must have 25 values (a Pinocchio configuration) per target, got shape (3,)"),
+        ("abc", "initial_q must be 25 numbers (a Pinocchio configuration), got str"),
+        (np.full(25, np.nan), "initial_q holds values that are not finite"),
+    ],
+)
+def test_a_bad_start_is_refused_with_one_clear_error(start, message):
+    mechanism = robot("gough_stewart")
+    with pytest.raises(spm_vib.InvalidArgumentError, match=re.escape(message)):
+        assemble(mechanism, mechanism.spec.home_pose, initial_q=start)
+
+
+def test_a_start_far_off_fails_as_unreachable_not_as_nan():
+    """A start whose residual overflows must not pass the tolerance (NaN compares false)."""
+    mechanism = robot("gough_stewart")
+    with pytest.raises(spm_vib.UnreachablePoseError, match="cannot be closed"):
+        assemble(mechanism, mechanism.spec.home_pose, initial_q=np.full(mechanism.model.nq, 1e300))

@@ -386,9 +386,7 @@ def vibration_model(
     if configuration is not None:
         assembly = AssemblyStack.of(mechanism, [configuration])
     else:
-        assembly = assemble_stack(
-            mechanism, [mechanism.spec.home_pose if pose is None else pose], None if initial_q is None else np.asarray(initial_q, dtype=float)[None]
-        )
+        assembly = assemble_stack(mechanism, [mechanism.spec.home_pose if pose is None else pose], initial_q)
     return vibration_model_stack(mechanism, assembly, rows=rows, gravity=gravity, constraint_stiffness_scale=constraint_stiffness_scale, metric=metric).at(0)
 
 
