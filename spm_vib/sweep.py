@@ -1,8 +1,8 @@
 """Sweeps of the vibration model over many poses and over a design parameter (section 4.3).
 
 :func:`workspace_grid` lays a grid over a robot's workspace box, :func:`sweep_poses` evaluates
-the vibration model (natural frequencies, local VRI) at every target, warm-starting each
-assembly from the previous successful configuration, and :func:`sweep_design` rebuilds a
+the vibration model (natural frequencies, local VRI) at every target, a chunk of
+:data:`CHUNK_SIZE` targets as one stack (:data:`CHUNK_SIZE` says where each assembly starts), and :func:`sweep_design` rebuilds a
 benchmark robot for each value of one of its parameters and sweeps it. A pose that cannot be
 evaluated (outside the workspace, unreachable, singular, unstable) is kept, marked
 ``ok=False`` with its reason; its numbers are NaN.
