@@ -524,20 +524,34 @@ def _run_chunks(
             out.put(start, _sweep_chunk(mechanism, targets[start : start + CHUNK_SIZE], n_modes, options, bar))
         return
     pool = None
+    per_task = 1  # a client's cluster balances chunk by chunk
     if client is None:
         from concurrent.futures import ProcessPoolExecutor
 
         pool = client = ProcessPoolExecutor(max_workers=min(workers, len(starts)))
+        per_task = max(1, len(starts) // (TASKS_PER_WORKER * workers))
+    tasks = [starts[i : i + per_task] for i in range(0, len(starts), per_task)]
     try:
-        futures = [client.submit(_sweep_chunk, mechanism, list(targets[start : start + CHUNK_SIZE]), n_modes, options) for start in starts]
-        for start, future in zip(starts, futures):
-            chunk = future.result()
-            out.put(start, chunk)
-            for ok in chunk.ok:
-                bar.update(bool(ok))
+        futures = [client.submit(_sweep_task, mechanism, [list(targets[s : s + CHUNK_SIZE]) for s in task], n_modes, options) for task in tasks]
+        for task, future in zip(tasks, futures):
+            for start, chunk in zip(task, future.result()):
+                out.put(start, chunk)
+                for ok in chunk.ok:
+                    bar.update(bool(ok))
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
+
+
+#: Tasks per worker of a local process pool: each task is a run of chunks, so the robot and the
+#: call travel a few times per worker rather than once per chunk, and the workers still share
+#: the load evenly.
+TASKS_PER_WORKER = 4
+
+
+def _sweep_task(mechanism: Mechanism, chunks: Sequence[Sequence[Target]], n_modes: int, options: dict[str, Any]) -> list[_SweepArrays]:
+    """:func:`_sweep_chunk` of each chunk of a run, in order (the unit of work sent to a worker)."""
+    return [_sweep_chunk(mechanism, chunk, n_modes, options) for chunk in chunks]
 
 
 def sweep_poses(
