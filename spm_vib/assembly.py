@@ -245,11 +245,11 @@ def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> 
     error = error[: closure.n_equations]
     if frame_jacobian is None:
         return error, None
-    rows = np.zeros((closure.n_equations, frame_jacobian(closure.chain_frame_id).shape[1]))
+    rows = None
     for frame, sign in ((closure.chain_frame_id, 1.0), (closure.other_frame_id, -1.0)):
-        J = frame_jacobian(frame)  # [v; w] per column
-        for column in range(J.shape[1]):
-            kernels.add_closure_rows(kind, a.rotation, b.rotation, J[3:6, column].copy(), J[0:3, column].copy(), sign, rows[:, column])
+        J = np.ascontiguousarray(frame_jacobian(frame))  # [v; w] per column
+        rows = np.zeros((closure.n_equations, J.shape[1])) if rows is None else rows
+        kernels.add_closure_rows_of_frame(kind, a.rotation, b.rotation, J, sign, rows)
     return error, rows
 
 

@@ -24,6 +24,7 @@ __all__ = [
     "PRISMATIC",
     "REVOLUTE",
     "add_closure_rows",
+    "add_closure_rows_of_frame",
     "closure_error",
     "closure_system",
     "integrate",
@@ -208,6 +209,18 @@ def add_closure_rows(kind, R_a, R_b, w, v, sign, out):  # pragma: no cover - com
             ux, uy, uz = R_b[0, row], R_b[1, row], R_b[2, row]
             tx, ty, tz = zy * uz - zz * uy, zz * ux - zx * uz, zx * uy - zy * ux  # z_a x (x_b or y_b)
             out[3 + row] += sign * (tx * w[0] + ty * w[1] + tz * w[2])
+
+
+@njit(cache=True)
+def add_closure_rows_of_frame(kind, R_a, R_b, J, sign, out):  # pragma: no cover - compiled
+    """:func:`add_closure_rows` for every column of a frame Jacobian ``J`` (6, nv) in Pinocchio's
+    ``LOCAL_WORLD_ALIGNED`` order ``[v; w]``, into ``out`` (n_equations, nv)."""
+    w = np.empty(3)
+    v = np.empty(3)
+    for column in range(J.shape[1]):
+        for a in range(3):
+            v[a], w[a] = J[a, column], J[3 + a, column]
+        add_closure_rows(kind, R_a, R_b, w, v, sign, out[:, column])
 
 
 @njit(cache=True, inline="always")
