@@ -171,6 +171,28 @@ def target_coordinate_names(mechanism: Mechanism) -> tuple[str, ...]:
     return tuple(mechanism.spec.independent_coordinates or COORDINATE_NAMES[:6])
 
 
+def _is_real(value: object) -> bool:
+    """A real number (not a bool: ``True`` is no coordinate)."""
+    return isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, (bool, np.bool_))
+
+
+def _finite(value: float) -> bool:
+    try:
+        return math.isfinite(value)
+    except OverflowError:  # an integer beyond any float
+        return False
+
+
+def _target_list(targets: object) -> list:
+    """``targets`` as a list; a single target given where a list is expected is refused."""
+    if isinstance(targets, (Pose, Mapping, str, bytes)):
+        raise InvalidArgumentError(f"targets must be a sequence of targets (Pose objects or mappings of coordinates), got one {type(targets).__name__}")
+    try:
+        return list(targets)
+    except TypeError:
+        raise InvalidArgumentError(f"targets must be a sequence of targets (Pose objects or mappings of coordinates), got {type(targets).__name__}") from None
+
+
 def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.ndarray, list[AssemblyError | None]]:
     """Validate targets as :func:`check_target` does, all at once.
 
@@ -206,7 +228,7 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
             failures[i] = AssemblyError(f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; got {', '.join(values) or 'none'}")
             continue
         for name, value in values.items():
-            if not (type(value) is float or isinstance(value, (int, float, np.floating, np.integer))) or not math.isfinite(value):
+            if not (type(value) is float or _is_real(value)) or not _finite(value):
                 failures[i] = AssemblyError(f"{spec.name}: pose coordinate {name}={value!r} is not a finite number")
                 break
         else:
@@ -401,9 +423,11 @@ class ClosureSystem:
     def evaluate(self, q: np.ndarray, targets: np.ndarray | None = None, with_jacobian: bool = True) -> ClosureState:
         """The equations at configurations ``q`` (N, nq) for coordinate targets (N, len(coordinates)),
         by the compiled loop :func:`spm_vib.kernels.closure_system`."""
-        q = np.ascontiguousarray(q, dtype=float)
+        q = self.tree._configurations(q)
         n = q.shape[0]
         targets = np.zeros((n, 0)) if targets is None else np.ascontiguousarray(targets, dtype=float)
+        if targets.ndim != 2 or targets.shape[0] != n or targets.shape[1] < len(self.coordinates):
+            raise InvalidArgumentError(f"coordinate targets must be an array ({n}, {len(self.coordinates)}), got shape {targets.shape}")
         residual = np.empty((n, self.n_rows))
         jacobian = np.zeros((n, self.n_rows, self.columns.size) if with_jacobian else (1, 1, 1))
         chain_errors = np.empty((n, len(self.mechanism.chains)))
@@ -470,11 +494,31 @@ class AssemblyStack:
 
     @classmethod
     def of(cls, mechanism: Mechanism, configurations: Sequence[Configuration]) -> AssemblyStack:
-        """The stack of configurations already assembled."""
+        """The stack of configurations already assembled (each checked: ``mechanism``'s size of
+        ``q`` and its closures closed to :data:`RESIDUAL_TOLERANCE`).
+
+        Raises:
+            InvalidArgumentError: an entry that is not a :class:`Configuration` of this mechanism.
+            AssemblyError: a configuration whose chains are not closed.
+        """
+        configurations = list(configurations)
+        nq = mechanism.model.nq
+        for k, c in enumerate(configurations):
+            if not isinstance(c, Configuration):
+                raise InvalidArgumentError(f"{mechanism.name}: configuration {k} is a {type(c).__name__}, not a Configuration")
+            if np.shape(c.q) != (nq,) or not np.all(np.isfinite(c.q)):
+                raise InvalidArgumentError(
+                    f"{mechanism.name}: configuration {k} has q of shape {np.shape(c.q)}, not {nq} finite values (is it another robot's?)"
+                )
+        if configurations:
+            state = closure_system(mechanism, (), platform_fixed=False).evaluate(np.array([c.q for c in configurations]), None, with_jacobian=False)
+            worst = np.max(state.chain_errors, axis=1, initial=0.0)
+            for k in np.flatnonzero(~(worst <= RESIDUAL_TOLERANCE)):
+                raise AssemblyError(f"{mechanism.name}: configuration {k} does not close its chains (closure error {worst[k]:.3g}; assemble it first)")
         rotations = np.array([c.pose.rotation for c in configurations]).reshape(-1, 3, 3)
         positions = np.array([c.pose.position for c in configurations]).reshape(-1, 3)
-        residuals = np.array([c.closure_residuals for c in configurations], dtype=float).reshape(len(configurations), -1)
-        q = np.array([c.q for c in configurations], dtype=float).reshape(len(configurations), -1)
+        residuals = np.array([c.closure_residuals for c in configurations], dtype=float).reshape(len(configurations), len(mechanism.chains))
+        q = np.array([c.q for c in configurations], dtype=float).reshape(len(configurations), nq)
         values, _ = check_targets(mechanism, [c.pose for c in configurations])
         return cls(mechanism, values, q, rotations, positions, residuals, (None,) * len(configurations))
 
@@ -535,6 +579,7 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
             home is known, :func:`initial_guess`) for all.
     """
     spec = mechanism.spec
+    targets = _target_list(targets)
     n = len(targets)
     values, failures = check_targets(mechanism, targets)
     names = target_coordinate_names(mechanism)
@@ -593,6 +638,14 @@ def _checked_start(mechanism: Mechanism, initial_q: object, n: int) -> np.ndarra
         raise InvalidArgumentError(f"{mechanism.name}: initial_q must have {nq} values (a Pinocchio configuration) per target, got shape {q.shape}")
     if not np.all(np.isfinite(q)):
         raise InvalidArgumentError(f"{mechanism.name}: initial_q holds values that are not finite")
+    i = mechanism.model.idx_qs[mechanism.platform_joint_id]
+    quaternion = q[..., i + 3 : i + 7]
+    largest = np.max(np.abs(quaternion), axis=-1, keepdims=True)
+    if np.any(largest == 0.0):
+        raise InvalidArgumentError(f"{mechanism.name}: initial_q's platform quaternion (entries {i + 3}-{i + 6}) is zero")
+    scaled = quaternion / largest  # normalised without overflow or underflow
+    q = q.copy()
+    q[..., i + 3 : i + 7] = scaled / np.linalg.norm(scaled, axis=-1, keepdims=True)
     return q
 
 

@@ -276,6 +276,7 @@ def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
         with OutputFiles() as own:
             return run_quantity_map(args, mechanism, targets, axes, own)
     from .cli_common import _fmt_coordinates
+    from .finite import require_finite
     from .pose import pose_coordinates
     from .vibration.model import vibration_model
 
@@ -289,9 +290,11 @@ def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
         try:
             model = vibration_model(mechanism, target, rows=args.rows, initial_q=initial_q, metric=args.metric)
             result = tool_stiffness(model, args.model)
-            values[i] = (
+            value = (
                 result.min_translational_stiffness if args.quantity == "min_translational_stiffness" else float(np.linalg.norm(result.deflection(load)[3:6]))
             )
+            require_finite(f"the {args.quantity}", value, "the load and the robot's stiffness")
+            values[i] = value
         except SpmVibError as error:
             reasons[i] = str(error) or type(error).__name__
             continue

@@ -7,6 +7,9 @@ function here loops over the configurations, and per configuration over the join
 3-vectors and 3x3 matrices written out. Conventions as in :mod:`spm_vib.tree_kinematics`:
 world-from-joint placements, screws ``[w; v_o]``, quaternions ``[x, y, z, w]``.
 
+The loops index their arrays without bounds checks: call them through the wrappers that check
+the shapes (:class:`~spm_vib.tree_kinematics.TreeKinematics`, :class:`~spm_vib.assembly.ClosureSystem`).
+
 The closure formulas (:func:`closure_error`, :func:`add_closure_rows`) are the one statement
 of the equations of docs/method.md section 1: the assembly's kernel and
 :func:`~spm_vib.assembly.closure_equations` (one Pinocchio configuration, the compliant

@@ -99,5 +99,5 @@ def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
 
 
 def format_coordinates(values: Mapping[str, float]) -> str:
-    """``name=value`` pairs for messages."""
-    return ", ".join(f"{k}={v:.6g}" for k, v in values.items())
+    """``name=value`` pairs for messages (round-off below 1e-12 printed as 0, as in :class:`Pose`)."""
+    return ", ".join(f"{k}={0.0 if abs(v) < 1e-12 else v:.6g}" for k, v in values.items())

@@ -25,7 +25,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from .assembly import Target, assemble_from_neighbours
+from .assembly import Target, _target_list, assemble_from_neighbours
 from .conventions import DIRECTION_NAMES
 from .description.mechanism import Mechanism
 from .errors import (
@@ -390,7 +390,7 @@ def _requested_coordinates(mechanism: Mechanism, target: Target) -> dict[str, fl
     for name, value in target.items():
         try:
             values[str(name)] = float(value)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             values[str(name)] = float("nan")
     return values
 
@@ -606,7 +606,7 @@ def sweep_poses(
     settings = VriOptions(c1=c1, c2=c2, gravity=bool(gravity), clearance=bool(clearance), offset=offset, normalisation=normalisation)
     check_choice("metric", metric, METRICS)
     workers = _check_workers(workers, client)
-    targets = list(targets)
+    targets = _target_list(targets)
     n_poses = len(targets)
     n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
     arrays = _SweepArrays.empty(n_poses, n_modes)

@@ -26,6 +26,7 @@ import pinocchio as pin
 
 from . import kernels
 from .description.mechanism import Mechanism
+from .errors import InvalidArgumentError
 from .per_mechanism import per_mechanism
 from .rotations import quaternion_from_rotation
 from .screws import cross
@@ -114,6 +115,13 @@ class TreeKinematics:
         self.lower = model.lowerPositionLimit
         self.upper = model.upperPositionLimit
 
+    def _configurations(self, q: np.ndarray) -> np.ndarray:
+        """``q`` as a C-contiguous float array (N, nq), checked: the compiled loops index it unchecked."""
+        q = np.ascontiguousarray(q, dtype=float)
+        if q.ndim != 2 or q.shape[1] != self.nq:
+            raise InvalidArgumentError(f"configurations must be an array (N, {self.nq}), got shape {q.shape}")
+        return q
+
     def _motion_axes(self, model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
         """Each 1-DOF joint's unit axis in its own frame and whether it is revolute, read from
         Pinocchio's joint Jacobian at the neutral configuration."""
@@ -132,7 +140,7 @@ class TreeKinematics:
 
     def placements(self, q: np.ndarray) -> TreePlacements:
         """World placement of every joint for configurations ``q`` (N, nq): ``data.oMi``."""
-        q = np.ascontiguousarray(q, dtype=float)
+        q = self._configurations(q)
         rotations = np.empty((q.shape[0], self.njoints, 3, 3))
         translations = np.empty((q.shape[0], self.njoints, 3))
         parents, kinds, R_place, t_place, axes, idx_q, _ = self.tables
@@ -184,7 +192,9 @@ class TreeKinematics:
     def integrate(self, q: np.ndarray, dv: np.ndarray) -> np.ndarray:
         """``pin.integrate(model, q, dv)`` for every row (N, nq) <- (N, nq), (N, nv): 1-DOF joints
         add, the free-flyer moves by ``exp6`` of its local ``[v; w]`` (:func:`spm_vib.kernels.integrate`)."""
-        q, dv = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(dv, dtype=float)
+        q, dv = self._configurations(q), np.ascontiguousarray(dv, dtype=float)
+        if dv.shape != (q.shape[0], self.nv):
+            raise InvalidArgumentError(f"velocity steps must be an array (N, {self.nv}) for {q.shape[0]} configurations, got shape {dv.shape}")
         out = np.empty_like(q)
         kernels.integrate(q, dv, self.integration, out)
         return out

@@ -127,3 +127,45 @@ def test_a_start_far_off_fails_as_unreachable_not_as_nan():
     mechanism = robot("gough_stewart")
     with pytest.raises(spm_vib.UnreachablePoseError, match="cannot be closed"):
         assemble(mechanism, mechanism.spec.home_pose, initial_q=np.full(mechanism.model.nq, 1e300))
+
+
+def test_hostile_targets_fail_alone_and_a_single_target_is_not_a_list():
+    mechanism = robot("tricept")
+    good = {"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}
+    stack = assemble_stack(mechanism, [good, {**good, "tool_x": 10**400}, {**good, "tool_x": True}, {**good, "tool_x": np.True_}])
+    assert stack.ok.tolist() == [True, False, False, False]
+    for failure in stack.failures[1:]:
+        assert isinstance(failure, AssemblyError) and "is not a finite number" in str(failure)
+    for single in (good, Pose(np.zeros(3))):
+        with pytest.raises(spm_vib.InvalidArgumentError, match="must be a sequence of targets"):
+            assemble_stack(mechanism, single)
+    assert assemble_stack(mechanism, (t for t in [good])).ok.tolist() == [True]  # any iterable
+
+
+def test_a_start_is_normalised_and_a_zero_quaternion_refused():
+    mechanism = robot("rrr3_spherical")  # fewer DOFs: the platform's quaternion is an unknown
+    target = {"roll": 0.05, "pitch": -0.07, "yaw": 0.08}
+    closed = assemble(mechanism, target)
+    i = mechanism.model.idx_qs[mechanism.platform_joint_id]
+    start = closed.q.copy()
+    start[i + 3 : i + 7] *= 3.0
+    again = assemble(mechanism, target, start)
+    assert abs(np.linalg.norm(again.q[i + 3 : i + 7]) - 1.0) < 1e-12
+    data = forward(mechanism.model, again.q)
+    for chain in mechanism.chains:
+        for closure in chain.closures:
+            assert np.linalg.norm(data.oMf[closure.chain_frame_id].translation - data.oMf[closure.other_frame_id].translation) < RESIDUAL
+    start[i + 3 : i + 7] = 0.0
+    with pytest.raises(spm_vib.InvalidArgumentError, match="quaternion .* is zero"):
+        assemble(mechanism, target, start)
+
+
+def test_a_model_refuses_another_robots_assembly_and_an_open_configuration():
+    tricept, gough = robot("tricept"), robot("gough_stewart")
+    with pytest.raises(spm_vib.InvalidArgumentError, match="the assembly is of 'gough_stewart'"):
+        spm_vib.vibration.model.vibration_model_stack(tricept, assemble_stack(gough, [gough.spec.home_pose]))
+    with pytest.raises(spm_vib.InvalidArgumentError, match="not 19 finite values"):
+        spm_vib.vibration_model(tricept, configuration=gough.home)
+    opened = spm_vib.Configuration(q=tricept.home.q + 0.1, pose=tricept.home.pose, closure_residuals=tricept.home.closure_residuals)
+    with pytest.raises(spm_vib.AssemblyError, match="does not close its chains"):
+        spm_vib.vibration_model(tricept, configuration=opened)

@@ -128,3 +128,14 @@ def test_rpy_conversions_match_pinocchio():
     np.testing.assert_allclose(rpy_from_rotation(R), rpy, atol=1e-10)
     for angles, rates in zip(rpy, rpy_rates_from_world_angular_velocity(rpy)):
         np.testing.assert_allclose(rates, pin.rpy.computeRpyJacobianInverse(angles, pin.WORLD), atol=1e-10)
+
+
+def test_the_wrappers_check_shapes_before_the_unchecked_loops():
+    mechanism = robot("tricept")
+    tree = tree_kinematics(mechanism)
+    q = _random_configurations(mechanism.model, 2, seed=4)
+    for bad in (q[:, :5], q[0]):
+        with pytest.raises(spm_vib.InvalidArgumentError, match=r"configurations must be an array \(N, 19\)"):
+            tree.placements(bad)
+    with pytest.raises(spm_vib.InvalidArgumentError, match=r"velocity steps must be an array \(N, 18\)"):
+        tree.integrate(q, np.zeros((2, 3)))

@@ -339,3 +339,18 @@ def test_a_mass_matrix_that_is_not_positive_definite_names_its_eigenvalue():
     M = np.diag([1.0, -2.0, 3.0])
     with pytest.raises(ModelError, match=r"not positive definite \(smallest eigenvalue -2\)"):
         undamped_modes(M, np.eye(3), np.zeros((3, 3)))
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        ({"gravity": "abc"}, "gravity must be three finite numbers"),
+        ({"constraint_stiffness_scale": "x"}, "constraint_stiffness_scale must be a finite number"),
+        ({"constraint_stiffness_scale": True}, "constraint_stiffness_scale must be a finite number"),
+        ({"constraint_stiffness_scale": 1e300}, "constraint_stiffness_scale must be <= 1e\\+12"),
+        ({"constraint_stiffness_scale": 1e-300}, "constraint_stiffness_scale must be >= 1e-12"),
+    ],
+)
+def test_model_arguments_of_the_wrong_kind_are_one_clear_error(arguments, message):
+    with pytest.raises(InvalidArgumentError, match=message):
+        spm_vib.vibration_model(robot("tricept"), **arguments)

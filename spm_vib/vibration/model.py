@@ -24,6 +24,7 @@ from ..assembly import AssemblyStack, Configuration, Target, assemble_stack
 from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
 from ..errors import InvalidArgumentError, ModelError, SpmVibError, check_choice
+from ..finite import finite_number
 from ..kinematics import KinematicsStack, MechanismKinematics, kinematics_stack
 from ..options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
 from ..tree_kinematics import tree_kinematics
@@ -352,6 +353,9 @@ class ModelStack:
 
 #: Largest gravity acceleration (m/s^2) a model accepts: 100 g, beyond any robot's test rig.
 MAX_GRAVITY = 981.0
+#: Bounds of ``constraint_stiffness_scale``: beyond them the spring matrices reach round-off
+#: against each other (or overflow), and the modes would blame the pose.
+MIN_STIFFNESS_SCALE, MAX_STIFFNESS_SCALE = 1e-12, 1e12
 
 
 def vibration_model(
@@ -397,15 +401,17 @@ def _checked_arguments(gravity: np.ndarray, constraint_stiffness_scale: float, r
         InvalidArgumentError: gravity not three finite numbers or above :data:`MAX_GRAVITY`, a
             stiffness scale that is not a finite positive number, unknown rows.
     """
-    gravity = np.asarray(gravity, dtype=float)
+    try:
+        gravity = np.asarray(gravity, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}") from None
     if gravity.shape != (3,) or not np.all(np.isfinite(gravity)):
         raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}")
     largest = float(np.max(np.abs(gravity)))
     size = largest * float(np.linalg.norm(gravity / largest)) if largest > 0.0 else 0.0  # |g| without overflow
     if size > MAX_GRAVITY:
         raise InvalidArgumentError(f"gravity of {size:.3g} m/s^2 is implausible (at most {MAX_GRAVITY:g} m/s^2, 100 g)")
-    if not (np.isfinite(constraint_stiffness_scale) and constraint_stiffness_scale > 0.0):
-        raise InvalidArgumentError(f"constraint_stiffness_scale must be a finite positive number, got {constraint_stiffness_scale!r}")
+    finite_number("constraint_stiffness_scale", constraint_stiffness_scale, minimum=MIN_STIFFNESS_SCALE, maximum=MAX_STIFFNESS_SCALE)
     check_choice("rows", rows, ROW_KINDS)
     return gravity
 
@@ -426,6 +432,8 @@ def vibration_model_stack(
         InvalidArgumentError: gravity or the stiffness scale out of range (for the whole stack).
     """
     gravity = _checked_arguments(gravity, constraint_stiffness_scale, rows)
+    if assembly.mechanism is not mechanism:
+        raise InvalidArgumentError(f"the assembly is of {assembly.mechanism.name!r}, not of {mechanism.name!r} (the mechanism the model is asked of)")
     n = len(assembly.failures)
     done = np.flatnonzero(assembly.ok)
     m = len(mechanism.wrenches)
