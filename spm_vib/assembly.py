@@ -36,6 +36,7 @@ from .pose import (
     COORDINATE_NAMES,
     Pose,
     format_coordinates,
+    pose_coordinates,
     wrap_angle,
 )
 from .rotations import rotation_from_rpy
@@ -510,16 +511,16 @@ class AssemblyStack:
                 raise InvalidArgumentError(
                     f"{mechanism.name}: configuration {k} has q of shape {np.shape(c.q)}, not {nq} finite values (is it another robot's?)"
                 )
-        if configurations:
-            state = closure_system(mechanism, (), platform_fixed=False).evaluate(np.array([c.q for c in configurations]), None, with_jacobian=False)
-            worst = np.max(state.chain_errors, axis=1, initial=0.0)
-            for k in np.flatnonzero(~(worst <= RESIDUAL_TOLERANCE)):
-                raise AssemblyError(f"{mechanism.name}: configuration {k} does not close its chains (closure error {worst[k]:.3g}; assemble it first)")
-        rotations = np.array([c.pose.rotation for c in configurations]).reshape(-1, 3, 3)
-        positions = np.array([c.pose.position for c in configurations]).reshape(-1, 3)
-        residuals = np.array([c.closure_residuals for c in configurations], dtype=float).reshape(len(configurations), len(mechanism.chains))
         q = np.array([c.q for c in configurations], dtype=float).reshape(len(configurations), nq)
-        values, _ = check_targets(mechanism, [c.pose for c in configurations])
+        # closure errors and the platform frame recomputed from q, not taken on trust
+        state = closure_system(mechanism, (), platform_fixed=False).evaluate(q, None, with_jacobian=False)
+        residuals, rotations, positions = state.chain_errors, state.platform_rotation, state.platform_position
+        worst = np.max(residuals, axis=1, initial=0.0)
+        for k in np.flatnonzero(~(worst <= RESIDUAL_TOLERANCE)):
+            raise AssemblyError(f"{mechanism.name}: configuration {k} does not close its chains (closure error {worst[k]:.3g}; assemble it first)")
+        poses = [Pose(p.copy(), pin.rpy.matrixToRpy(R)) for R, p in zip(rotations, positions)]
+        names = target_coordinate_names(mechanism)
+        values = np.array([[pose_coordinates(pose, mechanism.spec.tool_point)[name] for name in names] for pose in poses]).reshape(len(poses), len(names))
         return cls(mechanism, values, q, rotations, positions, residuals, (None,) * len(configurations))
 
     def configurations(self, index: Sequence[int]) -> Sequence[Configuration]:
