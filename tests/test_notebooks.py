@@ -46,6 +46,8 @@ APPLICATIONS = ("gough_stewart", "rps2_ups2", "a3_head", "tricept")
 #: Published RESULTS against the script's RESULTS executed here (outputs differ across machines
 #: by round-off; a stale output differs by more).
 PUBLISHED_RTOL = 1e-4
+#: Published numbers below this (in SI units) are round-off: compared as zero.
+ROUND_OFF = 1e-12
 #: The VRI is not smooth where natural frequencies repeat (the tricept's home pose, in the
 #: workspace grid): the mode shapes there depend on the eigen-solver's basis, so a sweep
 #: (warm-started) and a cold per-pose loop agree only to ~1e-7 at that pose.
@@ -97,7 +99,9 @@ def _assert_close(published, executed, where: str = "RESULTS") -> None:
         a, b = np.asarray(published, dtype=float), np.asarray(executed, dtype=float)
         assert a.shape == b.shape, where
         scale = float(np.max(np.abs(b))) if b.size else 0.0
-        np.testing.assert_allclose(a, b, rtol=PUBLISHED_RTOL, atol=1e-9 * scale, err_msg=where)
+        # round-off results (a closure residual of 1e-16, a VRI of 1e-28 along a locked direction)
+        # change with the order of evaluation: below ROUND_OFF they compare as zero
+        np.testing.assert_allclose(a, b, rtol=PUBLISHED_RTOL, atol=max(1e-9 * scale, ROUND_OFF), err_msg=where)
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
