@@ -314,7 +314,9 @@ class ClosureSystem:
 
     Each closure's rows involve only the columns that move its two frames, so they are formed
     on those columns alone; equations and unknowns that share no column form independent
-    :attr:`blocks` (with the platform placed, one per chain), solved and rank-checked apart.
+    blocks (:attr:`block_groups`; with the platform placed, one per chain), solved and
+    rank-checked apart. The equations are evaluated by compiled loops
+    (:func:`spm_vib.kernels.closure_system`, :func:`spm_vib.kernels.newton`) on the tables built here.
 
     Args:
         coordinates: names of the coordinates the equations fix (:data:`~spm_vib.pose.COORDINATE_NAMES`),
@@ -323,8 +325,8 @@ class ClosureSystem:
 
     Attributes:
         columns: the velocity columns of the unknowns (chain joints, and the free-flyer if not fixed).
-        blocks: ``(rows, columns)`` index pairs (into the residual and :attr:`columns`) of the
-            independent sub-systems.
+        block_groups: per shape, ``(rows (g, r), columns (g, c))`` index arrays (into the residual
+            and :attr:`columns`) of the independent sub-systems of that shape.
     """
 
     def __init__(self, mechanism: Mechanism, coordinates: Sequence[str], platform_fixed: bool) -> None:
