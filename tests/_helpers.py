@@ -30,9 +30,9 @@ ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricep
 #: for the paper's four only: exactly six wrenches (test_wrenches), per-robot expectation tables
 #: (test_description, test_vibration), yaw a dependent coordinate of every fewer-DOF robot
 #: (test_assembly), gravity doing work on the followable motions (test_references; it does none
-#: on the planar 3-RRR, gravity normal to its plane, nor on the balanced spherical 3-RRR), and
-#: the batched sweep path, which does not know the vector-in-frame directions of the 3-RRRs
-#: (test_batched). They are tested in test_more_robots.py and test_invariance.py.
+#: on the planar 3-RRR, gravity normal to its plane, nor on the balanced spherical 3-RRR). They
+#: are tested in test_more_robots.py, test_invariance.py and, with every other robot,
+#: test_one_kernel.py.
 MORE_ROBOT_NAMES: tuple[str, ...] = ("upu3", "rrr3_planar", "rrr3_spherical", "ups8")
 #: Bundled robots with loops inside their chains (the Delta's parallelograms), tested in test_loops.py
 #: against tests/_delta.py (the hand-made leg descriptions of _handmade.py are serial).
