@@ -1,5 +1,5 @@
-"""Compiled loops over a stack of configurations: the tree's forward kinematics and the
-assembly's closure equations (numba, ``cache=True``).
+"""Compiled loops over a stack of configurations: the tree's forward kinematics, the
+assembly's closure equations and the chains' inverses and link maps (numba, ``cache=True``).
 
 The Pinocchio model's fixed data (joint parents, placements, axes; frame placements) comes in
 as arrays (:class:`~spm_vib.tree_kinematics.TreeKinematics` reads it once per robot); each
@@ -8,7 +8,8 @@ function here loops over the configurations, and per configuration over the join
 world-from-joint placements, screws ``[w; v_o]``, quaternions ``[x, y, z, w]``.
 
 The loops index their arrays without bounds checks: call them through the wrappers that check
-the shapes (:class:`~spm_vib.tree_kinematics.TreeKinematics`, :class:`~spm_vib.assembly.ClosureSystem`).
+the shapes (:class:`~spm_vib.tree_kinematics.TreeKinematics`, :class:`~spm_vib.assembly.ClosureSystem`,
+:mod:`spm_vib.kinematics`).
 
 The closure formulas (:func:`closure_error`, :func:`add_closure_rows`) are the one statement
 of the equations of docs/method.md section 1: the assembly's kernel and
@@ -32,8 +33,10 @@ __all__ = [
     "closure_system",
     "integrate",
     "joint_screws",
+    "link_maps",
     "log3",
     "placements",
+    "triad_inverse",
 ]
 
 #: Joint kinds of the tables (index 0, the universe, has none).
@@ -637,3 +640,69 @@ def newton(  # pragma: no cover - compiled
         largest = _max_abs(residual[n])
         converged[n] = largest < tolerance or (_max_abs(chain_errors[n]) < residual_tolerance and largest < residual_tolerance)
         certified[n] = converged[n] and _certified(jacobian[n], blocks, ratio)
+
+
+@njit(cache=True)
+def triad_inverse(screws, centre, inverse, invertible):  # pragma: no cover - compiled
+    """``J_i^-1`` of each chain ``J_i = [a, T]`` (``screws`` N x 6 x 6) whose last three screws
+    are a point closure's triad ``T = [I; skew(p)]`` about ``centre`` ``p`` (N x 3, m), into
+    ``inverse`` (N x 6 x 6), and whether it exists into ``invertible`` (N, bool).
+
+    ``J_i^-1 = [[-X skew(p), X], [I + a_w X skew(p), -a_w X]]`` with ``X = S^-1``,
+    ``S = a_v - skew(p) a_w`` (columns ``s_k = v_k + w_k x p``); ``X`` has the rows
+    ``s_1 x s_2``, ``s_2 x s_0``, ``s_0 x s_1`` over ``det S``, and is zero where ``det S`` is
+    zero or not finite (the chain is then not invertible).
+    """
+    s = np.empty((3, 3))  # s[k]: s_k
+    X = np.empty((3, 3))
+    for n in range(screws.shape[0]):
+        p0, p1, p2 = centre[n, 0], centre[n, 1], centre[n, 2]
+        for k in range(3):
+            w0, w1, w2 = screws[n, 0, k], screws[n, 1, k], screws[n, 2, k]
+            s[k, 0] = screws[n, 3, k] + (w1 * p2 - w2 * p1)
+            s[k, 1] = screws[n, 4, k] + (w2 * p0 - w0 * p2)
+            s[k, 2] = screws[n, 5, k] + (w0 * p1 - w1 * p0)
+        for r in range(3):
+            a, b = s[(r + 1) % 3], s[(r + 2) % 3]
+            X[r, 0] = a[1] * b[2] - a[2] * b[1]
+            X[r, 1] = a[2] * b[0] - a[0] * b[2]
+            X[r, 2] = a[0] * b[1] - a[1] * b[0]
+        det = s[0, 0] * X[0, 0] + s[0, 1] * X[0, 1] + s[0, 2] * X[0, 2]
+        invertible[n] = np.isfinite(det) and det != 0.0
+        divisor = det if invertible[n] else np.inf
+        for r in range(3):
+            for c in range(3):
+                X[r, c] /= divisor
+        for r in range(3):
+            x0, x1, x2 = X[r, 0], X[r, 1], X[r, 2]
+            inverse[n, r, 0] = p1 * x2 - p2 * x1  # rows of -X skew(p): p x x_r
+            inverse[n, r, 1] = p2 * x0 - p0 * x2
+            inverse[n, r, 2] = p0 * x1 - p1 * x0
+            inverse[n, r, 3], inverse[n, r, 4], inverse[n, r, 5] = x0, x1, x2
+            w0, w1, w2 = screws[n, r, 0], screws[n, r, 1], screws[n, r, 2]  # row r of a_w
+            y0 = w0 * X[0, 0] + w1 * X[1, 0] + w2 * X[2, 0]  # row r of a_w X
+            y1 = w0 * X[0, 1] + w1 * X[1, 1] + w2 * X[2, 1]
+            y2 = w0 * X[0, 2] + w1 * X[1, 2] + w2 * X[2, 2]
+            inverse[n, 3 + r, 0] = y1 * p2 - y2 * p1  # rows of I + a_w X skew(p)
+            inverse[n, 3 + r, 1] = y2 * p0 - y0 * p2
+            inverse[n, 3 + r, 2] = y0 * p1 - y1 * p0
+            inverse[n, 3 + r, r] += 1.0
+            inverse[n, 3 + r, 3], inverse[n, 3 + r, 4], inverse[n, 3 + r, 5] = -y0, -y1, -y2
+
+
+@njit(cache=True)
+def link_maps(screws, inverse, supports, out):  # pragma: no cover - compiled
+    """Every link's twist map of each chain into ``out`` (N x n x 6 x 6), paper Eq. 9:
+    ``sum_{j in supports(k)} $_j e_j J_i^+``, the screws ``$_j`` (``screws`` N x 6 x >= n, the
+    chain's joints first) times the rows ``j`` of ``J_i^+`` (``inverse`` N x >= n x 6) over the
+    joints supporting link ``k``; ``supports`` (n x n, 0/1) has a 1 at ``[k, j]`` for each."""
+    n_joints = supports.shape[0]
+    for n in range(screws.shape[0]):
+        for k in range(n_joints):
+            for a in range(6):
+                for b in range(6):
+                    total = 0.0
+                    for j in range(n_joints):
+                        if supports[k, j] != 0.0:
+                            total += screws[n, a, j] * inverse[n, j, b]
+                    out[n, k, a, b] = total

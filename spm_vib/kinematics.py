@@ -36,6 +36,7 @@ from functools import cached_property
 import numpy as np
 import pinocchio as pin
 
+from . import kernels
 from .assembly import Configuration
 from .conventions import (
     RANK_RATIO,
@@ -49,7 +50,7 @@ from .description.mechanism import Chain, Mechanism
 from .errors import InvalidArgumentError, NonFiniteResultError, SingularPoseError, SpmVibError, check_choice
 from .options import METRICS, Metric
 from .per_mechanism import per_mechanism
-from .screws import cross, revolute_screw
+from .screws import revolute_screw
 from .stacked_linalg import certified, full_rank_by_svd, inverses, null_space
 from .tree_kinematics import TreePlacements, tree_kinematics
 
@@ -407,21 +408,12 @@ def _triad_inverse(screws: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, 
     ``S = a_v - skew(p) a_w`` (3 x 3: the first three screws' velocities at ``p``), so
     ``J_i^-1 = [[-X skew(p), X], [I + a_w X skew(p), -a_w X]]``, ``X = S^-1`` in closed form
     (rows ``s_1 x s_2``, ``s_2 x s_0``, ``s_0 x s_1`` over ``det S``, ``s_k`` the columns of
-    ``S``). Where ``det S = 0`` (or is not finite) the inverse is left zero.
+    ``S``): the compiled loop :func:`spm_vib.kernels.triad_inverse`. Where ``det S = 0`` (or is
+    not finite) the inverse is left zero.
     """
-    p = centre[:, None, :]
-    a_w = screws[:, 0:3, 0:3]
-    columns = screws[:, 3:6, 0:3].transpose(0, 2, 1) + cross(a_w.transpose(0, 2, 1), p)  # s_k as rows: v_k + w_k x p
-    X = cross(columns[:, [1, 2, 0]], columns[:, [2, 0, 1]])
-    det = np.sum(columns[:, 0] * X[:, 0], axis=1)
-    invertible = np.isfinite(det) & (det != 0.0)
-    X /= np.where(invertible, det, np.inf)[:, None, None]  # 0 where not invertible
-    a_w_X = a_w @ X
-    inverse = np.empty(screws.shape)
-    inverse[:, 0:3, 0:3], inverse[:, 0:3, 3:6] = cross(p, X), X  # rows of -X skew(p): p x x_r
-    lower = cross(a_w_X, p)  # rows of a_w X skew(p)
-    lower.reshape(-1, 9)[:, ::4] += 1.0  # + I
-    inverse[:, 3:6, 0:3], inverse[:, 3:6, 3:6] = lower, -a_w_X
+    screws, centre = np.ascontiguousarray(screws, dtype=float), np.ascontiguousarray(centre, dtype=float)  # the loop's one layout
+    inverse, invertible = np.empty(screws.shape), np.empty(len(screws), dtype=bool)
+    kernels.triad_inverse(screws, centre, inverse, invertible)
     return inverse, invertible
 
 
@@ -611,8 +603,8 @@ def _chain_stack(
         solved, motions, motion_dims = _general_chain(A, B, weight, weight_inverse, len(layout.blocks))
     joints = layout.n_joints
     # every link's map at once: sum over its supports of $_j e_j J_i^+ (Eq. 9)
-    supported = (screws[:, None, :, :joints] * layout.mask[None, :, None, :]).reshape(n, 6 * joints, joints)  # per link, its supports' screws
-    link_maps = (supported @ solved.inverse[:, :joints]).reshape(n, joints, 6, 6)
+    link_maps = np.empty((n, joints, 6, 6))
+    kernels.link_maps(np.ascontiguousarray(screws), np.ascontiguousarray(solved.inverse), layout.mask, link_maps)
     stack = ChainStack(
         chain=None,
         screws=screws,
