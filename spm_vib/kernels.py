@@ -1,5 +1,6 @@
 """Compiled loops over a stack of configurations: the tree's forward kinematics, the
-assembly's closure equations and the chains' inverses and link maps (numba, ``cache=True``).
+assembly's closure equations, the bodies' mass centres and inertias in the world and the chains'
+inverses and link maps (numba, ``cache=True``).
 
 The Pinocchio model's fixed data (joint parents, placements, axes; frame placements) comes in
 as arrays (:class:`~spm_vib.tree_kinematics.TreeKinematics` reads it once per robot); each
@@ -29,6 +30,7 @@ __all__ = [
     "REVOLUTE",
     "add_closure_rows",
     "add_closure_rows_of_frame",
+    "bodies_in_world",
     "closure_error",
     "closure_system",
     "integrate",
@@ -706,3 +708,22 @@ def link_maps(screws, inverse, supports, out):  # pragma: no cover - compiled
                         if supports[k, j] != 0.0:
                             total += screws[n, a, j] * inverse[n, j, b]
                     out[n, k, a, b] = total
+
+
+@njit(cache=True)
+def bodies_in_world(R, t, joints, lever, inertia, coms, inertias):  # pragma: no cover - compiled
+    """Mass centres ``c = R_j l + t_j`` (m) into ``coms`` (N x b x 3) and world inertias
+    ``R_j I R_j^T`` (kg m^2) into ``inertias`` (N x b x 3 x 3) of the bodies on the joints
+    ``joints`` (b), from the joint placements ``R`` (N x nj x 3 x 3), ``t`` (N x nj x 3) and the
+    bodies' levers ``l`` (b x 3) and inertias ``I`` about their mass centres in their joint's axes (b x 3 x 3)."""
+    RI = np.empty((3, 3))
+    for n in range(R.shape[0]):
+        for b in range(joints.shape[0]):
+            j = joints[b]
+            for a in range(3):
+                coms[n, b, a] = R[n, j, a, 0] * lever[b, 0] + R[n, j, a, 1] * lever[b, 1] + R[n, j, a, 2] * lever[b, 2] + t[n, j, a]
+                for c in range(3):
+                    RI[a, c] = R[n, j, a, 0] * inertia[b, 0, c] + R[n, j, a, 1] * inertia[b, 1, c] + R[n, j, a, 2] * inertia[b, 2, c]
+            for a in range(3):
+                for c in range(3):
+                    inertias[n, b, a, c] = RI[a, 0] * R[n, j, c, 0] + RI[a, 1] * R[n, j, c, 1] + RI[a, 2] * R[n, j, c, 2]

@@ -856,9 +856,11 @@ def kinematics_stack(
         rotations[~finite], translations[~finite], screws[~finite] = np.eye(3), 0.0, 0.0
     frame_positions = _frame_positions(tables, rotations, translations)
     # bodies: mass centres and inertias in the world
-    body_rotations = rotations[:, tables.body_joints]
-    coms = (body_rotations @ tables.lever[:, :, None])[..., 0] + translations[:, tables.body_joints]
-    inertias = body_rotations @ tables.inertia @ body_rotations.transpose(0, 1, 3, 2)
+    n_bodies = len(tables.body_joints)
+    coms, inertias = np.empty((n_poses, n_bodies, 3)), np.empty((n_poses, n_bodies, 3, 3))
+    kernels.bodies_in_world(
+        np.ascontiguousarray(rotations), np.ascontiguousarray(translations), tables.body_joints, tables.lever, tables.inertia, coms, inertias
+    )
     r_p = coms[:, 0]
     J_p = platform_twist_map(r_p, mechanism.robot_axes)
     weight = metric_weight(metric, r_p, mechanism.characteristic_length)
