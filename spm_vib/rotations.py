@@ -15,7 +15,6 @@ __all__ = [
     "quaternion_from_rotation",
     "rotation_from_rpy",
     "rpy_from_rotation",
-    "rpy_rates_from_world_angular_velocity",
 ]
 
 
@@ -63,15 +62,3 @@ def rpy_from_rotation(R: np.ndarray) -> np.ndarray:
     yaw = np.arctan2(R[..., 1, 0], R[..., 0, 0])
     roll = np.arctan2(R[..., 2, 1], R[..., 2, 2])
     return np.stack([roll, pitch, yaw], axis=-1)
-
-
-def rpy_rates_from_world_angular_velocity(rpy: np.ndarray) -> np.ndarray:
-    """``E^-1`` (..., 3, 3) with ``rpy_dot = E^-1 w`` for the world angular velocity ``w``
-    (``pin.rpy.computeRpyJacobianInverse(rpy, pin.WORLD)``); singular at ``|pitch| = pi/2``."""
-    cp, sp = np.cos(rpy[..., 1]), np.sin(rpy[..., 1])
-    cy, sy = np.cos(rpy[..., 2]), np.sin(rpy[..., 2])
-    E = np.zeros(rpy.shape[:-1] + (3, 3))
-    E[..., 0, 0], E[..., 0, 1] = cy / cp, sy / cp
-    E[..., 1, 0], E[..., 1, 1] = -sy, cy
-    E[..., 2, 0], E[..., 2, 1], E[..., 2, 2] = cy * sp / cp, sy * sp / cp, 1.0
-    return E

@@ -112,8 +112,6 @@ class TreeKinematics:
             start = self.idx_v[j]
             self.supports[j, start : start + model.joints[j].nv] = True
         self.frame_supports = self.supports[self.frame_parents]
-        self.lower = model.lowerPositionLimit
-        self.upper = model.upperPositionLimit
 
     def _configurations(self, q: np.ndarray) -> np.ndarray:
         """``q`` as a C-contiguous float array (N, nq), checked: the compiled loops index it unchecked."""

@@ -17,9 +17,9 @@ import pytest
 from _helpers import coordinate_error, coordinates_of, forward, robot, sample_targets
 
 import spm_vib
-from spm_vib.assembly import assemble, assemble_stack, check_targets
+from spm_vib.assembly import assemble, assemble_stack, check_targets, closure_system
 from spm_vib.errors import AssemblyError, PoseOutsideWorkspaceError, SpmVibError
-from spm_vib.pose import Pose
+from spm_vib.pose import COORDINATE_NAMES, Pose
 
 RESIDUAL = 1e-10
 
@@ -169,3 +169,23 @@ def test_a_model_refuses_another_robots_assembly_and_an_open_configuration():
     opened = spm_vib.Configuration(q=tricept.home.q + 0.1, pose=tricept.home.pose, closure_residuals=tricept.home.closure_residuals)
     with pytest.raises(spm_vib.AssemblyError, match="does not close its chains"):
         spm_vib.vibration_model(tricept, configuration=opened)
+
+
+@pytest.mark.parametrize("name", spm_vib.bundled_robot_names())
+def test_the_assembly_jacobian_is_the_derivative_of_its_equations(name):
+    """Every row of the closure system (closures of each kind, and the six platform coordinates,
+    roll-pitch-yaw rates included) against central differences along ``pin.integrate`` at an
+    assembled configuration (where a weld's ``log3`` rate is ``w_a - w_b``), to 1e-6."""
+    mechanism = robot(name)
+    system = closure_system(mechanism, COORDINATE_NAMES[:6], platform_fixed=False)
+    q = assemble(mechanism, sample_targets(mechanism, 1, seed=2)[0][0]).q
+    targets = np.zeros((1, 6))
+    J = system.evaluate(q[None], targets).jacobian[0]
+    rng = np.random.default_rng(5)
+    h = 1e-6
+    for _ in range(3):
+        dv = np.zeros(mechanism.model.nv)
+        dv[system.columns] = rng.standard_normal(system.columns.size)
+        plus = system.evaluate(pin.integrate(mechanism.model, q, h * dv)[None], targets, with_jacobian=False).residual[0]
+        minus = system.evaluate(pin.integrate(mechanism.model, q, -h * dv)[None], targets, with_jacobian=False).residual[0]
+        np.testing.assert_allclose(J @ dv[system.columns], (plus - minus) / (2 * h), atol=1e-6)

@@ -21,7 +21,6 @@ from spm_vib.rotations import (
     quaternion_from_rotation,
     rotation_from_rpy,
     rpy_from_rotation,
-    rpy_rates_from_world_angular_velocity,
 )
 from spm_vib.tree_kinematics import tree_kinematics
 
@@ -126,8 +125,6 @@ def test_rpy_conversions_match_pinocchio():
     for angles, Rn in zip(rpy, R):
         np.testing.assert_allclose(Rn, pin.rpy.rpyToMatrix(angles), atol=TIGHT)
     np.testing.assert_allclose(rpy_from_rotation(R), rpy, atol=1e-10)
-    for angles, rates in zip(rpy, rpy_rates_from_world_angular_velocity(rpy)):
-        np.testing.assert_allclose(rates, pin.rpy.computeRpyJacobianInverse(angles, pin.WORLD), atol=1e-10)
 
 
 def test_the_wrappers_check_shapes_before_the_unchecked_loops():

@@ -173,23 +173,18 @@ def _pose_dict(pose: Pose) -> dict:
 def _independent_coordinates(mechanism, q: np.ndarray, source: str) -> tuple[list[str] | None, int]:
     """The platform coordinates (of ``x y z roll pitch yaw``) that best fix the closed mechanism's motion at ``q``."""
     from ..assembly import closure_system
-    from ..rotations import rpy_from_rotation, rpy_rates_from_world_angular_velocity
 
-    system = closure_system(mechanism, (), platform_fixed=False)
-    J = system.evaluate(q[None]).jacobian[0]
-    N = scipy.linalg.null_space(J, rcond=1e-9)
+    # the closures' rows, then the rows of the six platform coordinates (the rates of x y z roll pitch yaw)
+    system = closure_system(mechanism, COORDINATE_NAMES[:6], platform_fixed=False)
+    J = system.evaluate(q[None], np.zeros((1, 6))).jacobian[0]
+    closures, coordinates = J[:-6], J[-6:]
+    N = scipy.linalg.null_space(closures, rcond=1e-9)
     d = N.shape[1]
     if d == 0:
         raise DescriptionError(source, "", "the closed mechanism cannot move at the source's reference configuration (a structure, or a singular pose)")
     if d == 6:
         return None, d
-    # the platform frame's [w; v] per unknown: the first six columns are the platform free-flyer's
-    tree = system.tree
-    placements = tree.placements(q[None])
-    frame = tree.frames(placements, [mechanism.platform_frame_id])
-    J_p = tree.frame_jacobians(tree.joint_screws(placements)[:, :, system.columns], frame.positions, [mechanism.platform_frame_id], system.columns)[0, 0]
-    rpy = rpy_from_rotation(frame.rotations[0, 0])
-    rows = np.vstack([J_p[3:6], mechanism.characteristic_length * rpy_rates_from_world_angular_velocity(rpy) @ J_p[0:3]])
+    rows = np.vstack([coordinates[0:3], mechanism.characteristic_length * coordinates[3:6]])  # rotations counted at L
     _, _, pivots = scipy.linalg.qr((rows @ N).T, pivoting=True)
     chosen = sorted(pivots[:d])
     return [COORDINATE_NAMES[k] for k in chosen], d
