@@ -33,6 +33,7 @@ __all__ = [
     "bodies_in_world",
     "closure_error",
     "closure_system",
+    "frames",
     "integrate",
     "joint_screws",
     "link_maps",
@@ -238,6 +239,16 @@ def _frame(R, t, joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - c
         for b in range(3):
             p_out[a] += R[joint, a, b] * t_frame[b]
             R_out[a, b] = R[joint, a, 0] * R_frame[0, b] + R[joint, a, 1] * R_frame[1, b] + R[joint, a, 2] * R_frame[2, b]
+
+
+@njit(cache=True)
+def frames(R, t, frame_joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - compiled
+    """World placement of frames (each on joint ``frame_joint[f]`` at ``(R_frame[f], t_frame[f])``)
+    for every configuration's joint placements ``R`` (N, nj, 3, 3), ``t`` (N, nj, 3), into
+    ``R_out`` (N, k, 3, 3) and ``p_out`` (N, k, 3): Pinocchio's ``data.oMf``."""
+    for n in range(R.shape[0]):
+        for f in range(frame_joint.shape[0]):
+            _frame(R[n], t[n], frame_joint[f], R_frame[f], t_frame[f], R_out[n, f], p_out[n, f])
 
 
 @njit(cache=True, inline="always")

@@ -285,17 +285,11 @@ class ChainStack:
 
 
 class _Tables:
-    """What the model fixes, read once per mechanism: frame placements on their joints, the
-    massive bodies' inertias, each chain's columns and closure layout."""
+    """What the model fixes, read once per mechanism: the frames' joints, the massive bodies' inertias, each chain's columns and closure layout."""
 
     def __init__(self, mechanism: Mechanism) -> None:
         model = mechanism.model
         self.frame_parents = np.array([f.parentJoint for f in model.frames])
-        self.frame_rotations = np.array([f.placement.rotation for f in model.frames])
-        self.rotated_frames = np.array([not np.array_equal(R, np.eye(3)) for R in self.frame_rotations], dtype=bool)  # axes not their joint's
-        translations = np.array([f.placement.translation for f in model.frames])
-        self.offset_frames = np.flatnonzero(np.any(translations != 0.0, axis=1))  # origin not their joint's
-        self.frame_offsets = translations[self.offset_frames]
         self.links = [(c, k, j) for c, chain in enumerate(mechanism.chains) for k, j in enumerate(chain.joint_ids) if model.inertias[j].mass > 0.0]
         joints = [mechanism.platform_joint_id] + [j for _, _, j in self.links]
         self.body_joints = np.array(joints)
@@ -324,26 +318,6 @@ class _Tables:
 
 
 _tables = per_mechanism(_Tables)
-
-
-def _frame_positions(tables: _Tables, rotations: np.ndarray, translations: np.ndarray) -> np.ndarray:
-    """Origins (N x nframes x 3, m) of every frame: its joint's origin ``t_j`` plus
-    ``R_j t_f`` where the frame sits off it (``data.oMf`` translations)."""
-    positions = translations[:, tables.frame_parents]
-    if tables.offset_frames.size:
-        offset = tables.offset_frames
-        positions[:, offset] += (rotations[:, tables.frame_parents[offset]] @ tables.frame_offsets[:, :, None])[..., 0]
-    return positions
-
-
-def _frame_rotations(tables: _Tables, rotations: np.ndarray, frames: np.ndarray) -> np.ndarray:
-    """Axes (N x k x 3 x 3) of the frames ``frames`` (k): their joint's axes ``R_j`` times
-    ``R_f`` where the frame is turned on it (``data.oMf`` rotations)."""
-    result = rotations[:, tables.frame_parents[frames]]
-    turned = tables.rotated_frames[frames]
-    if turned.any():
-        result[:, turned] = result[:, turned] @ tables.frame_rotations[frames[turned]]
-    return result
 
 
 def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) -> np.ndarray:
@@ -706,7 +680,7 @@ class KinematicsStack:
     @cached_property
     def frame_rotations(self) -> np.ndarray:
         """N x nframes x 3 x 3, the axes of every Pinocchio frame in the world."""
-        return _frame_rotations(_tables(self.mechanism), self.joint_rotations, np.arange(len(self.mechanism.model.frames)))
+        return tree_kinematics(self.mechanism).frames(TreePlacements(self.joint_rotations, self.joint_translations)).rotations
 
     def label(self, i: int) -> str:
         """How messages name the robot and pose ``i``: ``"<robot> at <pose>"`` (``"<robot> at pose <i>"`` without configuration)."""
@@ -854,7 +828,8 @@ def kinematics_stack(
             )
         rotations, translations, screws = rotations.copy(), translations.copy(), screws.copy()  # not the caller's
         rotations[~finite], translations[~finite], screws[~finite] = np.eye(3), 0.0, 0.0
-    frame_positions = _frame_positions(tables, rotations, translations)
+    tree = tree_kinematics(mechanism)
+    frame_positions = tree.frames(TreePlacements(rotations, translations)).positions
     # bodies: mass centres and inertias in the world
     n_bodies = len(tables.body_joints)
     coms, inertias = np.empty((n_poses, n_bodies, 3)), np.empty((n_poses, n_bodies, 3, 3))
@@ -873,7 +848,9 @@ def kinematics_stack(
             layout,
             screws[:, :, columns].transpose(0, 2, 1, 3).reshape(n_poses * c, 6, columns.shape[1]),
             frame_positions[:, frames].reshape(n_poses * c, frames.shape[1], 3),
-            _frame_rotations(tables, rotations, frames.ravel()).reshape(n_poses * c, frames.shape[1], 3, 3) if "revolute" in layout.closure_types else None,
+            tree.frames(TreePlacements(rotations, translations), frames.ravel()).rotations.reshape(n_poses * c, frames.shape[1], 3, 3)
+            if "revolute" in layout.closure_types
+            else None,
             np.repeat(weight, c, axis=0) if c > 1 else weight,
             np.repeat(weight_inverse, c, axis=0) if c > 1 else weight_inverse,
         )

@@ -6,7 +6,7 @@ joint screws of N configurations then follow by compiled loops (:mod:`spm_vib.ke
 placements and Jacobians by array operations over the stack. Pinocchio stays the source of every number; this module only
 evaluates its kinematics for many configurations at once. ``tests/test_tree_kinematics.py``
 checks it against Pinocchio's own ``forwardKinematics``, ``computeJointJacobians``,
-``updateFramePlacements``, ``getFrameJacobian`` and ``integrate``.
+``updateFramePlacements`` and ``integrate`` (the frame Jacobians the assembly forms from them are checked against finite differences in ``tests/test_assembly_stack.py``).
 
 Conventions: placements are world-from-joint (``data.oMi``) as rotations ``(N, njoints, 3, 3)``
 and translations ``(N, njoints, 3)`` (m); screws are ``[w; v_o]`` (angular first, velocity of
@@ -29,7 +29,6 @@ from .description.mechanism import Mechanism
 from .errors import InvalidArgumentError
 from .per_mechanism import per_mechanism
 from .rotations import quaternion_from_rotation
-from .screws import cross
 
 __all__ = ["FramePlacements", "TreeKinematics", "TreePlacements", "tree_kinematics"]
 
@@ -84,7 +83,7 @@ class TreeKinematics:
         self.nq, self.nv, self.njoints, self.nframes = model.nq, model.nv, model.njoints, len(model.frames)
         self.parents = np.array(model.parents, dtype=int)
         self.free_flyer = mechanism.platform_joint_id
-        self.frame_parents = np.array([f.parentJoint for f in model.frames], dtype=int)
+        self.frame_parents = np.array([f.parentJoint for f in model.frames], dtype=np.int64)
         self.frame_rotations = np.array([f.placement.rotation for f in model.frames])
         self.frame_translations = np.array([f.placement.translation for f in model.frames])
         self.placement_rotations = np.array([M.rotation for M in model.jointPlacements])
@@ -147,15 +146,14 @@ class TreeKinematics:
 
     def frames(self, placements: TreePlacements, frame_ids: np.ndarray | None = None) -> FramePlacements:
         """World placement of the frames ``frame_ids`` (default every frame): ``data.oMf``
-        after ``updateFramePlacements``, as ``(N, k, 3, 3)`` and ``(N, k, 3)``."""
-        frame_ids = np.arange(self.nframes) if frame_ids is None else np.asarray(frame_ids)
-        parents = self.frame_parents[frame_ids]
-        R_joint = placements.rotations[:, parents]
-        rotations = R_joint @ self.frame_rotations[frame_ids]
-        positions = np.einsum("nfij,fj->nfi", R_joint, self.frame_translations[frame_ids]) + placements.translations[:, parents]
+        after ``updateFramePlacements``, as ``(N, k, 3, 3)`` and ``(N, k, 3)`` (:func:`spm_vib.kernels.frames`)."""
+        frame_ids = np.arange(self.nframes) if frame_ids is None else np.asarray(frame_ids, dtype=np.int64)
+        R, t = np.ascontiguousarray(placements.rotations, dtype=float), np.ascontiguousarray(placements.translations, dtype=float)
+        if R.shape[1:] != (self.njoints, 3, 3) or t.shape != (R.shape[0], self.njoints, 3):
+            raise InvalidArgumentError(f"joint placements must be arrays (N, {self.njoints}, 3, 3) and (N, {self.njoints}, 3), got {R.shape} and {t.shape}")
+        rotations, positions = np.empty((R.shape[0], frame_ids.size, 3, 3)), np.empty((R.shape[0], frame_ids.size, 3))
+        kernels.frames(R, t, self.frame_parents[frame_ids], self.frame_rotations[frame_ids], self.frame_translations[frame_ids], rotations, positions)
         return FramePlacements(rotations, positions)
-
-    # -- screws and Jacobians ------------------------------------------------------------
 
     def joint_screws(self, placements: TreePlacements) -> np.ndarray:
         """Every velocity column's world unit screw ``[w; v_o]`` (N, 6, nv): Pinocchio's
@@ -167,25 +165,6 @@ class TreeKinematics:
         screws = np.empty((placements.rotations.shape[0], 6, self.nv))
         kernels.joint_screws(placements.rotations, placements.translations, self.kinds, self.joint_axes, self.idx_v, screws)
         return screws
-
-    def frame_jacobians(self, screws: np.ndarray, positions: np.ndarray, frame_ids: np.ndarray, columns: np.ndarray | None = None) -> np.ndarray:
-        """``[w; v_f]`` (N, k, 6, c): angular and frame-origin velocity of frames ``frame_ids``
-        per velocity column (Pinocchio's ``LOCAL_WORLD_ALIGNED`` frame Jacobian, angular part first).
-
-        Args:
-            screws: :meth:`joint_screws` (N, 6, nv), or its columns ``columns`` (N, 6, c).
-            positions: ``(N, k, 3)`` world origins of the frames (m).
-            columns: the velocity columns ``screws`` holds (default all).
-        """
-        masks = self.frame_supports[np.asarray(frame_ids)]  # (k, nv)
-        if columns is not None:
-            masks = masks[:, columns]
-        w = screws[:, None, 0:3, :] * masks[None, :, None, :]
-        v = screws[:, None, 3:6, :] * masks[None, :, None, :]
-        v = v - cross(positions[:, :, :, None], w, axis=2)  # v_f = v_o + w x p_f
-        return np.concatenate([w, v], axis=2)
-
-    # -- configuration space -------------------------------------------------------------
 
     def integrate(self, q: np.ndarray, dv: np.ndarray) -> np.ndarray:
         """``pin.integrate(model, q, dv)`` for every row (N, nq) <- (N, nq), (N, nv): 1-DOF joints

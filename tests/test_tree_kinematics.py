@@ -2,7 +2,7 @@
 (spm_vib.rotations) against Pinocchio's own algorithms, configuration by configuration.
 
 References: ``forwardKinematics`` / ``computeJointJacobians`` (``data.oMi``, ``data.J``),
-``updateFramePlacements`` (``data.oMf``), ``getFrameJacobian(LOCAL_WORLD_ALIGNED)``,
+``updateFramePlacements`` (``data.oMf``),
 ``pin.integrate``, ``pin.log3``, ``pin.rpy``. Tolerance 1e-12 (m, rad; the robots are about
 1 m in size), round-off apart.
 """
@@ -33,7 +33,7 @@ def _random_configurations(model: pin.Model, n: int, seed: int) -> np.ndarray:
 
 
 @pytest.mark.parametrize("name", spm_vib.bundled_robot_names())
-def test_placements_screws_frames_and_jacobians_match_pinocchio(name):
+def test_placements_screws_and_frames_match_pinocchio(name):
     mechanism = robot(name)
     model, data = mechanism.model, mechanism.model.createData()
     tree = tree_kinematics(mechanism)
@@ -42,8 +42,6 @@ def test_placements_screws_frames_and_jacobians_match_pinocchio(name):
     homogeneous = placements.homogeneous()
     frames = tree.frames(placements)
     screws = tree.joint_screws(placements)
-    frame_ids = np.arange(len(model.frames))
-    jacobians = tree.frame_jacobians(screws, frames.positions, frame_ids)
     for n, qn in enumerate(q):
         pin.computeJointJacobians(model, data, qn)
         pin.updateFramePlacements(model, data)
@@ -53,8 +51,6 @@ def test_placements_screws_frames_and_jacobians_match_pinocchio(name):
         for f in range(len(model.frames)):
             np.testing.assert_allclose(frames.rotations[n, f], data.oMf[f].rotation, atol=TIGHT)
             np.testing.assert_allclose(frames.positions[n, f], data.oMf[f].translation, atol=TIGHT)
-            reference = twist_from_pinocchio(pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED))
-            np.testing.assert_allclose(jacobians[n, f], reference, atol=TIGHT)
 
 
 @pytest.mark.parametrize("name", ["tricept", "gough_stewart", "delta"])
@@ -71,20 +67,14 @@ def test_integrate_matches_pinocchio(name):
         np.testing.assert_allclose(pin.difference(model, reference, moved[n]), 0.0, atol=TIGHT)
 
 
-def test_subsets_of_frames_and_columns_are_the_full_arrays_sliced():
+def test_a_subset_of_frames_is_the_full_arrays_sliced():
     mechanism = robot("tricept")
     tree = tree_kinematics(mechanism)
-    q = _random_configurations(mechanism.model, 3, seed=1)
-    placements = tree.placements(q)
+    placements = tree.placements(_random_configurations(mechanism.model, 3, seed=1))
     ids = np.array([mechanism.platform_frame_id, mechanism.tool_frame_id, 2])
-    columns = np.array([0, 3, 7, 12])
-    full = tree.frames(placements)
-    part = tree.frames(placements, ids)
+    full, part = tree.frames(placements), tree.frames(placements, ids)
     np.testing.assert_array_equal(part.positions, full.positions[:, ids])
-    screws = tree.joint_screws(placements)
-    whole = tree.frame_jacobians(screws, full.positions[:, ids], ids)
-    sliced = tree.frame_jacobians(screws[:, :, columns], part.positions, ids, columns)
-    np.testing.assert_array_equal(sliced, whole[..., columns])
+    np.testing.assert_array_equal(part.rotations, full.rotations[:, ids])
 
 
 def _rotations(seed: int) -> np.ndarray:
