@@ -39,6 +39,7 @@ __all__ = [
     "link_maps",
     "log3",
     "placements",
+    "rpy",
     "triad_inverse",
 ]
 
@@ -241,6 +242,21 @@ def _frame(R, t, joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - c
             R_out[a, b] = R[joint, a, 0] * R_frame[0, b] + R[joint, a, 1] * R_frame[1, b] + R[joint, a, 2] * R_frame[2, b]
 
 
+@njit(cache=True, inline="always")
+def _rpy(R):  # pragma: no cover - compiled
+    """Roll, pitch, yaw (rad) of ``R = Rz(yaw) Ry(pitch) Rx(roll)``, pitch in ``[-pi/2, pi/2]``
+    (roll and yaw are not unique at ``|pitch| = pi/2``)."""
+    pitch = np.arctan2(-R[2, 0], np.sqrt(R[0, 0] * R[0, 0] + R[1, 0] * R[1, 0]))
+    return np.arctan2(R[2, 1], R[2, 2]), pitch, np.arctan2(R[1, 0], R[0, 0])
+
+
+@njit(cache=True)
+def rpy(R, out):  # pragma: no cover - compiled
+    """Roll, pitch, yaw (rad) of every rotation of ``R`` (N, 3, 3) into ``out`` (N, 3) (:func:`_rpy`)."""
+    for n in range(R.shape[0]):
+        out[n, 0], out[n, 1], out[n, 2] = _rpy(R[n])
+
+
 @njit(cache=True)
 def frames(R, t, frame_joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - compiled
     """World placement of frames (each on joint ``frame_joint[f]`` at ``(R_frame[f], t_frame[f])``)
@@ -377,9 +393,8 @@ def closure_system(  # pragma: no cover - compiled
 def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v):  # pragma: no cover - compiled
     """The coordinates that fix the pose: values ``coordinate - target`` (angles wrapped) and rows."""
     R = RF[0]
-    pitch = np.arctan2(-R[2, 0], np.sqrt(R[0, 0] * R[0, 0] + R[1, 0] * R[1, 0]))
-    rpy = (np.arctan2(R[2, 1], R[2, 2]), pitch, np.arctan2(R[1, 0], R[0, 0]))
-    cp, sp, cy, sy = np.cos(pitch), np.sin(pitch), np.cos(rpy[2]), np.sin(rpy[2])
+    rpy = _rpy(R)
+    cp, sp, cy, sy = np.cos(rpy[1]), np.sin(rpy[1]), np.cos(rpy[2]), np.sin(rpy[2])
     for k in range(codes.shape[0]):
         code = codes[k]
         row = coordinate_row + k

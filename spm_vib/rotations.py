@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import kernels
+
 __all__ = [
     "quaternion_from_rotation",
     "rotation_from_rpy",
@@ -56,9 +58,11 @@ def rotation_from_rpy(rpy: np.ndarray) -> np.ndarray:
 
 
 def rpy_from_rotation(R: np.ndarray) -> np.ndarray:
-    """Roll, pitch, yaw (..., 3), rad, of rotation matrices, pitch in ``[-pi/2, pi/2]``
-    (roll and yaw are not unique at ``|pitch| = pi/2``)."""
-    pitch = np.arctan2(-R[..., 2, 0], np.hypot(R[..., 0, 0], R[..., 1, 0]))
-    yaw = np.arctan2(R[..., 1, 0], R[..., 0, 0])
-    roll = np.arctan2(R[..., 2, 1], R[..., 2, 2])
-    return np.stack([roll, pitch, yaw], axis=-1)
+    """Roll, pitch, yaw (..., 3), rad, of rotation matrices, pitch in ``[-pi/2, pi/2]`` (roll and
+    yaw are not unique at ``|pitch| = pi/2``): the compiled :func:`spm_vib.kernels.rpy`, the one
+    statement the assembly's coordinates use too."""
+    R = np.asarray(R, dtype=float)
+    stack = np.ascontiguousarray(R.reshape(-1, 3, 3))
+    out = np.empty((stack.shape[0], 3))
+    kernels.rpy(stack, out)
+    return out.reshape(R.shape[:-2] + (3,))
