@@ -62,6 +62,7 @@ __all__ = [
     "initial_guess",
     "nearest_configuration",
     "platform_configuration",
+    "platform_configurations",
     "target_coordinate_names",
     "warm_start",
 ]
@@ -136,11 +137,17 @@ ASSEMBLY_HOOKS.update(home=home_configuration, warm_start=warm_start)
 
 def platform_configuration(mechanism: Mechanism, pose: Pose) -> np.ndarray:
     """The free-flyer configuration (XYZQUAT, 7) that puts the platform frame at ``pose``
-    (``oMf = jointPlacement * M(q) * frame placement``)."""
-    model = mechanism.model
-    joint_placement = model.jointPlacements[mechanism.platform_joint_id]
-    frame_placement = model.frames[mechanism.platform_frame_id].placement
-    return pin.SE3ToXYZQUAT(joint_placement.inverse() * pose.placement * frame_placement.inverse())
+    (:func:`platform_configurations` of one)."""
+    return platform_configurations(mechanism, pose.rotation[None], pose.position[None])[0]
+
+
+def platform_configurations(mechanism: Mechanism, rotations: np.ndarray, positions: np.ndarray) -> np.ndarray:
+    """The free-flyer configurations (N, 7; XYZQUAT) that put the platform frame at world
+    placements ``(rotations (N, 3, 3), positions (N, 3))``: the joint frame ``oMi = oMf *
+    frame placement^-1``, then ``oMi = jointPlacement * M(q)`` solved for ``q``."""
+    frame = mechanism.model.frames[mechanism.platform_frame_id].placement
+    R = rotations @ frame.rotation.T
+    return tree_kinematics(mechanism).free_flyer_configuration(R, positions - R @ frame.translation)
 
 
 def _set_platform(mechanism: Mechanism, q: np.ndarray, pose: Pose) -> None:
@@ -594,8 +601,7 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     active = np.array([f is None for f in failures], dtype=bool)
     index = np.flatnonzero(active)
     if six_dof and index.size:
-        platform = _platform_joint_placement(mechanism, rotation_from_rpy(values[index, 3:6]), values[index, 0:3])
-        q[index, tree.ff_q : tree.ff_q + 7] = tree.free_flyer_configuration(*platform)
+        q[index, tree.ff_q : tree.ff_q + 7] = platform_configurations(mechanism, rotation_from_rpy(values[index, 3:6]), values[index, 0:3])
     system = closure_system(mechanism, () if six_dof else names, platform_fixed=six_dof)
     q_active, state, converged, certified = _newton(system, q[index], values[index])
     q[index] = q_active
@@ -687,14 +693,6 @@ def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target]) ->
                 None,
             )
     return AssemblyStack(mechanism, keys, q, rotations, positions, residuals, tuple(failures))
-
-
-def _platform_joint_placement(mechanism: Mechanism, rotations: np.ndarray, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """World placement of the platform's joint frame that puts the platform frame at
-    ``(rotations, positions)`` (``oMi = oMf * frame placement^-1``)."""
-    frame = mechanism.model.frames[mechanism.platform_frame_id].placement
-    R = rotations @ frame.rotation.T
-    return R, positions - R @ frame.translation
 
 
 def _newton(system: ClosureSystem, q: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, ClosureState, np.ndarray, np.ndarray]:
