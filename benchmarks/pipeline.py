@@ -45,6 +45,7 @@ import pinocchio as pin
 import scipy
 
 import spm_vib
+from spm_vib.allocator import keep_freed_memory
 from spm_vib.assembly import assemble_from_neighbours
 from spm_vib.pose import Pose
 from spm_vib.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
@@ -195,6 +196,7 @@ def main(argv: list[str] | None = None) -> None:
     print("machine:")
     for key, value in machine().items():
         print(f"  {key:10s} {value}")
+    keep_freed_memory()  # as every sweep does, so that the stages and the floor run as in a sweep
     robots = {"tricept": spm_vib.load_robot("tricept"), "gough_stewart": spm_vib.load_robot("gough_stewart")}
     cases = {
         "tricept": ("Tricept, 41 x 41 workspace grid", tricept_targets(robots["tricept"])),

@@ -25,6 +25,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from .allocator import keep_freed_memory
 from .assembly import Target, _target_list, assemble_from_neighbours
 from .conventions import DIRECTION_NAMES
 from .description.mechanism import Mechanism
@@ -441,6 +442,7 @@ def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, 
     stack (:func:`~spm_vib.vibration.model.vibration_model_stack`,
     :func:`~spm_vib.vibration.modes.undamped_modes_stack`, :func:`~spm_vib.vibration.vri.free_vri_stack`).
     Each pose's reason is the first failure on its way (assembly, model, modes, VRI)."""
+    keep_freed_memory()  # in every process that runs chunks: their arrays are reused, not page-faulted in again
     out = _SweepArrays.empty(len(targets), n_modes)
     settings: VriOptions = options["vri"]
     assembly = assemble_from_neighbours(mechanism, targets)

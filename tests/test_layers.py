@@ -27,6 +27,7 @@ LAYERS: dict[str, int] = {
     "spm_vib.stacked_linalg": 0,
     "spm_vib.outputs": 0,
     "spm_vib.rotations": 0,
+    "spm_vib.allocator": 0,  # glibc malloc thresholds for the sweeps' chunk arrays
     "spm_vib.kernels": 0,  # compiled loops (numba): forward kinematics and closure equations
     "spm_vib.description": 1,
     "spm_vib.per_mechanism": 1,
