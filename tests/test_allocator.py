@@ -14,4 +14,3 @@ def test_glibc_accepts_the_thresholds():
     # mallopt returns 0 for a value out of its range (an mmap threshold above 32 MiB, say)
     assert allocator.keep_freed_memory() is True
     assert allocator.keep_freed_memory() is True  # a second call changes nothing
-
