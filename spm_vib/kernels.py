@@ -41,12 +41,16 @@ __all__ = [
     "placements",
     "rpy",
     "triad_inverse",
+    "unit_wrenches",
 ]
 
 #: Joint kinds of the tables (index 0, the universe, has none).
 FREE_FLYER, REVOLUTE, PRISMATIC = 1, 2, 3
 #: Closure kinds, by the spec's names.
 CLOSURE_KINDS = {"point": 0, "weld": 1, "revolute": 2}
+#: How a wrench's direction is given (:func:`unit_wrenches`): a joint's axis, the normal of two
+#: joints' axes, the normal of three frames' plane, a vector fixed in a frame, two frames' origins.
+AXIS_OF_JOINT, NORMAL_OF_JOINTS, NORMAL_OF_PLANE, VECTOR_IN_FRAME, FROM_FRAME_TO_FRAME = 0, 1, 2, 3, 4
 
 
 @njit(cache=True, inline="always")
@@ -304,16 +308,13 @@ def _evaluate_pose(
                 chain_errors[chain[k]] = abs(error[e])
         if not with_jacobian:
             continue
+        R_a, R_b, block = RF[a], RF[b], jacobian[first[k] : first[k] + size]
         for side in range(2):
-            count = n_a[k] if side == 0 else n_b[k]
-            frame = a if side == 0 else b
+            count, p, sign = (n_a[k], pF[a], 1.0) if side == 0 else (n_b[k], pF[b], -1.0)
             for m in range(count):
                 col = cols_a[k, m] if side == 0 else cols_b[k, m]
-                _point_velocity(S, columns[col], pF[frame], w, v)
-                rows[:] = 0.0
-                add_closure_rows(kind[k], RF[a], RF[b], w, v, 1.0 if side == 0 else -1.0, rows)
-                for e in range(size):
-                    jacobian[first[k] + e, col] += rows[e]
+                _point_velocity(S, columns[col], p, w, v)
+                add_closure_rows(kind[k], R_a, R_b, w, v, sign, block[:, col])
     if codes.shape[0]:
         _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v)
     platform_p[:] = pF[0]
@@ -510,30 +511,55 @@ def _solve_blocks(J, r, blocks, step, work):  # pragma: no cover - compiled
             step[cols[b, j]] = -x[j]
 
 
+@njit(cache=True, inline="always")
+def _triangular_inverse_norms(LU):  # pragma: no cover - compiled
+    """``(|L^-1|_F^2, |U^-1|_F^2)`` of :func:`_lu_factor`'s factors (``L`` unit lower, ``U``
+    upper triangular), column by column of the inverses without forming them: ``n^3 / 3``
+    multiply-adds, a third of the ``n`` solves that ``|A^-1|_F`` would take."""
+    n = LU.shape[0]
+    column = np.empty(n)
+    lower, upper = 0.0, 0.0
+    for j in range(n):  # column j of L^-1: zero above j, one at j
+        column[j] = 1.0
+        lower += 1.0
+        for i in range(j + 1, n):
+            total = 0.0
+            for k in range(j, i):
+                total -= LU[i, k] * column[k]
+            column[i] = total
+            lower += total * total
+    for j in range(n):  # column j of U^-1: zero below j
+        column[j] = 1.0 / LU[j, j]
+        upper += column[j] * column[j]
+        for i in range(j - 1, -1, -1):
+            total = 0.0
+            for k in range(i + 1, j + 1):
+                total -= LU[i, k] * column[k]
+            column[i] = total / LU[i, i]
+            upper += column[i] * column[i]
+    return lower, upper
+
+
 @njit(cache=True)
-def _certified(J, blocks, ratio):  # pragma: no cover - compiled
-    """True when ``J`` certainly has ``s_min >= ratio s_max``: ``1 / (|J|_F |J^-1|_F) >= ratio``,
-    the norms summed over the square blocks of a block-diagonal ``J``. False says nothing."""
+def _certified(J, blocks, ratio, work):  # pragma: no cover - compiled
+    """True when ``J`` certainly has ``s_min >= ratio s_max``: ``s_max <= |J|_F`` and
+    ``s_min >= 1 / |J^-1|_F`` with ``|A^-1|_F <= |L^-1|_F |U^-1|_F`` for each square block
+    ``A = P L U`` of a block-diagonal ``J`` (:func:`_triangular_inverse_norms`). False says
+    nothing. ``work``: the workspaces of :func:`_solve_blocks`."""
     rows, n_rows, cols, n_cols = blocks
+    work_A, work_r, _, pivots = work
     norm, inverse_norm = 0.0, 0.0
     for b in range(n_rows.shape[0]):
         if n_rows[b] != n_cols[b]:
             return False
-        A, _ = _block(J, J[:, 0], rows, n_rows, cols, n_cols, b, np.empty((n_rows[b], n_cols[b])), np.empty(n_rows[b]))
-        size = n_rows[b]
-        for i in range(size):
-            for j in range(size):
+        A, _ = _block(J, J[:, 0], rows, n_rows, cols, n_cols, b, work_A, work_r)
+        for i in range(n_rows[b]):
+            for j in range(n_cols[b]):
                 norm += A[i, j] * A[i, j]
-        pivots = np.empty(size, dtype=np.int64)
         if not _lu_factor(A, pivots):
             return False
-        column = np.empty(size)
-        for j in range(size):  # |A^-1|_F^2 column by column, from one factorisation
-            unit = np.zeros(size)
-            unit[j] = 1.0
-            _lu_substitute(A, pivots, unit, column)
-            for i in range(size):
-                inverse_norm += column[i] * column[i]
+        lower, upper = _triangular_inverse_norms(A)
+        inverse_norm += lower * upper
     bound = 1.0 / np.sqrt(norm * inverse_norm)
     return np.isfinite(bound) and bound >= ratio
 
@@ -667,7 +693,7 @@ def newton(  # pragma: no cover - compiled
                 break
         largest = _max_abs(residual[n])
         converged[n] = largest < tolerance or (_max_abs(chain_errors[n]) < residual_tolerance and largest < residual_tolerance)
-        certified[n] = converged[n] and _certified(jacobian[n], blocks, ratio)
+        certified[n] = converged[n] and _certified(jacobian[n], blocks, ratio, solve_work)
 
 
 @njit(cache=True)
@@ -753,3 +779,68 @@ def bodies_in_world(R, t, joints, lever, inertia, coms, inertias):  # pragma: no
             for a in range(3):
                 for c in range(3):
                     inertias[n, b, a, c] = RI[a, 0] * R[n, j, c, 0] + RI[a, 1] * R[n, j, c, 1] + RI[a, 2] * R[n, j, c, 2]
+
+
+@njit(cache=True, inline="always")
+def _joint_axis(S, column, prismatic, out):  # pragma: no cover - compiled
+    """A 1-DOF joint's world axis from its screw column: the angular part, or the linear part of a prismatic."""
+    for a in range(3):
+        out[a] = S[3 + a, column] if prismatic else S[a, column]
+
+
+@njit(cache=True)
+def unit_wrenches(screws, positions, rotations, table, vectors, out, zero):  # pragma: no cover - compiled
+    """The unit wrenches ``[f; m_o]`` of force and torque wrenches at each pose, into ``out``
+    (N, m, 6), and whether each has no direction there (zero-length vector) into ``zero`` (N, m).
+
+    Args:
+        screws: (N, 6, nv) world joint screws ``[w; v_o]``.
+        positions: (N, nf, 3) frame origins (m). rotations: (N, k, 3, 3) axes of the frames of
+            ``VECTOR_IN_FRAME`` wrenches (a placeholder without such wrenches).
+        table: (m, 8) per wrench: is a force (1) or a torque (0); how its direction is given
+            (``AXIS_OF_JOINT`` ...); the direction's operands ``a, b, c`` (screw columns for
+            joints, frame indices for origins, the rotation index of ``VECTOR_IN_FRAME``);
+            whether joints ``a`` and ``b`` are prismatic; the frame its force line passes through.
+        vectors: (m, 3) the fixed vectors of ``VECTOR_IN_FRAME`` wrenches, in their frame's axes.
+
+    A direction is normalised; where its vector is shorter than 1e-12 the pose's wrench is
+    flagged and a finite placeholder (along x) written. A force through point ``r`` is
+    ``[d; r x d]``, a torque ``[0; d]``.
+    """
+    axis = np.empty(3)
+    u = np.empty(3)
+    for n in range(screws.shape[0]):
+        for k in range(table.shape[0]):
+            force, how, a, b, c, prismatic_a, prismatic_b, point = table[k]
+            if how == AXIS_OF_JOINT:
+                _joint_axis(screws[n], a, prismatic_a, axis)
+            elif how == NORMAL_OF_JOINTS:
+                _joint_axis(screws[n], a, prismatic_a, u)
+                _joint_axis(screws[n], b, prismatic_b, axis)
+                axis[0], axis[1], axis[2] = u[1] * axis[2] - u[2] * axis[1], u[2] * axis[0] - u[0] * axis[2], u[0] * axis[1] - u[1] * axis[0]
+            elif how == NORMAL_OF_PLANE:
+                for e in range(3):
+                    u[e] = positions[n, b, e] - positions[n, a, e]
+                    axis[e] = positions[n, c, e] - positions[n, a, e]
+                axis[0], axis[1], axis[2] = u[1] * axis[2] - u[2] * axis[1], u[2] * axis[0] - u[0] * axis[2], u[0] * axis[1] - u[1] * axis[0]
+            elif how == VECTOR_IN_FRAME:
+                for e in range(3):
+                    axis[e] = rotations[n, c, e, 0] * vectors[k, 0] + rotations[n, c, e, 1] * vectors[k, 1] + rotations[n, c, e, 2] * vectors[k, 2]
+            else:
+                for e in range(3):
+                    axis[e] = positions[n, b, e] - positions[n, a, e]
+            norm = np.sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2])
+            zero[n, k] = norm < 1e-12
+            if zero[n, k]:
+                axis[0], axis[1], axis[2], norm = 1.0, 0.0, 0.0, 1.0
+            for e in range(3):
+                axis[e] /= norm
+            if force:
+                r = positions[n, point]
+                out[n, k, 0], out[n, k, 1], out[n, k, 2] = axis[0], axis[1], axis[2]
+                out[n, k, 3] = r[1] * axis[2] - r[2] * axis[1]
+                out[n, k, 4] = r[2] * axis[0] - r[0] * axis[2]
+                out[n, k, 5] = r[0] * axis[1] - r[1] * axis[0]
+            else:
+                out[n, k, 0] = out[n, k, 1] = out[n, k, 2] = 0.0
+                out[n, k, 3], out[n, k, 4], out[n, k, 5] = axis[0], axis[1], axis[2]

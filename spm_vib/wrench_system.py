@@ -17,17 +17,20 @@ deformation Jacobian ``J`` (docs/method.md section 5):
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
+from . import kernels
 from .conventions import RANK_RATIO, twist_from_pinocchio
 from .description.mechanism import Mechanism, ResolvedWrench
 from .errors import DescriptionError, SpmVibError, UnstableModelError, check_choice
-from .kinematics import KinematicsStack, MechanismKinematics, mechanism_kinematics, point_velocity_maps
+from .kinematics import KinematicsStack, MechanismKinematics, mechanism_kinematics
 from .options import ROW_KINDS, Rows
-from .screws import cross, force_wrench, reciprocal_product, torque_wrench, wrench_row
+from .per_mechanism import per_mechanism
+from .screws import reciprocal_product, wrench_row
 from .stacked_linalg import certified, full_rank_by_svd, inverses
 
 __all__ = [
@@ -49,8 +52,6 @@ RECIPROCITY_TOLERANCE = 1e-9
 #: One pose (:class:`MechanismKinematics`) or N (:class:`KinematicsStack`): the private row
 #: functions read the same attributes of both, with a leading pose axis for the stack.
 Kinematics = MechanismKinematics | KinematicsStack
-#: Direction of a wrench where it has none (a failure of that pose): any finite unit vector.
-_PLACEHOLDER_AXIS = np.array([1.0, 0.0, 0.0])
 
 
 def joint_axis(model: pin.Model, jacobians: np.ndarray, joint_id: int) -> np.ndarray:
@@ -60,45 +61,107 @@ def joint_axis(model: pin.Model, jacobians: np.ndarray, joint_id: int) -> np.nda
     return screw[..., 3:6] if model.joints[joint_id].shortname().startswith("JointModelP") else screw[..., 0:3]
 
 
-def _direction(kinematics: Kinematics, wrench: ResolvedWrench) -> tuple[np.ndarray, np.ndarray]:
-    """The wrench's unit direction (..., 3) at the pose(s) of ``kinematics``, and where it has
-    none (a zero-length vector; ..., bool; the direction there is the placeholder x axis)."""
+@dataclass(frozen=True)
+class _WrenchTables:
+    """The wrench geometry as :func:`spm_vib.kernels.unit_wrenches` reads it, fixed by the spec.
+
+    Attributes:
+        directed: per wrench, whether it is a force or a torque (its direction from the
+            geometry); a ``joint`` wrench is a row of its chain's ``J_i^+``.
+        table, vectors: the kernel's rows of the directed wrenches.
+        vector_frames: the frames whose axes ``VECTOR_IN_FRAME`` directions read.
+    """
+
+    directed: np.ndarray
+    table: np.ndarray
+    vectors: np.ndarray
+    vector_frames: np.ndarray
+
+
+def _build_wrench_tables(mechanism: Mechanism) -> _WrenchTables:
+    model = mechanism.model
+
+    def joint(joint_id: int) -> tuple[int, int]:
+        return model.idx_vs[joint_id], int(model.joints[joint_id].shortname().startswith("JointModelP"))
+
+    rows, vectors, vector_frames = [], [], []
+    for wrench in mechanism.wrenches:
+        if wrench.spec.type == "joint":
+            continue
+        vector = np.zeros(3)
+        if wrench.axis_joint_id is not None:
+            (a, prismatic_a), (b, prismatic_b) = joint(wrench.axis_joint_id), (0, 0)
+            how, c = kernels.AXIS_OF_JOINT, 0
+        elif wrench.normal_joint_ids is not None:
+            (a, prismatic_a), (b, prismatic_b) = (joint(j) for j in wrench.normal_joint_ids)
+            how, c = kernels.NORMAL_OF_JOINTS, 0
+        elif wrench.plane_frame_ids is not None:
+            (a, b, c), prismatic_a, prismatic_b = wrench.plane_frame_ids, 0, 0
+            how = kernels.NORMAL_OF_PLANE
+        elif wrench.vector_frame_id is not None:
+            a, b, c, prismatic_a, prismatic_b = 0, 0, len(vector_frames), 0, 0
+            how, vector = kernels.VECTOR_IN_FRAME, wrench.vector
+            vector_frames.append(wrench.vector_frame_id)
+        else:
+            a, b, c, prismatic_a, prismatic_b = wrench.from_frame_id, wrench.to_frame_id, 0, 0, 0
+            how = kernels.FROM_FRAME_TO_FRAME
+        point = wrench.point_frame_id if wrench.is_force else 0
+        rows.append((int(wrench.is_force), how, a, b, c, prismatic_a, prismatic_b, point))
+        vectors.append(vector)
+    return _WrenchTables(
+        directed=np.array([w.spec.type != "joint" for w in mechanism.wrenches], dtype=bool),
+        table=np.array(rows, dtype=np.int64).reshape(-1, 8),
+        vectors=np.array(vectors, dtype=float).reshape(-1, 3),
+        vector_frames=np.array(vector_frames, dtype=np.int64),
+    )
+
+
+_wrench_tables = per_mechanism(_build_wrench_tables)
+
+
+def _unit_wrenches(kinematics: Kinematics) -> tuple[np.ndarray, np.ndarray]:
+    """Every spec wrench's unit wrench ``[f; m_o]`` (..., m, 6) at the pose(s) of
+    ``kinematics``, and where it has no direction (a zero-length vector; ..., m, bool; the
+    wrench there is a finite placeholder along x).
+
+    A force or torque follows from the geometry (:func:`spm_vib.kernels.unit_wrenches`); a
+    ``joint`` wrench is row ``j`` of ``J_i^+`` read as a wrench (``W o V = e_j J_i^+ V``).
+    """
     mech = kinematics.mechanism
-    positions, rotations = kinematics.frame_positions, kinematics.frame_rotations
-    if wrench.axis_joint_id is not None:
-        axis = joint_axis(mech.model, kinematics.tree_jacobians, wrench.axis_joint_id)
-    elif wrench.normal_joint_ids is not None:
-        axis = cross(*(joint_axis(mech.model, kinematics.tree_jacobians, j) for j in wrench.normal_joint_ids))
-    elif wrench.plane_frame_ids is not None:
-        p1, p2, p3 = (positions[..., f, :] for f in wrench.plane_frame_ids)
-        axis = cross(p2 - p1, p3 - p1)
-    elif wrench.vector_frame_id is not None:
-        axis = rotations[..., wrench.vector_frame_id, :, :] @ wrench.vector
+    tables = _wrench_tables(mech)
+    one_pose = isinstance(kinematics, MechanismKinematics)
+    if one_pose:
+        screws, positions = twist_from_pinocchio(kinematics.tree_jacobians)[None], kinematics.frame_positions[None]
     else:
-        axis = positions[..., wrench.to_frame_id, :] - positions[..., wrench.from_frame_id, :]
-    norm = np.sqrt(np.sum(axis * axis, axis=-1))
-    zero = norm < 1e-12
-    if zero.any():
-        axis, norm = np.where(zero[..., None], _PLACEHOLDER_AXIS, axis), np.where(zero, 1.0, norm)
-    return axis / norm[..., None], zero
+        screws, positions = kinematics.screws, kinematics.frame_positions
+    n_poses = len(screws)
+    W = np.empty((n_poses, len(mech.wrenches), 6))
+    zero = np.zeros((n_poses, len(mech.wrenches)), dtype=bool)
+    if tables.table.size:
+        rotations = np.zeros((n_poses, 1, 3, 3))
+        if tables.vector_frames.size:  # every frame's axes, computed on first use
+            rotations = (kinematics.frame_rotations[None] if one_pose else kinematics.frame_rotations)[:, tables.vector_frames]
+        directed_W, directed_zero = np.empty((n_poses, len(tables.table), 6)), np.empty((n_poses, len(tables.table)), dtype=bool)
+        kernels.unit_wrenches(
+            np.ascontiguousarray(screws),
+            np.ascontiguousarray(positions),
+            np.ascontiguousarray(rotations),
+            tables.table,
+            tables.vectors,
+            directed_W,
+            directed_zero,
+        )
+        W[:, tables.directed], zero[:, tables.directed] = directed_W, directed_zero
+    for k in np.flatnonzero(~tables.directed):
+        wrench = mech.wrenches[k]
+        W[:, k] = wrench_row(kinematics.chains[wrench.chain].inverse[..., wrench.joint_position, :])  # wrench_row is its own inverse
+    return (W[0], zero[0]) if one_pose else (W, zero)
 
 
 def _no_direction(mechanism: Mechanism, wrench: ResolvedWrench) -> DescriptionError:
     return DescriptionError(
         mechanism.spec.source, f"wrenches[{mechanism.wrenches.index(wrench)}].direction", f"wrench {wrench.name!r} has no direction (zero-length vector)"
     )
-
-
-def _unit_wrench(kinematics: Kinematics, wrench: ResolvedWrench) -> tuple[np.ndarray, np.ndarray]:
-    """The unit wrench ``[f; m_o]`` (..., 6) of one spec wrench at the pose(s) of
-    ``kinematics``, and where it has no direction (..., bool)."""
-    if wrench.spec.type == "joint":
-        row = kinematics.chains[wrench.chain].inverse[..., wrench.joint_position, :]
-        return wrench_row(row), np.zeros(row.shape[:-1], dtype=bool)  # wrench_row is its own inverse
-    direction, zero = _direction(kinematics, wrench)
-    if wrench.is_force:
-        return force_wrench(direction, kinematics.frame_positions[..., wrench.point_frame_id, :]), zero
-    return torque_wrench(direction), zero
 
 
 def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.ndarray:
@@ -109,15 +172,23 @@ def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.n
     Raises:
         DescriptionError: the wrench's direction vector has zero length here.
     """
-    W, zero = _unit_wrench(kinematics, wrench)
-    if zero:
+    W, zero = _unit_wrenches(kinematics)
+    k = kinematics.mechanism.wrenches.index(wrench)
+    if zero[k]:
         raise _no_direction(kinematics.mechanism, wrench)
-    return W
+    return W[k]
 
 
 def unit_wrenches(kinematics: MechanismKinematics) -> np.ndarray:
-    """All unit wrenches as columns (6 x m)."""
-    return np.column_stack([unit_wrench(kinematics, w) for w in kinematics.mechanism.wrenches])
+    """All unit wrenches as columns (6 x m).
+
+    Raises:
+        DescriptionError: a wrench's direction vector has zero length here (the first such).
+    """
+    W, zero = _unit_wrenches(kinematics)
+    if zero.any():
+        raise _no_direction(kinematics.mechanism, kinematics.mechanism.wrenches[int(np.argmax(zero))])
+    return W.T
 
 
 def _screw_names(mechanism: Mechanism, chain_index: int) -> list[str]:
@@ -194,29 +265,28 @@ def _times(row: np.ndarray, matrix: np.ndarray) -> np.ndarray:
     return (row[..., None, :] @ matrix)[..., 0, :]
 
 
-def _paper_row(kinematics: Kinematics, wrench: ResolvedWrench, W: np.ndarray) -> np.ndarray:
-    """The ``"paper"`` row (..., 6) of one wrench (docs/method.md section 5, Eq. 58/64/69/74)."""
-    chain = kinematics.chains[wrench.chain]
-    J_p = kinematics.J_p
-    if wrench.spec.kind == "actuation":
-        return _times(chain.inverse[..., wrench.joint_position, :], J_p)
-    relative = J_p - chain.link_maps[..., wrench.link_position, :, :] @ J_p  # platform twist minus link twist
-    if wrench.is_force:
-        r = kinematics.frame_positions[..., wrench.point_frame_id, :]
-        return _times(W[..., 0:3], point_velocity_maps(relative, r))  # v_r = v_o + w x r
-    return _times(W[..., 3:6], relative[..., 0:3, :])
-
-
 def _deformation_rows(kinematics: Kinematics, rows: Rows) -> tuple[np.ndarray, np.ndarray]:
     """The deformation Jacobian (..., m, 6) at the pose(s) of ``kinematics`` and, per wrench,
-    where it has no direction (..., m)."""
+    where it has no direction (..., m).
+
+    Every row is ``u J_p`` (docs/method.md section 5): ``"reciprocal"`` rows have
+    ``u = [m_o, f]`` (``W o V_p``). ``"paper"`` rows have ``u = e_j J_i^+`` for an actuation
+    wrench (the locked joint's rate, Eq. 58/64) and, for a constraint wrench,
+    ``u = [m_o, f] (I - L)`` with ``L`` the map of the link it acts on (Eq. 69/74): the rate
+    along the force of the point of its line, or about the torque's axis, of the platform
+    relative to that link, ``W o (V_p - V_link)``, for ``W = [f; r x f]`` through the point.
+    """
     check_choice("rows", rows, ROW_KINDS)
-    result, zeros = [], []
-    for wrench in kinematics.mechanism.wrenches:
-        W, zero = _unit_wrench(kinematics, wrench)
-        result.append(_paper_row(kinematics, wrench, W) if rows == "paper" else _times(wrench_row(W), kinematics.J_p))
-        zeros.append(zero)
-    return np.stack(result, axis=-2), np.stack(zeros, axis=-1)
+    W, zero = _unit_wrenches(kinematics)
+    u = wrench_row(W)
+    if rows == "paper":
+        for k, wrench in enumerate(kinematics.mechanism.wrenches):
+            chain = kinematics.chains[wrench.chain]
+            if wrench.spec.kind == "actuation":
+                u[..., k, :] = chain.inverse[..., wrench.joint_position, :]
+            else:
+                u[..., k, :] -= _times(u[..., k, :], chain.link_maps[..., wrench.link_position, :, :])
+    return u @ kinematics.J_p, zero
 
 
 def deformation_jacobian(kinematics: MechanismKinematics, rows: Rows = "paper") -> np.ndarray:
