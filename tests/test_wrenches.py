@@ -41,34 +41,59 @@ def _world_axis(mechanism, data, joints, name):
     return data.oMi[mechanism.model.getJointId(name)].rotation @ axis
 
 
-def test_unit_wrenches_match_geometry(mechanism, poses):
-    """Each unit wrench from the URDF joint axes and Pinocchio frame placements."""
+def _expected_direction(mechanism, data, joints, direction) -> np.ndarray:
+    """A wrench's unit direction from the URDF joint axes and Pinocchio's frame placements."""
+    model = mechanism.model
+    frame = lambda name: data.oMf[model.getFrameId(name)]  # noqa: E731
+    if direction.along_joint is not None:
+        d = _world_axis(mechanism, data, joints, direction.along_joint)
+    elif direction.normal_to is not None:
+        d = np.cross(*(_world_axis(mechanism, data, joints, j) for j in direction.normal_to))
+    elif direction.normal_to_plane is not None:
+        p1, p2, p3 = (frame(name).translation for name in direction.normal_to_plane)
+        d = np.cross(p2 - p1, p3 - p1)
+    elif direction.vector is not None:
+        d = frame(direction.frame).rotation @ np.array(direction.vector)
+    else:
+        d = frame(direction.to_frame).translation - frame(direction.from_frame).translation
+    return d / np.linalg.norm(d)
+
+
+def _check_unit_wrenches(mechanism, poses) -> set[str]:
+    """Each unit wrench of each pose against its closed form; returns the direction kinds met."""
     joints = urdf_joints(mechanism.urdf_xml)
     model = mechanism.model
+    kinds = set()
     for case in poses:
         data = forward(model, case.config.q)
         W = unit_wrenches(case.kin)
-        assert W.shape == (6, 6)
+        assert W.shape == (6, len(mechanism.spec.wrenches))
         for n, wrench in enumerate(mechanism.spec.wrenches):
             if wrench.type == "joint":  # dual of the locked joint: W o $_k = delta_jk on the chain
                 chain = mechanism.chains[mechanism.wrenches[n].chain]
                 products = _power(W[:, n], case.kin.chains[chain.index].screws)
                 np.testing.assert_allclose(products, np.eye(len(products))[mechanism.wrenches[n].joint_position], atol=1e-12)
                 continue
-            direction = wrench.direction
-            if direction.along_joint is not None:
-                d = _world_axis(mechanism, data, joints, direction.along_joint)
-            elif direction.normal_to is not None:
-                d = np.cross(*(_world_axis(mechanism, data, joints, j) for j in direction.normal_to))
-            else:
-                d = data.oMf[model.getFrameId(direction.to_frame)].translation - data.oMf[model.getFrameId(direction.from_frame)].translation
-            d = d / np.linalg.norm(d)
+            kinds |= {field for field in ("along_joint", "normal_to", "normal_to_plane", "vector", "to_frame") if getattr(wrench.direction, field) is not None}
+            d = _expected_direction(mechanism, data, joints, wrench.direction)
             if wrench.type == "force":
                 r = data.oMf[model.getFrameId(wrench.point)].translation
                 expected = np.concatenate([d, np.cross(r, d)])
             else:
                 expected = np.concatenate([np.zeros(3), d])
             np.testing.assert_allclose(W[:, n], expected, rtol=0, atol=1e-12, err_msg=f"{wrench.name}, pose {case.index}")
+    return kinds
+
+
+def test_unit_wrenches_match_geometry(mechanism, poses):
+    """Each unit wrench from the URDF joint axes and Pinocchio frame placements."""
+    _check_unit_wrenches(mechanism, poses)
+
+
+@pytest.mark.parametrize("name", ["rrr3_planar", "rrr3_spherical"])
+def test_unit_wrenches_fixed_in_a_frame_match_geometry(name):
+    """The robots whose wrench directions are vectors fixed in a link's axes."""
+    assert "vector" in _check_unit_wrenches(robot(name), assembled_poses(name))
 
 
 def test_tricept_pu_wrenches_are_the_papers_at_home():
