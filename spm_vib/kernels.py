@@ -39,6 +39,7 @@ __all__ = [
     "link_maps",
     "log3",
     "placements",
+    "quaternions",
     "rpy",
     "triad_inverse",
     "unit_wrenches",
@@ -252,6 +253,36 @@ def _rpy(R):  # pragma: no cover - compiled
     (roll and yaw are not unique at ``|pitch| = pi/2``)."""
     pitch = np.arctan2(-R[2, 0], np.sqrt(R[0, 0] * R[0, 0] + R[1, 0] * R[1, 0]))
     return np.arctan2(R[2, 1], R[2, 2]), pitch, np.arctan2(R[1, 0], R[0, 0])
+
+
+@njit(cache=True)
+def quaternions(R, out):  # pragma: no cover - compiled
+    """Unit quaternions ``[x, y, z, w]``, ``w >= 0``, of every rotation of ``R`` (N, 3, 3) into
+    ``out`` (N, 4): each from the largest of ``1 + trace`` and ``1 + 2 R_kk - trace`` (``4 w^2``
+    and ``4 x_k^2``, the well-conditioned branch of the four)."""
+    q = np.empty(4)
+    for n in range(R.shape[0]):
+        M = R[n]
+        trace = M[0, 0] + M[1, 1] + M[2, 2]
+        branch, largest = 3, 1.0 + trace
+        for k in range(3):
+            if 1.0 + 2.0 * M[k, k] - trace > largest:
+                branch, largest = k, 1.0 + 2.0 * M[k, k] - trace
+        root = np.sqrt(max(largest, 0.0))  # 2 |component|
+        s = 0.5 / root
+        if branch == 0:
+            q[0], q[1], q[2], q[3] = 0.5 * root, (M[0, 1] + M[1, 0]) * s, (M[0, 2] + M[2, 0]) * s, (M[2, 1] - M[1, 2]) * s
+        elif branch == 1:
+            q[0], q[1], q[2], q[3] = (M[0, 1] + M[1, 0]) * s, 0.5 * root, (M[1, 2] + M[2, 1]) * s, (M[0, 2] - M[2, 0]) * s
+        elif branch == 2:
+            q[0], q[1], q[2], q[3] = (M[0, 2] + M[2, 0]) * s, (M[1, 2] + M[2, 1]) * s, 0.5 * root, (M[1, 0] - M[0, 1]) * s
+        else:
+            q[0], q[1], q[2], q[3] = (M[2, 1] - M[1, 2]) * s, (M[0, 2] - M[2, 0]) * s, (M[1, 0] - M[0, 1]) * s, 0.5 * root
+        scale = np.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+        if q[3] < 0.0:
+            scale = -scale
+        for a in range(4):
+            out[n, a] = q[a] / scale
 
 
 @njit(cache=True)

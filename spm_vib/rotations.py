@@ -21,28 +21,13 @@ __all__ = [
 
 
 def quaternion_from_rotation(R: np.ndarray) -> np.ndarray:
-    """Unit quaternions ``[x, y, z, w]`` (..., 4) of rotation matrices (..., 3, 3), ``w >= 0``.
-
-    Each one is computed from the largest of ``1 + trace`` and ``1 + 2 R_kk - trace`` (the
-    well-conditioned branch of the four)."""
-    trace = np.trace(R, axis1=-2, axis2=-1)
-    candidates = np.stack([1 + 2 * R[..., 0, 0] - trace, 1 + 2 * R[..., 1, 1] - trace, 1 + 2 * R[..., 2, 2] - trace, 1 + trace], axis=-1)
-    branch = np.argmax(candidates, axis=-1)
-    root = np.sqrt(np.maximum(np.take_along_axis(candidates, branch[..., None], axis=-1)[..., 0], 0.0))  # 2 |component|
-    s = 0.5 / root
-    R01, R10, R02, R20, R12, R21 = R[..., 0, 1], R[..., 1, 0], R[..., 0, 2], R[..., 2, 0], R[..., 1, 2], R[..., 2, 1]
-    by_branch = [
-        (0.5 * root, (R01 + R10) * s, (R02 + R20) * s, (R21 - R12) * s),
-        ((R01 + R10) * s, 0.5 * root, (R12 + R21) * s, (R02 - R20) * s),
-        ((R02 + R20) * s, (R12 + R21) * s, 0.5 * root, (R10 - R01) * s),
-        ((R21 - R12) * s, (R02 - R20) * s, (R10 - R01) * s, 0.5 * root),
-    ]
-    q = np.zeros(R.shape[:-2] + (4,))
-    for k, components in enumerate(by_branch):
-        mask = branch == k
-        q[mask] = np.stack([c[mask] for c in components], axis=-1)
-    q *= np.where(q[..., 3:4] < 0.0, -1.0, 1.0)
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+    """Unit quaternions ``[x, y, z, w]`` (..., 4) of rotation matrices (..., 3, 3), ``w >= 0``
+    (:func:`spm_vib.kernels.quaternions`: each from the well-conditioned branch of the four)."""
+    R = np.asarray(R, dtype=float)
+    flat = np.ascontiguousarray(R.reshape(-1, 3, 3))
+    out = np.empty((len(flat), 4))
+    kernels.quaternions(flat, out)
+    return out.reshape(R.shape[:-2] + (4,))
 
 
 def rotation_from_rpy(rpy: np.ndarray) -> np.ndarray:
