@@ -244,15 +244,17 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
             given.append([values[name] for name in needed])
     if given:
         every[np.array(given_index)[:, None], columns] = given
-    for name, (lower, upper) in (spec.workspace or {}).items():
-        column = every[:, COORDINATE_NAMES.index(name)]
+    if spec.workspace:
+        names = list(spec.workspace)
+        lower, upper = np.array([spec.workspace[name] for name in names]).T
+        bounded = every[:, [COORDINATE_NAMES.index(name) for name in names]]
         with np.errstate(invalid="ignore"):
-            outside = ~np.isnan(column) & ~((lower - 1e-12 <= column) & (column <= upper + 1e-12))
-        for i in np.flatnonzero(outside):
+            outside = ~np.isnan(bounded) & ~((lower - 1e-12 <= bounded) & (bounded <= upper + 1e-12))
+        for i, j in zip(*np.nonzero(outside)):  # per target, its coordinates in the workspace's order
             if failures[i] is None:
                 given = {k: float(every[i, COORDINATE_NAMES.index(k)]) for k in needed if not np.isnan(every[i, COORDINATE_NAMES.index(k)])}
                 failures[i] = PoseOutsideWorkspaceError(
-                    f"{spec.name}: pose ({format_coordinates(given)}) is outside the workspace: {name}={column[i]:.6g} not in [{lower:.6g}, {upper:.6g}]"
+                    f"{spec.name}: pose ({format_coordinates(given)}) is outside the workspace: {names[j]}={bounded[i, j]:.6g} not in [{lower[j]:.6g}, {upper[j]:.6g}]"
                 )
     values = every[:, columns]
     values[[f is not None for f in failures]] = np.nan
