@@ -231,9 +231,14 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
                 f"{spec.name}: a pose target is a Pose or a mapping of the coordinates {', '.join(needed)}; got {type(target).__name__}"
             )
             continue
-        values = {str(k): v for k, v in target.items()}
+        values = target if target.keys() == needed_set else {str(k): v for k, v in target.items()}
         if values.keys() != needed_set:
             failures[i] = AssemblyError(f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; got {', '.join(values) or 'none'}")
+            continue
+        row = [values[name] for name in needed]
+        if all(type(value) is float and math.isfinite(value) for value in row):  # the usual case
+            given_index.append(i)
+            given.append(row)
             continue
         for name, value in values.items():
             if not (type(value) is float or _is_real(value)) or not _finite(value):
@@ -241,7 +246,7 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
                 break
         else:
             given_index.append(i)
-            given.append([values[name] for name in needed])
+            given.append(row)
     if given:
         every[np.array(given_index)[:, None], columns] = given
     if spec.workspace:
