@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
@@ -503,6 +503,7 @@ class AssemblyStack:
     platform_positions: np.ndarray
     closure_residuals: np.ndarray
     failures: tuple[AssemblyError | None, ...]
+    _made: dict[int, Configuration] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def ok(self) -> np.ndarray:
@@ -544,11 +545,14 @@ class AssemblyStack:
         return _Configurations(self, np.asarray(index, dtype=int))
 
     def configuration(self, i: int) -> Configuration:
-        """The :class:`Configuration` of target ``i`` (raises its failure if it has one)."""
+        """The :class:`Configuration` of target ``i`` (raises its failure if it has one), made
+        once: the model, its kinematics and the caller read the same object."""
         if self.failures[i] is not None:
             raise self.failures[i]
-        pose = Pose(self.platform_positions[i].copy(), pin.rpy.matrixToRpy(self.platform_rotations[i]))
-        return Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(float(e) for e in self.closure_residuals[i]))
+        if i not in self._made:
+            pose = Pose(self.platform_positions[i].copy(), pin.rpy.matrixToRpy(self.platform_rotations[i]))
+            self._made[i] = Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(float(e) for e in self.closure_residuals[i]))
+        return self._made[i]
 
 
 class _Configurations(Sequence):

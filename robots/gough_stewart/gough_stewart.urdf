@@ -204,7 +204,7 @@
   <joint name="leg5_u2" type="revolute">
     <parent link="leg5_cross" />
     <child link="leg5_lower" />
-    <origin xyz="0.0 0.0 0.0" rpy="-0.2960772397627392 0.1701067311409319 -0.31339359048657345" />
+    <origin xyz="0.0 0.0 0.0" rpy="-0.2960772397627393 0.1701067311409319 -0.31339359048657345" />
     <axis xyz="0.0 1.0 0.0" />
     <limit lower="-1.5707963267948966" upper="1.5707963267948966" effort="10000.0" velocity="1.0" />
   </joint>

@@ -55,7 +55,7 @@
   <joint name="leg1_r2" type="revolute">
     <parent link="leg1_proximal" />
     <child link="leg1_distal" />
-    <origin xyz="0.0 0.0 0.25" rpy="3.141592653589793 -1.287002217586569 3.141592653589793" />
+    <origin xyz="0.0 0.0 0.25" rpy="3.141592653589793 -1.2870022175865687 3.141592653589793" />
     <axis xyz="0.0 1.0 0.0" />
     <limit lower="-1.5707963267948966" upper="1.5707963267948966" effort="10000.0" velocity="1.0" />
   </joint>
@@ -91,7 +91,7 @@
   <joint name="leg2_r2" type="revolute">
     <parent link="leg2_proximal" />
     <child link="leg2_distal" />
-    <origin xyz="0.0 0.0 0.25" rpy="3.141592653589793 -1.287002217586569 3.141592653589793" />
+    <origin xyz="0.0 0.0 0.24999999999999997" rpy="3.141592653589793 -1.287002217586569 3.141592653589793" />
     <axis xyz="0.0 1.0 0.0" />
     <limit lower="-1.5707963267948966" upper="1.5707963267948966" effort="10000.0" velocity="1.0" />
   </joint>
@@ -119,9 +119,9 @@
   </joint>
   <link name="leg3_distal">
     <inertial>
-      <origin xyz="0.0 0.0 0.125" rpy="0.0 0.0 0.0" />
+      <origin xyz="0.0 0.0 0.12499999999999999" rpy="0.0 0.0 0.0" />
       <mass value="0.8" />
-      <inertia ixx="0.004231466666666667" ixy="0.0" ixz="0.0" iyy="0.004231466666666667" iyz="0.0" izz="0.00012959999999999998" />
+      <inertia ixx="0.004231466666666666" ixy="0.0" ixz="0.0" iyy="0.004231466666666666" iyz="0.0" izz="0.00012959999999999998" />
     </inertial>
   </link>
   <joint name="leg3_r2" type="revolute">
@@ -135,7 +135,7 @@
   <joint name="leg3_r3" type="revolute">
     <parent link="leg3_distal" />
     <child link="leg3_tip" />
-    <origin xyz="0.0 0.0 0.25" rpy="1.5707963267948966 0.11990233319498499 3.141592653589793" />
+    <origin xyz="0.0 0.0 0.25" rpy="1.5707963267948966 0.119902333194985 3.141592653589793" />
     <axis xyz="0.0 0.0 1.0" />
     <limit lower="-1.5707963267948966" upper="1.5707963267948966" effort="10000.0" velocity="1.0" />
   </joint>

@@ -29,7 +29,7 @@
   <joint name="platform_u3_joint" type="fixed">
     <parent link="platform" />
     <child link="platform_u3" />
-    <origin xyz="0.12990381056766576 -0.07500000000000007 0.0" rpy="-0.4266274931268761 0.0 1.0471975511965974" />
+    <origin xyz="0.12990381056766576 -0.07500000000000007 0.0" rpy="-0.42662749312687603 0.0 1.0471975511965972" />
   </joint>
   <link name="leg1_cross" />
   <joint name="leg1_u1" type="revolute">
@@ -146,7 +146,7 @@
   <joint name="leg3_u2" type="revolute">
     <parent link="leg3_cross" />
     <child link="leg3_lower" />
-    <origin xyz="0.0 0.0 0.0" rpy="-0.4266274931268761 0.0 1.0471975511965974" />
+    <origin xyz="0.0 0.0 0.0" rpy="-0.42662749312687603 0.0 1.0471975511965972" />
     <axis xyz="0.0 1.0 0.0" />
     <limit lower="-1.5707963267948966" upper="1.5707963267948966" effort="10000.0" velocity="1.0" />
   </joint>

@@ -114,7 +114,7 @@ class _Leg:
     @property
     def length(self) -> float:
         """Leg length |S - B| at home (m): the home value of the prismatic joint."""
-        return float(np.linalg.norm(self.home_point - self.base_point))
+        return _norm(self.home_point - self.base_point)
 
 
 def _is_number(value: Any) -> bool:
@@ -212,9 +212,33 @@ def _chain_kinds(params: dict[str, Any]) -> list[str]:
     return list(chains)
 
 
+# The committed robot files are compared with this builder's output byte for byte, so its
+# arithmetic must give the same last digit on every CPU: BLAS (numpy's dot, matmul and norm)
+# picks kernels by CPU, which round differently. Dot products here are exactly rounded sums
+# of Python floats instead.
+
+
+def _dot(a: Sequence[float], b: Sequence[float]) -> float:
+    """``a . b``, exactly rounded (``math.fsum``): the same on every machine."""
+    return math.fsum(float(x) * float(y) for x, y in zip(a, b, strict=True))
+
+
+def _norm(vector: Sequence[float]) -> float:
+    """Euclidean length (m or unitless), by :func:`_dot`."""
+    return math.sqrt(_dot(vector, vector))
+
+
+def _times(matrix: np.ndarray, operand: np.ndarray) -> np.ndarray:
+    """``matrix @ operand`` (a 3-vector or a matrix) by :func:`_dot`."""
+    operand = np.asarray(operand, dtype=float)
+    if operand.ndim == 1:
+        return np.array([_dot(row, operand) for row in matrix])
+    return np.array([[_dot(row, column) for column in operand.T] for row in matrix])
+
+
 def _unit(vector: np.ndarray) -> np.ndarray:
     """Return ``vector`` scaled to unit length."""
-    return vector / np.linalg.norm(vector)
+    return np.asarray(vector, dtype=float) / _norm(vector)
 
 
 def _circle_point(radius: float, angle_deg: float) -> np.ndarray:
@@ -261,7 +285,7 @@ def _lower_link_rotation(leg: _Leg) -> np.ndarray:
     if leg.kind in ("UPS", "UPU"):
         y = _unit(np.cross(d, leg.tangent))
         return np.column_stack([np.cross(y, d), y, d])
-    if abs(float(d @ leg.tangent)) > 1e-9:
+    if abs(_dot(d, leg.tangent)) > 1e-9:
         raise InvalidArgumentError(f"RPS leg {leg.index}: its R axis is not perpendicular to the leg at home (check the base and platform angles)")
     return np.column_stack([leg.tangent, np.cross(d, leg.tangent), d])
 
@@ -614,7 +638,7 @@ def _rrr_chains(name: str, params: dict[str, Any]) -> list[_RRRChain]:
         for index, (base_angle, platform_angle) in enumerate(zip(params["base_angles"], params["platform_angles"], strict=True), start=1):
             A = origin + _circle_point(params["base_radius"], base_angle)
             C = origin + _circle_point(params["platform_radius"], platform_angle)
-            span = float(np.linalg.norm(C - A))
+            span = _norm(C - A)
             along = (span**2 + l1**2 - l2**2) / (2.0 * span)  # elbow: distance along A -> C
             height = math.sqrt(l1**2 - along**2)
             side = _unit(np.cross(z, C - A))  # counter-clockwise normal of A -> C
@@ -635,7 +659,7 @@ def _rod_frame(start: np.ndarray, end: np.ndarray, axis: np.ndarray) -> np.ndarr
     """Rotation of a rod link's frame: z along the rod, y the part of the joint ``axis``
     normal to it, x = y x z (a planar chain's frames then have no roll-pitch-yaw gimbal lock)."""
     z = _unit(end - start)
-    y = _unit(axis - float(axis @ z) * z)
+    y = _unit(axis - _dot(axis, z) * z)
     return np.column_stack([np.cross(y, z), y, z])
 
 
@@ -657,7 +681,7 @@ def _rrr_urdf(name: str, params: dict[str, Any], chains: list[_RRRChain]) -> str
         i = chain.index
         A, B, C = chain.points
         frames = [_rod_frame(A, B, chain.axes[0]), _rod_frame(B, C, chain.axes[1]), np.eye(3)]
-        rods = [{**params["proximal_link"], "length": float(np.linalg.norm(B - A))}, {**params["distal_link"], "length": float(np.linalg.norm(C - B))}, None]
+        rods = [{**params["proximal_link"], "length": _norm(B - A)}, {**params["distal_link"], "length": _norm(C - B)}, None]
         links = [f"leg{i}_proximal", f"leg{i}_distal", f"leg{i}_tip"]
         parent, parent_rotation, parent_point = "base", np.eye(3), np.zeros(3)
         for k in range(3):
@@ -670,9 +694,9 @@ def _rrr_urdf(name: str, params: dict[str, Any], chains: list[_RRRChain]) -> str
                 "revolute",
                 parent,
                 links[k],
-                xyz=parent_rotation.T @ (point - parent_point),
-                rpy=_rpy(parent_rotation.T @ rotation),
-                axis=rotation.T @ chain.axes[k],
+                xyz=_times(parent_rotation.T, point - parent_point),
+                rpy=_rpy(_times(parent_rotation.T, rotation)),
+                axis=_times(rotation.T, chain.axes[k]),
                 limits=_REVOLUTE_LIMITS,
             )
             parent, parent_rotation, parent_point = links[k], rotation, point
