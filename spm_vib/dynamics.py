@@ -27,6 +27,8 @@ from .screws import cross, lie_product, wrench_row
 __all__ = [
     "GRAVITY",
     "actuation_map",
+    "body_gravity_force",
+    "body_mass_matrix",
     "gravity_vector",
     "load_vector",
     "mass_matrix",
@@ -43,8 +45,17 @@ def mass_matrix(kinematics: MechanismKinematics | KinematicsStack) -> np.ndarray
 
     6 x 6 for one pose, N x 6 x 6 for a :class:`~spm_vib.kinematics.KinematicsStack`.
     """
-    mass, J_v, J_w, inertia = kinematics.body_arrays
-    rows = J_v.shape[:-3] + (3 * len(mass), 6)  # every body's three rows, stacked
+    return body_mass_matrix(*kinematics.body_arrays)
+
+
+def body_mass_matrix(mass: np.ndarray, J_v: np.ndarray, J_w: np.ndarray, inertia: np.ndarray) -> np.ndarray:
+    """``M = sum_b m_b J_v^T J_v + J_w^T I_w J_w`` (Eq. 21-26) of bodies with masses ``m_b``
+    (b; kg), mass-centre velocity maps ``J_v`` and angular velocity maps ``J_w`` (..., b, 3, n;
+    per rate of any n coordinates) and inertias ``I_w`` about their mass centres in world axes
+    (..., b, 3, 3; kg m^2): n x n (stacked as the maps are), in kg, kg m, kg m^2 as the
+    coordinates mix rad and m. The platform coordinates' :func:`mass_matrix` and the compliant
+    model's (:mod:`spm_vib.vibration.compliant`) are this sum."""
+    rows = J_v.shape[:-3] + (3 * len(mass), J_v.shape[-1])  # every body's three rows, stacked
     return J_v.reshape(rows).swapaxes(-1, -2) @ (mass[:, None, None] * J_v).reshape(rows) + J_w.reshape(rows).swapaxes(-1, -2) @ (inertia @ J_w).reshape(rows)
 
 
@@ -54,6 +65,13 @@ def gravity_vector(kinematics: MechanismKinematics | KinematicsStack, gravity: n
     6 for one pose, N x 6 for a :class:`~spm_vib.kinematics.KinematicsStack`.
     """
     mass, J_v, _, _ = kinematics.body_arrays
+    return body_gravity_force(mass, J_v, gravity)
+
+
+def body_gravity_force(mass: np.ndarray, J_v: np.ndarray, gravity: np.ndarray = GRAVITY) -> np.ndarray:
+    """``sum_b m_b J_v^T g`` (n; stacked as ``J_v`` is): the generalised gravity force of bodies
+    with masses ``m_b`` (b; kg) and mass-centre velocity maps ``J_v`` (..., b, 3, n) for gravity
+    ``g`` (m/s^2, world), in the units of the n coordinates' forces (N, N m)."""
     return np.einsum("b,...bki,k->...i", mass, J_v, np.asarray(gravity, dtype=float))
 
 

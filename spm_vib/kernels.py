@@ -13,9 +13,9 @@ the shapes (:class:`~spm_vib.tree_kinematics.TreeKinematics`, :class:`~spm_vib.a
 :mod:`spm_vib.kinematics`).
 
 The closure formulas (:func:`closure_error`, :func:`add_closure_rows`) are the one statement
-of the equations of docs/method.md section 1: the assembly's kernel and
-:func:`~spm_vib.assembly.closure_equations` (one Pinocchio configuration, the compliant
-model's tree) both call them.
+of the equations of docs/method.md section 1: the assembly's kernel, the compliant model's
+closure rows (:func:`closure_jacobians`) and :func:`~spm_vib.assembly.closure_equations` (one
+Pinocchio configuration, the Pinocchio reference of the compliant model) all call them.
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ __all__ = [
     "add_closure_rows_of_frame",
     "bodies_in_world",
     "closure_error",
+    "closure_jacobians",
     "closure_system",
     "frames",
     "integrate",
@@ -274,6 +275,29 @@ def _point_velocity(S, column, p, w, v):  # pragma: no cover - compiled
     v[0] = S[3, column] + w[1] * p[2] - w[2] * p[1]
     v[1] = S[4, column] + w[2] * p[0] - w[0] * p[2]
     v[2] = S[5, column] + w[0] * p[1] - w[1] * p[0]
+
+
+@njit(cache=True)
+def closure_jacobians(kinds, sizes, first, frame_a, frame_b, columns_a, count_a, columns_b, count_b, R, p, S, out):  # pragma: no cover - compiled
+    """The closure rows of :func:`add_closure_rows` of every pose, added into ``out`` (N, r, c)
+    (zero on entry): closure ``k`` of kind ``kinds[k]`` has ``sizes[k]`` rows from row ``first[k]``,
+    between frames ``frame_a[k]`` and ``frame_b[k]`` (world placements ``R`` (N, f, 3, 3), ``p``
+    (N, f, 3)); the columns ``columns_a[k, :count_a[k]]`` of the screws ``S`` (N, 6, c) move its
+    frame ``a``, ``columns_b[k, :count_b[k]]`` its frame ``b``."""
+    w, v, rows = np.empty(3), np.empty(3), np.empty(6)
+    for n in range(S.shape[0]):
+        for k in range(kinds.shape[0]):
+            a, b = frame_a[k], frame_b[k]
+            for side in range(2):
+                frame, sign = (a, 1.0) if side == 0 else (b, -1.0)
+                count = count_a[k] if side == 0 else count_b[k]
+                for m in range(count):
+                    column = columns_a[k, m] if side == 0 else columns_b[k, m]
+                    _point_velocity(S[n], column, p[n, frame], w, v)
+                    rows[:] = 0.0
+                    add_closure_rows(kinds[k], R[n, a], R[n, b], w, v, sign, rows)
+                    for e in range(sizes[k]):
+                        out[n, first[k] + e, column] += rows[e]
 
 
 @njit(cache=True)

@@ -61,6 +61,7 @@ __all__ = [
     "ChainStack",
     "KinematicsStack",
     "MechanismKinematics",
+    "body_joints",
     "kinematics_stack",
     "mechanism_kinematics",
     "metric_weight",
@@ -269,6 +270,10 @@ class ChainStack:
     closure_platform: np.ndarray
     link_maps: np.ndarray
 
+    def select(self, rows: np.ndarray) -> ChainStack:
+        """The chain at the poses ``rows`` (indices) only, in their order."""
+        return dataclasses.replace(self, **{name: getattr(self, name)[rows] for name in _PER_CHAIN_FIELDS})
+
     def at(self, i: int) -> ChainKinematics:
         """The chain at pose ``i`` (views of the stack's arrays)."""
         return ChainKinematics(
@@ -318,6 +323,12 @@ class _Tables:
 
 
 _tables = per_mechanism(_Tables)
+
+
+def body_joints(mechanism: Mechanism) -> np.ndarray:
+    """The Pinocchio joint that carries each body of the kinematics (b: the platform, then every
+    massive chain link; the order of :attr:`KinematicsStack.masses`)."""
+    return _tables(mechanism).body_joints
 
 
 def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) -> np.ndarray:
@@ -713,6 +724,20 @@ class KinematicsStack:
         d_max) zero padded beyond the ``d[i]`` columns of pose ``i`` (d may differ from pose to
         pose only where the degrees of freedom change, at singular poses)."""
         return _followable_basis(self.J_p, [c.projector for c in self.chains])
+
+    def select(self, rows: np.ndarray) -> KinematicsStack:
+        """The stack of the poses ``rows`` (indices) only, in their order: what
+        :func:`kinematics_stack` gives for those poses alone."""
+        rows = np.asarray(rows, dtype=int)
+        per_pose = ("joint_rotations", "joint_translations", "screws", "frame_positions", "coms", "inertias", "twist_maps")
+        return dataclasses.replace(
+            self,
+            labels=None if self.labels is None else tuple(self.labels[i] for i in rows),
+            configurations=tuple(self.configurations[i] for i in rows),
+            chains=tuple(c.select(rows) for c in self.chains),
+            failures=tuple(self.failures[i] for i in rows),
+            **{name: getattr(self, name)[rows] for name in per_pose},
+        )
 
     def at(self, i: int) -> MechanismKinematics:
         """The kinematics at pose ``i`` (views of the stack's arrays).

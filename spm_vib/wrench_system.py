@@ -41,6 +41,7 @@ __all__ = [
     "missing_stiffness",
     "stiffness_failures",
     "unit_wrench",
+    "unit_wrench_stack",
     "unit_wrenches",
 ]
 
@@ -113,6 +114,13 @@ def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.n
     if zero:
         raise _no_direction(kinematics.mechanism, wrench)
     return W
+
+
+def unit_wrench_stack(stack: KinematicsStack, wrench: ResolvedWrench) -> np.ndarray:
+    """:func:`unit_wrench` at every pose of ``stack`` (N x 6). Where the wrench has no direction
+    (a pose :func:`deformation_jacobians` fails with a
+    :class:`~spm_vib.errors.DescriptionError`) it holds a finite placeholder."""
+    return _unit_wrench(stack, wrench)[0]
 
 
 def unit_wrenches(kinematics: MechanismKinematics) -> np.ndarray:

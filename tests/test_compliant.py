@@ -84,7 +84,7 @@ def test_upu_overall_model_departs_from_the_compliant_one_and_check_warns(handma
 def test_compliant_model_has_a_virtual_joint_per_constraint_wrench(handmade_robots):
     """The extended tree: one virtual joint per constraint wrench and per force actuation, named
     after its wrench, and the actuated joints it replaces locked."""
-    from spm_vib.vibration.compliant import VIRTUAL_JOINT_PREFIX, compliant_tree, springs
+    from spm_vib.pinocchio_reference import VIRTUAL_JOINT_PREFIX, compliant_tree, springs
 
     _, mechanism = handmade_robots["rps3"]
     model = spm_vib.vibration_model(mechanism)

@@ -1,8 +1,9 @@
-"""The compliant model: the virtual-joint method applied to the robot's spec (docs/method.md, section 6).
+"""The compliant model: the virtual-joint method applied to the robot's spec (docs/method.md,
+section 6), at a stack of poses.
 
 The overall model of the paper maps every chain onto the platform twist with ``J_i^+`` and
 takes the wrenches' deformations as rows of ``J``. The compliant model is the physical
-mechanism behind it, linearised by Pinocchio with no pseudo-inverse and no metric:
+mechanism behind it, with no pseudo-inverse and no metric:
 
 - every constraint wrench becomes a one-DOF *virtual joint* dual to it, inserted in its chain
   right after the wrench's ``link`` (between that link and the next joint, or the closure for
@@ -15,297 +16,297 @@ mechanism behind it, linearised by Pinocchio with no pseudo-inverse and no metri
   ``torque``; a couple's revolute passes through the ``point`` frame or the actuated joint);
 - closures stay rigid; each virtual joint has the wrench's stiffness, damping and clearance.
 
-About the assembled configuration (every virtual joint at zero), with ``N`` the null space of
-the closure (and locked-joint) Jacobian of the extended tree, the model is
-``M_c = G^T M_tree G``, ``K_c = G^T K_joints G``, ``C_c = G^T C_joints G`` (``M_tree`` from
-``crba``), static forces ``G^T (-g(q))`` (``computeGeneralizedGravity``) and
-``G^T (k l)`` (clearance). Its coordinates are ``x = [q; internal]``: the six platform
-coordinates first, then motions of the chains with the platform held (chains with more
-virtual joints than they need for full mobility), so ``basis = [I, 0]``. When the closed tree
-cannot move the platform in every direction (a wrench set that leaves a chain rigid in some
-direction), the coordinates are an orthonormal basis of ``N`` and ``basis`` is its platform
-motion.
+No tree is built. At every virtual joint zero the extended tree's bodies and frames sit where
+the robot's do, so its velocity columns are the robot tree's world joint screws
+(:attr:`KinematicsStack.screws <spm_vib.kinematics.KinematicsStack>`) followed by one column per
+virtual joint, a prismatic's ``[0; a]`` or a revolute's ``[a; p x a]``; and which columns move
+which body and frame is fixed by the topology (:class:`_Topology`, once per mechanism). Then, for
+all poses at once: the rigid closures' rows (the assembly's closure formulas,
+:func:`spm_vib.kernels.closure_jacobians`) and the locked actuated joints' rows, their null space
+``N``, ``A = P N`` (``P``: platform ``q_dot`` per tree velocity) and
 
-Nothing here depends on where the world origin is: every quantity comes from Pinocchio's
-Jacobians and inertias of the extended tree.
+- if ``A`` has rank 6: ``G = [N A^+, N V_int]`` (``V_int`` spans the null space of ``A``),
+  coordinates ``x = [q; internal]`` (internal: chain motions with the platform held), ``basis =
+  [I, 0]``; otherwise ``G = N`` and ``basis = A``;
+- each body's twist per coordinate ``T_b = S diag(columns of b) G``, ``M_c`` and the gravity
+  force from them (:func:`~spm_vib.dynamics.body_mass_matrix`,
+  :func:`~spm_vib.dynamics.body_gravity_force`: the platform model's formulas);
+- the springs' deformation per coordinate ``R = G[spring columns]``: ``K_c = R^T diag(k) R``,
+  ``C_c = R^T diag(c) R``, clearance force ``R^T (k l)``.
+
+Nothing here depends on where the world origin is. ``spm_vib.pinocchio_reference`` builds the
+same model as a Pinocchio tree, pose by pose (the test's reference).
 """
 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
-import scipy.linalg
 
-from ..assembly import closure_equations
-from ..conventions import RANK_RATIO, platform_state_from_pinocchio
-from ..description.mechanism import Chain, Closure, Mechanism
-from ..errors import ModelError
-from ..kinematics import MechanismKinematics
-from ..wrench_system import unit_wrench
+from .. import kernels
+from ..description.mechanism import Mechanism
+from ..dynamics import body_gravity_force, body_mass_matrix
+from ..conventions import RANK_RATIO
+from ..errors import ModelError, SpmVibError
+from ..kinematics import KinematicsStack, body_joints, kinematics_stack, point_velocity_maps
+from ..per_mechanism import per_mechanism
+from ..screws import revolute_screw
+from ..stacked_linalg import null_space
+from ..tree_kinematics import tree_kinematics
+from ..wrench_system import unit_wrench_stack
 
-__all__ = ["VIRTUAL_JOINT_PREFIX", "CompliantTree", "Spring", "compliant_tree", "springs"]
-
-#: Name prefix of the virtual joints in the extended Pinocchio model.
-VIRTUAL_JOINT_PREFIX = "spm_vib_virtual_"
-
-
-@dataclass(frozen=True)
-class Spring:
-    """Where one wrench's stiffness sits in the compliant model.
-
-    Attributes:
-        wrench: the wrench's name.
-        kind: ``"prismatic"`` or ``"revolute"`` (a virtual joint), or ``"joint"`` (the actuated
-            joint itself).
-        chain: index of the wrench's chain.
-        joint_id: ``"joint"``: the actuated joint (robot model id). An actuation's virtual
-            joint: the joint it is inserted right before. A constraint's virtual joint: the
-            joint whose link it follows (everything attached to that link beyond its body, the
-            next joints and closure frames, hangs from it).
-        axis: unit axis in the world (zero for ``"joint"``).
-        point: a point of the axis in the world (m).
-        stiffness, damping, clearance: from the wrench (SI, per its type).
-        locks: the actuated joint locked by this actuation wrench (its spring is virtual), or None.
-    """
-
-    wrench: str
-    kind: str
-    chain: int
-    joint_id: int
-    axis: np.ndarray
-    point: np.ndarray
-    stiffness: float
-    damping: float
-    clearance: float
-    locks: int | None = None
-
-
-def _beyond_link(kinematics: MechanismKinematics, chain: Chain, position: int, data: pin.Data) -> np.ndarray:
-    """Where a couple's virtual revolute sits by default: the origin of the one joint that
-    follows the link, else of the first closure frame on it, else of the link's own joint."""
-    model = kinematics.mechanism.model
-    joint_id = chain.joint_ids[position]
-    children = [j for j in chain.joint_ids if model.parents[j] == joint_id]
-    if len(children) == 1:
-        return data.oMi[children[0]].translation.copy()
-    on_link = [c for c in chain.closures if model.frames[c.chain_frame_id].parentJoint == joint_id]
-    if on_link:
-        return kinematics.frame_positions[on_link[0].chain_frame_id].copy()
-    return data.oMi[joint_id].translation.copy()
-
-
-def springs(kinematics: MechanismKinematics, stiffness: np.ndarray, damping: np.ndarray, clearance: np.ndarray) -> tuple[Spring, ...]:
-    """The springs of the compliant model, one per wrench (in the spec's order), at the kinematics' configuration.
-
-    Args:
-        stiffness, damping, clearance: per wrench (as the overall model uses them).
-    """
-    mech = kinematics.mechanism
-    data = mech.model.createData()
-    pin.forwardKinematics(mech.model, data, kinematics.configuration.q)
-    result = []
-    for n, wrench in enumerate(mech.wrenches):
-        chain = mech.chains[wrench.chain]
-        numbers = dict(chain=wrench.chain, stiffness=float(stiffness[n]), damping=float(damping[n]), clearance=float(clearance[n]))
-        if wrench.spec.kind == "actuation":
-            joint_id = chain.joint_ids[wrench.joint_position]
-            default_point = data.oMi[joint_id].translation.copy()
-            if wrench.spec.type == "joint":
-                result.append(Spring(wrench.name, "joint", joint_id=joint_id, axis=np.zeros(3), point=default_point, **numbers))
-                continue
-            before, locks = joint_id, joint_id
-        else:
-            before = chain.joint_ids[wrench.link_position]
-            default_point, locks = _beyond_link(kinematics, chain, wrench.link_position, data), None
-        W = unit_wrench(kinematics, wrench)
-        if wrench.is_force:
-            point = kinematics.frame_positions[wrench.point_frame_id].copy()
-            result.append(Spring(wrench.name, "prismatic", joint_id=before, axis=W[0:3].copy(), point=point, locks=locks, **numbers))
-        else:
-            point = kinematics.frame_positions[wrench.point_frame_id].copy() if wrench.point_frame_id is not None else default_point
-            result.append(Spring(wrench.name, "revolute", joint_id=before, axis=W[3:6].copy(), point=point, locks=locks, **numbers))
-    return tuple(result)
+__all__ = ["CompliantStack", "compliant_stack"]
 
 
 @dataclass(frozen=True)
-class CompliantTree:
-    """The robot's tree with the virtual joints inserted, at the assembled configuration.
+class CompliantStack:
+    """The compliant model at N poses (module docstring), every array with a leading pose axis;
+    a failed pose holds NaN and its error in ``failures``.
 
     Attributes:
-        model: the extended Pinocchio model (virtual joints named ``spm_vib_virtual_<wrench>``).
-        q: its configuration (the robot's, every virtual joint at zero).
-        spring_v_indices: per spring (wrench order), the velocity index of its joint.
-        locked_v_indices: actuated joints locked because a virtual joint carries their spring.
-        closures: every closure of the robot with its frames re-attached in ``model``.
-        platform_joint_id: the platform's free-flyer in ``model``.
-    """
-
-    mechanism: Mechanism
-    model: pin.Model
-    q: np.ndarray
-    springs: tuple[Spring, ...]
-    spring_v_indices: tuple[int, ...]
-    locked_v_indices: tuple[int, ...]
-    closures: tuple[Closure, ...]
-    platform_joint_id: int
-
-    def closure_residual(self, data: pin.Data) -> float:
-        """Largest closure error at ``data``'s frame placements (m or rad)."""
-        return max(float(np.max(np.abs(closure_equations(c, data)[0]))) for c in self.closures)
-
-    def constraint_jacobian(self, data: pin.Data) -> np.ndarray:
-        """Rows of the rigid closures (``assembly.closure_equations``) and of the locked joints (n_c x nv)."""
-        jacobian = lambda frame: pin.getFrameJacobian(self.model, data, frame, pin.LOCAL_WORLD_ALIGNED)  # noqa: E731
-        rows = [closure_equations(c, data, jacobian)[1] for c in self.closures]
-        for index in self.locked_v_indices:
-            row = np.zeros((1, self.model.nv))
-            row[0, index] = 1.0
-            rows.append(row)
-        return np.vstack(rows)
-
-    def platform_velocity_map(self, data: pin.Data) -> np.ndarray:
-        """``P`` (6 x nv): platform ``q_dot`` (robot axes, mass centre) of a tree velocity."""
-        joint = self.platform_joint_id
-        placement = data.oMi[joint]
-        r_com = placement.act(self.model.inertias[joint].lever)
-        start = self.model.idx_vs[joint]
-        P = np.zeros((6, self.model.nv))
-        for k, unit in enumerate(np.eye(6)):
-            P[:, start + k] = platform_state_from_pinocchio(placement, r_com, unit, np.zeros(6), self.mechanism.robot_axes)[0]
-        return P
-
-
-def _virtual_chain(
-    extended: pin.Model, parent: int, oMp: pin.SE3, spring_set: tuple[Spring, ...], numbers: list[int], virtual_id: dict[int, int]
-) -> tuple[int, pin.SE3]:
-    """Hang the virtual joints ``numbers`` of ``spring_set`` in series from joint ``parent`` of
-    ``extended`` (world placement ``oMp``); return the last one and its frame in the parent's."""
-    last, frame = parent, pin.SE3.Identity()
-    for n in numbers:
-        spring = spring_set[n]
-        axis = oMp.rotation.T @ spring.axis
-        if spring.kind == "revolute":
-            joint_frame = pin.SE3(np.eye(3), oMp.rotation.T @ (spring.point - oMp.translation))
-            joint_model = pin.JointModelRevoluteUnaligned(axis)
-        else:
-            joint_frame, joint_model = frame, pin.JointModelPrismaticUnaligned(axis)
-        last = extended.addJoint(last, joint_model, frame.inverse() * joint_frame, VIRTUAL_JOINT_PREFIX + spring.wrench)
-        frame = joint_frame
-        virtual_id[n] = last
-    return last, frame
-
-
-def compliant_tree(kinematics: MechanismKinematics, spring_set: tuple[Spring, ...]) -> CompliantTree:
-    """Insert the virtual joints of ``spring_set`` into the robot's tree (depth-first, as
-    Pinocchio requires), keeping every body, joint placement and closure frame in place."""
-    mech = kinematics.mechanism
-    model = mech.model
-    data = model.createData()
-    q = kinematics.configuration.q
-    pin.forwardKinematics(model, data, q)
-    before: dict[int, list[int]] = {}
-    after: dict[int, list[int]] = {}
-    for n, spring in enumerate(spring_set):
-        if spring.kind != "joint":
-            (before if spring.locks is not None else after).setdefault(spring.joint_id, []).append(n)
-
-    extended = pin.Model()
-    extended.name = f"{mech.name} (compliant)"
-    new_id: dict[int, int] = {0: 0}
-    tail: dict[int, tuple[int, pin.SE3]] = {0: (0, pin.SE3.Identity())}  # joint -> what its children hang from, and its frame
-    virtual_id: dict[int, int] = {}
-    for j in range(1, model.njoints):
-        parent = model.parents[j]
-        base, base_frame = tail[parent]
-        last, frame = _virtual_chain(extended, base, data.oMi[parent] * base_frame, spring_set, before.get(j, []), virtual_id)
-        new_id[j] = extended.addJoint(last, model.joints[j], (base_frame * frame).inverse() * model.jointPlacements[j], model.names[j])
-        extended.appendBodyToJoint(new_id[j], model.inertias[j], pin.SE3.Identity())
-        tail[j] = _virtual_chain(extended, new_id[j], data.oMi[j], spring_set, after.get(j, []), virtual_id)
-
-    def reattached(frame_id: int, label: str) -> int:
-        source = model.frames[frame_id]
-        host, host_frame = tail[source.parentJoint]
-        return extended.addFrame(pin.Frame(f"spm_vib_closure_{label}", host, 0, host_frame.inverse() * source.placement, pin.OP_FRAME))
-
-    closures = tuple(
-        dataclasses.replace(
-            c, chain_frame_id=reattached(c.chain_frame_id, f"{chain.name}_{k}_a"), other_frame_id=reattached(c.other_frame_id, f"{chain.name}_{k}_b")
-        )
-        for chain in mech.chains
-        for k, c in enumerate(chain.closures)
-    )
-    q_extended = pin.neutral(extended)
-    for old in range(1, model.njoints):
-        a, b = model.idx_qs[old], extended.idx_qs[new_id[old]]
-        q_extended[b : b + model.nqs[old]] = q[a : a + model.nqs[old]]
-    spring_v = tuple(extended.idx_vs[new_id[spring.joint_id] if spring.kind == "joint" else virtual_id[n]] for n, spring in enumerate(spring_set))
-    locked = tuple(extended.idx_vs[new_id[s.locks]] for s in spring_set if s.locks is not None)
-    return CompliantTree(mech, extended, q_extended, spring_set, spring_v, locked, closures, new_id[mech.platform_joint_id])
-
-
-@dataclass(frozen=True)
-class LinearisedTree:
-    """``M_c, K_c, C_c`` and the static forces of the compliant model (module docstring).
-
-    Attributes:
-        G: nv x n, tree velocity per model coordinate.
-        basis: 6 x n, platform ``q`` per model coordinate.
+        M, K, C: N x n x n (kg, N/m, N s/m and their rotational kin, mixed as ``x`` is).
+        basis: N x 6 x n, platform ``q`` per coordinate.
+        gravity_force, clearance_force: N x n (N, N m).
+        strain_rows: N x m x n, each wrench's spring deformation per coordinate (m or rad).
+        body_twist_maps: N x b x 6 x n, each body's world twist ``[w; v_o]`` per coordinate
+            rate (the bodies of :attr:`KinematicsStack.masses <spm_vib.kinematics.KinematicsStack>`).
     """
 
     M: np.ndarray
     K: np.ndarray
     C: np.ndarray
-    G: np.ndarray
     basis: np.ndarray
     gravity_force: np.ndarray
     clearance_force: np.ndarray
+    strain_rows: np.ndarray
+    body_twist_maps: np.ndarray
+    failures: tuple[SpmVibError | None, ...]
+
+    @classmethod
+    def empty(cls, n_wrenches: int, n_bodies: int) -> CompliantStack:
+        """A stack of no pose (and no coordinate)."""
+        shapes = {"M": (0, 0), "K": (0, 0), "C": (0, 0), "basis": (6, 0), "gravity_force": (0,), "clearance_force": (0,)}
+        shapes.update(strain_rows=(n_wrenches, 0), body_twist_maps=(n_bodies, 6, 0))
+        return cls(**{name: np.zeros((0,) + shape) for name, shape in shapes.items()}, failures=())
+
+    def spread(self, rows: np.ndarray, failures: Sequence[SpmVibError | None]) -> CompliantStack:
+        """A stack of ``len(failures)`` poses with ``failures``: this stack's poses at ``rows``
+        (indices), NaN at the others."""
+        arrays = {}
+        for field in dataclasses.fields(self):
+            if field.name != "failures":
+                values = getattr(self, field.name)
+                arrays[field.name] = np.full((len(failures),) + values.shape[1:], np.nan)
+                arrays[field.name][rows] = values
+        return CompliantStack(**arrays, failures=tuple(failures))
 
 
-def linearise(tree: CompliantTree, gravity: np.ndarray) -> LinearisedTree:
-    """Linearise the extended tree about its configuration on the null space of its closures.
+class _Topology:
+    """What the mechanism fixes, read once: the virtual joints, which velocity columns of the
+    extended tree (the robot's ``nv``, then one per virtual joint) move each body and closure
+    frame, the closures' rows and the locked columns.
 
-    Raises:
-        ModelError: the extended tree does not close at the configuration (a spec whose
-            virtual joints would move a closure), or leaves no motion at all.
+    A constraint wrench's virtual joint, inserted after the link of joint ``j``, moves what hangs
+    from that link beyond its body: the subtrees of ``j``'s child joints and the closure frames
+    on the link. An actuation wrench's, inserted before the actuated joint ``j`` (then locked),
+    moves ``j``, its body and everything beyond.
     """
-    model = tree.model
-    data = model.createData()
-    pin.computeJointJacobians(model, data, tree.q)
-    pin.updateFramePlacements(model, data)
-    gap = tree.closure_residual(data)
-    if gap > 1e-8:
-        raise ModelError(f"{tree.mechanism.name}: the compliant tree does not close (largest closure error {gap:.3g})")
-    N = scipy.linalg.null_space(tree.constraint_jacobian(data), rcond=RANK_RATIO)
-    if N.shape[1] == 0:
-        raise ModelError(f"{tree.mechanism.name}: the compliant model has no motion (the closures and locked joints leave none)")
-    A = tree.platform_velocity_map(data) @ N
-    U, s, Vt = np.linalg.svd(A)
-    rank = int(np.sum(s > RANK_RATIO * s[0])) if s.size and s[0] > 0 else 0
-    if rank == 6:
-        G = np.hstack([N @ np.linalg.pinv(A), N @ Vt[6:].T])
-        basis = np.hstack([np.eye(6), np.zeros((6, N.shape[1] - 6))])
-    else:
-        G, basis = N, A
-    M_tree = pin.crba(model, data, tree.q)
-    M_tree = np.triu(M_tree) + np.triu(M_tree, 1).T
-    k = np.zeros(model.nv)
-    c = np.zeros(model.nv)
-    preload = np.zeros(model.nv)
-    for index, spring in zip(tree.spring_v_indices, tree.springs):
-        k[index] += spring.stiffness
-        c[index] += spring.damping
-        preload[index] += spring.stiffness * spring.clearance
-    model.gravity = pin.Motion(np.asarray(gravity, dtype=float), np.zeros(3))
-    holding = pin.computeGeneralizedGravity(model, data, tree.q)  # torques that hold the tree against gravity
-    return LinearisedTree(
-        M=G.T @ M_tree @ G,
-        K=(G.T * k) @ G,
-        C=(G.T * c) @ G,
-        G=G,
+
+    def __init__(self, mechanism: Mechanism) -> None:
+        model, tree = mechanism.model, tree_kinematics(mechanism)
+        nv = model.nv
+        virtual = [n for n, w in enumerate(mechanism.wrenches) if w.spec.type != "joint"]
+        self.n_columns = nv + len(virtual)
+        #: per virtual joint: its wrench, whether it is revolute, and the point of a revolute's
+        #: axis (:meth:`_axis_point`)
+        self.virtual_wrenches = tuple(mechanism.wrenches[n] for n in virtual)
+        self.revolute = np.array([not w.is_force for w in self.virtual_wrenches], dtype=bool)
+        self.axis_point = np.array([self._axis_point(mechanism, w) for w in self.virtual_wrenches], dtype=int).reshape(-1)
+        descendants = tree.supports[:, tree.idx_v]  # [k, j]: joint j moves joint k (k = j included)
+        joint_columns = np.zeros((model.njoints, self.n_columns), dtype=bool)
+        joint_columns[:, :nv] = tree.supports
+        frame_joint_columns = np.zeros((model.njoints, self.n_columns), dtype=bool)  # frames on a link only
+        spring_columns, locked = [], []
+        for n, wrench in enumerate(mechanism.wrenches):
+            chain = mechanism.chains[wrench.chain]
+            if wrench.spec.type == "joint":
+                spring_columns.append(model.idx_vs[chain.joint_ids[wrench.joint_position]])
+                continue
+            column = nv + virtual.index(n)
+            spring_columns.append(column)
+            if wrench.spec.kind == "actuation":
+                j = chain.joint_ids[wrench.joint_position]
+                joint_columns[descendants[:, j], column] = True
+                locked.append(model.idx_vs[j])
+            else:
+                j = chain.joint_ids[wrench.link_position]
+                joint_columns[descendants[:, j] & (np.arange(model.njoints) != j), column] = True
+                frame_joint_columns[j, column] = True
+        self.spring_columns = np.array(spring_columns, dtype=int)
+        self.locked_columns = np.array(locked, dtype=int)
+        self.body_columns = joint_columns[body_joints(mechanism)].astype(float)
+        frame_columns = joint_columns | frame_joint_columns
+        closures = [c for chain in mechanism.chains for c in chain.closures]
+        self.closure_frames = np.array([f for c in closures for f in (c.chain_frame_id, c.other_frame_id)], dtype=np.int64)
+        sides = [np.flatnonzero(frame_columns[tree.frame_parents[f]]) for f in self.closure_frames]
+        width = max((s.size for s in sides), default=0)
+        columns = np.zeros((len(sides), width), dtype=np.int64)
+        for k, side in enumerate(sides):
+            columns[k, : side.size] = side
+        counts = np.array([s.size for s in sides], dtype=np.int64)
+        sizes = np.array([c.n_equations for c in closures], dtype=np.int64)
+        self.n_closure_rows = int(sizes.sum())
+        self.closure_tables = (
+            np.array([kernels.CLOSURE_KINDS[c.type] for c in closures], dtype=np.int64),
+            sizes,
+            np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64),
+            np.arange(0, 2 * len(closures), 2, dtype=np.int64),  # frame a among the closure frames
+            np.arange(1, 2 * len(closures), 2, dtype=np.int64),  # frame b
+            np.ascontiguousarray(columns[0::2]),
+            counts[0::2].copy(),
+            np.ascontiguousarray(columns[1::2]),
+            counts[1::2].copy(),
+        )
+        self.platform_columns = np.arange(tree.ff_v, tree.ff_v + 6)
+        self.n_frames = tree.nframes
+        self._home_size: int | None = None
+
+    @staticmethod
+    def _axis_point(mechanism: Mechanism, wrench) -> int:
+        """Where a couple's virtual revolute passes (an index into the frames' origins, then the
+        joints' origins): the wrench's ``point`` frame; else for an actuation the actuated
+        joint's origin; for a constraint the origin of the one joint that follows the link, else
+        of the first closure frame on it, else of the link's own joint. A force's prismatic has
+        no point (0, unused)."""
+        if wrench.is_force:
+            return 0
+        if wrench.point_frame_id is not None:
+            return wrench.point_frame_id
+        model, chain = mechanism.model, mechanism.chains[wrench.chain]
+        n_frames = len(model.frames)
+        if wrench.spec.kind == "actuation":
+            return n_frames + chain.joint_ids[wrench.joint_position]
+        joint = chain.joint_ids[wrench.link_position]
+        children = [j for j in chain.joint_ids if model.parents[j] == joint]
+        if len(children) == 1:
+            return n_frames + children[0]
+        on_link = [c.chain_frame_id for c in chain.closures if model.frames[c.chain_frame_id].parentJoint == joint]
+        return on_link[0] if on_link else n_frames + joint
+
+    def home_size(self, mechanism: Mechanism) -> int:
+        """Coordinates of the compliant model at the home pose (the null space's dimension there)."""
+        if self._home_size is None:
+            tree = tree_kinematics(mechanism)
+            placements = tree.placements(mechanism.home.q[None])
+            home = kinematics_stack(mechanism, placements, tree.joint_screws(placements), configurations=(mechanism.home,))
+            self._home_size = int(null_space(self.constraint_jacobians(home, self.screws(home)), RANK_RATIO)[1][0])
+        return self._home_size
+
+    def screws(self, kinematics: KinematicsStack) -> np.ndarray:
+        """N x 6 x n_columns: the extended tree's velocity columns at every pose, the robot's
+        world joint screws then each virtual joint's ``[0; a]`` (prismatic) or ``[a; p x a]``
+        (revolute), ``a`` the wrench's direction and ``p`` its axis point (m)."""
+        n_poses, nv = kinematics.n_poses, kinematics.screws.shape[2]
+        S = np.zeros((n_poses, 6, self.n_columns))
+        S[:, :, :nv] = kinematics.screws
+        if not self.virtual_wrenches:
+            return S
+        W = np.stack([unit_wrench_stack(kinematics, w) for w in self.virtual_wrenches], axis=1)  # N x v x 6, [f; m_o]
+        revolute = self.revolute[:, None]
+        axes = np.where(revolute, W[..., 3:6], W[..., 0:3])  # a couple's axis, a force's line
+        points = np.concatenate([kinematics.frame_positions, kinematics.joint_translations], axis=1)[:, self.axis_point]  # N x v x 3
+        prismatic = np.concatenate([np.zeros_like(axes), axes], axis=-1)
+        S[:, :, nv:] = np.where(revolute, revolute_screw(axes, points), prismatic).transpose(0, 2, 1)
+        return S
+
+    def constraint_jacobians(self, kinematics: KinematicsStack, S: np.ndarray) -> np.ndarray:
+        """N x (closure rows + locked joints) x n_columns: the rigid closures' rows
+        (:func:`spm_vib.kernels.closure_jacobians`, the closure formulas of docs/method.md
+        section 1, on the frames' LOCAL_WORLD_ALIGNED velocities) and a unit row per locked
+        actuated joint."""
+        n_poses = len(S)
+        rows = np.zeros((n_poses, self.n_closure_rows + self.locked_columns.size, self.n_columns))
+        frames = self.closure_frames
+        R = np.ascontiguousarray(kinematics.frame_rotations[:, frames])
+        p = np.ascontiguousarray(kinematics.frame_positions[:, frames])
+        kernels.closure_jacobians(*self.closure_tables, R, p, np.ascontiguousarray(S), rows)
+        rows[:, self.n_closure_rows + np.arange(self.locked_columns.size), self.locked_columns] = 1.0
+        return rows
+
+
+_topology = per_mechanism(_Topology)
+
+
+def _platform_map(robot_axes: np.ndarray, platform_screws: np.ndarray, mass_centre: np.ndarray) -> np.ndarray:
+    """``P`` on the platform's columns (N x 6 x 6): ``q_dot = [R0^T w; R0^T v_c]``
+    (docs/conventions.md) of the platform twist ``[w; v_o]`` that its free-flyer's screws
+    ``platform_screws`` (N x 6 x 6) give, ``v_c = v_o + w x c`` at its mass centre ``c`` (N x 3, m)."""
+    R0t = robot_axes.T
+    return np.concatenate([R0t @ platform_screws[:, 0:3], R0t @ point_velocity_maps(platform_screws, mass_centre)], axis=1)
+
+
+def compliant_stack(
+    kinematics: KinematicsStack,
+    stiffness: np.ndarray,
+    damping: np.ndarray,
+    clearance: np.ndarray,
+    gravity: np.ndarray,
+    failures: Sequence[SpmVibError | None] | None = None,
+) -> CompliantStack:
+    """The compliant model at every pose of ``kinematics`` (module docstring), as array
+    operations over the poses.
+
+    Args:
+        stiffness, damping, clearance: per wrench (as the overall model uses them).
+        gravity: m/s^2 (world).
+        failures: per pose, a failure found before (default the stack's): those poses are skipped.
+
+    Returns:
+        the stack; a pose fails with a :class:`~spm_vib.errors.ModelError` where the closures
+        and locked joints leave no motion, or where they leave another number of coordinates
+        than at home. The other poses are unaffected.
+    """
+    mechanism = kinematics.mechanism
+    topology = _topology(mechanism)
+    failures = list(kinematics.failures if failures is None else failures)
+    todo = np.flatnonzero([f is None for f in failures])
+    size = topology.home_size(mechanism) if todo.size else 0
+    part = kinematics.select(todo) if todo.size < kinematics.n_poses else kinematics
+    S = topology.screws(part)
+    N, dims = null_space(topology.constraint_jacobians(part, S), RANK_RATIO)
+    for k in np.flatnonzero(dims == 0):
+        failures[todo[k]] = ModelError(f"{mechanism.name}: the compliant model has no motion (the closures and locked joints leave none)")
+    for k in np.flatnonzero((dims != size) & (dims > 0)):
+        failures[todo[k]] = ModelError(f"{kinematics.label(int(todo[k]))}: the compliant model has {int(dims[k])} coordinates here, not {size} as at home")
+    kept = (dims == size) & (dims > 0)
+    rows = todo[kept]
+    S, N, masses = S[kept], N[kept, :, :size], kinematics.masses
+    columns = topology.platform_columns
+    A = _platform_map(mechanism.robot_axes, S[:, :, columns], kinematics.coms[rows, 0]) @ N[:, columns]
+    G, basis = N.copy(), A.copy()
+    if size >= 6 and len(A):
+        U, s, Vt = np.linalg.svd(A)
+        full = (s[:, 0] > 0) & (np.sum(s > RANK_RATIO * s[:, :1], axis=1) == 6)
+        V = Vt[full].transpose(0, 2, 1)
+        pseudo_inverse = V[:, :, :6] @ (U[full].transpose(0, 2, 1) / s[full][:, :, None])
+        G[full] = N[full] @ np.concatenate([pseudo_inverse, V[:, :, 6:]], axis=2)
+        basis[full] = np.eye(6, size)
+    body_maps = (S[:, None] * topology.body_columns[None, :, None, :]) @ G[:, None]
+    J_v = point_velocity_maps(body_maps, kinematics.coms[rows])
+    R = G[:, topology.spring_columns]
+    Rt = R.transpose(0, 2, 1)
+    kept_stack = CompliantStack(
+        M=body_mass_matrix(masses, J_v, body_maps[:, :, 0:3], kinematics.inertias[rows]),
+        K=Rt @ (stiffness[:, None] * R),
+        C=Rt @ (damping[:, None] * R),
         basis=basis,
-        gravity_force=G.T @ -holding,
-        clearance_force=G.T @ preload,
+        gravity_force=body_gravity_force(masses, J_v, gravity),
+        clearance_force=Rt @ (stiffness * clearance),
+        strain_rows=R,
+        body_twist_maps=body_maps,
+        failures=(None,) * len(rows),
     )
+    return kept_stack.spread(rows, failures)

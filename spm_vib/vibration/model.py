@@ -25,12 +25,12 @@ from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
 from ..errors import InvalidArgumentError, ModelError, SpmVibError, check_choice
 from ..finite import finite_number
-from ..kinematics import KinematicsStack, MechanismKinematics, kinematics_stack
+from ..kinematics import KinematicsStack, MechanismKinematics, body_joints, kinematics_stack
 from ..options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
 from ..tree_kinematics import tree_kinematics
 from ..wrench_system import deformation_jacobians, stiffness_failures
 from . import response, vri
-from .compliant import compliant_tree, linearise, springs
+from .compliant import CompliantStack, compliant_stack
 from .modes import DampedModes, Modes, damped_modes, undamped_modes
 
 __all__ = ["MODEL_KINDS", "ModelStack", "StructuralModel", "StructuralStack", "VibrationModel", "vibration_model", "vibration_model_stack"]
@@ -136,6 +136,8 @@ class VibrationModel(StructuralModel):
         stiffness, damping, clearance: per wrench, in the spec's order.
         is_actuation: per wrench, True for actuation wrenches.
         gravity: the gravity acceleration the model was built with (m/s^2, world).
+        kinematics_source: the stack of poses ``kinematics`` is a row of, and the row (the
+            compliant model is computed on that stack of one).
     """
 
     mechanism: Mechanism | None = None
@@ -149,6 +151,7 @@ class VibrationModel(StructuralModel):
     clearance: np.ndarray | None = None
     is_actuation: np.ndarray | None = None
     gravity: np.ndarray | None = None
+    kinematics_source: tuple[KinematicsStack, int] | None = None
 
     @property
     def wrench_names(self) -> tuple[str, ...]:
@@ -162,12 +165,32 @@ class VibrationModel(StructuralModel):
 
     def compliant(self) -> StructuralModel:
         """The compliant (virtual-joint) model of the same spec at the same configuration
-        (:mod:`spm_vib.vibration.compliant`): coordinates ``[q; internal]``, built once."""
+        (:mod:`spm_vib.vibration.compliant`): coordinates ``[q; internal]``, built once.
+
+        Raises:
+            ModelError: the closures and locked joints leave no motion, or another number of
+                coordinates than at home.
+        """
+        parts = self.compliant_parts
         if "compliant" not in self._derived_models:
-            tree = compliant_tree(self.kinematics, springs(self.kinematics, self.stiffness, self.damping, self.clearance))
-            lin = linearise(tree, self.gravity)
-            self._derived_models["compliant"] = StructuralModel("compliant", lin.M, lin.K, lin.C, lin.basis, lin.gravity_force, lin.clearance_force)
+            self._derived_models["compliant"] = StructuralModel(
+                "compliant", parts.M[0], parts.K[0], parts.C[0], parts.basis[0], parts.gravity_force[0], parts.clearance_force[0]
+            )
         return self._derived_models["compliant"]
+
+    @cached_property
+    def compliant_parts(self) -> CompliantStack:
+        """The compliant model at this pose as a stack of one (:func:`~spm_vib.vibration.compliant.compliant_stack`),
+        with its strain rows and body twist maps.
+
+        Raises:
+            ModelError: as :meth:`compliant`.
+        """
+        stack, row = self.kinematics_source
+        parts = compliant_stack(stack.select([row]), self.stiffness, self.damping, self.clearance, self.gravity)
+        if parts.failures[0] is not None:
+            raise parts.failures[0]
+        return parts
 
     @cached_property
     def _derived_models(self) -> dict[str, StructuralModel]:
@@ -294,6 +317,7 @@ class ModelStack:
             clearance=self.clearance,
             is_actuation=self.is_actuation,
             gravity=self.gravity,
+            kinematics_source=(self.kinematics, int(self.kinematics_index[i])),
         )
 
     def structural(self, kind: ModelKind) -> StructuralStack:
@@ -301,8 +325,9 @@ class ModelStack:
 
         The ideal model has the robot's DOFs as coordinates; a pose where the followable twists
         have another dimension (a singular pose) fails with a :class:`~spm_vib.errors.ModelError`.
-        The compliant model is linearised pose by pose on Pinocchio's extended tree
-        (:meth:`VibrationModel.compliant`).
+        The compliant model (:func:`~spm_vib.vibration.compliant.compliant_stack`) has the
+        coordinates it has at home; a pose where its closures leave another number fails
+        likewise.
         """
         check_choice("model", kind, MODEL_KINDS)
         n = len(self)
@@ -325,30 +350,21 @@ class ModelStack:
                     )
             parts = _ideal_parts(T, self.M, self.J, self.stiffness, self.damping, self.clearance, self.is_actuation, self.gravity_force)
             return StructuralStack("ideal", *parts, tuple(failures))
-        models = []
-        for i in range(n):
-            try:
-                models.append(self.at(i).compliant() if failures[i] is None else None)
-            except SpmVibError as error:
-                failures[i] = error
-                models.append(None)
-        size = next((m.n for m in models if m is not None), 0)
-        arrays = {
-            name: np.full((n,) + shape, np.nan)
-            for name, shape in (
-                ("M", (size, size)),
-                ("K", (size, size)),
-                ("C", (size, size)),
-                ("basis", (6, size)),
-                ("gravity_force", (size,)),
-                ("clearance_force", (size,)),
-            )
-        }
-        for i, model in enumerate(models):
-            if model is not None:
-                for name, values in arrays.items():
-                    values[i] = getattr(model, name)
-        return StructuralStack("compliant", *arrays.values(), tuple(failures))
+        parts = self.compliant_parts()
+        return StructuralStack("compliant", parts.M, parts.K, parts.C, parts.basis, parts.gravity_force, parts.clearance_force, parts.failures)
+
+    def compliant_parts(self) -> CompliantStack:
+        """The compliant model at every pose (:func:`~spm_vib.vibration.compliant.compliant_stack`
+        on the stack's kinematics), with its strain rows and body twist maps; a pose that failed
+        before keeps its failure."""
+        done = np.flatnonzero(self.kinematics_index >= 0)
+        if not done.size:
+            return CompliantStack.empty(len(self.mechanism.wrenches), body_joints(self.mechanism).size).spread(done, self.failures)
+        parts = compliant_stack(self.kinematics, self.stiffness, self.damping, self.clearance, self.gravity, [self.failures[i] for i in done])
+        failures = list(self.failures)
+        for k, i in enumerate(done):
+            failures[i] = parts.failures[k]
+        return parts.spread(done, failures)
 
 
 #: Largest gravity acceleration (m/s^2) a model accepts: 100 g, beyond any robot's test rig.

@@ -21,13 +21,10 @@ R_n^T R_n``) give a mode's spring deformation ``R_n phi``.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
-
-from ..errors import ModelError
-from .compliant import compliant_tree, linearise, springs
 
 __all__ = ["ParametrisedModel", "parametrised_model"]
 
@@ -91,42 +88,6 @@ def _root(inertia: np.ndarray) -> np.ndarray:
     return np.sqrt(np.clip(values, 0.0, None))[:, None] * vectors.T
 
 
-def _tree_maps(model) -> tuple[np.ndarray, np.ndarray, tuple[str, ...], np.ndarray, np.ndarray, np.ndarray]:
-    """Compliant model: strain rows, body names, masses, V_b, kinetic maps, M_rest."""
-    kin = model.kinematics
-    tree = compliant_tree(kin, springs(kin, model.stiffness, model.damping, model.clearance))
-    lin = linearise(tree, model.gravity)
-    structural = model.compliant()
-    if not np.allclose(lin.K, structural.K, rtol=1e-12, atol=1e-12 * np.max(np.abs(lin.K))):
-        raise ModelError(f"{model.mechanism.name}: the compliant tree rebuilt for the parameters differs from the compliant model")
-    ext, G = tree.model, lin.G
-    rows = np.zeros((len(tree.springs), G.shape[1]))
-    for n, index in enumerate(tree.spring_v_indices):
-        rows[n] = G[index]
-    data = ext.createData()
-    pin.computeJointJacobians(ext, data, tree.q)
-    mech = model.mechanism
-    names, masses, com_maps, kinetic = [], [], [], []
-    for j in range(1, ext.njoints):
-        inertia = ext.inertias[j]
-        if inertia.mass <= 0.0:
-            continue
-        J = pin.getJointJacobian(ext, data, j, pin.LOCAL) @ G  # [v; w] of the joint frame, local axes
-        v_com = J[0:3] - pin.skew(inertia.lever) @ J[3:6]
-        rotation = data.oMi[j].rotation
-        root = _root(inertia.inertia)  # w^T I w = |root w|^2
-        names.append(mech.link_name(mech.model.getJointId(ext.names[j])))
-        masses.append(float(inertia.mass))
-        com_maps.append(mech.robot_axes.T @ rotation @ v_com)
-        kinetic.append(np.vstack([root @ J[3:6], np.sqrt(inertia.mass) * v_com]))
-    order = {b.name: i for i, b in enumerate(kin.bodies)}  # the overall model's order: platform first
-    index = sorted(range(len(names)), key=lambda i: order.get(names[i], len(order) + i))
-    names, masses = [names[i] for i in index], [masses[i] for i in index]
-    com_maps, kinetic = np.array([com_maps[i] for i in index]), [kinetic[i] for i in index]
-    M_rest = lin.M - np.einsum("b,bij,bik->jk", np.array(masses), com_maps, com_maps)
-    return rows, tuple(names), np.array(masses), com_maps, np.array(kinetic), M_rest
-
-
 def parametrised_model(model, kind: str = "overall") -> ParametrisedModel:
     """The model ``kind`` of ``model`` (a :class:`~spm_vib.vibration.model.VibrationModel`) split by parameter.
 
@@ -135,26 +96,28 @@ def parametrised_model(model, kind: str = "overall") -> ParametrisedModel:
     """
     structural = model.structural(kind)
     rigid = np.zeros(len(model.wrench_names), dtype=bool)
-    if kind == "compliant":
-        rows, names, masses, com_maps, kinetic, M_rest = _tree_maps(model)
+    bodies = model.kinematics.bodies
+    if kind == "compliant":  # each body's twist per compliant coordinate
+        parts = model.compliant_parts
+        bodies = [dataclasses.replace(b, twist_map=twist_map) for b, twist_map in zip(bodies, parts.body_twist_maps[0])]
+        T, rows = np.eye(structural.n), parts.strain_rows[0]
     else:
         T = np.eye(6) if kind == "overall" else structural.basis
         rows = model.J @ T
         if kind == "ideal":
             rigid = ~model.is_actuation
             rows = np.where(rigid[:, None], 0.0, rows)
-        bodies = model.kinematics.bodies
-        bodies = [b for b in bodies if b.mass > 0.0]
-        names = tuple(b.name for b in bodies)
-        masses = np.array([b.mass for b in bodies])
-        R0 = model.mechanism.robot_axes
-        com_maps = np.array([R0.T @ b.com_velocity_map @ T for b in bodies])
-        kinetic = []
-        for b in bodies:
-            root = _root(b.inertia)
-            kinetic.append(np.vstack([root @ b.angular_map @ T, np.sqrt(b.mass) * b.com_velocity_map @ T]))
-        kinetic = np.array(kinetic)
-        M_rest = structural.M - np.einsum("b,bij,bik->jk", masses, com_maps, com_maps)
+    bodies = [b for b in bodies if b.mass > 0.0]
+    names = tuple(b.name for b in bodies)
+    masses = np.array([b.mass for b in bodies])
+    R0 = model.mechanism.robot_axes
+    com_maps = np.array([R0.T @ b.com_velocity_map @ T for b in bodies])
+    kinetic = []
+    for b in bodies:
+        root = _root(b.inertia)
+        kinetic.append(np.vstack([root @ b.angular_map @ T, np.sqrt(b.mass) * b.com_velocity_map @ T]))
+    kinetic = np.array(kinetic)
+    M_rest = structural.M - np.einsum("b,bij,bik->jk", masses, com_maps, com_maps)
     return ParametrisedModel(
         kind=kind,
         wrench_names=model.wrench_names,
