@@ -14,7 +14,7 @@ import numpy as np
 
 from .conventions import RANK_RATIO
 
-__all__ = ["certified", "full_rank_by_svd", "inverses", "null_space"]
+__all__ = ["certified", "full_rank_by_svd", "inverses", "null_space", "row_null_space"]
 
 
 def inverses(matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -69,3 +69,34 @@ def null_space(matrices: np.ndarray, rcond: float, floor: float = 0.0) -> tuple[
     index = rank[:, None] + np.arange(width)
     rows = np.take_along_axis(vt, np.minimum(index, n - 1)[:, :, None], axis=1)
     return (rows * (index < n)[:, :, None]).transpose(0, 2, 1), dims
+
+
+def row_null_space(matrices: np.ndarray, rcond: float) -> tuple[np.ndarray, np.ndarray]:
+    """Orthonormal null spaces of a stack (N x m x n) as :func:`null_space` (``floor = 0``) gives
+    them, the same spaces in another orthonormal basis where the rows are independent.
+
+    ``A^T = Q R`` (complete QR): where the bound of :func:`certified` on ``R`` (m x m, the
+    singular values of ``A``) certifies rank m, the null space is the last n - m columns of
+    ``Q``, four times cheaper than the SVD on the poses' small matrices. The matrices it does
+    not certify (and every matrix if m > n) go to :func:`null_space`.
+
+    Returns:
+        ``(basis, dims)`` as :func:`null_space`: basis N x n x k, zero padded beyond ``dims[i]``.
+    """
+    n_matrices, m, n = matrices.shape
+    if m > n or m == 0:
+        return null_space(matrices, rcond)
+    Q, R = np.linalg.qr(matrices.transpose(0, 2, 1), mode="complete")
+    R = R[:, :m]
+    sure = certified(R, *inverses(R))
+    pending = np.flatnonzero(~sure)
+    if not pending.size:
+        return Q[:, :, m:], np.full(n_matrices, n - m)
+    basis, dims = null_space(matrices[pending], rcond)
+    width = max(n - m, basis.shape[2])
+    result = np.zeros((n_matrices, n, width))
+    result[sure, :, : n - m] = Q[sure, :, m:]
+    result[pending, :, : basis.shape[2]] = basis
+    all_dims = np.full(n_matrices, n - m)
+    all_dims[pending] = dims
+    return result, all_dims

@@ -47,14 +47,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import kernels
+from ..conventions import RANK_RATIO
 from ..description.mechanism import Mechanism
 from ..dynamics import body_gravity_force, body_mass_matrix
-from ..conventions import RANK_RATIO
 from ..errors import ModelError, SpmVibError
 from ..kinematics import KinematicsStack, body_joints, kinematics_stack, point_velocity_maps
 from ..per_mechanism import per_mechanism
 from ..screws import revolute_screw
-from ..stacked_linalg import null_space
+from ..stacked_linalg import row_null_space
 from ..tree_kinematics import tree_kinematics
 from ..wrench_system import unit_wrench_stack
 
@@ -146,7 +146,7 @@ class _Topology:
                 joint_columns[descendants[:, j] & (np.arange(model.njoints) != j), column] = True
                 frame_joint_columns[j, column] = True
         self.spring_columns = np.array(spring_columns, dtype=int)
-        self.locked_columns = np.array(locked, dtype=int)
+        self.free_columns = np.setdiff1d(np.arange(self.n_columns), locked)  # the columns not locked
         self.body_columns = joint_columns[body_joints(mechanism)].astype(float)
         frame_columns = joint_columns | frame_joint_columns
         closures = [c for chain in mechanism.chains for c in chain.closures]
@@ -202,7 +202,7 @@ class _Topology:
             tree = tree_kinematics(mechanism)
             placements = tree.placements(mechanism.home.q[None])
             home = kinematics_stack(mechanism, placements, tree.joint_screws(placements), configurations=(mechanism.home,))
-            self._home_size = int(null_space(self.constraint_jacobians(home, self.screws(home)), RANK_RATIO)[1][0])
+            self._home_size = int(self.null_spaces(home, self.screws(home))[1][0])
         return self._home_size
 
     def screws(self, kinematics: KinematicsStack) -> np.ndarray:
@@ -222,19 +222,24 @@ class _Topology:
         S[:, :, nv:] = np.where(revolute, revolute_screw(axes, points), prismatic).transpose(0, 2, 1)
         return S
 
-    def constraint_jacobians(self, kinematics: KinematicsStack, S: np.ndarray) -> np.ndarray:
-        """N x (closure rows + locked joints) x n_columns: the rigid closures' rows
-        (:func:`spm_vib.kernels.closure_jacobians`, the closure formulas of docs/method.md
-        section 1, on the frames' LOCAL_WORLD_ALIGNED velocities) and a unit row per locked
-        actuated joint."""
-        n_poses = len(S)
-        rows = np.zeros((n_poses, self.n_closure_rows + self.locked_columns.size, self.n_columns))
+    def null_spaces(self, kinematics: KinematicsStack, S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(N, dims)``: N x n_columns x k, an orthonormal basis of the extended tree's velocities
+        that keep the closures rigid and the locked joints still (zero padded beyond ``dims``).
+
+        The closures' rows (:func:`spm_vib.kernels.closure_jacobians`: the closure formulas of
+        docs/method.md section 1 on the frames' LOCAL_WORLD_ALIGNED velocities) are formed on
+        the columns that are not locked (a locked joint's rate is zero, its row of ``N`` too), and
+        their null space is :func:`~spm_vib.stacked_linalg.row_null_space` (rank threshold
+        :data:`~spm_vib.conventions.RANK_RATIO`)."""
+        rows = np.zeros((len(S), self.n_closure_rows, self.n_columns))
         frames = self.closure_frames
         R = np.ascontiguousarray(kinematics.frame_rotations[:, frames])
         p = np.ascontiguousarray(kinematics.frame_positions[:, frames])
         kernels.closure_jacobians(*self.closure_tables, R, p, np.ascontiguousarray(S), rows)
-        rows[:, self.n_closure_rows + np.arange(self.locked_columns.size), self.locked_columns] = 1.0
-        return rows
+        free, dims = row_null_space(rows[:, :, self.free_columns], RANK_RATIO)
+        N = np.zeros((len(S), self.n_columns, free.shape[2]))
+        N[:, self.free_columns] = free
+        return N, dims
 
 
 _topology = per_mechanism(_Topology)
@@ -276,7 +281,7 @@ def compliant_stack(
     size = topology.home_size(mechanism) if todo.size else 0
     part = kinematics.select(todo) if todo.size < kinematics.n_poses else kinematics
     S = topology.screws(part)
-    N, dims = null_space(topology.constraint_jacobians(part, S), RANK_RATIO)
+    N, dims = topology.null_spaces(part, S)
     for k in np.flatnonzero(dims == 0):
         failures[todo[k]] = ModelError(f"{mechanism.name}: the compliant model has no motion (the closures and locked joints leave none)")
     for k in np.flatnonzero((dims != size) & (dims > 0)):
