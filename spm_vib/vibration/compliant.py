@@ -54,7 +54,7 @@ from ..errors import ModelError, SpmVibError
 from ..kinematics import KinematicsStack, body_joints, kinematics_stack, point_velocity_maps
 from ..per_mechanism import per_mechanism
 from ..screws import revolute_screw
-from ..stacked_linalg import row_null_space
+from ..stacked_linalg import certified, inverses, row_null_space
 from ..tree_kinematics import tree_kinematics
 from ..wrench_system import unit_wrench_stack
 
@@ -253,6 +253,34 @@ def _platform_map(robot_axes: np.ndarray, platform_screws: np.ndarray, mass_cent
     return np.concatenate([R0t @ platform_screws[:, 0:3], R0t @ point_velocity_maps(platform_screws, mass_centre)], axis=1)
 
 
+def _coordinates(N: np.ndarray, A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(G, basis)`` (docs/method.md section 6) from the null spaces ``N`` (P x c x n) and their
+    platform motions ``A = P N`` (P x 6 x n): where ``A`` has rank 6, ``G = [N A^+, N V_int]``
+    and ``basis = [I, 0]``; elsewhere ``G = N``, ``basis = A``.
+
+    With n = 6 the rank is first certified for every pose by the bound of
+    :func:`~spm_vib.stacked_linalg.certified` (``A^+ = A^-1`` there); the SVD decides the other
+    poses (threshold :data:`~spm_vib.conventions.RANK_RATIO`)."""
+    n_poses, _, size = N.shape
+    G, basis = N.copy(), A.copy()
+    if size < 6:
+        return G, basis
+    pending = np.arange(n_poses)
+    if size == 6:
+        inverse, invertible = inverses(A)
+        sure = certified(A, inverse, invertible)
+        G[sure], basis[sure] = N[sure] @ inverse[sure], np.eye(6)
+        pending = np.flatnonzero(~sure)
+    if pending.size:
+        U, s, Vt = np.linalg.svd(A[pending])
+        rank_six = (s[:, 0] > 0) & (np.sum(s > RANK_RATIO * s[:, :1], axis=1) == 6)
+        full, V = pending[rank_six], Vt[rank_six].transpose(0, 2, 1)
+        pseudo_inverse = V[:, :, :6] @ (U[rank_six].transpose(0, 2, 1) / s[rank_six][:, :, None])
+        G[full] = N[full] @ np.concatenate([pseudo_inverse, V[:, :, 6:]], axis=2)
+        basis[full] = np.eye(6, size)
+    return G, basis
+
+
 def compliant_stack(
     kinematics: KinematicsStack,
     stiffness: np.ndarray,
@@ -291,14 +319,7 @@ def compliant_stack(
     S, N, masses = S[kept], N[kept, :, :size], kinematics.masses
     columns = topology.platform_columns
     A = _platform_map(mechanism.robot_axes, S[:, :, columns], kinematics.coms[rows, 0]) @ N[:, columns]
-    G, basis = N.copy(), A.copy()
-    if size >= 6 and len(A):
-        U, s, Vt = np.linalg.svd(A)
-        full = (s[:, 0] > 0) & (np.sum(s > RANK_RATIO * s[:, :1], axis=1) == 6)
-        V = Vt[full].transpose(0, 2, 1)
-        pseudo_inverse = V[:, :, :6] @ (U[full].transpose(0, 2, 1) / s[full][:, :, None])
-        G[full] = N[full] @ np.concatenate([pseudo_inverse, V[:, :, 6:]], axis=2)
-        basis[full] = np.eye(6, size)
+    G, basis = _coordinates(N, A)
     body_maps = (S[:, None] * topology.body_columns[None, :, None, :]) @ G[:, None]
     J_v = point_velocity_maps(body_maps, kinematics.coms[rows])
     R = G[:, topology.spring_columns]
