@@ -417,7 +417,9 @@ def compliant_tree(kinematics: MechanismKinematics, spring_set: tuple[Spring, ..
 
 @dataclass(frozen=True)
 class LinearisedTree:
-    """``M_c, K_c, C_c`` and the static forces of the compliant model (module docstring).
+    """``M_c, K_c, C_c`` and the static forces of the compliant model: ``G^T M_tree G`` (``crba``),
+    ``G^T diag(k) G``, ``G^T diag(c) G``, ``G^T (-g(q))`` (``computeGeneralizedGravity``) and
+    ``G^T (k l)`` on the spring joints, with ``G`` and ``basis`` as docs/method.md section 6 chooses them.
 
     Attributes:
         G: nv x n, tree velocity per model coordinate.
@@ -434,11 +436,12 @@ class LinearisedTree:
 
 
 def linearise(tree: CompliantTree, gravity: np.ndarray) -> LinearisedTree:
-    """Linearise the extended tree about its configuration on the null space of its closures.
+    """Linearise the extended tree about its configuration on the null space of its closures
+    (``scipy.linalg.null_space`` of the closure and locked-joint Jacobian).
 
     Raises:
-        ModelError: the extended tree does not close at the configuration (a spec whose
-            virtual joints would move a closure), or leaves no motion at all.
+        ModelError: the extended tree does not close at the configuration (its construction
+            moved a closure frame: a check of :func:`compliant_tree`), or leaves no motion at all.
     """
     model = tree.model
     data = model.createData()

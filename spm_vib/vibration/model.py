@@ -350,13 +350,14 @@ class ModelStack:
                     )
             parts = _ideal_parts(T, self.M, self.J, self.stiffness, self.damping, self.clearance, self.is_actuation, self.gravity_force)
             return StructuralStack("ideal", *parts, tuple(failures))
-        parts = self.compliant_parts()
+        parts = self.compliant_parts
         return StructuralStack("compliant", parts.M, parts.K, parts.C, parts.basis, parts.gravity_force, parts.clearance_force, parts.failures)
 
+    @cached_property
     def compliant_parts(self) -> CompliantStack:
         """The compliant model at every pose (:func:`~spm_vib.vibration.compliant.compliant_stack`
-        on the stack's kinematics), with its strain rows and body twist maps; a pose that failed
-        before keeps its failure."""
+        on the stack's kinematics), with its strain rows and body twist maps, computed once; a
+        pose that failed before keeps its failure."""
         done = np.flatnonzero(self.kinematics_index >= 0)
         if not done.size:
             return CompliantStack.empty(len(self.mechanism.wrenches), body_joints(self.mechanism).size).spread(done, self.failures)
