@@ -27,7 +27,7 @@ from spm_vib.dynamics import gravity_vector, mass_matrix
 from spm_vib.errors import NonFiniteResultError, SingularPoseError, SpmVibError, UnstableModelError
 from spm_vib.kinematics import KinematicsStack, kinematics_stack, mechanism_kinematics, tree_arrays
 from spm_vib.pinocchio_reference import ClosedLoopTree
-from spm_vib.stacked_linalg import full_rank_by_svd, inverses, null_space
+from spm_vib.stacked_linalg import full_rank_by_svd, inverses, null_space, row_null_space
 from spm_vib.wrench_system import deformation_jacobian, deformation_jacobians, full_rank, missing_stiffness, stiffness_failures
 
 NAMES = spm_vib.bundled_robot_names()
@@ -337,6 +337,45 @@ def test_stack_of_zero_poses_and_default_labels(name):
 
 
 # --- the stacked linear algebra -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_selected_poses_are_the_stack_of_those_poses(name):
+    """``select(rows)`` equals ``kinematics_stack`` of those configurations alone (the same
+    numbers: every per-pose array, chain and failure, in the order of ``rows``)."""
+    mechanism, stack, configurations = _robot(name), _stack(name), _configurations(name)
+    rows = np.arange(len(configurations))[::-2]
+    selected = stack.select(rows)
+    placements, screws = tree_arrays(mechanism, np.array([configurations[i].q for i in rows]))
+    alone = kinematics_stack(mechanism, placements, screws, configurations=[configurations[i] for i in rows])
+    assert selected.n_poses == rows.size and selected.failures == alone.failures
+    assert [selected.label(k) for k in range(rows.size)] == [alone.label(k) for k in range(rows.size)]
+    for field in ("joint_rotations", "joint_translations", "screws", "frame_positions", "frame_rotations", "coms", "inertias", "twist_maps"):
+        np.testing.assert_array_equal(getattr(selected, field), getattr(alone, field), err_msg=field)
+    for a, b in zip(selected.chains, alone.chains):
+        for field in ("screws", "inverse", "projector", "link_maps", "motions", "twist_system"):
+            np.testing.assert_allclose(getattr(a, field), getattr(b, field), rtol=0, atol=SAME, err_msg=f"{a.chain.name}.{field}")
+
+
+def test_row_null_space_spans_the_null_space_and_falls_back_to_the_svd():
+    """``row_null_space``: orthonormal columns spanning scipy.linalg.null_space's space
+    (projectors to 1e-12), zero padded beyond ``dims``; independent rows (the QR path) and
+    dependent ones (the SVD path) in one stack, and more rows than columns."""
+    rng = np.random.default_rng(8)
+    matrices = rng.standard_normal((4, 5, 9))
+    matrices[1, 4] = matrices[1, 0] + matrices[1, 2]  # rank 4: not certified, the SVD decides
+    matrices[3, 3:] = 0.0  # rank 3
+    tall = rng.standard_normal((2, 9, 5))
+    tall[1, :, 4] = tall[1, :, 0]
+    for stack in (matrices, tall):
+        basis, dims = row_null_space(stack, RANK_RATIO)
+        for matrix, B, d in zip(stack, basis, dims):
+            reference = scipy.linalg.null_space(matrix, rcond=RANK_RATIO)
+            assert d == reference.shape[1]
+            np.testing.assert_allclose(B[:, :d] @ B[:, :d].T, reference @ reference.T, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(B[:, :d].T @ B[:, :d], np.eye(d), rtol=0, atol=1e-12)
+            assert not np.any(B[:, d:])
+    assert list(row_null_space(matrices, RANK_RATIO)[1]) == [4, 5, 4, 6]
 
 
 def test_inverses_survive_an_exactly_singular_matrix():

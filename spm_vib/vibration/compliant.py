@@ -34,7 +34,9 @@ all poses at once: the rigid closures' rows (the assembly's closure formulas,
 - the springs' deformation per coordinate ``R = G[spring columns]``: ``K_c = R^T diag(k) R``,
   ``C_c = R^T diag(c) R``, clearance force ``R^T (k l)``.
 
-Nothing here depends on where the world origin is. ``spm_vib.pinocchio_reference`` builds the
+The extended tree needs no closure check: its bodies and frames are the robot's, whose closures
+the assembly (or :meth:`AssemblyStack.of <spm_vib.assembly.AssemblyStack.of>`) checked. Nothing
+here depends on where the world origin is. ``spm_vib.pinocchio_reference`` builds the
 same model as a Pinocchio tree, pose by pose (the test's reference).
 """
 
