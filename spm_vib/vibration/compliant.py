@@ -97,6 +97,8 @@ class CompliantStack:
     def spread(self, rows: np.ndarray, failures: Sequence[SpmVibError | None]) -> CompliantStack:
         """A stack of ``len(failures)`` poses with ``failures``: this stack's poses at ``rows``
         (indices), NaN at the others."""
+        if len(rows) == len(failures) and np.array_equal(rows, np.arange(len(failures))):
+            return dataclasses.replace(self, failures=tuple(failures))  # every pose: the same arrays
         arrays = {}
         for field in dataclasses.fields(self):
             if field.name != "failures":
