@@ -44,6 +44,7 @@ __all__ = [
     "missing_stiffness",
     "stiffness_failures",
     "unit_wrench",
+    "unit_wrench_stack",
     "unit_wrenches",
 ]
 
@@ -177,6 +178,13 @@ def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.n
     if zero[k]:
         raise _no_direction(kinematics.mechanism, wrench)
     return W[k]
+
+
+def unit_wrench_stack(stack: KinematicsStack) -> np.ndarray:
+    """Every spec wrench's unit wrench at every pose of ``stack`` (N x m x 6, ``[f; m_o]``).
+    Where a wrench has no direction (a pose :func:`deformation_jacobians` fails with a
+    :class:`~spm_vib.errors.DescriptionError`) it holds a finite placeholder."""
+    return _unit_wrenches(stack)[0]
 
 
 def unit_wrenches(kinematics: MechanismKinematics) -> np.ndarray:
