@@ -76,10 +76,26 @@ class Pose:
         """``[x, y, z, roll, pitch, yaw]`` (m, rad)."""
         return np.concatenate([self.position, self.rpy])
 
+    def __reduce__(self):
+        """Pickled as its six floats (a process pool sends a sweep's targets: numpy arrays and
+        the checks of ``__post_init__`` made that 20 us a pose, in the process that feeds the
+        workers); restored as checked when made."""
+        return (_restored_pose, ((*self.position.tolist(), *self.rpy.tolist()),))
+
     def __repr__(self) -> str:
         # round-off (below 1e-12 m or rad) prints as 0, so that a message does not depend on it
         x, y, z, r, p, yw = (0.0 if abs(v) < 1e-12 else v for v in (*self.position, *self.rpy))
         return f"Pose(x={x:.6g}, y={y:.6g}, z={z:.6g}, roll={r:.6g}, pitch={p:.6g}, yaw={yw:.6g})"
+
+
+def _restored_pose(values: tuple[float, ...]) -> Pose:
+    """The :class:`Pose` that :meth:`Pose.__reduce__` pickled (its values were checked when it was made)."""
+    pose = object.__new__(Pose)
+    for name, part in (("position", values[0:3]), ("rpy", values[3:6])):
+        array = np.array(part, dtype=float)
+        array.setflags(write=False)
+        object.__setattr__(pose, name, array)
+    return pose
 
 
 def pose_coordinates(pose: Pose, tool_point: np.ndarray) -> dict[str, float]:

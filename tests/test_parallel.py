@@ -94,3 +94,19 @@ def test_bad_parallel_arguments():
         sweep_poses(mechanism, [], client=object())
     with ThreadPoolExecutor(1) as executor, pytest.raises(InvalidArgumentError, match="not both"):
         sweep_poses(mechanism, [], client=executor, workers=2)
+
+
+def test_poses_travel_to_workers_unchanged():
+    """A pickled Pose (as a pool sends targets) has the same values, bit for bit, and stays read-only."""
+    import pickle
+
+    from spm_vib.pose import Pose
+
+    rng = np.random.default_rng(11)
+    for values in rng.uniform(-3.0, 3.0, size=(20, 6)):
+        pose = Pose.from_vector(values)
+        copy = pickle.loads(pickle.dumps(pose))
+        assert type(copy) is Pose and repr(copy) == repr(pose)
+        assert np.array_equal(copy.vector(), values)
+        with pytest.raises(ValueError, match="read-only"):
+            copy.position[0] = 0.0
