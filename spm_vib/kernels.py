@@ -40,6 +40,7 @@ __all__ = [
     "link_maps",
     "log3",
     "placements",
+    "qr_with_inverse",
     "quaternions",
     "rpy",
     "triad_inverse",
@@ -899,3 +900,74 @@ def unit_wrenches(screws, positions, rotations, table, vectors, out, zero):  # p
             else:
                 out[n, k, 0] = out[n, k, 1] = out[n, k, 2] = 0.0
                 out[n, k, 3], out[n, k, 4], out[n, k, 5] = axis[0], axis[1], axis[2]
+
+
+@njit(cache=True)
+def qr_with_inverse(A, Q, R, R_inverse, invertible):  # pragma: no cover - compiled
+    """Thin QR ``A = Q R`` of each matrix of ``A`` (N, m, n), ``m >= n``, by Householder
+    reflections, into ``Q`` (N, m, n, orthonormal columns) and ``R`` (N, n, n, upper
+    triangular), with ``R^-1`` into ``R_inverse`` (N, n, n) where ``R`` has no zero (or
+    non-finite) diagonal entry, as ``invertible`` (N,) says; ``R_inverse`` is zero elsewhere.
+    The signs of ``R``'s diagonal are those of the reflections (LAPACK's may differ): ``Q R``,
+    ``R^-1 Q^T`` and ``Q Q^T`` do not depend on them."""
+    m, n = A.shape[1], A.shape[2]
+    work = np.empty((m, n))
+    reflectors = np.zeros((n, m))
+    lengths = np.zeros(n)  # |v_k|^2, zero where no reflection was needed
+    for p in range(A.shape[0]):
+        work[:, :] = A[p]
+        for k in range(n):
+            norm = 0.0
+            for i in range(k, m):
+                norm += work[i, k] * work[i, k]
+            norm = np.sqrt(norm)
+            alpha = -norm if work[k, k] >= 0.0 else norm
+            v = reflectors[k]
+            v[:k] = 0.0
+            for i in range(k, m):
+                v[i] = work[i, k]
+            v[k] -= alpha
+            length = 0.0
+            for i in range(k, m):
+                length += v[i] * v[i]
+            lengths[k] = length
+            if length == 0.0:  # the column is zero below the diagonal already
+                continue
+            for j in range(k, n):  # work <- (I - 2 v v^T / |v|^2) work
+                dot = 0.0
+                for i in range(k, m):
+                    dot += v[i] * work[i, j]
+                factor = 2.0 * dot / length
+                for i in range(k, m):
+                    work[i, j] -= factor * v[i]
+        for i in range(m):  # Q = H_0 ... H_{n-1} I[:, :n], the reflections applied last first
+            for j in range(n):
+                Q[p, i, j] = 1.0 if i == j else 0.0
+        for k in range(n - 1, -1, -1):
+            if lengths[k] == 0.0:
+                continue
+            v = reflectors[k]
+            for j in range(n):
+                dot = 0.0
+                for i in range(k, m):
+                    dot += v[i] * Q[p, i, j]
+                factor = 2.0 * dot / lengths[k]
+                for i in range(k, m):
+                    Q[p, i, j] -= factor * v[i]
+        regular = True
+        for i in range(n):
+            for j in range(n):
+                R[p, i, j] = work[i, j] if j >= i else 0.0
+                R_inverse[p, i, j] = 0.0
+            if not (np.isfinite(R[p, i, i]) and R[p, i, i] != 0.0):
+                regular = False
+        invertible[p] = regular
+        if not regular:
+            continue
+        for j in range(n):  # column j of R^-1 by back substitution: zero below j
+            R_inverse[p, j, j] = 1.0 / R[p, j, j]
+            for i in range(j - 1, -1, -1):
+                total = 0.0
+                for k in range(i + 1, j + 1):
+                    total -= R[p, i, k] * R_inverse[p, k, j]
+                R_inverse[p, i, j] = total / R[p, i, i]

@@ -402,6 +402,16 @@ def _triad_inverse(screws: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, 
     return inverse, invertible
 
 
+def _thin_qr(matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(Q, R, R^-1, invertible)`` of the thin QR of each matrix (N x 6 x s, s < 6), by the
+    compiled loop :func:`spm_vib.kernels.qr_with_inverse` (``R^-1`` zero where ``R`` is singular)."""
+    matrices = np.ascontiguousarray(matrices, dtype=float)
+    n, m, s = matrices.shape
+    Q, R, R_inverse, invertible = np.empty((n, m, s)), np.empty((n, s, s)), np.empty((n, s, s)), np.empty(n, dtype=bool)
+    kernels.qr_with_inverse(matrices, Q, R, R_inverse, invertible)
+    return Q, R, R_inverse, invertible
+
+
 def _serial_chain(screws: np.ndarray, weight: np.ndarray, weight_inverse: np.ndarray, centre: np.ndarray | None) -> _Solved:
     """A serial chain closed once on the platform: ``J_i theta = V``, ``J_i = screws`` (N x 6 x s);
     ``centre`` (N x 3) when the closure is a point closure (its triad the last three screws).
@@ -417,10 +427,9 @@ def _serial_chain(screws: np.ndarray, weight: np.ndarray, weight_inverse: np.nda
     if s == 6:
         inverse, invertible = inverses(screws) if centre is None else _triad_inverse(screws, centre)
         sure = certified(weighted, inverse @ weight_inverse, invertible)
-        projector, twist_system = np.tile(np.eye(6), (n_poses, 1, 1)), weight_inverse
+        projector, twist_system = np.repeat(np.eye(6)[None], n_poses, axis=0), weight_inverse
     else:
-        basis, R = np.linalg.qr(weighted)
-        R_inverse, invertible = inverses(R)
+        basis, R, R_inverse, invertible = _thin_qr(weighted)
         sure = certified(R, R_inverse, invertible)  # R has the singular values of W J_i
         spread = basis.transpose(0, 2, 1) @ weight
         inverse, projector, twist_system = R_inverse @ spread, weight_inverse @ basis @ spread, weight_inverse @ basis

@@ -409,3 +409,28 @@ def test_null_space_is_scipy_null_space_padded():
         np.testing.assert_allclose(B[:, :d].T @ B[:, :d], np.eye(d), rtol=0, atol=1e-12)
         assert not np.any(B[:, d:])
     assert list(full_rank_by_svd(np.array([[2.0, 1.0], [1.0, 0.0], [0.0, 0.0], [1.0, 0.5e-9]]))) == [True, False, False, False]
+
+
+def test_compiled_thin_qr_against_scipy():
+    """The serial chains' thin QR (kernels.qr_with_inverse) against scipy's: Q R = A and the
+    same projector Q Q^T and R^T R (signs aside), R^-1 R = I, to 1e-12; a matrix with a zero
+    column, and one with a NaN, are flagged not invertible with R^-1 = 0."""
+    from spm_vib.kinematics import _thin_qr
+
+    rng = np.random.default_rng(21)
+    A = rng.standard_normal((40, 6, 5)) * rng.uniform(1e-3, 1e3, size=(40, 1, 5))
+    A[1, :, 2] = 0.0
+    A[2, 3, 1] = np.nan
+    Q, R, R_inverse, invertible = _thin_qr(A)
+    assert not invertible[1] and not invertible[2] and invertible[3:].all()
+    assert np.all(R_inverse[1] == 0.0)
+    for k in [0, *range(3, 40)]:
+        q_ref, r_ref = scipy.linalg.qr(A[k], mode="economic")
+        scale = np.abs(A[k]).max()
+        np.testing.assert_allclose(Q[k] @ R[k], A[k], rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(Q[k].T @ Q[k], np.eye(5), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(Q[k] @ Q[k].T, q_ref @ q_ref.T, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(R[k].T @ R[k], r_ref.T @ r_ref, rtol=1e-12, atol=1e-12 * scale**2)
+        assert np.all(np.tril(R[k], -1) == 0.0)
+        np.testing.assert_allclose(R_inverse[k] @ R[k], np.eye(5), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(Q[1] @ R[1], A[1], rtol=0, atol=1e-12 * np.abs(A[1]).max())
