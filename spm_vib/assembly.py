@@ -253,8 +253,7 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
         names = list(spec.workspace)
         lower, upper = np.array([spec.workspace[name] for name in names]).T
         bounded = every[:, [COORDINATE_NAMES.index(name) for name in names]]
-        with np.errstate(invalid="ignore"):
-            outside = ~np.isnan(bounded) & ~((lower - 1e-12 <= bounded) & (bounded <= upper + 1e-12))
+        outside = (bounded < lower - 1e-12) | (bounded > upper + 1e-12)  # False where NaN (a failed target)
         for i, j in zip(*np.nonzero(outside)):  # per target, its coordinates in the workspace's order
             if failures[i] is None:
                 given = {k: float(every[i, COORDINATE_NAMES.index(k)]) for k in needed if not np.isnan(every[i, COORDINATE_NAMES.index(k)])}
