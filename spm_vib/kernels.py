@@ -482,6 +482,15 @@ def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, 
 
 
 @njit(cache=True, inline="always")
+def _equal(a, b):  # pragma: no cover - compiled
+    """``a == b`` entry by entry (False where either holds a NaN)."""
+    for k in range(a.shape[0]):
+        if a[k] != b[k]:
+            return False
+    return True
+
+
+@njit(cache=True, inline="always")
 def _max_abs(x):  # pragma: no cover - compiled
     """``max |x|``, infinite where ``x`` holds a NaN (so that NaN never passes a tolerance)."""
     largest = 0.0
@@ -711,10 +720,38 @@ def newton(  # pragma: no cover - compiled
     q_trial = np.empty(q.shape[1])
     r_max, c_max = max(blocks[1].max(), 1), max(blocks[3].max(), 1)
     solve_work = (np.empty((r_max, c_max)), np.empty(r_max), np.empty(c_max), np.empty(r_max, dtype=np.int64))
+    # The equations at the last start evaluated: a pose that starts from the same configuration
+    # (e.g. every pose of a robot with fewer DOFs starts from home) differs only in its
+    # coordinate rows' targets, so only those are evaluated again (the same numbers, bit for bit).
+    start_work = _work(tree[0].shape[0], frames[0].shape[0], nv)
+    start_q = np.full(q.shape[1], np.nan)
+    start_residual, start_jacobian, start_errors = np.empty(r), np.empty((r, c)), np.empty(chain_errors.shape[1])
+    codes, coordinate_row, platform_cols = coordinates
     for n in range(q.shape[0]):
-        _evaluate_pose(
-            q[n], targets[n], tree, frames, columns, closures, coordinates, True, work, residual[n], jacobian[n], chain_errors[n], platform_R[n], platform_p[n]
-        )
+        if _equal(q[n], start_q):
+            residual[n], jacobian[n], chain_errors[n] = start_residual, start_jacobian, start_errors
+            platform_R[n], platform_p[n] = start_work[2][0], start_work[3][0]
+            if codes.shape[0]:
+                _, _, RF, pF, S, _, w, v, _ = start_work
+                _coordinates(targets[n], codes, coordinate_row, platform_cols, columns, S, RF, pF, True, residual[n], jacobian[n], w, v)
+        else:
+            _evaluate_pose(
+                q[n],
+                targets[n],
+                tree,
+                frames,
+                columns,
+                closures,
+                coordinates,
+                True,
+                start_work,
+                residual[n],
+                jacobian[n],
+                chain_errors[n],
+                platform_R[n],
+                platform_p[n],
+            )
+            start_q[:], start_residual[:], start_jacobian[:], start_errors[:] = q[n], residual[n], jacobian[n], chain_errors[n]
         for _ in range(iterations):
             if _max_abs(residual[n]) < tolerance:
                 break
