@@ -24,6 +24,7 @@ __all__ = [
     "UnreachablePoseError",
     "UnstableModelError",
     "WorkloadError",
+    "at_pose",
     "check_choice",
 ]
 
@@ -106,6 +107,12 @@ class ResonanceError(ModelError):
 class NonFiniteResultError(ModelError):
     """A computed result (modes, damped modes, VRI, response) that is not finite; the message
     names the input that produced it."""
+
+
+def at_pose(error: ModelError, label: str) -> ModelError:
+    """``error`` (of the modes or the VRI, which see only matrices) with the robot and pose
+    ``label`` names (``"<robot> at <pose>"``) in front of its message, of the same type."""
+    return type(error)(f"{label}: {error}")
 
 
 class InvalidArgumentError(SpmVibError, ValueError):

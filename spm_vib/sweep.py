@@ -30,9 +30,13 @@ from .assembly import Target, _target_list, assemble_from_neighbours
 from .conventions import DIRECTION_NAMES
 from .description.mechanism import Mechanism
 from .errors import (
+    AssemblyError,
+    DescriptionError,
     InvalidArgumentError,
     ModelError,
     PoseOutsideWorkspaceError,
+    SpmVibError,
+    at_pose,
     check_choice,
 )
 from .kinematics import METRICS
@@ -459,6 +463,9 @@ def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, 
         modes = undamped_modes_stack(structural.M, structural.K, structural.C, settings.normalisation, structural.basis)
         local_vri = free_vri_stack(modes, structural.basis, structural.static_force(settings.gravity, settings.clearance), settings)
         failures = [f if f is not None else g if g is not None else h for f, g, h in zip(failures, modes.failures, local_vri.failures)]
+        for i, (failure, structural_failure) in enumerate(zip(failures, structural.failures)):
+            if failure is not None and structural_failure is None:  # the modes' or the VRI's: name the pose, as the one-pose API does
+                failures[i] = at_pose(failure, f"{mechanism.name} at {assembly.configuration(i).pose}")
         ok = np.array([f is None for f in failures], dtype=bool)
         out.ok[:] = ok
         out.frequencies[ok] = modes.frequencies_hz[ok]
@@ -605,7 +612,7 @@ def sweep_poses(
     """
     check_choice("model", model, MODEL_KINDS)
     check_choice("rows", rows, ROW_KINDS)
-    settings = VriOptions(c1=c1, c2=c2, gravity=bool(gravity), clearance=bool(clearance), offset=offset, normalisation=normalisation)
+    settings = VriOptions(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
     check_choice("metric", metric, METRICS)
     workers = _check_workers(workers, client)
     targets = _target_list(targets)
@@ -631,8 +638,8 @@ def sweep_poses(
         model=model,
         rows=rows,
         metric=metric,
-        gravity=bool(gravity),
-        clearance=bool(clearance),
+        gravity=settings.gravity,
+        clearance=settings.clearance,
         offset=offset,
     )
 
@@ -650,35 +657,46 @@ class DesignSweep:
         robot: benchmark robot name.
         parameter: the builder parameter varied (e.g. ``platform_radius``).
         values: its values, in the builder's units.
-        results: the sweep at each value.
-        mechanisms: the rebuilt robot at each value.
+        results: the sweep at each value, ``None`` for a value that gives no robot.
+        mechanisms: the rebuilt robot at each value (``None`` likewise).
+        failures: per value ``None``, or why it gives no robot (the error of
+            :func:`spm_vib.load_description`, its message naming the value).
     """
 
     robot: str
     parameter: str
     values: list
-    results: list[SweepResult]
-    mechanisms: list[Mechanism] = field(repr=False, default_factory=list)
+    results: list[SweepResult | None]
+    mechanisms: list[Mechanism | None] = field(repr=False, default_factory=list)
+    failures: list[SpmVibError | None] = field(default_factory=list)
 
     def __len__(self) -> int:
         return len(self.results)
 
-    def __iter__(self) -> Iterator[SweepResult]:
+    def __iter__(self) -> Iterator[SweepResult | None]:
         return iter(self.results)
 
-    def __getitem__(self, index: int) -> SweepResult:
+    def __getitem__(self, index: int) -> SweepResult | None:
         return self.results[index]
 
-    def global_vri(self) -> list[dict[str, tuple[float, int]]]:
-        """:meth:`SweepResult.global_vri` at each value."""
-        return [r.global_vri() for r in self.results]
+    def global_vri(self) -> list[dict[str, tuple[float, int]] | None]:
+        """:meth:`SweepResult.global_vri` at each value (``None`` where the value failed)."""
+        return [r.global_vri() if r is not None else None for r in self.results]
 
 
-def _rebuilt(name: str, parameter: str, value: Any) -> Mechanism:
+def _rebuilt(name: str, parameter: str, value: Any) -> Mechanism | SpmVibError:
+    """The robot rebuilt with ``parameter = value``, or why that value gives none (a
+    description or assembly error, its message naming the value)."""
     from .description.builder import build_robot
 
     robot = build_robot(name, **{parameter: value})
-    return load_description(robot.urdf_xml, robot.spec, source=f"{name} ({parameter}={value!r})")
+    label = f"{name} ({parameter}={value!r})"
+    try:
+        return load_description(robot.urdf_xml, robot.spec, source=label)
+    except DescriptionError as error:
+        return error  # its source is the label
+    except AssemblyError as error:  # home does not assemble
+        return type(error)(f"{label}: {error}")
 
 
 def sweep_design(
@@ -700,13 +718,17 @@ def sweep_design(
         **sweep_kwargs: passed to :func:`sweep_poses`, e.g. ``workers=2`` or ``client=`` (each
             value's poses are shared out; the results are the same as with one worker).
 
+    A value that gives an invalid robot (a description or assembly error of
+    :func:`spm_vib.load_description`) does not stop the others: its result is ``None`` and its
+    error, naming the value, is in :attr:`DesignSweep.failures`.
+
     Raises:
-        InvalidArgumentError: unknown robot or parameter.
-        DescriptionError, AssemblyError: a value that gives an invalid robot (as
-            :func:`spm_vib.load_description` raises them).
+        InvalidArgumentError: unknown robot or parameter, or a value of the wrong kind.
     """
     targets_fn = targets_fn or (lambda mechanism: workspace_grid(mechanism, 11)[0])
     values = list(values)
-    mechanisms = [_rebuilt(name, parameter, value) for value in values]
-    results = [sweep_poses(mechanism, targets_fn(mechanism), **sweep_kwargs) for mechanism in mechanisms]
-    return DesignSweep(robot=name, parameter=parameter, values=values, results=results, mechanisms=mechanisms)
+    built = [_rebuilt(name, parameter, value) for value in values]
+    mechanisms = [m if isinstance(m, Mechanism) else None for m in built]
+    failures = [None if isinstance(m, Mechanism) else m for m in built]
+    results = [sweep_poses(m, targets_fn(m), **sweep_kwargs) if m is not None else None for m in mechanisms]
+    return DesignSweep(robot=name, parameter=parameter, values=values, results=results, mechanisms=mechanisms, failures=failures)

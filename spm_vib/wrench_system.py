@@ -159,9 +159,12 @@ def _unit_wrenches(kinematics: Kinematics) -> tuple[np.ndarray, np.ndarray]:
     return (W[0], zero[0]) if one_pose else (W, zero)
 
 
-def _no_direction(mechanism: Mechanism, wrench: ResolvedWrench) -> DescriptionError:
+def _no_direction(mechanism: Mechanism, wrench: ResolvedWrench, where: str) -> DescriptionError:
+    """The error of a wrench without direction at the pose ``where`` names (e.g. ``"tricept at Pose(...)"``)."""
     return DescriptionError(
-        mechanism.spec.source, f"wrenches[{mechanism.wrenches.index(wrench)}].direction", f"wrench {wrench.name!r} has no direction (zero-length vector)"
+        mechanism.spec.source,
+        f"wrenches[{mechanism.wrenches.index(wrench)}].direction",
+        f"wrench {wrench.name!r} has no direction (zero-length vector) at {where.removeprefix(mechanism.name + ' at ')}",
     )
 
 
@@ -176,7 +179,7 @@ def unit_wrench(kinematics: MechanismKinematics, wrench: ResolvedWrench) -> np.n
     W, zero = _unit_wrenches(kinematics)
     k = kinematics.mechanism.wrenches.index(wrench)
     if zero[k]:
-        raise _no_direction(kinematics.mechanism, wrench)
+        raise _no_direction(kinematics.mechanism, wrench, kinematics.label)
     return W[k]
 
 
@@ -195,7 +198,7 @@ def unit_wrenches(kinematics: MechanismKinematics) -> np.ndarray:
     """
     W, zero = _unit_wrenches(kinematics)
     if zero.any():
-        raise _no_direction(kinematics.mechanism, kinematics.mechanism.wrenches[int(np.argmax(zero))])
+        raise _no_direction(kinematics.mechanism, kinematics.mechanism.wrenches[int(np.argmax(zero))], kinematics.label)
     return W.T
 
 
@@ -311,7 +314,7 @@ def deformation_jacobian(kinematics: MechanismKinematics, rows: Rows = "paper") 
     """
     J, zero = _deformation_rows(kinematics, rows)
     if zero.any():
-        raise _no_direction(kinematics.mechanism, kinematics.mechanism.wrenches[int(np.argmax(zero))])
+        raise _no_direction(kinematics.mechanism, kinematics.mechanism.wrenches[int(np.argmax(zero))], kinematics.label)
     return J
 
 
@@ -328,7 +331,7 @@ def deformation_jacobians(stack: KinematicsStack, rows: Rows = "paper") -> tuple
     failures = list(stack.failures)
     for n in np.flatnonzero(zero.any(axis=1)):  # poses with a wrench without direction only
         if failures[n] is None:
-            failures[n] = _no_direction(stack.mechanism, stack.mechanism.wrenches[int(np.argmax(zero[n]))])
+            failures[n] = _no_direction(stack.mechanism, stack.mechanism.wrenches[int(np.argmax(zero[n]))], stack.label(n))
     return J, tuple(failures)
 
 

@@ -312,3 +312,52 @@ def test_yaml_dump_of_bundled_spec_round_trips_strictly():
 
         path = robot_spec_path(name)
         assert load_yaml_bytes(path.read_bytes(), str(path)) == yaml.safe_load(path.read_text())
+
+
+def test_vri_initial_conditions_and_offset_switches_are_checked():
+    """c1, c2 beyond 1e6 (whose squares in Eq. 51 would overflow at 1e154) and offset switches
+    that are not booleans are refused with one error naming the argument."""
+    from spm_vib.sweep import sweep_poses, workspace_grid
+    from spm_vib.vibration.vri import MAX_INITIAL_CONDITION, VriOptions
+
+    mechanism = spm_vib.load_robot("tricept")
+    with pytest.raises(InvalidArgumentError, match=r"c1 \(initial displacement size\) must be <= 1e\+06"):
+        spm_vib.vibration_model(mechanism).vri(c1=1e160)
+    with pytest.raises(InvalidArgumentError, match="c2"):
+        sweep_poses(mechanism, workspace_grid(mechanism, 2)[0], progress=False, c2=1e308)
+    for bad in ("no", float("nan"), 1, None):
+        with pytest.raises(InvalidArgumentError, match="gravity must be True or False"):
+            sweep_poses(mechanism, workspace_grid(mechanism, 2)[0], progress=False, gravity=bad)
+        with pytest.raises(InvalidArgumentError, match="clearance must be True or False"):
+            VriOptions(clearance=bad)
+    assert VriOptions(c1=MAX_INITIAL_CONDITION, gravity=np.bool_(False)).gravity is False
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e-5, 1e5, 1e300])
+def test_a_fixed_direction_vector_of_any_scale_gives_the_same_robot(tmp_path, scale):
+    """A ``vector`` direction has no scale: huge entries (whose squares overflow) and tiny ones
+    give the unit wrenches, hence the frequencies, of the vector scaled to unit length, to 1e-13."""
+    urdf, spec = read_robot("rrr3_planar")
+    spec = yaml.safe_load(yaml.safe_dump(spec))
+    scaled = 0
+    for wrench in spec["wrenches"]:
+        if "vector" in wrench.get("direction", {}):
+            wrench["direction"]["vector"] = [v * scale for v in wrench["direction"]["vector"]]
+            scaled += 1
+    assert scaled
+    reference = spm_vib.vibration_model(spm_vib.load_robot("rrr3_planar")).modes().frequencies_hz
+    mechanism = spm_vib.load_robot(write_robot_copy(tmp_path / "scaled", "rrr3_planar", spec, urdf))
+    np.testing.assert_allclose(spm_vib.vibration_model(mechanism).modes().frequencies_hz, reference, rtol=1e-13)
+
+
+def test_a_direction_without_length_names_the_wrench_and_the_pose(tmp_path):
+    """A force along two frames' origins that coincide (the planar 3-RRR's third joint and its
+    tip at home) has no direction there: one DescriptionError naming the file, the wrench field
+    and the pose."""
+    urdf, spec = read_robot("rrr3_planar")
+    spec = yaml.safe_load(yaml.safe_dump(spec))
+    index = next(k for k, w in enumerate(spec["wrenches"]) if w["type"] == "force" and w["kind"] == "constraint")
+    spec["wrenches"][index]["direction"] = {"from": "leg1_r3", "to": "leg1_tip"}
+    path = write_robot_copy(tmp_path / "coincident", "rrr3_planar", spec, urdf)
+    with pytest.raises(DescriptionError, match=rf"wrenches\[{index}\]\.direction: .* has no direction \(zero-length vector\) at Pose\(x=0, y=0, z=0\.05"):
+        spm_vib.load_robot(path)

@@ -272,3 +272,17 @@ def test_design_sweep_rebuilds_the_robot():
     assert design[0].first_frequency_hz[0] != design[1].first_frequency_hz[0]
     with pytest.raises(InvalidArgumentError, match="platform_radius"):
         sweep_design("tricept", "platform_radiu", [0.1])
+
+
+def test_design_sweep_goes_past_a_value_that_gives_no_robot():
+    """A platform radius of 2 m cannot assemble at home (its legs would need 1.86 m of stroke,
+    0.61-0.9 m in the URDF): that value is recorded with its reason naming it, the others are
+    swept as they are alone."""
+    home = {"tool_x": 0.0, "tool_y": 0.01, "tool_z": 1.2}
+    design = sweep_design("tricept", "platform_radius", [0.125, 2.0, 0.135], targets_fn=lambda m: [home], progress=False)
+    assert design.results[1] is None and design.mechanisms[1] is None and design.global_vri()[1] is None
+    assert isinstance(design.failures[1], UnreachablePoseError)
+    assert str(design.failures[1]).startswith("tricept (platform_radius=2.0): ") and "outside its range" in str(design.failures[1])
+    assert design.failures[0] is None and design.failures[2] is None
+    alone = sweep_design("tricept", "platform_radius", [0.135], targets_fn=lambda m: [home], progress=False)
+    np.testing.assert_array_equal(design[2].frequencies_hz, alone[0].frequencies_hz)

@@ -354,3 +354,15 @@ def test_a_mass_matrix_that_is_not_positive_definite_names_its_eigenvalue():
 def test_model_arguments_of_the_wrong_kind_are_one_clear_error(arguments, message):
     with pytest.raises(InvalidArgumentError, match=message):
         spm_vib.vibration_model(robot("tricept"), **arguments)
+
+
+def test_a_modes_failure_names_the_robot_and_pose():
+    """The modes see only matrices; the one-pose model's errors name where they come from. With
+    the Tricept's constraint springs 1e-12 as stiff, K u = 9.6e-6 M u along a tilt: a motion
+    without stiffness at home, named as such by its modes and by its VRI."""
+    mechanism = spm_vib.load_robot("tricept")
+    model = spm_vib.vibration_model(mechanism, constraint_stiffness_scale=1e-12)
+    with pytest.raises(UnstableModelError, match=r"^tricept at Pose\(x=0, y=0, z=0\.888, roll=0, pitch=0, yaw=0\): the stiffness matrix leaves a motion"):
+        model.modes()
+    with pytest.raises(UnstableModelError, match=r"^tricept at Pose\(x=0, y=0, z=0\.888"):
+        model.vri()

@@ -200,6 +200,14 @@ class ResolvedWrench:
         return self.spec.type == "force"
 
 
+def _unit_vector(vector: tuple[float, ...]) -> np.ndarray:
+    """A direction vector scaled to unit length: first by its largest entry, so that neither
+    huge nor tiny entries overflow or underflow in the norm (a fixed direction has no scale)."""
+    v = np.array(vector, dtype=float)
+    v = v / np.max(np.abs(v))
+    return v / np.linalg.norm(v)
+
+
 def _load_urdf(urdf_xml: str, source: str) -> pin.Model:
     """Pinocchio's model of a URDF already checked by :func:`~.urdf_check.check_urdf`; what the
     parsers print is captured and, on failure, folded into the one-line message."""
@@ -468,5 +476,5 @@ class Mechanism:
             if direction.normal_to_plane
             else None,
             vector_frame_id=self._frame(direction.frame, f"{field}.direction.frame") if direction.frame else None,
-            vector=np.array(direction.vector, dtype=float) if direction.vector is not None else None,
+            vector=_unit_vector(direction.vector) if direction.vector is not None else None,
         )

@@ -400,7 +400,7 @@ def _parse_direction(fields: _Fields) -> DirectionSpec:
         return DirectionSpec(normal_to_plane=frames)
     if fields.has("vector") and fields.has("frame"):
         vector = fields.vector("vector", 3)
-        if np.linalg.norm(vector) < 1e-12:
+        if not np.any(vector):  # any other finite vector gives a direction (it is scaled to unit length)
             raise fields.fail("vector", "must not be zero")
         return DirectionSpec(vector=tuple(float(v) for v in vector), frame=fields.text("frame"))
     raise DescriptionError(

@@ -14,7 +14,7 @@ actuation stiffness only): ``T^T M T``, ``T^T K_act T``, ``T^T C_act T``.
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -23,7 +23,7 @@ import numpy as np
 from ..assembly import AssemblyStack, Configuration, Target, assemble_stack
 from ..description.mechanism import Mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
-from ..errors import InvalidArgumentError, ModelError, SpmVibError, check_choice
+from ..errors import InvalidArgumentError, ModelError, SpmVibError, at_pose, check_choice
 from ..finite import finite_number
 from ..kinematics import KinematicsStack, MechanismKinematics, body_joints, kinematics_stack
 from ..options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
@@ -45,6 +45,8 @@ class StructuralModel:
         M, K, C: kg / kg m^2, N/m / N m/rad, N s/m / N m s/rad (mixed as ``q`` is).
         basis: 6 x n.
         gravity_force, clearance_force: static generalised forces (N m, N).
+        label: how the modes' and the VRI's errors name the robot and pose
+            (``"<robot> at <pose>"``), or ``None``.
     """
 
     kind: str
@@ -54,6 +56,7 @@ class StructuralModel:
     basis: np.ndarray
     gravity_force: np.ndarray
     clearance_force: np.ndarray
+    label: str | None = field(default=None, kw_only=True)
 
     @property
     def n(self) -> int:
@@ -71,7 +74,10 @@ class StructuralModel:
         """Undamped modes (see :mod:`spm_vib.vibration.modes`); ``normalisation`` ``"unit"`` or
         ``"mass"``. Solved once per normalisation."""
         if normalisation not in self._modes:
-            self._modes[normalisation] = undamped_modes(self.M, self.K, self.C, normalisation, self.basis)
+            try:
+                self._modes[normalisation] = undamped_modes(self.M, self.K, self.C, normalisation, self.basis)
+            except ModelError as error:
+                raise at_pose(error, self.label) if self.label else error from None
         return self._modes[normalisation]
 
     def damped_modes(self) -> DampedModes:
@@ -117,7 +123,11 @@ class StructuralModel:
                 (``c1``, ``c2``, ``gravity``, ``clearance``, ``offset``, ``normalisation``).
         """
         options = dataclasses.replace(options or vri.VriOptions(), **settings)
-        return vri.named(vri.free_vri(self.modes(options.normalisation), self.basis, self.static_force(options.gravity, options.clearance), options))
+        modes = self.modes(options.normalisation)
+        try:
+            return vri.named(vri.free_vri(modes, self.basis, self.static_force(options.gravity, options.clearance), options))
+        except ModelError as error:
+            raise at_pose(error, self.label) if self.label else error from None
 
     def forced_vri(
         self, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
@@ -174,7 +184,7 @@ class VibrationModel(StructuralModel):
         parts = self.compliant_parts
         if "compliant" not in self._derived_models:
             self._derived_models["compliant"] = StructuralModel(
-                "compliant", parts.M[0], parts.K[0], parts.C[0], parts.basis[0], parts.gravity_force[0], parts.clearance_force[0]
+                "compliant", parts.M[0], parts.K[0], parts.C[0], parts.basis[0], parts.gravity_force[0], parts.clearance_force[0], label=self.label
             )
         return self._derived_models["compliant"]
 
@@ -201,7 +211,7 @@ class VibrationModel(StructuralModel):
         parts = _ideal_parts(
             self.kinematics.followable_basis, self.M, self.J, self.stiffness, self.damping, self.clearance, self.is_actuation, self.gravity_force
         )
-        return StructuralModel("ideal", *parts)
+        return StructuralModel("ideal", *parts, label=self.label)
 
 
 def _spring_matrix(J: np.ndarray, weights: np.ndarray) -> np.ndarray:
@@ -298,6 +308,7 @@ class ModelStack:
         """The :class:`VibrationModel` of pose ``i`` (raises its failure if it has one)."""
         if self.failures[i] is not None:
             raise self.failures[i]
+        row = int(self.kinematics_index[i])
         return VibrationModel(
             kind="overall",
             M=self.M[i],
@@ -308,7 +319,7 @@ class ModelStack:
             clearance_force=self.clearance_force[i],
             mechanism=self.mechanism,
             configuration=self.assembly.configuration(i),
-            kinematics=self.kinematics.at(int(self.kinematics_index[i])),
+            kinematics=self.kinematics.at(row),
             rows=self.rows,
             metric=self.metric,
             J=self.J[i],
@@ -317,7 +328,8 @@ class ModelStack:
             clearance=self.clearance,
             is_actuation=self.is_actuation,
             gravity=self.gravity,
-            kinematics_source=(self.kinematics, int(self.kinematics_index[i])),
+            kinematics_source=(self.kinematics, row),
+            label=self.kinematics.label(row),
         )
 
     def structural(self, kind: ModelKind) -> StructuralStack:

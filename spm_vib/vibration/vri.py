@@ -23,13 +23,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..conventions import DIRECTION_NAMES
-from ..errors import SpmVibError, check_choice
+from ..errors import InvalidArgumentError, SpmVibError, check_choice
 from ..finite import finite_number, finite_vector, require_finite
 from ..options import NORMALISATIONS, OFFSET_MODES, Normalisation, Offset
 from .modes import Modes, ModesStack, _caught
 from .response import modal_receptances
 
 __all__ = [
+    "MAX_INITIAL_CONDITION",
     "OFFSET_MODES",
     "VriOptions",
     "VriStack",
@@ -39,6 +40,11 @@ __all__ = [
     "free_vri_stack",
     "named",
 ]
+
+
+#: Largest ``c1`` (m or rad) and ``c2`` (m/s or rad/s): far beyond a linear vibration, and far
+#: from the overflow of their squares in Eq. 51.
+MAX_INITIAL_CONDITION = 1e6
 
 
 @dataclass(frozen=True)
@@ -61,8 +67,12 @@ class VriOptions:
     normalisation: Normalisation = "unit"
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "c1", finite_number("c1 (initial displacement size)", self.c1, "m or rad", minimum=0.0))
-        object.__setattr__(self, "c2", finite_number("c2 (initial velocity size)", self.c2, "m/s or rad/s", minimum=0.0))
+        object.__setattr__(self, "c1", finite_number("c1 (initial displacement size)", self.c1, "m or rad", minimum=0.0, maximum=MAX_INITIAL_CONDITION))
+        object.__setattr__(self, "c2", finite_number("c2 (initial velocity size)", self.c2, "m/s or rad/s", minimum=0.0, maximum=MAX_INITIAL_CONDITION))
+        for name in ("gravity", "clearance"):
+            if not isinstance(getattr(self, name), (bool, np.bool_)):
+                raise InvalidArgumentError(f"{name} must be True or False (include its static offset), got {getattr(self, name)!r}")
+            object.__setattr__(self, name, bool(getattr(self, name)))
         check_choice("offset", self.offset, OFFSET_MODES)
         check_choice("normalisation", self.normalisation, NORMALISATIONS)
 
