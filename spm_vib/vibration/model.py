@@ -14,6 +14,7 @@ actuation stiffness only): ``T^T M T``, ``T^T K_act T``, ``T^T C_act T``.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -436,8 +437,7 @@ def _checked_arguments(gravity: np.ndarray, constraint_stiffness_scale: float, r
         raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}") from None
     if gravity.shape != (3,) or not np.all(np.isfinite(gravity)):
         raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}")
-    largest = float(np.max(np.abs(gravity)))
-    size = largest * float(np.linalg.norm(gravity / largest)) if largest > 0.0 else 0.0  # |g| without overflow
+    size = math.hypot(*gravity.tolist())  # |g|, without overflow
     if size > MAX_GRAVITY:
         raise InvalidArgumentError(f"gravity of {size:.3g} m/s^2 is implausible (at most {MAX_GRAVITY:g} m/s^2, 100 g)")
     finite_number("constraint_stiffness_scale", constraint_stiffness_scale, minimum=MIN_STIFFNESS_SCALE, maximum=MAX_STIFFNESS_SCALE)
