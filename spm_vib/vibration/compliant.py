@@ -316,7 +316,7 @@ def compliant_stack(
     S = topology.screws(part)
     N, dims = topology.null_spaces(part, S)
     for k in np.flatnonzero(dims == 0):
-        failures[todo[k]] = ModelError(f"{mechanism.name}: the compliant model has no motion (the closures and locked joints leave none)")
+        failures[todo[k]] = ModelError(f"{kinematics.label(int(todo[k]))}: the compliant model has no motion (the closures and locked joints leave none)")
     for k in np.flatnonzero((dims != size) & (dims > 0)):
         failures[todo[k]] = ModelError(f"{kinematics.label(int(todo[k]))}: the compliant model has {int(dims[k])} coordinates here, not {size} as at home")
     kept = (dims == size) & (dims > 0)
