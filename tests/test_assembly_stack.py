@@ -189,3 +189,31 @@ def test_the_assembly_jacobian_is_the_derivative_of_its_equations(name):
         plus = system.evaluate(pin.integrate(mechanism.model, q, h * dv)[None], targets, with_jacobian=False).residual[0]
         minus = system.evaluate(pin.integrate(mechanism.model, q, -h * dv)[None], targets, with_jacobian=False).residual[0]
         np.testing.assert_allclose(J @ dv[system.columns], (plus - minus) / (2 * h), atol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["tricept", "gough_stewart"])
+def test_closure_equations_that_lose_rank_name_the_chain_of_the_lost_motion(name):
+    """The rank decision after Newton (assembly._rank_failures): the closure Jacobian at home
+    with one column of chain 'leg2' copied onto another of that chain has the null vector
+    e_a - e_b, so its smallest singular value is 0 and the lost motion lies in 'leg2'; the
+    Jacobian at home itself, certified or not, is of full rank and passes."""
+    from spm_vib.assembly import _rank_failures, target_coordinate_names
+    from spm_vib.errors import SingularPoseError
+
+    mechanism = robot(name)
+    six_dof = mechanism.spec.independent_coordinates is None
+    system = closure_system(mechanism, () if six_dof else target_coordinate_names(mechanism), platform_fixed=six_dof)
+    home = assemble_stack(mechanism, [mechanism.spec.home_pose])
+    J = system.evaluate(home.q, home.coordinates).jacobian
+    chain = next(c for c in mechanism.chains if c.name == "leg2")
+    a, b = (int(np.flatnonzero(system.columns == v)[0]) for v in chain.v_indices[:2])
+    singular = J.copy()
+    singular[0, :, b] = singular[0, :, a]
+    labels = [lambda: f"{name} at home"]
+    assert _rank_failures(mechanism, system, J, np.array([False]), labels) == {}
+    failures = _rank_failures(mechanism, system, singular, np.array([False]), labels)
+    assert list(failures) == [0] and isinstance(failures[0], SingularPoseError)
+    assert re.fullmatch(
+        rf"{name} at home: singular configuration \(closure equations lose rank, smallest singular value 0 \(round-off\)\); the lost motion is mostly in chain 'leg2'",
+        str(failures[0]),
+    )
