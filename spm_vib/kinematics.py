@@ -615,12 +615,17 @@ def _chain_stack(
     return stack, solved.smallest
 
 
-def _member(group: ChainStack, n_poses: int, size: int, j: int, chain: Chain) -> ChainStack:
-    """Chain ``j`` of a group of ``size`` chains solved as one stack (poses major): views."""
+def _members(group: ChainStack, n_poses: int, chains: Sequence[Chain]) -> list[ChainStack]:
+    """Each chain of a group solved as one stack (poses major, chains minor): views."""
+    size = len(chains)
     arrays = {name: getattr(group, name) for name in _PER_CHAIN_FIELDS}
-    if size > 1:
-        arrays = {name: array.reshape(n_poses, size, *array.shape[1:])[:, j] for name, array in arrays.items()}
-    return ChainStack(chain=chain, closure_platform=group.closure_platform, **arrays)
+    if size == 1:
+        return [ChainStack(chain=chains[0], closure_platform=group.closure_platform, **arrays)]
+    split = {name: array.reshape(n_poses, size, *array.shape[1:]) for name, array in arrays.items()}
+    return [
+        ChainStack(chain=chain, closure_platform=group.closure_platform, **{name: array[:, j] for name, array in split.items()})
+        for j, chain in enumerate(chains)
+    ]
 
 
 #: The arrays of a :class:`ChainStack` with one entry per pose and chain.
@@ -888,8 +893,8 @@ def kinematics_stack(
             np.repeat(weight, c, axis=0) if c > 1 else weight,
             np.repeat(weight_inverse, c, axis=0) if c > 1 else weight_inverse,
         )
-        for j, member in enumerate(members):
-            chains[member] = _member(group, n_poses, c, j, mechanism.chains[member])
+        for j, (member, stack) in enumerate(zip(members, _members(group, n_poses, [mechanism.chains[m] for m in members]))):
+            chains[member] = stack
             smallest[member] = group_smallest.reshape(n_poses, c)[:, j]
     singular = np.isfinite(smallest)  # chains x poses
     for c, n in zip(*np.nonzero(singular)):  # the singular poses only, in chain order as the one-pose path raises
