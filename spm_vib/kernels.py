@@ -313,6 +313,19 @@ def _point_velocity(S, column, p, w, v):  # pragma: no cover - compiled
     v[2] = S[5, column] + w[0] * p[1] - w[1] * p[0]
 
 
+@njit(cache=True, inline="always")
+def _add_closure_jacobian(kind, R_a, R_b, p_a, p_b, cols_a, n_a, cols_b, n_b, S, screw_of, w, v, out):  # pragma: no cover - compiled
+    """Add one closure's rows of :func:`add_closure_rows` into ``out`` (its rows, c): column
+    ``cols_a[m]`` (``m < n_a``) moves its frame ``a`` at ``p_a`` by the screw
+    ``S[:, screw_of[cols_a[m]]]``, column ``cols_b[m]`` (``m < n_b``) its frame ``b`` at ``p_b``."""
+    for side in range(2):
+        count, p, sign = (n_a, p_a, 1.0) if side == 0 else (n_b, p_b, -1.0)
+        for m in range(count):
+            col = cols_a[m] if side == 0 else cols_b[m]
+            _point_velocity(S, screw_of[col], p, w, v)
+            add_closure_rows(kind, R_a, R_b, w, v, sign, out[:, col])
+
+
 @njit(cache=True)
 def closure_jacobians(kinds, sizes, first, frame_a, frame_b, columns_a, count_a, columns_b, count_b, R, p, S, out):  # pragma: no cover - compiled
     """The closure rows of :func:`add_closure_rows` of every pose, added into ``out`` (N, r, c)
@@ -320,20 +333,15 @@ def closure_jacobians(kinds, sizes, first, frame_a, frame_b, columns_a, count_a,
     between frames ``frame_a[k]`` and ``frame_b[k]`` (world placements ``R`` (N, f, 3, 3), ``p``
     (N, f, 3)); the columns ``columns_a[k, :count_a[k]]`` of the screws ``S`` (N, 6, c) move its
     frame ``a``, ``columns_b[k, :count_b[k]]`` its frame ``b``."""
-    w, v, rows = np.empty(3), np.empty(3), np.empty(6)
+    w, v = np.empty(3), np.empty(3)
+    every_column = np.arange(S.shape[2])  # out's columns are the screws' own
     for n in range(S.shape[0]):
         for k in range(kinds.shape[0]):
             a, b = frame_a[k], frame_b[k]
-            for side in range(2):
-                frame, sign = (a, 1.0) if side == 0 else (b, -1.0)
-                count = count_a[k] if side == 0 else count_b[k]
-                for m in range(count):
-                    column = columns_a[k, m] if side == 0 else columns_b[k, m]
-                    _point_velocity(S[n], column, p[n, frame], w, v)
-                    rows[:] = 0.0
-                    add_closure_rows(kinds[k], R[n, a], R[n, b], w, v, sign, rows)
-                    for e in range(sizes[k]):
-                        out[n, first[k] + e, column] += rows[e]
+            _add_closure_jacobian(
+                kinds[k], R[n, a], R[n, b], p[n, a], p[n, b], columns_a[k], count_a[k], columns_b[k], count_b[k], S[n], every_column, w, v,
+                out[n, first[k] : first[k] + sizes[k]],
+            )  # fmt: skip
 
 
 @njit(cache=True)
@@ -346,7 +354,7 @@ def _evaluate_pose(
     frame_joint, R_frame, t_frame = frames
     kind, chain, first, cols_a, n_a, cols_b, n_b = closures
     codes, coordinate_row, platform_cols = coordinates
-    R, t, RF, pF, S, error, w, v, rows = work
+    R, t, RF, pF, S, error, w, v = work
     _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t)
     for f in range(frame_joint.shape[0]):
         _frame(R, t, frame_joint[f], R_frame[f], t_frame[f], RF[f], pF[f])
@@ -364,13 +372,7 @@ def _evaluate_pose(
                 chain_errors[chain[k]] = abs(error[e])
         if not with_jacobian:
             continue
-        R_a, R_b, block = RF[a], RF[b], jacobian[first[k] : first[k] + size]
-        for side in range(2):
-            count, p, sign = (n_a[k], pF[a], 1.0) if side == 0 else (n_b[k], pF[b], -1.0)
-            for m in range(count):
-                col = cols_a[k, m] if side == 0 else cols_b[k, m]
-                _point_velocity(S, columns[col], p, w, v)
-                add_closure_rows(kind[k], R_a, R_b, w, v, sign, block[:, col])
+        _add_closure_jacobian(kind[k], RF[a], RF[b], pF[a], pF[b], cols_a[k], n_a[k], cols_b[k], n_b[k], S, columns, w, v, jacobian[first[k] : first[k] + size])
     if codes.shape[0]:
         _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v)
     platform_p[:] = pF[0]
@@ -379,7 +381,8 @@ def _evaluate_pose(
 
 @njit(cache=True)
 def _work(nj, nf, nv):  # pragma: no cover - compiled
-    """Workspaces of :func:`_evaluate_pose`: joint and frame placements, screws, and 6- and 3-vectors."""
+    """Workspaces of :func:`_evaluate_pose`: joint and frame placements, screws, a closure's
+    error (6) and a column's angular velocity and velocity (3, 3)."""
     return (
         np.empty((nj, 3, 3)),
         np.empty((nj, 3)),
@@ -389,7 +392,6 @@ def _work(nj, nf, nv):  # pragma: no cover - compiled
         np.empty(6),
         np.empty(3),
         np.empty(3),
-        np.empty(6),
     )
 
 
@@ -732,7 +734,7 @@ def newton(  # pragma: no cover - compiled
             residual[n], jacobian[n], chain_errors[n] = start_residual, start_jacobian, start_errors
             platform_R[n], platform_p[n] = start_work[2][0], start_work[3][0]
             if codes.shape[0]:
-                _, _, RF, pF, S, _, w, v, _ = start_work
+                _, _, RF, pF, S, _, w, v = start_work
                 _coordinates(targets[n], codes, coordinate_row, platform_cols, columns, S, RF, pF, True, residual[n], jacobian[n], w, v)
         else:
             _evaluate_pose(
