@@ -465,7 +465,7 @@ def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, 
         failures = [f if f is not None else g if g is not None else h for f, g, h in zip(failures, modes.failures, local_vri.failures)]
         for i, (failure, structural_failure) in enumerate(zip(failures, structural.failures)):
             if failure is not None and structural_failure is None:  # the modes' or the VRI's: name the pose, as the one-pose API does
-                failures[i] = at_pose(failure, f"{mechanism.name} at {assembly.configuration(i).pose}")
+                failures[i] = at_pose(failure, models.kinematics.label(int(models.kinematics_index[i])))
         ok = np.array([f is None for f in failures], dtype=bool)
         out.ok[:] = ok
         out.frequencies[ok] = modes.frequencies_hz[ok]
