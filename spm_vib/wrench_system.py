@@ -225,11 +225,14 @@ def check_wrench_reciprocity(kinematics: MechanismKinematics) -> None:
         DescriptionError: naming the wrench and the joint (screw) it is not reciprocal to.
     """
     mech = kinematics.mechanism
+    unit, zero = _unit_wrenches(kinematics)
     for index, wrench in enumerate(mech.wrenches):
         chain = kinematics.chains[wrench.chain]
         s = chain.screws.shape[1]
         theta, twists = chain.motions[:s], chain.motions[s:]
-        W = unit_wrench(kinematics, wrench)
+        if zero[index]:
+            raise _no_direction(mech, wrench, kinematics.label)
+        W = unit[index]
         names = _screw_names(mech, wrench.chain)
         field = f"wrenches[{index}]"
         if wrench.joint_position is not None:
