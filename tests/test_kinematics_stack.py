@@ -370,11 +370,7 @@ def test_row_null_space_spans_the_null_space_and_falls_back_to_the_svd():
     for stack in (matrices, tall):
         basis, dims = row_null_space(stack, RANK_RATIO)
         for matrix, B, d in zip(stack, basis, dims):
-            reference = scipy.linalg.null_space(matrix, rcond=RANK_RATIO)
-            assert d == reference.shape[1]
-            np.testing.assert_allclose(B[:, :d] @ B[:, :d].T, reference @ reference.T, rtol=0, atol=1e-12)
-            np.testing.assert_allclose(B[:, :d].T @ B[:, :d], np.eye(d), rtol=0, atol=1e-12)
-            assert not np.any(B[:, d:])
+            _assert_scipy_null_space(matrix, B, d)
     assert list(row_null_space(matrices, RANK_RATIO)[1]) == [4, 5, 4, 6]
 
 
@@ -392,6 +388,16 @@ def test_inverses_survive_an_exactly_singular_matrix():
         np.testing.assert_allclose(matrices[k] @ result[k], np.eye(6), rtol=0, atol=1e-12 * np.linalg.cond(matrices[k]))
 
 
+def _assert_scipy_null_space(matrix: np.ndarray, basis: np.ndarray, dims: int) -> None:
+    """The first ``dims`` columns of ``basis`` span scipy.linalg.null_space's space (projectors
+    to 1e-12) and are orthonormal (1e-12); the rest are zero."""
+    reference = scipy.linalg.null_space(matrix, rcond=RANK_RATIO)
+    assert dims == reference.shape[1]
+    np.testing.assert_allclose(basis[:, :dims] @ basis[:, :dims].T, reference @ reference.T, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(basis[:, :dims].T @ basis[:, :dims], np.eye(dims), rtol=0, atol=1e-12)
+    assert not np.any(basis[:, dims:])
+
+
 def test_null_space_is_scipy_null_space_padded():
     """Per matrix, the first ``dims`` columns span scipy.linalg.null_space's space (projectors to
     1e-12), are orthonormal, and the rest are zero; ranks 2..5 of 4 x 7 and 6 x 7 matrices."""
@@ -403,11 +409,7 @@ def test_null_space_is_scipy_null_space_padded():
         matrices.append(matrix)
     basis, dims = null_space(np.array(matrices), RANK_RATIO)
     for matrix, B, d in zip(matrices, basis, dims):
-        reference = scipy.linalg.null_space(matrix, rcond=RANK_RATIO)
-        assert d == reference.shape[1]
-        np.testing.assert_allclose(B[:, :d] @ B[:, :d].T, reference @ reference.T, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(B[:, :d].T @ B[:, :d], np.eye(d), rtol=0, atol=1e-12)
-        assert not np.any(B[:, d:])
+        _assert_scipy_null_space(matrix, B, d)
     assert list(full_rank_by_svd(np.array([[2.0, 1.0], [1.0, 0.0], [0.0, 0.0], [1.0, 0.5e-9]]))) == [True, False, False, False]
 
 
