@@ -579,6 +579,18 @@ def _solve_blocks(J, r, blocks, step, work):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
+def _upper_inverse_column(U, j, column):  # pragma: no cover - compiled
+    """Column ``j`` of ``U^-1`` (``U`` upper triangular with a non-zero diagonal, read from the
+    upper triangle) into ``column[: j + 1]`` by back substitution; its entries below ``j`` are zero."""
+    column[j] = 1.0 / U[j, j]
+    for i in range(j - 1, -1, -1):
+        total = 0.0
+        for k in range(i + 1, j + 1):
+            total -= U[i, k] * column[k]
+        column[i] = total / U[i, i]
+
+
+@njit(cache=True, inline="always")
 def _triangular_inverse_norms(LU):  # pragma: no cover - compiled
     """``(|L^-1|_F^2, |U^-1|_F^2)`` of :func:`_lu_factor`'s factors (``L`` unit lower, ``U``
     upper triangular), column by column of the inverses without forming them: ``n^3 / 3``
@@ -595,14 +607,9 @@ def _triangular_inverse_norms(LU):  # pragma: no cover - compiled
                 total -= LU[i, k] * column[k]
             column[i] = total
             lower += total * total
-    for j in range(n):  # column j of U^-1: zero below j
-        column[j] = 1.0 / LU[j, j]
-        upper += column[j] * column[j]
-        for i in range(j - 1, -1, -1):
-            total = 0.0
-            for k in range(i + 1, j + 1):
-                total -= LU[i, k] * column[k]
-            column[i] = total / LU[i, i]
+    for j in range(n):
+        _upper_inverse_column(LU, j, column)
+        for i in range(j + 1):
             upper += column[i] * column[i]
     return lower, upper
 
@@ -951,6 +958,7 @@ def qr_with_inverse(A, Q, R, R_inverse, invertible):  # pragma: no cover - compi
     ``R^-1 Q^T`` and ``Q Q^T`` do not depend on them."""
     m, n = A.shape[1], A.shape[2]
     work = np.empty((m, n))
+    column = np.empty(n)
     reflectors = np.zeros((n, m))
     lengths = np.zeros(n)  # |v_k|^2, zero where no reflection was needed
     for p in range(A.shape[0]):
@@ -1003,10 +1011,7 @@ def qr_with_inverse(A, Q, R, R_inverse, invertible):  # pragma: no cover - compi
         invertible[p] = regular
         if not regular:
             continue
-        for j in range(n):  # column j of R^-1 by back substitution: zero below j
-            R_inverse[p, j, j] = 1.0 / R[p, j, j]
-            for i in range(j - 1, -1, -1):
-                total = 0.0
-                for k in range(i + 1, j + 1):
-                    total -= R[p, i, k] * R_inverse[p, k, j]
-                R_inverse[p, i, j] = total / R[p, i, i]
+        for j in range(n):
+            _upper_inverse_column(R[p], j, column)
+            for i in range(j + 1):
+                R_inverse[p, i, j] = column[i]
