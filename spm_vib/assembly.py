@@ -731,8 +731,9 @@ def _newton(system: ClosureSystem, q: np.ndarray, targets: np.ndarray) -> tuple[
 def _rank_failures(mechanism: Mechanism, system: ClosureSystem, jacobians: np.ndarray, certified: np.ndarray, labels: Sequence) -> dict[int, SingularPoseError]:
     """The poses whose closure equations lose rank (smallest singular value below
     :data:`RANK_RATIO` times the largest), each with its error naming the chain that carries
-    the lost motion. The Newton kernel certified the square ones it could by the bound
-    ``s_min / s_max >= 1 / (|J|_F |J^-1|_F)``; the SVD decides only for the others."""
+    the lost motion. The Newton kernel certified the ones it could by a bound on
+    ``s_min / s_max`` from the LU factors of their blocks (:func:`spm_vib.kernels._certified`);
+    the SVD decides only for the others."""
     failures = {}
     for k in np.flatnonzero(~certified):
         singular_values = np.linalg.svd(jacobians[k], compute_uv=False)

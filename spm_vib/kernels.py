@@ -591,50 +591,52 @@ def _upper_inverse_column(U, j, column):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _triangular_inverse_norms(LU):  # pragma: no cover - compiled
-    """``(|L^-1|_F^2, |U^-1|_F^2)`` of :func:`_lu_factor`'s factors (``L`` unit lower, ``U``
-    upper triangular), column by column of the inverses without forming them: ``n^3 / 3``
-    multiply-adds, a third of the ``n`` solves that ``|A^-1|_F`` would take."""
+def _triangular_inverse_bound(LU, upper, x):  # pragma: no cover - compiled
+    """An upper bound on ``|T^-1|_2`` for a factor ``T`` of :func:`_lu_factor` (``upper``:
+    ``U``, read from the upper triangle; otherwise the unit lower ``L`` below it), in ``n^2``
+    multiply-adds: ``T``'s comparison matrix ``C`` (``|t_ii|`` on the diagonal, ``-|t_ij|`` off
+    it) has ``|T^-1| <= C^-1`` entry by entry and ``C^-1 >= 0``, so ``|T^-1|_inf <= max(C^-1 e)``
+    and ``|T^-1|_1 <= max(C^-T e)``, and ``|T^-1|_2 <= sqrt(|T^-1|_1 |T^-1|_inf)``. ``x``: a
+    workspace of ``n``."""
     n = LU.shape[0]
-    column = np.empty(n)
-    lower, upper = 0.0, 0.0
-    for j in range(n):  # column j of L^-1: zero above j, one at j
-        column[j] = 1.0
-        lower += 1.0
-        for i in range(j + 1, n):
-            total = 0.0
-            for k in range(j, i):
-                total -= LU[i, k] * column[k]
-            column[i] = total
-            lower += total * total
-    for j in range(n):
-        _upper_inverse_column(LU, j, column)
-        for i in range(j + 1):
-            upper += column[i] * column[i]
-    return lower, upper
+    norms = np.zeros(2)
+    for transposed in range(2):
+        backward = upper != (transposed == 1)  # C x = e runs from the last row up when C is upper
+        for step in range(n):
+            i = n - 1 - step if backward else step
+            first, last = (i + 1, n) if backward else (0, i)
+            total = 1.0
+            for j in range(first, last):
+                total += abs(LU[j, i] if transposed == 1 else LU[i, j]) * x[j]
+            x[i] = total / abs(LU[i, i]) if upper else total
+            norms[transposed] = max(norms[transposed], x[i])
+    return np.sqrt(norms[0] * norms[1])
 
 
 @njit(cache=True)
 def _certified(J, blocks, ratio, work):  # pragma: no cover - compiled
-    """True when ``J`` certainly has ``s_min >= ratio s_max``: ``s_max <= |J|_F`` and
-    ``s_min >= 1 / |J^-1|_F`` with ``|A^-1|_F <= |L^-1|_F |U^-1|_F`` for each square block
-    ``A = P L U`` of a block-diagonal ``J`` (:func:`_triangular_inverse_norms`). False says
-    nothing. ``work``: the workspaces of :func:`_solve_blocks`."""
+    """True when ``J`` certainly has ``s_min >= ratio s_max``. ``J`` is block diagonal (the
+    blocks of :func:`_solve_blocks`), so its singular values are its blocks': ``s_max <=
+    max_b |A_b|_F`` and ``s_min >= 1 / max_b |A_b^-1|_2``, with ``|A^-1|_2 <= |U^-1|_2
+    |L^-1|_2`` for ``A = P L U`` (:func:`_triangular_inverse_bound`). False says nothing.
+    ``work``: the workspaces of :func:`_solve_blocks`."""
     rows, n_rows, cols, n_cols = blocks
-    work_A, work_r, _, pivots = work
-    norm, inverse_norm = 0.0, 0.0
+    work_A, work_r, work_x, pivots = work
+    largest, inverse_norm = 0.0, 0.0
     for b in range(n_rows.shape[0]):
         if n_rows[b] != n_cols[b]:
             return False
         A, _ = _block(J, J[:, 0], rows, n_rows, cols, n_cols, b, work_A, work_r)
+        norm = 0.0
         for i in range(n_rows[b]):
             for j in range(n_cols[b]):
                 norm += A[i, j] * A[i, j]
+        largest = max(largest, norm)
         if not _lu_factor(A, pivots):
             return False
-        lower, upper = _triangular_inverse_norms(A)
-        inverse_norm += lower * upper
-    bound = 1.0 / np.sqrt(norm * inverse_norm)
+        x = work_x[: n_rows[b]]
+        inverse_norm = max(inverse_norm, _triangular_inverse_bound(A, True, x) * _triangular_inverse_bound(A, False, x))
+    bound = 1.0 / (np.sqrt(largest) * inverse_norm)
     return np.isfinite(bound) and bound >= ratio
 
 

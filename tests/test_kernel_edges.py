@@ -1,11 +1,12 @@
 """Edge cases of compiled kernels that the robot-level tests do not reach.
 
-- The assembly's rank certificate (spm_vib.kernels ``_triangular_inverse_norms``, ``_certified``):
-  the squared Frobenius norms of ``L^-1`` and ``U^-1`` against numpy's inverses of scipy's LU
-  factors (1e-12 relative), and the certified bound ``1 / (|J|_F sqrt(sum_b |L_b^-1|_F^2
-  |U_b^-1|_F^2))`` of a block-diagonal ``J`` against the same closed form from scipy's factors:
-  certified for a ratio 1e-6 below the bound, not for one 1e-6 above it (relative), never where
-  the SVD's ``s_min / s_max`` is below the ratio, never for an exactly singular or non-square block.
+- The assembly's rank certificate (spm_vib.kernels ``_triangular_inverse_bound``, ``_certified``):
+  the bound on ``|T^-1|_2`` of each LU factor against ``sqrt(|C^-1|_1 |C^-1|_inf)`` of numpy's
+  inverse of the comparison matrix ``C`` of scipy's factor (1e-12 relative), and above the SVD's
+  ``|T^-1|_2``; the certified bound ``1 / (max_b |A_b|_F max_b b(U_b) b(L_b))`` of a
+  block-diagonal ``J`` against the same closed form from scipy's factors: certified for a ratio
+  1e-6 below the bound, not for one 1e-6 above it (relative), never where the SVD's
+  ``s_min / s_max`` is below the ratio, never for an exactly singular or non-square block.
 - The unit wrenches' "no direction" threshold (``|d| < 1e-12``, spm_vib.kernels
   ``unit_wrenches``): directions of length 1e-9 and 1e-7 are normalised (``[d; r x d]`` to 1e-12),
   lengths 1e-13 and 0 are flagged; and a spec wrench with no direction at the home pose is
@@ -39,11 +40,18 @@ from spm_vib.vibration.compliant import _coordinates
 RELATIVE = 1e-12
 
 
-def _inverse_norms_from_scipy(A: np.ndarray) -> tuple[float, float, np.ndarray]:
-    """``(|L^-1|_F^2, |U^-1|_F^2, LU)`` of scipy's ``A = P L U``, ``LU`` packed as getrf's."""
+def _comparison_bound(T: np.ndarray) -> float:
+    """``sqrt(|C^-1|_1 |C^-1|_inf)`` of the comparison matrix ``C`` of a triangular ``T``."""
+    C = -np.abs(T)
+    np.fill_diagonal(C, np.abs(np.diag(T)))
+    inverse = np.linalg.inv(C)
+    return float(np.sqrt(np.abs(inverse).sum(axis=0).max() * np.abs(inverse).sum(axis=1).max()))
+
+
+def _factor_bounds_from_scipy(A: np.ndarray) -> tuple[float, float, np.ndarray]:
+    """``(b(L), b(U), LU)`` of scipy's ``A = P L U`` (:func:`_comparison_bound`), ``LU`` packed as getrf's."""
     _, L, U = scipy.linalg.lu(A)
-    packed = np.tril(L, -1) + U
-    return float(np.sum(np.linalg.inv(L) ** 2)), float(np.sum(np.linalg.inv(U) ** 2)), packed
+    return _comparison_bound(L), _comparison_bound(U), np.tril(L, -1) + U
 
 
 def _matrices(seed: int) -> list[np.ndarray]:
@@ -58,11 +66,16 @@ def _matrices(seed: int) -> list[np.ndarray]:
     return out
 
 
-def test_triangular_inverse_norms_are_those_of_the_lu_factors():
+def test_triangular_inverse_bound_is_that_of_the_comparison_matrix():
     for A in _matrices(3):
-        lower, upper, packed = _inverse_norms_from_scipy(A)
-        ours = kernels._triangular_inverse_norms(np.ascontiguousarray(packed))
+        lower, upper, packed = _factor_bounds_from_scipy(A)
+        packed = np.ascontiguousarray(packed)
+        work = np.empty(A.shape[0])
+        ours = kernels._triangular_inverse_bound(packed, False, work), kernels._triangular_inverse_bound(packed, True, work)
         np.testing.assert_allclose(ours, (lower, upper), rtol=RELATIVE, atol=0)
+        _, L, U = scipy.linalg.lu(A)
+        for bound, T in zip(ours, (L, U)):
+            assert np.linalg.norm(np.linalg.inv(T), 2) <= bound * (1.0 + RELATIVE)
 
 
 def _block_diagonal(blocks: list[np.ndarray], seed: int) -> tuple[np.ndarray, tuple]:
@@ -94,14 +107,13 @@ def _certified(J: np.ndarray, tables: tuple, ratio: float) -> bool:
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_certified_bound_is_the_closed_form_of_the_lu_factors(seed):
     """Two and three blocks of different conditioning: the kernel certifies exactly up to the
-    bound from scipy's factors (a sum over the blocks, not a maximum), which never exceeds the
-    SVD's ratio."""
+    bound from scipy's factors (maxima over the blocks), which never exceeds the SVD's ratio."""
     matrices = _matrices(10 + seed)
     for picks in ((3, 8), (5, 9, 12)):
         blocks = [matrices[p] for p in picks]
         J, tables = _block_diagonal(blocks, seed)
-        inverse_norm = sum(lower * upper for lower, upper, _ in map(_inverse_norms_from_scipy, blocks))
-        bound = 1.0 / np.sqrt(np.sum(J**2) * inverse_norm)
+        inverse_norm = max(lower * upper for lower, upper, _ in map(_factor_bounds_from_scipy, blocks))
+        bound = 1.0 / (max(np.linalg.norm(block) for block in blocks) * inverse_norm)
         singular = np.linalg.svd(J, compute_uv=False)
         assert bound <= singular[-1] / singular[0]
         assert _certified(J, tables, bound * (1.0 - 1e-6))
