@@ -57,57 +57,63 @@ AXIS_OF_JOINT, NORMAL_OF_JOINTS, NORMAL_OF_PLANE, VECTOR_IN_FRAME, FROM_FRAME_TO
 
 
 @njit(cache=True, inline="always")
-def _quaternion_rotation(quaternion, M):  # pragma: no cover - compiled
-    """``M`` = the rotation of ``quaternion`` ``[x, y, z, w]`` (normalised first); returns the unit quaternion."""
+def _unit_quaternion(quaternion):  # pragma: no cover - compiled
+    """``quaternion`` ``[x, y, z, w]`` normalised, as four floats."""
     x, y, z, w = quaternion[0], quaternion[1], quaternion[2], quaternion[3]
     norm = np.sqrt(x * x + y * y + z * z + w * w)
-    x, y, z, w = x / norm, y / norm, z / norm, w / norm
-    M[0, 0], M[0, 1], M[0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
-    M[1, 0], M[1, 1], M[1, 2] = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
-    M[2, 0], M[2, 1], M[2, 2] = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
-    return x, y, z, w
+    return x / norm, y / norm, z / norm, w / norm
+
+
+@njit(cache=True, inline="always")
+def _quaternion_matrix(x, y, z, w):  # pragma: no cover - compiled
+    """The rotation of the unit quaternion ``[x, y, z, w]``, as its nine entries row by row."""
+    return (
+        1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+        2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+        2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y),
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _joint_motion(kind, axis, q, i):  # pragma: no cover - compiled
+    """A joint's motion at its coordinates ``q[i:]``: its rotation's nine entries row by row,
+    then its translation's three (a free-flyer's ``[x y z, quaternion]``, a revolute's rotation
+    by ``q[i]`` about ``axis``, a prismatic's translation by ``q[i]`` along it)."""
+    if kind == FREE_FLYER:
+        x, y, z, w = _unit_quaternion(q[i + 3 : i + 7])
+        return _quaternion_matrix(x, y, z, w) + (q[i], q[i + 1], q[i + 2])
+    if kind == REVOLUTE:
+        ax, ay, az = axis[0], axis[1], axis[2]
+        c, s = np.cos(q[i]), np.sin(q[i])
+        v = 1.0 - c
+        return (
+            c + ax * ax * v, ax * ay * v - az * s, ax * az * v + ay * s,
+            ay * ax * v + az * s, c + ay * ay * v, ay * az * v - ax * s,
+            az * ax * v - ay * s, az * ay * v + ax * s, c + az * az * v,
+            0.0, 0.0, 0.0,
+        )  # fmt: skip
+    return (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, axis[0] * q[i], axis[1] * q[i], axis[2] * q[i])
 
 
 @njit(cache=True)
 def _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragma: no cover - compiled
-    """World placement of every joint of one configuration ``q`` into ``R`` (nj, 3, 3), ``t`` (nj, 3)."""
-    nj = parents.shape[0]
-    M = np.empty((3, 3))
-    m = np.empty(3)
-    Rl = np.empty((3, 3))
-    tl = np.empty(3)
+    """World placement of every joint of one configuration ``q`` into ``R`` (nj, 3, 3), ``t`` (nj, 3):
+    the parent's placement, times the joint's placement in it, times the joint's motion."""
     for a in range(3):
         t[0, a] = 0.0
         for b in range(3):
             R[0, a, b] = 1.0 if a == b else 0.0
-    for j in range(1, nj):
-        kind = kinds[j]
-        i = idx_q[j]
-        if kind == FREE_FLYER:
-            _quaternion_rotation(q[i + 3 : i + 7], M)
-            m[0], m[1], m[2] = q[i], q[i + 1], q[i + 2]
-        elif kind == REVOLUTE:
-            ax, ay, az = axes[j, 0], axes[j, 1], axes[j, 2]
-            c, s = np.cos(q[i]), np.sin(q[i])
-            v = 1.0 - c
-            M[0, 0], M[0, 1], M[0, 2] = c + ax * ax * v, ax * ay * v - az * s, ax * az * v + ay * s
-            M[1, 0], M[1, 1], M[1, 2] = ay * ax * v + az * s, c + ay * ay * v, ay * az * v - ax * s
-            M[2, 0], M[2, 1], M[2, 2] = az * ax * v - ay * s, az * ay * v + ax * s, c + az * az * v
-            m[0] = m[1] = m[2] = 0.0
-        else:
-            for a in range(3):
-                for b in range(3):
-                    M[a, b] = 1.0 if a == b else 0.0
-                m[a] = axes[j, a] * q[i]
+    for j in range(1, parents.shape[0]):
+        m00, m01, m02, m10, m11, m12, m20, m21, m22, mx, my, mz = _joint_motion(kinds[j], axes[j], q, idx_q[j])
         p = parents[j]
-        for a in range(3):  # local = placement * motion: Rl = R_place M, tl = t_place + R_place m
-            tl[a] = t_place[j, a] + R_place[j, a, 0] * m[0] + R_place[j, a, 1] * m[1] + R_place[j, a, 2] * m[2]
-            for b in range(3):
-                Rl[a, b] = R_place[j, a, 0] * M[0, b] + R_place[j, a, 1] * M[1, b] + R_place[j, a, 2] * M[2, b]
-        for a in range(3):  # world = parent * local
-            t[j, a] = R[p, a, 0] * tl[0] + R[p, a, 1] * tl[1] + R[p, a, 2] * tl[2] + t[p, a]
-            for b in range(3):
-                R[j, a, b] = R[p, a, 0] * Rl[0, b] + R[p, a, 1] * Rl[1, b] + R[p, a, 2] * Rl[2, b]
+        for a in range(3):  # row a of (R_p R_place) and of world = parent * placement * motion
+            g0 = R[p, a, 0] * R_place[j, 0, 0] + R[p, a, 1] * R_place[j, 1, 0] + R[p, a, 2] * R_place[j, 2, 0]
+            g1 = R[p, a, 0] * R_place[j, 0, 1] + R[p, a, 1] * R_place[j, 1, 1] + R[p, a, 2] * R_place[j, 2, 1]
+            g2 = R[p, a, 0] * R_place[j, 0, 2] + R[p, a, 1] * R_place[j, 1, 2] + R[p, a, 2] * R_place[j, 2, 2]
+            t[j, a] = R[p, a, 0] * t_place[j, 0] + R[p, a, 1] * t_place[j, 1] + R[p, a, 2] * t_place[j, 2] + t[p, a] + g0 * mx + g1 * my + g2 * mz
+            R[j, a, 0] = g0 * m00 + g1 * m10 + g2 * m20
+            R[j, a, 1] = g0 * m01 + g1 * m11 + g2 * m21
+            R[j, a, 2] = g0 * m02 + g1 * m12 + g2 * m22
 
 
 @njit(cache=True)
@@ -207,37 +213,35 @@ def closure_error(kind, R_a, p_a, R_b, p_b, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def add_closure_rows(kind, R_a, R_b, w, v, sign, out):  # pragma: no cover - compiled
-    """Add ``sign`` times one velocity column's rows of :func:`closure_error` to ``out``
-    (n_equations), for the column's angular velocity ``w`` and velocity ``v`` of the frame's
-    origin (``sign`` +1 for frame ``a``, -1 for ``b``).
+def add_closure_rows(kind, R_a, R_b, w, v, sign, out, column):  # pragma: no cover - compiled
+    """Add ``sign`` times one velocity column's rows of :func:`closure_error` to column
+    ``column`` of ``out`` (n_equations, columns), for the column's angular velocity ``w`` and
+    velocity ``v`` of the frame's origin (3-tuples; ``sign`` +1 for frame ``a``, -1 for ``b``).
 
     A weld's rotation rows are ``w`` (the rate of ``log3`` at the closed configuration); a
     revolute's are ``(z_a x x_b) . w`` and ``(z_a x y_b) . w``.
     """
     for a in range(3):
-        out[a] += sign * v[a]
+        out[a, column] += sign * v[a]
     if kind == 1:
         for a in range(3):
-            out[3 + a] += sign * w[a]
+            out[3 + a, column] += sign * w[a]
     elif kind == 2:
         zx, zy, zz = R_a[0, 2], R_a[1, 2], R_a[2, 2]
         for row in range(2):
             ux, uy, uz = R_b[0, row], R_b[1, row], R_b[2, row]
             tx, ty, tz = zy * uz - zz * uy, zz * ux - zx * uz, zx * uy - zy * ux  # z_a x (x_b or y_b)
-            out[3 + row] += sign * (tx * w[0] + ty * w[1] + tz * w[2])
+            out[3 + row, column] += sign * (tx * w[0] + ty * w[1] + tz * w[2])
 
 
 @njit(cache=True)
 def add_closure_rows_of_frame(kind, R_a, R_b, J, sign, out):  # pragma: no cover - compiled
     """:func:`add_closure_rows` for every column of a frame Jacobian ``J`` (6, nv) in Pinocchio's
     ``LOCAL_WORLD_ALIGNED`` order ``[v; w]``, into ``out`` (n_equations, nv)."""
-    w = np.empty(3)
-    v = np.empty(3)
     for column in range(J.shape[1]):
-        for a in range(3):
-            v[a], w[a] = J[a, column], J[3 + a, column]
-        add_closure_rows(kind, R_a, R_b, w, v, sign, out[:, column])
+        v = (J[0, column], J[1, column], J[2, column])
+        w = (J[3, column], J[4, column], J[5, column])
+        add_closure_rows(kind, R_a, R_b, w, v, sign, out, column)
 
 
 @njit(cache=True, inline="always")
@@ -305,25 +309,29 @@ def frames(R, t, frame_joint, R_frame, t_frame, R_out, p_out):  # pragma: no cov
 
 
 @njit(cache=True, inline="always")
-def _point_velocity(S, column, p, w, v):  # pragma: no cover - compiled
-    """The angular velocity and the velocity of point ``p`` of screw column ``column`` of ``S``."""
-    w[0], w[1], w[2] = S[0, column], S[1, column], S[2, column]
-    v[0] = S[3, column] + w[1] * p[2] - w[2] * p[1]
-    v[1] = S[4, column] + w[2] * p[0] - w[0] * p[2]
-    v[2] = S[5, column] + w[0] * p[1] - w[1] * p[0]
+def _point_velocity(S, column, p):  # pragma: no cover - compiled
+    """The angular velocity and the velocity of point ``p`` (3-tuples) of screw column ``column`` of ``S``."""
+    wx, wy, wz = S[0, column], S[1, column], S[2, column]
+    return (wx, wy, wz), (S[3, column] + wy * p[2] - wz * p[1], S[4, column] + wz * p[0] - wx * p[2], S[5, column] + wx * p[1] - wy * p[0])
 
 
 @njit(cache=True, inline="always")
-def _add_closure_jacobian(kind, R_a, R_b, p_a, p_b, cols_a, n_a, cols_b, n_b, S, screw_of, w, v, out):  # pragma: no cover - compiled
+def _add_frame_columns(kind, R_a, R_b, p, columns, count, sign, S, screw_of, out):  # pragma: no cover - compiled
+    """:func:`add_closure_rows` of the columns ``columns[:count]`` that move one frame of a closure
+    (at ``p``; ``sign`` +1 for frame ``a``, -1 for ``b``) by the screws ``S[:, screw_of[column]]``."""
+    for m in range(count):
+        column = columns[m]
+        w, v = _point_velocity(S, screw_of[column], p)
+        add_closure_rows(kind, R_a, R_b, w, v, sign, out, column)
+
+
+@njit(cache=True, inline="always")
+def _add_closure_jacobian(kind, R_a, R_b, p_a, p_b, cols_a, n_a, cols_b, n_b, S, screw_of, out):  # pragma: no cover - compiled
     """Add one closure's rows of :func:`add_closure_rows` into ``out`` (its rows, c): column
     ``cols_a[m]`` (``m < n_a``) moves its frame ``a`` at ``p_a`` by the screw
     ``S[:, screw_of[cols_a[m]]]``, column ``cols_b[m]`` (``m < n_b``) its frame ``b`` at ``p_b``."""
-    for side in range(2):
-        count, p, sign = (n_a, p_a, 1.0) if side == 0 else (n_b, p_b, -1.0)
-        for m in range(count):
-            col = cols_a[m] if side == 0 else cols_b[m]
-            _point_velocity(S, screw_of[col], p, w, v)
-            add_closure_rows(kind, R_a, R_b, w, v, sign, out[:, col])
+    _add_frame_columns(kind, R_a, R_b, p_a, cols_a, n_a, 1.0, S, screw_of, out)
+    _add_frame_columns(kind, R_a, R_b, p_b, cols_b, n_b, -1.0, S, screw_of, out)
 
 
 @njit(cache=True)
@@ -333,13 +341,12 @@ def closure_jacobians(kinds, sizes, first, frame_a, frame_b, columns_a, count_a,
     between frames ``frame_a[k]`` and ``frame_b[k]`` (world placements ``R`` (N, f, 3, 3), ``p``
     (N, f, 3)); the columns ``columns_a[k, :count_a[k]]`` of the screws ``S`` (N, 6, c) move its
     frame ``a``, ``columns_b[k, :count_b[k]]`` its frame ``b``."""
-    w, v = np.empty(3), np.empty(3)
     every_column = np.arange(S.shape[2])  # out's columns are the screws' own
     for n in range(S.shape[0]):
         for k in range(kinds.shape[0]):
             a, b = frame_a[k], frame_b[k]
             _add_closure_jacobian(
-                kinds[k], R[n, a], R[n, b], p[n, a], p[n, b], columns_a[k], count_a[k], columns_b[k], count_b[k], S[n], every_column, w, v,
+                kinds[k], R[n, a], R[n, b], p[n, a], p[n, b], columns_a[k], count_a[k], columns_b[k], count_b[k], S[n], every_column,
                 out[n, first[k] : first[k] + sizes[k]],
             )  # fmt: skip
 
@@ -354,7 +361,7 @@ def _evaluate_pose(
     frame_joint, R_frame, t_frame = frames
     kind, chain, first, cols_a, n_a, cols_b, n_b = closures
     codes, coordinate_row, platform_cols = coordinates
-    R, t, RF, pF, S, error, w, v = work
+    R, t, RF, pF, S, error = work
     _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t)
     for f in range(frame_joint.shape[0]):
         _frame(R, t, frame_joint[f], R_frame[f], t_frame[f], RF[f], pF[f])
@@ -372,27 +379,17 @@ def _evaluate_pose(
                 chain_errors[chain[k]] = abs(error[e])
         if not with_jacobian:
             continue
-        _add_closure_jacobian(kind[k], RF[a], RF[b], pF[a], pF[b], cols_a[k], n_a[k], cols_b[k], n_b[k], S, columns, w, v, jacobian[first[k] : first[k] + size])
+        _add_closure_jacobian(kind[k], RF[a], RF[b], pF[a], pF[b], cols_a[k], n_a[k], cols_b[k], n_b[k], S, columns, jacobian[first[k] : first[k] + size])
     if codes.shape[0]:
-        _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v)
+        _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian)
     platform_p[:] = pF[0]
     platform_R[:, :] = RF[0]
 
 
 @njit(cache=True)
 def _work(nj, nf, nv):  # pragma: no cover - compiled
-    """Workspaces of :func:`_evaluate_pose`: joint and frame placements, screws, a closure's
-    error (6) and a column's angular velocity and velocity (3, 3)."""
-    return (
-        np.empty((nj, 3, 3)),
-        np.empty((nj, 3)),
-        np.empty((nf, 3, 3)),
-        np.empty((nf, 3)),
-        np.zeros((6, nv)),
-        np.empty(6),
-        np.empty(3),
-        np.empty(3),
-    )
+    """Workspaces of :func:`_evaluate_pose`: joint and frame placements, screws and a closure's error (6)."""
+    return np.empty((nj, 3, 3)), np.empty((nj, 3)), np.empty((nf, 3, 3)), np.empty((nf, 3)), np.zeros((6, nv)), np.empty(6)
 
 
 @njit(cache=True)
@@ -449,7 +446,7 @@ def closure_system(  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian, w, v):  # pragma: no cover - compiled
+def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian):  # pragma: no cover - compiled
     """The coordinates that fix the pose: values ``coordinate - target`` (angles wrapped) and rows."""
     R = RF[0]
     rpy = _rpy(R)
@@ -469,7 +466,7 @@ def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, 
         for m in range(platform_cols.shape[0]):
             col = platform_cols[m]
             frame = 1 if code >= 6 else 0
-            _point_velocity(S, columns[col], pF[frame], w, v)
+            w, v = _point_velocity(S, columns[col], pF[frame])
             if code < 3:
                 value = v[code]
             elif code >= 6:
@@ -490,6 +487,15 @@ def _equal(a, b):  # pragma: no cover - compiled
         if a[k] != b[k]:
             return False
     return True
+
+
+@njit(cache=True, inline="always")
+def _norm(x):  # pragma: no cover - compiled
+    """``|x|_2`` of a vector."""
+    total = 0.0
+    for value in x:
+        total += value * value
+    return np.sqrt(total)
 
 
 @njit(cache=True, inline="always")
@@ -599,9 +605,10 @@ def _triangular_inverse_bound(LU, upper, x):  # pragma: no cover - compiled
     and ``|T^-1|_1 <= max(C^-T e)``, and ``|T^-1|_2 <= sqrt(|T^-1|_1 |T^-1|_inf)``. ``x``: a
     workspace of ``n``."""
     n = LU.shape[0]
-    norms = np.zeros(2)
+    product = 1.0
     for transposed in range(2):
         backward = upper != (transposed == 1)  # C x = e runs from the last row up when C is upper
+        largest = 0.0
         for step in range(n):
             i = n - 1 - step if backward else step
             first, last = (i + 1, n) if backward else (0, i)
@@ -609,8 +616,9 @@ def _triangular_inverse_bound(LU, upper, x):  # pragma: no cover - compiled
             for j in range(first, last):
                 total += abs(LU[j, i] if transposed == 1 else LU[i, j]) * x[j]
             x[i] = total / abs(LU[i, i]) if upper else total
-            norms[transposed] = max(norms[transposed], x[i])
-    return np.sqrt(norms[0] * norms[1])
+            largest = max(largest, x[i])
+        product *= largest
+    return np.sqrt(product)
 
 
 @njit(cache=True)
@@ -651,25 +659,24 @@ def _integrate(q, step, scale, integration, out):  # pragma: no cover - compiled
             out[column_q[m]] += scale * step[m]
     if ff_pos[0] < 0:
         return
-    v = np.empty(3)
-    w = np.empty(3)
-    for a in range(3):
-        v[a] = scale * step[ff_pos[a]]
-        w[a] = scale * step[ff_pos[3 + a]]
-    R = np.empty((3, 3))
-    x, y, z, qw = _quaternion_rotation(q[ff_q + 3 : ff_q + 7], R)
-    theta = np.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+    vx, vy, vz = scale * step[ff_pos[0]], scale * step[ff_pos[1]], scale * step[ff_pos[2]]
+    wx, wy, wz = scale * step[ff_pos[3]], scale * step[ff_pos[4]], scale * step[ff_pos[5]]
+    x, y, z, qw = _unit_quaternion(q[ff_q + 3 : ff_q + 7])
+    theta = np.sqrt(wx * wx + wy * wy + wz * wz)
     if theta < 1e-6:
         b, c, half_sinc = 0.5 - theta * theta / 24.0, 1.0 / 6.0 - theta * theta / 120.0, 0.5 - theta * theta / 48.0
     else:
         b, c, half_sinc = (1.0 - np.cos(theta)) / theta**2, (theta - np.sin(theta)) / theta**3, np.sin(0.5 * theta) / theta
-    # V v = v + b (w x v) + c (w x (w x v)): the origin's move in the joint frame
-    wv = np.array([w[1] * v[2] - w[2] * v[1], w[2] * v[0] - w[0] * v[2], w[0] * v[1] - w[1] * v[0]])
-    wwv = np.array([w[1] * wv[2] - w[2] * wv[1], w[2] * wv[0] - w[0] * wv[2], w[0] * wv[1] - w[1] * wv[0]])
-    local = v + b * wv + c * wwv
-    for a in range(3):
-        out[ff_q + a] = q[ff_q + a] + R[a, 0] * local[0] + R[a, 1] * local[1] + R[a, 2] * local[2]
-    ex, ey, ez, ew = half_sinc * w[0], half_sinc * w[1], half_sinc * w[2], np.cos(0.5 * theta)  # exp(w) as a quaternion
+    # V v = v + b (w x v) + c (w x (w x v)): the origin's move in the joint frame, then in the world
+    ux, uy, uz = wy * vz - wz * vy, wz * vx - wx * vz, wx * vy - wy * vx
+    lx = vx + b * ux + c * (wy * uz - wz * uy)
+    ly = vy + b * uy + c * (wz * ux - wx * uz)
+    lz = vz + b * uz + c * (wx * uy - wy * ux)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _quaternion_matrix(x, y, z, qw)
+    out[ff_q] = q[ff_q] + r00 * lx + r01 * ly + r02 * lz
+    out[ff_q + 1] = q[ff_q + 1] + r10 * lx + r11 * ly + r12 * lz
+    out[ff_q + 2] = q[ff_q + 2] + r20 * lx + r21 * ly + r22 * lz
+    ex, ey, ez, ew = half_sinc * wx, half_sinc * wy, half_sinc * wz, np.cos(0.5 * theta)  # exp(w) as a quaternion
     px = qw * ex + ew * x + (y * ez - z * ey)
     py = qw * ey + ew * y + (z * ex - x * ez)
     pz = qw * ez + ew * z + (x * ey - y * ex)
@@ -743,8 +750,8 @@ def newton(  # pragma: no cover - compiled
             residual[n], jacobian[n], chain_errors[n] = start_residual, start_jacobian, start_errors
             platform_R[n], platform_p[n] = start_work[2][0], start_work[3][0]
             if codes.shape[0]:
-                _, _, RF, pF, S, _, w, v = start_work
-                _coordinates(targets[n], codes, coordinate_row, platform_cols, columns, S, RF, pF, True, residual[n], jacobian[n], w, v)
+                _, _, RF, pF, S, _ = start_work
+                _coordinates(targets[n], codes, coordinate_row, platform_cols, columns, S, RF, pF, True, residual[n], jacobian[n])
         else:
             _evaluate_pose(
                 q[n],
@@ -767,7 +774,7 @@ def newton(  # pragma: no cover - compiled
             if _max_abs(residual[n]) < tolerance:
                 break
             _solve_blocks(jacobian[n], residual[n], blocks, step, solve_work)
-            norm = np.sqrt(np.sum(residual[n] ** 2))
+            norm = _norm(residual[n])
             scale, accepted = 1.0, False
             while scale > 1e-6:
                 _integrate(q[n], step, scale, integration, q_trial)
@@ -787,7 +794,7 @@ def newton(  # pragma: no cover - compiled
                     trial_R,
                     trial_p,
                 )
-                if np.sqrt(np.sum(trial_residual**2)) < norm or _max_abs(trial_residual) < tolerance:
+                if _norm(trial_residual) < norm or _max_abs(trial_residual) < tolerance:
                     q[n], residual[n], jacobian[n], chain_errors[n] = q_trial, trial_residual, trial_jacobian, trial_errors
                     platform_R[n], platform_p[n] = trial_R, trial_p
                     accepted = True
