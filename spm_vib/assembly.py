@@ -369,7 +369,11 @@ class ClosureSystem:
         self.n_rows = row + len(self.coordinates)
         self.block_groups = self._block_groups([(rows, np.union1d(a, b)) for rows, a, b in layout])
         self._kernel_tables = self._tables(layout, platform_cols)
-        self.newton_tables = self._newton_tables()
+        rows_of_column = np.zeros(self.columns.size, dtype=int)  # the number of equations each unknown enters
+        for rows, a, b in layout:
+            rows_of_column[np.union1d(a, b)] += rows.size
+        rows_of_column[platform_cols] += len(self.coordinates)
+        self.newton_tables = self._newton_tables(rows_of_column)
 
     def _tables(self, layout: list[tuple[np.ndarray, np.ndarray, np.ndarray]], platform_cols: np.ndarray) -> tuple:
         """The arrays :func:`spm_vib.kernels.closure_system` reads."""
@@ -396,9 +400,15 @@ class ClosureSystem:
         coordinates = (codes, int(self.n_rows - len(self.coordinates)), platform_cols.astype(np.int64))
         return frames, self.columns.astype(np.int64), closures, coordinates
 
-    def _newton_tables(self) -> tuple:
-        """The blocks and the integration tables :func:`spm_vib.kernels.newton` reads."""
-        flat = [(r, c) for rows, cols in self.block_groups for r, c in zip(rows, cols)]
+    def _newton_tables(self, rows_of_column: np.ndarray) -> tuple:
+        """The blocks and the integration tables :func:`spm_vib.kernels.newton` reads.
+
+        A block's columns are ordered by the number of equations they enter, fewest first, so
+        that Gaussian elimination takes a chain's own joints before the platform's free-flyer,
+        which enters every equation: each chain's joints are then eliminated within the chain's
+        rows, with no fill outside them (an "arrow" matrix; a fifth of the dense work on the
+        Tricept). Partial pivoting keeps its stability in any column order."""
+        flat = [(r, c[np.argsort(rows_of_column[c], kind="stable")]) for rows, cols in self.block_groups for r, c in zip(rows, cols)]
         width_r, width_c = max(r.size for r, _ in flat), max(c.size for _, c in flat)
         rows, cols = np.zeros((len(flat), width_r), dtype=np.int64), np.zeros((len(flat), width_c), dtype=np.int64)
         for b, (r, c) in enumerate(flat):

@@ -554,31 +554,44 @@ def _lu_substitute(LU, pivots, b, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _block(J, r, rows, n_rows, cols, n_cols, b, A, rhs):  # pragma: no cover - compiled
-    """Block ``b`` of ``J`` and ``r`` into the leading part of the workspaces ``A``, ``rhs``; returns those views."""
-    A, rhs = A[: n_rows[b], : n_cols[b]], rhs[: n_rows[b]]
+def _block(J, rows, n_rows, cols, n_cols, b, A):  # pragma: no cover - compiled
+    """Block ``b`` of ``J`` into the leading part of ``A``; returns that view."""
+    A = A[: n_rows[b], : n_cols[b]]
     for i in range(n_rows[b]):
-        rhs[i] = r[rows[b, i]]
         for j in range(n_cols[b]):
             A[i, j] = J[rows[b, i], cols[b, j]]
-    return A, rhs
+    return A
 
 
 @njit(cache=True)
-def _solve_blocks(J, r, blocks, step, work):  # pragma: no cover - compiled
-    """The Gauss-Newton step ``-J^+ r`` block by independent block: Gaussian elimination where a
-    block is square and regular, the least-squares (minimum-norm) solution otherwise.
-    ``work``: (matrix, vector, solution, pivots) workspaces of the largest block."""
+def _factor_blocks(J, blocks, factored):  # pragma: no cover - compiled
+    """The LU factors (:func:`_lu_factor`) of every block of ``J``: ``factored`` = (factors (B,
+    r_max, c_max), pivots (B, r_max), regular (B,)), ``regular[b]`` False where block ``b`` is
+    not square or a pivot is zero (its factors are then not to be used)."""
     rows, n_rows, cols, n_cols = blocks
-    work_A, work_r, work_x, pivots = work
+    factors, pivots, regular = factored
     for b in range(n_rows.shape[0]):
-        A, rhs = _block(J, r, rows, n_rows, cols, n_cols, b, work_A, work_r)
-        x = work_x[: n_cols[b]]
-        solved = n_rows[b] == n_cols[b] and _lu_factor(A, pivots)
-        if solved:
-            _lu_substitute(A, pivots, rhs, x)
-        else:  # singular or not square: least squares on the block read again (the factorisation overwrote it)
-            A, rhs = _block(J, r, rows, n_rows, cols, n_cols, b, work_A, work_r)
+        A = _block(J, rows, n_rows, cols, n_cols, b, factors[b])
+        regular[b] = n_rows[b] == n_cols[b] and _lu_factor(A, pivots[b])
+
+
+@njit(cache=True)
+def _solve_blocks(J, r, blocks, factored, step, work):  # pragma: no cover - compiled
+    """The Gauss-Newton step ``-J^+ r`` block by independent block: from the LU factors of
+    :func:`_factor_blocks` where a block is square and regular, the least-squares
+    (minimum-norm) solution otherwise. ``work``: (matrix, vector, solution) workspaces of the
+    largest block."""
+    rows, n_rows, cols, n_cols = blocks
+    factors, pivots, regular = factored
+    work_A, work_r, work_x = work
+    for b in range(n_rows.shape[0]):
+        rhs, x = work_r[: n_rows[b]], work_x[: n_cols[b]]
+        for i in range(n_rows[b]):
+            rhs[i] = r[rows[b, i]]
+        if regular[b]:
+            _lu_substitute(factors[b, : n_rows[b], : n_cols[b]], pivots[b], rhs, x)
+        else:
+            A = _block(J, rows, n_rows, cols, n_cols, b, work_A)
             x = np.linalg.lstsq(A.copy(), rhs.copy(), rcond=np.finfo(np.float64).eps * max(n_rows[b], n_cols[b]))[0]
         for j in range(n_cols[b]):
             step[cols[b, j]] = -x[j]
@@ -622,28 +635,26 @@ def _triangular_inverse_bound(LU, upper, x):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _certified(J, blocks, ratio, work):  # pragma: no cover - compiled
+def _certified(J, blocks, factored, ratio, x):  # pragma: no cover - compiled
     """True when ``J`` certainly has ``s_min >= ratio s_max``. ``J`` is block diagonal (the
     blocks of :func:`_solve_blocks`), so its singular values are its blocks': ``s_max <=
     max_b |A_b|_F`` and ``s_min >= 1 / max_b |A_b^-1|_2``, with ``|A^-1|_2 <= |U^-1|_2
-    |L^-1|_2`` for ``A = P L U`` (:func:`_triangular_inverse_bound`). False says nothing.
-    ``work``: the workspaces of :func:`_solve_blocks`."""
+    |L^-1|_2`` for ``A = P L U`` (:func:`_triangular_inverse_bound`). ``factored``: the blocks'
+    factors (:func:`_factor_blocks`); ``x``: a workspace of the largest block's size. False
+    says nothing."""
     rows, n_rows, cols, n_cols = blocks
-    work_A, work_r, work_x, pivots = work
+    factors, _, regular = factored
     largest, inverse_norm = 0.0, 0.0
     for b in range(n_rows.shape[0]):
-        if n_rows[b] != n_cols[b]:
+        if not regular[b]:
             return False
-        A, _ = _block(J, J[:, 0], rows, n_rows, cols, n_cols, b, work_A, work_r)
         norm = 0.0
         for i in range(n_rows[b]):
             for j in range(n_cols[b]):
-                norm += A[i, j] * A[i, j]
+                norm += J[rows[b, i], cols[b, j]] ** 2
         largest = max(largest, norm)
-        if not _lu_factor(A, pivots):
-            return False
-        x = work_x[: n_rows[b]]
-        inverse_norm = max(inverse_norm, _triangular_inverse_bound(A, True, x) * _triangular_inverse_bound(A, False, x))
+        LU, y = factors[b, : n_rows[b], : n_cols[b]], x[: n_rows[b]]
+        inverse_norm = max(inverse_norm, _triangular_inverse_bound(LU, True, y) * _triangular_inverse_bound(LU, False, y))
     bound = 1.0 / (np.sqrt(largest) * inverse_norm)
     return np.isfinite(bound) and bound >= ratio
 
@@ -736,17 +747,22 @@ def newton(  # pragma: no cover - compiled
     trial_R, trial_p = np.empty((3, 3)), np.empty(3)
     step = np.zeros(c)
     q_trial = np.empty(q.shape[1])
-    r_max, c_max = max(blocks[1].max(), 1), max(blocks[3].max(), 1)
-    solve_work = (np.empty((r_max, c_max)), np.empty(r_max), np.empty(c_max), np.empty(r_max, dtype=np.int64))
+    r_max, c_max, n_blocks = max(blocks[1].max(), 1), max(blocks[3].max(), 1), blocks[1].shape[0]
+    solve_work = (np.empty((r_max, c_max)), np.empty(r_max), np.empty(c_max))
+    factored = (np.empty((n_blocks, r_max, c_max)), np.empty((n_blocks, r_max), dtype=np.int64), np.zeros(n_blocks, dtype=np.bool_))
     # The equations at the last start evaluated: a pose that starts from the same configuration
     # (e.g. every pose of a robot with fewer DOFs starts from home) differs only in its
-    # coordinate rows' targets, so only those are evaluated again (the same numbers, bit for bit).
+    # coordinate rows' targets, so only those are evaluated again (the same numbers, bit for
+    # bit), and its Jacobian's factors are those of the start.
     start_work = _work(tree[0].shape[0], frames[0].shape[0], nv)
     start_q = np.full(q.shape[1], np.nan)
     start_residual, start_jacobian, start_errors = np.empty(r), np.empty((r, c)), np.empty(chain_errors.shape[1])
+    start_factored = (np.empty_like(factored[0]), np.empty_like(factored[1]), np.zeros(n_blocks, dtype=np.bool_))
+    start_factors_known = False
     codes, coordinate_row, platform_cols = coordinates
     for n in range(q.shape[0]):
-        if _equal(q[n], start_q):
+        at_start = _equal(q[n], start_q)
+        if at_start:
             residual[n], jacobian[n], chain_errors[n] = start_residual, start_jacobian, start_errors
             platform_R[n], platform_p[n] = start_work[2][0], start_work[3][0]
             if codes.shape[0]:
@@ -770,10 +786,18 @@ def newton(  # pragma: no cover - compiled
                 platform_p[n],
             )
             start_q[:], start_residual[:], start_jacobian[:], start_errors[:] = q[n], residual[n], jacobian[n], chain_errors[n]
-        for _ in range(iterations):
+            start_factors_known = False
+        for iteration in range(iterations):
             if _max_abs(residual[n]) < tolerance:
                 break
-            _solve_blocks(jacobian[n], residual[n], blocks, step, solve_work)
+            if iteration == 0 and at_start and start_factors_known:
+                _solve_blocks(jacobian[n], residual[n], blocks, start_factored, step, solve_work)
+            else:
+                _factor_blocks(jacobian[n], blocks, factored)
+                if iteration == 0:  # the start's factors, for the next pose that starts here
+                    start_factored[0][:], start_factored[1][:], start_factored[2][:] = factored
+                    start_factors_known = True
+                _solve_blocks(jacobian[n], residual[n], blocks, factored, step, solve_work)
             norm = _norm(residual[n])
             scale, accepted = 1.0, False
             while scale > 1e-6:
@@ -804,7 +828,9 @@ def newton(  # pragma: no cover - compiled
                 break
         largest = _max_abs(residual[n])
         converged[n] = largest < tolerance or (_max_abs(chain_errors[n]) < residual_tolerance and largest < residual_tolerance)
-        certified[n] = converged[n] and _certified(jacobian[n], blocks, ratio, solve_work)
+        if converged[n]:
+            _factor_blocks(jacobian[n], blocks, factored)
+            certified[n] = _certified(jacobian[n], blocks, factored, ratio, solve_work[1])
 
 
 @njit(cache=True)

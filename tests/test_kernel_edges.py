@@ -99,9 +99,11 @@ def _block_diagonal(blocks: list[np.ndarray], seed: int) -> tuple[np.ndarray, tu
 
 
 def _certified(J: np.ndarray, tables: tuple, ratio: float) -> bool:
-    width = int(tables[1].max())
-    work = (np.empty((width, width)), np.empty(width), np.empty(width), np.empty(width, dtype=np.int64))
-    return bool(kernels._certified(J, tables, ratio, work))
+    """The kernel's certificate of ``J`` from its blocks' factors, as the Newton kernel takes it."""
+    n_blocks, rows, cols = len(tables[1]), int(tables[1].max()), int(tables[3].max())
+    factored = (np.empty((n_blocks, rows, cols)), np.empty((n_blocks, rows), dtype=np.int64), np.zeros(n_blocks, dtype=bool))
+    kernels._factor_blocks(J, tables, factored)
+    return bool(kernels._certified(J, tables, factored, ratio, np.empty(rows)))
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
