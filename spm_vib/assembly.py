@@ -13,6 +13,7 @@ the chain.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -221,8 +222,8 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
         every[poses] = np.concatenate([position, rpy, tool], axis=1)
     columns = [COORDINATE_NAMES.index(name) for name in needed]
     needed_set = set(needed)
-    given_index: list[int] = []  # mapping targets that passed, and their values in the order of needed
-    given: list[list[float]] = []
+    mapped: list[int] = []  # the mapping targets with the needed coordinates, and those mappings
+    mappings: list[Mapping] = []
     for i, target in enumerate(targets):
         if type(target) is Pose or (type(target) is not dict and isinstance(target, Pose)):
             continue
@@ -235,20 +236,23 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
         if values.keys() != needed_set:
             failures[i] = AssemblyError(f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; got {', '.join(values) or 'none'}")
             continue
-        row = [values[name] for name in needed]
-        if all(type(value) is float and math.isfinite(value) for value in row):  # the usual case
-            given_index.append(i)
-            given.append(row)
-            continue
-        for name, value in values.items():
-            if not (type(value) is float or _is_real(value)) or not _finite(value):
-                failures[i] = AssemblyError(f"{spec.name}: pose coordinate {name}={value!r} is not a finite number")
-                break
-        else:
-            given_index.append(i)
-            given.append(row)
-    if given:
-        every[np.array(given_index)[:, None], columns] = given
+        mapped.append(i)
+        mappings.append(values)
+    if mapped:
+        given = [[values[name] for name in needed] for values in mappings]
+        usual = set(map(type, itertools.chain.from_iterable(given))) == {float}  # floats only: the array is exact
+        if usual:
+            given = np.array(given)
+            usual = bool(np.isfinite(given).all())
+        if not usual:
+            for i, values in zip(mapped, mappings):
+                bad = next(((name, value) for name, value in values.items() if not (type(value) is float or _is_real(value)) or not _finite(value)), None)
+                if bad is not None:
+                    failures[i] = AssemblyError(f"{spec.name}: pose coordinate {bad[0]}={bad[1]!r} is not a finite number")
+            passed = [k for k, i in enumerate(mapped) if failures[i] is None]
+            mapped, given = [mapped[k] for k in passed], [[mappings[k][name] for name in needed] for k in passed]
+        if mapped:
+            every[np.array(mapped)[:, None], columns] = given
     if spec.workspace:
         names = list(spec.workspace)
         lower, upper = np.array([spec.workspace[name] for name in names]).T
