@@ -890,13 +890,14 @@ def link_maps(screws, inverse, supports, out):  # pragma: no cover - compiled
     n_joints = supports.shape[0]
     for n in range(screws.shape[0]):
         for k in range(n_joints):
-            for a in range(6):
-                for b in range(6):
-                    total = 0.0
-                    for j in range(n_joints):
-                        if supports[k, j] != 0.0:
-                            total += screws[n, a, j] * inverse[n, j, b]
-                    out[n, k, a, b] = total
+            link = out[n, k]
+            link[:, :] = 0.0
+            for j in range(n_joints):
+                if supports[k, j] != 0.0:
+                    for a in range(6):
+                        screw = screws[n, a, j]
+                        for b in range(6):
+                            link[a, b] += screw * inverse[n, j, b]
 
 
 @njit(cache=True)
