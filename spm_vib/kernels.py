@@ -499,6 +499,16 @@ def _norm(x):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
+def _distance(A, B):  # pragma: no cover - compiled
+    """``|A - B|_F`` of two matrices of one shape."""
+    total = 0.0
+    for i in range(A.shape[0]):
+        for j in range(A.shape[1]):
+            total += (A[i, j] - B[i, j]) ** 2
+    return np.sqrt(total)
+
+
+@njit(cache=True, inline="always")
 def _max_abs(x):  # pragma: no cover - compiled
     """``max |x|``, infinite where ``x`` holds a NaN (so that NaN never passes a tolerance)."""
     largest = 0.0
@@ -635,13 +645,16 @@ def _triangular_inverse_bound(LU, upper, x):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _certified(J, blocks, factored, ratio, x):  # pragma: no cover - compiled
+def _certified(J, blocks, factored, change, ratio, x):  # pragma: no cover - compiled
     """True when ``J`` certainly has ``s_min >= ratio s_max``. ``J`` is block diagonal (the
     blocks of :func:`_solve_blocks`), so its singular values are its blocks': ``s_max <=
     max_b |A_b|_F`` and ``s_min >= 1 / max_b |A_b^-1|_2``, with ``|A^-1|_2 <= |U^-1|_2
-    |L^-1|_2`` for ``A = P L U`` (:func:`_triangular_inverse_bound`). ``factored``: the blocks'
-    factors (:func:`_factor_blocks`); ``x``: a workspace of the largest block's size. False
-    says nothing."""
+    |L^-1|_2`` for ``A = P L U`` (:func:`_triangular_inverse_bound`).
+
+    ``factored``: the factors (:func:`_factor_blocks`) of the blocks of ``J``, or of a matrix
+    ``J'`` with ``|J - J'|_F <= change``: then ``s_min(J) >= s_min(J') - change`` (Weyl), so
+    that the Newton kernel can certify its last iterate from the factors of the one before.
+    ``x``: a workspace of the largest block's size. False says nothing."""
     rows, n_rows, cols, n_cols = blocks
     factors, _, regular = factored
     largest, inverse_norm = 0.0, 0.0
@@ -655,7 +668,7 @@ def _certified(J, blocks, factored, ratio, x):  # pragma: no cover - compiled
         largest = max(largest, norm)
         LU, y = factors[b, : n_rows[b], : n_cols[b]], x[: n_rows[b]]
         inverse_norm = max(inverse_norm, _triangular_inverse_bound(LU, True, y) * _triangular_inverse_bound(LU, False, y))
-    bound = 1.0 / (np.sqrt(largest) * inverse_norm)
+    bound = (1.0 / inverse_norm - change) / np.sqrt(largest)
     return np.isfinite(bound) and bound >= ratio
 
 
@@ -760,7 +773,9 @@ def newton(  # pragma: no cover - compiled
     start_factored = (np.empty_like(factored[0]), np.empty_like(factored[1]), np.zeros(n_blocks, dtype=np.bool_))
     start_factors_known = False
     codes, coordinate_row, platform_cols = coordinates
+    last_factored = factored  # the factors of the last step taken, from the Jacobian ...
     for n in range(q.shape[0]):
+        change = -1.0  # ... that differs from the current one by this much (|.|_F; none yet)
         at_start = _equal(q[n], start_q)
         if at_start:
             residual[n], jacobian[n], chain_errors[n] = start_residual, start_jacobian, start_errors
@@ -791,13 +806,14 @@ def newton(  # pragma: no cover - compiled
             if _max_abs(residual[n]) < tolerance:
                 break
             if iteration == 0 and at_start and start_factors_known:
-                _solve_blocks(jacobian[n], residual[n], blocks, start_factored, step, solve_work)
+                last_factored = start_factored
             else:
                 _factor_blocks(jacobian[n], blocks, factored)
                 if iteration == 0:  # the start's factors, for the next pose that starts here
                     start_factored[0][:], start_factored[1][:], start_factored[2][:] = factored
                     start_factors_known = True
-                _solve_blocks(jacobian[n], residual[n], blocks, factored, step, solve_work)
+                last_factored = factored
+            _solve_blocks(jacobian[n], residual[n], blocks, last_factored, step, solve_work)
             norm = _norm(residual[n])
             scale, accepted = 1.0, False
             while scale > 1e-6:
@@ -819,6 +835,7 @@ def newton(  # pragma: no cover - compiled
                     trial_p,
                 )
                 if _norm(trial_residual) < norm or _max_abs(trial_residual) < tolerance:
+                    change = _distance(trial_jacobian, jacobian[n])
                     q[n], residual[n], jacobian[n], chain_errors[n] = q_trial, trial_residual, trial_jacobian, trial_errors
                     platform_R[n], platform_p[n] = trial_R, trial_p
                     accepted = True
@@ -828,9 +845,11 @@ def newton(  # pragma: no cover - compiled
                 break
         largest = _max_abs(residual[n])
         converged[n] = largest < tolerance or (_max_abs(chain_errors[n]) < residual_tolerance and largest < residual_tolerance)
-        if converged[n]:
-            _factor_blocks(jacobian[n], blocks, factored)
-            certified[n] = _certified(jacobian[n], blocks, factored, ratio, solve_work[1])
+        if converged[n]:  # certified from the last step's factors if they suffice, else from the last iterate's own
+            certified[n] = change >= 0.0 and _certified(jacobian[n], blocks, last_factored, change, ratio, solve_work[1])
+            if not certified[n]:
+                _factor_blocks(jacobian[n], blocks, factored)
+                certified[n] = _certified(jacobian[n], blocks, factored, 0.0, ratio, solve_work[1])
 
 
 @njit(cache=True)

@@ -6,7 +6,8 @@
   ``|T^-1|_2``; the certified bound ``1 / (max_b |A_b|_F max_b b(U_b) b(L_b))`` of a
   block-diagonal ``J`` against the same closed form from scipy's factors: certified for a ratio
   1e-6 below the bound, not for one 1e-6 above it (relative), never where the SVD's
-  ``s_min / s_max`` is below the ratio, never for an exactly singular or non-square block.
+  ``s_min / s_max`` is below the ratio, never for an exactly singular or non-square block; and
+  the same from the factors of a nearby ``J'`` less ``|J - J'|_F`` (Weyl's inequality).
 - The unit wrenches' "no direction" threshold (``|d| < 1e-12``, spm_vib.kernels
   ``unit_wrenches``): directions of length 1e-9 and 1e-7 are normalised (``[d; r x d]`` to 1e-12),
   lengths 1e-13 and 0 are flagged; and a spec wrench with no direction at the home pose is
@@ -98,12 +99,13 @@ def _block_diagonal(blocks: list[np.ndarray], seed: int) -> tuple[np.ndarray, tu
     return J, (table_rows, counts, table_cols, counts.copy())
 
 
-def _certified(J: np.ndarray, tables: tuple, ratio: float) -> bool:
-    """The kernel's certificate of ``J`` from its blocks' factors, as the Newton kernel takes it."""
+def _certified(J: np.ndarray, tables: tuple, ratio: float, factors_of: np.ndarray | None = None, change: float = 0.0) -> bool:
+    """The kernel's certificate of ``J`` from the blocks' factors of ``J`` itself, or of
+    ``factors_of`` with ``|J - factors_of|_F <= change``, as the Newton kernel takes it."""
     n_blocks, rows, cols = len(tables[1]), int(tables[1].max()), int(tables[3].max())
     factored = (np.empty((n_blocks, rows, cols)), np.empty((n_blocks, rows), dtype=np.int64), np.zeros(n_blocks, dtype=bool))
-    kernels._factor_blocks(J, tables, factored)
-    return bool(kernels._certified(J, tables, factored, ratio, np.empty(rows)))
+    kernels._factor_blocks(J if factors_of is None else factors_of, tables, factored)
+    return bool(kernels._certified(J, tables, factored, change, ratio, np.empty(rows)))
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -120,6 +122,30 @@ def test_certified_bound_is_the_closed_form_of_the_lu_factors(seed):
         assert bound <= singular[-1] / singular[0]
         assert _certified(J, tables, bound * (1.0 - 1e-6))
         assert not _certified(J, tables, bound * (1.0 + 1e-6))
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_certified_from_the_factors_of_a_nearby_jacobian(seed):
+    """The last Newton iterate certified from the factors of the one before, ``|J - J'|_F``
+    apart: exactly up to ``(1 / max_b |A'_b^-1|_2 - |J - J'|_F) / max_b |A_b|_F`` (scipy's
+    factors of ``J'``), never above the SVD's ratio of ``J``; and never once the change
+    exceeds ``s_min(J')``, whatever the ratio."""
+    rng = np.random.default_rng(20 + seed)
+    matrices = _matrices(30 + seed)
+    blocks = [matrices[p] for p in (4, 9)]
+    nearby, tables = _block_diagonal(blocks, seed)
+    inverse_norm = max(lower * upper for lower, upper, _ in map(_factor_bounds_from_scipy, blocks))
+    J = nearby.copy()
+    for (rows, cols), count in zip(zip(tables[0], tables[2]), tables[1]):  # a change inside the blocks
+        J[np.ix_(rows[:count], cols[:count])] += 1e-3 / inverse_norm * rng.standard_normal((count, count))
+    change = np.linalg.norm(J - nearby)
+    largest = max(np.linalg.norm(J[np.ix_(rows[:count], cols[:count])]) for (rows, cols), count in zip(zip(tables[0], tables[2]), tables[1]))
+    bound = (1.0 / inverse_norm - change) / largest
+    singular = np.linalg.svd(J, compute_uv=False)
+    assert 0.0 < bound <= singular[-1] / singular[0]
+    assert _certified(J, tables, bound * (1.0 - 1e-6), nearby, change)
+    assert not _certified(J, tables, bound * (1.0 + 1e-6), nearby, change)
+    assert not _certified(J, tables, 1e-300, nearby, np.linalg.svd(nearby, compute_uv=False)[-1])
 
 
 def test_a_rank_deficient_or_non_square_block_is_never_certified():
