@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -643,10 +643,10 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
             f"{label(k)}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} left with a closure error of {errors[worst]:.3g})"
         )
     good = np.flatnonzero(converged)
-    for k, error in _rank_failures(mechanism, system, state.jacobian[good], certified[good], [lambda j=j: label(j) for j in good]).items():
+    for k, error in _rank_failures(mechanism, system, state.jacobian[good], certified[good], lambda k, good=good: label(good[k])).items():
         failures[index[good[k]]] = error
     good = np.array([k for k in good if failures[index[k]] is None], dtype=int)
-    for k, error in _limit_failures(mechanism, q_active[good], [lambda j=j: label(j) for j in good]).items():
+    for k, error in _limit_failures(mechanism, q_active[good], lambda k, good=good: label(good[k])).items():
         failures[index[good[k]]] = error
     if not six_dof:
         for k in good:
@@ -742,12 +742,14 @@ def _newton(system: ClosureSystem, q: np.ndarray, targets: np.ndarray) -> tuple[
     return q, ClosureState(residual, jacobian, chain_errors, rotation, position), converged, certified
 
 
-def _rank_failures(mechanism: Mechanism, system: ClosureSystem, jacobians: np.ndarray, certified: np.ndarray, labels: Sequence) -> dict[int, SingularPoseError]:
+def _rank_failures(
+    mechanism: Mechanism, system: ClosureSystem, jacobians: np.ndarray, certified: np.ndarray, label: Callable[[int], str]
+) -> dict[int, SingularPoseError]:
     """The poses whose closure equations lose rank (smallest singular value below
     :data:`RANK_RATIO` times the largest), each with its error naming the chain that carries
     the lost motion. The Newton kernel certified the ones it could by a bound on
     ``s_min / s_max`` from the LU factors of their blocks (:func:`spm_vib.kernels._certified`);
-    the SVD decides only for the others."""
+    the SVD decides only for the others. ``label(k)``: the name of pose ``k`` in messages."""
     failures = {}
     for k in np.flatnonzero(~certified):
         singular_values = np.linalg.svd(jacobians[k], compute_uv=False)
@@ -757,15 +759,15 @@ def _rank_failures(mechanism: Mechanism, system: ClosureSystem, jacobians: np.nd
             lost[system.columns] = vt[-1]
             chain = max(mechanism.chains, key=lambda ch: np.linalg.norm(lost[list(ch.v_indices)]))
             failures[int(k)] = SingularPoseError(
-                f"{labels[k]()}: singular configuration (closure equations lose rank, smallest singular value "
+                f"{label(k)}: singular configuration (closure equations lose rank, smallest singular value "
                 f"{format_singular_value(singular_values[-1], singular_values[0])}); the lost motion is mostly in chain {chain.name!r}"
             )
     return failures
 
 
-def _limit_failures(mechanism: Mechanism, q: np.ndarray, labels: Sequence) -> dict[int, UnreachablePoseError]:
+def _limit_failures(mechanism: Mechanism, q: np.ndarray, label: Callable[[int], str]) -> dict[int, UnreachablePoseError]:
     """The poses with a chain joint outside its URDF range (beyond :data:`LIMIT_SLACK`), each
-    with its error naming the first such joint."""
+    with its error naming the first such joint (and the pose, by ``label(k)``)."""
     tables = _tables(mechanism)
     values = q[:, tables.q_indices] if len(q) else np.zeros((0, tables.q_indices.size))
     outside = ~((tables.lower <= values) & (values <= tables.upper))
@@ -774,7 +776,7 @@ def _limit_failures(mechanism: Mechanism, q: np.ndarray, labels: Sequence) -> di
         chain, joint_id, i = tables.limit_joints[int(np.argmax(outside[k]))]
         lower, upper = mechanism.model.lowerPositionLimit[i], mechanism.model.upperPositionLimit[i]
         failures[int(k)] = UnreachablePoseError(
-            f"{labels[k]()}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[k, i]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
+            f"{label(k)}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[k, i]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
         )
     return failures
 

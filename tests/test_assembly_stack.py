@@ -209,9 +209,12 @@ def test_closure_equations_that_lose_rank_name_the_chain_of_the_lost_motion(name
     a, b = (int(np.flatnonzero(system.columns == v)[0]) for v in chain.v_indices[:2])
     singular = J.copy()
     singular[0, :, b] = singular[0, :, a]
-    labels = [lambda: f"{name} at home"]
-    assert _rank_failures(mechanism, system, J, np.array([False]), labels) == {}
-    failures = _rank_failures(mechanism, system, singular, np.array([False]), labels)
+
+    def label(k: int) -> str:
+        return f"{name} at home"
+
+    assert _rank_failures(mechanism, system, J, np.array([False]), label) == {}
+    failures = _rank_failures(mechanism, system, singular, np.array([False]), label)
     assert list(failures) == [0] and isinstance(failures[0], SingularPoseError)
     assert re.fullmatch(
         rf"{name} at home: singular configuration \(closure equations lose rank, smallest singular value 0 \(round-off\)\); the lost motion is mostly in chain 'leg2'",
