@@ -22,7 +22,7 @@ from numba import njit
 from .conventions import RANK_RATIO
 from .errors import InvalidArgumentError
 
-__all__ = ["JACOBI_MAX_SWEEPS", "certified", "full_rank_by_svd", "inverses", "null_space", "row_null_space", "symmetric_eigen"]
+__all__ = ["JACOBI_MAX_SWEEPS", "certified", "full_rank_by_svd", "inverses", "lower_inverse", "null_space", "row_null_space", "symmetric_eigen"]
 
 #: Sweeps after which :func:`symmetric_eigen` gives up on a matrix (NaN out, flagged). Jacobi
 #: converges quadratically: a random 6 x 6 matrix takes 5 or 6 sweeps to round-off.
@@ -259,3 +259,31 @@ def symmetric_eigen(A: np.ndarray, max_sweeps: int = JACOBI_MAX_SWEEPS) -> tuple
     w, V, converged = np.empty((N, n)), np.empty((N, n, n)), np.empty(N, dtype=bool)
     _jacobi_eigen(A, max_sweeps, w, V, converged)
     return w, V, converged
+
+
+@njit(cache=True, error_model="numpy")
+def _lower_inverse(L, out):  # pragma: no cover - compiled
+    """``out[m] = L[m]^-1`` by forward substitution, column by column, for each lower triangular ``L[m]``."""
+    n = L.shape[1]
+    for m in range(L.shape[0]):
+        for j in range(n):
+            for i in range(j):
+                out[m, i, j] = 0.0
+            out[m, j, j] = 1.0 / L[m, j, j]
+            for i in range(j + 1, n):
+                total = 0.0
+                for k in range(j, i):
+                    total += L[m, i, k] * out[m, k, j]
+                out[m, i, j] = -total / L[m, i, i]
+
+
+def lower_inverse(L: np.ndarray) -> np.ndarray:
+    """Inverses (N, n, n) of a stack of lower triangular matrices ``L`` (N, n, n; the upper
+    triangle is not read), by forward substitution: ``L^-1 L = I``, lower triangular, zero above
+    the diagonal exactly. A zero diagonal entry gives inf or NaN (no error), in that matrix only."""
+    L = np.ascontiguousarray(L, dtype=float)
+    if L.ndim != 3 or L.shape[1] != L.shape[2]:
+        raise InvalidArgumentError(f"lower_inverse needs a stack of square matrices (N, n, n), got shape {L.shape}")
+    out = np.empty_like(L)
+    _lower_inverse(L, out)
+    return out

@@ -1,7 +1,8 @@
-"""The compiled stacked eigen-solver of spm_vib.stacked_linalg.
+"""The compiled stacked eigen-solver and triangular inverse of spm_vib.stacked_linalg.
 
-References, independent of ``spm_vib``: ``scipy.linalg.eigh`` per matrix (LAPACK) and the
-defining identities ``A V = V diag(w)``, ``V^T V = I``. Tolerances are stated in units of the float64 round-off ``EPS``
+References, independent of ``spm_vib``: ``scipy.linalg.eigh`` per matrix (LAPACK) and
+``scipy.linalg.solve_triangular``, and the defining identities ``A V = V diag(w)``,
+``V^T V = I``, ``L^-1 L = I``. Tolerances are stated in units of the float64 round-off ``EPS``
 times the size and the norm: LAPACK's own accuracy, which the Jacobi sweeps' stopping rule
 (``||offdiag||_F <= EPS ||A||_F``) is meant to reach. Where an answer is exact (diagonal input,
 the zero matrix, power-of-two scalings, a matrix alone or in a stack) it is compared bit for bit.
@@ -14,7 +15,7 @@ import pytest
 import scipy.linalg
 
 from spm_vib.errors import InvalidArgumentError
-from spm_vib.stacked_linalg import JACOBI_MAX_SWEEPS, symmetric_eigen
+from spm_vib.stacked_linalg import JACOBI_MAX_SWEEPS, lower_inverse, symmetric_eigen
 
 EPS = np.finfo(float).eps
 
@@ -193,5 +194,33 @@ def test_shapes_are_checked():
     for bad in (np.zeros((3, 3)), np.zeros((2, 3, 4))):
         with pytest.raises(InvalidArgumentError, match="stack of square matrices"):
             symmetric_eigen(bad)
+        with pytest.raises(InvalidArgumentError, match="stack of square matrices"):
+            lower_inverse(bad)
     with pytest.raises(InvalidArgumentError, match="max_sweeps must be >= 0, got -1"):
         symmetric_eigen(np.eye(2)[None], max_sweeps=-1)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 6, 9])
+def test_lower_inverse_matches_scipy_solve_triangular(n):
+    """Random lower triangular matrices (diagonal in [0.5, 2], so well conditioned) with NaN
+    above the diagonal (not read): ``L^-1`` equals ``scipy.linalg.solve_triangular(L, I,
+    lower=True)`` to ``100 n EPS`` of its largest entry, ``L^-1 L = I`` to ``100 n EPS``, and it
+    is exactly zero above the diagonal."""
+    rng = np.random.default_rng(40 + n)
+    L = np.tril(rng.normal(size=(30, n, n)), -1) + np.einsum("pi,ij->pij", rng.uniform(0.5, 2.0, size=(30, n)), np.eye(n))
+    with_garbage = L + np.triu(np.full((n, n), np.nan), 1)
+    inverse = lower_inverse(with_garbage)
+    for matrix, got in zip(L, inverse):
+        reference = scipy.linalg.solve_triangular(matrix, np.eye(n), lower=True)
+        np.testing.assert_allclose(got, reference, rtol=0, atol=100 * n * EPS * np.max(np.abs(reference)))
+        np.testing.assert_allclose(got @ matrix, np.eye(n), rtol=0, atol=100 * n * EPS * np.max(np.abs(reference)))
+        assert np.all(np.triu(got, 1) == 0.0)
+
+
+def test_lower_inverse_of_a_zero_pivot_is_not_finite_in_that_matrix_only():
+    """A zero on the diagonal makes that matrix's inverse non-finite (no error); the others are
+    exact: ``diag(2, 4)^-1 = diag(0.5, 0.25)``."""
+    L = np.array([[[2.0, 0.0], [1.0, 0.0]], [[2.0, 0.0], [0.0, 4.0]]])
+    inverse = lower_inverse(L)
+    assert not np.isfinite(inverse[0]).all()
+    np.testing.assert_array_equal(inverse[1], np.diag([0.5, 0.25]))
