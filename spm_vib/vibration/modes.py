@@ -1,7 +1,7 @@
 """Natural frequencies, mode shapes and damped modes of ``M x'' + C x' + K x = F`` (Eq. 39-41).
 
 The undamped modes are solved for a stack of poses at once (:func:`undamped_modes_stack`,
-batched numpy linear algebra, each pose's failure kept as its error); one pose
+batched linear algebra, each pose's failure kept as its error); one pose
 (:func:`undamped_modes`) is a stack of one. Mode shapes are the columns of ``Phi``; their
 scaling is declared by ``normalisation``:
 ``"unit"`` (unit 2-norm columns, the default) or ``"mass"`` (``Phi^T M Phi = I``). Each column's
@@ -19,6 +19,7 @@ from scipy.optimize import linear_sum_assignment
 from ..errors import InvalidArgumentError, ModelError, SpmVibError, UnstableModelError, check_choice
 from ..finite import require_finite
 from ..options import NORMALISATIONS, Normalisation
+from ..stacked_linalg import lower_inverse, symmetric_eigen
 
 __all__ = [
     "NORMALISATIONS",
@@ -230,7 +231,7 @@ def _inverse_cholesky(M: np.ndarray, failures: list[SpmVibError | None]) -> np.n
                     "or the inertias are not physical"
                 )
                 L[i] = eye
-    return np.linalg.inv(L)
+    return lower_inverse(L)
 
 
 def _repeated(eigenvalues: np.ndarray) -> np.ndarray:
@@ -249,7 +250,8 @@ def undamped_modes_stack(
 
     ``M = L L^T`` (Cholesky), ``A = L^-1 K L^-T`` is symmetric with the eigenvalues ``w^2`` and
     the eigenvectors ``v``, and ``u = L^-T v`` are the mass-normalised modes, all batched over
-    the stack. Repeated eigenspaces get the basis of :func:`canonical_repeated_basis`, then the
+    the stack (``L^-1`` by :func:`~spm_vib.stacked_linalg.lower_inverse`, ``w^2`` and ``v`` by
+    the Jacobi solver :func:`~spm_vib.stacked_linalg.symmetric_eigen`). Repeated eigenspaces get the basis of :func:`canonical_repeated_basis`, then the
     columns are scaled (``normalisation``) and oriented (:func:`orient_columns`). ``M``, ``K``
     and ``C`` are symmetric (``M`` is read from its lower triangle).
 
@@ -288,7 +290,7 @@ def undamped_modes_stack(
         A = L_inv @ K @ np.swapaxes(L_inv, 1, 2)
     solvable = np.array([failure is None for failure in failures]) & np.isfinite(A).all(axis=(1, 2))
     A[~solvable] = np.eye(n)
-    eigenvalues, vectors = np.linalg.eigh(A)
+    eigenvalues, vectors, _ = symmetric_eigen(A)  # NaN where not converged: reported below as non-finite modes
     shapes = np.swapaxes(L_inv, 1, 2) @ vectors  # mass-normalised: Phi^T M Phi = I
     eigenvalues[~solvable] = np.nan  # failed, or A overflowed: the modes are not finite (reported below)
     scale = np.maximum(1.0, np.max(np.abs(eigenvalues), axis=1))
