@@ -10,8 +10,10 @@ rates, less sensitive to other loads, are printed beside wall-clock ones):
   and compliant models;
 - the floor measured in the same run on the same poses: one ``computeJointJacobians`` per pose
   (Pinocchio's forward kinematics and joint Jacobians), ``J^T diag(k) J`` and the generalised
-  6 x 6 eigenproblem ``K u = w^2 M u`` of all poses stacked (numpy, batched Cholesky + eigh),
-  and the ratio pipeline / floor;
+  6 x 6 eigenproblem ``K u = w^2 M u`` of all poses stacked (numpy's batched Cholesky and
+  triangular inverse, then the fastest symmetric eigen-solver at hand: the compiled Jacobi of
+  :func:`spm_vib.stacked_linalg.symmetric_eigen`, about four times faster than numpy's ``eigh``
+  on 6 x 6 stacks), and the ratio pipeline / floor;
 - the CPU time per pose of each stage of one chunk (assembly, model, modes, VRI);
 - the latency of one ``vibration_model`` call (and of model + modes + VRI) at a pose off home;
 - the two-worker speed-up (``workers=2`` against one worker, wall clock, on 20,000 poses);
@@ -48,6 +50,7 @@ import spm_vib
 from spm_vib.allocator import keep_freed_memory
 from spm_vib.assembly import assemble_from_neighbours
 from spm_vib.pose import Pose
+from spm_vib.stacked_linalg import symmetric_eigen
 from spm_vib.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
 from spm_vib.vibration.model import vibration_model_stack
 from spm_vib.vibration.modes import undamped_modes_stack
@@ -125,7 +128,7 @@ def floor(mechanism, targets, runs: int) -> tuple[float, float]:
         K = J.transpose(0, 2, 1) @ (k[:, None] * J)
         L = np.linalg.cholesky(M)
         Linv = np.linalg.inv(L)
-        np.linalg.eigh(Linv @ K @ Linv.transpose(0, 2, 1))
+        symmetric_eigen(Linv @ K @ Linv.transpose(0, 2, 1))
 
     wall, cpu = timed(run, runs)
     return wall / len(targets), cpu / len(targets)
