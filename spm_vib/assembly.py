@@ -642,11 +642,13 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
         failures[index[k]] = UnreachablePoseError(
             f"{label(k)}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} left with a closure error of {errors[worst]:.3g})"
         )
+    singular = _rank_failures(mechanism, system, state.jacobian, certified | ~converged, label)
+    for k, error in singular.items():
+        failures[index[k]] = error
     good = np.flatnonzero(converged)
-    for k, error in _rank_failures(mechanism, system, state.jacobian[good], certified[good], lambda k, good=good: label(good[k])).items():
-        failures[index[good[k]]] = error
-    good = np.array([k for k in good if failures[index[k]] is None], dtype=int)
-    for k, error in _limit_failures(mechanism, q_active[good], lambda k, good=good: label(good[k])).items():
+    if singular:
+        good = good[[k not in singular for k in good]]
+    for k, error in _limit_failures(mechanism, q_active[good], lambda k: label(good[k])).items():
         failures[index[good[k]]] = error
     if not six_dof:
         for k in good:
@@ -743,15 +745,16 @@ def _newton(system: ClosureSystem, q: np.ndarray, targets: np.ndarray) -> tuple[
 
 
 def _rank_failures(
-    mechanism: Mechanism, system: ClosureSystem, jacobians: np.ndarray, certified: np.ndarray, label: Callable[[int], str]
+    mechanism: Mechanism, system: ClosureSystem, jacobians: np.ndarray, skipped: np.ndarray, label: Callable[[int], str]
 ) -> dict[int, SingularPoseError]:
     """The poses whose closure equations lose rank (smallest singular value below
     :data:`RANK_RATIO` times the largest), each with its error naming the chain that carries
     the lost motion. The Newton kernel certified the ones it could by a bound on
     ``s_min / s_max`` from the LU factors of their blocks (:func:`spm_vib.kernels._certified`);
-    the SVD decides only for the others. ``label(k)``: the name of pose ``k`` in messages."""
+    the SVD decides only for the others (those not ``skipped``: certified, or not to be
+    checked). ``label(k)``: the name of pose ``k`` in messages."""
     failures = {}
-    for k in np.flatnonzero(~certified):
+    for k in np.flatnonzero(~skipped):
         singular_values = np.linalg.svd(jacobians[k], compute_uv=False)
         if singular_values[-1] < RANK_RATIO * singular_values[0] or jacobians.shape[1] < jacobians.shape[2]:
             _, _, vt = np.linalg.svd(jacobians[k])
