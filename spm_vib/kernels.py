@@ -563,6 +563,43 @@ def _lu_substitute(LU, pivots, b, out):  # pragma: no cover - compiled
         out[i] = total / LU[i, i]
 
 
+@njit(cache=True)
+def inverses(A, out, invertible):  # pragma: no cover - compiled
+    """``out[k] = A[k]^-1`` for each square matrix of ``A`` (N, n, n): :func:`_lu_factor`, then
+    the identity's rows swapped as the pivots were and solved by ``L`` and ``U`` row by row;
+    ``invertible[k]`` False (and ``out[k]`` zero) where a pivot is exactly zero, as LAPACK's
+    ``getrf`` reports a singular matrix."""
+    n = A.shape[1]
+    LU, pivots = np.empty((n, n)), np.empty(n, dtype=np.int64)
+    for k in range(A.shape[0]):
+        LU[:, :] = A[k]
+        X = out[k]
+        invertible[k] = _lu_factor(LU, pivots)
+        X[:, :] = 0.0
+        if not invertible[k]:
+            continue
+        for i in range(n):
+            X[i, i] = 1.0
+        for i in range(n):  # P^T I: the row swaps of the factorisation, in order
+            p = pivots[i]
+            if p != i:
+                for j in range(n):
+                    X[i, j], X[p, j] = X[p, j], X[i, j]
+        for i in range(n):  # L Y = P^T I
+            for m in range(i):
+                factor = LU[i, m]
+                for j in range(n):
+                    X[i, j] -= factor * X[m, j]
+        for i in range(n - 1, -1, -1):  # U X = Y
+            for m in range(i + 1, n):
+                factor = LU[i, m]
+                for j in range(n):
+                    X[i, j] -= factor * X[m, j]
+            scale = 1.0 / LU[i, i]
+            for j in range(n):
+                X[i, j] *= scale
+
+
 @njit(cache=True, inline="always")
 def _block(J, rows, n_rows, cols, n_cols, b, A):  # pragma: no cover - compiled
     """Block ``b`` of ``J`` into the leading part of ``A``; returns that view."""

@@ -2,7 +2,8 @@
 whole stack because one matrix is singular.
 
 numpy's batched ``inv`` and ``solve`` raise ``LinAlgError`` for the whole stack when one matrix
-is exactly singular; its batched SVD does not (on finite input). So a rank decision is made in
+is exactly singular; its batched SVD does not (on finite input), and :func:`inverses` flags
+the singular matrices alone. A rank decision is made in
 two steps: the certified bound ``s_min / s_max >= 1 / (|A|_F |A^-1|_F)`` for every matrix at
 once (:func:`certified`), then the SVD (:func:`full_rank_by_svd`) only for the matrices it does
 not certify. The threshold is :data:`~spm_vib.conventions.RANK_RATIO` (docs/conventions.md).
@@ -19,6 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
+from . import kernels
 from .conventions import RANK_RATIO
 from .errors import InvalidArgumentError
 
@@ -33,21 +35,15 @@ _LANES = 64
 
 
 def inverses(matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Inverses of a stack of square matrices (N x n x n) and which exist (N, bool).
-
-    Only when some matrix is exactly singular (numpy then raises for the whole stack) are the
-    matrices inverted one by one, the singular ones left zero.
-    """
-    try:
-        return np.linalg.inv(matrices), np.ones(len(matrices), dtype=bool)
-    except np.linalg.LinAlgError:
-        result, invertible = np.zeros_like(matrices), np.zeros(len(matrices), dtype=bool)
-        for i, matrix in enumerate(matrices):  # the rare case: find the singular ones
-            try:
-                result[i], invertible[i] = np.linalg.inv(matrix), True
-            except np.linalg.LinAlgError:
-                pass
-        return result, invertible
+    """Inverses of a stack of square matrices (N x n x n) and which exist (N, bool): Gaussian
+    elimination with partial pivoting, compiled (:func:`spm_vib.kernels.inverses`; numpy's
+    batched ``inv`` costs about 1.5 us per 6 x 6 matrix in LAPACK's per-call overhead, and
+    raises for the whole stack if one matrix is singular). An exactly singular matrix (a zero
+    pivot) is left zero and flagged."""
+    matrices = np.ascontiguousarray(matrices, dtype=float)
+    result, invertible = np.empty_like(matrices), np.empty(len(matrices), dtype=bool)
+    kernels.inverses(matrices, result, invertible)
+    return result, invertible
 
 
 def certified(matrices: np.ndarray, inverse: np.ndarray, invertible: np.ndarray) -> np.ndarray:

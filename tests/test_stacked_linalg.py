@@ -1,7 +1,7 @@
-"""The compiled stacked eigen-solver and triangular inverse of spm_vib.stacked_linalg.
+"""The compiled stacked eigen-solver, inverse and triangular inverse of spm_vib.stacked_linalg.
 
-References, independent of ``spm_vib``: ``scipy.linalg.eigh`` per matrix (LAPACK) and
-``scipy.linalg.solve_triangular``, and the defining identities ``A V = V diag(w)``,
+References, independent of ``spm_vib``: ``scipy.linalg.eigh`` per matrix (LAPACK),
+``numpy.linalg.inv`` and ``scipy.linalg.solve_triangular``, and the defining identities ``A V = V diag(w)``,
 ``V^T V = I``, ``L^-1 L = I``. Tolerances are stated in units of the float64 round-off ``EPS``
 times the size and the norm: LAPACK's own accuracy, which the Jacobi sweeps' stopping rule
 (``||offdiag||_F <= EPS ||A||_F``) is meant to reach. Where an answer is exact (diagonal input,
@@ -15,7 +15,7 @@ import pytest
 import scipy.linalg
 
 from spm_vib.errors import InvalidArgumentError
-from spm_vib.stacked_linalg import JACOBI_MAX_SWEEPS, lower_inverse, symmetric_eigen
+from spm_vib.stacked_linalg import JACOBI_MAX_SWEEPS, inverses, lower_inverse, symmetric_eigen
 
 EPS = np.finfo(float).eps
 
@@ -224,3 +224,32 @@ def test_lower_inverse_of_a_zero_pivot_is_not_finite_in_that_matrix_only():
     inverse = lower_inverse(L)
     assert not np.isfinite(inverse[0]).all()
     np.testing.assert_array_equal(inverse[1], np.diag([0.5, 0.25]))
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 6, 9])
+def test_inverses_match_numpy(n):
+    """Random matrices of conditions 1 to 1e6: ``inverses`` (compiled LU with partial pivoting)
+    equals ``np.linalg.inv`` to ``100 n EPS cond`` of its largest entry, and ``A A^-1 = I`` to
+    ``100 n EPS cond``; all flagged invertible."""
+    rng = np.random.default_rng(60 + n)
+    U, _ = np.linalg.qr(rng.normal(size=(40, n, n)))
+    V, _ = np.linalg.qr(rng.normal(size=(40, n, n)))
+    conditions = np.logspace(0, 6, 40)
+    A = U @ (np.logspace(0, -1, n)[None, :, None] ** np.log10(conditions)[:, None, None] * np.swapaxes(V, 1, 2))
+    inverse, invertible = inverses(A)
+    assert invertible.all()
+    for matrix, got, condition in zip(A, inverse, np.linalg.cond(A)):
+        reference = np.linalg.inv(matrix)
+        np.testing.assert_allclose(got, reference, rtol=0, atol=100 * n * EPS * condition * np.max(np.abs(reference)))
+        np.testing.assert_allclose(matrix @ got, np.eye(n), rtol=0, atol=100 * n * EPS * condition)
+
+
+def test_inverses_of_a_non_finite_matrix_stay_in_that_matrix():
+    """A NaN entry gives a non-finite inverse for that matrix (numpy's too); an infinite pivot
+    gives numpy's limit ``[[0, 0], [0, 1]]``; the others are exact: ``diag(2, 4)^-1 = diag(0.5,
+    0.25)``."""
+    A = np.array([[[np.nan, 1.0], [0.0, 1.0]], [[2.0, 0.0], [0.0, 4.0]], [[np.inf, 1.0], [1.0, 1.0]]])
+    inverse, _ = inverses(A)
+    assert not np.isfinite(inverse[0]).all()
+    np.testing.assert_array_equal(inverse[1], np.diag([0.5, 0.25]))
+    np.testing.assert_array_equal(inverse[2], np.linalg.inv(A[2]))

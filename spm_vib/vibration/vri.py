@@ -26,6 +26,7 @@ from ..conventions import DIRECTION_NAMES
 from ..errors import InvalidArgumentError, SpmVibError, check_choice
 from ..finite import finite_number, finite_vector, require_finite
 from ..options import NORMALISATIONS, OFFSET_MODES, Normalisation, Offset
+from ..stacked_linalg import inverses
 from .modes import Modes, ModesStack, _caught
 from .response import modal_receptances
 
@@ -111,7 +112,10 @@ def free_vri_from_shapes(
         static_offsets: ``|s_j|`` (..., n), in modal coordinates.
     """
     lam = _direction_weights(platform_shapes)
-    lam_inv = np.sum(np.linalg.inv(shapes) ** 2, axis=-1)
+    n = shapes.shape[-1]
+    inverse, invertible = inverses(shapes.reshape(-1, n, n))
+    inverse[~invertible] = np.nan  # no modal basis: the pose's VRI is not finite, and reported so
+    lam_inv = np.sum(inverse.reshape(shapes.shape) ** 2, axis=-1)
     dynamic = np.sqrt(c1**2 * lam_inv + c2**2 * lam_inv / omega**2)
     terms = dynamic - static_offsets if offset == "subtract" else dynamic + static_offsets
     return np.sqrt(lam * np.sum(terms**2, axis=-1, keepdims=True))
