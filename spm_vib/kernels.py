@@ -213,35 +213,47 @@ def closure_error(kind, R_a, p_a, R_b, p_b, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def add_closure_rows(kind, R_a, R_b, w, v, sign, out, column):  # pragma: no cover - compiled
+def closure_rotation_axes(kind, R_a, R_b):  # pragma: no cover - compiled
+    """The axes whose dot products with a column's angular velocity are the rotation rows of a
+    revolute closure (``z_a x x_b`` and ``z_a x y_b``, six floats); zeros for other kinds."""
+    if kind != 2:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    zx, zy, zz = R_a[0, 2], R_a[1, 2], R_a[2, 2]
+    ux, uy, uz, vx, vy, vz = R_b[0, 0], R_b[1, 0], R_b[2, 0], R_b[0, 1], R_b[1, 1], R_b[2, 1]
+    return zy * uz - zz * uy, zz * ux - zx * uz, zx * uy - zy * ux, zy * vz - zz * vy, zz * vx - zx * vz, zx * vy - zy * vx
+
+
+@njit(cache=True, inline="always")
+def add_closure_rows(kind, axes, w, v, sign, out, column):  # pragma: no cover - compiled
     """Add ``sign`` times one velocity column's rows of :func:`closure_error` to column
     ``column`` of ``out`` (n_equations, columns), for the column's angular velocity ``w`` and
     velocity ``v`` of the frame's origin (3-tuples; ``sign`` +1 for frame ``a``, -1 for ``b``).
 
     A weld's rotation rows are ``w`` (the rate of ``log3`` at the closed configuration); a
-    revolute's are ``(z_a x x_b) . w`` and ``(z_a x y_b) . w``.
+    revolute's are ``(z_a x x_b) . w`` and ``(z_a x y_b) . w`` (``axes``, :func:`closure_rotation_axes`).
+    Floats rather than array views cross these inlined calls: numba compiled the views 3-8 times slower.
     """
-    for a in range(3):
-        out[a, column] += sign * v[a]
+    out[0, column] += sign * v[0]
+    out[1, column] += sign * v[1]
+    out[2, column] += sign * v[2]
     if kind == 1:
-        for a in range(3):
-            out[3 + a, column] += sign * w[a]
+        out[3, column] += sign * w[0]
+        out[4, column] += sign * w[1]
+        out[5, column] += sign * w[2]
     elif kind == 2:
-        zx, zy, zz = R_a[0, 2], R_a[1, 2], R_a[2, 2]
-        for row in range(2):
-            ux, uy, uz = R_b[0, row], R_b[1, row], R_b[2, row]
-            tx, ty, tz = zy * uz - zz * uy, zz * ux - zx * uz, zx * uy - zy * ux  # z_a x (x_b or y_b)
-            out[3 + row, column] += sign * (tx * w[0] + ty * w[1] + tz * w[2])
+        out[3, column] += sign * (axes[0] * w[0] + axes[1] * w[1] + axes[2] * w[2])
+        out[4, column] += sign * (axes[3] * w[0] + axes[4] * w[1] + axes[5] * w[2])
 
 
 @njit(cache=True)
 def add_closure_rows_of_frame(kind, R_a, R_b, J, sign, out):  # pragma: no cover - compiled
     """:func:`add_closure_rows` for every column of a frame Jacobian ``J`` (6, nv) in Pinocchio's
     ``LOCAL_WORLD_ALIGNED`` order ``[v; w]``, into ``out`` (n_equations, nv)."""
+    axes = closure_rotation_axes(kind, R_a, R_b)
     for column in range(J.shape[1]):
         v = (J[0, column], J[1, column], J[2, column])
         w = (J[3, column], J[4, column], J[5, column])
-        add_closure_rows(kind, R_a, R_b, w, v, sign, out, column)
+        add_closure_rows(kind, axes, w, v, sign, out, column)
 
 
 @njit(cache=True, inline="always")
@@ -316,13 +328,13 @@ def _point_velocity(S, column, p):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _add_frame_columns(kind, R_a, R_b, p, columns, count, sign, S, screw_of, out):  # pragma: no cover - compiled
+def _add_frame_columns(kind, axes, p, columns, count, sign, S, screw_of, out):  # pragma: no cover - compiled
     """:func:`add_closure_rows` of the columns ``columns[:count]`` that move one frame of a closure
-    (at ``p``; ``sign`` +1 for frame ``a``, -1 for ``b``) by the screws ``S[:, screw_of[column]]``."""
+    (at ``p``, a 3-tuple; ``sign`` +1 for frame ``a``, -1 for ``b``) by the screws ``S[:, screw_of[column]]``."""
     for m in range(count):
         column = columns[m]
         w, v = _point_velocity(S, screw_of[column], p)
-        add_closure_rows(kind, R_a, R_b, w, v, sign, out, column)
+        add_closure_rows(kind, axes, w, v, sign, out, column)
 
 
 @njit(cache=True, inline="always")
@@ -330,8 +342,9 @@ def _add_closure_jacobian(kind, R_a, R_b, p_a, p_b, cols_a, n_a, cols_b, n_b, S,
     """Add one closure's rows of :func:`add_closure_rows` into ``out`` (its rows, c): column
     ``cols_a[m]`` (``m < n_a``) moves its frame ``a`` at ``p_a`` by the screw
     ``S[:, screw_of[cols_a[m]]]``, column ``cols_b[m]`` (``m < n_b``) its frame ``b`` at ``p_b``."""
-    _add_frame_columns(kind, R_a, R_b, p_a, cols_a, n_a, 1.0, S, screw_of, out)
-    _add_frame_columns(kind, R_a, R_b, p_b, cols_b, n_b, -1.0, S, screw_of, out)
+    axes = closure_rotation_axes(kind, R_a, R_b)
+    _add_frame_columns(kind, axes, (p_a[0], p_a[1], p_a[2]), cols_a, n_a, 1.0, S, screw_of, out)
+    _add_frame_columns(kind, axes, (p_b[0], p_b[1], p_b[2]), cols_b, n_b, -1.0, S, screw_of, out)
 
 
 @njit(cache=True)
@@ -466,7 +479,7 @@ def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, 
         for m in range(platform_cols.shape[0]):
             col = platform_cols[m]
             frame = 1 if code >= 6 else 0
-            w, v = _point_velocity(S, columns[col], pF[frame])
+            w, v = _point_velocity(S, columns[col], (pF[frame, 0], pF[frame, 1], pF[frame, 2]))
             if code < 3:
                 value = v[code]
             elif code >= 6:
