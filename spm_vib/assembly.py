@@ -37,6 +37,7 @@ from .pose import (
     Pose,
     format_coordinates,
     pose_coordinates,
+    trusted_pose,
     wrap_angle,
 )
 from .rotations import rotation_from_rpy
@@ -549,7 +550,7 @@ class AssemblyStack:
         if self.failures[i] is not None:
             raise self.failures[i]
         if i not in self._made:
-            pose = Pose(self.platform_positions[i].copy(), pin.rpy.matrixToRpy(self.platform_rotations[i]))
+            pose = trusted_pose(self.platform_positions[i], pin.rpy.matrixToRpy(self.platform_rotations[i]))  # finite: from an assembled q
             self._made[i] = Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(float(e) for e in self.closure_residuals[i]))
         return self._made[i]
 

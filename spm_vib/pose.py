@@ -7,7 +7,7 @@ its independent coordinates, a mapping from names in :data:`COORDINATE_NAMES` to
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -15,7 +15,7 @@ import pinocchio as pin
 
 from .errors import InvalidArgumentError
 
-__all__ = ["COORDINATE_NAMES", "Pose", "format_coordinates", "pose_coordinates", "wrap_angle"]
+__all__ = ["COORDINATE_NAMES", "Pose", "format_coordinates", "pose_coordinates", "trusted_pose", "wrap_angle"]
 
 #: Coordinates of a pose: the platform frame origin (m), its roll-pitch-yaw (rad) and the
 #: tool point in the world (m).
@@ -84,18 +84,25 @@ class Pose:
 
     def __repr__(self) -> str:
         # round-off (below 1e-12 m or rad) prints as 0, so that a message does not depend on it
-        x, y, z, r, p, yw = (0.0 if abs(v) < 1e-12 else v for v in (*self.position, *self.rpy))
+        x, y, z, r, p, yw = (0.0 if abs(v) < 1e-12 else v for v in (*self.position.tolist(), *self.rpy.tolist()))
         return f"Pose(x={x:.6g}, y={y:.6g}, z={z:.6g}, roll={r:.6g}, pitch={p:.6g}, yaw={yw:.6g})"
 
 
-def _restored_pose(values: tuple[float, ...]) -> Pose:
-    """The :class:`Pose` that :meth:`Pose.__reduce__` pickled (its values were checked when it was made)."""
+def trusted_pose(position: Sequence[float] | np.ndarray, rpy: Sequence[float] | np.ndarray) -> Pose:
+    """A :class:`Pose` of three finite numbers each that need no checks (a pose computed from an
+    assembled configuration, or a pickled one, checked when it was made): copied read-only,
+    without the checks of ``Pose.__post_init__``."""
     pose = object.__new__(Pose)
-    for name, part in (("position", values[0:3]), ("rpy", values[3:6])):
+    for name, part in (("position", position), ("rpy", rpy)):
         array = np.array(part, dtype=float)
         array.setflags(write=False)
         object.__setattr__(pose, name, array)
     return pose
+
+
+def _restored_pose(values: tuple[float, ...]) -> Pose:
+    """The :class:`Pose` that :meth:`Pose.__reduce__` pickled (its values were checked when it was made)."""
+    return trusted_pose(values[0:3], values[3:6])
 
 
 def pose_coordinates(pose: Pose, tool_point: np.ndarray) -> dict[str, float]:
