@@ -27,6 +27,7 @@ from spm_vib.assembly import assemble
 from spm_vib.kinematics import mechanism_kinematics
 from spm_vib.loading import load_description
 from spm_vib.pose import Pose
+from spm_vib.vibration.model import vibration_model
 
 VELOCITY_TOL = 1e-9
 
@@ -150,6 +151,31 @@ def test_link_velocities_match_pinocchio(robot_name, mechanism, poses):
         v_c = pin.getFrameVelocity(model, data, platform_com_frame, pin.LOCAL_WORLD_ALIGNED)
         np.testing.assert_allclose(v_c.angular, q_dot[0:3], rtol=0, atol=VELOCITY_TOL)
         np.testing.assert_allclose(v_c.linear, q_dot[3:6], rtol=0, atol=VELOCITY_TOL)
+
+
+def test_a_models_kinematics_made_when_read_match_pinocchio(robot_name, mechanism, poses):
+    """``VibrationModel.kinematics``, made from its stack's row only when read, at poses off
+    home: Pinocchio's joint Jacobians, and every body's twist and mass-centre velocity maps
+    against Pinocchio's frame velocities of the tree driven by a followable ``q_dot``."""
+    model_com, com_frames = com_model(mechanism)
+    rng = _rng(robot_name, 5)
+    for case in poses[1:4]:
+        model = vibration_model(mechanism, case.target, initial_q=case.config.q)
+        assert "kinematics" not in model.__dict__
+        kin = model.kinematics
+        assert model.kinematics is kin and kin.configuration is model.configuration
+        assert kin.label == model.label == f"{mechanism.name} at {model.configuration.pose}"
+        q = model.configuration.q
+        data = mechanism.model.createData()
+        pin.computeJointJacobians(mechanism.model, data, q)
+        np.testing.assert_allclose(kin.tree_jacobians, data.J, rtol=0, atol=VELOCITY_TOL)
+        q_dot = random_followable(kin, rng)
+        data = forward(model_com, q, kin.tree_velocity(q_dot))
+        for body in kin.bodies:
+            twist = swap(pin.getFrameVelocity(model_com, data, model_com.getFrameId(body.name, pin.BODY), pin.WORLD).vector)
+            np.testing.assert_allclose(body.twist_map @ q_dot, twist, rtol=0, atol=VELOCITY_TOL, err_msg=f"{body.name} pose {case.index}")
+            v_com = pin.getFrameVelocity(model_com, data, com_frames[body.name], pin.LOCAL_WORLD_ALIGNED).linear
+            np.testing.assert_allclose(body.com_velocity_map @ q_dot, v_com, rtol=0, atol=VELOCITY_TOL, err_msg=f"{body.name} pose {case.index}")
 
 
 def test_tree_velocity_satisfies_closure(robot_name, mechanism, poses):

@@ -147,13 +147,12 @@ class VibrationModel(StructuralModel):
         stiffness, damping, clearance: per wrench, in the spec's order.
         is_actuation: per wrench, True for actuation wrenches.
         gravity: the gravity acceleration the model was built with (m/s^2, world).
-        kinematics_source: the stack of poses ``kinematics`` is a row of, and the row (the
+        kinematics_source: the stack of poses :attr:`kinematics` is a row of, and the row (the
             compliant model is computed on that stack of one).
     """
 
     mechanism: Mechanism | None = None
     configuration: Configuration | None = None
-    kinematics: MechanismKinematics | None = None
     rows: Rows = "paper"
     metric: Metric = "mechanism"
     J: np.ndarray | None = None
@@ -167,6 +166,13 @@ class VibrationModel(StructuralModel):
     @property
     def wrench_names(self) -> tuple[str, ...]:
         return tuple(w.name for w in self.mechanism.wrenches)
+
+    @cached_property
+    def kinematics(self) -> MechanismKinematics:
+        """The chain kinematics at this pose: row ``kinematics_source[1]`` of its stack, made
+        when first read (most callers read only the matrices)."""
+        stack, row = self.kinematics_source
+        return stack.at(row)
 
     def structural(self, kind: ModelKind) -> StructuralModel:
         """The ``"overall"`` model (this one), the ``"ideal"`` one (:meth:`ideal`) or the
@@ -320,7 +326,6 @@ class ModelStack:
             clearance_force=self.clearance_force[i],
             mechanism=self.mechanism,
             configuration=self.assembly.configuration(i),
-            kinematics=self.kinematics.at(row),
             rows=self.rows,
             metric=self.metric,
             J=self.J[i],
