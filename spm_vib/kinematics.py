@@ -31,7 +31,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 import pinocchio as pin
@@ -339,27 +339,31 @@ def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) ->
     of reference points (..., 3) gives a stack (..., 6, 6).
     """
     check_choice("metric", metric, METRICS)
-    reference_point = np.asarray(reference_point, dtype=float)
-    B = np.zeros(reference_point.shape[:-1] + (6, 6))
-    B[..., 0:3, 0:3] = np.eye(3)
-    if metric == "world_origin":
-        B[..., 3:6, 3:6] = np.eye(3)
-        return B
-    B[..., 3:6, 0:3] = -skew(reference_point) / length
-    B[..., 3:6, 3:6] = np.eye(3) / length
-    return B
+    return _metric_pair(metric, np.asarray(reference_point, dtype=float), length)[0]
 
 
-def _metric_inverse(metric: str, reference_point: np.ndarray, length: float) -> np.ndarray:
-    """``B^-1`` of :func:`metric_weight` in closed form: ``[[I, 0], [skew(c), L I]]`` (stacked like it)."""
-    inverse = np.zeros(reference_point.shape[:-1] + (6, 6))
-    inverse[..., 0:3, 0:3] = np.eye(3)
-    if metric == "world_origin":
-        inverse[..., 3:6, 3:6] = np.eye(3)
-        return inverse
-    inverse[..., 3:6, 0:3] = skew(reference_point)
-    inverse[..., 3:6, 3:6] = length * np.eye(3)
-    return inverse
+def _metric_pair(metric: str, reference_point: np.ndarray, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """``B`` of :func:`metric_weight` and ``B^-1`` in closed form, ``[[I, 0], [skew(c), L I]]``
+    (stacked like ``reference_point``)."""
+    diagonals = _metric_diagonals(metric, length)
+    B, inverse = np.empty(reference_point.shape[:-1] + (6, 6)), np.empty(reference_point.shape[:-1] + (6, 6))
+    B[...], inverse[...] = diagonals
+    if metric != "world_origin":
+        S = skew(reference_point)
+        B[..., 3:6, 0:3], inverse[..., 3:6, 0:3] = -S / length, S
+    return B, inverse
+
+
+@lru_cache(maxsize=64)
+def _metric_diagonals(metric: str, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """The block-diagonal parts (6x6, read-only) of ``B`` and ``B^-1``: ``diag(I, I / L)`` and
+    ``diag(I, L I)`` (``I`` for ``"world_origin"``), fixed by the metric and length."""
+    B, inverse = np.eye(6), np.eye(6)
+    if metric != "world_origin":
+        B[3:6, 3:6], inverse[3:6, 3:6] = np.eye(3) / length, length * np.eye(3)
+    B.setflags(write=False)
+    inverse.setflags(write=False)
+    return B, inverse
 
 
 def _followable_basis(J_p: np.ndarray, projectors: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -615,15 +619,15 @@ def _chain_stack(
     return stack, solved.smallest
 
 
-def _members(group: ChainStack, n_poses: int, chains: Sequence[Chain]) -> list[ChainStack]:
+def _members(group: ChainStack, chains: Sequence[Chain]) -> list[ChainStack]:
     """Each chain of a group solved as one stack (poses major, chains minor): views."""
     size = len(chains)
     arrays = {name: getattr(group, name) for name in _PER_CHAIN_FIELDS}
     if size == 1:
         return [ChainStack(chain=chains[0], closure_platform=group.closure_platform, **arrays)]
-    split = {name: array.reshape(n_poses, size, *array.shape[1:]) for name, array in arrays.items()}
+    # chain j at pose n is row n * size + j: the rows j, j + size, ...
     return [
-        ChainStack(chain=chain, closure_platform=group.closure_platform, **{name: array[:, j] for name, array in split.items()})
+        ChainStack(chain=chain, closure_platform=group.closure_platform, **{name: array[j::size] for name, array in arrays.items()})
         for j, chain in enumerate(chains)
     ]
 
@@ -877,8 +881,7 @@ def kinematics_stack(
     )
     r_p = coms[:, 0]
     J_p = platform_twist_map(r_p, mechanism.robot_axes)
-    weight = metric_weight(metric, r_p, mechanism.characteristic_length)
-    weight_inverse = _metric_inverse(metric, r_p, mechanism.characteristic_length)
+    weight, weight_inverse = _metric_pair(metric, r_p, mechanism.characteristic_length)
     chains: list[ChainStack] = [None] * len(mechanism.chains)
     smallest = np.empty((len(mechanism.chains), n_poses))
     for layout, members, columns, frames in tables.groups:
@@ -893,9 +896,9 @@ def kinematics_stack(
             np.repeat(weight, c, axis=0) if c > 1 else weight,
             np.repeat(weight_inverse, c, axis=0) if c > 1 else weight_inverse,
         )
-        for j, (member, stack) in enumerate(zip(members, _members(group, n_poses, [mechanism.chains[m] for m in members]))):
+        for j, (member, stack) in enumerate(zip(members, _members(group, [mechanism.chains[m] for m in members]))):
             chains[member] = stack
-            smallest[member] = group_smallest.reshape(n_poses, c)[:, j]
+            smallest[member] = group_smallest[j::c]
     singular = np.isfinite(smallest)  # chains x poses
     for c, n in zip(*np.nonzero(singular)):  # the singular poses only, in chain order as the one-pose path raises
         if failures[n] is None:
