@@ -306,20 +306,22 @@ class _Tables:
         groups: dict[_Layout, list[int]] = {}
         for c, chain in enumerate(mechanism.chains):
             groups.setdefault(_layout(chain, self.frame_parents), []).append(c)
-        self.groups = [
-            (
-                layout,
-                members,
-                np.array([mechanism.chains[c].v_indices for c in members]),
-                np.array([[closure.chain_frame_id for closure in mechanism.chains[c].closures] for c in members], dtype=int),
+        # per group: its layout, chains, their velocity columns and closure frames, and its
+        # massive links: their rows in the group's link maps of a pose (member j's joint
+        # position k at j * n_joints + k) and their body indices
+        self.groups = []
+        for layout, members in groups.items():
+            massive = [(j * layout.n_joints + k, b) for j, c in enumerate(members) for b, (c2, k, _) in enumerate(self.links, 1) if c2 == c]
+            self.groups.append(
+                (
+                    layout,
+                    members,
+                    np.array([mechanism.chains[c].v_indices for c in members]),
+                    np.array([[closure.chain_frame_id for closure in mechanism.chains[c].closures] for c in members], dtype=int),
+                    np.array([row for row, _ in massive], dtype=int),
+                    np.array([b for _, b in massive], dtype=int),
+                )
             )
-            for layout, members in groups.items()
-        ]
-        # per chain: the joint positions of its massive links, and their body indices
-        self.massive = [
-            (np.array([k for c2, k, _ in self.links if c2 == c], dtype=int), np.array([b for b, (c2, _, _) in enumerate(self.links, 1) if c2 == c], dtype=int))
-            for c in range(len(mechanism.chains))
-        ]
 
 
 _tables = per_mechanism(_Tables)
@@ -884,7 +886,9 @@ def kinematics_stack(
     weight, weight_inverse = _metric_pair(metric, r_p, mechanism.characteristic_length)
     chains: list[ChainStack] = [None] * len(mechanism.chains)
     smallest = np.empty((len(mechanism.chains), n_poses))
-    for layout, members, columns, frames in tables.groups:
+    twist_maps = np.empty((n_poses, len(tables.mass), 6, 6))
+    twist_maps[:, 0] = J_p
+    for layout, members, columns, frames, link_rows, bodies in tables.groups:
         c = len(members)
         group, group_smallest = _chain_stack(
             layout,
@@ -899,14 +903,11 @@ def kinematics_stack(
         for j, (member, stack) in enumerate(zip(members, _members(group, [mechanism.chains[m] for m in members]))):
             chains[member] = stack
             smallest[member] = group_smallest[j::c]
+        twist_maps[:, bodies] = group.link_maps.reshape(n_poses, c * layout.n_joints, 6, 6)[:, link_rows] @ J_p[:, None]
     singular = np.isfinite(smallest)  # chains x poses
     for c, n in zip(*np.nonzero(singular)):  # the singular poses only, in chain order as the one-pose path raises
         if failures[n] is None:
             failures[n] = _singular(_label(mechanism, labels, configurations, n), mechanism.chains[c], smallest[c, n])
-    twist_maps = np.empty((n_poses, len(tables.mass), 6, 6))
-    twist_maps[:, 0] = J_p
-    for stack, (positions, bodies) in zip(chains, tables.massive):
-        twist_maps[:, bodies] = stack.link_maps[:, positions] @ J_p[:, None]
     return KinematicsStack(
         mechanism=mechanism,
         metric=metric,
