@@ -28,6 +28,7 @@ from ..errors import InvalidArgumentError, ModelError, SpmVibError, at_pose, che
 from ..finite import finite_number
 from ..kinematics import KinematicsStack, MechanismKinematics, body_joints, kinematics_stack
 from ..options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
+from ..per_mechanism import per_mechanism
 from ..tree_kinematics import tree_kinematics
 from ..wrench_system import deformation_jacobians, stiffness_failures
 from . import response, vri
@@ -429,6 +430,17 @@ def vibration_model(
     return vibration_model_stack(mechanism, assembly, rows=rows, gravity=gravity, constraint_stiffness_scale=constraint_stiffness_scale, metric=metric).at(0)
 
 
+def _spec_wrench_parameters(mechanism: Mechanism) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per wrench (m,), as the spec gives them: whether it is an actuation wrench, its stiffness,
+    damping and clearance."""
+    specs = [w.spec for w in mechanism.wrenches]
+    is_actuation = np.array([s.kind == "actuation" for s in specs], dtype=bool)
+    return is_actuation, np.array([s.stiffness for s in specs]), np.array([s.damping for s in specs]), np.array([s.clearance for s in specs])
+
+
+_wrench_parameters = per_mechanism(_spec_wrench_parameters)
+
+
 def _checked_arguments(gravity: np.ndarray, constraint_stiffness_scale: float, rows: Rows) -> np.ndarray:
     """Gravity (3,) as an array, after checking it and the other whole-model arguments.
 
@@ -480,11 +492,9 @@ def vibration_model_stack(
         J_done, failures_done = deformation_jacobians(kinematics, rows)
         failures_done = stiffness_failures(kinematics, J_done, failures_done)
         M_done, G_done = mass_matrix(kinematics), gravity_vector(kinematics, gravity)
-    specs = [w.spec for w in mechanism.wrenches]
-    is_actuation = np.array([s.kind == "actuation" for s in specs], dtype=bool)
-    stiffness = np.array([s.stiffness for s in specs]) * np.where(is_actuation, 1.0, constraint_stiffness_scale)
-    damping = np.array([s.damping for s in specs])
-    clearance = np.array([s.clearance for s in specs])
+    is_actuation, stiffness, damping, clearance = _wrench_parameters(mechanism)
+    stiffness = stiffness * np.where(is_actuation, 1.0, constraint_stiffness_scale)
+    is_actuation, damping, clearance = is_actuation.copy(), damping.copy(), clearance.copy()  # the model's own, not the cache's
 
     def spread(values: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
         full = np.full((n,) + shape, np.nan)
