@@ -202,6 +202,18 @@ def _target_list(targets: object) -> list:
         raise InvalidArgumentError(f"targets must be a sequence of targets (Pose objects or mappings of coordinates), got {type(targets).__name__}") from None
 
 
+def _spec_workspace_bounds(mechanism: Mechanism) -> tuple[list[str], np.ndarray, np.ndarray, list[int]]:
+    """The spec's workspace box: its coordinates, their lower and upper bounds, and their
+    columns in :data:`COORDINATE_NAMES`."""
+    workspace = mechanism.spec.workspace
+    names = list(workspace)
+    lower, upper = np.array([workspace[name] for name in names]).T
+    return names, lower, upper, [COORDINATE_NAMES.index(name) for name in names]
+
+
+_workspace_bounds = per_mechanism(_spec_workspace_bounds)
+
+
 def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.ndarray, list[AssemblyError | None]]:
     """Validate targets as :func:`check_target` does, all at once.
 
@@ -251,9 +263,8 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
     if given:
         every[np.array(given_index)[:, None], columns] = given
     if spec.workspace:
-        names = list(spec.workspace)
-        lower, upper = np.array([spec.workspace[name] for name in names]).T
-        bounded = every[:, [COORDINATE_NAMES.index(name) for name in names]]
+        names, lower, upper, bounded_columns = _workspace_bounds(mechanism)
+        bounded = every[:, bounded_columns]
         outside = (bounded < lower - 1e-12) | (bounded > upper + 1e-12)  # False where NaN (a failed target)
         for i, j in zip(*np.nonzero(outside)):  # per target, its coordinates in the workspace's order
             if failures[i] is None:
@@ -605,9 +616,8 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     values, failures = check_targets(mechanism, targets)
     names = target_coordinate_names(mechanism)
     six_dof = spec.independent_coordinates is None
-    q = np.array(
-        np.broadcast_to(mechanism.warm_start() if initial_q is None else _checked_start(mechanism, initial_q, n), (n, mechanism.model.nq)), dtype=float
-    )
+    q = np.empty((n, mechanism.model.nq))
+    q[:] = mechanism.warm_start() if initial_q is None else _checked_start(mechanism, initial_q, n)
     tree = tree_kinematics(mechanism)
     active = np.array([f is None for f in failures], dtype=bool)
     index = np.flatnonzero(active)
