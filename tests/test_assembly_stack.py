@@ -68,6 +68,9 @@ def test_stacked_configurations_close_every_loop_with_pinocchio(name):
         configuration = stack.configuration(i)
         np.testing.assert_allclose(configuration.pose.position, placement.translation, atol=1e-12)
         np.testing.assert_allclose(configuration.pose.rotation, placement.rotation, atol=1e-12)
+        pose = configuration.pose  # made without Pose's checks: a pose they pass, read-only as theirs
+        np.testing.assert_array_equal(pose.vector(), Pose(pose.position, pose.rpy).vector())
+        assert pose.position.shape == pose.rpy.shape == (3,) and not pose.position.flags.writeable and not pose.rpy.flags.writeable
         assert configuration.residual < RESIDUAL
 
 
