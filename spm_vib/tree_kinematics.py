@@ -147,12 +147,15 @@ class TreeKinematics:
     def frames(self, placements: TreePlacements, frame_ids: np.ndarray | None = None) -> FramePlacements:
         """World placement of the frames ``frame_ids`` (default every frame): ``data.oMf``
         after ``updateFramePlacements``, as ``(N, k, 3, 3)`` and ``(N, k, 3)`` (:func:`spm_vib.kernels.frames`)."""
-        frame_ids = np.arange(self.nframes) if frame_ids is None else np.asarray(frame_ids, dtype=np.int64)
         R, t = np.ascontiguousarray(placements.rotations, dtype=float), np.ascontiguousarray(placements.translations, dtype=float)
         if R.shape[1:] != (self.njoints, 3, 3) or t.shape != (R.shape[0], self.njoints, 3):
             raise InvalidArgumentError(f"joint placements must be arrays (N, {self.njoints}, 3, 3) and (N, {self.njoints}, 3), got {R.shape} and {t.shape}")
-        rotations, positions = np.empty((R.shape[0], frame_ids.size, 3, 3)), np.empty((R.shape[0], frame_ids.size, 3))
-        kernels.frames(R, t, self.frame_parents[frame_ids], self.frame_rotations[frame_ids], self.frame_translations[frame_ids], rotations, positions)
+        tables = (self.frame_parents, self.frame_rotations, self.frame_translations)  # every frame: the tables as they are
+        if frame_ids is not None:
+            frame_ids = np.asarray(frame_ids, dtype=np.int64)
+            tables = tuple(table[frame_ids] for table in tables)
+        rotations, positions = np.empty((R.shape[0], len(tables[0]), 3, 3)), np.empty((R.shape[0], len(tables[0]), 3))
+        kernels.frames(R, t, *tables, rotations, positions)
         return FramePlacements(rotations, positions)
 
     def joint_screws(self, placements: TreePlacements) -> np.ndarray:
