@@ -562,7 +562,7 @@ class AssemblyStack:
             raise self.failures[i]
         if i not in self._made:
             pose = trusted_pose(self.platform_positions[i], pin.rpy.matrixToRpy(self.platform_rotations[i]))  # finite: from an assembled q
-            self._made[i] = Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(float(e) for e in self.closure_residuals[i]))
+            self._made[i] = Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(self.closure_residuals[i].tolist()))
         return self._made[i]
 
 
