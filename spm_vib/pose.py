@@ -83,15 +83,16 @@ class Pose:
         return (_restored_pose, ((*self.position.tolist(), *self.rpy.tolist()),))
 
     def __repr__(self) -> str:
-        # round-off (below 1e-12 m or rad) prints as 0, so that a message does not depend on it
+        # round-off (below 1e-12 m or rad) prints as 0, so that a message does not depend on it;
+        # Python floats format as numpy's do, faster
         x, y, z, r, p, yw = (0.0 if abs(v) < 1e-12 else v for v in (*self.position.tolist(), *self.rpy.tolist()))
         return f"Pose(x={x:.6g}, y={y:.6g}, z={z:.6g}, roll={r:.6g}, pitch={p:.6g}, yaw={yw:.6g})"
 
 
 def trusted_pose(position: Sequence[float] | np.ndarray, rpy: Sequence[float] | np.ndarray) -> Pose:
-    """A :class:`Pose` of three finite numbers each that need no checks (a pose computed from an
-    assembled configuration, or a pickled one, checked when it was made): copied read-only,
-    without the checks of ``Pose.__post_init__``."""
+    """The :class:`Pose` of a position and roll-pitch-yaw known to be three finite numbers each
+    (computed from an assembled configuration, or a pickled pose checked when it was made):
+    copied read-only as ``Pose.__post_init__`` keeps them, without its checks."""
     pose = object.__new__(Pose)
     for name, part in (("position", position), ("rpy", rpy)):
         array = np.array(part, dtype=float)
