@@ -38,6 +38,7 @@ from .pose import (
     Pose,
     format_coordinates,
     pose_coordinates,
+    trusted_pose,
     wrap_angle,
 )
 from .rotations import rotation_from_rpy
@@ -202,6 +203,18 @@ def _target_list(targets: object) -> list:
         raise InvalidArgumentError(f"targets must be a sequence of targets (Pose objects or mappings of coordinates), got {type(targets).__name__}") from None
 
 
+def _spec_workspace_bounds(mechanism: Mechanism) -> tuple[list[str], np.ndarray, np.ndarray, list[int]]:
+    """The spec's workspace box: its coordinates, their lower and upper bounds, and their
+    columns in :data:`COORDINATE_NAMES`."""
+    workspace = mechanism.spec.workspace
+    names = list(workspace)
+    lower, upper = np.array([workspace[name] for name in names]).T
+    return names, lower, upper, [COORDINATE_NAMES.index(name) for name in names]
+
+
+_workspace_bounds = per_mechanism(_spec_workspace_bounds)
+
+
 def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.ndarray, list[AssemblyError | None]]:
     """Validate targets as :func:`check_target` does, all at once.
 
@@ -254,9 +267,8 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
         if mapped:
             every[np.array(mapped)[:, None], columns] = given
     if spec.workspace:
-        names = list(spec.workspace)
-        lower, upper = np.array([spec.workspace[name] for name in names]).T
-        bounded = every[:, [COORDINATE_NAMES.index(name) for name in names]]
+        names, lower, upper, bounded_columns = _workspace_bounds(mechanism)
+        bounded = every[:, bounded_columns]
         outside = (bounded < lower - 1e-12) | (bounded > upper + 1e-12)  # False where NaN (a failed target)
         for i, j in zip(*np.nonzero(outside)):  # per target, its coordinates in the workspace's order
             if failures[i] is None:
@@ -563,8 +575,8 @@ class AssemblyStack:
         if self.failures[i] is not None:
             raise self.failures[i]
         if i not in self._made:
-            pose = Pose(self.platform_positions[i].copy(), pin.rpy.matrixToRpy(self.platform_rotations[i]))
-            self._made[i] = Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(float(e) for e in self.closure_residuals[i]))
+            pose = trusted_pose(self.platform_positions[i], pin.rpy.matrixToRpy(self.platform_rotations[i]))  # finite: from an assembled q
+            self._made[i] = Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(self.closure_residuals[i].tolist()))
         return self._made[i]
 
 
@@ -618,9 +630,8 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     values, failures = check_targets(mechanism, targets)
     names = target_coordinate_names(mechanism)
     six_dof = spec.independent_coordinates is None
-    q = np.array(
-        np.broadcast_to(mechanism.warm_start() if initial_q is None else _checked_start(mechanism, initial_q, n), (n, mechanism.model.nq)), dtype=float
-    )
+    q = np.empty((n, mechanism.model.nq))
+    q[:] = mechanism.warm_start() if initial_q is None else _checked_start(mechanism, initial_q, n)
     tree = tree_kinematics(mechanism)
     active = np.array([f is None for f in failures], dtype=bool)
     index = np.flatnonzero(active)

@@ -31,7 +31,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 import pinocchio as pin
@@ -306,20 +306,22 @@ class _Tables:
         groups: dict[_Layout, list[int]] = {}
         for c, chain in enumerate(mechanism.chains):
             groups.setdefault(_layout(chain, self.frame_parents), []).append(c)
-        self.groups = [
-            (
-                layout,
-                members,
-                np.array([mechanism.chains[c].v_indices for c in members]),
-                np.array([[closure.chain_frame_id for closure in mechanism.chains[c].closures] for c in members], dtype=int),
+        # per group: its layout, chains, their velocity columns and closure frames, and its
+        # massive links: their rows in the group's link maps of a pose (member j's joint
+        # position k at j * n_joints + k) and their body indices
+        self.groups = []
+        for layout, members in groups.items():
+            massive = [(j * layout.n_joints + k, b) for j, c in enumerate(members) for b, (c2, k, _) in enumerate(self.links, 1) if c2 == c]
+            self.groups.append(
+                (
+                    layout,
+                    members,
+                    np.array([mechanism.chains[c].v_indices for c in members]),
+                    np.array([[closure.chain_frame_id for closure in mechanism.chains[c].closures] for c in members], dtype=int),
+                    np.array([row for row, _ in massive], dtype=int),
+                    np.array([b for _, b in massive], dtype=int),
+                )
             )
-            for layout, members in groups.items()
-        ]
-        # per chain: the joint positions of its massive links, and their body indices
-        self.massive = [
-            (np.array([k for c2, k, _ in self.links if c2 == c], dtype=int), np.array([b for b, (c2, _, _) in enumerate(self.links, 1) if c2 == c], dtype=int))
-            for c in range(len(mechanism.chains))
-        ]
 
 
 _tables = per_mechanism(_Tables)
@@ -339,27 +341,31 @@ def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) ->
     of reference points (..., 3) gives a stack (..., 6, 6).
     """
     check_choice("metric", metric, METRICS)
-    reference_point = np.asarray(reference_point, dtype=float)
-    B = np.zeros(reference_point.shape[:-1] + (6, 6))
-    B[..., 0:3, 0:3] = np.eye(3)
-    if metric == "world_origin":
-        B[..., 3:6, 3:6] = np.eye(3)
-        return B
-    B[..., 3:6, 0:3] = -skew(reference_point) / length
-    B[..., 3:6, 3:6] = np.eye(3) / length
-    return B
+    return _metric_pair(metric, np.asarray(reference_point, dtype=float), length)[0]
 
 
-def _metric_inverse(metric: str, reference_point: np.ndarray, length: float) -> np.ndarray:
-    """``B^-1`` of :func:`metric_weight` in closed form: ``[[I, 0], [skew(c), L I]]`` (stacked like it)."""
-    inverse = np.zeros(reference_point.shape[:-1] + (6, 6))
-    inverse[..., 0:3, 0:3] = np.eye(3)
-    if metric == "world_origin":
-        inverse[..., 3:6, 3:6] = np.eye(3)
-        return inverse
-    inverse[..., 3:6, 0:3] = skew(reference_point)
-    inverse[..., 3:6, 3:6] = length * np.eye(3)
-    return inverse
+def _metric_pair(metric: str, reference_point: np.ndarray, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """``B`` of :func:`metric_weight` and ``B^-1`` in closed form, ``[[I, 0], [skew(c), L I]]``
+    (stacked like ``reference_point``)."""
+    diagonals = _metric_diagonals(metric, length)
+    B, inverse = np.empty(reference_point.shape[:-1] + (6, 6)), np.empty(reference_point.shape[:-1] + (6, 6))
+    B[...], inverse[...] = diagonals
+    if metric != "world_origin":
+        S = skew(reference_point)
+        B[..., 3:6, 0:3], inverse[..., 3:6, 0:3] = -S / length, S
+    return B, inverse
+
+
+@lru_cache(maxsize=64)
+def _metric_diagonals(metric: str, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """The block-diagonal parts (6x6, read-only) of ``B`` and ``B^-1``: ``diag(I, I / L)`` and
+    ``diag(I, L I)`` (``I`` for ``"world_origin"``), fixed by the metric and length."""
+    B, inverse = np.eye(6), np.eye(6)
+    if metric != "world_origin":
+        B[3:6, 3:6], inverse[3:6, 3:6] = np.eye(3) / length, length * np.eye(3)
+    B.setflags(write=False)
+    inverse.setflags(write=False)
+    return B, inverse
 
 
 def _followable_basis(J_p: np.ndarray, projectors: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -615,15 +621,15 @@ def _chain_stack(
     return stack, solved.smallest
 
 
-def _members(group: ChainStack, n_poses: int, chains: Sequence[Chain]) -> list[ChainStack]:
+def _members(group: ChainStack, chains: Sequence[Chain]) -> list[ChainStack]:
     """Each chain of a group solved as one stack (poses major, chains minor): views."""
     size = len(chains)
     arrays = {name: getattr(group, name) for name in _PER_CHAIN_FIELDS}
     if size == 1:
         return [ChainStack(chain=chains[0], closure_platform=group.closure_platform, **arrays)]
-    split = {name: array.reshape(n_poses, size, *array.shape[1:]) for name, array in arrays.items()}
+    # chain j at pose n is row n * size + j: the rows j, j + size, ...
     return [
-        ChainStack(chain=chain, closure_platform=group.closure_platform, **{name: array[:, j] for name, array in split.items()})
+        ChainStack(chain=chain, closure_platform=group.closure_platform, **{name: array[j::size] for name, array in arrays.items()})
         for j, chain in enumerate(chains)
     ]
 
@@ -877,11 +883,12 @@ def kinematics_stack(
     )
     r_p = coms[:, 0]
     J_p = platform_twist_map(r_p, mechanism.robot_axes)
-    weight = metric_weight(metric, r_p, mechanism.characteristic_length)
-    weight_inverse = _metric_inverse(metric, r_p, mechanism.characteristic_length)
+    weight, weight_inverse = _metric_pair(metric, r_p, mechanism.characteristic_length)
     chains: list[ChainStack] = [None] * len(mechanism.chains)
     smallest = np.empty((len(mechanism.chains), n_poses))
-    for layout, members, columns, frames in tables.groups:
+    twist_maps = np.empty((n_poses, len(tables.mass), 6, 6))
+    twist_maps[:, 0] = J_p
+    for layout, members, columns, frames, link_rows, bodies in tables.groups:
         c = len(members)
         group, group_smallest = _chain_stack(
             layout,
@@ -893,17 +900,14 @@ def kinematics_stack(
             np.repeat(weight, c, axis=0) if c > 1 else weight,
             np.repeat(weight_inverse, c, axis=0) if c > 1 else weight_inverse,
         )
-        for j, (member, stack) in enumerate(zip(members, _members(group, n_poses, [mechanism.chains[m] for m in members]))):
+        for j, (member, stack) in enumerate(zip(members, _members(group, [mechanism.chains[m] for m in members]))):
             chains[member] = stack
-            smallest[member] = group_smallest.reshape(n_poses, c)[:, j]
+            smallest[member] = group_smallest[j::c]
+        twist_maps[:, bodies] = group.link_maps.reshape(n_poses, c * layout.n_joints, 6, 6)[:, link_rows] @ J_p[:, None]
     singular = np.isfinite(smallest)  # chains x poses
     for c, n in zip(*np.nonzero(singular)):  # the singular poses only, in chain order as the one-pose path raises
         if failures[n] is None:
             failures[n] = _singular(_label(mechanism, labels, configurations, n), mechanism.chains[c], smallest[c, n])
-    twist_maps = np.empty((n_poses, len(tables.mass), 6, 6))
-    twist_maps[:, 0] = J_p
-    for stack, (positions, bodies) in zip(chains, tables.massive):
-        twist_maps[:, bodies] = stack.link_maps[:, positions] @ J_p[:, None]
     return KinematicsStack(
         mechanism=mechanism,
         metric=metric,

@@ -28,6 +28,7 @@ from ..errors import InvalidArgumentError, ModelError, SpmVibError, at_pose, che
 from ..finite import finite_number
 from ..kinematics import KinematicsStack, MechanismKinematics, body_joints, kinematics_stack
 from ..options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
+from ..per_mechanism import per_mechanism
 from ..tree_kinematics import tree_kinematics
 from ..wrench_system import deformation_jacobians, stiffness_failures
 from . import response, vri
@@ -147,13 +148,12 @@ class VibrationModel(StructuralModel):
         stiffness, damping, clearance: per wrench, in the spec's order.
         is_actuation: per wrench, True for actuation wrenches.
         gravity: the gravity acceleration the model was built with (m/s^2, world).
-        kinematics_source: the stack of poses ``kinematics`` is a row of, and the row (the
+        kinematics_source: the stack of poses :attr:`kinematics` is a row of, and the row (the
             compliant model is computed on that stack of one).
     """
 
     mechanism: Mechanism | None = None
     configuration: Configuration | None = None
-    kinematics: MechanismKinematics | None = None
     rows: Rows = "paper"
     metric: Metric = "mechanism"
     J: np.ndarray | None = None
@@ -167,6 +167,13 @@ class VibrationModel(StructuralModel):
     @property
     def wrench_names(self) -> tuple[str, ...]:
         return tuple(w.name for w in self.mechanism.wrenches)
+
+    @cached_property
+    def kinematics(self) -> MechanismKinematics:
+        """The chain kinematics at this pose: row ``kinematics_source[1]`` of its stack, made
+        when first read (most callers read only the matrices)."""
+        stack, row = self.kinematics_source
+        return stack.at(row)
 
     def structural(self, kind: ModelKind) -> StructuralModel:
         """The ``"overall"`` model (this one), the ``"ideal"`` one (:meth:`ideal`) or the
@@ -320,7 +327,6 @@ class ModelStack:
             clearance_force=self.clearance_force[i],
             mechanism=self.mechanism,
             configuration=self.assembly.configuration(i),
-            kinematics=self.kinematics.at(row),
             rows=self.rows,
             metric=self.metric,
             J=self.J[i],
@@ -424,6 +430,17 @@ def vibration_model(
     return vibration_model_stack(mechanism, assembly, rows=rows, gravity=gravity, constraint_stiffness_scale=constraint_stiffness_scale, metric=metric).at(0)
 
 
+def _spec_wrench_parameters(mechanism: Mechanism) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per wrench (m,), as the spec gives them: whether it is an actuation wrench, its stiffness,
+    damping and clearance."""
+    specs = [w.spec for w in mechanism.wrenches]
+    is_actuation = np.array([s.kind == "actuation" for s in specs], dtype=bool)
+    return is_actuation, np.array([s.stiffness for s in specs]), np.array([s.damping for s in specs]), np.array([s.clearance for s in specs])
+
+
+_wrench_parameters = per_mechanism(_spec_wrench_parameters)
+
+
 def _checked_arguments(gravity: np.ndarray, constraint_stiffness_scale: float, rows: Rows) -> np.ndarray:
     """Gravity (3,) as an array, after checking it and the other whole-model arguments.
 
@@ -475,11 +492,9 @@ def vibration_model_stack(
         J_done, failures_done = deformation_jacobians(kinematics, rows)
         failures_done = stiffness_failures(kinematics, J_done, failures_done)
         M_done, G_done = mass_matrix(kinematics), gravity_vector(kinematics, gravity)
-    specs = [w.spec for w in mechanism.wrenches]
-    is_actuation = np.array([s.kind == "actuation" for s in specs], dtype=bool)
-    stiffness = np.array([s.stiffness for s in specs]) * np.where(is_actuation, 1.0, constraint_stiffness_scale)
-    damping = np.array([s.damping for s in specs])
-    clearance = np.array([s.clearance for s in specs])
+    is_actuation, stiffness, damping, clearance = _wrench_parameters(mechanism)
+    stiffness = stiffness * np.where(is_actuation, 1.0, constraint_stiffness_scale)
+    is_actuation, damping, clearance = is_actuation.copy(), damping.copy(), clearance.copy()  # the model's own, not the cache's
 
     def spread(values: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
         full = np.full((n,) + shape, np.nan)
