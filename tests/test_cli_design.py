@@ -76,8 +76,9 @@ def test_design_commands(tmp_path):
         rows = list(csv.reader(handle))[1:]
     for row in rows[::10]:
         w = 2 * np.pi * float(row[0])
-        expected = A[0] @ np.linalg.solve(gs.K - w * w * gs.M + 1j * w * gs.C, A.T[:, 5])
-        assert complex(float(row[3]), float(row[4])) == np.complex128(expected) or abs(complex(float(row[3]), float(row[4])) - expected) < 1e-9 * abs(expected)
+        response = A @ np.linalg.solve(gs.K - w * w * gs.M + 1j * w * gs.C, A.T[:, 5])
+        # the entry is a cross term, tiny against the direct one: round-off is relative to the largest
+        assert abs(complex(float(row[3]), float(row[4])) - response[0]) < 1e-9 * np.max(np.abs(response))
     assert (tmp_path / "frf.png").stat().st_size > 10_000
 
     # modes --energy: strain shares from J, k and the mode shapes; default output unchanged
