@@ -970,6 +970,33 @@ def link_maps(screws, inverse, supports, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def body_twist_maps(link_maps, rows, platform_map, bodies, out):  # pragma: no cover - compiled
+    """``out[n, bodies[i]] = link_maps[n, rows[i]] @ platform_map[n]`` (6 x 6 each): the twist
+    maps of massive links from their chains' link maps (``link_maps`` N x k x 6 x 6) and the
+    platform twist map ``J_p`` (N x 6 x 6), paper Eq. 9 times Eq. 5."""
+    for n in range(link_maps.shape[0]):
+        J = platform_map[n]
+        for i in range(rows.shape[0]):
+            L, T = link_maps[n, rows[i]], out[n, bodies[i]]
+            for a in range(6):
+                for b in range(6):
+                    T[a, b] = L[a, 0] * J[0, b] + L[a, 1] * J[1, b] + L[a, 2] * J[2, b] + L[a, 3] * J[3, b] + L[a, 4] * J[4, b] + L[a, 5] * J[5, b]
+
+
+@njit(cache=True)
+def point_velocity_maps(twist_maps, points, out):  # pragma: no cover - compiled
+    """``out[i] = J_v - r x J_w`` (3 x k) of each twist map ``twist_maps[i]`` (6 x k, rows
+    ``[w; v_o]``) and point ``points[i]`` (3,): the velocity of the point, ``v_o + w x r``."""
+    for i in range(twist_maps.shape[0]):
+        T, x, y, z = twist_maps[i], points[i, 0], points[i, 1], points[i, 2]
+        for k in range(T.shape[1]):
+            wx, wy, wz = T[0, k], T[1, k], T[2, k]
+            out[i, 0, k] = T[3, k] - (y * wz - z * wy)
+            out[i, 1, k] = T[4, k] - (z * wx - x * wz)
+            out[i, 2, k] = T[5, k] - (x * wy - y * wx)
+
+
+@njit(cache=True)
 def bodies_in_world(R, t, joints, lever, inertia, coms, inertias):  # pragma: no cover - compiled
     """Mass centres ``c = R_j l + t_j`` (m) into ``coms`` (N x b x 3) and world inertias
     ``R_j I R_j^T`` (kg m^2) into ``inertias`` (N x b x 3 x 3) of the bodies on the joints

@@ -74,7 +74,16 @@ def point_velocity_maps(twist_maps: np.ndarray, points: np.ndarray) -> np.ndarra
     """Velocity maps (..., 3, k) of body points ``r`` (..., 3; m) from the bodies' twist maps
     ``J`` (..., 6, k): ``rows 4-6 of J - skew(r) J_w``, i.e. ``v_r = v_o + w x r``
     (docs/method.md section 2); for the mass centres, ``J_v``."""
-    return twist_maps[..., 3:6, :] - skew(points) @ twist_maps[..., 0:3, :]
+    twist_maps, points = np.asarray(twist_maps, dtype=float), np.asarray(points, dtype=float)
+    shape = np.broadcast_shapes(twist_maps.shape[:-2], points.shape[:-1])
+    k = twist_maps.shape[-1]
+    out = np.empty(shape + (3, k))
+    kernels.point_velocity_maps(
+        np.ascontiguousarray(np.broadcast_to(twist_maps, shape + (6, k))).reshape(-1, 6, k),
+        np.ascontiguousarray(np.broadcast_to(points, shape + (3,))).reshape(-1, 3),
+        out.reshape(-1, 3, k),
+    )
+    return out
 
 
 @dataclass(frozen=True)
@@ -903,7 +912,7 @@ def kinematics_stack(
         for j, (member, stack) in enumerate(zip(members, _members(group, [mechanism.chains[m] for m in members]))):
             chains[member] = stack
             smallest[member] = group_smallest[j::c]
-        twist_maps[:, bodies] = group.link_maps.reshape(n_poses, c * layout.n_joints, 6, 6)[:, link_rows] @ J_p[:, None]
+        kernels.body_twist_maps(group.link_maps.reshape(n_poses, c * layout.n_joints, 6, 6), link_rows, J_p, bodies, twist_maps)
     singular = np.isfinite(smallest)  # chains x poses
     for c, n in zip(*np.nonzero(singular)):  # the singular poses only, in chain order as the one-pose path raises
         if failures[n] is None:
