@@ -17,8 +17,11 @@ whole tree) agrees with ``[0; v_c x w]`` and not with the opposite sign.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from . import kernels
 from .conventions import skew
 from .errors import ModelError
 from .kinematics import Body, ChainKinematics, KinematicsStack, MechanismKinematics
@@ -55,8 +58,17 @@ def body_mass_matrix(mass: np.ndarray, J_v: np.ndarray, J_w: np.ndarray, inertia
     (..., b, 3, 3; kg m^2): n x n (stacked as the maps are), in kg, kg m, kg m^2 as the
     coordinates mix rad and m. The platform coordinates' :func:`mass_matrix` and the compliant
     model's (:mod:`spm_vib.vibration.compliant`) are this sum."""
-    rows = J_v.shape[:-3] + (3 * len(mass), J_v.shape[-1])  # every body's three rows, stacked
-    return J_v.reshape(rows).swapaxes(-1, -2) @ (mass[:, None, None] * J_v).reshape(rows) + J_w.reshape(rows).swapaxes(-1, -2) @ (inertia @ J_w).reshape(rows)
+    mass, J_v, J_w, inertia = (np.asarray(a, dtype=float) for a in (mass, J_v, J_w, inertia))
+    stack, (b, n) = J_v.shape[:-3], (len(mass), J_v.shape[-1])
+    count, out = math.prod(stack), np.empty(stack + (n, n))
+    kernels.body_mass_matrices(
+        mass,
+        np.ascontiguousarray(J_v).reshape(count, b, 3, n),
+        np.ascontiguousarray(J_w).reshape(count, b, 3, n),
+        np.ascontiguousarray(np.broadcast_to(inertia, stack + (b, 3, 3))).reshape(count, b, 3, 3),
+        out.reshape(count, n, n),
+    )
+    return out
 
 
 def gravity_vector(kinematics: MechanismKinematics | KinematicsStack, gravity: np.ndarray = GRAVITY) -> np.ndarray:
@@ -72,7 +84,11 @@ def body_gravity_force(mass: np.ndarray, J_v: np.ndarray, gravity: np.ndarray = 
     """``sum_b m_b J_v^T g`` (n; stacked as ``J_v`` is): the generalised gravity force of bodies
     with masses ``m_b`` (b; kg) and mass-centre velocity maps ``J_v`` (..., b, 3, n) for gravity
     ``g`` (m/s^2, world), in the units of the n coordinates' forces (N, N m)."""
-    return np.einsum("b,...bki,k->...i", mass, J_v, np.asarray(gravity, dtype=float))
+    mass, J_v = np.asarray(mass, dtype=float), np.asarray(J_v, dtype=float)
+    stack, (b, n) = J_v.shape[:-3], (len(mass), J_v.shape[-1])
+    count, out = math.prod(stack), np.empty(stack + (n,))
+    kernels.body_gravity_forces(mass, np.ascontiguousarray(J_v).reshape(count, b, 3, n), np.asarray(gravity, dtype=float), out.reshape(count, n))
+    return out
 
 
 def load_vector(kinematics: MechanismKinematics, wrench: np.ndarray) -> np.ndarray:

@@ -997,6 +997,43 @@ def point_velocity_maps(twist_maps, points, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def body_mass_matrices(mass, J_v, J_w, inertia, out):  # pragma: no cover - compiled
+    """``out[i] = sum_b m_b J_v^T J_v + J_w^T I_b J_w`` for each stack entry ``i`` of the bodies'
+    velocity maps ``J_v``, ``J_w`` (N, b, 3, n) and world inertias (N, b, 3, 3), masses (b,):
+    the upper triangle summed body by body, then mirrored (exactly symmetric)."""
+    n = J_v.shape[3]
+    IJ = np.empty((3, n))
+    for i in range(J_v.shape[0]):
+        M = out[i]
+        M[:, :] = 0.0
+        for b in range(mass.shape[0]):
+            V, W, I, m = J_v[i, b], J_w[i, b], inertia[i, b], mass[b]
+            for a in range(3):
+                for k in range(n):
+                    IJ[a, k] = I[a, 0] * W[0, k] + I[a, 1] * W[1, k] + I[a, 2] * W[2, k]
+            for r in range(n):
+                for c in range(r, n):
+                    M[r, c] += m * (V[0, r] * V[0, c] + V[1, r] * V[1, c] + V[2, r] * V[2, c]) + (W[0, r] * IJ[0, c] + W[1, r] * IJ[1, c] + W[2, r] * IJ[2, c])
+        for r in range(n):
+            for c in range(r):
+                M[r, c] = M[c, r]
+
+
+@njit(cache=True)
+def body_gravity_forces(mass, J_v, gravity, out):  # pragma: no cover - compiled
+    """``out[i] = sum_b m_b J_v^T g`` for each stack entry ``i`` of the mass-centre velocity maps
+    ``J_v`` (N, b, 3, n), masses (b,) and gravity ``g`` (3,)."""
+    gx, gy, gz = gravity[0], gravity[1], gravity[2]
+    for i in range(J_v.shape[0]):
+        for k in range(J_v.shape[3]):
+            total = 0.0
+            for b in range(mass.shape[0]):
+                V = J_v[i, b]
+                total += mass[b] * (V[0, k] * gx + V[1, k] * gy + V[2, k] * gz)
+            out[i, k] = total
+
+
+@njit(cache=True)
 def bodies_in_world(R, t, joints, lever, inertia, coms, inertias):  # pragma: no cover - compiled
     """Mass centres ``c = R_j l + t_j`` (m) into ``coms`` (N x b x 3) and world inertias
     ``R_j I R_j^T`` (kg m^2) into ``inertias`` (N x b x 3 x 3) of the bodies on the joints
