@@ -28,7 +28,7 @@ import numpy as np
 from .allocator import keep_freed_memory
 from .assembly import Target, _target_list, assemble_from_neighbours
 from .conventions import DIRECTION_NAMES
-from .description.mechanism import Mechanism
+from .description.mechanism import Mechanism, share_with_forked_workers
 from .errors import (
     AssemblyError,
     DescriptionError,
@@ -533,13 +533,16 @@ def _run_chunks(
             out.put(start, _sweep_chunk(mechanism, targets[start : start + CHUNK_SIZE], n_modes, options, bar))
         return
     pool = None
-    per_task = 1  # a client's cluster balances chunk by chunk
+    n_tasks = len(starts)  # a client's cluster balances chunk by chunk
     if client is None:
         from concurrent.futures import ProcessPoolExecutor
 
+        share_with_forked_workers(mechanism)
         pool = client = ProcessPoolExecutor(max_workers=min(workers, len(starts)))
-        per_task = max(1, len(starts) // (TASKS_PER_WORKER * workers))
-    tasks = [starts[i : i + per_task] for i in range(0, len(starts), per_task)]
+        n_tasks = min(len(starts), TASKS_PER_WORKER * workers)
+    size, extra = divmod(len(starts), n_tasks)  # runs of chunks as even as they can be: no worker waits on a longer last one
+    bounds = [k * size + min(k, extra) for k in range(n_tasks + 1)]
+    tasks = [starts[bounds[k] : bounds[k + 1]] for k in range(n_tasks)]
     try:
         futures = [client.submit(_sweep_task, mechanism, [list(targets[s : s + CHUNK_SIZE]) for s in task], n_modes, options) for task in tasks]
         for task, future in zip(tasks, futures):

@@ -110,3 +110,20 @@ def test_poses_travel_to_workers_unchanged():
         assert np.array_equal(copy.vector(), values)
         with pytest.raises(ValueError, match="read-only"):
             copy.position[0] = 0.0
+
+
+def test_a_shared_mechanism_unpickles_as_itself():
+    """After ``share_with_forked_workers`` (which a local pool calls before it forks), unpickling
+    the robot in this process, as a forked worker would, gives the very object, its tables
+    built; a robot not shared unpickles as a new one with the same spec and home."""
+    import pickle
+
+    from spm_vib.description.mechanism import share_with_forked_workers
+    from spm_vib.loading import load_robot
+
+    shared, other = robot("tricept"), load_robot("gough_stewart")
+    share_with_forked_workers(shared)
+    assert pickle.loads(pickle.dumps(shared)) is shared
+    copy = pickle.loads(pickle.dumps(other))
+    assert copy is not other and copy.spec.name == other.spec.name and copy.urdf_xml == other.urdf_xml
+    assert np.array_equal(copy.home.q, other.home.q)

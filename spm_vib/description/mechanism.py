@@ -26,7 +26,17 @@ from .spec import ChainSpec, ClosureSpec, RobotSpec, WrenchSpec
 from .urdf_check import MAX_URDF_BYTES, check_urdf, tree_extent
 from .yaml_loader import decode_utf8, read_limited
 
-__all__ = ["ASSEMBLY_HOOKS", "CLOSURE_EQUATIONS", "CLOSURE_SCREWS", "TOOL_FRAME", "Chain", "Closure", "Mechanism", "ResolvedWrench"]
+__all__ = [
+    "ASSEMBLY_HOOKS",
+    "CLOSURE_EQUATIONS",
+    "CLOSURE_SCREWS",
+    "TOOL_FRAME",
+    "Chain",
+    "Closure",
+    "Mechanism",
+    "ResolvedWrench",
+    "share_with_forked_workers",
+]
 
 #: What :attr:`Mechanism.home` and :meth:`Mechanism.warm_start` call: installed by
 #: :mod:`spm_vib.assembly` when it is imported (``import spm_vib`` does). The description layer
@@ -48,16 +58,31 @@ _RESTORED: dict[bytes, Mechanism] = {}
 _RESTORED_MAX = 8
 
 
+def _digest(spec: RobotSpec, urdf_xml: str, urdf_source: str) -> bytes:
+    return hashlib.sha256(pickle.dumps((spec, urdf_xml, urdf_source))).digest()
+
+
+def _remember(key: bytes, mechanism: Mechanism) -> None:
+    if len(_RESTORED) >= _RESTORED_MAX:
+        _RESTORED.pop(next(iter(_RESTORED)))
+    _RESTORED[key] = mechanism
+
+
 def _restore(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mechanism:
-    key = hashlib.sha256(pickle.dumps((spec, urdf_xml, urdf_source))).digest()
+    key = _digest(spec, urdf_xml, urdf_source)
     mechanism = _RESTORED.get(key)
     if mechanism is None:
         mechanism = Mechanism(spec, urdf_xml, urdf_source)
         mechanism._home = home
-        if len(_RESTORED) >= _RESTORED_MAX:
-            _RESTORED.pop(next(iter(_RESTORED)))
-        _RESTORED[key] = mechanism
+        _remember(key, mechanism)
     return mechanism
+
+
+def share_with_forked_workers(mechanism: Mechanism) -> None:
+    """Let worker processes forked from this one after the call take ``mechanism`` itself (its
+    Pinocchio model and every table already built for it) when they unpickle it, rather than
+    build it again from its URDF."""
+    _remember(_digest(mechanism.spec, mechanism.urdf_xml, mechanism._urdf_source), mechanism)
 
 
 #: Name of the frame spm_vib adds to the platform at the spec's tool point.
