@@ -11,9 +11,10 @@ rates, less sensitive to other loads, are printed beside wall-clock ones):
 - the floor measured in the same run on the same poses: one ``computeJointJacobians`` per pose
   (Pinocchio's forward kinematics and joint Jacobians), ``J^T diag(k) J`` and the generalised
   6 x 6 eigenproblem ``K u = w^2 M u`` of all poses stacked (numpy's batched Cholesky and
-  triangular inverse, then the fastest symmetric eigen-solver at hand: the compiled Jacobi of
-  :func:`spm_vib.stacked_linalg.symmetric_eigen`, about four times faster than numpy's ``eigh``
-  on 6 x 6 stacks), and the ratio pipeline / floor;
+  inverse, then a symmetric eigen-solver), and the ratio pipeline / floor, for two floors: with
+  numpy's ``eigh`` (the floor as the issue defined it) and with the fastest eigen-solver at
+  hand, the compiled Jacobi of :func:`spm_vib.stacked_linalg.symmetric_eigen` (about four times
+  faster on 6 x 6 stacks, and what the pipeline now uses: the stricter ratio);
 - the CPU time per pose of each stage of one chunk (assembly, model, modes, VRI);
 - the latency of one ``vibration_model`` call (and of model + modes + VRI) at a pose off home;
 - the two-worker speed-up (``workers=2`` against one worker, wall clock, on 20,000 poses);
@@ -111,9 +112,10 @@ def timed(run: Callable[[], object], runs: int) -> tuple[float, float]:
     return statistics.median(wall), statistics.median(cpu)
 
 
-def floor(mechanism, targets, runs: int) -> tuple[float, float]:
+def floor(mechanism, targets, runs: int, eigen: Callable[[np.ndarray], object]) -> tuple[float, float]:
     """The arithmetic floor per pose (median wall, CPU; s): one computeJointJacobians per
-    pose, and J^T diag(k) J and the generalised eigenproblem of all poses stacked."""
+    pose, and J^T diag(k) J and the generalised eigenproblem of all poses stacked, its
+    symmetric part solved by ``eigen``."""
     models = [spm_vib.vibration_model(mechanism, t) for t in targets[:: max(1, len(targets) // 64)]]
     reps = -(-len(targets) // len(models))
     J = np.tile(np.array([m.J for m in models]), (reps, 1, 1))[: len(targets)]
@@ -128,7 +130,7 @@ def floor(mechanism, targets, runs: int) -> tuple[float, float]:
         K = J.transpose(0, 2, 1) @ (k[:, None] * J)
         L = np.linalg.cholesky(M)
         Linv = np.linalg.inv(L)
-        symmetric_eigen(Linv @ K @ Linv.transpose(0, 2, 1))
+        eigen(Linv @ K @ Linv.transpose(0, 2, 1))
 
     wall, cpu = timed(run, runs)
     return wall / len(targets), cpu / len(targets)
@@ -205,18 +207,21 @@ def main(argv: list[str] | None = None) -> None:
         "tricept": ("Tricept, 41 x 41 workspace grid", tricept_targets(robots["tricept"])),
         "gough_stewart": ("Gough-Stewart, 1,000 random poses", gough_targets(robots["gough_stewart"])),
     }
-    print(f"\n{'case':36s} {'model':9s} {'poses/s wall':>13s} {'poses/s CPU':>12s} {'us/pose CPU':>12s} {'floor us/pose':>14s} {'ratio':>7s}")
+    print("\nfloor: numpy's eigh (the issue's) / the compiled Jacobi (the fastest here); ratio = pipeline CPU / floor, against each")
+    print(f"{'case':36s} {'model':9s} {'poses/s wall':>13s} {'poses/s CPU':>12s} {'us/pose CPU':>12s} {'floor us/pose':>14s} {'ratio':>11s}")
     summary = {}
     for name, (label, targets) in cases.items():
         mechanism = robots[name]
-        _, floor_cpu = floor(mechanism, targets, args.runs)
+        _, floor_numpy = floor(mechanism, targets, args.runs, np.linalg.eigh)
+        _, floor_cpu = floor(mechanism, targets, args.runs, symmetric_eigen)
         for model in ("overall", "compliant"):
             result = sweep_poses(mechanism, targets, model=model, progress=False)  # warm-up
             assert result.ok.all(), result.failures()[:3]
             wall, cpu = timed(lambda m=mechanism, t=targets, k=model: sweep_poses(m, t, model=k, progress=False), args.runs)
             n = len(targets)
-            summary[name, model] = (n / wall, n / cpu, cpu / n / floor_cpu)
-            print(f"{label:36s} {model:9s} {n / wall:13.0f} {n / cpu:12.0f} {1e6 * cpu / n:12.1f} {1e6 * floor_cpu:14.2f} {cpu / n / floor_cpu:7.1f}")
+            summary[name, model] = (n / wall, n / cpu, cpu / n / floor_numpy, cpu / n / floor_cpu)
+            floors, ratios = f"{1e6 * floor_numpy:.2f} / {1e6 * floor_cpu:.2f}", f"{cpu / n / floor_numpy:.1f} / {cpu / n / floor_cpu:.1f}"
+            print(f"{label:36s} {model:9s} {n / wall:13.0f} {n / cpu:12.0f} {1e6 * cpu / n:12.1f} {floors:>14s} {ratios:>11s}")
     print(f"\nstages of one chunk of {CHUNK_SIZE} poses (CPU us/pose, overall model):")
     for name, (label, targets) in cases.items():
         parts = stages(robots[name], targets, args.runs)
@@ -238,9 +243,10 @@ def main(argv: list[str] | None = None) -> None:
     for row in memory("tricept", sizes):
         print(f"  {row['n']:7d} {row['rss_growth_mib']:19.1f} {row['result_arrays_mib']:18.2f} {row['rss_mib']:20.1f}")
     print("\nagainst the issue's targets (floors to aim at):")
-    for (name, model), (_wall_rate, cpu_rate, ratio) in summary.items():
+    for (name, model), (_wall_rate, cpu_rate, ratio_numpy, ratio) in summary.items():
         print(
-            f"  {name:14s} {model:9s} {cpu_rate:8.0f} poses/s/core (CPU) vs {TARGET_POSES_PER_SECOND:.0f}; {ratio:.0f} x the floor vs < {TARGET_FLOOR_RATIO:.0f} x"
+            f"  {name:14s} {model:9s} {cpu_rate:8.0f} poses/s/core (CPU) vs {TARGET_POSES_PER_SECOND:.0f}; "
+            f"{ratio_numpy:.1f} x the issue's floor, {ratio:.1f} x the fastest, vs < {TARGET_FLOOR_RATIO:.0f} x"
         )
     print(f"  one-pose target <= {TARGET_LATENCY_MS} ms; two-worker target >= {TARGET_SPEEDUP} x")
     if args.profile:
