@@ -360,13 +360,14 @@ class _Progress:
             else:
                 self._bar = tqdm(total=total, desc=label, unit="pose", file=sys.stderr)
 
-    def update(self, ok: bool) -> None:
-        self.count += 1
-        self.failed += not ok
+    def update(self, ok: np.ndarray) -> None:
+        """Count a run of poses done (``ok``: which of them succeeded)."""
+        self.count += len(ok)
+        self.failed += int(np.count_nonzero(~ok))
         if not self.enabled:
             return
         if self._bar is not None:
-            self._bar.update(1)
+            self._bar.update(len(ok))
             return
         now = time.monotonic()
         if now - self._last > 0.2 or self.count == self.total:
@@ -481,8 +482,7 @@ def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, 
                 if name in out.coordinates:
                     out.coordinates[name][i] = value
     if bar is not None:
-        for ok in out.ok:
-            bar.update(bool(ok))
+        bar.update(out.ok)
     return out
 
 
@@ -548,8 +548,7 @@ def _run_chunks(
         for task, future in zip(tasks, futures):
             for start, chunk in zip(task, future.result()):
                 out.put(start, chunk)
-                for ok in chunk.ok:
-                    bar.update(bool(ok))
+                bar.update(chunk.ok)
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
