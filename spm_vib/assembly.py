@@ -737,7 +737,7 @@ def _newton(system: ClosureSystem, q: np.ndarray, targets: np.ndarray) -> tuple[
     full steps, halved (down to 1e-6) until the residual norm decreases. Returns the
     configurations, their last state, whether each converged (residual below
     :data:`NEWTON_TOLERANCE`, or stalled below :data:`RESIDUAL_TOLERANCE`) and whether its
-    closure equations are certainly of full rank (the bound of :func:`_rank_failures`)."""
+    closure equations are certainly of full rank (the bound of :func:`spm_vib.kernels._certified`)."""
     q = np.array(q, dtype=float)
     n, r, c = q.shape[0], system.n_rows, system.columns.size
     targets = np.ascontiguousarray(targets, dtype=float)

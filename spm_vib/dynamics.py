@@ -23,7 +23,7 @@ import numpy as np
 
 from . import kernels
 from .conventions import skew
-from .errors import ModelError
+from .errors import InvalidArgumentError, ModelError
 from .kinematics import Body, ChainKinematics, KinematicsStack, MechanismKinematics
 from .screws import cross, lie_product, wrench_row
 
@@ -84,10 +84,12 @@ def body_gravity_force(mass: np.ndarray, J_v: np.ndarray, gravity: np.ndarray = 
     """``sum_b m_b J_v^T g`` (n; stacked as ``J_v`` is): the generalised gravity force of bodies
     with masses ``m_b`` (b; kg) and mass-centre velocity maps ``J_v`` (..., b, 3, n) for gravity
     ``g`` (m/s^2, world), in the units of the n coordinates' forces (N, N m)."""
-    mass, J_v = np.asarray(mass, dtype=float), np.asarray(J_v, dtype=float)
+    mass, J_v, gravity = np.asarray(mass, dtype=float), np.asarray(J_v, dtype=float), np.asarray(gravity, dtype=float)
+    if gravity.shape != (3,):
+        raise InvalidArgumentError(f"gravity must be three numbers (m/s^2), got shape {gravity.shape}")
     stack, (b, n) = J_v.shape[:-3], (len(mass), J_v.shape[-1])
     count, out = math.prod(stack), np.empty(stack + (n,))
-    kernels.body_gravity_forces(mass, np.ascontiguousarray(J_v).reshape(count, b, 3, n), np.asarray(gravity, dtype=float), out.reshape(count, n))
+    kernels.body_gravity_forces(mass, np.ascontiguousarray(J_v).reshape(count, b, 3, n), gravity, out.reshape(count, n))
     return out
 
 

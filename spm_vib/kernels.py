@@ -1,6 +1,7 @@
 """Compiled loops over a stack of configurations: the tree's forward kinematics, the
-assembly's closure equations, the bodies' mass centres and inertias in the world and the chains'
-inverses and link maps (numba, ``cache=True``).
+assembly's closure equations and Newton iteration, the bodies' mass centres and inertias in the
+world, the chains' inverses, link maps and body twist maps, the mass matrix and gravity force
+sums, and small stacked inverses (numba, ``cache=True``).
 
 The Pinocchio model's fixed data (joint parents, placements, axes; frame placements) comes in
 as arrays (:class:`~spm_vib.tree_kinematics.TreeKinematics` reads it once per robot); each
@@ -10,7 +11,7 @@ world-from-joint placements, screws ``[w; v_o]``, quaternions ``[x, y, z, w]``.
 
 The loops index their arrays without bounds checks: call them through the wrappers that check
 the shapes (:class:`~spm_vib.tree_kinematics.TreeKinematics`, :class:`~spm_vib.assembly.ClosureSystem`,
-:mod:`spm_vib.kinematics`).
+:mod:`spm_vib.kinematics`, :mod:`spm_vib.dynamics`, :mod:`spm_vib.stacked_linalg`).
 
 The closure formulas (:func:`closure_error`, :func:`add_closure_rows`) are the one statement
 of the equations of docs/method.md section 1: the assembly's kernel, the compliant model's
@@ -31,15 +32,22 @@ __all__ = [
     "add_closure_rows",
     "add_closure_rows_of_frame",
     "bodies_in_world",
+    "body_gravity_forces",
+    "body_mass_matrices",
+    "body_twist_maps",
     "closure_error",
     "closure_jacobians",
+    "closure_rotation_axes",
     "closure_system",
     "frames",
     "integrate",
+    "inverses",
     "joint_screws",
     "link_maps",
     "log3",
+    "newton",
     "placements",
+    "point_velocity_maps",
     "qr_with_inverse",
     "quaternions",
     "rpy",
@@ -608,9 +616,8 @@ def inverses(A, out, invertible):  # pragma: no cover - compiled
                 factor = LU[i, m]
                 for j in range(n):
                     X[i, j] -= factor * X[m, j]
-            scale = 1.0 / LU[i, i]
             for j in range(n):
-                X[i, j] *= scale
+                X[i, j] /= LU[i, i]
 
 
 @njit(cache=True, inline="always")
@@ -689,7 +696,8 @@ def _triangular_inverse_bound(LU, upper, x):  # pragma: no cover - compiled
             for j in range(first, last):
                 total += abs(LU[j, i] if transposed == 1 else LU[i, j]) * x[j]
             x[i] = total / abs(LU[i, i]) if upper else total
-            largest = max(largest, x[i])
+            if x[i] > largest or x[i] != x[i]:  # a NaN (from a NaN factor) stays: no bound
+                largest = x[i]
         product *= largest
     return np.sqrt(product)
 
@@ -715,9 +723,11 @@ def _certified(J, blocks, factored, change, ratio, x):  # pragma: no cover - com
         for i in range(n_rows[b]):
             for j in range(n_cols[b]):
                 norm += J[rows[b, i], cols[b, j]] ** 2
-        largest = max(largest, norm)
         LU, y = factors[b, : n_rows[b], : n_cols[b]], x[: n_rows[b]]
-        inverse_norm = max(inverse_norm, _triangular_inverse_bound(LU, True, y) * _triangular_inverse_bound(LU, False, y))
+        block_inverse = _triangular_inverse_bound(LU, True, y) * _triangular_inverse_bound(LU, False, y)
+        if not (np.isfinite(norm) and np.isfinite(block_inverse)):  # (max would drop a NaN)
+            return False
+        largest, inverse_norm = max(largest, norm), max(inverse_norm, block_inverse)
     bound = (1.0 / inverse_norm - change) / np.sqrt(largest)
     return np.isfinite(bound) and bound >= ratio
 
@@ -823,9 +833,9 @@ def newton(  # pragma: no cover - compiled
     start_factored = (np.empty_like(factored[0]), np.empty_like(factored[1]), np.zeros(n_blocks, dtype=np.bool_))
     start_factors_known = False
     codes, coordinate_row, platform_cols = coordinates
-    last_factored = factored  # the factors of the last step taken, from the Jacobian ...
+    last_factored = factored  # the factors of the last Jacobian factored, ...
     for n in range(q.shape[0]):
-        change = -1.0  # ... that differs from the current one by this much (|.|_F; none yet)
+        change = -1.0  # ... which differs from the current one by this much (|.|_F; none yet for this pose)
         at_start = _equal(q[n], start_q)
         if at_start:
             residual[n], jacobian[n], chain_errors[n] = start_residual, start_jacobian, start_errors
@@ -863,6 +873,7 @@ def newton(  # pragma: no cover - compiled
                     start_factored[0][:], start_factored[1][:], start_factored[2][:] = factored
                     start_factors_known = True
                 last_factored = factored
+            change = 0.0  # the factors are the current Jacobian's
             _solve_blocks(jacobian[n], residual[n], blocks, last_factored, step, solve_work)
             norm = _norm(residual[n])
             scale, accepted = 1.0, False

@@ -29,6 +29,7 @@ On twists a chain can follow, and for chains with six screws, both give the same
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -76,12 +77,12 @@ def point_velocity_maps(twist_maps: np.ndarray, points: np.ndarray) -> np.ndarra
     (docs/method.md section 2); for the mass centres, ``J_v``."""
     twist_maps, points = np.asarray(twist_maps, dtype=float), np.asarray(points, dtype=float)
     shape = np.broadcast_shapes(twist_maps.shape[:-2], points.shape[:-1])
-    k = twist_maps.shape[-1]
+    k, count = twist_maps.shape[-1], math.prod(shape)
     out = np.empty(shape + (3, k))
     kernels.point_velocity_maps(
-        np.ascontiguousarray(np.broadcast_to(twist_maps, shape + (6, k))).reshape(-1, 6, k),
-        np.ascontiguousarray(np.broadcast_to(points, shape + (3,))).reshape(-1, 3),
-        out.reshape(-1, 3, k),
+        np.ascontiguousarray(np.broadcast_to(twist_maps, shape + (6, k))).reshape(count, 6, k),
+        np.ascontiguousarray(np.broadcast_to(points, shape + (3,))).reshape(count, 3),
+        out.reshape(count, 3, k),
     )
     return out
 

@@ -37,7 +37,7 @@ _LANES = 64
 def inverses(matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Inverses of a stack of square matrices (N x n x n) and which exist (N, bool): Gaussian
     elimination with partial pivoting, compiled (:func:`spm_vib.kernels.inverses`; numpy's
-    batched ``inv`` costs about 1.5 us per 6 x 6 matrix in LAPACK's per-call overhead, and
+    batched ``inv`` costs about 1 us per 6 x 6 matrix in LAPACK's per-call overhead, and
     raises for the whole stack if one matrix is singular). An exactly singular matrix (a zero
     pivot) is left zero and flagged."""
     matrices = np.ascontiguousarray(matrices, dtype=float)

@@ -528,6 +528,8 @@ def _run_chunks(
     """Evaluate every chunk, here (one worker), in a process pool of ``workers`` or on
     ``client``; results are written in pose order whatever order the chunks finish in."""
     starts = _chunk_starts(len(targets))
+    if not starts:
+        return
     if client is None and (workers == 1 or len(starts) <= 1):
         for start in starts:
             out.put(start, _sweep_chunk(mechanism, targets[start : start + CHUNK_SIZE], n_modes, options, bar))

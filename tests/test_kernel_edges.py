@@ -242,3 +242,17 @@ def test_compliant_coordinates_where_the_platform_map_is_not_certified():
             internal = X[:, 6:]
             np.testing.assert_allclose(A @ internal, 0.0, rtol=0, atol=RELATIVE)
             np.testing.assert_allclose(internal.T @ internal, np.eye(size - 6), rtol=0, atol=RELATIVE)
+
+
+def test_a_jacobian_with_a_nan_is_never_certified():
+    """A NaN in one block (its own factors, or a nearby Jacobian's factors) is not certified
+    at any ratio: numba's ``max`` would drop the NaN, the certificate must not."""
+    rng = np.random.default_rng(7)
+    J, tables = _block_diagonal([rng.standard_normal((2, 2)), rng.standard_normal((2, 2))], 8)
+    assert _certified(J, tables, 1e-300)
+    broken = J.copy()
+    rows, _, cols, _ = tables
+    broken[rows[1, 0], cols[1, 1]] = np.nan
+    assert not _certified(broken, tables, 1e-300)
+    assert not _certified(J, tables, 1e-300, broken, 0.0)
+    assert not _certified(broken, tables, 1e-300, J, 0.0)

@@ -325,3 +325,40 @@ def test_vri_stack_failures():
             with pytest.raises(type(failure)):
                 result.pose(i)
     assert [i for i, failure in enumerate(result.failures) if failure is None] == [where["repeated"], 7]
+
+
+def test_vri_of_a_singular_modal_basis_is_a_reported_failure():
+    """Mode shapes with two equal columns (no inverse) make that pose's VRI a non-finite
+    result, reported for that pose (numpy's inv raised for the whole stack); the other poses
+    equal the closed form by hand (1e-10)."""
+    import dataclasses
+
+    rng = np.random.default_rng(12)
+    M, K, C = _stack(rng, 3, 6)
+    modes = undamped_modes_stack(M, K, C, "unit")
+    shapes = modes.shapes.copy()
+    shapes[1, :, 5] = shapes[1, :, 4]
+    broken = dataclasses.replace(modes, shapes=shapes)
+    basis = np.eye(6)
+    result = free_vri_stack(broken, basis, None, VriOptions())
+    assert type(result.failures[1]) is NonFiniteResultError and np.isnan(result.values[1]).all()
+    for i in (0, 2):
+        assert result.failures[i] is None
+        np.testing.assert_allclose(result.values[i], _vri_by_hand(M[i], K[i], basis, None, 1.0, 1.0, "subtract"), rtol=1e-10)
+
+
+def test_modes_of_an_eigenproblem_not_solved_are_a_reported_failure(monkeypatch):
+    """A symmetric eigenproblem that the Jacobi sweeps do not solve (here: no sweep allowed)
+    gives its pose a non-finite-modes failure, and a diagonal one (solved with no sweep) its
+    exact modes: ``omega^2 = K_ii / M_ii``."""
+    from spm_vib.stacked_linalg import symmetric_eigen
+    from spm_vib.vibration import modes as modes_module
+
+    monkeypatch.setattr(modes_module, "symmetric_eigen", lambda A: symmetric_eigen(A, max_sweeps=0))
+    rng = np.random.default_rng(13)
+    M, K, C = _stack(rng, 2, 6)
+    M[1], K[1] = np.diag([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]), np.diag([6.0, 10.0, 12.0, 12.0, 10.0, 6.0])
+    result = undamped_modes_stack(M, K, C, "unit")
+    assert type(result.failures[0]) is NonFiniteResultError
+    assert result.failures[1] is None
+    np.testing.assert_allclose(np.sort(result.omega[1] ** 2), np.sort(np.diag(K[1]) / np.diag(M[1])), rtol=1e-14)

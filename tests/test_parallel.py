@@ -127,3 +127,11 @@ def test_a_shared_mechanism_unpickles_as_itself():
     copy = pickle.loads(pickle.dumps(other))
     assert copy is not other and copy.spec.name == other.spec.name and copy.urdf_xml == other.urdf_xml
     assert np.array_equal(copy.home.q, other.home.q)
+
+
+def test_an_empty_sweep_on_a_client_or_workers_is_empty():
+    """No targets: an empty result, whatever runs the chunks (no task is sent)."""
+    mechanism = robot("tricept")
+    with ThreadPoolExecutor(1) as executor:
+        assert len(sweep_poses(mechanism, [], client=executor, progress=False).ok) == 0
+    assert len(sweep_poses(mechanism, [], workers=2, progress=False).ok) == 0

@@ -81,7 +81,9 @@ def _restore(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mec
 def share_with_forked_workers(mechanism: Mechanism) -> None:
     """Let worker processes forked from this one after the call take ``mechanism`` itself (its
     Pinocchio model and every table already built for it) when they unpickle it, rather than
-    build it again from its URDF."""
+    build it again from its URDF. Only a forked worker gains (Linux's default start method up
+    to Python 3.13; a spawned one builds the robot once, as before). In this process the robot
+    then unpickles (and deep-copies) as itself, as a robot restored here before does."""
     _remember(_digest(mechanism.spec, mechanism.urdf_xml, mechanism._urdf_source), mechanism)
 
 

@@ -169,9 +169,11 @@ class VibrationModel(StructuralModel):
         return tuple(w.name for w in self.mechanism.wrenches)
 
     @cached_property
-    def kinematics(self) -> MechanismKinematics:
+    def kinematics(self) -> MechanismKinematics | None:
         """The chain kinematics at this pose: row ``kinematics_source[1]`` of its stack, made
-        when first read (most callers read only the matrices)."""
+        when first read (most callers read only the matrices); None without a source."""
+        if self.kinematics_source is None:
+            return None
         stack, row = self.kinematics_source
         return stack.at(row)
 
