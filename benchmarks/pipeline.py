@@ -17,7 +17,10 @@ rates, less sensitive to other loads, are printed beside wall-clock ones):
   faster on 6 x 6 stacks, and what the pipeline now uses: the stricter ratio);
 - the CPU time per pose of each stage of one chunk (assembly, model, modes, VRI);
 - the latency of one ``vibration_model`` call (and of model + modes + VRI) at a pose off home;
-- the two-worker speed-up (``workers=2`` against one worker, wall clock, on 20,000 poses);
+- the two-worker speed-up (``workers=2`` against one worker, wall clock, on 20,000 and 100,000 poses), and
+  the machine's own two-core scaling: two independent one-worker processes side by side
+  against one alone (on a machine whose cores slow each other down, the ceiling of any
+  two-worker speed-up);
 - peak memory of a sweep at 10^2 .. 10^5 poses (each in a fresh process: max resident set
   size growth over the loaded robot; the poses go in chunks of ``spm_vib.sweep.CHUNK_SIZE``).
 
@@ -62,9 +65,10 @@ TARGET_POSES_PER_SECOND = 20000.0
 TARGET_FLOOR_RATIO = 10.0
 TARGET_LATENCY_MS = 1.0
 TARGET_SPEEDUP = 1.7
-#: Poses of the two-worker comparison: enough that the pool's start-up (a process per worker
-#: rebuilding the robot) is a small part of the run.
-SPEEDUP_POSES = 20000
+#: Poses of the two-worker comparison: 20,000 (about 1 s of one worker's work now, of which a
+#: process pool's start and stop, about 40-60 ms, is a tenth on two workers) and 100,000 (where
+#: it is a small part of the run, as 20,000 poses were when the pipeline was five times slower).
+SPEEDUP_POSES = (20000, 100000)
 
 
 def machine() -> dict[str, str]:
@@ -178,6 +182,31 @@ def memory_child(name: str, n: int) -> None:
     print(json.dumps({"n": n, "rss_growth_mib": (after - before) / 1024, "result_arrays_mib": arrays / 2**20, "rss_mib": after / 1024, "ok": int(result.n_ok)}))
 
 
+def scaling_child(name: str, delay: float) -> None:
+    """In a fresh process: wall seconds of a one-worker sweep of 20,000 poses of ``name``,
+    timed after ``delay`` s (so that two such processes start timing together), printed."""
+    mechanism = spm_vib.load_robot(name)
+    base = tricept_targets(mechanism) if name == "tricept" else gough_targets(mechanism)
+    targets = (base * (-(-SPEEDUP_POSES[0] // len(base))))[: SPEEDUP_POSES[0]]
+    sweep_poses(mechanism, base, progress=False)
+    time.sleep(max(0.0, delay - time.time()))
+    start = time.perf_counter()
+    sweep_poses(mechanism, targets, progress=False)
+    print(time.perf_counter() - start)
+
+
+def machine_scaling(name: str) -> float:
+    """The machine's own two-core scaling: twice the work of one process over the time two
+    independent one-worker processes take side by side (the most two workers can reach)."""
+
+    def run(copies: int) -> float:
+        at = time.time() + 10.0  # both past their start-up (imports, compiled kernels) by then
+        children = [subprocess.Popen([sys.executable, __file__, "--scaling-child", name, str(at)], stdout=subprocess.PIPE, text=True) for _ in range(copies)]
+        return max(float(child.communicate()[0].strip().splitlines()[-1]) for child in children)
+
+    return 2.0 * run(1) / run(2)
+
+
 def memory(name: str, sizes: list[int]) -> list[dict]:
     rows = []
     for n in sizes:
@@ -192,9 +221,13 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--memory-max", type=int, default=100000, help="largest sweep of the memory table (default 1e5)")
     parser.add_argument("--profile", action="store_true", help="print a pyinstrument profile of one Tricept sweep")
     parser.add_argument("--memory-child", nargs=2, help=argparse.SUPPRESS)
+    parser.add_argument("--scaling-child", nargs=2, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.memory_child:
         memory_child(args.memory_child[0], int(args.memory_child[1]))
+        return
+    if args.scaling_child:
+        scaling_child(args.scaling_child[0], float(args.scaling_child[1]))
         return
     if args.runs < 1:
         parser.error("--runs must be >= 1")
@@ -230,13 +263,17 @@ def main(argv: list[str] | None = None) -> None:
     for name, (label, targets) in cases.items():
         for what, seconds in latency(robots[name], targets[len(targets) // 3], args.runs).items():
             print(f"  {label:36s} {what:18s} {1e3 * seconds:7.3f} ms")
-    print(f"\ntwo workers (processes) against one, wall clock, each case repeated to {SPEEDUP_POSES:,} poses (a process pool's start-up is then small):")
+    print(f"\ntwo workers (processes) against one, wall clock, each case repeated to {' and '.join(f'{n:,}' for n in SPEEDUP_POSES)} poses:")
     for name, (label, targets) in cases.items():
-        many = (targets * (-(-SPEEDUP_POSES // len(targets))))[:SPEEDUP_POSES]
-        one = timed(lambda m=robots[name], t=many: sweep_poses(m, t, progress=False), args.runs)[0]
-        two = timed(lambda m=robots[name], t=many: sweep_poses(m, t, progress=False, workers=2), args.runs)[0]
-        print(f"  {label:36s} 1 worker {one:6.3f} s, 2 workers {two:6.3f} s: speed-up {one / two:.2f} x")
+        for n in SPEEDUP_POSES:
+            many = (targets * (-(-n // len(targets))))[:n]
+            one = timed(lambda m=robots[name], t=many: sweep_poses(m, t, progress=False), args.runs)[0]
+            two = timed(lambda m=robots[name], t=many: sweep_poses(m, t, progress=False, workers=2), args.runs)[0]
+            print(f"  {label:36s} {n:7,d} poses: 1 worker {one:6.3f} s, 2 workers {two:6.3f} s: speed-up {one / two:.2f} x")
     print(f"  (load average now {', '.join(f'{x:.2f}' for x in os.getloadavg())}: a speed-up needs a second idle core)")
+    print("  the machine's own scaling: two independent one-worker sweeps side by side against one alone (the most two workers can reach):")
+    for name, (label, _) in cases.items():
+        print(f"  {label:36s} {machine_scaling(name):.2f} x")
     sizes = [n for n in (100, 1000, 10000, 100000) if n <= args.memory_max]
     print(f"\npeak memory of a Tricept overall sweep (fresh process per size; chunks of {CHUNK_SIZE} poses):")
     print(f"  {'poses':>7s} {'max RSS growth MiB':>19s} {'result arrays MiB':>18s} {'process max RSS MiB':>20s}")
