@@ -439,7 +439,9 @@ class _SweepArrays:
 #: chunk starts from home, and a pose unreachable from there from the nearest pose of the chunk
 #: that assembled (:func:`~spm_vib.assembly.assemble_from_neighbours`), so the results do not
 #: depend on how many workers share the chunks (they are bit-identical for any ``workers``).
-CHUNK_SIZE = 256
+#: A chunk's Python and numpy calls cost about 1 ms whatever its size: 1,024 poses make that
+#: about 1 us per pose (256 made it 4), and a chunk's arrays stay within tens of MiB.
+CHUNK_SIZE = 1024
 
 
 def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, options: dict[str, Any], bar: _Progress | None = None) -> _SweepArrays:
