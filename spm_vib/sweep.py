@@ -560,8 +560,8 @@ def _run_chunks(
 
 #: Tasks per worker of a local process pool: each task is a run of chunks, so the robot and the
 #: call travel a few times per worker rather than once per chunk, and the workers still share
-#: the load evenly.
-TASKS_PER_WORKER = 4
+#: the load evenly (the last runs, of one chunk where there are few, end together).
+TASKS_PER_WORKER = 8
 
 
 def _sweep_task(mechanism: Mechanism, chunks: Sequence[Sequence[Target]], n_modes: int, options: dict[str, Any]) -> list[_SweepArrays]:
