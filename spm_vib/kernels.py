@@ -565,31 +565,34 @@ def _lu_factor(A, pivots):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _lu_substitute(LU, pivots, b, out):  # pragma: no cover - compiled
-    """``out = A^-1 b`` from :func:`_lu_factor`'s factors (``b`` is overwritten)."""
-    n = LU.shape[0]
-    for k in range(n):
-        p = pivots[k]
-        if p != k:
-            b[k], b[p] = b[p], b[k]
+def _lu_solve(LU, pivots, X):  # pragma: no cover - compiled
+    """``X <- A^-1 X`` in place (``X`` n x k) from :func:`_lu_factor`'s factors: the rows
+    swapped as the pivots were, then solved by ``L`` and by ``U`` row by row."""
+    n, k = X.shape
     for i in range(n):
-        total = b[i]
-        for j in range(i):
-            total -= LU[i, j] * b[j]
-        b[i] = total
-    for i in range(n - 1, -1, -1):
-        total = b[i]
-        for j in range(i + 1, n):
-            total -= LU[i, j] * out[j]
-        out[i] = total / LU[i, i]
+        p = pivots[i]
+        if p != i:
+            for j in range(k):
+                X[i, j], X[p, j] = X[p, j], X[i, j]
+    for i in range(n):  # L Y = P^T X
+        for m in range(i):
+            factor = LU[i, m]
+            for j in range(k):
+                X[i, j] -= factor * X[m, j]
+    for i in range(n - 1, -1, -1):  # U X = Y
+        for m in range(i + 1, n):
+            factor = LU[i, m]
+            for j in range(k):
+                X[i, j] -= factor * X[m, j]
+        for j in range(k):
+            X[i, j] /= LU[i, i]
 
 
 @njit(cache=True)
 def inverses(A, out, invertible):  # pragma: no cover - compiled
     """``out[k] = A[k]^-1`` for each square matrix of ``A`` (N, n, n): :func:`_lu_factor`, then
-    the identity's rows swapped as the pivots were and solved by ``L`` and ``U`` row by row;
-    ``invertible[k]`` False (and ``out[k]`` zero) where a pivot is exactly zero, as LAPACK's
-    ``getrf`` reports a singular matrix."""
+    :func:`_lu_solve` of the identity; ``invertible[k]`` False (and ``out[k]`` zero) where a
+    pivot is exactly zero, as LAPACK's ``getrf`` reports a singular matrix."""
     n = A.shape[1]
     LU, pivots = np.empty((n, n)), np.empty(n, dtype=np.int64)
     for k in range(A.shape[0]):
@@ -601,23 +604,7 @@ def inverses(A, out, invertible):  # pragma: no cover - compiled
             continue
         for i in range(n):
             X[i, i] = 1.0
-        for i in range(n):  # P^T I: the row swaps of the factorisation, in order
-            p = pivots[i]
-            if p != i:
-                for j in range(n):
-                    X[i, j], X[p, j] = X[p, j], X[i, j]
-        for i in range(n):  # L Y = P^T I
-            for m in range(i):
-                factor = LU[i, m]
-                for j in range(n):
-                    X[i, j] -= factor * X[m, j]
-        for i in range(n - 1, -1, -1):  # U X = Y
-            for m in range(i + 1, n):
-                factor = LU[i, m]
-                for j in range(n):
-                    X[i, j] -= factor * X[m, j]
-            for j in range(n):
-                X[i, j] /= LU[i, i]
+        _lu_solve(LU, pivots, X)
 
 
 @njit(cache=True, inline="always")
@@ -646,22 +633,24 @@ def _factor_blocks(J, blocks, factored):  # pragma: no cover - compiled
 def _solve_blocks(J, r, blocks, factored, step, work):  # pragma: no cover - compiled
     """The Gauss-Newton step ``-J^+ r`` block by independent block: from the LU factors of
     :func:`_factor_blocks` where a block is square and regular, the least-squares
-    (minimum-norm) solution otherwise. ``work``: (matrix, vector, solution) workspaces of the
-    largest block."""
+    (minimum-norm) solution otherwise. ``work``: (matrix, one-column right-hand side)
+    workspaces of the largest block."""
     rows, n_rows, cols, n_cols = blocks
     factors, pivots, regular = factored
-    work_A, work_r, work_x = work
+    work_A, work_r = work
     for b in range(n_rows.shape[0]):
-        rhs, x = work_r[: n_rows[b]], work_x[: n_cols[b]]
+        rhs = work_r[: n_rows[b]]
         for i in range(n_rows[b]):
-            rhs[i] = r[rows[b, i]]
+            rhs[i, 0] = r[rows[b, i]]
         if regular[b]:
-            _lu_substitute(factors[b, : n_rows[b], : n_cols[b]], pivots[b], rhs, x)
+            _lu_solve(factors[b, : n_rows[b], : n_cols[b]], pivots[b], rhs)
+            for j in range(n_cols[b]):
+                step[cols[b, j]] = -rhs[j, 0]
         else:
             A = _block(J, rows, n_rows, cols, n_cols, b, work_A)
-            x = np.linalg.lstsq(A.copy(), rhs.copy(), rcond=np.finfo(np.float64).eps * max(n_rows[b], n_cols[b]))[0]
-        for j in range(n_cols[b]):
-            step[cols[b, j]] = -x[j]
+            x = np.linalg.lstsq(A.copy(), rhs[:, 0].copy(), rcond=np.finfo(np.float64).eps * max(n_rows[b], n_cols[b]))[0]
+            for j in range(n_cols[b]):
+                step[cols[b, j]] = -x[j]
 
 
 @njit(cache=True, inline="always")
@@ -821,7 +810,7 @@ def newton(  # pragma: no cover - compiled
     step = np.zeros(c)
     q_trial = np.empty(q.shape[1])
     r_max, c_max, n_blocks = max(blocks[1].max(), 1), max(blocks[3].max(), 1), blocks[1].shape[0]
-    solve_work = (np.empty((r_max, c_max)), np.empty(r_max), np.empty(c_max))
+    solve_work, bound_work = (np.empty((r_max, c_max)), np.empty((r_max, 1))), np.empty(r_max)
     factored = (np.empty((n_blocks, r_max, c_max)), np.empty((n_blocks, r_max), dtype=np.int64), np.zeros(n_blocks, dtype=np.bool_))
     # The equations at the last start evaluated: a pose that starts from the same configuration
     # (e.g. every pose of a robot with fewer DOFs starts from home) differs only in its
@@ -907,10 +896,10 @@ def newton(  # pragma: no cover - compiled
         largest = _max_abs(residual[n])
         converged[n] = largest < tolerance or (_max_abs(chain_errors[n]) < residual_tolerance and largest < residual_tolerance)
         if converged[n]:  # certified from the last step's factors if they suffice, else from the last iterate's own
-            certified[n] = change >= 0.0 and _certified(jacobian[n], blocks, last_factored, change, ratio, solve_work[1])
+            certified[n] = change >= 0.0 and _certified(jacobian[n], blocks, last_factored, change, ratio, bound_work)
             if not certified[n]:
                 _factor_blocks(jacobian[n], blocks, factored)
-                certified[n] = _certified(jacobian[n], blocks, factored, 0.0, ratio, solve_work[1])
+                certified[n] = _certified(jacobian[n], blocks, factored, 0.0, ratio, bound_work)
 
 
 @njit(cache=True)
