@@ -988,12 +988,10 @@ def point_velocity_maps(twist_maps, points, out):  # pragma: no cover - compiled
     """``out[i] = J_v - r x J_w`` (3 x k) of each twist map ``twist_maps[i]`` (6 x k, rows
     ``[w; v_o]``) and point ``points[i]`` (3,): the velocity of the point, ``v_o + w x r``."""
     for i in range(twist_maps.shape[0]):
-        T, x, y, z = twist_maps[i], points[i, 0], points[i, 1], points[i, 2]
-        for k in range(T.shape[1]):
-            wx, wy, wz = T[0, k], T[1, k], T[2, k]
-            out[i, 0, k] = T[3, k] - (y * wz - z * wy)
-            out[i, 1, k] = T[4, k] - (z * wx - x * wz)
-            out[i, 2, k] = T[5, k] - (x * wy - y * wx)
+        point = (points[i, 0], points[i, 1], points[i, 2])
+        for k in range(twist_maps.shape[2]):
+            _, v = _point_velocity(twist_maps[i], k, point)  # a twist map's columns are screws [w; v_o]
+            out[i, 0, k], out[i, 1, k], out[i, 2, k] = v
 
 
 @njit(cache=True)
