@@ -383,11 +383,12 @@ class ClosureSystem:
         platform_cols = np.flatnonzero(supports[mechanism.platform_frame_id] | supports[mechanism.tool_frame_id])
         self.coordinate_layout = (np.arange(row, row + len(self.coordinates)), platform_cols)
         self.n_rows = row + len(self.coordinates)
-        self.block_groups = self._block_groups([(rows, np.union1d(a, b)) for rows, a, b in layout])
+        closure_columns = [(rows, np.union1d(a, b)) for rows, a, b in layout]  # per closure: its rows, the columns moving it
+        self.block_groups = self._block_groups(closure_columns)
         self._kernel_tables = self._tables(layout, platform_cols)
         rows_of_column = np.zeros(self.columns.size, dtype=int)  # the number of equations each unknown enters
-        for rows, a, b in layout:
-            rows_of_column[np.union1d(a, b)] += rows.size
+        for rows, cols in closure_columns:
+            rows_of_column[cols] += rows.size
         rows_of_column[platform_cols] += len(self.coordinates)
         self.newton_tables = self._newton_tables(rows_of_column)
 
