@@ -17,7 +17,9 @@ rates, less sensitive to other loads, are printed beside wall-clock ones):
   faster on 6 x 6 stacks, and what the pipeline now uses: the stricter ratio);
 - the CPU time per pose of each stage of one chunk (assembly, model, modes, VRI);
 - the latency of one ``vibration_model`` call (and of model + modes + VRI) at a pose off home;
-- the two-worker speed-up (``workers=2`` against one worker, wall clock, on 20,000 and 100,000 poses), and
+- the two-worker speed-up (``workers=2`` against one worker, wall clock, on 20,000 and 100,000
+  poses), on the pool a sweep keeps for the next (its workers warm) and on a new pool (the first
+  sweep after ``spm_vib.close_workers()``, paying the workers' start), and
   the machine's own two-core scaling: two independent one-worker processes side by side
   against one alone (on a machine whose cores slow each other down, the ceiling of any
   two-worker speed-up);
@@ -65,9 +67,8 @@ TARGET_POSES_PER_SECOND = 20000.0
 TARGET_FLOOR_RATIO = 10.0
 TARGET_LATENCY_MS = 1.0
 TARGET_SPEEDUP = 1.7
-#: Poses of the two-worker comparison: 20,000 (about 1 s of one worker's work now, of which a
-#: process pool's start and stop, about 40-60 ms, is a tenth on two workers) and 100,000 (where
-#: it is a small part of the run, as 20,000 poses were when the pipeline was five times slower).
+#: Poses of the two-worker comparison: 20,000 (about 0.8 s of one worker's work, of which a new
+#: pool's start, 70-90 ms, is a fifth on two workers) and 100,000 (where it is a small part).
 SPEEDUP_POSES = (20000, 100000)
 
 
@@ -207,6 +208,28 @@ def machine_scaling(name: str) -> float:
     return 2.0 * run(1) / run(2)
 
 
+def two_workers(mechanism, targets, runs: int) -> tuple[float, float, float]:
+    """Median wall seconds of a sweep on one worker, on two of the kept pool and on two of a new
+    pool, the three taken in turn in every run, so that a change of the host's load falls on all
+    three alike."""
+
+    def wall(run: Callable[[], object]) -> float:
+        start = time.perf_counter()
+        run()
+        return time.perf_counter() - start
+
+    sweep_poses(mechanism, targets[: CHUNK_SIZE * 2], progress=False, workers=2)  # the kept pool's workers warm
+    times = []
+    for _ in range(runs):
+        sweep_poses(mechanism, targets[:CHUNK_SIZE], progress=False)  # this process's copy-on-write after a fork, off the one-worker run
+        one = wall(lambda: sweep_poses(mechanism, targets, progress=False))
+        kept = wall(lambda: sweep_poses(mechanism, targets, progress=False, workers=2))
+        spm_vib.close_workers()
+        new = wall(lambda: sweep_poses(mechanism, targets, progress=False, workers=2))
+        times.append((one, kept, new))
+    return tuple(statistics.median(column) for column in zip(*times))
+
+
 def memory(name: str, sizes: list[int]) -> list[dict]:
     rows = []
     for n in sizes:
@@ -264,12 +287,14 @@ def main(argv: list[str] | None = None) -> None:
         for what, seconds in latency(robots[name], targets[len(targets) // 3], args.runs).items():
             print(f"  {label:36s} {what:18s} {1e3 * seconds:7.3f} ms")
     print(f"\ntwo workers (processes) against one, wall clock, each case repeated to {' and '.join(f'{n:,}' for n in SPEEDUP_POSES)} poses:")
+    print("  (kept pool: the pool the last sweep kept, workers warm; new pool: the first sweep after close_workers())")
     for name, (label, targets) in cases.items():
         for n in SPEEDUP_POSES:
             many = (targets * (-(-n // len(targets))))[:n]
-            one = timed(lambda m=robots[name], t=many: sweep_poses(m, t, progress=False), args.runs)[0]
-            two = timed(lambda m=robots[name], t=many: sweep_poses(m, t, progress=False, workers=2), args.runs)[0]
-            print(f"  {label:36s} {n:7,d} poses: 1 worker {one:6.3f} s, 2 workers {two:6.3f} s: speed-up {one / two:.2f} x")
+            one, kept, new = two_workers(robots[name], many, args.runs)
+            print(
+                f"  {label:36s} {n:7,d} poses: 1 worker {one:6.3f} s; 2 workers, kept pool {kept:6.3f} s: {one / kept:.2f} x, new pool {new:6.3f} s: {one / new:.2f} x"
+            )
     print(f"  (load average now {', '.join(f'{x:.2f}' for x in os.getloadavg())}: a speed-up needs a second idle core)")
     print("  the machine's own scaling: two independent one-worker sweeps side by side against one alone (the most two workers can reach):")
     for name, (label, _) in cases.items():

@@ -34,6 +34,7 @@ from .errors import (
     UnknownRobotError,
     UnreachablePoseError,
     UnstableModelError,
+    WorkerError,
     WorkloadError,
 )
 from .importers import import_robot
@@ -43,6 +44,7 @@ from .pose import Pose
 from .sweep import SweepResult, sweep_design, sweep_poses, workspace_grid
 from .vibration.model import StructuralModel, VibrationModel, vibration_model
 from .vibration.vri import VriOptions
+from .worker_pool import close_workers
 from .wrench_derivation import derived_wrench_system, wrenches_yaml
 
 __all__ = [
@@ -70,10 +72,12 @@ __all__ = [
     "UnstableModelError",
     "VibrationModel",
     "VriOptions",
+    "WorkerError",
     "WorkloadError",
     "assemble",
     "build_robot",
     "bundled_robot_names",
+    "close_workers",
     "derived_wrench_system",
     "import_robot",
     "load_description",

@@ -23,6 +23,7 @@ __all__ = [
     "UnknownRobotError",
     "UnreachablePoseError",
     "UnstableModelError",
+    "WorkerError",
     "WorkloadError",
     "at_pose",
     "check_choice",
@@ -122,6 +123,11 @@ class InvalidArgumentError(SpmVibError, ValueError):
 class WorkloadError(InvalidArgumentError):
     """A request whose estimated run time or memory is unreasonable; the message gives the
     estimate and the option that allows it."""
+
+
+class WorkerError(SpmVibError):
+    """A worker process of a sweep's local pool ended before it returned its chunks (killed, say
+    by the system when memory ran out); the sweep returns nothing rather than part of its poses."""
 
 
 class OutputPathError(SpmVibError):

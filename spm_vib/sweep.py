@@ -19,6 +19,7 @@ import json
 import sys
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from contextlib import ExitStack
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -46,6 +47,7 @@ from .rotations import rpy_from_rotation
 from .vibration.model import MODEL_KINDS, vibration_model, vibration_model_stack
 from .vibration.modes import undamped_modes_stack
 from .vibration.vri import VriOptions, free_vri_stack
+from .worker_pool import kept_pool
 from .wrench_system import ROW_KINDS
 
 __all__ = [
@@ -527,8 +529,9 @@ def _run_chunks(
     workers: int,
     client: Executor | None,
 ) -> None:
-    """Evaluate every chunk, here (one worker), in a process pool of ``workers`` or on
-    ``client``; results are written in pose order whatever order the chunks finish in."""
+    """Evaluate every chunk, here (one worker), in the kept process pool of ``workers``
+    (:mod:`spm_vib.worker_pool`) or on ``client``; results are written in pose order whatever
+    order the chunks finish in."""
     starts = _chunk_starts(len(targets))
     if not starts:
         return
@@ -536,26 +539,26 @@ def _run_chunks(
         for start in starts:
             out.put(start, _sweep_chunk(mechanism, targets[start : start + CHUNK_SIZE], n_modes, options, bar))
         return
-    pool = None
-    n_tasks = len(starts)  # a client's cluster balances chunk by chunk
-    if client is None:
-        from concurrent.futures import ProcessPoolExecutor
-
-        share_with_forked_workers(mechanism)
-        pool = client = ProcessPoolExecutor(max_workers=min(workers, len(starts)))
-        n_tasks = min(len(starts), TASKS_PER_WORKER * workers)
-    size, extra = divmod(len(starts), n_tasks)  # runs of chunks as even as they can be: no worker waits on a longer last one
-    bounds = [k * size + min(k, extra) for k in range(n_tasks + 1)]
-    tasks = [starts[bounds[k] : bounds[k + 1]] for k in range(n_tasks)]
-    try:
-        futures = [client.submit(_sweep_task, mechanism, [list(targets[s : s + CHUNK_SIZE]) for s in task], n_modes, options) for task in tasks]
-        for task, future in zip(tasks, futures):
-            for start, chunk in zip(task, future.result()):
-                out.put(start, chunk)
-                bar.update(chunk.ok)
-    finally:
-        if pool is not None:
-            pool.shutdown(cancel_futures=True)
+    with ExitStack() as stack:
+        n_tasks = len(starts)  # a client's cluster balances chunk by chunk
+        if client is None:
+            share_with_forked_workers(mechanism)
+            client = stack.enter_context(kept_pool(workers))
+            n_tasks = min(len(starts), TASKS_PER_WORKER * workers)
+        size, extra = divmod(len(starts), n_tasks)  # runs of chunks as even as they can be: no worker waits on a longer last one
+        bounds = [k * size + min(k, extra) for k in range(n_tasks + 1)]
+        tasks = [starts[bounds[k] : bounds[k + 1]] for k in range(n_tasks)]
+        futures = []
+        try:
+            for task in tasks:
+                futures.append(client.submit(_sweep_task, mechanism, [list(targets[s : s + CHUNK_SIZE]) for s in task], n_modes, options))
+            for task, future in zip(tasks, futures):
+                for start, chunk in zip(task, future.result()):
+                    out.put(start, chunk)
+                    bar.update(chunk.ok)
+        finally:
+            for future in futures:  # after a failure or an interrupt: the rest is not wanted
+                future.cancel()
 
 
 #: Tasks per worker of a local process pool: each task is a run of chunks, so the robot and the
@@ -606,7 +609,9 @@ def sweep_poses(
         offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
         c1, c2: sizes of the initial displacement and velocity in the VRI.
         progress: show a progress bar; ``None``: only if stderr is a terminal.
-        workers: processes to share the chunks (a local process pool; 1: this process).
+        workers: processes to share the chunks (1: this process). The local pool is kept for
+            the next sweep and ends after five idle minutes or at
+            :func:`~spm_vib.worker_pool.close_workers` (:mod:`spm_vib.worker_pool`).
         client: an :class:`Executor` to run the chunks on instead, e.g. a
             ``dask.distributed.Client`` of a cluster (README, "Sweeps on a cluster").
 

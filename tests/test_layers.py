@@ -43,6 +43,7 @@ LAYERS: dict[str, int] = {
     "spm_vib.loading": 7,
     "spm_vib.vibration.sensitivity": 8,  # rebuilds robots (loading) for design derivatives
     "spm_vib.sweep": 8,
+    "spm_vib.worker_pool": 8,  # the local process pool sweeps keep between calls
     "spm_vib.checks": 8,
     "spm_vib.plots": 8,
     "spm_vib.viewer": 8,

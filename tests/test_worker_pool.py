@@ -1,0 +1,149 @@
+"""The local process pool that sweeps keep between calls (spm_vib.worker_pool).
+
+A kept pool is reused by the next call that asks for as many workers, replaced when it has lost a
+worker or another size is asked for, ended when idle and by ``close_workers``; a worker lost during
+a call is a ``WorkerError``, and the pool after it works. A sweep on a kept pool forked before its
+robot was loaded (so the workers build that robot from its pickle) equals one worker, bit for bit.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+from _helpers import robot, sample_targets
+
+from spm_vib import worker_pool
+from spm_vib.errors import SpmVibError, WorkerError
+from spm_vib.pose import Pose
+from spm_vib.sweep import CHUNK_SIZE, sweep_poses
+from spm_vib.worker_pool import close_workers, kept_pool
+
+#: Seconds a test waits for a process to end or a pool to notice it before it fails.
+PATIENCE = 30.0
+
+
+def _pid_after(seconds: float) -> int:
+    time.sleep(seconds)
+    return os.getpid()
+
+
+def _pids(pool, n: int) -> set[int]:
+    """The process ids of the ``n`` workers of ``pool``: ``n`` tasks that each keep a worker busy
+    long enough for the others to take the rest."""
+    return {future.result() for future in [pool.submit(_pid_after, 0.5) for _ in range(n)]}
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as stat:  # an exited child not yet reaped is a zombie, not alive
+        return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
+
+
+def _wait_until(condition, what: str) -> None:
+    deadline = time.monotonic() + PATIENCE
+    while not condition():
+        assert time.monotonic() < deadline, f"{what} within {PATIENCE} s"
+        time.sleep(0.02)
+
+
+@pytest.fixture(autouse=True)
+def no_kept_pool():
+    close_workers()
+    yield
+    close_workers()
+
+
+def test_the_next_call_with_as_many_workers_reuses_the_pool():
+    with kept_pool(2) as first:
+        pids = _pids(first, 2)
+    with kept_pool(2) as second:
+        assert second is first and _pids(second, 2) == pids
+    assert len(pids) == 2 and all(_alive(pid) for pid in pids)
+
+
+def test_another_size_replaces_the_idle_pool_and_its_workers_end():
+    with kept_pool(2) as two:
+        pids = _pids(two, 2)
+    with kept_pool(3) as three:
+        assert three is not two and len(_pids(three, 3)) == 3
+    _wait_until(lambda: not any(_alive(pid) for pid in pids), "the replaced pool's workers ended")
+
+
+def test_a_pool_that_lost_a_worker_while_idle_is_replaced():
+    with kept_pool(2) as first:
+        victim = first.submit(os.getpid).result()
+    os.kill(victim, signal.SIGKILL)
+    _wait_until(lambda: not _alive(victim), "the killed worker gone")
+    with kept_pool(2) as second:
+        assert second is not first
+        assert second.submit(sum, [1, 2, 3]).result() == 6
+
+
+def test_a_worker_lost_during_a_call_is_a_worker_error_and_the_next_call_works():
+    with pytest.raises(WorkerError, match="worker process .* ended before it returned") as caught:
+        with kept_pool(2) as pool:
+            pool.submit(os._exit, 3).result()
+    assert isinstance(caught.value, SpmVibError)
+    with kept_pool(2) as after:
+        assert after is not pool and after.submit(abs, -4).result() == 4
+
+
+def test_an_idle_pool_ends_after_its_idle_time(monkeypatch):
+    monkeypatch.setattr(worker_pool, "IDLE_SECONDS", 0.2)
+    with kept_pool(2) as pool:
+        pids = _pids(pool, 2)
+    _wait_until(lambda: not any(_alive(pid) for pid in pids), "the idle pool's workers ended")
+    with kept_pool(2) as after:
+        assert after is not pool
+
+
+def test_close_workers_ends_the_workers():
+    with kept_pool(2) as pool:
+        pids = _pids(pool, 2)
+    close_workers()
+    assert not any(_alive(pid) for pid in pids)
+    close_workers()  # nothing kept: nothing to do
+
+
+def test_another_size_while_the_kept_pool_is_in_use_gets_a_pool_of_its_own():
+    held, release, kept = threading.Event(), threading.Event(), {}
+
+    def hold():
+        with kept_pool(2) as pool:
+            kept["pool"] = pool
+            held.set()
+            release.wait(PATIENCE)
+
+    holder = threading.Thread(target=hold)
+    holder.start()
+    try:
+        assert held.wait(PATIENCE)
+        with kept_pool(1) as own:
+            assert own is not kept["pool"] and own.submit(abs, -1).result() == 1
+    finally:
+        release.set()
+        holder.join(PATIENCE)
+    with kept_pool(2) as again:
+        assert again is kept["pool"]  # the one kept, untouched by the other call
+
+
+def test_a_robot_loaded_after_the_workers_forked_sweeps_as_in_one_process():
+    """The workers forked while sweeping the Tricept receive the Gough-Stewart as a pickle and
+    build it; the results equal one worker's exactly, failures and reasons included."""
+    tricept = robot("tricept")
+    sweep_poses(tricept, [t for t, _ in sample_targets(tricept, CHUNK_SIZE + 1, seed=3)], progress=False, workers=2)
+    gough = robot("gough_stewart")
+    targets = [t for t, _ in sample_targets(gough, CHUNK_SIZE + 5, seed=4)]
+    targets.insert(7, Pose.from_vector([5.0, 0.0, 0.8, 0.0, 0.0, 0.0]))  # outside its workspace
+    two, one = sweep_poses(gough, targets, progress=False, workers=2), sweep_poses(gough, targets, progress=False)
+    assert not two.ok[7] and two.error_types[7] == "PoseOutsideWorkspaceError" and two.ok.sum() == len(targets) - 1
+    assert two.reasons == one.reasons and np.array_equal(two.frequencies_hz, one.frequencies_hz, equal_nan=True)
+    assert np.array_equal(two.vri, one.vri, equal_nan=True)
