@@ -42,7 +42,7 @@ from .errors import (
 )
 from .kinematics import METRICS
 from .loading import load_description
-from .pose import COORDINATE_NAMES, Pose, pose_coordinates
+from .pose import COORDINATE_NAMES, Pose, pose_coordinates, trusted_poses
 from .rotations import rpy_from_rotation
 from .vibration.model import MODEL_KINDS, vibration_model, vibration_model_stack
 from .vibration.modes import undamped_modes_stack
@@ -551,7 +551,7 @@ def _run_chunks(
         futures = []
         try:
             for task in tasks:
-                futures.append(client.submit(_sweep_task, mechanism, [list(targets[s : s + CHUNK_SIZE]) for s in task], n_modes, options))
+                futures.append(client.submit(_sweep_task, mechanism, [_ChunkTargets(targets[s : s + CHUNK_SIZE]) for s in task], n_modes, options))
             for task, future in zip(tasks, futures):
                 for start, chunk in zip(task, future.result()):
                     out.put(start, chunk)
@@ -565,6 +565,18 @@ def _run_chunks(
 #: call travel a few times per worker rather than once per chunk, and the workers still share
 #: the load evenly (the last runs, of one chunk where there are few, end together).
 TASKS_PER_WORKER = 8
+
+
+class _ChunkTargets(list):
+    """A chunk's targets on their way to a worker. Poses pickle as one (N, 6) array rather than N
+    objects: a pickled Pose costs 3.4 us to restore, 8 % of a Gough-Stewart pose's work, where
+    :func:`~spm_vib.pose.trusted_poses` restores a chunk's at about 1 us each. Anything else
+    pickles as the list it is. Restored, it is a plain list."""
+
+    def __reduce__(self) -> tuple[Callable[..., list], tuple[Any, ...]]:
+        if self and all(type(target) is Pose for target in self):
+            return trusted_poses, (np.concatenate([[target.position for target in self], [target.rpy for target in self]], axis=1),)
+        return list, (list(self),)
 
 
 def _sweep_task(mechanism: Mechanism, chunks: Sequence[Sequence[Target]], n_modes: int, options: dict[str, Any]) -> list[_SweepArrays]:

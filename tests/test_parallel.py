@@ -112,6 +112,29 @@ def test_poses_travel_to_workers_unchanged():
             copy.position[0] = 0.0
 
 
+def test_a_chunk_of_targets_travels_to_workers_unchanged():
+    """A chunk as a pool sends it: Poses (packed as one array) come back as a list of Poses with
+    the same values, bit for bit, read-only; a chunk of mappings, or of mixed or bad targets
+    (kept for their failure messages), comes back as the very list."""
+    import pickle
+
+    from spm_vib.pose import Pose
+    from spm_vib.sweep import _ChunkTargets
+
+    rng = np.random.default_rng(12)
+    poses = [Pose.from_vector(values) for values in rng.uniform(-3.0, 3.0, size=(50, 6))]
+    back = pickle.loads(pickle.dumps(_ChunkTargets(poses)))
+    assert type(back) is list and len(back) == len(poses)
+    for pose, copy in zip(poses, back):
+        assert type(copy) is Pose and repr(copy) == repr(pose) and np.array_equal(copy.vector(), pose.vector())
+        assert copy.position.shape == copy.rpy.shape == (3,)
+        with pytest.raises(ValueError, match="read-only"):
+            copy.rpy[1] = 0.0
+    for chunk in ([{"tool_x": 0.1, "tool_y": -0.2, "tool_z": 1.2}], [poses[0], {"x": 1.0}], [poses[1], "not a target", None], []):
+        back = pickle.loads(pickle.dumps(_ChunkTargets(chunk)))
+        assert type(back) is list and repr(back) == repr(chunk)
+
+
 def test_a_shared_mechanism_unpickles_as_itself():
     """After ``share_with_forked_workers`` (which a local pool calls before it forks), unpickling
     the robot in this process, as a forked worker would, gives the very object, its tables
