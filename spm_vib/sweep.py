@@ -14,6 +14,7 @@ Results are :class:`SweepResult` objects: arrays per pose, the global VRI (Eq. 5
 from __future__ import annotations
 
 import csv
+import inspect
 import itertools
 import json
 import sys
@@ -515,46 +516,98 @@ def _check_workers(workers: Any, client: Any) -> int:
     return int(workers)
 
 
-def _chunk_starts(n_poses: int) -> range:
-    return range(0, n_poses, CHUNK_SIZE)
+@dataclass
+class _Job:
+    """One robot's sweep: its targets and options, and the arrays its chunks fill in pose order."""
+
+    mechanism: Mechanism
+    targets: list
+    n_modes: int
+    options: dict[str, Any]
+    out: _SweepArrays
+
+    @property
+    def starts(self) -> range:
+        """The first pose of each chunk."""
+        return range(0, len(self.targets), CHUNK_SIZE)
+
+    def chunk(self, start: int) -> list:
+        return self.targets[start : start + CHUNK_SIZE]
+
+    def result(self) -> SweepResult:
+        settings: VriOptions = self.options["vri"]
+        return SweepResult(
+            targets=self.targets,
+            coordinates=self.out.coordinates,
+            ok=self.out.ok,
+            reasons=self.out.reasons,
+            error_types=self.out.error_types,
+            frequencies_hz=self.out.frequencies,
+            vri=self.out.vri,
+            mode_shape_normalisation=settings.normalisation,
+            robot=self.mechanism.name,
+            model=self.options["model"],
+            rows=self.options["rows"],
+            metric=self.options["metric"],
+            gravity=settings.gravity,
+            clearance=settings.clearance,
+            offset=settings.offset,
+        )
 
 
-def _run_chunks(
-    mechanism: Mechanism,
-    targets: Sequence[Target],
-    n_modes: int,
-    options: dict[str, Any],
-    out: _SweepArrays,
-    bar: _Progress,
-    workers: int,
-    client: Executor | None,
-) -> None:
-    """Evaluate every chunk, here (one worker), in the kept process pool of ``workers``
-    (:mod:`spm_vib.worker_pool`) or on ``client``; results are written in pose order whatever
-    order the chunks finish in."""
-    starts = _chunk_starts(len(targets))
-    if not starts:
-        return
-    if client is None and (workers == 1 or len(starts) <= 1):
-        for start in starts:
-            out.put(start, _sweep_chunk(mechanism, targets[start : start + CHUNK_SIZE], n_modes, options, bar))
+def _job(mechanism: Mechanism, targets: Iterable[Target], model: str, rows: str, metric: str, settings: VriOptions) -> _Job:
+    """The sweep of ``targets``, options checked (:func:`sweep_poses` gives their meaning)."""
+    check_choice("model", model, MODEL_KINDS)
+    check_choice("rows", rows, ROW_KINDS)
+    check_choice("metric", metric, METRICS)
+    targets = _target_list(targets)
+    n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
+    options = {"model": model, "rows": rows, "metric": metric, "vri": settings}
+    return _Job(mechanism, targets, n_modes, options, _SweepArrays.empty(len(targets), n_modes))
+
+
+def _runs_of_chunks(jobs: Sequence[_Job], n_runs: int | None) -> list[tuple[_Job, range]]:
+    """The jobs' chunks as runs of a job's consecutive chunks, the unit of work sent out: one
+    run per chunk (``n_runs=None``), or about ``n_runs`` in all, shared among the jobs in
+    proportion to their chunks, each job's runs as even as they can be (no worker then waits
+    on a longer last one)."""
+    total = sum(len(job.starts) for job in jobs)
+    runs = []
+    for job in jobs:
+        starts = job.starts
+        if not starts:
+            continue
+        n = len(starts) if n_runs is None else min(len(starts), max(1, round(n_runs * len(starts) / total)))
+        size, extra = divmod(len(starts), n)
+        bounds = [k * size + min(k, extra) for k in range(n + 1)]
+        runs += [(job, starts[bounds[k] : bounds[k + 1]]) for k in range(n)]
+    return runs
+
+
+def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Executor | None) -> None:
+    """Evaluate every chunk of every job, here (one worker), in the kept process pool of
+    ``workers`` (:mod:`spm_vib.worker_pool`) or on ``client``; results are written in pose
+    order whatever order the chunks finish in."""
+    if client is None and (workers == 1 or sum(len(job.starts) for job in jobs) <= 1):
+        for job in jobs:
+            for start in job.starts:
+                job.out.put(start, _sweep_chunk(job.mechanism, job.chunk(start), job.n_modes, job.options, bar))
         return
     with ExitStack() as stack:
-        n_tasks = len(starts)  # a client's cluster balances chunk by chunk
+        n_runs = None  # a client's cluster balances chunk by chunk
         if client is None:
-            share_with_forked_workers(mechanism)
+            for job in jobs:
+                share_with_forked_workers(job.mechanism)
             client = stack.enter_context(kept_pool(workers))
-            n_tasks = min(len(starts), TASKS_PER_WORKER * workers)
-        size, extra = divmod(len(starts), n_tasks)  # runs of chunks as even as they can be: no worker waits on a longer last one
-        bounds = [k * size + min(k, extra) for k in range(n_tasks + 1)]
-        tasks = [starts[bounds[k] : bounds[k + 1]] for k in range(n_tasks)]
+            n_runs = TASKS_PER_WORKER * workers
+        runs = _runs_of_chunks(jobs, n_runs)
         futures = []
         try:
-            for task in tasks:
-                futures.append(client.submit(_sweep_task, mechanism, [_ChunkTargets(targets[s : s + CHUNK_SIZE]) for s in task], n_modes, options))
-            for task, future in zip(tasks, futures):
-                for start, chunk in zip(task, future.result()):
-                    out.put(start, chunk)
+            for job, run in runs:
+                futures.append(client.submit(_sweep_task, job.mechanism, [_ChunkTargets(job.chunk(s)) for s in run], job.n_modes, job.options))
+            for (job, run), future in zip(runs, futures):
+                for start, chunk in zip(run, future.result()):
+                    job.out.put(start, chunk)
                     bar.update(chunk.ok)
         finally:
             for future in futures:  # after a failure or an interrupt: the rest is not wanted
@@ -633,41 +686,15 @@ def sweep_poses(
     Raises:
         InvalidArgumentError: an option outside its valid set.
     """
-    check_choice("model", model, MODEL_KINDS)
-    check_choice("rows", rows, ROW_KINDS)
-    settings = VriOptions(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
-    check_choice("metric", metric, METRICS)
     workers = _check_workers(workers, client)
-    targets = _target_list(targets)
-    n_poses = len(targets)
-    n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
-    arrays = _SweepArrays.empty(n_poses, n_modes)
-    options = {"model": model, "rows": rows, "metric": metric, "vri": settings}
-    bar = _Progress(n_poses, f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
+    settings = VriOptions(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
+    job = _job(mechanism, targets, model, rows, metric, settings)
+    bar = _Progress(len(job.targets), f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
     try:
-        _run_chunks(mechanism, targets, n_modes, options, arrays, bar, workers, client)
+        _run_jobs([job], bar, workers, client)
     finally:
         bar.close()
-    return SweepResult(
-        targets=targets,
-        coordinates=arrays.coordinates,
-        ok=arrays.ok,
-        reasons=arrays.reasons,
-        error_types=arrays.error_types,
-        frequencies_hz=arrays.frequencies,
-        vri=arrays.vri,
-        mode_shape_normalisation=normalisation,
-        robot=mechanism.name,
-        model=model,
-        rows=rows,
-        metric=metric,
-        gravity=settings.gravity,
-        clearance=settings.clearance,
-        offset=offset,
-    )
-
-
-# --- design sweeps -----------------------------------------------------------------------
+    return job.result()
 
 
 @dataclass(frozen=True, eq=False)
@@ -738,8 +765,10 @@ def sweep_design(
         values: the parameter values.
         targets_fn: the targets for a rebuilt robot; default its 11 x 11
             :func:`workspace_grid`.
-        **sweep_kwargs: passed to :func:`sweep_poses`, e.g. ``workers=2`` or ``client=`` (each
-            value's poses are shared out; the results are the same as with one worker).
+        **sweep_kwargs: the options of :func:`sweep_poses`, e.g. ``model=``, ``workers=2`` or
+            ``client=``. The chunks of every value's poses are shared out together, so that
+            many small sweeps keep every worker busy; the results are the same as with one
+            worker.
 
     A value that gives an invalid robot (a description or assembly error of
     :func:`spm_vib.load_description`) does not stop the others: its result is ``None`` and its
@@ -753,5 +782,17 @@ def sweep_design(
     built = [_rebuilt(name, parameter, value) for value in values]
     mechanisms = [m if isinstance(m, Mechanism) else None for m in built]
     failures = [None if isinstance(m, Mechanism) else m for m in built]
-    results = [sweep_poses(m, targets_fn(m), **sweep_kwargs) if m is not None else None for m in mechanisms]
+    options = inspect.signature(sweep_poses).bind(None, (), **sweep_kwargs)  # as sweep_poses takes them (TypeError for a name it does not)
+    options.apply_defaults()
+    given = dict(options.arguments)
+    workers = _check_workers(given.pop("workers"), client := given.pop("client"))
+    progress = given.pop("progress")
+    settings = VriOptions(**{key: given.pop(key) for key in ("c1", "c2", "gravity", "clearance", "offset", "normalisation")})
+    jobs = [_job(m, targets_fn(m), given["model"], given["rows"], given["metric"], settings) if m is not None else None for m in mechanisms]
+    bar = _Progress(sum(len(job.targets) for job in jobs if job), f"{name} design sweep", sys.stderr.isatty() if progress is None else bool(progress))
+    try:
+        _run_jobs([job for job in jobs if job], bar, workers, client)
+    finally:
+        bar.close()
+    results = [job.result() if job else None for job in jobs]
     return DesignSweep(robot=name, parameter=parameter, values=values, results=results, mechanisms=mechanisms, failures=failures)

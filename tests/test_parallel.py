@@ -70,12 +70,45 @@ def test_dask_local_cluster_equals_one_process(targets, one_worker):
 
 
 def test_design_sweep_with_two_workers():
-    def grid(mechanism):
-        return workspace_grid(mechanism, 3)[0]
+    """Three values' sweeps (a 2 m platform radius gives no robot) of one chunk each go to the
+    two workers together; each equals that value's one-worker sweep."""
 
-    a = sweep_design("tricept", "platform_radius", [0.13], targets_fn=grid, progress=False, workers=2)
-    b = sweep_design("tricept", "platform_radius", [0.13], targets_fn=grid, progress=False)
-    _same(a[0], b[0])
+    def grid(mechanism):
+        return workspace_grid(mechanism, 5)[0]
+
+    values = [0.125, 2.0, 0.13, 0.135]
+    two = sweep_design("tricept", "platform_radius", values, targets_fn=grid, progress=False, workers=2, model="ideal")
+    one = sweep_design("tricept", "platform_radius", values, targets_fn=grid, progress=False, model="ideal")
+    assert two.results[1] is None and type(two.failures[1]) is type(one.failures[1]) and str(two.failures[1]) == str(one.failures[1])
+    for k in (0, 2, 3):
+        assert two[k].model == "ideal" and two[k].n_poses == 25 and two[k].ok.all()
+        _same(two[k], one[k])
+    assert len({float(two[k].first_frequency_hz[0]) for k in (0, 2, 3)}) == 3  # three robots, not one swept thrice
+
+
+def test_chunks_go_out_in_even_runs_of_one_robot_each():
+    """Every chunk of every job goes out once, in order, in runs of one job's consecutive chunks,
+    as many runs as asked for shared in proportion to the jobs' chunks, a job's runs within one
+    chunk of each other's length; a client gets one run per chunk."""
+    from types import SimpleNamespace
+
+    from spm_vib.sweep import _runs_of_chunks
+
+    jobs = [SimpleNamespace(starts=range(0, n * CHUNK_SIZE, CHUNK_SIZE)) for n in (20, 0, 1, 7)]
+    for n_runs in (None, 1, 4, 16, 100):
+        runs = _runs_of_chunks(jobs, n_runs)
+        for job in jobs:
+            mine = [run for owner, run in runs if owner is job]
+            assert [s for run in mine for s in run] == list(job.starts)
+            assert all(len(run) for run in mine) and max(map(len, mine), default=0) - min(map(len, mine), default=0) <= 1
+        if n_runs is None:
+            assert len(runs) == 28
+    assert [len([r for o, r in _runs_of_chunks(jobs, 16) if o is job]) for job in jobs] == [
+        11,
+        0,
+        1,
+        4,
+    ]  # 16 x 20/28, 16 x 1/28, 16 x 7/28, rounded (at least 1)
 
 
 def test_map_workers(tmp_path, capsys):
