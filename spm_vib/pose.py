@@ -15,7 +15,7 @@ import pinocchio as pin
 
 from .errors import InvalidArgumentError
 
-__all__ = ["COORDINATE_NAMES", "Pose", "format_coordinates", "pose_coordinates", "trusted_pose", "trusted_poses", "wrap_angle"]
+__all__ = ["COORDINATE_NAMES", "Pose", "format_coordinates", "pose_coordinates", "poses_from_vectors", "trusted_pose", "wrap_angle"]
 
 #: Coordinates of a pose: the platform frame origin (m), its roll-pitch-yaw (rad) and the
 #: tool point in the world (m).
@@ -38,7 +38,7 @@ class Pose:
     def __post_init__(self) -> None:
         for name in ("position", "rpy"):
             try:
-                value = np.asarray(getattr(self, name), dtype=float).reshape(-1)
+                value = np.array(getattr(self, name), dtype=float).reshape(-1)  # a copy: the caller's array may change
             except (TypeError, ValueError):
                 raise InvalidArgumentError(f"Pose.{name} must be three finite numbers, got {getattr(self, name)!r}") from None
             if value.shape != (3,) or not np.all(np.isfinite(value)):
@@ -101,11 +101,22 @@ def trusted_pose(position: Sequence[float] | np.ndarray, rpy: Sequence[float] | 
     return pose
 
 
-def trusted_poses(vectors: np.ndarray) -> list[Pose]:
+def poses_from_vectors(vectors: np.ndarray) -> list[Pose]:
     """The :class:`Pose` of each row ``[x, y, z, roll, pitch, yaw]`` (m, rad) of ``vectors``
-    (N, 6), rows known to be finite (poses checked when they were made): their values are views
-    of one read-only copy of ``vectors``, three times faster than :func:`trusted_pose` each."""
-    rows = np.array(vectors, dtype=float)
+    (N, 6): checked as one array and their values views of one read-only copy, three times
+    faster than :func:`trusted_pose` each (as a sweep's chunk of poses travels to a worker).
+
+    Raises:
+        InvalidArgumentError: not an (N, 6) array of finite numbers.
+    """
+    try:
+        rows = np.array(vectors, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"pose vectors are an (N, 6) array of numbers [x, y, z, roll, pitch, yaw], got {type(vectors).__name__}") from None
+    if rows.ndim != 2 or rows.shape[1] != 6:
+        raise InvalidArgumentError(f"pose vectors are an (N, 6) array [x, y, z, roll, pitch, yaw], got shape {rows.shape}")
+    if not np.isfinite(rows).all():
+        raise InvalidArgumentError(f"pose vectors must be finite, row {int(np.flatnonzero(~np.isfinite(rows).all(axis=1))[0])} is not")
     rows.setflags(write=False)
     poses = []
     for row in rows:

@@ -20,6 +20,7 @@ import json
 import sys
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from concurrent.futures.process import BrokenProcessPool
 from contextlib import ExitStack
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -43,12 +44,12 @@ from .errors import (
 )
 from .kinematics import METRICS
 from .loading import load_description
-from .pose import COORDINATE_NAMES, Pose, pose_coordinates, trusted_poses
+from .pose import COORDINATE_NAMES, Pose, pose_coordinates, poses_from_vectors
 from .rotations import rpy_from_rotation
 from .vibration.model import MODEL_KINDS, vibration_model, vibration_model_stack
 from .vibration.modes import undamped_modes_stack
 from .vibration.vri import VriOptions, free_vri_stack
-from .worker_pool import kept_pool
+from .worker_pool import kept_pool, lost_worker
 from .wrench_system import ROW_KINDS
 
 __all__ = [
@@ -383,7 +384,7 @@ class _Progress:
             return
         if self._bar is not None:
             self._bar.close()
-        else:
+        elif self._last:  # a line was written
             sys.stderr.write("\n")
             sys.stderr.flush()
 
@@ -555,14 +556,19 @@ class _Job:
         )
 
 
-def _job(mechanism: Mechanism, targets: Iterable[Target], model: str, rows: str, metric: str, settings: VriOptions) -> _Job:
-    """The sweep of ``targets``, options checked (:func:`sweep_poses` gives their meaning)."""
+def _options(model: str, rows: str, metric: str, settings: VriOptions) -> dict[str, Any]:
+    """A sweep's model options, checked (:func:`sweep_poses` gives their meaning)."""
     check_choice("model", model, MODEL_KINDS)
     check_choice("rows", rows, ROW_KINDS)
     check_choice("metric", metric, METRICS)
+    return {"model": model, "rows": rows, "metric": metric, "vri": settings}
+
+
+def _job(mechanism: Mechanism, targets: Iterable[Target], options: dict[str, Any]) -> _Job:
+    """The sweep of ``targets`` with :func:`_options` ``options``."""
     targets = _target_list(targets)
+    model = options["model"]
     n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
-    options = {"model": model, "rows": rows, "metric": metric, "vri": settings}
     return _Job(mechanism, targets, n_modes, options, _SweepArrays.empty(len(targets), n_modes))
 
 
@@ -594,7 +600,7 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
                 job.out.put(start, _sweep_chunk(job.mechanism, job.chunk(start), job.n_modes, job.options, bar))
         return
     with ExitStack() as stack:
-        n_runs = None  # a client's cluster balances chunk by chunk
+        n_runs, whose = None, f"the client ({type(client).__name__})"  # a client's cluster balances chunk by chunk
         if client is None:
             for job in jobs:
                 share_with_forked_workers(job.mechanism)
@@ -609,6 +615,8 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
                 for start, chunk in zip(run, future.result()):
                     job.out.put(start, chunk)
                     bar.update(chunk.ok)
+        except BrokenProcessPool:  # a client's (the kept pool's own are a WorkerError already)
+            raise lost_worker(whose) from None
         finally:
             for future in futures:  # after a failure or an interrupt: the rest is not wanted
                 future.cancel()
@@ -623,12 +631,12 @@ TASKS_PER_WORKER = 8
 class _ChunkTargets(list):
     """A chunk's targets on their way to a worker. Poses pickle as one (N, 6) array rather than N
     objects: a pickled Pose costs 3.4 us to restore, 8 % of a Gough-Stewart pose's work, where
-    :func:`~spm_vib.pose.trusted_poses` restores a chunk's at about 1 us each. Anything else
+    :func:`~spm_vib.pose.poses_from_vectors` restores a chunk's at about 1 us each. Anything else
     pickles as the list it is. Restored, it is a plain list."""
 
     def __reduce__(self) -> tuple[Callable[..., list], tuple[Any, ...]]:
         if self and all(type(target) is Pose for target in self):
-            return trusted_poses, (np.concatenate([[target.position for target in self], [target.rpy for target in self]], axis=1),)
+            return poses_from_vectors, (np.concatenate([[target.position for target in self], [target.rpy for target in self]], axis=1),)
         return list, (list(self),)
 
 
@@ -684,11 +692,14 @@ def sweep_poses(
     and NaN numbers; no pose is dropped.
 
     Raises:
-        InvalidArgumentError: an option outside its valid set.
+        InvalidArgumentError: an option outside its valid set, or ``workers`` > 1 in a daemonic
+            process.
+        WorkerError: a worker process of the local pool or of a ``concurrent.futures`` client
+            ended before it returned its poses.
     """
     workers = _check_workers(workers, client)
     settings = VriOptions(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
-    job = _job(mechanism, targets, model, rows, metric, settings)
+    job = _job(mechanism, targets, _options(model, rows, metric, settings))
     bar = _Progress(len(job.targets), f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
     try:
         _run_jobs([job], bar, workers, client)
@@ -775,21 +786,31 @@ def sweep_design(
     error, naming the value, is in :attr:`DesignSweep.failures`.
 
     Raises:
-        InvalidArgumentError: unknown robot or parameter, or a value of the wrong kind.
+        InvalidArgumentError: unknown robot, parameter or option, an option outside its valid
+            set (before any robot is built), or a value of the wrong kind.
     """
     targets_fn = targets_fn or (lambda mechanism: workspace_grid(mechanism, 11)[0])
+    if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
+        raise InvalidArgumentError(f"values must be a sequence of {parameter} values, got {values!r}")
     values = list(values)
+    options_given = {key: value for key, value in sweep_kwargs.items() if key not in ("mechanism", "targets")}
+    if len(options_given) < len(sweep_kwargs):
+        raise InvalidArgumentError("sweep_design builds each robot and its targets itself: give targets_fn=, not mechanism= or targets=")
+    valid = [name for name in inspect.signature(sweep_poses).parameters if name not in ("mechanism", "targets")]
+    if unknown := sorted(set(options_given) - set(valid)):
+        raise InvalidArgumentError(f"unknown option {', '.join(unknown)} of sweep_design; valid: {', '.join(valid)}")
+    given = inspect.signature(sweep_poses).bind(None, (), **options_given)
+    given.apply_defaults()
+    given = dict(given.arguments)
+    workers = _check_workers(given.pop("workers"), client := given.pop("client"))
+    settings = VriOptions(**{key: given.pop(key) for key in ("c1", "c2", "gravity", "clearance", "offset", "normalisation")})
+    options = _options(given["model"], given["rows"], given["metric"], settings)
     built = [_rebuilt(name, parameter, value) for value in values]
     mechanisms = [m if isinstance(m, Mechanism) else None for m in built]
     failures = [None if isinstance(m, Mechanism) else m for m in built]
-    options = inspect.signature(sweep_poses).bind(None, (), **sweep_kwargs)  # as sweep_poses takes them (TypeError for a name it does not)
-    options.apply_defaults()
-    given = dict(options.arguments)
-    workers = _check_workers(given.pop("workers"), client := given.pop("client"))
-    progress = given.pop("progress")
-    settings = VriOptions(**{key: given.pop(key) for key in ("c1", "c2", "gravity", "clearance", "offset", "normalisation")})
-    jobs = [_job(m, targets_fn(m), given["model"], given["rows"], given["metric"], settings) if m is not None else None for m in mechanisms]
-    bar = _Progress(sum(len(job.targets) for job in jobs if job), f"{name} design sweep", sys.stderr.isatty() if progress is None else bool(progress))
+    jobs = [_job(m, targets_fn(m), options) if m is not None else None for m in mechanisms]
+    label = f"{name} design sweep" + (f" ({jobs.count(None)} of {len(values)} values give no robot)" if None in jobs else "")
+    bar = _Progress(sum(len(job.targets) for job in jobs if job), label, sys.stderr.isatty() if given["progress"] is None else bool(given["progress"]))
     try:
         _run_jobs([job for job in jobs if job], bar, workers, client)
     finally:

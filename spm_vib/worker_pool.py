@@ -11,11 +11,16 @@ asks for as many workers reuses it with its workers warm (robot built, memory fa
 The kept pool is closed after :data:`IDLE_SECONDS` unused, when a sweep asks for another number
 of workers while no sweep is using it, by :func:`close_workers`, and at interpreter exit. A kept
 pool that has lost a worker (killed while idle, say) is replaced, not reused; a worker lost
-during a sweep is a :class:`~spm_vib.errors.WorkerError`.
+during a sweep is a :class:`~spm_vib.errors.WorkerError`. A sweep that ends in an exception (an
+interrupt, say) ends the pool's workers at once: they would otherwise go on with the runs of
+chunks already sent to them, and the next sweep, or the interpreter's exit, would wait for them.
+A process forked from this one (a worker, or a user's own pool) starts with no kept pool.
 """
 
 from __future__ import annotations
 
+import multiprocessing
+import os
 import threading
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
@@ -23,9 +28,9 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from dataclasses import dataclass
 
-from .errors import WorkerError
+from .errors import InvalidArgumentError, WorkerError
 
-__all__ = ["IDLE_SECONDS", "close_workers", "kept_pool"]
+__all__ = ["IDLE_SECONDS", "close_workers", "kept_pool", "lost_worker"]
 
 #: Seconds a kept pool waits unused before its workers are ended (joblib's default, 5 minutes):
 #: until then its workers hold their memory, mostly pages shared with this process.
@@ -33,27 +38,60 @@ IDLE_SECONDS = 300.0
 
 
 @dataclass
-class _Kept:
-    pool: ProcessPoolExecutor
+class _Pool:
+    """A process pool and the calls using it; kept (``_kept``) for the next call, or not."""
+
+    executor: ProcessPoolExecutor
     workers: int
     users: int = 0
 
 
 _lock = threading.Lock()
-_kept: _Kept | None = None
+_kept: _Pool | None = None
 _idle_timer: threading.Timer | None = None
+
+
+def _forget_in_child() -> None:
+    """After a fork, in the child: the parent's pool is not the child's (its manager thread and
+    its workers' pipes are the parent's), nor its lock, which another thread may have held."""
+    global _lock, _kept, _idle_timer
+    _lock, _kept, _idle_timer = threading.Lock(), None, None
+
+
+if hasattr(os, "register_at_fork"):  # POSIX
+    os.register_at_fork(after_in_child=_forget_in_child)
+
+
+def lost_worker(where: str) -> WorkerError:
+    """The error for a worker process that ended before it returned its work (``where``: whose)."""
+    return WorkerError(
+        f"a worker process of {where} ended before it returned its poses (killed, e.g. by the system when memory ran out); nothing of the sweep is returned"
+    )
 
 
 def _answer() -> bool:
     return True
 
 
-def _has_every_worker(pool: ProcessPoolExecutor) -> bool:
-    """Whether ``pool`` still takes work: a pool that lost a worker refuses every submission."""
+def _has_every_worker(executor: ProcessPoolExecutor) -> bool:
+    """Whether an idle ``executor`` still takes work: one that lost a worker refuses every submission."""
     try:
-        return pool.submit(_answer).result()
+        return executor.submit(_answer).result()
     except BrokenProcessPool:
         return False
+
+
+def _end_now(executor: ProcessPoolExecutor) -> None:
+    """End ``executor``'s workers without waiting for the work they hold (Python 3.14 has
+    ``terminate_workers``; before it, the executor's own process table is the only handle)."""
+    terminate = getattr(executor, "terminate_workers", None)
+    if terminate is not None:
+        terminate()
+        return
+    processes = list((executor._processes or {}).values())
+    executor.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()  # the executor's manager thread then reaps them
 
 
 def _stop_idle_timer() -> None:
@@ -63,73 +101,87 @@ def _stop_idle_timer() -> None:
         _idle_timer = None
 
 
-def _close_if_idle(kept: _Kept) -> None:
+def _close_if_idle(pool: _Pool) -> None:
     global _kept
     with _lock:
-        if _kept is not kept or kept.users:
+        if _kept is not pool or pool.users:
             return
         _kept = None
-    kept.pool.shutdown(wait=True)
+    pool.executor.shutdown(wait=True)
 
 
-def _borrow(workers: int) -> tuple[_Kept, bool]:
+def _borrow(workers: int) -> _Pool:
     """The kept pool if it has ``workers`` processes (or can be replaced by one that has), else a
-    pool for this call alone (``True``: close it after the call)."""
+    pool for this call alone (not kept)."""
     global _kept
+    if multiprocessing.current_process().daemon:
+        raise InvalidArgumentError(
+            f"workers={workers}: this process is a daemonic worker (of a Dask cluster or a multiprocessing pool), "
+            "which may not start processes of its own; use workers=1 in it"
+        )
     with _lock:
         _stop_idle_timer()
-        if _kept is not None and not _kept.users and (_kept.workers != workers or not _has_every_worker(_kept.pool)):
-            _kept.pool.shutdown(wait=False, cancel_futures=True)
+        if _kept is not None and not _kept.users and (_kept.workers != workers or not _has_every_worker(_kept.executor)):
+            _kept.executor.shutdown(wait=False, cancel_futures=True)
             _kept = None
         if _kept is None:
-            _kept = _Kept(ProcessPoolExecutor(max_workers=workers), workers)
+            _kept = _Pool(ProcessPoolExecutor(max_workers=workers), workers)
         if _kept.workers != workers:  # in use by another thread's sweep, with another size
-            return _Kept(ProcessPoolExecutor(max_workers=workers), workers, 1), True
+            return _Pool(ProcessPoolExecutor(max_workers=workers), workers, users=1)
         _kept.users += 1
-        return _kept, False
+        return _kept
 
 
-def _give_back(kept: _Kept, alone: bool) -> None:
-    global _idle_timer
-    if alone:
-        kept.pool.shutdown(wait=False, cancel_futures=True)
-        return
+def _give_back(pool: _Pool, finished: bool) -> None:
+    """The end of a call on ``pool``: kept for the next (timed) if it is the kept one and the call
+    ``finished``; else, when its last call is over, shut down, or ended now after an exception."""
+    global _kept, _idle_timer
     with _lock:
-        kept.users -= 1
-        if _kept is kept and not kept.users:  # (one no longer kept was closed by close_workers)
+        pool.users -= 1
+        if pool.users:  # another thread's sweep still runs on it
+            return
+        if _kept is pool and finished:
             _stop_idle_timer()
-            _idle_timer = threading.Timer(IDLE_SECONDS, _close_if_idle, args=(kept,))
+            _idle_timer = threading.Timer(IDLE_SECONDS, _close_if_idle, args=(pool,))
             _idle_timer.daemon = True  # never keeps the interpreter from exiting
             _idle_timer.start()
+            return
+        if _kept is pool:
+            _kept = None
+    if finished:  # a pool of its own, or one close_workers() let go of while in use
+        pool.executor.shutdown(wait=False, cancel_futures=True)
+    else:
+        _end_now(pool.executor)
 
 
 @contextmanager
 def kept_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     """A pool of ``workers`` processes for the ``with`` block: the kept one when it has that many
     (a new one, then kept, otherwise). Its workers are forked when the block first submits work.
+    If the block ends in an exception, the workers are ended at once.
 
     Raises:
-        WorkerError: a worker process ended before it returned its work (the next call finds
-            the pool broken and starts a new one).
+        InvalidArgumentError: this process is daemonic (a pool's or a cluster's worker).
+        WorkerError: a worker process ended before it returned its work.
     """
-    kept, alone = _borrow(workers)
+    pool = _borrow(workers)
+    finished = False
     try:
-        yield kept.pool
+        yield pool.executor
+        finished = True
     except BrokenProcessPool:
-        raise WorkerError(
-            f"a worker process of the {workers}-process pool ended before it returned its poses "
-            "(killed, e.g. by the system when memory ran out); nothing of the sweep is returned"
-        ) from None
+        raise lost_worker(f"the {workers}-process pool") from None
     finally:
-        _give_back(kept, alone)
+        _give_back(pool, finished)
 
 
 def close_workers() -> None:
-    """End the kept pool's worker processes now (a sweep still running on it finishes first);
-    the next sweep with ``workers`` > 1 starts a new pool."""
+    """End the kept pool's worker processes (after the sweeps still running on it, which keep
+    it until they finish); the next sweep with ``workers`` > 1 starts a new pool."""
     global _kept
     with _lock:
         _stop_idle_timer()
-        kept, _kept = _kept, None
-    if kept is not None:
-        kept.pool.shutdown(wait=True)
+        pool, _kept = _kept, None
+        idle = pool is not None and not pool.users
+    if idle:
+        pool.executor.shutdown(wait=True)

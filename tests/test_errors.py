@@ -288,6 +288,27 @@ def test_nan_in_pose_object_is_an_spm_vib_error():
         Pose.from_vector([0.0, 0.0, math.nan, 0.0, 0.0, 0.0])
 
 
+def test_a_pose_keeps_its_own_copy_of_the_callers_array():
+    values = np.array([0.1, 0.2, 1.2])
+    pose = Pose(values, np.zeros(3))
+    values[0] = math.nan  # checked when made: a later change of the caller's array is not the pose's
+    assert pose.position.tolist() == [0.1, 0.2, 1.2]
+
+
+def test_pose_vectors_are_checked_as_one_array():
+    from spm_vib.errors import InvalidArgumentError
+    from spm_vib.pose import poses_from_vectors
+
+    rows = np.random.default_rng(3).uniform(-1.0, 1.0, size=(4, 6))
+    assert [p.vector().tolist() for p in poses_from_vectors(rows)] == rows.tolist()
+    assert poses_from_vectors(np.empty((0, 6))) == []
+    bad = rows.copy()
+    bad[2, 4] = math.nan
+    for vectors, fragment in ((bad, "row 2 is not"), (rows[:, :4], r"shape \(4, 4\)"), (rows[0], r"shape \(6,\)"), ([["a"] * 6], "array of numbers")):
+        with pytest.raises(InvalidArgumentError, match=fragment):
+            poses_from_vectors(vectors)
+
+
 # --- inputs to the builder, the serial-arm description, sweeps and the equivalent members ------
 
 

@@ -286,3 +286,24 @@ def test_design_sweep_goes_past_a_value_that_gives_no_robot():
     assert design.failures[0] is None and design.failures[2] is None
     alone = sweep_design("tricept", "platform_radius", [0.135], targets_fn=lambda m: [home], progress=False)
     np.testing.assert_array_equal(design[2].frequencies_hz, alone[0].frequencies_hz)
+
+
+def test_design_sweep_options_are_checked_before_any_robot_is_built(monkeypatch):
+    import spm_vib.sweep as sweep_module
+
+    def never(*args):
+        raise AssertionError("a robot was built before the options were checked")
+
+    monkeypatch.setattr(sweep_module, "_rebuilt", never)
+    for kwargs, fragment in (
+        ({"model": "bogus"}, "model.*overall"),
+        ({"workers": 0}, "workers must be a positive integer"),
+        ({"normalisation": "max"}, "normalisation"),
+        ({"modle": "ideal"}, "unknown option modle of sweep_design; valid: model, rows, metric"),
+        ({"targets": [{}]}, "give targets_fn="),
+    ):
+        with pytest.raises(InvalidArgumentError, match=fragment):
+            sweep_design("tricept", "platform_radius", [-1.0], **kwargs)
+    for values in (0.13, "0.13", None):
+        with pytest.raises(InvalidArgumentError, match="values must be a sequence of platform_radius values"):
+            sweep_design("tricept", "platform_radius", values)

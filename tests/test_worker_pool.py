@@ -1,24 +1,29 @@
 """The local process pool that sweeps keep between calls (spm_vib.worker_pool).
 
 A kept pool is reused by the next call that asks for as many workers, replaced when it has lost a
-worker or another size is asked for, ended when idle and by ``close_workers``; a worker lost during
-a call is a ``WorkerError``, and the pool after it works. A sweep on a kept pool forked before its
-robot was loaded (so the workers build that robot from its pickle) equals one worker, bit for bit.
+worker or another size is asked for, ended when idle and by ``close_workers`` (after a call still
+using it); a worker lost during a call is a ``WorkerError``, and the pool after it works; a call
+ended by an exception ends its workers at once. A forked child starts with no kept pool, and a
+daemonic process may not start one. A sweep on a kept pool forked before its robot was loaded (so
+the workers build that robot from its pickle) equals one worker, bit for bit.
 """
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import signal
+import sys
 import threading
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
 from _helpers import robot, sample_targets
 
 from spm_vib import worker_pool
-from spm_vib.errors import SpmVibError, WorkerError
+from spm_vib.errors import InvalidArgumentError, SpmVibError, WorkerError
 from spm_vib.pose import Pose
 from spm_vib.sweep import CHUNK_SIZE, sweep_poses
 from spm_vib.worker_pool import close_workers, kept_pool
@@ -147,3 +152,79 @@ def test_a_robot_loaded_after_the_workers_forked_sweeps_as_in_one_process():
     assert not two.ok[7] and two.error_types[7] == "PoseOutsideWorkspaceError" and two.ok.sum() == len(targets) - 1
     assert two.reasons == one.reasons and np.array_equal(two.frequencies_hz, one.frequencies_hz, equal_nan=True)
     assert np.array_equal(two.vri, one.vri, equal_nan=True)
+
+
+def test_a_call_ended_by_an_interrupt_ends_its_workers_at_once():
+    """Without that, the workers would go on with the minute of work they were sent, and the next
+    call (or the interpreter's exit) would wait for it."""
+    with pytest.raises(KeyboardInterrupt):
+        with kept_pool(2) as pool:
+            pids = _pids(pool, 2)
+            for _ in range(4):
+                pool.submit(time.sleep, 60.0)
+            raise KeyboardInterrupt
+    _wait_until(lambda: not any(_alive(pid) for pid in pids), "the interrupted call's workers ended")
+    with kept_pool(2) as after:
+        assert after is not pool and after.submit(abs, -5).result() == 5
+
+
+def test_close_workers_during_another_threads_call_lets_it_finish():
+    held, closed, answers = threading.Event(), threading.Event(), []
+
+    def hold():
+        with kept_pool(2) as pool:
+            answers.append(_pids(pool, 2))
+            held.set()
+            closed.wait(PATIENCE)
+            answers.append(pool.submit(abs, -3).result())  # still takes work
+
+    holder = threading.Thread(target=hold)
+    holder.start()
+    assert held.wait(PATIENCE)
+    close_workers()  # returns at once: the call keeps the pool until it ends
+    closed.set()
+    holder.join(PATIENCE)
+    pids, answer = answers
+    assert answer == 3
+    _wait_until(lambda: not any(_alive(pid) for pid in pids), "the let-go pool's workers ended after the call")
+
+
+def _use_a_pool_of_two() -> None:
+    with kept_pool(2) as pool:
+        sys.exit(0 if pool.submit(abs, -2).result() == 2 else 1)
+
+
+def _start_a_pool_of_two_and_report() -> None:
+    try:
+        with kept_pool(2):
+            pass
+    except InvalidArgumentError as error:
+        sys.exit(0 if "daemonic" in str(error) else 2)
+    sys.exit(1)
+
+
+@pytest.mark.parametrize(("target", "daemon"), [(_use_a_pool_of_two, False), (_start_a_pool_of_two_and_report, True)], ids=["forked child", "daemonic child"])
+def test_a_forked_child_has_a_pool_of_its_own_and_a_daemonic_one_none(target, daemon):
+    """A child forked after this process's pool started (the pool's manager thread is not in it)
+    starts its own; a daemonic child, which may not have children, is told so."""
+    with kept_pool(2) as pool:
+        _pids(pool, 2)
+    child = multiprocessing.get_context("fork").Process(target=target, daemon=daemon)
+    child.start()
+    child.join(PATIENCE)
+    if child.exitcode is None:
+        child.kill()
+    assert child.exitcode == 0
+
+
+def test_a_client_pool_that_loses_a_worker_is_a_worker_error():
+    client = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("fork"))
+    try:
+        victim = client.submit(os.getpid).result()
+        os.kill(victim, signal.SIGKILL)
+        _wait_until(lambda: not _alive(victim), "the killed worker gone")
+        tricept = robot("tricept")
+        with pytest.raises(WorkerError, match="of the client \\(ProcessPoolExecutor\\) ended before it returned"):
+            sweep_poses(tricept, [t for t, _ in sample_targets(tricept, 3, seed=5)], progress=False, client=client)
+    finally:
+        client.shutdown(wait=False)
