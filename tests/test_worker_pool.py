@@ -5,7 +5,8 @@ worker or another size is asked for, ended when idle and by ``close_workers`` (a
 using it); a worker lost during a call is a ``WorkerError``, and the pool after it works; a call
 ended by an exception ends its workers at once. A forked child starts with no kept pool, and a
 daemonic process may not start one. A sweep on a kept pool forked before its robot was loaded (so
-the workers build that robot from its pickle) equals one worker, bit for bit.
+the workers build that robot from its pickle) equals one worker, bit for bit, and so does one
+whose workers start by forkserver or spawn (Python 3.14's default on Linux is forkserver).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import subprocess
 import sys
 import threading
 import time
@@ -152,6 +154,31 @@ def test_a_robot_loaded_after_the_workers_forked_sweeps_as_in_one_process():
     assert not two.ok[7] and two.error_types[7] == "PoseOutsideWorkspaceError" and two.ok.sum() == len(targets) - 1
     assert two.reasons == one.reasons and np.array_equal(two.frequencies_hz, one.frequencies_hz, equal_nan=True)
     assert np.array_equal(two.vri, one.vri, equal_nan=True)
+
+
+#: Run in a new interpreter: a Tricept grid swept on one worker and on a kept pool of two whose
+#: workers start by the method given, which build the robot from its pickle.
+_SWEEP_WITH_START_METHOD = """
+import multiprocessing, sys
+import numpy as np
+if __name__ == "__main__":
+    multiprocessing.set_start_method(sys.argv[1])
+    import spm_vib
+    from spm_vib.sweep import sweep_poses, workspace_grid
+    tricept = spm_vib.load_robot("tricept")
+    targets, _ = workspace_grid(tricept, 33)
+    one, two = sweep_poses(tricept, targets, progress=False), sweep_poses(tricept, targets, progress=False, workers=2)
+    same = two.reasons == one.reasons and np.array_equal(two.frequencies_hz, one.frequencies_hz, equal_nan=True)
+    sys.exit(0 if same and np.array_equal(two.vri, one.vri, equal_nan=True) and one.n_ok > 1000 else 1)
+"""
+
+
+@pytest.mark.parametrize("method", ["forkserver", "spawn"])
+def test_workers_started_without_fork_sweep_as_in_one_process(method, tmp_path):
+    script = tmp_path / "sweep.py"
+    script.write_text(_SWEEP_WITH_START_METHOD)
+    done = subprocess.run([sys.executable, str(script), method], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
 
 
 def test_a_call_ended_by_an_interrupt_ends_its_workers_at_once():
