@@ -600,8 +600,8 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
                 job.out.put(start, _sweep_chunk(job.mechanism, job.chunk(start), job.n_modes, job.options, bar))
         return
     with ExitStack() as stack:
-        n_runs, whose = None, f"the client ({type(client).__name__})"  # a client's cluster balances chunk by chunk
-        if client is None:
+        n_runs, whose, local = None, f"the client ({type(client).__name__})", client is None  # a client's cluster balances chunk by chunk
+        if local:
             for job in jobs:
                 share_with_forked_workers(job.mechanism)
             client = stack.enter_context(kept_pool(workers))
@@ -618,8 +618,9 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
         except BrokenProcessPool:  # a client's (the kept pool's own are a WorkerError already)
             raise lost_worker(whose) from None
         finally:
-            for future in futures:  # after a failure or an interrupt: the rest is not wanted
-                future.cancel()
+            if not local:  # after a failure or an interrupt the rest is not wanted (the kept pool
+                for future in futures:  # ends its own: a future cancelled here could break it)
+                    future.cancel()
 
 
 #: Tasks per worker of a local process pool: each task is a run of chunks, so the robot and the

@@ -15,13 +15,25 @@ during a sweep is a :class:`~spm_vib.errors.WorkerError`. A sweep that ends in a
 interrupt, say) ends the pool's workers at once: they would otherwise go on with the runs of
 chunks already sent to them, and the next sweep, or the interpreter's exit, would wait for them.
 A process forked from this one (a worker, or a user's own pool) starts with no kept pool.
+
+The workers leave an interrupt to the sweep's process: a Ctrl-C at a terminal reaches every
+process of the group, and a worker that died of it mid-task would break the pool under the
+sweep's own clean-up (on Python 3.11 the pool's manager thread then failed on the futures
+already cancelled, and the interpreter hung at exit on a chunk it could no longer send). A
+worker whose parent has gone (killed, so that nothing ended the pool) ends within
+:data:`ORPHAN_CHECK_SECONDS`. A ``multiprocessing`` child that ran a sweep ends its kept pool
+when it ends, as the main process does at exit (a child does not run ``atexit`` handlers, and
+would otherwise wait for the workers forever).
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import multiprocessing.util
 import os
+import signal
 import threading
+import time
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -30,11 +42,13 @@ from dataclasses import dataclass
 
 from .errors import InvalidArgumentError, WorkerError
 
-__all__ = ["IDLE_SECONDS", "close_workers", "kept_pool", "lost_worker"]
+__all__ = ["IDLE_SECONDS", "ORPHAN_CHECK_SECONDS", "close_workers", "kept_pool", "lost_worker"]
 
 #: Seconds a kept pool waits unused before its workers are ended (joblib's default, 5 minutes):
 #: until then its workers hold their memory, mostly pages shared with this process.
 IDLE_SECONDS = 300.0
+#: Seconds between a worker's checks that the process it was started from is still there.
+ORPHAN_CHECK_SECONDS = 1.0
 
 
 @dataclass
@@ -49,13 +63,38 @@ class _Pool:
 _lock = threading.Lock()
 _kept: _Pool | None = None
 _idle_timer: threading.Timer | None = None
+_ends_at_exit_in: int | None = None  # the process whose exit ends its kept pool
+
+
+def _end_when_orphaned(parent: int) -> None:
+    while os.getppid() == parent:
+        time.sleep(ORPHAN_CHECK_SECONDS)
+    os._exit(1)
+
+
+def _start_worker() -> None:
+    """A worker's start: interrupts are the sweep's process's to handle, and the worker ends
+    once the process that started it has gone."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_end_when_orphaned, args=(os.getppid(),), daemon=True).start()
+
+
+def _new_executor(workers: int) -> ProcessPoolExecutor:
+    global _ends_at_exit_in
+    if _ends_at_exit_in != os.getpid():
+        # A child's exit runs multiprocessing's finalizers, then joins the child's children. Above
+        # the pool's queues' own (priority 10, which stop their feeder threads), so that the
+        # workers' stop signals still go out.
+        multiprocessing.util.Finalize(None, close_workers, exitpriority=100)
+        _ends_at_exit_in = os.getpid()
+    return ProcessPoolExecutor(max_workers=workers, initializer=_start_worker)
 
 
 def _forget_in_child() -> None:
     """After a fork, in the child: the parent's pool is not the child's (its manager thread and
     its workers' pipes are the parent's), nor its lock, which another thread may have held."""
-    global _lock, _kept, _idle_timer
-    _lock, _kept, _idle_timer = threading.Lock(), None, None
+    global _lock, _kept, _idle_timer, _ends_at_exit_in
+    _lock, _kept, _idle_timer, _ends_at_exit_in = threading.Lock(), None, None, None
 
 
 if hasattr(os, "register_at_fork"):  # POSIX
@@ -125,9 +164,9 @@ def _borrow(workers: int) -> _Pool:
             _kept.executor.shutdown(wait=False, cancel_futures=True)
             _kept = None
         if _kept is None:
-            _kept = _Pool(ProcessPoolExecutor(max_workers=workers), workers)
+            _kept = _Pool(_new_executor(workers), workers)
         if _kept.workers != workers:  # in use by another thread's sweep, with another size
-            return _Pool(ProcessPoolExecutor(max_workers=workers), workers, users=1)
+            return _Pool(_new_executor(workers), workers, users=1)
         _kept.users += 1
         return _kept
 

@@ -3,8 +3,10 @@
 A kept pool is reused by the next call that asks for as many workers, replaced when it has lost a
 worker or another size is asked for, ended when idle and by ``close_workers`` (after a call still
 using it); a worker lost during a call is a ``WorkerError``, and the pool after it works; a call
-ended by an exception ends its workers at once. A forked child starts with no kept pool, and a
-daemonic process may not start one. A sweep on a kept pool forked before its robot was loaded (so
+ended by an exception ends its workers at once. A forked child starts with no kept pool, ends its
+own when it returns, and a daemonic process may not start one. Workers ignore an interrupt (the
+sweep's process handles it: a Ctrl-C at a terminal reaches the whole process group) and end when
+the process that started them has been killed. A sweep on a kept pool forked before its robot was loaded (so
 the workers build that robot from its pickle) equals one worker, bit for bit, and so does one
 whose workers start by forkserver or spawn (Python 3.14's default on Linux is forkserver).
 """
@@ -242,6 +244,50 @@ def test_a_forked_child_has_a_pool_of_its_own_and_a_daemonic_one_none(target, da
     if child.exitcode is None:
         child.kill()
     assert child.exitcode == 0
+
+
+def _sweep_on_two_workers() -> None:
+    tricept = robot("tricept")
+    sweep_poses(tricept, [t for t, _ in sample_targets(tricept, CHUNK_SIZE + 1, seed=6)], progress=False, workers=2)
+
+
+def test_a_child_that_swept_on_a_kept_pool_ends_when_it_returns():
+    """A ``multiprocessing`` child runs no ``atexit`` handlers and joins its children before it
+    ends: its kept pool's idle workers must be told to stop, or it waits on them for ever."""
+    child = multiprocessing.get_context("fork").Process(target=_sweep_on_two_workers)
+    child.start()
+    child.join(PATIENCE)
+    if child.exitcode is None:
+        child.kill()
+    assert child.exitcode == 0
+
+
+def test_workers_ignore_an_interrupt():
+    with kept_pool(2) as pool:
+        handlers = {pool.submit(signal.getsignal, signal.SIGINT).result() for _ in range(4)}
+    assert handlers == {signal.SIG_IGN}
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # this process's own is untouched
+
+
+_KEEP_A_POOL_AND_WAIT = """
+import os, sys, time
+from spm_vib.worker_pool import kept_pool
+with kept_pool(2) as pool:
+    pids = {pool.submit(time.sleep, 0.3) and pool.submit(os.getpid).result() for _ in range(8)}
+print(" ".join(map(str, sorted(pids))), flush=True)
+time.sleep(600)
+"""
+
+
+def test_workers_end_when_the_process_that_started_them_is_killed():
+    process = subprocess.Popen([sys.executable, "-c", _KEEP_A_POOL_AND_WAIT], stdout=subprocess.PIPE, text=True)
+    try:
+        pids = [int(pid) for pid in process.stdout.readline().split()]
+        assert pids and all(_alive(pid) for pid in pids)
+    finally:
+        process.kill()
+        process.wait()
+    _wait_until(lambda: not any(_alive(pid) for pid in pids), "the workers of a killed process gone")
 
 
 def test_a_client_pool_that_loses_a_worker_is_a_worker_error():
