@@ -197,6 +197,11 @@ def _target_list(targets: object) -> list:
     """``targets`` as a list; a single target given where a list is expected is refused."""
     if isinstance(targets, (Pose, Mapping, str, bytes)):
         raise InvalidArgumentError(f"targets must be a sequence of targets (Pose objects or mappings of coordinates), got one {type(targets).__name__}")
+    if isinstance(targets, np.ndarray):  # rows of numbers, which are not targets: refused at once, not pose by pose
+        raise InvalidArgumentError(
+            f"targets must be a sequence of targets (Pose objects or mappings of coordinates), got a numpy array of shape {targets.shape}; "
+            "for rows [x, y, z, roll, pitch, yaw] (m, rad) pass spm_vib.pose.poses_from_vectors(array)"
+        )
     try:
         return list(targets)
     except TypeError:
@@ -243,6 +248,7 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
         if type(target) is not dict and not isinstance(target, Mapping):
             failures[i] = AssemblyError(
                 f"{spec.name}: a pose target is a Pose or a mapping of the coordinates {', '.join(needed)}; got {type(target).__name__}"
+                + (" (a vector [x, y, z, roll, pitch, yaw] is Pose.from_vector(vector))" if isinstance(target, (list, tuple, np.ndarray)) else "")
             )
             continue
         values = target if target.keys() == needed_set else {str(k): v for k, v in target.items()}

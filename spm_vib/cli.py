@@ -310,9 +310,11 @@ def _map(args, outputs: OutputFiles) -> int:
     png_target = outputs.request("--png", args.png, FIGURE_SUFFIXES) if args.png is not None else None
     if args.grid < 1:
         raise InvalidArgumentError(f"--grid (points per axis) must be a positive integer, got {args.grid}")
+    if args.workers < 1:
+        raise InvalidArgumentError(f"--workers (processes) must be a positive integer, got {args.workers}")
     mechanism = load_robot(args.robot)
     options = {"model": args.model, "rows": args.rows, "metric": args.metric, "normalisation": args.normalise}
-    plan = plan_grid_sweep(mechanism, args.grid, allow_long=args.allow_long, **options)
+    plan = plan_grid_sweep(mechanism, args.grid, allow_long=args.allow_long, workers=args.workers, **options)
     targets, axes = sweep.workspace_grid(mechanism, args.grid)
     if getattr(args, "quantity", "first_frequency") not in ("first_frequency", "vri"):
         from .cli_design import run_quantity_map

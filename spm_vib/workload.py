@@ -2,13 +2,15 @@
 
 ``spm-vib map ROBOT --grid N`` evaluates ``N ** d`` poses (``d`` varied coordinates, see
 :func:`spm_vib.sweep.grid_coordinates`). :func:`plan_grid_sweep` counts them without building
-the grid, times a small probe sweep (a grid of about 256 poses of the same robot) for the per-pose cost,
-and refuses a grid that would take longer than :data:`MAX_SECONDS` unless the caller allows long
+the grid, times a small probe sweep (a grid of about 256 poses of the same robot, after a sweep of
+a few of them that builds what a robot's first sweep builds) for the per-pose cost, divides it
+among the workers the cores can run at once, and refuses a grid that would take longer than :data:`MAX_SECONDS` unless the caller allows long
 work, or that has more than :data:`MAX_POSES` poses (memory) in any case.
 """
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass
 
@@ -35,8 +37,10 @@ class GridPlan:
 
     Attributes:
         n_poses: poses of the grid.
-        seconds_per_pose: measured on the probe sweep (0 when not probed).
-        estimated_seconds: ``n_poses * seconds_per_pose``.
+        seconds_per_pose: measured on the probe sweep, one worker (0 when not probed).
+        estimated_seconds: ``n_poses * seconds_per_pose`` shared among the workers that the
+            cores run at once (an estimate: two workers run 1.5-1.9 times one on this project's
+            2-core machine, not 2).
     """
 
     n_poses: int
@@ -59,14 +63,21 @@ def _duration(seconds: float) -> str:
 
 
 def plan_grid_sweep(
-    mechanism: Mechanism, n: int, allow_long: bool = False, option: str = "--grid", allow_option: str = "--allow-long", **sweep_options
+    mechanism: Mechanism,
+    n: int,
+    allow_long: bool = False,
+    option: str = "--grid",
+    allow_option: str = "--allow-long",
+    workers: int = 1,
+    **sweep_options,
 ) -> GridPlan:
     """Count and time an ``n``-per-axis grid sweep of ``mechanism``.
 
     Args:
         option, allow_option: the command-line names of the grid size and of the allowance,
             for the messages.
-        sweep_options: passed to :func:`spm_vib.sweep.sweep_poses` for the probe.
+        workers: the processes the sweep will run on.
+        sweep_options: passed to :func:`spm_vib.sweep.sweep_poses` for the probe (one worker).
 
     Raises:
         WorkloadError: more than :data:`MAX_POSES` poses, or (without ``allow_long``) an
@@ -84,13 +95,16 @@ def plan_grid_sweep(
     if n_poses <= _UNPROBED_POSES:
         return GridPlan(n_poses, 0.0, 0.0)
     targets, _ = sweep.workspace_grid(mechanism, max(2, round(_PROBE_POSES ** (1.0 / max(1, len(varied))))))
+    sweep.sweep_poses(mechanism, targets[:8], progress=False, **sweep_options)  # tables built, not timed
     start = time.perf_counter()
     sweep.sweep_poses(mechanism, targets, progress=False, **sweep_options)
     per_pose = (time.perf_counter() - start) / len(targets)
-    estimate = per_pose * n_poses
+    at_once = max(1, min(workers, os.cpu_count() or 1))
+    estimate = per_pose * n_poses / at_once
     if estimate > MAX_SECONDS and not allow_long:
+        on = f" on {at_once} workers" if at_once > 1 else ""
         raise WorkloadError(
-            f"{option} {n}: {n_poses} poses of {mechanism.name} would take about {_duration(estimate)} "
+            f"{option} {n}: {n_poses} poses of {mechanism.name} would take about {_duration(estimate)}{on} "
             f"({per_pose * 1e3:.2g} ms per pose, timed on {len(targets)} poses); the limit is {_duration(MAX_SECONDS)}: "
             f"use a smaller {option} or pass {allow_option}"
         )

@@ -309,6 +309,22 @@ def test_pose_vectors_are_checked_as_one_array():
             poses_from_vectors(vectors)
 
 
+def test_an_array_of_pose_vectors_as_targets_is_refused_at_once():
+    """Rows of numbers are not targets: an array is one error naming ``poses_from_vectors``; a
+    single list of six numbers among the targets fails as that pose, with the same hint."""
+    from spm_vib.errors import InvalidArgumentError
+    from spm_vib.pose import poses_from_vectors
+    from spm_vib.sweep import sweep_poses
+
+    gough = robot("gough_stewart")
+    rows = np.zeros((3, 6)) + [0.0, 0.0, 0.8, 0.0, 0.0, 0.0]
+    with pytest.raises(InvalidArgumentError, match=r"numpy array of shape \(3, 6\).*poses_from_vectors\(array\)"):
+        sweep_poses(gough, rows, progress=False)
+    result = sweep_poses(gough, [*poses_from_vectors(rows[:2]), rows[2].tolist()], progress=False)
+    assert result.ok.tolist() == [True, True, False]
+    assert result.reasons[2].endswith("got list (a vector [x, y, z, roll, pitch, yaw] is Pose.from_vector(vector))")
+
+
 # --- inputs to the builder, the serial-arm description, sweeps and the equivalent members ------
 
 

@@ -118,6 +118,14 @@ def test_map_workers(tmp_path, capsys):
     _same(SweepResult.load_npz(tmp_path / "two.npz"), SweepResult.load_npz(tmp_path / "one.npz"))
 
 
+def test_map_refuses_bad_workers_before_loading_the_robot(tmp_path, capsys):
+    missing = str(tmp_path / "no_such_robot.yaml")  # the robot would be a second error: it is never read
+    assert main(["map", missing, "--grid", "400", "--workers", "0", "--out", str(tmp_path / "m.npz")]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.strip().endswith(": --workers (processes) must be a positive integer, got 0")
+    assert not (tmp_path / "m.npz").exists()
+
+
 def test_bad_parallel_arguments():
     mechanism = robot("tricept")
     for workers in (0, -1, 1.5, True):
