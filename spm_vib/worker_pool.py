@@ -108,16 +108,14 @@ def lost_worker(where: str) -> WorkerError:
     )
 
 
-def _answer() -> bool:
-    return True
-
-
 def _has_every_worker(executor: ProcessPoolExecutor) -> bool:
-    """Whether an idle ``executor`` still takes work: one that lost a worker refuses every submission."""
-    try:
-        return executor.submit(_answer).result()
-    except BrokenProcessPool:
-        return False
+    """Whether an idle ``executor`` still has all its workers. Asked of the processes themselves
+    (``is_alive`` reaps a dead one at once): the executor's own thread may not yet have seen a
+    worker that was killed while idle, and would then take work it can never return. The broken
+    flag is read last, as that thread sets it before it reaps the workers."""
+    processes = executor._processes
+    every_alive = processes is not None and all(process.is_alive() for process in list(processes.values()))
+    return every_alive and not getattr(executor, "_broken", False)
 
 
 def _end_now(executor: ProcessPoolExecutor) -> None:

@@ -56,6 +56,15 @@ def _alive(pid: int) -> bool:
         return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
 
 
+def _exited(child: int) -> bool:
+    """Whether this process's ``child`` has exited (every thread of it) or been reaped, without
+    reaping it: its main thread shows as a zombie while its other threads are still ending."""
+    try:
+        return os.waitid(os.P_PID, child, os.WEXITED | os.WNOHANG | os.WNOWAIT) is not None
+    except ChildProcessError:
+        return True
+
+
 def _wait_until(condition, what: str) -> None:
     deadline = time.monotonic() + PATIENCE
     while not condition():
@@ -90,7 +99,7 @@ def test_a_pool_that_lost_a_worker_while_idle_is_replaced():
     with kept_pool(2) as first:
         victim = first.submit(os.getpid).result()
     os.kill(victim, signal.SIGKILL)
-    _wait_until(lambda: not _alive(victim), "the killed worker gone")
+    _wait_until(lambda: _exited(victim), "the killed worker gone")  # the pool itself may not know yet
     with kept_pool(2) as second:
         assert second is not first
         assert second.submit(sum, [1, 2, 3]).result() == 6
