@@ -126,8 +126,9 @@ class WorkloadError(InvalidArgumentError):
 
 
 class WorkerError(SpmVibError):
-    """A worker process of a sweep's local pool ended before it returned its chunks (killed, say
-    by the system when memory ran out); the sweep returns nothing rather than part of its poses."""
+    """A worker process of a sweep's local pool or of its client (a process pool, a Dask cluster)
+    ended before it returned its chunks (killed, say by the system when memory ran out); the
+    sweep returns nothing rather than part of its poses."""
 
 
 class OutputPathError(SpmVibError):

@@ -590,6 +590,14 @@ def _runs_of_chunks(jobs: Sequence[_Job], n_runs: int | None) -> list[tuple[_Job
     return runs
 
 
+def _is_lost_worker(error: Exception) -> bool:
+    """Whether a client reports a worker process that died under its work: ``concurrent.futures``
+    by ``BrokenProcessPool``, Dask by ``KilledWorker`` once a task's retries are spent (known by
+    name, as ``distributed`` is an optional dependency)."""
+    kind = type(error)
+    return isinstance(error, BrokenProcessPool) or (kind.__name__ == "KilledWorker" and kind.__module__.startswith("distributed"))
+
+
 def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Executor | None) -> None:
     """Evaluate every chunk of every job, here (one worker), in the kept process pool of
     ``workers`` (:mod:`spm_vib.worker_pool`) or on ``client``; results are written in pose
@@ -615,8 +623,10 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
                 for start, chunk in zip(run, future.result()):
                     job.out.put(start, chunk)
                     bar.update(chunk.ok)
-        except BrokenProcessPool:  # a client's (the kept pool's own are a WorkerError already)
-            raise lost_worker(whose) from None
+        except Exception as error:
+            if _is_lost_worker(error):  # a client's (the kept pool's own are a WorkerError already)
+                raise lost_worker(whose) from None
+            raise
         finally:
             if not local:  # after a failure or an interrupt the rest is not wanted (the kept pool
                 for future in futures:  # ends its own: a future cancelled here could break it)
@@ -695,8 +705,8 @@ def sweep_poses(
     Raises:
         InvalidArgumentError: an option outside its valid set, or ``workers`` > 1 in a daemonic
             process.
-        WorkerError: a worker process of the local pool or of a ``concurrent.futures`` client
-            ended before it returned its poses.
+        WorkerError: a worker process of the local pool or of a client (a ``concurrent.futures``
+            process pool, a Dask cluster) ended before it returned its poses.
     """
     workers = _check_workers(workers, client)
     settings = VriOptions(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
@@ -789,6 +799,8 @@ def sweep_design(
     Raises:
         InvalidArgumentError: unknown robot, parameter or option, an option outside its valid
             set (before any robot is built), or a value of the wrong kind.
+        WorkerError: a worker process of the local pool or of the client ended before it
+            returned its poses.
     """
     targets_fn = targets_fn or (lambda mechanism: workspace_grid(mechanism, 11)[0])
     if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):

@@ -9,6 +9,10 @@ reasons included. No timing is asserted (performance lives in benchmarks/).
 
 from __future__ import annotations
 
+import os
+import signal
+import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -16,7 +20,7 @@ import pytest
 from _helpers import robot, sample_targets
 
 from spm_vib.cli import main
-from spm_vib.errors import InvalidArgumentError
+from spm_vib.errors import InvalidArgumentError, WorkerError
 from spm_vib.sweep import (
     CHUNK_SIZE,
     SweepResult,
@@ -67,6 +71,31 @@ def test_dask_local_cluster_equals_one_process(targets, one_worker):
     local = sweep_design("tricept", "platform_radius", [0.125, 0.135], targets_fn=lambda m: workspace_grid(m, 3)[0], progress=False)
     for a, b in zip(design, local):
         _same(a, b)
+
+
+def test_a_dask_worker_killed_under_a_sweep_is_a_worker_error():
+    import dask
+    import distributed
+
+    tricept = robot("tricept")
+    targets = [t for t, _ in sample_targets(tricept, 20 * CHUNK_SIZE, seed=8)]
+    with (
+        dask.config.set({"distributed.scheduler.allowed-failures": 0}),  # the first death fails the task
+        distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        (pid,) = client.run(os.getpid).values()
+
+        def kill_when_busy():
+            while not any(client.processing().values()):
+                time.sleep(0.005)
+            os.kill(pid, signal.SIGKILL)
+
+        killer = threading.Thread(target=kill_when_busy, daemon=True)
+        killer.start()
+        with pytest.raises(WorkerError, match=r"of the client \(Client\) ended before it returned its poses"):
+            sweep_poses(tricept, targets, progress=False, client=client)
+        killer.join()
 
 
 def test_design_sweep_with_two_workers():
