@@ -9,7 +9,10 @@ reasons included. No timing is asserted (performance lives in benchmarks/).
 
 from __future__ import annotations
 
+import copy
+import multiprocessing
 import os
+import pickle
 import signal
 import threading
 import time
@@ -168,26 +171,22 @@ def test_bad_parallel_arguments():
 
 def test_poses_travel_to_workers_unchanged():
     """A pickled Pose (as a pool sends targets) has the same values, bit for bit, and stays read-only."""
-    import pickle
-
     from spm_vib.pose import Pose
 
     rng = np.random.default_rng(11)
     for values in rng.uniform(-3.0, 3.0, size=(20, 6)):
         pose = Pose.from_vector(values)
-        copy = pickle.loads(pickle.dumps(pose))
-        assert type(copy) is Pose and repr(copy) == repr(pose)
-        assert np.array_equal(copy.vector(), values)
+        back = pickle.loads(pickle.dumps(pose))
+        assert type(back) is Pose and repr(back) == repr(pose)
+        assert np.array_equal(back.vector(), values)
         with pytest.raises(ValueError, match="read-only"):
-            copy.position[0] = 0.0
+            back.position[0] = 0.0
 
 
 def test_a_chunk_of_targets_travels_to_workers_unchanged():
     """A chunk as a pool sends it: Poses (packed as one array) come back as a list of Poses with
     the same values, bit for bit, read-only; a chunk of mappings, or of mixed or bad targets
     (kept for their failure messages), comes back as the very list."""
-    import pickle
-
     from spm_vib.pose import Pose
     from spm_vib.sweep import _ChunkTargets
 
@@ -195,31 +194,50 @@ def test_a_chunk_of_targets_travels_to_workers_unchanged():
     poses = [Pose.from_vector(values) for values in rng.uniform(-3.0, 3.0, size=(50, 6))]
     back = pickle.loads(pickle.dumps(_ChunkTargets(poses)))
     assert type(back) is list and len(back) == len(poses)
-    for pose, copy in zip(poses, back):
-        assert type(copy) is Pose and repr(copy) == repr(pose) and np.array_equal(copy.vector(), pose.vector())
-        assert copy.position.shape == copy.rpy.shape == (3,)
+    for pose, travelled in zip(poses, back):
+        assert type(travelled) is Pose and repr(travelled) == repr(pose) and np.array_equal(travelled.vector(), pose.vector())
+        assert travelled.position.shape == travelled.rpy.shape == (3,)
         with pytest.raises(ValueError, match="read-only"):
-            copy.rpy[1] = 0.0
+            travelled.rpy[1] = 0.0
     for chunk in ([{"tool_x": 0.1, "tool_y": -0.2, "tool_z": 1.2}], [poses[0], {"x": 1.0}], [poses[1], "not a target", None], []):
         back = pickle.loads(pickle.dumps(_ChunkTargets(chunk)))
         assert type(back) is list and repr(back) == repr(chunk)
 
 
-def test_a_shared_mechanism_unpickles_as_itself():
-    """After ``share_with_forked_workers`` (which a local pool calls before it forks), unpickling
-    the robot in this process, as a forked worker would, gives the very object, its tables
-    built; a robot not shared unpickles as a new one with the same spec and home."""
-    import pickle
+def _unpickles_as(blob: bytes, shared, answer) -> None:
+    answer.send(pickle.loads(blob) is shared)
 
+
+def test_a_shared_mechanism_unpickles_as_itself_in_a_forked_worker_only():
+    """After ``share_with_forked_workers`` (which a local pool calls before it forks), a worker
+    forked from this process unpickles the robot as the very object, its tables built. In this
+    process a pickled or deep-copied robot is a new one (same spec and home, its own Pinocchio
+    model: changing the copy's inertias leaves the original's), shared or not."""
     from spm_vib.description.mechanism import share_with_forked_workers
     from spm_vib.loading import load_robot
 
-    shared, other = robot("tricept"), load_robot("gough_stewart")
+    shared, other = load_robot("tricept"), load_robot("gough_stewart")
+    shared.home  # noqa: B018 - assembled before it is shared, as a sweep's robot is
     share_with_forked_workers(shared)
-    assert pickle.loads(pickle.dumps(shared)) is shared
-    copy = pickle.loads(pickle.dumps(other))
-    assert copy is not other and copy.spec.name == other.spec.name and copy.urdf_xml == other.urdf_xml
-    assert np.array_equal(copy.home.q, other.home.q)
+    context = multiprocessing.get_context("fork")
+    receive, send = context.Pipe(duplex=False)
+    child = context.Process(target=_unpickles_as, args=(pickle.dumps(shared), shared, send))
+    child.start()
+    assert receive.poll(60) and receive.recv() is True
+    child.join(60)
+    for original in (shared, other):
+        for duplicate in (pickle.loads(pickle.dumps(original)), copy.deepcopy(original)):
+            assert duplicate is not original and duplicate.model is not original.model
+            assert pickle.dumps(duplicate.spec) == pickle.dumps(original.spec) and duplicate.urdf_xml == original.urdf_xml
+            assert np.array_equal(duplicate.home.q, original.home.q)
+    duplicate = copy.deepcopy(shared)
+    body = next(i for i in range(1, shared.model.njoints) if shared.model.inertias[i].mass > 0)
+    mass = shared.model.inertias[body].mass
+    inertia = duplicate.model.inertias[body]
+    inertia.mass *= 10.0
+    duplicate.model.inertias[body] = inertia
+    assert duplicate.model.inertias[body].mass == pytest.approx(10.0 * mass, rel=1e-15)
+    assert shared.model.inertias[body].mass == mass
 
 
 def test_an_empty_sweep_on_a_client_or_workers_is_empty():

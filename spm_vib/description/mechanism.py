@@ -8,8 +8,10 @@ model offers.
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import io
+import multiprocessing
 import pickle
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -51,7 +53,7 @@ def _hook(name: str) -> Callable[[Mechanism], Any]:
         raise RuntimeError(f"Mechanism.{name} needs spm_vib.assembly: import spm_vib (or spm_vib.assembly) first") from None
 
 
-#: Mechanisms this process has unpickled, by a digest of their spec and URDF: a worker that
+#: Mechanisms a worker process has unpickled, by a digest of their spec and URDF: a worker that
 #: receives the same robot with every chunk of a sweep builds its Pinocchio model (and the
 #: tables the algorithms keep per mechanism) once, not once per chunk.
 _RESTORED: dict[bytes, Mechanism] = {}
@@ -68,13 +70,22 @@ def _remember(key: bytes, mechanism: Mechanism) -> None:
     _RESTORED[key] = mechanism
 
 
+def _is_worker() -> bool:
+    """Whether this process was started by :mod:`multiprocessing` (a process pool's or a Dask
+    cluster's worker, which unpickles a sweep's robot again with every task)."""
+    return multiprocessing.parent_process() is not None
+
+
 def _restore(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mechanism:
-    key = _digest(spec, urdf_xml, urdf_source)
-    mechanism = _RESTORED.get(key)
+    """The unpickled robot: in a worker process, the one restored (or shared) before if there is
+    one; elsewhere always a new one, so that a copy the user makes is a copy."""
+    key = _digest(spec, urdf_xml, urdf_source) if _is_worker() else None
+    mechanism = _RESTORED.get(key) if key is not None else None
     if mechanism is None:
         mechanism = Mechanism(spec, urdf_xml, urdf_source)
         mechanism._home = home
-        _remember(key, mechanism)
+        if key is not None:
+            _remember(key, mechanism)
     return mechanism
 
 
@@ -82,8 +93,8 @@ def share_with_forked_workers(mechanism: Mechanism) -> None:
     """Let worker processes forked from this one after the call take ``mechanism`` itself (its
     Pinocchio model and every table already built for it) when they unpickle it, rather than
     build it again from its URDF. Only a forked worker gains (Linux's default start method up
-    to Python 3.13; a spawned one builds the robot once, as before). In this process the robot
-    then unpickles (and deep-copies) as itself, as a robot restored here before does."""
+    to Python 3.13; a spawned one builds the robot once, as before). This process is not
+    changed: here the robot still unpickles and copies as a new one."""
     _remember(_digest(mechanism.spec, mechanism.urdf_xml, mechanism._urdf_source), mechanism)
 
 
@@ -323,6 +334,14 @@ class Mechanism:
         """Pickled as its spec, URDF and cached home (for process pools and clusters); the
         Pinocchio model is rebuilt from the URDF on the other side."""
         return (_restore, (self.spec, self.urdf_xml, self._urdf_source, self._home))
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Mechanism:
+        """A new robot built from a copy of the spec and the URDF, with a copy of the cached home
+        (in a worker process too, where unpickling may give a robot restored before)."""
+        copied = Mechanism(copy.deepcopy(self.spec, memo), self.urdf_xml, self._urdf_source)
+        memo[id(self)] = copied
+        copied._home = copy.deepcopy(self._home, memo)
+        return copied
 
     @classmethod
     def from_spec_file(cls, spec_path: str | Path) -> Mechanism:
