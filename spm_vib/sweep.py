@@ -30,6 +30,7 @@ import numpy as np
 
 from .allocator import keep_freed_memory
 from .assembly import Target, _target_list, assemble_from_neighbours
+from .chunk_transport import ChunkTargets
 from .conventions import DIRECTION_NAMES
 from .description.mechanism import Mechanism, share_with_forked_workers
 from .errors import (
@@ -44,7 +45,7 @@ from .errors import (
 )
 from .kinematics import METRICS
 from .loading import load_description
-from .pose import COORDINATE_NAMES, Pose, pose_coordinates, poses_from_vectors
+from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .rotations import rpy_from_rotation
 from .vibration.model import MODEL_KINDS, vibration_model, vibration_model_stack
 from .vibration.modes import undamped_modes_stack
@@ -162,7 +163,7 @@ def _target_to_json(target: Target) -> str:
 def _json_number(value: Any) -> float | str:
     try:
         return float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return repr(value)
 
 
@@ -608,7 +609,7 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
                 job.out.put(start, _sweep_chunk(job.mechanism, job.chunk(start), job.n_modes, job.options, bar))
         return
     with ExitStack() as stack:
-        n_runs, whose, local = None, f"the client ({type(client).__name__})", client is None  # a client's cluster balances chunk by chunk
+        n_runs, local = None, client is None  # a client's cluster balances chunk by chunk
         if local:
             for job in jobs:
                 share_with_forked_workers(job.mechanism)
@@ -618,14 +619,14 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
         futures = []
         try:
             for job, run in runs:
-                futures.append(client.submit(_sweep_task, job.mechanism, [_ChunkTargets(job.chunk(s)) for s in run], job.n_modes, job.options))
+                futures.append(client.submit(_sweep_task, job.mechanism, [ChunkTargets(job.chunk(s)) for s in run], job.n_modes, job.options))
             for (job, run), future in zip(runs, futures):
                 for start, chunk in zip(run, future.result()):
                     job.out.put(start, chunk)
                     bar.update(chunk.ok)
         except Exception as error:
-            if _is_lost_worker(error):  # a client's (the kept pool's own are a WorkerError already)
-                raise lost_worker(whose) from None
+            if not local and _is_lost_worker(error):  # the kept pool makes its own a WorkerError
+                raise lost_worker(f"the client ({type(client).__name__})") from None
             raise
         finally:
             if not local:  # after a failure or an interrupt the rest is not wanted (the kept pool
@@ -637,18 +638,6 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
 #: call travel a few times per worker rather than once per chunk, and the workers still share
 #: the load evenly (the last runs, of one chunk where there are few, end together).
 TASKS_PER_WORKER = 8
-
-
-class _ChunkTargets(list):
-    """A chunk's targets on their way to a worker. Poses pickle as one (N, 6) array rather than N
-    objects: a pickled Pose costs 3.4 us to restore, 8 % of a Gough-Stewart pose's work, where
-    :func:`~spm_vib.pose.poses_from_vectors` restores a chunk's at about 1 us each. Anything else
-    pickles as the list it is. Restored, it is a plain list."""
-
-    def __reduce__(self) -> tuple[Callable[..., list], tuple[Any, ...]]:
-        if self and all(type(target) is Pose for target in self):
-            return poses_from_vectors, (np.concatenate([[target.position for target in self], [target.rpy for target in self]], axis=1),)
-        return list, (list(self),)
 
 
 def _sweep_task(mechanism: Mechanism, chunks: Sequence[Sequence[Target]], n_modes: int, options: dict[str, Any]) -> list[_SweepArrays]:

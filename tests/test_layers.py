@@ -43,7 +43,8 @@ LAYERS: dict[str, int] = {
     "spm_vib.loading": 7,
     "spm_vib.vibration.sensitivity": 8,  # rebuilds robots (loading) for design derivatives
     "spm_vib.sweep": 8,
-    "spm_vib.worker_pool": 8,  # the local process pool sweeps keep between calls
+    "spm_vib.worker_pool": 8,
+    "spm_vib.chunk_transport": 1,  # how a chunk's targets travel to a worker (poses only)  # the local process pool sweeps keep between calls
     "spm_vib.checks": 8,
     "spm_vib.plots": 8,
     "spm_vib.viewer": 8,

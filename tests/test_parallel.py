@@ -9,6 +9,7 @@ reasons included. No timing is asserted (performance lives in benchmarks/).
 
 from __future__ import annotations
 
+import collections
 import copy
 import multiprocessing
 import os
@@ -16,7 +17,8 @@ import pickle
 import signal
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
+import types
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -185,23 +187,58 @@ def test_poses_travel_to_workers_unchanged():
 
 def test_a_chunk_of_targets_travels_to_workers_unchanged():
     """A chunk as a pool sends it: Poses (packed as one array) come back as a list of Poses with
-    the same values, bit for bit, read-only; a chunk of mappings, or of mixed or bad targets
-    (kept for their failure messages), comes back as the very list."""
+    the same values, bit for bit, read-only; a chunk of Poses and dicts of numbers comes back
+    equal to the list it was."""
+    from spm_vib.chunk_transport import ChunkTargets
     from spm_vib.pose import Pose
-    from spm_vib.sweep import _ChunkTargets
 
     rng = np.random.default_rng(12)
     poses = [Pose.from_vector(values) for values in rng.uniform(-3.0, 3.0, size=(50, 6))]
-    back = pickle.loads(pickle.dumps(_ChunkTargets(poses)))
+    back = pickle.loads(pickle.dumps(ChunkTargets(poses)))
     assert type(back) is list and len(back) == len(poses)
     for pose, travelled in zip(poses, back):
         assert type(travelled) is Pose and repr(travelled) == repr(pose) and np.array_equal(travelled.vector(), pose.vector())
         assert travelled.position.shape == travelled.rpy.shape == (3,)
         with pytest.raises(ValueError, match="read-only"):
             travelled.rpy[1] = 0.0
-    for chunk in ([{"tool_x": 0.1, "tool_y": -0.2, "tool_z": 1.2}], [poses[0], {"x": 1.0}], [poses[1], "not a target", None], []):
-        back = pickle.loads(pickle.dumps(_ChunkTargets(chunk)))
+    for chunk in ([{"tool_x": 0.1, "tool_y": -0.2, "tool_z": 1.2}], [poses[0], {"x": 1.0, "y": 2}], []):
+        back = pickle.loads(pickle.dumps(ChunkTargets(chunk)))
         assert type(back) is list and repr(back) == repr(chunk)
+
+
+def _odd_targets() -> list:
+    """Targets a user may pass that do not pickle as they are, or are not targets at all."""
+    return [
+        types.MappingProxyType({"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}),  # a mapping of another type: evaluated
+        collections.defaultdict(lambda: 0.0, {"tool_x": 0.01, "tool_y": 0.0, "tool_z": 1.2}),  # its factory does not pickle
+        {"tool_x": lambda: 0.0, "tool_y": 0.0, "tool_z": 1.2},  # a value that is no number and does not pickle
+        {"tool_x": "0.01", "tool_y": np.True_, "tool_z": 1.2},
+        {"tool_x": 10**400, "tool_y": 0.0, "tool_z": 1.2},
+        {np.str_("tool_x"): 0.01, 2: 0.0, "tool_z": 1.2},
+        threading.Lock(),
+        lambda: None,
+        [0.0, 0.0, 1.2, lambda: 0.0],
+        "tool_x=0",
+        None,
+    ]
+
+
+def test_targets_that_do_not_pickle_give_on_workers_what_they_give_here():
+    """Each odd target is evaluated, or fails with the same reason and the same requested
+    coordinates, on two workers and on a process-pool client as in this process, on both sides
+    of a chunk boundary; the sweep goes on past them."""
+    tricept = robot("tricept")
+    targets = [t for t, _ in sample_targets(tricept, CHUNK_SIZE + 20, seed=4)]
+    odd = len(_odd_targets())
+    for place in (CHUNK_SIZE - 5, len(targets)):
+        targets[place:place] = _odd_targets()
+    here = sweep_poses(tricept, targets, progress=False)
+    first = CHUNK_SIZE - 5
+    assert here.ok[first] and here.ok[first + 1] and here.ok.sum() == len(targets) - 2 * (odd - 2)
+    assert "tool_x=<function" in here.reasons[first + 2] and here.coordinates["tool_x"][first + 3] == 0.01
+    _same(sweep_poses(tricept, targets, progress=False, workers=2), here)
+    with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as executor:
+        _same(sweep_poses(tricept, targets, progress=False, client=executor), here)
 
 
 def _unpickles_as(blob: bytes, shared, answer) -> None:

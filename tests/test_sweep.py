@@ -230,6 +230,11 @@ def test_save_and_load_round_trip(tmp_path, gough):
     coordinate_targets = [{"tool_x": 0.01, "tool_y": -0.02, "tool_z": 1.2}]
     loaded = SweepResult.load_npz(sweep_poses(tricept, coordinate_targets, progress=False).save(tmp_path / "t.npz"))
     assert loaded.targets == coordinate_targets
+    beyond = [{"tool_x": 10**400, "tool_y": 0.0, "tool_z": 1.2}]  # an int no float holds: a failed pose, saved as its repr
+    failed = sweep_poses(tricept, beyond, progress=False)
+    loaded = SweepResult.load_npz(failed.save(tmp_path / "beyond.npz"))
+    assert not loaded.ok[0] and loaded.reasons == failed.reasons and "is not a finite number" in loaded.reasons[0]
+    assert loaded.targets == [{"tool_x": repr(10**400), "tool_y": 0.0, "tool_z": 1.2}]
 
     with open(result.save(tmp_path / "gough.csv"), newline="", encoding="utf-8") as handle:
         rows = list(csv.DictReader(handle))

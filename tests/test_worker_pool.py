@@ -29,7 +29,7 @@ from _helpers import robot, sample_targets
 from spm_vib import worker_pool
 from spm_vib.errors import InvalidArgumentError, SpmVibError, WorkerError
 from spm_vib.pose import Pose
-from spm_vib.sweep import CHUNK_SIZE, sweep_poses
+from spm_vib.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
 from spm_vib.worker_pool import close_workers, kept_pool
 
 #: Seconds a test waits for a process to end or a pool to notice it before it fails.
@@ -112,6 +112,23 @@ def test_a_worker_lost_during_a_call_is_a_worker_error_and_the_next_call_works()
     assert isinstance(caught.value, SpmVibError)
     with kept_pool(2) as after:
         assert after is not pool and after.submit(abs, -4).result() == 4
+
+
+def test_a_worker_lost_during_a_sweep_is_named_as_the_pools():
+    tricept = robot("tricept")
+    targets, _ = workspace_grid(tricept, 200)  # 40,000 poses: seconds of work, so the kill comes first
+    with kept_pool(2) as pool:
+        victim = pool.submit(os.getpid).result()
+
+    def kill_once_borrowed():
+        _wait_until(lambda: worker_pool._kept is not None and worker_pool._kept.users > 0, "the sweep using the pool")
+        os.kill(victim, signal.SIGKILL)
+
+    killer = threading.Thread(target=kill_once_borrowed, daemon=True)
+    killer.start()
+    with pytest.raises(WorkerError, match=r"^a worker process of the 2-process pool ended before it returned its poses"):
+        sweep_poses(tricept, targets, progress=False, workers=2)
+    killer.join()
 
 
 def test_an_idle_pool_ends_after_its_idle_time(monkeypatch):
