@@ -56,6 +56,7 @@ from .outputs import FIGURE_SUFFIXES, OutputFiles
 from .pose import COORDINATE_NAMES
 from .vibration.model import MODEL_KINDS
 from .vibration.modes import NORMALISATIONS
+from .worker_pool import check_workers
 from .wrench_system import ROW_KINDS
 
 __all__ = ["main", "parse_pose", "pose_target"]
@@ -310,8 +311,7 @@ def _map(args, outputs: OutputFiles) -> int:
     png_target = outputs.request("--png", args.png, FIGURE_SUFFIXES) if args.png is not None else None
     if args.grid < 1:
         raise InvalidArgumentError(f"--grid (points per axis) must be a positive integer, got {args.grid}")
-    if args.workers < 1:
-        raise InvalidArgumentError(f"--workers (processes) must be a positive integer, got {args.workers}")
+    check_workers(args.workers, "--workers (processes)")
     mechanism = load_robot(args.robot)
     options = {"model": args.model, "rows": args.rows, "metric": args.metric, "normalisation": args.normalise}
     plan = plan_grid_sweep(mechanism, args.grid, allow_long=args.allow_long, workers=args.workers, **options)

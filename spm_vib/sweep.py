@@ -50,7 +50,7 @@ from .rotations import rpy_from_rotation
 from .vibration.model import MODEL_KINDS, vibration_model, vibration_model_stack
 from .vibration.modes import undamped_modes_stack
 from .vibration.vri import VriOptions, free_vri_stack
-from .worker_pool import kept_pool, lost_worker
+from .worker_pool import check_workers, kept_pool, lost_worker
 from .wrench_system import ROW_KINDS
 
 __all__ = [
@@ -509,13 +509,12 @@ class Executor(Protocol):
 
 
 def _check_workers(workers: Any, client: Any) -> int:
-    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise InvalidArgumentError(f"workers must be a positive integer, got {workers!r}")
+    workers = check_workers(workers)
     if client is not None and not callable(getattr(client, "submit", None)):
         raise InvalidArgumentError(f"client must have a submit(fn, *args) method (an Executor or a dask.distributed.Client), got {type(client).__name__}")
     if client is not None and workers != 1:
         raise InvalidArgumentError("give workers= or client=, not both (the client's cluster decides the number of workers)")
-    return int(workers)
+    return workers
 
 
 @dataclass

@@ -20,8 +20,8 @@ The workers leave an interrupt to the sweep's process: a Ctrl-C at a terminal re
 process of the group, and a worker that died of it mid-task would break the pool under the
 sweep's own clean-up (on Python 3.11 the pool's manager thread then failed on the futures
 already cancelled, and the interpreter hung at exit on a chunk it could no longer send). A
-worker whose parent has gone (killed, so that nothing ended the pool) ends within
-:data:`ORPHAN_CHECK_SECONDS`. A ``multiprocessing`` child that ran a sweep ends its kept pool
+worker whose parent has gone (killed, so that nothing ended the pool) sees it within
+:data:`ORPHAN_CHECK_SECONDS` and exits. A ``multiprocessing`` child that ran a sweep ends its kept pool
 when it ends, as the main process does at exit (a child does not run ``atexit`` handlers, and
 would otherwise wait for the workers forever).
 """
@@ -40,9 +40,11 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from dataclasses import dataclass
 
+import numpy as np
+
 from .errors import InvalidArgumentError, WorkerError
 
-__all__ = ["IDLE_SECONDS", "ORPHAN_CHECK_SECONDS", "close_workers", "kept_pool", "lost_worker"]
+__all__ = ["IDLE_SECONDS", "ORPHAN_CHECK_SECONDS", "check_workers", "close_workers", "kept_pool", "lost_worker", "usable_cores"]
 
 #: Seconds a kept pool waits unused before its workers are ended (joblib's default, 5 minutes):
 #: until then its workers hold their memory, mostly pages shared with this process.
@@ -99,6 +101,33 @@ def _forget_in_child() -> None:
 
 if hasattr(os, "register_at_fork"):  # POSIX
     os.register_at_fork(after_in_child=_forget_in_child)
+
+
+def usable_cores() -> int:
+    """The CPU cores this process may run on (its affinity where the system tells it)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def check_workers(workers: object, name: str = "workers") -> int:
+    """``workers`` as an int: a positive integer, and no more than the usable cores (two at least,
+    so that any machine can run a sweep on two workers): more processes than cores only share
+    the cores, each holding a copy of the robot, and the results are the same for any number.
+
+    Raises:
+        InvalidArgumentError: not a positive integer, or more than that (``name`` says whose).
+    """
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise InvalidArgumentError(f"{name} must be a positive integer, got {workers!r}")
+    most = max(2, usable_cores())
+    if workers > most:
+        raise InvalidArgumentError(
+            f"{name}={workers} is more processes than the {usable_cores()} cores this process may use (at most {most}); "
+            "for more, run the sweep on a cluster (client=, README 'Sweeps on a cluster')"
+        )
+    return int(workers)
 
 
 def lost_worker(where: str) -> WorkerError:

@@ -10,12 +10,12 @@ work, or that has more than :data:`MAX_POSES` poses (memory) in any case.
 
 from __future__ import annotations
 
-import os
 import time
 from dataclasses import dataclass
 
 from .description.mechanism import Mechanism
 from .errors import WorkloadError
+from .worker_pool import usable_cores
 
 __all__ = ["MAX_POSES", "MAX_SECONDS", "PROGRESS_SECONDS", "GridPlan", "plan_grid_sweep"]
 
@@ -99,7 +99,7 @@ def plan_grid_sweep(
     start = time.perf_counter()
     sweep.sweep_poses(mechanism, targets, progress=False, **sweep_options)
     per_pose = (time.perf_counter() - start) / len(targets)
-    at_once = max(1, min(workers, os.cpu_count() or 1))
+    at_once = max(1, min(workers, usable_cores()))
     estimate = per_pose * n_poses / at_once
     if estimate > MAX_SECONDS and not allow_long:
         on = f" on {at_once} workers" if at_once > 1 else ""

@@ -303,7 +303,7 @@ def test_grid_estimate_refuses_long_work_unless_allowed(monkeypatch):
     assert plan.n_poses == 160_000 and plan.show_progress
     with pytest.raises(WorkloadError, match="at most 1000000 poses"):
         workload.plan_grid_sweep(robot, 10_000, allow_long=True)
-    monkeypatch.setattr(workload.os, "cpu_count", lambda: 2)  # two workers share the poses; a third waits for a core
+    monkeypatch.setattr(workload, "usable_cores", lambda: 2)  # two workers share the poses; a third waits for a core
     for workers in (2, 3):
         shared = workload.plan_grid_sweep(robot, 400, allow_long=True, workers=workers)
         assert shared.estimated_seconds == pytest.approx(shared.n_poses * shared.seconds_per_pose / 2, rel=1e-12)

@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 from _helpers import robot, sample_targets
 
+from spm_vib import worker_pool
 from spm_vib.cli import main
 from spm_vib.errors import InvalidArgumentError, WorkerError
 from spm_vib.sweep import (
@@ -158,6 +159,28 @@ def test_map_refuses_bad_workers_before_loading_the_robot(tmp_path, capsys):
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err.strip().endswith(": --workers (processes) must be a positive integer, got 0")
     assert not (tmp_path / "m.npz").exists()
+    cores = len(os.sched_getaffinity(0))
+    assert main(["map", missing, "--grid", "400", "--workers", str(99999999999999999999), "--out", str(tmp_path / "m.npz")]) == 2
+    assert (
+        capsys.readouterr()
+        .err.strip()
+        .endswith(
+            f": --workers (processes)=99999999999999999999 is more processes than the {cores} cores this process may use (at most {max(2, cores)}); "
+            "for more, run the sweep on a cluster (client=, README 'Sweeps on a cluster')"
+        )
+    )
+
+
+def test_more_workers_than_cores_are_refused():
+    """Two workers are allowed anywhere; more than the cores this process may use are refused,
+    before any process is started (the results would be the same, the memory not)."""
+    cores = len(os.sched_getaffinity(0))
+    mechanism = robot("tricept")
+    with pytest.raises(InvalidArgumentError, match=f"^workers={max(2, cores) + 1} is more processes than the {cores} cores"):
+        sweep_poses(mechanism, [{"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}] * 3, workers=max(2, cores) + 1)
+    with pytest.raises(InvalidArgumentError, match="^workers=64 is more"):
+        sweep_design("tricept", "platform_radius", [0.125, 0.135], workers=64)
+    assert worker_pool._kept is None or worker_pool._kept.workers <= max(2, cores)
 
 
 def test_bad_parallel_arguments():
