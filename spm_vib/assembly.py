@@ -24,7 +24,7 @@ import scipy.linalg
 
 from . import kernels
 from .conventions import RANK_RATIO, format_singular_value
-from .description.mechanism import ASSEMBLY_HOOKS, Closure, Mechanism
+from .description.mechanism import ASSEMBLY_HOOKS, Closure, Mechanism, check_mechanism
 from .errors import (
     AssemblyError,
     InvalidArgumentError,
@@ -614,6 +614,7 @@ def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.n
         PoseOutsideWorkspaceError, UnreachablePoseError, SingularPoseError: naming the pose and,
         where one is at fault, the chain and joint.
     """
+    check_mechanism(mechanism)
     target = mechanism.spec.home_pose if target is None else target
     return assemble_stack(mechanism, [target], initial_q).configuration(0)
 
@@ -631,6 +632,7 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
         initial_q: (N, nq) starting configurations; default the home configuration (or, before
             home is known, :func:`initial_guess`) for all.
     """
+    check_mechanism(mechanism)
     spec = mechanism.spec
     targets = _target_list(targets)
     n = len(targets)

@@ -47,7 +47,7 @@ from .conventions import (
     skew,
     twist_from_pinocchio,
 )
-from .description.mechanism import Chain, Mechanism
+from .description.mechanism import Chain, Mechanism, check_mechanism
 from .errors import InvalidArgumentError, NonFiniteResultError, SingularPoseError, SpmVibError, check_choice
 from .options import METRICS, Metric
 from .per_mechanism import per_mechanism
@@ -948,7 +948,7 @@ def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, met
     Raises:
         SingularPoseError: a chain Jacobian ``J_i`` loses rank (naming the chain and pose).
     """
-    tree = tree_kinematics(mechanism)
+    tree = tree_kinematics(check_mechanism(mechanism))
     placements = tree.placements(configuration.q[None])
     stack = kinematics_stack(mechanism, placements, tree.joint_screws(placements), metric, configurations=(configuration,))
     return stack.at(0)

@@ -32,7 +32,7 @@ from .allocator import keep_freed_memory
 from .assembly import Target, _target_list, assemble_from_neighbours
 from .chunk_transport import ChunkTargets
 from .conventions import DIRECTION_NAMES
-from .description.mechanism import Mechanism, share_with_forked_workers
+from .description.mechanism import Mechanism, check_mechanism, share_with_forked_workers
 from .errors import (
     AssemblyError,
     DescriptionError,
@@ -130,7 +130,7 @@ def workspace_grid(mechanism: Mechanism, n: int, fixed: Mapping[str, float] | No
     """
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise InvalidArgumentError(f"n (points per axis) must be a positive integer, got {n!r}")
-    spec = mechanism.spec
+    spec = check_mechanism(mechanism).spec
     varied, held = grid_coordinates(mechanism, fixed)
     axes = {}
     for name in varied:
@@ -508,6 +508,15 @@ class Executor(Protocol):
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Any: ...
 
 
+def _shows_progress(progress: Any) -> bool:
+    """Whether to show a progress bar: ``progress``, or for ``None`` whether stderr is a terminal."""
+    if progress is None:
+        return sys.stderr.isatty()
+    if not isinstance(progress, (bool, np.bool_)):
+        raise InvalidArgumentError(f"progress must be True, False or None (a bar only if stderr is a terminal), got {progress!r}")
+    return bool(progress)
+
+
 def _check_workers(workers: Any, client: Any) -> int:
     workers = check_workers(workers)
     if client is not None and not callable(getattr(client, "submit", None)):
@@ -566,6 +575,7 @@ def _options(model: str, rows: str, metric: str, settings: VriOptions) -> dict[s
 
 def _job(mechanism: Mechanism, targets: Iterable[Target], options: dict[str, Any]) -> _Job:
     """The sweep of ``targets`` with :func:`_options` ``options``."""
+    check_mechanism(mechanism)
     targets = _target_list(targets)
     model = options["model"]
     n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
@@ -618,7 +628,7 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
         futures = []
         try:
             for job, run in runs:
-                futures.append(client.submit(_sweep_task, job.mechanism, [ChunkTargets(job.chunk(s)) for s in run], job.n_modes, job.options))
+                futures.append(_submitted(client, local, job, run))
             for (job, run), future in zip(runs, futures):
                 for start, chunk in zip(run, future.result()):
                     job.out.put(start, chunk)
@@ -631,6 +641,21 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
             if not local:  # after a failure or an interrupt the rest is not wanted (the kept pool
                 for future in futures:  # ends its own: a future cancelled here could break it)
                     future.cancel()
+
+
+def _submitted(client: Executor, local: bool, job: _Job, run: range) -> Any:
+    """The future of ``run`` of ``job``'s chunks on ``client``; a client that refuses work (shut
+    down, closed) or returns no future is an :class:`InvalidArgumentError` naming it."""
+    task = (_sweep_task, job.mechanism, [ChunkTargets(job.chunk(s)) for s in run], job.n_modes, job.options)
+    if local:
+        return client.submit(*task)
+    try:
+        future = client.submit(*task)
+    except Exception as error:  # concurrent.futures' RuntimeError once shut down, Dask's ClosedClientError, ...
+        raise InvalidArgumentError(f"the client ({type(client).__name__}) takes no work: {type(error).__name__}: {error}") from error
+    if not (callable(getattr(future, "result", None)) and callable(getattr(future, "cancel", None))):
+        raise InvalidArgumentError(f"the client's submit must return a future (with result() and cancel()), got {type(future).__name__}")
+    return future
 
 
 #: Tasks per worker of a local process pool: each task is a run of chunks, so the robot and the
@@ -691,15 +716,17 @@ def sweep_poses(
     and NaN numbers; no pose is dropped.
 
     Raises:
-        InvalidArgumentError: an option outside its valid set, or ``workers`` > 1 in a daemonic
-            process.
+        InvalidArgumentError: no :class:`Mechanism`, an option outside its valid set, ``workers``
+            more than the cores or > 1 in a daemonic process, or a client that takes no work
+            (shut down, closed) or returns no future.
         WorkerError: a worker process of the local pool or of a client (a ``concurrent.futures``
             process pool, a Dask cluster) ended before it returned its poses.
     """
     workers = _check_workers(workers, client)
+    _shows_progress(progress)
     settings = VriOptions(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
     job = _job(mechanism, targets, _options(model, rows, metric, settings))
-    bar = _Progress(len(job.targets), f"{mechanism.name} sweep", sys.stderr.isatty() if progress is None else bool(progress))
+    bar = _Progress(len(job.targets), f"{mechanism.name} sweep", _shows_progress(progress))
     try:
         _run_jobs([job], bar, workers, client)
     finally:
@@ -804,6 +831,9 @@ def sweep_design(
     given.apply_defaults()
     given = dict(given.arguments)
     workers = _check_workers(given.pop("workers"), client := given.pop("client"))
+    _shows_progress(given["progress"])
+    if not callable(targets_fn):
+        raise InvalidArgumentError(f"targets_fn must be a function of the rebuilt robot returning its targets, got {type(targets_fn).__name__}")
     settings = VriOptions(**{key: given.pop(key) for key in ("c1", "c2", "gravity", "clearance", "offset", "normalisation")})
     options = _options(given["model"], given["rows"], given["metric"], settings)
     built = [_rebuilt(name, parameter, value) for value in values]
@@ -811,7 +841,7 @@ def sweep_design(
     failures = [None if isinstance(m, Mechanism) else m for m in built]
     jobs = [_job(m, targets_fn(m), options) if m is not None else None for m in mechanisms]
     label = f"{name} design sweep" + (f" ({jobs.count(None)} of {len(values)} values give no robot)" if None in jobs else "")
-    bar = _Progress(sum(len(job.targets) for job in jobs if job), label, sys.stderr.isatty() if given["progress"] is None else bool(given["progress"]))
+    bar = _Progress(sum(len(job.targets) for job in jobs if job), label, _shows_progress(given["progress"]))
     try:
         _run_jobs([job for job in jobs if job], bar, workers, client)
     finally:

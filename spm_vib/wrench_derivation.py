@@ -27,7 +27,7 @@ import pinocchio as pin
 import scipy.linalg
 
 from .conventions import RANK_RATIO
-from .description.mechanism import Mechanism
+from .description.mechanism import Mechanism, check_mechanism
 from .kinematics import ChainKinematics, MechanismKinematics
 from .screws import force_wrench, torque_wrench, wrench_row
 from .wrench_system import joint_axis
@@ -323,6 +323,6 @@ def derived_wrench_system(mechanism: Mechanism) -> tuple[ChainWrenches, ...]:
     """:func:`derive_wrenches` at the home pose, with direction forms checked at a nearby pose."""
     from .kinematics import mechanism_kinematics
 
-    home = mechanism_kinematics(mechanism, mechanism.home)
+    home = mechanism_kinematics(check_mechanism(mechanism), mechanism.home)
     nearby = nearby_configuration(mechanism)
     return derive_wrenches(home, () if nearby is None else (mechanism_kinematics(mechanism, nearby),))

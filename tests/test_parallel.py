@@ -79,7 +79,7 @@ def test_dask_local_cluster_equals_one_process(targets, one_worker):
         _same(a, b)
 
 
-def test_a_dask_worker_killed_under_a_sweep_is_a_worker_error():
+def test_a_dask_worker_killed_under_a_sweep_is_a_worker_error_and_a_closed_client_takes_no_work():
     import dask
     import distributed
 
@@ -102,6 +102,8 @@ def test_a_dask_worker_killed_under_a_sweep_is_a_worker_error():
         with pytest.raises(WorkerError, match=r"of the client \(Client\) ended before it returned its poses"):
             sweep_poses(tricept, targets, progress=False, client=client)
         killer.join()
+    with pytest.raises(InvalidArgumentError, match=r"^the client \(Client\) takes no work: ClosedClientError"):
+        sweep_poses(tricept, targets[:3], progress=False, client=client)  # closed with its cluster
 
 
 def test_design_sweep_with_two_workers():
@@ -192,6 +194,20 @@ def test_bad_parallel_arguments():
         sweep_poses(mechanism, [], client=object())
     with ThreadPoolExecutor(1) as executor, pytest.raises(InvalidArgumentError, match="not both"):
         sweep_poses(mechanism, [], client=executor, workers=2)
+    targets = [{"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}]
+    finished = ThreadPoolExecutor(1)
+    finished.shutdown()
+    with pytest.raises(
+        InvalidArgumentError, match=r"^the client \(ThreadPoolExecutor\) takes no work: RuntimeError: cannot schedule new futures after shutdown$"
+    ):
+        sweep_poses(mechanism, targets, client=finished)
+
+    class NoFutures:
+        def submit(self, fn, *args):
+            return 3
+
+    with pytest.raises(InvalidArgumentError, match=r"^the client's submit must return a future \(with result\(\) and cancel\(\)\), got int$"):
+        sweep_poses(mechanism, targets, client=NoFutures())
 
 
 def test_poses_travel_to_workers_unchanged():

@@ -306,9 +306,40 @@ def test_design_sweep_options_are_checked_before_any_robot_is_built(monkeypatch)
         ({"normalisation": "max"}, "normalisation"),
         ({"modle": "ideal"}, "unknown option modle of sweep_design; valid: model, rows, metric"),
         ({"targets": [{}]}, "give targets_fn="),
+        ({"progress": "no"}, "^progress must be True, False or None .*, got 'no'$"),
+        ({"targets_fn": 3}, "^targets_fn must be a function of the rebuilt robot returning its targets, got int$"),
     ):
         with pytest.raises(InvalidArgumentError, match=fragment):
             sweep_design("tricept", "platform_radius", [-1.0], **kwargs)
     for values in (0.13, "0.13", None):
         with pytest.raises(InvalidArgumentError, match="values must be a sequence of platform_radius values"):
             sweep_design("tricept", "platform_radius", values)
+
+
+def test_numpy_numbers_are_design_values():
+    """np.linspace's floats, numpy ints and float32 build the robot their value builds."""
+    home = [{"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}]
+    numpy_values = sweep_design("tricept", "platform_radius", [np.float32(0.125), np.int64(1), np.float64(0.135)], targets_fn=lambda m: home, progress=False)
+    plain = sweep_design("tricept", "platform_radius", [float(np.float32(0.125)), 1, 0.135], targets_fn=lambda m: home, progress=False)
+    for a, b in zip(numpy_values.results, plain.results):
+        assert (a is None) == (b is None)
+        if a is not None:
+            np.testing.assert_array_equal(a.frequencies_hz, b.frequencies_hz)
+    assert numpy_values.results[0] is not None and numpy_values.results[1] is None and "outside its range" in str(numpy_values.failures[1])
+
+
+def test_api_calls_given_no_mechanism_say_how_to_load_one():
+    import spm_vib
+
+    message = r"^mechanism must be a Mechanism \(spm_vib.load_robot\(name or spec path\) loads one\), got "
+    for call in (
+        lambda: spm_vib.sweep_poses("tricept", []),
+        lambda: spm_vib.vibration_model("tricept"),
+        lambda: spm_vib.assemble("tricept"),
+        lambda: spm_vib.workspace_grid("tricept", 3),
+        lambda: spm_vib.derived_wrench_system("tricept"),
+    ):
+        with pytest.raises(InvalidArgumentError, match=message + "str 'tricept'$"):
+            call()
+    with pytest.raises(InvalidArgumentError, match=message + "NoneType$"):
+        spm_vib.mechanism_kinematics(None, None)

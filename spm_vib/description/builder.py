@@ -118,7 +118,20 @@ class _Leg:
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    """A finite real number: a Python or numpy int or float, not a bool."""
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_)) and math.isfinite(value)
+
+
+def _plain(value: Any) -> Any:
+    """A checked override with numpy numbers made Python ones (ints stay ints), as the yaml and
+    the URDF writer take them."""
+    if isinstance(value, dict):
+        return {key: _plain(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(item) for item in value]
+    if isinstance(value, (np.integer, np.floating)):
+        return value.item()
+    return value
 
 
 def _check_override(key: str, default: Any, value: Any) -> None:
@@ -163,7 +176,7 @@ def build_robot(name: str, **overrides: Any) -> GeneratedRobot:
         raise InvalidArgumentError(f"unknown parameter(s) {', '.join(unknown)} for robot {name!r}; valid names: {', '.join(params)}")
     for key, value in overrides.items():
         _check_override(key, params[key], value)
-    params.update(overrides)
+    params.update({key: _plain(value) for key, value in overrides.items()})
     if name == "delta":
         return _delta(params)
     if "RRR" in _chain_kinds(params):

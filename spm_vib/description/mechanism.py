@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ..errors import DescriptionError
+from ..errors import DescriptionError, InvalidArgumentError
 from .parser_output import captured_output
 from .plausibility import check_clearances
 from .spec import ChainSpec, ClosureSpec, RobotSpec, WrenchSpec
@@ -37,6 +37,7 @@ __all__ = [
     "Closure",
     "Mechanism",
     "ResolvedWrench",
+    "check_mechanism",
     "share_with_forked_workers",
 ]
 
@@ -96,6 +97,15 @@ def share_with_forked_workers(mechanism: Mechanism) -> None:
     to Python 3.13; a spawned one builds the robot once, as before). This process is not
     changed: here the robot still unpickles and copies as a new one."""
     _remember(_digest(mechanism.spec, mechanism.urdf_xml, mechanism._urdf_source), mechanism)
+
+
+def check_mechanism(mechanism: object) -> Mechanism:
+    """``mechanism`` if it is a :class:`Mechanism`, else :class:`InvalidArgumentError` saying how
+    to get one (a name or a path is loaded by ``spm_vib.load_robot``)."""
+    if isinstance(mechanism, Mechanism):
+        return mechanism
+    given = f"{type(mechanism).__name__} {mechanism!r}" if isinstance(mechanism, (str, Path)) else type(mechanism).__name__
+    raise InvalidArgumentError(f"mechanism must be a Mechanism (spm_vib.load_robot(name or spec path) loads one), got {given}")
 
 
 #: Name of the frame spm_vib adds to the platform at the spec's tool point.

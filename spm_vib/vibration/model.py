@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from ..assembly import AssemblyStack, Configuration, Target, assemble_stack
-from ..description.mechanism import Mechanism
+from ..description.mechanism import Mechanism, check_mechanism
 from ..dynamics import GRAVITY, gravity_vector, mass_matrix
 from ..errors import InvalidArgumentError, ModelError, SpmVibError, at_pose, check_choice
 from ..finite import finite_number
@@ -424,6 +424,7 @@ def vibration_model(
         UnstableModelError: the wrenches leave a platform motion without stiffness (the
             message names the motion and whether the wrench set or the pose is at fault).
     """
+    check_mechanism(mechanism)
     _checked_arguments(gravity, constraint_stiffness_scale, rows)
     if configuration is not None:
         assembly = AssemblyStack.of(mechanism, [configuration])
