@@ -36,6 +36,7 @@ import pinocchio as pin
 
 from .description.mechanism import Mechanism
 from .errors import DescriptionError
+from .interrupts import interrupt_held
 
 __all__ = ["DEFAULT_COLOUR", "Visual", "mechanism_visuals", "resolve_mesh_path"]
 
@@ -146,7 +147,8 @@ def _box_corners(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
 
 
 def _load_mesh(path: Path, scale: np.ndarray, source: str, field: str, filename: str):
-    import trimesh
+    with interrupt_held():  # trimesh would swallow a Ctrl-C in its own imports
+        import trimesh
 
     g = _meshcat_geometry()
     try:
@@ -187,7 +189,8 @@ def mechanism_visuals(mechanism: Mechanism) -> tuple[Visual, ...]:
     Raises:
         DescriptionError: a mesh that cannot be found or read, a geometry without a shape.
     """
-    import yourdfpy
+    with interrupt_held():  # trimesh, which it imports, would swallow a Ctrl-C
+        import yourdfpy
 
     g = _meshcat_geometry()
     path = urdf_file(mechanism)

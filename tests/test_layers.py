@@ -27,7 +27,8 @@ LAYERS: dict[str, int] = {
     "spm_vib.stacked_linalg": 0,
     "spm_vib.outputs": 0,
     "spm_vib.rotations": 0,
-    "spm_vib.allocator": 0,  # glibc malloc thresholds for the sweeps' chunk arrays
+    "spm_vib.allocator": 0,
+    "spm_vib.interrupts": 0,  # a Ctrl-C held over imports that would swallow it  # glibc malloc thresholds for the sweeps' chunk arrays
     "spm_vib.kernels": 0,  # compiled loops (numba): forward kinematics and closure equations
     "spm_vib.description": 1,
     "spm_vib.per_mechanism": 1,

@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import DescriptionError, InvalidArgumentError
+from ..interrupts import interrupt_held
 from .parser_output import captured_output
 from .plausibility import check_clearances
 from .spec import ChainSpec, ClosureSpec, RobotSpec, WrenchSpec
@@ -259,7 +260,8 @@ def _unit_vector(vector: tuple[float, ...]) -> np.ndarray:
 def _load_urdf(urdf_xml: str, source: str) -> pin.Model:
     """Pinocchio's model of a URDF already checked by :func:`~.urdf_check.check_urdf`; what the
     parsers print is captured and, on failure, folded into the one-line message."""
-    import yourdfpy  # imported here: it pulls in trimesh, slow to import for every CLI call
+    with interrupt_held():  # trimesh, which it imports, would swallow a Ctrl-C
+        import yourdfpy  # imported here: it pulls in trimesh, slow to import for every CLI call
 
     failure = None
     with captured_output() as output:
