@@ -645,13 +645,16 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
 
 def _submitted(client: Executor, local: bool, job: _Job, run: range) -> Any:
     """The future of ``run`` of ``job``'s chunks on ``client``; a client that refuses work (shut
-    down, closed) or returns no future is an :class:`InvalidArgumentError` naming it."""
+    down, closed) or returns no future is an :class:`InvalidArgumentError` naming it, one that
+    has lost a worker a :class:`~spm_vib.errors.WorkerError`."""
     task = (_sweep_task, job.mechanism, [ChunkTargets(job.chunk(s)) for s in run], job.n_modes, job.options)
     if local:
         return client.submit(*task)
     try:
         future = client.submit(*task)
     except Exception as error:  # concurrent.futures' RuntimeError once shut down, Dask's ClosedClientError, ...
+        if _is_lost_worker(error):  # a process pool that lost a worker before this sweep
+            raise lost_worker(f"the client ({type(client).__name__})") from None
         raise InvalidArgumentError(f"the client ({type(client).__name__}) takes no work: {type(error).__name__}: {error}") from error
     if not (callable(getattr(future, "result", None)) and callable(getattr(future, "cancel", None))):
         raise InvalidArgumentError(f"the client's submit must return a future (with result() and cancel()), got {type(future).__name__}")
