@@ -31,6 +31,7 @@ from .errors import (
     PoseOutsideWorkspaceError,
     SingularPoseError,
     UnreachablePoseError,
+    shown,
 )
 from .per_mechanism import per_mechanism
 from .pose import (
@@ -251,7 +252,7 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
                 + (" (a vector [x, y, z, roll, pitch, yaw] is Pose.from_vector(vector))" if isinstance(target, (list, tuple, np.ndarray)) else "")
             )
             continue
-        values = target if target.keys() == needed_set else {str(k): v for k, v in target.items()}
+        values = target if target.keys() == needed_set else {str(k): target[k] for k in target}
         if values.keys() != needed_set:
             failures[i] = AssemblyError(f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; got {', '.join(values) or 'none'}")
             continue
@@ -265,9 +266,11 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
             usual = bool(np.isfinite(given).all())
         if not usual:
             for i, values in zip(mapped, mappings):
-                bad = next(((name, value) for name, value in values.items() if not (type(value) is float or _is_real(value)) or not _finite(value)), None)
+                bad = next(
+                    ((name, values[name]) for name in values if not (type(values[name]) is float or _is_real(values[name])) or not _finite(values[name])), None
+                )
                 if bad is not None:
-                    failures[i] = AssemblyError(f"{spec.name}: pose coordinate {bad[0]}={bad[1]!r} is not a finite number")
+                    failures[i] = AssemblyError(f"{spec.name}: pose coordinate {bad[0]}={shown(bad[1])} is not a finite number")
             passed = [k for k, i in enumerate(mapped) if failures[i] is None]
             mapped, given = [mapped[k] for k in passed], [[mappings[k][name] for name in needed] for k in passed]
         if mapped:

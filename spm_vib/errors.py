@@ -27,6 +27,7 @@ __all__ = [
     "WorkloadError",
     "at_pose",
     "check_choice",
+    "shown",
 ]
 
 
@@ -134,6 +135,15 @@ class WorkerError(SpmVibError):
 class OutputPathError(SpmVibError):
     """A requested output file cannot be written (missing or unwritable directory, a directory
     in its place, the same path requested twice); checked before any computation."""
+
+
+def shown(value: object) -> str:
+    """``repr(value)`` for a message, never raising: an int too long for ``repr`` (over 4,300
+    digits) is shown by its size."""
+    try:
+        return repr(value)
+    except ValueError:
+        return f"an int of {value.bit_length()} bits" if isinstance(value, int) else f"a {type(value).__name__}"
 
 
 def check_choice(name: str, value: str, valid: tuple[str, ...]) -> str:

@@ -30,9 +30,8 @@ import numpy as np
 
 from .allocator import keep_freed_memory
 from .assembly import Target, _target_list, assemble_from_neighbours
-from .chunk_transport import ChunkTargets
 from .conventions import DIRECTION_NAMES
-from .description.mechanism import Mechanism, check_mechanism, share_with_forked_workers
+from .description.mechanism import Mechanism, check_mechanism, check_unedited
 from .errors import (
     AssemblyError,
     DescriptionError,
@@ -42,11 +41,13 @@ from .errors import (
     SpmVibError,
     at_pose,
     check_choice,
+    shown,
 )
 from .kinematics import METRICS
 from .loading import load_description
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
 from .rotations import rpy_from_rotation
+from .transport import ChunkTargets, RobotTicket, share_with_forked_workers
 from .vibration.model import MODEL_KINDS, vibration_model, vibration_model_stack
 from .vibration.modes import undamped_modes_stack
 from .vibration.vri import VriOptions, free_vri_stack
@@ -84,7 +85,7 @@ def grid_coordinates(mechanism: Mechanism, fixed: Mapping[str, float] | None = N
             independent coordinate of the robot.
         PoseOutsideWorkspaceError: a ``fixed`` value outside the workspace.
     """
-    spec = mechanism.spec
+    spec = check_mechanism(mechanism).spec
     names = tuple(spec.independent_coordinates or _SIX_DOF_COORDINATES)
     workspace = dict(spec.workspace or {})
     fixed = {str(k): float(v) for k, v in (fixed or {}).items()}
@@ -156,15 +157,15 @@ def _target_to_json(target: Target) -> str:
     if isinstance(target, Pose):
         return json.dumps({"pose": [float(v) for v in target.vector()]})
     if isinstance(target, Mapping):
-        return json.dumps({"coordinates": {str(k): _json_number(v) for k, v in target.items()}})
-    return json.dumps({"invalid": repr(target)})
+        return json.dumps({"coordinates": {str(k): _json_number(target[k]) for k in target}})
+    return json.dumps({"invalid": shown(target)})
 
 
 def _json_number(value: Any) -> float | str:
     try:
         return float(value)
     except (TypeError, ValueError, OverflowError):
-        return repr(value)
+        return shown(value)
 
 
 def _target_from_json(text: str) -> Target | str:
@@ -398,9 +399,9 @@ def _requested_coordinates(mechanism: Mechanism, target: Target) -> dict[str, fl
     if not isinstance(target, Mapping):
         return {}
     values = {}
-    for name, value in target.items():
+    for name in target:
         try:
-            values[str(name)] = float(value)
+            values[str(name)] = float(target[name])
         except (TypeError, ValueError, OverflowError):
             values[str(name)] = float("nan")
     return values
@@ -575,7 +576,7 @@ def _options(model: str, rows: str, metric: str, settings: VriOptions) -> dict[s
 
 def _job(mechanism: Mechanism, targets: Iterable[Target], options: dict[str, Any]) -> _Job:
     """The sweep of ``targets`` with :func:`_options` ``options``."""
-    check_mechanism(mechanism)
+    check_unedited(check_mechanism(mechanism))
     targets = _target_list(targets)
     model = options["model"]
     n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
@@ -647,7 +648,7 @@ def _submitted(client: Executor, local: bool, job: _Job, run: range) -> Any:
     """The future of ``run`` of ``job``'s chunks on ``client``; a client that refuses work (shut
     down, closed) or returns no future is an :class:`InvalidArgumentError` naming it, one that
     has lost a worker a :class:`~spm_vib.errors.WorkerError`."""
-    task = (_sweep_task, job.mechanism, [ChunkTargets(job.chunk(s)) for s in run], job.n_modes, job.options)
+    task = (_sweep_task, RobotTicket.of(job.mechanism), [ChunkTargets(job.chunk(s)) for s in run], job.n_modes, job.options)
     if local:
         return client.submit(*task)
     try:
@@ -667,8 +668,9 @@ def _submitted(client: Executor, local: bool, job: _Job, run: range) -> Any:
 TASKS_PER_WORKER = 8
 
 
-def _sweep_task(mechanism: Mechanism, chunks: Sequence[Sequence[Target]], n_modes: int, options: dict[str, Any]) -> list[_SweepArrays]:
+def _sweep_task(robot: RobotTicket, chunks: Sequence[Sequence[Target]], n_modes: int, options: dict[str, Any]) -> list[_SweepArrays]:
     """:func:`_sweep_chunk` of each chunk of a run, in order (the unit of work sent to a worker)."""
+    mechanism = robot.mechanism()
     return [_sweep_chunk(mechanism, chunk, n_modes, options) for chunk in chunks]
 
 
@@ -780,7 +782,7 @@ def _rebuilt(name: str, parameter: str, value: Any) -> Mechanism | SpmVibError:
     from .description.builder import build_robot
 
     robot = build_robot(name, **{parameter: value})
-    label = f"{name} ({parameter}={value!r})"
+    label = f"{name} ({parameter}={shown(value)})"
     try:
         return load_description(robot.urdf_xml, robot.spec, source=label)
     except DescriptionError as error:
@@ -820,7 +822,8 @@ def sweep_design(
         WorkerError: a worker process of the local pool or of the client ended before it
             returned its poses.
     """
-    targets_fn = targets_fn or (lambda mechanism: workspace_grid(mechanism, 11)[0])
+    if targets_fn is None:
+        targets_fn = lambda mechanism: workspace_grid(mechanism, 11)[0]  # noqa: E731 - the documented default
     if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
         raise InvalidArgumentError(f"values must be a sequence of {parameter} values, got {values!r}")
     values = list(values)

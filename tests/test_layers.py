@@ -45,7 +45,7 @@ LAYERS: dict[str, int] = {
     "spm_vib.vibration.sensitivity": 8,  # rebuilds robots (loading) for design derivatives
     "spm_vib.sweep": 8,
     "spm_vib.worker_pool": 8,
-    "spm_vib.chunk_transport": 1,  # how a chunk's targets travel to a worker (poses only)  # the local process pool sweeps keep between calls
+    "spm_vib.transport": 2,  # how a sweep's robot and targets travel to a worker  # the local process pool sweeps keep between calls
     "spm_vib.checks": 8,
     "spm_vib.plots": 8,
     "spm_vib.viewer": 8,

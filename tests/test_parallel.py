@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import collections
 import copy
+import enum
 import multiprocessing
 import os
 import pickle
@@ -228,8 +229,8 @@ def test_a_chunk_of_targets_travels_to_workers_unchanged():
     """A chunk as a pool sends it: Poses (packed as one array) come back as a list of Poses with
     the same values, bit for bit, read-only; a chunk of Poses and dicts of numbers comes back
     equal to the list it was."""
-    from spm_vib.chunk_transport import ChunkTargets
     from spm_vib.pose import Pose
+    from spm_vib.transport import ChunkTargets
 
     rng = np.random.default_rng(12)
     poses = [Pose.from_vector(values) for values in rng.uniform(-3.0, 3.0, size=(50, 6))]
@@ -245,6 +246,24 @@ def test_a_chunk_of_targets_travels_to_workers_unchanged():
         assert type(back) is list and repr(back) == repr(chunk)
 
 
+class _Axis(str, enum.Enum):
+    tool_x = "tool_x"
+    tool_y = "tool_y"
+    tool_z = "tool_z"
+
+
+class _Millimetres(dict):
+    def __getitem__(self, key):
+        return dict.__getitem__(self, key) / 1000.0
+
+
+def _local_float() -> type:
+    class LocalFloat(float):
+        pass
+
+    return LocalFloat
+
+
 def _odd_targets() -> list:
     """Targets a user may pass that do not pickle as they are, or are not targets at all."""
     return [
@@ -254,6 +273,11 @@ def _odd_targets() -> list:
         {"tool_x": "0.01", "tool_y": np.True_, "tool_z": 1.2},
         {"tool_x": 10**400, "tool_y": 0.0, "tool_z": 1.2},
         {np.str_("tool_x"): 0.01, 2: 0.0, "tool_z": 1.2},
+        {_Axis.tool_x: 0.0, _Axis.tool_y: 0.01, _Axis.tool_z: 1.2},  # str enum keys: equal to the names, printed otherwise
+        {_Axis.tool_x: 0.0, _Axis.tool_y: 0.01},
+        _Millimetres({"tool_x": 10.0, "tool_y": -10.0, "tool_z": 1200.0}),  # read through its __getitem__
+        {"tool_x": _local_float()(0.01), "tool_y": 0.0, "tool_z": 1.2},  # a float of a class that cannot travel
+        {"tool_x": 10**5000, "tool_y": 0.0, "tool_z": 1.2},  # an int too long for repr
         threading.Lock(),
         lambda: None,
         [0.0, 0.0, 1.2, lambda: 0.0],
@@ -273,47 +297,79 @@ def test_targets_that_do_not_pickle_give_on_workers_what_they_give_here():
         targets[place:place] = _odd_targets()
     here = sweep_poses(tricept, targets, progress=False)
     first = CHUNK_SIZE - 5
-    assert here.ok[first] and here.ok[first + 1] and here.ok.sum() == len(targets) - 2 * (odd - 2)
+    evaluated = [0, 1, 6, 8, 9]  # the odd targets that are poses (above: proxy, defaultdict, enum keys, mm, local float)
+    assert [i for i in range(odd) if here.ok[first + i]] == evaluated and here.ok.sum() == len(targets) - 2 * (odd - len(evaluated))
+    assert "tool_x=an int of 16610 bits is not a finite number" in here.reasons[first + 10]
+    assert "got _Axis.tool_x, _Axis.tool_y" in here.reasons[first + 7]
     assert "tool_x=<function" in here.reasons[first + 2] and here.coordinates["tool_x"][first + 3] == 0.01
     _same(sweep_poses(tricept, targets, progress=False, workers=2), here)
     with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as executor:
         _same(sweep_poses(tricept, targets, progress=False, client=executor), here)
 
 
-def _unpickles_as(blob: bytes, shared, answer) -> None:
-    answer.send(pickle.loads(blob) is shared)
+def _robots_from(blobs: list[bytes], answer) -> None:
+    """In a forked child: the ids of the robots these pickles give (tickets turned into robots)."""
+    from spm_vib.transport import RobotTicket
+
+    loaded = [pickle.loads(blob) for blob in blobs]
+    answer.send([id(item.mechanism() if isinstance(item, RobotTicket) else item) for item in loaded])
 
 
-def test_a_shared_mechanism_unpickles_as_itself_in_a_forked_worker_only():
+def _in_forked_child(blobs: list[bytes]) -> list[int]:
+    context = multiprocessing.get_context("fork")
+    receive, send = context.Pipe(duplex=False)
+    child = context.Process(target=_robots_from, args=(blobs, send))
+    child.start()
+    assert receive.poll(60)
+    ids = receive.recv()
+    child.join(60)
+    return ids
+
+
+def test_a_shared_robot_is_what_a_forked_worker_takes_and_copies_are_new():
     """After ``share_with_forked_workers`` (which a local pool calls before it forks), a worker
-    forked from this process unpickles the robot as the very object, its tables built. In this
-    process a pickled or deep-copied robot is a new one (same spec and home, its own Pinocchio
-    model: changing the copy's inertias leaves the original's), shared or not."""
-    from spm_vib.description.mechanism import share_with_forked_workers
+    forked from this process takes the very robot (its tables built) from each of its tickets.
+    A pickled or deep-copied robot is a new one (same spec and home, its own Pinocchio model),
+    here, and in a forked child too, shared or not."""
     from spm_vib.loading import load_robot
+    from spm_vib.transport import RobotTicket, share_with_forked_workers
 
     shared, other = load_robot("tricept"), load_robot("gough_stewart")
     shared.home  # noqa: B018 - assembled before it is shared, as a sweep's robot is
     share_with_forked_workers(shared)
-    context = multiprocessing.get_context("fork")
-    receive, send = context.Pipe(duplex=False)
-    child = context.Process(target=_unpickles_as, args=(pickle.dumps(shared), shared, send))
-    child.start()
-    assert receive.poll(60) and receive.recv() is True
-    child.join(60)
+    ticket = pickle.dumps(RobotTicket.of(shared))
+    robot_itself = pickle.dumps(shared)
+    first, second, plain, plain_again = _in_forked_child([ticket, ticket, robot_itself, robot_itself])
+    assert first == second == id(shared) and len({plain, plain_again, id(shared)}) == 3
+    other_ticket = pickle.dumps(RobotTicket.of(other))
+    first, second = _in_forked_child([other_ticket, other_ticket])
+    assert first == second != id(other)  # built once in the child, from its URDF
     for original in (shared, other):
         for duplicate in (pickle.loads(pickle.dumps(original)), copy.deepcopy(original)):
             assert duplicate is not original and duplicate.model is not original.model
             assert pickle.dumps(duplicate.spec) == pickle.dumps(original.spec) and duplicate.urdf_xml == original.urdf_xml
             assert np.array_equal(duplicate.home.q, original.home.q)
-    duplicate = copy.deepcopy(shared)
-    body = next(i for i in range(1, shared.model.njoints) if shared.model.inertias[i].mass > 0)
-    mass = shared.model.inertias[body].mass
-    inertia = duplicate.model.inertias[body]
+
+
+def test_a_robot_whose_model_was_edited_is_refused_by_a_sweep():
+    """Workers rebuild a robot from its spec and URDF, so an edit to its Pinocchio model would
+    reach one worker count and not another: every sweep refuses it, naming what to change."""
+    tricept = robot("tricept")
+    targets = [t for t, _ in sample_targets(tricept, 3, seed=9)]
+    edited = copy.deepcopy(tricept)
+    body = next(i for i in range(1, edited.model.njoints) if edited.model.inertias[i].mass > 0)
+    inertia = edited.model.inertias[body]
     inertia.mass *= 10.0
-    duplicate.model.inertias[body] = inertia
-    assert duplicate.model.inertias[body].mass == pytest.approx(10.0 * mass, rel=1e-15)
-    assert shared.model.inertias[body].mass == mass
+    edited.model.inertias[body] = inertia
+    assert tricept.model.inertias[body].mass == pytest.approx(inertia.mass / 10.0, rel=1e-15)  # the copy is its own
+    for workers in (1, 2):
+        with pytest.raises(InvalidArgumentError, match=r"^tricept: its Pinocchio model was changed after it was built .*spm_vib.build_robot"):
+            sweep_poses(edited, targets, progress=False, workers=workers)
+    moved = copy.deepcopy(tricept)
+    moved.model.jointPlacements[1] = moved.model.jointPlacements[1] * moved.model.jointPlacements[1]
+    with pytest.raises(InvalidArgumentError, match="model was changed"):
+        sweep_poses(moved, targets, progress=False)
+    assert sweep_poses(copy.deepcopy(tricept), targets, progress=False).ok.all()
 
 
 def test_an_empty_sweep_on_a_client_or_workers_is_empty():

@@ -308,6 +308,8 @@ def test_design_sweep_options_are_checked_before_any_robot_is_built(monkeypatch)
         ({"targets": [{}]}, "give targets_fn="),
         ({"progress": "no"}, "^progress must be True, False or None .*, got 'no'$"),
         ({"targets_fn": 3}, "^targets_fn must be a function of the rebuilt robot returning its targets, got int$"),
+        ({"targets_fn": []}, "^targets_fn must be a function .*, got list$"),
+        ({"targets_fn": np.zeros(2)}, "^targets_fn must be a function .*, got ndarray$"),
     ):
         with pytest.raises(InvalidArgumentError, match=fragment):
             sweep_design("tricept", "platform_radius", [-1.0], **kwargs)
@@ -326,10 +328,14 @@ def test_numpy_numbers_are_design_values():
         if a is not None:
             np.testing.assert_array_equal(a.frequencies_hz, b.frequencies_hz)
     assert numpy_values.results[0] is not None and numpy_values.results[1] is None and "outside its range" in str(numpy_values.failures[1])
+    with pytest.raises(InvalidArgumentError, match=r"^parameter 'platform_radius' must be a finite number, got 1000000000000"):
+        sweep_design("tricept", "platform_radius", [10**400])  # an int no float holds
 
 
 def test_api_calls_given_no_mechanism_say_how_to_load_one():
     import spm_vib
+    from spm_vib.sweep import grid_coordinates
+    from spm_vib.workload import plan_grid_sweep
 
     message = r"^mechanism must be a Mechanism \(spm_vib.load_robot\(name or spec path\) loads one\), got "
     for call in (
@@ -338,6 +344,8 @@ def test_api_calls_given_no_mechanism_say_how_to_load_one():
         lambda: spm_vib.assemble("tricept"),
         lambda: spm_vib.workspace_grid("tricept", 3),
         lambda: spm_vib.derived_wrench_system("tricept"),
+        lambda: grid_coordinates("tricept"),
+        lambda: plan_grid_sweep("tricept", 3),
     ):
         with pytest.raises(InvalidArgumentError, match=message + "str 'tricept'$"):
             call()

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ..errors import InvalidArgumentError
+from ..errors import InvalidArgumentError, shown
 
 __all__ = ["ROBOT_NAMES", "GeneratedRobot", "build_robot", "main", "write_robot"]
 
@@ -118,8 +118,13 @@ class _Leg:
 
 
 def _is_number(value: Any) -> bool:
-    """A finite real number: a Python or numpy int or float, not a bool."""
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_)) and math.isfinite(value)
+    """A finite real number: a Python or numpy int or float, not a bool (nor an int beyond floats)."""
+    if not isinstance(value, (int, float, np.integer, np.floating)) or isinstance(value, (bool, np.bool_)):
+        return False
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
 
 
 def _plain(value: Any) -> Any:
@@ -153,7 +158,7 @@ def _check_override(key: str, default: Any, value: Any) -> None:
         ok = isinstance(value, type(default))
         expected = f"a {type(default).__name__}"
     if not ok:
-        raise InvalidArgumentError(f"parameter {key!r} must be {expected}, got {value!r}")
+        raise InvalidArgumentError(f"parameter {key!r} must be {expected}, got {shown(value)}")
 
 
 def build_robot(name: str, **overrides: Any) -> GeneratedRobot:

@@ -8,11 +8,8 @@ model offers.
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import io
-import multiprocessing
-import pickle
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -39,7 +36,8 @@ __all__ = [
     "Mechanism",
     "ResolvedWrench",
     "check_mechanism",
-    "share_with_forked_workers",
+    "check_unedited",
+    "model_fingerprint",
 ]
 
 #: What :attr:`Mechanism.home` and :meth:`Mechanism.warm_start` call: installed by
@@ -55,49 +53,45 @@ def _hook(name: str) -> Callable[[Mechanism], Any]:
         raise RuntimeError(f"Mechanism.{name} needs spm_vib.assembly: import spm_vib (or spm_vib.assembly) first") from None
 
 
-#: Mechanisms a worker process has unpickled, by a digest of their spec and URDF: a worker that
-#: receives the same robot with every chunk of a sweep builds its Pinocchio model (and the
-#: tables the algorithms keep per mechanism) once, not once per chunk.
-_RESTORED: dict[bytes, Mechanism] = {}
-_RESTORED_MAX = 8
-
-
-def _digest(spec: RobotSpec, urdf_xml: str, urdf_source: str) -> bytes:
-    return hashlib.sha256(pickle.dumps((spec, urdf_xml, urdf_source))).digest()
-
-
-def _remember(key: bytes, mechanism: Mechanism) -> None:
-    if len(_RESTORED) >= _RESTORED_MAX:
-        _RESTORED.pop(next(iter(_RESTORED)))
-    _RESTORED[key] = mechanism
-
-
-def _is_worker() -> bool:
-    """Whether this process was started by :mod:`multiprocessing` (a process pool's or a Dask
-    cluster's worker, which unpickles a sweep's robot again with every task)."""
-    return multiprocessing.parent_process() is not None
-
-
-def _restore(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mechanism:
-    """The unpickled robot: in a worker process, the one restored (or shared) before if there is
-    one; elsewhere always a new one, so that a copy the user makes is a copy."""
-    key = _digest(spec, urdf_xml, urdf_source) if _is_worker() else None
-    mechanism = _RESTORED.get(key) if key is not None else None
-    if mechanism is None:
-        mechanism = Mechanism(spec, urdf_xml, urdf_source)
-        mechanism._home = home
-        if key is not None:
-            _remember(key, mechanism)
+def _rebuilt(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mechanism:
+    """The robot :meth:`Mechanism.__reduce__` pickled: built anew from its spec and URDF, with
+    its cached home."""
+    mechanism = Mechanism(spec, urdf_xml, urdf_source)
+    mechanism._home = home
     return mechanism
 
 
-def share_with_forked_workers(mechanism: Mechanism) -> None:
-    """Let worker processes forked from this one after the call take ``mechanism`` itself (its
-    Pinocchio model and every table already built for it) when they unpickle it, rather than
-    build it again from its URDF. Only a forked worker gains (Linux's default start method up
-    to Python 3.13; a spawned one builds the robot once, as before). This process is not
-    changed: here the robot still unpickles and copies as a new one."""
-    _remember(_digest(mechanism.spec, mechanism.urdf_xml, mechanism._urdf_source), mechanism)
+def model_fingerprint(model: pin.Model) -> bytes:
+    """A digest of what spm_vib reads of a Pinocchio model: every inertia, joint placement,
+    frame placement and position limit (about 0.1 ms)."""
+    digest = hashlib.sha256()
+    for inertia in model.inertias:
+        digest.update(inertia.toDynamicParameters().tobytes())
+    for placement in model.jointPlacements:
+        digest.update(placement.homogeneous.tobytes())
+    for frame in model.frames:
+        digest.update(frame.placement.homogeneous.tobytes())
+    digest.update(model.lowerPositionLimit.tobytes())
+    digest.update(model.upperPositionLimit.tobytes())
+    return digest.digest()
+
+
+def check_unedited(mechanism: Mechanism) -> None:
+    """Refuse a robot whose Pinocchio model was changed after it was built.
+
+    A robot is its spec and URDF: worker processes and clusters rebuild it from them, and the
+    tables the algorithms keep per robot are read from the model once. An edit made to
+    ``mechanism.model`` would reach some of them and not others.
+
+    Raises:
+        InvalidArgumentError: the model's inertias, placements or limits differ from the URDF's.
+    """
+    if model_fingerprint(mechanism.model) != mechanism._built_fingerprint:
+        raise InvalidArgumentError(
+            f"{mechanism.name}: its Pinocchio model was changed after it was built (inertias, placements or limits); "
+            "a robot is read from its spec and URDF: change those instead "
+            "(spm_vib.build_robot(name, parameter=value), or spm_vib.load_description(urdf_xml, spec))"
+        )
 
 
 def check_mechanism(mechanism: object) -> Mechanism:
@@ -328,6 +322,7 @@ class Mechanism:
             if frame.type == pin.BODY:
                 self._link_names[frame.parentJoint] = frame.name
         self._home = None  # written by spm_vib.assembly.home_configuration only
+        self._built_fingerprint = model_fingerprint(self.model)  # see check_unedited
 
     @property
     def home(self):
@@ -344,16 +339,10 @@ class Mechanism:
 
     def __reduce__(self):
         """Pickled as its spec, URDF and cached home (for process pools and clusters); the
-        Pinocchio model is rebuilt from the URDF on the other side."""
-        return (_restore, (self.spec, self.urdf_xml, self._urdf_source, self._home))
-
-    def __deepcopy__(self, memo: dict[int, Any]) -> Mechanism:
-        """A new robot built from a copy of the spec and the URDF, with a copy of the cached home
-        (in a worker process too, where unpickling may give a robot restored before)."""
-        copied = Mechanism(copy.deepcopy(self.spec, memo), self.urdf_xml, self._urdf_source)
-        memo[id(self)] = copied
-        copied._home = copy.deepcopy(self._home, memo)
-        return copied
+        Pinocchio model is rebuilt from the URDF on the other side, so a copy (``pickle``,
+        ``copy.deepcopy``) is a new robot. Sweeps send a robot to their workers by
+        :class:`spm_vib.transport.RobotTicket`, which a worker builds once."""
+        return (_rebuilt, (self.spec, self.urdf_xml, self._urdf_source, self._home))
 
     @classmethod
     def from_spec_file(cls, spec_path: str | Path) -> Mechanism:
