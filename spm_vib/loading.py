@@ -8,13 +8,15 @@ names) and the algorithms (:mod:`spm_vib.assembly`, :mod:`spm_vib.kinematics`,
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
 from .assembly import home_configuration
-from .description.catalog import robot_spec_path
+from .description.catalog import bundled_robot_names, robot_spec_path
 from .description.mechanism import Mechanism
 from .description.spec import parse_spec
+from .errors import InvalidArgumentError
 from .kinematics import mechanism_kinematics
 from .wrench_system import check_distinct_wrenches, check_wrench_reciprocity
 
@@ -39,10 +41,13 @@ def load_robot(name_or_path: str | Path) -> Mechanism:
     """Load a robot (bundled name or spec path), assemble it at home and check its wrenches.
 
     Raises:
+        InvalidArgumentError: neither a str nor a path.
         UnknownRobotError: no bundled robot of that name and no such file.
         DescriptionError: a bad file or field (named in the message).
         AssemblyError: the home pose cannot be assembled.
     """
+    if not isinstance(name_or_path, (str, os.PathLike)):
+        raise InvalidArgumentError(f"a robot is a bundled name ({', '.join(bundled_robot_names())}) or a spec path, got {type(name_or_path).__name__}")
     return validated(Mechanism.from_spec_file(robot_spec_path(name_or_path)))
 
 

@@ -17,6 +17,7 @@ import csv
 import inspect
 import itertools
 import json
+import math
 import sys
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
@@ -72,6 +73,29 @@ _GRID_AXES = 2  # a workspace grid is a map over two coordinates
 # --- grids -------------------------------------------------------------------------------
 
 
+#: Most poses :func:`workspace_grid` makes (each target a dict or Pose of about 0.5 kB).
+MAX_GRID_POSES = 10_000_000
+
+
+def _checked_fixed(fixed: object) -> dict[str, float]:
+    """``fixed`` as a dict of coordinate names to finite floats (m, rad)."""
+    if fixed is None:
+        return {}
+    if not isinstance(fixed, Mapping):
+        raise InvalidArgumentError(f"fixed must be a mapping of coordinate names to values (m, rad), got {type(fixed).__name__}")
+    checked = {}
+    for name in fixed:
+        value = fixed[name]
+        try:
+            number = float(value) if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_)) else math.nan
+        except OverflowError:
+            number = math.nan
+        if not math.isfinite(number):
+            raise InvalidArgumentError(f"fixed {name}={shown(value)} is not a finite number (m, rad)")
+        checked[str(name)] = number
+    return checked
+
+
 def grid_coordinates(mechanism: Mechanism, fixed: Mapping[str, float] | None = None) -> tuple[list[str], dict[str, float]]:
     """Which coordinates a workspace grid varies, and the values of the others.
 
@@ -88,7 +112,7 @@ def grid_coordinates(mechanism: Mechanism, fixed: Mapping[str, float] | None = N
     spec = check_mechanism(mechanism).spec
     names = tuple(spec.independent_coordinates or _SIX_DOF_COORDINATES)
     workspace = dict(spec.workspace or {})
-    fixed = {str(k): float(v) for k, v in (fixed or {}).items()}
+    fixed = _checked_fixed(fixed)
     unknown = sorted(set(fixed) - set(names))
     if unknown:
         raise InvalidArgumentError(f"{spec.name}: cannot fix {', '.join(unknown)}; the independent coordinates are {', '.join(names)}")
@@ -133,6 +157,10 @@ def workspace_grid(mechanism: Mechanism, n: int, fixed: Mapping[str, float] | No
         raise InvalidArgumentError(f"n (points per axis) must be a positive integer, got {n!r}")
     spec = check_mechanism(mechanism).spec
     varied, held = grid_coordinates(mechanism, fixed)
+    if int(n) ** len(varied) > MAX_GRID_POSES:
+        raise InvalidArgumentError(
+            f"n={n}: a grid over {', '.join(varied)} would have {int(n) ** len(varied):.3g} poses, more than {MAX_GRID_POSES:,}; use a smaller n"
+        )
     axes = {}
     for name in varied:
         lower, upper = spec.workspace[name]
@@ -824,6 +852,8 @@ def sweep_design(
     """
     if targets_fn is None:
         targets_fn = lambda mechanism: workspace_grid(mechanism, 11)[0]  # noqa: E731 - the documented default
+    if not isinstance(parameter, str):
+        raise InvalidArgumentError(f"parameter must be the name of a robot parameter (a str), got {type(parameter).__name__}")
     if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
         raise InvalidArgumentError(f"values must be a sequence of {parameter} values, got {values!r}")
     values = list(values)

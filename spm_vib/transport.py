@@ -116,17 +116,19 @@ def sendable(target: Any) -> Any:
     (:func:`spm_vib.assembly.check_targets`) and a sweep's record of the requested coordinates
     read as they read ``target``:
 
-    - a Pose as itself (a subclass as a Pose);
+    - a Pose as itself, a subclass's as a Pose printed as it prints;
     - a mapping as a dict of its keys and values (read as ``target[key]``): a ``str`` key of
       another class as a :class:`_Key` (equal to it, printed as it prints), another key as its
-      ``str``; a number as the ``float`` or ``int`` it is (numpy's as they are), any other value
+      ``str``; a number as itself (a subclass's as the same number, printed as it prints), any other value
       (which the assembly rejects, quoting its repr) as a :class:`_Value` with that repr and its
       ``float``;
     - anything else (rejected for its type, with a hint for a list, tuple or array) as an empty
       object of a class with the same name, a list if ``target`` was one of those.
     """
-    if isinstance(target, Pose):
+    if type(target) is Pose:
         return target
+    if isinstance(target, Pose):  # a subclass: its class may not travel; its values and repr do
+        return _ShownPose(target.position, target.rpy, shown(target))
     if isinstance(target, Mapping):
         return {_sent_key(key): _sent_value(target[key]) for key in target}
     return _stand_in_class(type(target).__name__, isinstance(target, (list, tuple, np.ndarray)))()
@@ -139,13 +141,57 @@ def _sent_key(key: object) -> object:
 
 
 def _sent_value(value: object) -> object:
-    if type(value) in _PLAIN_VALUES or isinstance(value, (bool, np.bool_, np.floating, np.integer)):
+    kind = type(value)
+    if kind in _PLAIN_VALUES or kind is bool or kind.__module__ == "numpy":
         return value
-    if isinstance(value, float):  # a subclass: its class may not travel, its number does
-        return float(value)
-    if isinstance(value, int):
-        return int(value)
+    if isinstance(value, (float, np.floating)):  # a subclass: its class may not travel; its number and repr do
+        return _ShownFloat(value)
+    if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+        return _ShownInt(value)
     return _Value(value)
+
+
+@dataclass(frozen=True, repr=False)
+class _ShownPose(Pose):
+    """A target of a :class:`Pose` subclass: the same pose, printed as the original prints."""
+
+    printed: str = ""
+
+    def __repr__(self) -> str:
+        return self.printed
+
+    def __reduce__(self) -> tuple[Callable[..., _ShownPose], tuple[Any, ...]]:
+        return _ShownPose, (self.position, self.rpy, self.printed)
+
+
+class _ShownFloat(float):
+    """A coordinate of a ``float`` subclass: the same number, printed as the original prints."""
+
+    def __new__(cls, value: float, printed: str | None = None) -> _ShownFloat:
+        made = super().__new__(cls, float(value))
+        made.printed = shown(value) if printed is None else printed
+        return made
+
+    def __repr__(self) -> str:
+        return self.printed
+
+    def __reduce__(self) -> tuple[Callable[..., _ShownFloat], tuple[float, str]]:
+        return _ShownFloat, (float(self), self.printed)
+
+
+class _ShownInt(int):
+    """A coordinate of an ``int`` subclass: the same number, printed as the original prints."""
+
+    def __new__(cls, value: int, printed: str | None = None) -> _ShownInt:
+        made = super().__new__(cls, int(value))
+        made.printed = shown(value) if printed is None else printed
+        return made
+
+    def __repr__(self) -> str:
+        return self.printed
+
+    def __reduce__(self) -> tuple[Callable[..., _ShownInt], tuple[int, str]]:
+        return _ShownInt, (int(self), self.printed)
 
 
 class _Key(str):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import collections
 import copy
+import dataclasses
 import enum
 import multiprocessing
 import os
@@ -28,6 +29,7 @@ from _helpers import robot, sample_targets
 from spm_vib import worker_pool
 from spm_vib.cli import main
 from spm_vib.errors import InvalidArgumentError, WorkerError
+from spm_vib.pose import Pose
 from spm_vib.sweep import (
     CHUNK_SIZE,
     SweepResult,
@@ -257,6 +259,26 @@ class _Millimetres(dict):
         return dict.__getitem__(self, key) / 1000.0
 
 
+class _Reading(float):
+    def __repr__(self) -> str:
+        return f"Reading({float.__repr__(self)})"
+
+
+class _Count(int):
+    def __repr__(self) -> str:
+        return "Count(...)"
+
+
+class _Float64(np.float64):
+    def __repr__(self) -> str:
+        return "F64!"
+
+
+@dataclasses.dataclass(frozen=True)
+class _LabelledPose(Pose):
+    label: str = ""
+
+
 def _local_float() -> type:
     class LocalFloat(float):
         pass
@@ -278,6 +300,9 @@ def _odd_targets() -> list:
         _Millimetres({"tool_x": 10.0, "tool_y": -10.0, "tool_z": 1200.0}),  # read through its __getitem__
         {"tool_x": _local_float()(0.01), "tool_y": 0.0, "tool_z": 1.2},  # a float of a class that cannot travel
         {"tool_x": 10**5000, "tool_y": 0.0, "tool_z": 1.2},  # an int too long for repr
+        {"tool_x": _Reading("nan"), "tool_y": _Count(10**400), "tool_z": 1.2},  # number subclasses printed their own way
+        {"tool_x": _Reading(0.01), "tool_y": _Count(0), "tool_z": _Float64(1.2)},
+        _LabelledPose(np.array([0.0, 0.0, 0.888]), np.array([0.0, 0.0, 1e-3]), label="not reachable"),  # a Pose printed its own way
         threading.Lock(),
         lambda: None,
         [0.0, 0.0, 1.2, lambda: 0.0],
@@ -297,10 +322,12 @@ def test_targets_that_do_not_pickle_give_on_workers_what_they_give_here():
         targets[place:place] = _odd_targets()
     here = sweep_poses(tricept, targets, progress=False)
     first = CHUNK_SIZE - 5
-    evaluated = [0, 1, 6, 8, 9]  # the odd targets that are poses (above: proxy, defaultdict, enum keys, mm, local float)
+    evaluated = [0, 1, 6, 8, 9, 12]  # the odd targets that are poses (above: proxy, defaultdict, enum keys, mm, local float, subclasses)
     assert [i for i in range(odd) if here.ok[first + i]] == evaluated and here.ok.sum() == len(targets) - 2 * (odd - len(evaluated))
     assert "tool_x=an int of 16610 bits is not a finite number" in here.reasons[first + 10]
     assert "got _Axis.tool_x, _Axis.tool_y" in here.reasons[first + 7]
+    assert "tool_x=Reading(nan) is not a finite number" in here.reasons[first + 11]
+    assert "_LabelledPose(position=array([0.   , 0.   , 0.888]), rpy=array([0.   , 0.   , 0.001]), label='not reachable')" in here.reasons[first + 13]
     assert "tool_x=<function" in here.reasons[first + 2] and here.coordinates["tool_x"][first + 3] == 0.01
     _same(sweep_poses(tricept, targets, progress=False, workers=2), here)
     with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as executor:
@@ -352,8 +379,9 @@ def test_a_shared_robot_is_what_a_forked_worker_takes_and_copies_are_new():
 
 
 def test_a_robot_whose_model_was_edited_is_refused_by_a_sweep():
-    """Workers rebuild a robot from its spec and URDF, so an edit to its Pinocchio model would
-    reach one worker count and not another: every sweep refuses it, naming what to change."""
+    """Workers rebuild a robot from its spec and URDF, so an edit to its Pinocchio model, spec or
+    URDF would reach one worker count and not another: every sweep refuses it, naming what to
+    change."""
     tricept = robot("tricept")
     targets = [t for t, _ in sample_targets(tricept, 3, seed=9)]
     edited = copy.deepcopy(tricept)
@@ -363,12 +391,19 @@ def test_a_robot_whose_model_was_edited_is_refused_by_a_sweep():
     edited.model.inertias[body] = inertia
     assert tricept.model.inertias[body].mass == pytest.approx(inertia.mass / 10.0, rel=1e-15)  # the copy is its own
     for workers in (1, 2):
-        with pytest.raises(InvalidArgumentError, match=r"^tricept: its Pinocchio model was changed after it was built .*spm_vib.build_robot"):
+        with pytest.raises(InvalidArgumentError, match=r"^tricept: its Pinocchio model, spec or URDF was changed after it was built; .*spm_vib.build_robot"):
             sweep_poses(edited, targets, progress=False, workers=workers)
     moved = copy.deepcopy(tricept)
     moved.model.jointPlacements[1] = moved.model.jointPlacements[1] * moved.model.jointPlacements[1]
-    with pytest.raises(InvalidArgumentError, match="model was changed"):
-        sweep_poses(moved, targets, progress=False)
+    narrowed = copy.deepcopy(tricept)
+    narrowed.spec.workspace["tool_z"] = (1.15, 1.19)  # the spec's mappings and arrays can be written to
+    tool = copy.deepcopy(tricept)
+    tool.spec.tool_point[2] += 0.01
+    heavier = copy.deepcopy(tricept)
+    heavier.urdf_xml = heavier.urdf_xml.replace('mass value="', 'mass value="2', 1)
+    for changed in (moved, narrowed, tool, heavier):
+        with pytest.raises(InvalidArgumentError, match="model, spec or URDF was changed"):
+            sweep_poses(changed, targets, progress=False)
     assert sweep_poses(copy.deepcopy(tricept), targets, progress=False).ok.all()
 
 

@@ -332,6 +332,27 @@ def test_numpy_numbers_are_design_values():
         sweep_design("tricept", "platform_radius", [10**400])  # an int no float holds
 
 
+def test_bad_grid_design_and_robot_arguments_are_invalid_argument_errors(tricept):
+    import spm_vib
+
+    for fixed, message in (
+        ({"tool_z": "a"}, r"^fixed tool_z='a' is not a finite number \(m, rad\)$"),
+        ({"tool_z": 10**400}, r"^fixed tool_z=1000+ is not a finite number"),
+        ({"tool_z": float("nan")}, r"^fixed tool_z=nan is not a finite number"),
+        ([1], r"^fixed must be a mapping of coordinate names to values \(m, rad\), got list$"),
+    ):
+        with pytest.raises(InvalidArgumentError, match=message):
+            workspace_grid(tricept, 3, fixed=fixed)
+    assert len(workspace_grid(tricept, 3, fixed={"tool_z": np.float32(1.2)})[0]) == 9
+    with pytest.raises(InvalidArgumentError, match=r"^n=10000: a grid over tool_x, tool_y would have 1e\+08 poses, more than 10,000,000"):
+        workspace_grid(tricept, 10**4)
+    with pytest.raises(InvalidArgumentError, match=r"^parameter must be the name of a robot parameter \(a str\), got NoneType$"):
+        sweep_design("gough_stewart", None, [0.3])
+    for given in (None, 3):
+        with pytest.raises(InvalidArgumentError, match=r"^a robot is a bundled name \(.*tricept.*\) or a spec path, got "):
+            spm_vib.load_robot(given)
+
+
 def test_api_calls_given_no_mechanism_say_how_to_load_one():
     import spm_vib
     from spm_vib.sweep import grid_coordinates

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import io
+import pickle
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,6 +39,7 @@ __all__ = [
     "check_mechanism",
     "check_unedited",
     "model_fingerprint",
+    "robot_fingerprint",
 ]
 
 #: What :attr:`Mechanism.home` and :meth:`Mechanism.warm_start` call: installed by
@@ -76,19 +78,26 @@ def model_fingerprint(model: pin.Model) -> bytes:
     return digest.digest()
 
 
+def robot_fingerprint(mechanism: Mechanism) -> bytes:
+    """:func:`model_fingerprint` of the robot's model and a digest of its spec and URDF text."""
+    return model_fingerprint(mechanism.model) + hashlib.sha256(pickle.dumps((mechanism.spec, mechanism.urdf_xml))).digest()
+
+
 def check_unedited(mechanism: Mechanism) -> None:
-    """Refuse a robot whose Pinocchio model was changed after it was built.
+    """Refuse a robot whose Pinocchio model, spec or URDF was changed after it was built.
 
     A robot is its spec and URDF: worker processes and clusters rebuild it from them, and the
-    tables the algorithms keep per robot are read from the model once. An edit made to
-    ``mechanism.model`` would reach some of them and not others.
+    tables the algorithms keep per robot are read from it once. An edit made to
+    ``mechanism.model`` (or to the spec's mutable parts, or to ``urdf_xml``) would reach some of
+    them and not others.
 
     Raises:
-        InvalidArgumentError: the model's inertias, placements or limits differ from the URDF's.
+        InvalidArgumentError: the model's inertias, placements or limits, the spec or the URDF
+            differ from those it was built with.
     """
-    if model_fingerprint(mechanism.model) != mechanism._built_fingerprint:
+    if robot_fingerprint(mechanism) != mechanism._built_fingerprint:
         raise InvalidArgumentError(
-            f"{mechanism.name}: its Pinocchio model was changed after it was built (inertias, placements or limits); "
+            f"{mechanism.name}: its Pinocchio model, spec or URDF was changed after it was built; "
             "a robot is read from its spec and URDF: change those instead "
             "(spm_vib.build_robot(name, parameter=value), or spm_vib.load_description(urdf_xml, spec))"
         )
@@ -322,7 +331,7 @@ class Mechanism:
             if frame.type == pin.BODY:
                 self._link_names[frame.parentJoint] = frame.name
         self._home = None  # written by spm_vib.assembly.home_configuration only
-        self._built_fingerprint = model_fingerprint(self.model)  # see check_unedited
+        self._built_fingerprint = robot_fingerprint(self)  # see check_unedited
 
     @property
     def home(self):
