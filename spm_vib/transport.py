@@ -12,8 +12,6 @@ that a spawned worker does not import).
 
 from __future__ import annotations
 
-import hashlib
-import pickle
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cache
@@ -29,14 +27,11 @@ from .pose import Pose, poses_from_vectors
 
 __all__ = ["ChunkTargets", "RobotTicket", "sendable", "share_with_forked_workers"]
 
-#: Robots this process took from tickets (or shared with the workers it forks), by their
-#: :func:`_key`: a worker that receives the same robot with every task builds it once.
+#: Robots this process took from tickets (or shared with the workers it forks), by the
+#: fingerprint each was built with (:func:`~spm_vib.description.mechanism.robot_fingerprint`):
+#: a worker that receives the same robot with every task builds it once.
 _KNOWN: dict[bytes, Mechanism] = {}
 _KNOWN_MAX = 8
-
-
-def _key(spec: RobotSpec, urdf_xml: str, urdf_source: str) -> bytes:
-    return hashlib.sha256(pickle.dumps((spec, urdf_xml, urdf_source))).digest()
 
 
 def _remember(key: bytes, mechanism: Mechanism) -> None:
@@ -50,38 +45,39 @@ def share_with_forked_workers(mechanism: Mechanism) -> None:
     Pinocchio model and every table already built for it) for its tickets, rather than build it
     again from its URDF. Only a forked worker gains (Linux's default start method up to Python
     3.13); nothing else changes: a robot pickled or copied is still a new one, here and there."""
-    _remember(_key(mechanism.spec, mechanism.urdf_xml, mechanism._urdf_source), mechanism)
+    _remember(mechanism._built_fingerprint, mechanism)
 
 
 @dataclass(frozen=True)
 class RobotTicket:
-    """A sweep's robot on its way to a worker: its spec, URDF and cached home, and, in this
-    process only, the robot itself (a client running tasks in this process, a thread pool say,
-    gets the very robot)."""
+    """A sweep's robot on its way to a worker: its spec, URDF and cached home, the fingerprint it
+    was built with (a sweep's robot is unedited, so this names it), and, in this process only,
+    the robot itself (a client running tasks in this process, a thread pool say, gets the very
+    robot)."""
 
     spec: RobotSpec
     urdf_xml: str
     urdf_source: str
     home: Any
+    fingerprint: bytes
     here: Mechanism | None = field(default=None, compare=False)
 
     @classmethod
     def of(cls, mechanism: Mechanism) -> RobotTicket:
-        return cls(mechanism.spec, mechanism.urdf_xml, mechanism._urdf_source, mechanism._home, mechanism)
+        return cls(mechanism.spec, mechanism.urdf_xml, mechanism._urdf_source, mechanism._home, mechanism._built_fingerprint, mechanism)
 
     def __reduce__(self) -> tuple[Callable[..., RobotTicket], tuple[Any, ...]]:
-        return RobotTicket, (self.spec, self.urdf_xml, self.urdf_source, self.home)
+        return RobotTicket, (self.spec, self.urdf_xml, self.urdf_source, self.home, self.fingerprint)
 
     def mechanism(self) -> Mechanism:
         """The robot: the one this ticket was made of (in its process), the one this process
         took from the same robot's tickets before (or was shared, forked), else built anew."""
         if self.here is not None:
             return self.here
-        key = _key(self.spec, self.urdf_xml, self.urdf_source)
-        mechanism = _KNOWN.get(key)
+        mechanism = _KNOWN.get(self.fingerprint)
         if mechanism is None:
             mechanism = _rebuilt(self.spec, self.urdf_xml, self.urdf_source, self.home)
-            _remember(key, mechanism)
+            _remember(self.fingerprint, mechanism)
         return mechanism
 
 
@@ -164,34 +160,30 @@ class _ShownPose(Pose):
         return _ShownPose, (self.position, self.rpy, self.printed)
 
 
-class _ShownFloat(float):
-    """A coordinate of a ``float`` subclass: the same number, printed as the original prints."""
+class _Printed:
+    """A coordinate of a ``float`` or ``int`` subclass: the same number (of :attr:`_number`, the
+    base class), printed as the original prints."""
 
-    def __new__(cls, value: float, printed: str | None = None) -> _ShownFloat:
-        made = super().__new__(cls, float(value))
+    _number: type
+
+    def __new__(cls, value: Any, printed: str | None = None) -> Any:
+        made = super().__new__(cls, cls._number(value))
         made.printed = shown(value) if printed is None else printed
         return made
 
     def __repr__(self) -> str:
         return self.printed
 
-    def __reduce__(self) -> tuple[Callable[..., _ShownFloat], tuple[float, str]]:
-        return _ShownFloat, (float(self), self.printed)
+    def __reduce__(self) -> tuple[Callable[..., Any], tuple[Any, str]]:
+        return type(self), (self._number(self), self.printed)
 
 
-class _ShownInt(int):
-    """A coordinate of an ``int`` subclass: the same number, printed as the original prints."""
+class _ShownFloat(_Printed, float):
+    _number = float
 
-    def __new__(cls, value: int, printed: str | None = None) -> _ShownInt:
-        made = super().__new__(cls, int(value))
-        made.printed = shown(value) if printed is None else printed
-        return made
 
-    def __repr__(self) -> str:
-        return self.printed
-
-    def __reduce__(self) -> tuple[Callable[..., _ShownInt], tuple[int, str]]:
-        return _ShownInt, (int(self), self.printed)
+class _ShownInt(_Printed, int):
+    _number = int
 
 
 class _Key(str):
