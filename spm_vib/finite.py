@@ -15,13 +15,13 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InvalidArgumentError, NonFiniteResultError
+from .errors import InvalidArgumentError, NonFiniteResultError, shown
 
 __all__ = ["finite_number", "finite_vector", "require_finite"]
 
 
 def _short(value: Any) -> str:
-    text = repr(value)
+    text = shown(value)
     return text if len(text) <= 80 else text[:77] + "..."
 
 

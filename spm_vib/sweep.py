@@ -17,7 +17,6 @@ import csv
 import inspect
 import itertools
 import json
-import math
 import sys
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
@@ -40,10 +39,12 @@ from .errors import (
     ModelError,
     PoseOutsideWorkspaceError,
     SpmVibError,
+    WorkerError,
     at_pose,
     check_choice,
     shown,
 )
+from .finite import finite_number
 from .kinematics import METRICS
 from .loading import load_description
 from .pose import COORDINATE_NAMES, Pose, pose_coordinates
@@ -85,14 +86,7 @@ def _checked_fixed(fixed: object) -> dict[str, float]:
         raise InvalidArgumentError(f"fixed must be a mapping of coordinate names to values (m, rad), got {type(fixed).__name__}")
     checked = {}
     for name in fixed:
-        value = fixed[name]
-        try:
-            number = float(value) if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_)) else math.nan
-        except OverflowError:
-            number = math.nan
-        if not math.isfinite(number):
-            raise InvalidArgumentError(f"fixed {name}={shown(value)} is not a finite number (m, rad)")
-        checked[str(name)] = number
+        checked[str(name)] = finite_number(f"fixed {name}", fixed[name], "m, rad")
     return checked
 
 
@@ -637,6 +631,10 @@ def _is_lost_worker(error: Exception) -> bool:
     return isinstance(error, BrokenProcessPool) or (kind.__name__ == "KilledWorker" and kind.__module__.startswith("distributed"))
 
 
+def _lost_client_worker(client: Executor) -> WorkerError:
+    return lost_worker(f"the client ({type(client).__name__})")
+
+
 def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Executor | None) -> None:
     """Evaluate every chunk of every job, here (one worker), in the kept process pool of
     ``workers`` (:mod:`spm_vib.worker_pool`) or on ``client``; results are written in pose
@@ -664,7 +662,7 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
                     bar.update(chunk.ok)
         except Exception as error:
             if not local and _is_lost_worker(error):  # the kept pool makes its own a WorkerError
-                raise lost_worker(f"the client ({type(client).__name__})") from None
+                raise _lost_client_worker(client) from None
             raise
         finally:
             if not local:  # after a failure or an interrupt the rest is not wanted (the kept pool
@@ -683,7 +681,7 @@ def _submitted(client: Executor, local: bool, job: _Job, run: range) -> Any:
         future = client.submit(*task)
     except Exception as error:  # concurrent.futures' RuntimeError once shut down, Dask's ClosedClientError, ...
         if _is_lost_worker(error):  # a process pool that lost a worker before this sweep
-            raise lost_worker(f"the client ({type(client).__name__})") from None
+            raise _lost_client_worker(client) from None
         raise InvalidArgumentError(f"the client ({type(client).__name__}) takes no work: {type(error).__name__}: {error}") from error
     if not (callable(getattr(future, "result", None)) and callable(getattr(future, "cancel", None))):
         raise InvalidArgumentError(f"the client's submit must return a future (with result() and cancel()), got {type(future).__name__}")
@@ -756,10 +754,10 @@ def sweep_poses(
             process pool, a Dask cluster) ended before it returned its poses.
     """
     workers = _check_workers(workers, client)
-    _shows_progress(progress)
+    show_bar = _shows_progress(progress)
     settings = VriOptions(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
     job = _job(mechanism, targets, _options(model, rows, metric, settings))
-    bar = _Progress(len(job.targets), f"{mechanism.name} sweep", _shows_progress(progress))
+    bar = _Progress(len(job.targets), f"{mechanism.name} sweep", show_bar)
     try:
         _run_jobs([job], bar, workers, client)
     finally:
@@ -867,7 +865,7 @@ def sweep_design(
     given.apply_defaults()
     given = dict(given.arguments)
     workers = _check_workers(given.pop("workers"), client := given.pop("client"))
-    _shows_progress(given["progress"])
+    show_bar = _shows_progress(given["progress"])
     if not callable(targets_fn):
         raise InvalidArgumentError(f"targets_fn must be a function of the rebuilt robot returning its targets, got {type(targets_fn).__name__}")
     settings = VriOptions(**{key: given.pop(key) for key in ("c1", "c2", "gravity", "clearance", "offset", "normalisation")})
@@ -877,7 +875,7 @@ def sweep_design(
     failures = [None if isinstance(m, Mechanism) else m for m in built]
     jobs = [_job(m, targets_fn(m), options) if m is not None else None for m in mechanisms]
     label = f"{name} design sweep" + (f" ({jobs.count(None)} of {len(values)} values give no robot)" if None in jobs else "")
-    bar = _Progress(sum(len(job.targets) for job in jobs if job), label, _shows_progress(given["progress"]))
+    bar = _Progress(sum(len(job.targets) for job in jobs if job), label, show_bar)
     try:
         _run_jobs([job for job in jobs if job], bar, workers, client)
     finally:

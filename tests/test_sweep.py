@@ -336,9 +336,9 @@ def test_bad_grid_design_and_robot_arguments_are_invalid_argument_errors(tricept
     import spm_vib
 
     for fixed, message in (
-        ({"tool_z": "a"}, r"^fixed tool_z='a' is not a finite number \(m, rad\)$"),
-        ({"tool_z": 10**400}, r"^fixed tool_z=1000+ is not a finite number"),
-        ({"tool_z": float("nan")}, r"^fixed tool_z=nan is not a finite number"),
+        ({"tool_z": "a"}, r"^fixed tool_z must be a finite number \(m, rad\), got 'a'$"),
+        ({"tool_z": 10**400}, r"^fixed tool_z must be a finite number \(m, rad\), got 1000+\.\.\.$"),
+        ({"tool_z": float("nan")}, r"^fixed tool_z must be a finite number \(m, rad\), got nan$"),
         ([1], r"^fixed must be a mapping of coordinate names to values \(m, rad\), got list$"),
     ):
         with pytest.raises(InvalidArgumentError, match=message):
