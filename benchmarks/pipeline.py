@@ -13,7 +13,7 @@ rates, less sensitive to other loads, are printed beside wall-clock ones):
   6 x 6 eigenproblem ``K u = w^2 M u`` of all poses stacked (numpy's batched Cholesky and
   inverse, then a symmetric eigen-solver), and the ratio pipeline / floor, for two floors: with
   numpy's ``eigh`` (the floor as the issue defined it) and with the fastest eigen-solver at
-  hand, the compiled Jacobi of :func:`spm_vib.stacked_linalg.symmetric_eigen` (about four times
+  hand, the compiled Jacobi of :func:`spm_vib.numerics.stacked_linalg.symmetric_eigen` (about four times
   faster on 6 x 6 stacks, and what the pipeline now uses: the stricter ratio);
 - the CPU time per pose of each stage of one chunk (assembly, model, modes, VRI);
 - the latency of one ``vibration_model`` call (and of model + modes + VRI) at a pose off home;
@@ -24,7 +24,7 @@ rates, less sensitive to other loads, are printed beside wall-clock ones):
   against one alone (on a machine whose cores slow each other down, the ceiling of any
   two-worker speed-up);
 - peak memory of a sweep at 10^2 .. 10^5 poses (each in a fresh process: max resident set
-  size growth over the loaded robot; the poses go in chunks of ``spm_vib.sweep.CHUNK_SIZE``).
+  size growth over the loaded robot; the poses go in chunks of ``spm_vib.sweeps.sweep.CHUNK_SIZE``).
 
     python benchmarks/pipeline.py [--runs 5] [--memory-max 100000] [--profile]
 
@@ -53,11 +53,11 @@ import pinocchio as pin
 import scipy
 
 import spm_vib
-from spm_vib.allocator import keep_freed_memory
-from spm_vib.assembly import assemble_from_neighbours
-from spm_vib.pose import Pose
-from spm_vib.stacked_linalg import symmetric_eigen
-from spm_vib.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
+from spm_vib.base.pose import Pose
+from spm_vib.mechanism.assembly import assemble_from_neighbours
+from spm_vib.numerics.stacked_linalg import symmetric_eigen
+from spm_vib.sweeps.allocator import keep_freed_memory
+from spm_vib.sweeps.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
 from spm_vib.vibration.model import vibration_model_stack
 from spm_vib.vibration.modes import undamped_modes_stack
 from spm_vib.vibration.vri import VriOptions, free_vri_stack

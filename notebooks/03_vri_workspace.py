@@ -29,7 +29,7 @@ import numpy as np
 
 import spm_vib
 from spm_vib import DIRECTION_NAMES
-from spm_vib.sweep import sweep_design, sweep_poses, workspace_grid
+from spm_vib.sweeps.sweep import sweep_design, sweep_poses, workspace_grid
 
 np.set_printoptions(precision=4, linewidth=110)
 

@@ -50,7 +50,7 @@ import yaml
 
 import spm_vib
 from spm_vib import DIRECTION_NAMES
-from spm_vib.sweep import sweep_poses, workspace_grid
+from spm_vib.sweeps.sweep import sweep_poses, workspace_grid
 
 np.set_printoptions(precision=4, linewidth=110)
 folder = Path(tempfile.mkdtemp(prefix="spm_vib_my_upu_"))   # the robot's two files go here

@@ -8,16 +8,11 @@ Typical use::
     model.modes().frequencies_hz, model.vri()
 
 Conventions (SI units, twists ``[w; v]``, platform coordinates) are in
-:mod:`spm_vib.conventions` and ``docs/conventions.md``.
+:mod:`spm_vib.base.conventions` and ``docs/conventions.md``.
 """
 
-from .assembly import Configuration, assemble
-from .conventions import DIRECTION_NAMES
-from .description.builder import build_robot
-from .description.catalog import bundled_robot_names
-from .description.mechanism import Mechanism
-from .dynamics import mass_matrix, platform_acceleration, velocity_terms
-from .errors import (
+from .base.conventions import DIRECTION_NAMES
+from .base.errors import (
     AssemblyError,
     DescriptionError,
     FileFormatError,
@@ -37,15 +32,20 @@ from .errors import (
     WorkerError,
     WorkloadError,
 )
+from .base.pose import Pose
+from .description.builder import build_robot
+from .description.catalog import bundled_robot_names
+from .description.mechanism import Mechanism
 from .importers import import_robot
-from .kinematics import mechanism_kinematics
-from .loading import load_description, load_robot
-from .pose import Pose
-from .sweep import SweepResult, sweep_design, sweep_poses, workspace_grid
+from .mechanism.assembly import Configuration, assemble
+from .mechanism.dynamics import mass_matrix, platform_acceleration, velocity_terms
+from .mechanism.kinematics import mechanism_kinematics
+from .mechanism.loading import load_description, load_robot
+from .mechanism.wrench_derivation import derived_wrench_system, wrenches_yaml
+from .sweeps.sweep import SweepResult, sweep_design, sweep_poses, workspace_grid
+from .sweeps.worker_pool import close_workers
 from .vibration.model import StructuralModel, VibrationModel, vibration_model
 from .vibration.vri import VriOptions
-from .worker_pool import close_workers
-from .wrench_derivation import derived_wrench_system, wrenches_yaml
 
 __all__ = [
     "DIRECTION_NAMES",

@@ -838,7 +838,7 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
     """``n`` API cases drawn with ``random.Random(seed)`` (every kind at least once)."""
     import numpy as np
 
-    from spm_vib.errors import (
+    from spm_vib.base.errors import (
         DescriptionError,
         InvalidArgumentError,
         NonFiniteResultError,
@@ -992,7 +992,7 @@ def generate_api_cases(seed: int, n: int) -> list[ApiCase]:
 
             def call(n=name, w=what, c1=c1, c2=c2, F=force, f=frequency):
                 model = _model(n)
-                from spm_vib.errors import ResonanceError
+                from spm_vib.base.errors import ResonanceError
 
                 try:
                     return {
@@ -1032,7 +1032,7 @@ def _load_description(urdf: str, spec: dict[str, Any]) -> Any:
 
 def check_api_case(case: ApiCase) -> list[str]:
     """Every way the call falls short of ``case``; empty if it passes."""
-    from spm_vib.errors import SpmVibError
+    from spm_vib.base.errors import SpmVibError
 
     try:
         result = case.call()

@@ -18,12 +18,12 @@ import numpy as np
 import pinocchio as pin
 import yaml
 
-from spm_vib.assembly import Configuration, assemble
+from spm_vib.base.pose import Pose
 from spm_vib.description.catalog import robot_spec_path
 from spm_vib.description.mechanism import Mechanism
-from spm_vib.kinematics import MechanismKinematics, mechanism_kinematics
-from spm_vib.loading import load_robot
-from spm_vib.pose import Pose
+from spm_vib.mechanism.assembly import Configuration, assemble
+from spm_vib.mechanism.kinematics import MechanismKinematics, mechanism_kinematics
+from spm_vib.mechanism.loading import load_robot
 
 ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept")
 #: The bundled robots of issue 9, kept out of ROBOT_NAMES because generic tests assume what holds

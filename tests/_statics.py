@@ -1,7 +1,7 @@
 """Reference: the static equilibrium of the assembled compliant mechanism under a tool load.
 
 The robot's tree with its springs (the virtual joints of :mod:`spm_vib.vibration.compliant` as
-Pinocchio's extended tree, :func:`spm_vib.pinocchio_reference.compliant_tree`, whose
+Pinocchio's extended tree, :func:`spm_vib.checks.pinocchio_reference.compliant_tree`, whose
 linearisation tests/test_compliant.py checks against independent Pinocchio models) is
 solved for the *nonlinear* equilibrium under a load at a platform point, gravity off:
 
@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from spm_vib.pinocchio_reference import compliant_tree, springs
+from spm_vib.checks.pinocchio_reference import compliant_tree, springs
 
 
 def static_deflection(model, load: np.ndarray, point: np.ndarray, rigid_constraints: bool = False, iterations: int = 60) -> np.ndarray:

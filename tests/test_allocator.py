@@ -1,4 +1,4 @@
-"""The sweep's allocator settings (spm_vib.allocator): accepted by glibc, set once per process."""
+"""The sweep's allocator settings (spm_vib.sweeps.allocator): accepted by glibc, set once per process."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import platform
 
 import pytest
 
-from spm_vib import allocator
+from spm_vib.sweeps import allocator
 
 
 @pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="mallopt is glibc's")

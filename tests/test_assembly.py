@@ -17,10 +17,10 @@ from _helpers import (
     with_floating_joint_origin,
 )
 
-from spm_vib.assembly import assemble
-from spm_vib.errors import UnreachablePoseError
-from spm_vib.loading import load_description
-from spm_vib.pose import Pose
+from spm_vib.base.errors import UnreachablePoseError
+from spm_vib.base.pose import Pose
+from spm_vib.mechanism.assembly import assemble
+from spm_vib.mechanism.loading import load_description
 
 RESIDUAL = 1e-10
 

@@ -1,4 +1,4 @@
-"""Assembly from joint values and assembly modes (spm_vib.assembly_modes), on a planar five-bar
+"""Assembly from joint values and assembly modes (spm_vib.mechanism.assembly_modes), on a planar five-bar
 imported from a Gepetto URDF written in tests/test_importers.py.
 
 References, closed form: with both motors held, the tip is at one of the two intersections of
@@ -20,14 +20,14 @@ import yaml
 from test_importers import L1, L2, D, import_five_bar
 
 import spm_vib
-from spm_vib.assembly_modes import (
+from spm_vib.checks.cross_checks import _singularity_checks
+from spm_vib.mechanism.assembly_modes import (
     SINGULARITY_WARNING,
     assembly_modes,
     conditioning,
     joint_values,
     nearest_configuration,
 )
-from spm_vib.checks import _singularity_checks
 
 TOLERANCE = 1e-9
 

@@ -1,4 +1,4 @@
-"""Assembly of a stack of targets (spm_vib.assembly.assemble_stack).
+"""Assembly of a stack of targets (spm_vib.mechanism.assembly.assemble_stack).
 
 Each assembled configuration is checked with Pinocchio's own forward kinematics (closure
 residual, requested coordinates, joint limits), for every bundled robot; a stack that mixes
@@ -17,9 +17,9 @@ import pytest
 from _helpers import coordinate_error, coordinates_of, forward, robot, sample_targets
 
 import spm_vib
-from spm_vib.assembly import assemble, assemble_stack, check_targets, closure_system
-from spm_vib.errors import AssemblyError, PoseOutsideWorkspaceError, SpmVibError
-from spm_vib.pose import COORDINATE_NAMES, Pose
+from spm_vib.base.errors import AssemblyError, PoseOutsideWorkspaceError, SpmVibError
+from spm_vib.base.pose import COORDINATE_NAMES, Pose
+from spm_vib.mechanism.assembly import assemble, assemble_stack, check_targets, closure_system
 
 RESIDUAL = 1e-10
 
@@ -200,8 +200,8 @@ def test_closure_equations_that_lose_rank_name_the_chain_of_the_lost_motion(name
     with one column of chain 'leg2' copied onto another of that chain has the null vector
     e_a - e_b, so its smallest singular value is 0 and the lost motion lies in 'leg2'; the
     Jacobian at home itself, certified or not, is of full rank and passes."""
-    from spm_vib.assembly import _rank_failures, target_coordinate_names
-    from spm_vib.errors import SingularPoseError
+    from spm_vib.base.errors import SingularPoseError
+    from spm_vib.mechanism.assembly import _rank_failures, target_coordinate_names
 
     mechanism = robot(name)
     six_dof = mechanism.spec.independent_coordinates is None

@@ -24,9 +24,9 @@ import pytest
 import yaml
 
 import spm_vib
-from spm_vib.conventions import DIRECTION_NAMES
+from spm_vib.base.conventions import DIRECTION_NAMES
+from spm_vib.base.pose import pose_coordinates
 from spm_vib.description.catalog import robot_spec_path
-from spm_vib.pose import pose_coordinates
 
 COMMANDS = ("modes", "response", "map", "show", "check")
 _PARALLEL = 4
@@ -218,7 +218,7 @@ def test_response_free_table_and_forced_files(tmp_path):
 
 
 def test_map_prints_global_vri_and_writes_files(tmp_path):
-    from spm_vib.sweep import SweepResult, sweep_poses, workspace_grid
+    from spm_vib.sweeps.sweep import SweepResult, sweep_poses, workspace_grid
 
     npz, csv_path, png = tmp_path / "map.npz", tmp_path / "map.csv", tmp_path / "map.png"
     result_npz, result_csv = run_many(
@@ -328,8 +328,9 @@ def test_check_fails_with_status_1(tmp_path):
 
 def test_check_reports_a_model_that_cannot_be_built(monkeypatch, capsys):
     """An SpmVibError building the model at home is a FAIL line with its message, exit 1 (not 2)."""
-    from spm_vib import checks, cli
-    from spm_vib.errors import UnstableModelError
+    from spm_vib.base.errors import UnstableModelError
+    from spm_vib.checks import cross_checks as checks
+    from spm_vib.cli import app as cli
 
     def unstable(*args, **kwargs):
         raise UnstableModelError("the six wrenches leave a platform motion without stiffness")
@@ -443,7 +444,7 @@ IN_PROCESS_ERROR_CASES = {
 
 @pytest.mark.parametrize("case", list(IN_PROCESS_ERROR_CASES))
 def test_user_error_in_process(case, capsys, tmp_path, unbounded_gough):
-    from spm_vib.cli import main
+    from spm_vib.cli.app import main
 
     argv, fragments = IN_PROCESS_ERROR_CASES[case]
     argv = [a.format(tmp=tmp_path, unbounded=unbounded_gough) for a in argv]
@@ -454,7 +455,7 @@ def test_user_error_in_process(case, capsys, tmp_path, unbounded_gough):
 
 
 def test_parse_pose_and_targets():
-    from spm_vib.cli import parse_pose, pose_target
+    from spm_vib.cli.app import parse_pose, pose_target
 
     assert parse_pose("x=0.01, y=0 ,z=0.8,roll=0,pitch=0,yaw=-0.05") == {"x": 0.01, "y": 0.0, "z": 0.8, "roll": 0.0, "pitch": 0.0, "yaw": -0.05}
     gough, tricept = spm_vib.load_robot("gough_stewart"), spm_vib.load_robot("tricept")
@@ -466,7 +467,7 @@ def test_parse_pose_and_targets():
 
 
 def test_main_returns_status_for_help(capsys):
-    from spm_vib.cli import main
+    from spm_vib.cli.app import main
 
     assert main(["--help"]) == 0
     assert "usage: spm-vib" in capsys.readouterr().out

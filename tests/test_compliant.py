@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import spm_vib
-from spm_vib.checks import COMPLIANT_GAP_WARNING, compliant_gaps, run_checks
+from spm_vib.checks.cross_checks import COMPLIANT_GAP_WARNING, compliant_gaps, run_checks
 
 TOLERANCE = 1e-9
 HANDMADE = {"upu3": _handmade.upu3, "rps3": _handmade.rps3}
@@ -84,7 +84,7 @@ def test_upu_overall_model_departs_from_the_compliant_one_and_check_warns(handma
 def test_compliant_model_has_a_virtual_joint_per_constraint_wrench(handmade_robots):
     """The extended tree: one virtual joint per constraint wrench and per force actuation, named
     after its wrench, and the actuated joints it replaces locked."""
-    from spm_vib.pinocchio_reference import VIRTUAL_JOINT_PREFIX, compliant_tree, springs
+    from spm_vib.checks.pinocchio_reference import VIRTUAL_JOINT_PREFIX, compliant_tree, springs
 
     _, mechanism = handmade_robots["rps3"]
     model = spm_vib.vibration_model(mechanism)

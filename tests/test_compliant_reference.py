@@ -2,7 +2,7 @@
 
 ``ModelStack.structural("compliant")`` builds no tree: it stacks the robot's joint screws and the
 virtual joints' screws over the poses (spm_vib.vibration.compliant). The reference
-(spm_vib.pinocchio_reference: ``springs``, ``compliant_tree``, ``linearise``) inserts the virtual
+(spm_vib.checks.pinocchio_reference: ``springs``, ``compliant_tree``, ``linearise``) inserts the virtual
 joints into a Pinocchio model with ``addJoint`` at each pose and linearises it with ``crba``,
 ``computeGeneralizedGravity`` and the null space of its closure Jacobian. On every bundled robot,
 at several poses of one stack with a failing pose among them: M, K, C, basis, gravity and
@@ -22,10 +22,10 @@ import pytest
 from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, robot, sample_targets
 
 import spm_vib
-from spm_vib.assembly import assemble_stack
-from spm_vib.errors import SpmVibError
-from spm_vib.pinocchio_reference import compliant_tree, linearise, springs
-from spm_vib.pose import Pose
+from spm_vib.base.errors import SpmVibError
+from spm_vib.base.pose import Pose
+from spm_vib.checks.pinocchio_reference import compliant_tree, linearise, springs
+from spm_vib.mechanism.assembly import assemble_stack
 from spm_vib.vibration.model import vibration_model_stack
 from spm_vib.vibration.modes import undamped_modes
 

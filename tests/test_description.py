@@ -7,12 +7,12 @@ import pinocchio as pin
 import pytest
 from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, forward, robot_files
 
-from spm_vib.assembly import assemble
 from spm_vib.description.builder import build_robot
 from spm_vib.description.catalog import bundled_robot_names
 from spm_vib.description.mechanism import Mechanism
-from spm_vib.kinematics import mechanism_kinematics
-from spm_vib.loading import load_description, load_robot
+from spm_vib.mechanism.assembly import assemble
+from spm_vib.mechanism.kinematics import mechanism_kinematics
+from spm_vib.mechanism.loading import load_description, load_robot
 
 EXPECTED_DOF = {"a3_head": 3, "gough_stewart": 6, "rps2_ups2": 4, "tricept": 3}
 EXPECTED_CHAINS = {"a3_head": 3, "gough_stewart": 6, "rps2_ups2": 4, "tricept": 4}

@@ -7,8 +7,8 @@ import pinocchio as pin
 import pytest
 from _helpers import ROBOT_NAMES, assembled_poses, robot
 
-from spm_vib.dynamics import mass_matrix, platform_acceleration, velocity_terms
-from spm_vib.pinocchio_reference import ClosedLoopTree
+from spm_vib.checks.pinocchio_reference import ClosedLoopTree
+from spm_vib.mechanism.dynamics import mass_matrix, platform_acceleration, velocity_terms
 
 POSES_PER_ROBOT = 4
 
@@ -41,7 +41,7 @@ def test_mass_matrix_equals_constrained_tree_mass_matrix(cases):
 def test_forward_dynamics_match_pinocchio(name):
     """Platform accelerations from M q'' + f(q') = G g + J_act^T tau equal Pinocchio's lcaba
     (1e-6 relative) for random velocities and actuator forces. This settles the sign of
-    Appendix A's platform term: f_p = [0; v_c x w] (see spm_vib.dynamics)."""
+    Appendix A's platform term: f_p = [0; v_c x w] (see spm_vib.mechanism.dynamics)."""
     mechanism = robot(name)
     tree = ClosedLoopTree(mechanism)
     rng = np.random.default_rng(7)

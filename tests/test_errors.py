@@ -12,8 +12,7 @@ import pinocchio as pin
 import pytest
 from _helpers import ROBOT_NAMES, read_robot, robot, write_robot_copy
 
-from spm_vib.assembly import assemble
-from spm_vib.errors import (
+from spm_vib.base.errors import (
     AssemblyError,
     DescriptionError,
     PoseOutsideWorkspaceError,
@@ -22,8 +21,9 @@ from spm_vib.errors import (
     UnreachablePoseError,
     UnstableModelError,
 )
-from spm_vib.loading import load_robot
-from spm_vib.pose import Pose
+from spm_vib.base.pose import Pose
+from spm_vib.mechanism.assembly import assemble
+from spm_vib.mechanism.loading import load_robot
 
 
 def _load_modified(tmp_path, name, mutate=None, urdf=...):
@@ -296,8 +296,8 @@ def test_a_pose_keeps_its_own_copy_of_the_callers_array():
 
 
 def test_pose_vectors_are_checked_as_one_array():
-    from spm_vib.errors import InvalidArgumentError
-    from spm_vib.pose import poses_from_vectors
+    from spm_vib.base.errors import InvalidArgumentError
+    from spm_vib.base.pose import poses_from_vectors
 
     rows = np.random.default_rng(3).uniform(-1.0, 1.0, size=(4, 6))
     assert [p.vector().tolist() for p in poses_from_vectors(rows)] == rows.tolist()
@@ -312,9 +312,9 @@ def test_pose_vectors_are_checked_as_one_array():
 def test_an_array_of_pose_vectors_as_targets_is_refused_at_once():
     """Rows of numbers are not targets: an array is one error naming ``poses_from_vectors``; a
     single list of six numbers among the targets fails as that pose, with the same hint."""
-    from spm_vib.errors import InvalidArgumentError
-    from spm_vib.pose import poses_from_vectors
-    from spm_vib.sweep import sweep_poses
+    from spm_vib.base.errors import InvalidArgumentError
+    from spm_vib.base.pose import poses_from_vectors
+    from spm_vib.sweeps.sweep import sweep_poses
 
     gough = robot("gough_stewart")
     rows = np.zeros((3, 6)) + [0.0, 0.0, 0.8, 0.0, 0.0, 0.0]
@@ -329,8 +329,8 @@ def test_an_array_of_pose_vectors_as_targets_is_refused_at_once():
 
 
 def test_builder_rejects_overrides_of_the_wrong_shape():
+    from spm_vib.base.errors import InvalidArgumentError
     from spm_vib.description.builder import build_robot
-    from spm_vib.errors import InvalidArgumentError
 
     with pytest.raises(InvalidArgumentError, match="platform_radius.*finite number"):
         build_robot("tricept", platform_radius="wide")
@@ -341,8 +341,8 @@ def test_builder_rejects_overrides_of_the_wrong_shape():
 
 
 def test_serial_arm_with_unknown_joint_or_bad_urdf():
+    from spm_vib.base.errors import DescriptionError
     from spm_vib.description.serial import serial_arm_description
-    from spm_vib.errors import DescriptionError
 
     urdf, _ = read_robot("gough_stewart")
     with pytest.raises(DescriptionError, match="no joint 'elbow'"):
@@ -353,8 +353,8 @@ def test_serial_arm_with_unknown_joint_or_bad_urdf():
 
 def test_chain_with_more_than_six_screws_is_rejected():
     """Six joints and a point closure: 9 screws against 6 closure equations, an internal motion."""
-    from spm_vib.errors import DescriptionError
-    from spm_vib.loading import load_description
+    from spm_vib.base.errors import DescriptionError
+    from spm_vib.mechanism.loading import load_description
 
     urdf, spec = read_robot("gough_stewart")
     extra = "".join(
@@ -371,8 +371,8 @@ def test_chain_with_more_than_six_screws_is_rejected():
 
 
 def test_targets_of_the_wrong_type_are_errors_and_sweeps_keep_them():
-    from spm_vib.errors import AssemblyError, InvalidArgumentError
-    from spm_vib.sweep import sweep_poses
+    from spm_vib.base.errors import AssemblyError, InvalidArgumentError
+    from spm_vib.sweeps.sweep import sweep_poses
 
     with pytest.raises(AssemblyError, match="Pose or a mapping"):
         assemble(robot("tricept"), [0.0, 0.0, 1.2])
@@ -383,7 +383,7 @@ def test_targets_of_the_wrong_type_are_errors_and_sweeps_keep_them():
 
 
 def test_sweep_with_an_invalid_target_saves_and_loads(tmp_path):
-    from spm_vib.sweep import SweepResult, sweep_poses
+    from spm_vib.sweeps.sweep import SweepResult, sweep_poses
 
     result = sweep_poses(robot("tricept"), [[0.0, 0.0, 1.2], {"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}], progress=False)
     loaded = SweepResult.load_npz(result.save(tmp_path / "sweep.npz"))
@@ -392,8 +392,8 @@ def test_sweep_with_an_invalid_target_saves_and_loads(tmp_path):
 
 
 def test_unreadable_sweep_file(tmp_path):
-    from spm_vib.errors import InvalidArgumentError
-    from spm_vib.sweep import SweepResult
+    from spm_vib.base.errors import InvalidArgumentError
+    from spm_vib.sweeps.sweep import SweepResult
 
     with pytest.raises(InvalidArgumentError, match="not a readable"):
         SweepResult.load_npz(tmp_path / "missing.npz")
@@ -404,7 +404,7 @@ def test_unreadable_sweep_file(tmp_path):
 
 def test_equivalent_members_closed_forms_and_bad_input():
     """Series springs: 1/k = sum 1/k_j; parallel: sum; gaps add in series, the smallest closes in parallel."""
-    from spm_vib.errors import InvalidArgumentError
+    from spm_vib.base.errors import InvalidArgumentError
     from spm_vib.vibration import equivalent
 
     assert equivalent.series_stiffness([2.0e7, 2.0e7]) == pytest.approx(1.0e7, rel=1e-15)
@@ -425,7 +425,7 @@ def test_equivalent_members_closed_forms_and_bad_input():
 def test_implausible_gravity_is_refused(gravity):
     """A gravity beyond 100 g (981 m/s^2) is refused with the value and the bound, not carried
     into infinite static forces."""
-    from spm_vib.errors import InvalidArgumentError
+    from spm_vib.base.errors import InvalidArgumentError
     from spm_vib.vibration.model import vibration_model
 
     with pytest.raises(InvalidArgumentError, match=r"gravity of .* m/s\^2 is implausible \(at most 981 m/s\^2"):

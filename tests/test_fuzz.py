@@ -7,7 +7,7 @@ case must exit with the required status, print no traceback and no NaN/inf, name
 or temporary file. The bulk of the CLI cases runs in two worker processes that call
 ``spm_vib.cli.main`` per case with file descriptors redirected (see :mod:`_fuzz`); one case of
 every class also runs as a process of its own (``python -m spm_vib.cli``). API cases are direct
-calls that must raise the required :class:`~spm_vib.errors.SpmVibError` naming the argument, or
+calls that must raise the required :class:`~spm_vib.base.errors.SpmVibError` naming the argument, or
 return finite numbers.
 
 The larger campaign (thousands of cases, not run in CI) is ``benchmarks/fuzz_campaign.py``.

@@ -23,7 +23,7 @@ import pytest
 import yaml
 
 import spm_vib
-from spm_vib.errors import DescriptionError
+from spm_vib.base.errors import DescriptionError
 from spm_vib.importers import import_robot
 
 TOLERANCE = 1e-9

@@ -15,10 +15,7 @@ import yaml
 from _helpers import read_robot, write_robot_copy
 
 import spm_vib
-from spm_vib.description import spec as spec_module
-from spm_vib.description.urdf_check import check_urdf, tree_extent
-from spm_vib.description.yaml_loader import MAX_ALIASES, MAX_DEPTH, load_yaml_bytes
-from spm_vib.errors import (
+from spm_vib.base.errors import (
     DescriptionError,
     FileFormatError,
     ImplausibleValueError,
@@ -27,7 +24,10 @@ from spm_vib.errors import (
     UnknownKeyError,
     WorkloadError,
 )
-from spm_vib.outputs import OutputFiles
+from spm_vib.description import spec as spec_module
+from spm_vib.description.urdf_check import check_urdf, tree_extent
+from spm_vib.description.yaml_loader import MAX_ALIASES, MAX_DEPTH, load_yaml_bytes
+from spm_vib.display.outputs import OutputFiles
 
 # --- strict YAML -------------------------------------------------------------------------------
 
@@ -278,7 +278,7 @@ def test_outputs_are_all_or_nothing(tmp_path):
 def test_map_of_failed_poses_is_an_error(tmp_path, capsys):
     """Every pose of a 2 x 2 grid (the corners of a 1.2 m square around home) beyond the legs'
     reach: exit 2, no 'nan at no pose', no file."""
-    from spm_vib.cli import main
+    from spm_vib.cli.app import main
 
     urdf_xml, spec = read_robot("gough_stewart")
     spec["workspace"]["x"] = spec["workspace"]["y"] = [-0.6, 0.6]
@@ -291,7 +291,7 @@ def test_map_of_failed_poses_is_an_error(tmp_path, capsys):
 
 
 def test_grid_estimate_refuses_long_work_unless_allowed(monkeypatch):
-    from spm_vib import workload
+    from spm_vib.sweeps import workload
 
     robot = spm_vib.load_robot("gough_stewart")
     clock = iter(np.arange(0.0, 1e6, 1.0))  # every reading one second later: about 3.9 ms per probe pose
@@ -323,7 +323,7 @@ def test_yaml_dump_of_bundled_spec_round_trips_strictly():
 def test_vri_initial_conditions_and_offset_switches_are_checked():
     """c1, c2 beyond 1e6 (whose squares in Eq. 51 would overflow at 1e154) and offset switches
     that are not booleans are refused with one error naming the argument."""
-    from spm_vib.sweep import sweep_poses, workspace_grid
+    from spm_vib.sweeps.sweep import sweep_poses, workspace_grid
     from spm_vib.vibration.vri import MAX_INITIAL_CONDITION, VriOptions
 
     mechanism = spm_vib.load_robot("tricept")

@@ -1,5 +1,5 @@
 """A Ctrl-C that lands in code catching BaseException (as trimesh's imports do) is raised once
-that code is done (spm_vib.interrupts); outside such code nothing changes."""
+that code is done (spm_vib.base.interrupts); outside such code nothing changes."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from spm_vib.interrupts import interrupt_held
+from spm_vib.base.interrupts import interrupt_held
 
 
 def _swallowing_block(ran: list[str]) -> None:

@@ -25,9 +25,9 @@ import yaml
 from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, read_robot, robot, write_robot_copy
 
 import spm_vib
-from spm_vib.assembly import Configuration, assemble
+from spm_vib.base.pose import Pose
 from spm_vib.description.relocation import moved_mechanism, moved_pose, random_placement
-from spm_vib.pose import Pose
+from spm_vib.mechanism.assembly import Configuration, assemble
 from spm_vib.vibration.model import MODEL_KINDS
 
 TOLERANCE = 1e-9

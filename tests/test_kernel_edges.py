@@ -1,6 +1,6 @@
 """Edge cases of compiled kernels that the robot-level tests do not reach.
 
-- The assembly's rank certificate (spm_vib.kernels ``_triangular_inverse_bound``, ``_certified``):
+- The assembly's rank certificate (spm_vib.numerics.kernels ``_triangular_inverse_bound``, ``_certified``):
   the bound on ``|T^-1|_2`` of each LU factor against ``sqrt(|C^-1|_1 |C^-1|_inf)`` of numpy's
   inverse of the comparison matrix ``C`` of scipy's factor (1e-12 relative), and above the SVD's
   ``|T^-1|_2``; the certified bound ``1 / (max_b |A_b|_F max_b b(U_b) b(L_b))`` of a
@@ -8,7 +8,7 @@
   1e-6 below the bound, not for one 1e-6 above it (relative), never where the SVD's
   ``s_min / s_max`` is below the ratio, never for an exactly singular or non-square block; and
   the same from the factors of a nearby ``J'`` less ``|J - J'|_F`` (Weyl's inequality).
-- The unit wrenches' "no direction" threshold (``|d| < 1e-12``, spm_vib.kernels
+- The unit wrenches' "no direction" threshold (``|d| < 1e-12``, spm_vib.numerics.kernels
   ``unit_wrenches``): directions of length 1e-9 and 1e-7 are normalised (``[d; r x d]`` to 1e-12),
   lengths 1e-13 and 0 are flagged; and a spec wrench with no direction at the home pose is
   refused at load with the message naming it.
@@ -29,13 +29,13 @@ import pinocchio as pin
 import pytest
 import scipy.linalg
 
-from spm_vib import kernels
-from spm_vib.conventions import RANK_RATIO
+from spm_vib.base.conventions import RANK_RATIO
+from spm_vib.base.errors import DescriptionError
 from spm_vib.description.builder import build_robot
-from spm_vib.errors import DescriptionError
-from spm_vib.loading import load_description
-from spm_vib.rotations import quaternion_from_rotation
-from spm_vib.stacked_linalg import certified, inverses
+from spm_vib.mechanism.loading import load_description
+from spm_vib.numerics import kernels
+from spm_vib.numerics.rotations import quaternion_from_rotation
+from spm_vib.numerics.stacked_linalg import certified, inverses
 from spm_vib.vibration.compliant import _coordinates
 
 RELATIVE = 1e-12

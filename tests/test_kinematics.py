@@ -23,10 +23,10 @@ from _helpers import (
     with_floating_joint_origin,
 )
 
-from spm_vib.assembly import assemble
-from spm_vib.kinematics import mechanism_kinematics
-from spm_vib.loading import load_description
-from spm_vib.pose import Pose
+from spm_vib.base.pose import Pose
+from spm_vib.mechanism.assembly import assemble
+from spm_vib.mechanism.kinematics import mechanism_kinematics
+from spm_vib.mechanism.loading import load_description
 from spm_vib.vibration.model import vibration_model
 
 VELOCITY_TOL = 1e-9
@@ -308,9 +308,9 @@ def test_chain_rank_threshold_is_the_smallest_over_the_largest_singular_value(la
     form) just below (0.5 RANK_RATIO) and above (2 RANK_RATIO) the threshold: the first is a
     SingularPoseError naming the chain, the second is inverted (``J J^-1 = I`` to 1e-6, the
     condition number being 5e8)."""
-    from spm_vib.conventions import RANK_RATIO
-    from spm_vib.errors import SingularPoseError
-    from spm_vib.kinematics import _chain_kinematics
+    from spm_vib.base.conventions import RANK_RATIO
+    from spm_vib.base.errors import SingularPoseError
+    from spm_vib.mechanism.kinematics import _chain_kinematics
 
     middle = [second, second, second, second]
     chain, jacobians = _chain_with_singular_values([largest, *middle, 0.5 * RANK_RATIO * largest], seed=1)

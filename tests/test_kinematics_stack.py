@@ -2,7 +2,7 @@
 independent references, and against the one-pose path they replace.
 
 References (none shares code with spm_vib's screws): Pinocchio's closed-loop tree
-(``spm_vib.pinocchio_reference.ClosedLoopTree``: the closure Jacobians of Pinocchio's own
+(``spm_vib.checks.pinocchio_reference.ClosedLoopTree``: the closure Jacobians of Pinocchio's own
 constraint models give the tree velocity ``v = G q_dot`` of a followable platform velocity and
 the followable basis ``T``), ``pin.crba`` and ``pin.computeGeneralizedGravity`` of the tree,
 central finite differences of Pinocchio's frame placements along ``v``, and closed forms from
@@ -21,14 +21,14 @@ import scipy.linalg
 from _helpers import sample_targets
 
 import spm_vib
-from spm_vib.assembly import Configuration, assemble
-from spm_vib.conventions import RANK_RATIO
-from spm_vib.dynamics import gravity_vector, mass_matrix
-from spm_vib.errors import NonFiniteResultError, SingularPoseError, SpmVibError, UnstableModelError
-from spm_vib.kinematics import KinematicsStack, kinematics_stack, mechanism_kinematics, tree_arrays
-from spm_vib.pinocchio_reference import ClosedLoopTree
-from spm_vib.stacked_linalg import full_rank_by_svd, inverses, null_space, row_null_space
-from spm_vib.wrench_system import deformation_jacobian, deformation_jacobians, full_rank, missing_stiffness, stiffness_failures
+from spm_vib.base.conventions import RANK_RATIO
+from spm_vib.base.errors import NonFiniteResultError, SingularPoseError, SpmVibError, UnstableModelError
+from spm_vib.checks.pinocchio_reference import ClosedLoopTree
+from spm_vib.mechanism.assembly import Configuration, assemble
+from spm_vib.mechanism.dynamics import gravity_vector, mass_matrix
+from spm_vib.mechanism.kinematics import KinematicsStack, kinematics_stack, mechanism_kinematics, tree_arrays
+from spm_vib.mechanism.wrench_system import deformation_jacobian, deformation_jacobians, full_rank, missing_stiffness, stiffness_failures
+from spm_vib.numerics.stacked_linalg import full_rank_by_svd, inverses, null_space, row_null_space
 
 NAMES = spm_vib.bundled_robot_names()
 N_STACK = 5
@@ -417,7 +417,7 @@ def test_compiled_thin_qr_against_scipy():
     """The serial chains' thin QR (kernels.qr_with_inverse) against scipy's: Q R = A and the
     same projector Q Q^T and R^T R (signs aside), R^-1 R = I, to 1e-12; a matrix with a zero
     column, and one with a NaN, are flagged not invertible with R^-1 = 0."""
-    from spm_vib.kinematics import _thin_qr
+    from spm_vib.mechanism.kinematics import _thin_qr
 
     rng = np.random.default_rng(21)
     A = rng.standard_normal((40, 6, 5)) * rng.uniform(1e-3, 1e3, size=(40, 1, 5))

@@ -18,42 +18,48 @@ PACKAGE = Path(spm_vib.__file__).resolve().parent
 
 #: Lower numbers lie below. A module not listed here fails the test until it is given a layer.
 LAYERS: dict[str, int] = {
-    "spm_vib.errors": 0,
-    "spm_vib.conventions": 0,
-    "spm_vib.pose": 0,
-    "spm_vib.screws": 0,
-    "spm_vib.options": 0,
-    "spm_vib.finite": 0,
-    "spm_vib.stacked_linalg": 0,
-    "spm_vib.outputs": 0,
-    "spm_vib.rotations": 0,
-    "spm_vib.allocator": 0,
-    "spm_vib.interrupts": 0,  # a Ctrl-C held over imports that would swallow it  # glibc malloc thresholds for the sweeps' chunk arrays
-    "spm_vib.kernels": 0,  # compiled loops (numba): forward kinematics and closure equations
-    "spm_vib.description": 1,
-    "spm_vib.per_mechanism": 1,
-    "spm_vib.tree_kinematics": 2,  # the stacked forward kinematics of the Pinocchio tree (assembly and kinematics read it)
-    "spm_vib.assembly": 2,
-    "spm_vib.kinematics": 3,
-    "spm_vib.wrench_system": 4,
-    "spm_vib.dynamics": 5,
-    "spm_vib.assembly_modes": 5,  # assembly modes (assembly) and the conditioning of the Jacobians (kinematics, wrenches)
-    "spm_vib.vibration": 6,
-    "spm_vib.pinocchio_reference": 6,
-    "spm_vib.wrench_derivation": 6,
-    "spm_vib.loading": 7,
-    "spm_vib.vibration.sensitivity": 8,  # rebuilds robots (loading) for design derivatives
-    "spm_vib.sweep": 8,
-    "spm_vib.worker_pool": 8,
-    "spm_vib.transport": 2,  # how a sweep's robot and targets travel to a worker  # the local process pool sweeps keep between calls
+    "spm_vib.base": 0,
+    "spm_vib.numerics": 0,
+    "spm_vib.mechanism": 2,
+    "spm_vib.sweeps": 8,
     "spm_vib.checks": 8,
-    "spm_vib.plots": 8,
-    "spm_vib.viewer": 8,
-    "spm_vib.urdf_visuals": 7,
+    "spm_vib.display": 8,
+    "spm_vib.base.errors": 0,
+    "spm_vib.base.conventions": 0,
+    "spm_vib.base.pose": 0,
+    "spm_vib.numerics.screws": 0,
+    "spm_vib.base.options": 0,
+    "spm_vib.base.finite": 0,
+    "spm_vib.numerics.stacked_linalg": 0,
+    "spm_vib.display.outputs": 0,
+    "spm_vib.numerics.rotations": 0,
+    "spm_vib.sweeps.allocator": 0,
+    "spm_vib.base.interrupts": 0,  # a Ctrl-C held over imports that would swallow it  # glibc malloc thresholds for the sweeps' chunk arrays
+    "spm_vib.numerics.kernels": 0,  # compiled loops (numba): forward kinematics and closure equations
+    "spm_vib.description": 1,
+    "spm_vib.mechanism.per_mechanism": 1,
+    "spm_vib.mechanism.tree_kinematics": 2,  # the stacked forward kinematics of the Pinocchio tree (assembly and kinematics read it)
+    "spm_vib.mechanism.assembly": 2,
+    "spm_vib.mechanism.kinematics": 3,
+    "spm_vib.mechanism.wrench_system": 4,
+    "spm_vib.mechanism.dynamics": 5,
+    "spm_vib.mechanism.assembly_modes": 5,  # assembly modes (assembly) and the conditioning of the Jacobians (kinematics, wrenches)
+    "spm_vib.vibration": 6,
+    "spm_vib.checks.pinocchio_reference": 6,
+    "spm_vib.mechanism.wrench_derivation": 6,
+    "spm_vib.mechanism.loading": 7,
+    "spm_vib.vibration.sensitivity": 8,  # rebuilds robots (loading) for design derivatives
+    "spm_vib.sweeps.sweep": 8,
+    "spm_vib.sweeps.worker_pool": 8,
+    "spm_vib.sweeps.transport": 2,  # how a sweep's robot and targets travel to a worker  # the local process pool sweeps keep between calls
+    "spm_vib.checks.cross_checks": 8,
+    "spm_vib.display.plots": 8,
+    "spm_vib.display.viewer": 8,
+    "spm_vib.display.urdf_visuals": 7,
     "spm_vib.importers": 9,  # write a robot folder, then load it (loading) and derive its wrenches
-    "spm_vib.workload": 9,  # estimates a sweep's run time by timing a few poses (sweep)
-    "spm_vib.cli_common": 9,
-    "spm_vib.cli_design": 9,
+    "spm_vib.sweeps.workload": 9,  # estimates a sweep's run time by timing a few poses (sweep)
+    "spm_vib.cli.common": 9,
+    "spm_vib.cli.design": 9,
     "spm_vib.cli": 10,
     "spm_vib": 11,  # the package's __init__: the public API
 }
@@ -158,9 +164,9 @@ def test_no_import_cycle():
 def test_the_graph_sees_the_imports():
     """The parser finds known edges (a test of the test)."""
     graph = _graph()
-    assert "spm_vib.assembly" in graph["spm_vib.kinematics"]
-    assert "spm_vib.kinematics" in graph["spm_vib.loading"]
-    assert "spm_vib.vibration.vri" in graph["spm_vib.sweep"]
+    assert "spm_vib.mechanism.assembly" in graph["spm_vib.mechanism.kinematics"]
+    assert "spm_vib.mechanism.kinematics" in graph["spm_vib.mechanism.loading"]
+    assert "spm_vib.vibration.vri" in graph["spm_vib.sweeps.sweep"]
     assert "spm_vib.description.spec" in graph["spm_vib.description.mechanism"]
 
 

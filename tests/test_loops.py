@@ -18,7 +18,7 @@ import pytest
 import yaml
 
 import spm_vib
-from spm_vib.errors import DescriptionError, UnreachablePoseError
+from spm_vib.base.errors import DescriptionError, UnreachablePoseError
 
 TOLERANCE = 1e-9
 
@@ -171,7 +171,7 @@ def test_bundled_delta_against_the_closed_form_and_the_joint_by_joint_model():
 
 
 def test_bundled_delta_passes_every_applicable_check():
-    from spm_vib.checks import run_checks
+    from spm_vib.checks.cross_checks import run_checks
 
     checks = run_checks(spm_vib.load_robot("delta"))
     assert not [c.line() for c in checks if c.failed]

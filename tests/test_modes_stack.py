@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from spm_vib.errors import InvalidArgumentError, ModelError, NonFiniteResultError, UnstableModelError
+from spm_vib.base.errors import InvalidArgumentError, ModelError, NonFiniteResultError, UnstableModelError
 from spm_vib.vibration.modes import Modes, ModesStack, undamped_modes, undamped_modes_stack
 from spm_vib.vibration.vri import VriOptions, free_vri, free_vri_stack
 
@@ -351,7 +351,7 @@ def test_modes_of_an_eigenproblem_not_solved_are_a_reported_failure(monkeypatch)
     """A symmetric eigenproblem that the Jacobi sweeps do not solve (here: no sweep allowed)
     gives its pose a non-finite-modes failure, and a diagonal one (solved with no sweep) its
     exact modes: ``omega^2 = K_ii / M_ii``."""
-    from spm_vib.stacked_linalg import symmetric_eigen
+    from spm_vib.numerics.stacked_linalg import symmetric_eigen
     from spm_vib.vibration import modes as modes_module
 
     monkeypatch.setattr(modes_module, "symmetric_eigen", lambda A: symmetric_eigen(A, max_sweeps=0))

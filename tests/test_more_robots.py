@@ -33,10 +33,10 @@ from _helpers import (
 )
 
 import spm_vib
-from spm_vib.checks import run_checks
-from spm_vib.errors import SpmVibError
-from spm_vib.kinematics import mechanism_kinematics
-from spm_vib.wrench_system import check_wrench_reciprocity, unit_wrenches
+from spm_vib.base.errors import SpmVibError
+from spm_vib.checks.cross_checks import run_checks
+from spm_vib.mechanism.kinematics import mechanism_kinematics
+from spm_vib.mechanism.wrench_system import check_wrench_reciprocity, unit_wrenches
 
 TOLERANCE = 1e-9
 SINGULAR = 1e-12
@@ -183,7 +183,7 @@ def test_new_robots_go_through_sweeps_and_the_viewer(name, tmp_path):
     """Each new bundled robot sweeps a 2 x 2 workspace grid with every pose ok and each pose's
     first frequency equal to a direct vibration_model call (1e-9), and its mode-shape page
     is written with the frequency of the model it animates."""
-    from spm_vib import viewer
+    from spm_vib.display import viewer
 
     mechanism = spm_vib.load_robot(name)
     targets, _ = spm_vib.workspace_grid(mechanism, 2)

@@ -7,7 +7,7 @@ word, the same frequencies, VRI and coordinates (1e-9 relative; VRI directions a
 move, at round-off, to 1e-9 of the largest), for every bundled robot, every model and options,
 and failing poses. Independently of the screw
 path, the sweep's ideal-model frequencies equal those of Pinocchio's own closed-loop tree
-(``G^T M_tree G`` and the actuated joint rates of ``G``, spm_vib.pinocchio_reference) to 1e-9.
+(``G^T M_tree G`` and the actuated joint rates of ``G``, spm_vib.checks.pinocchio_reference) to 1e-9.
 """
 
 from __future__ import annotations
@@ -18,13 +18,13 @@ import scipy.linalg
 from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, read_robot, robot, sample_targets
 
 import spm_vib
-from spm_vib.assembly import assemble
-from spm_vib.conventions import DIRECTION_NAMES
+from spm_vib.base.conventions import DIRECTION_NAMES
+from spm_vib.base.errors import SpmVibError, UnreachablePoseError
+from spm_vib.base.pose import COORDINATE_NAMES, Pose, pose_coordinates
+from spm_vib.checks.pinocchio_reference import ClosedLoopTree
 from spm_vib.description.builder import build_robot
-from spm_vib.errors import SpmVibError, UnreachablePoseError
-from spm_vib.pinocchio_reference import ClosedLoopTree
-from spm_vib.pose import COORDINATE_NAMES, Pose, pose_coordinates
-from spm_vib.sweep import CHUNK_SIZE, sweep_poses
+from spm_vib.mechanism.assembly import assemble
+from spm_vib.sweeps.sweep import CHUNK_SIZE, sweep_poses
 
 TIGHT = 1e-9
 

@@ -1,6 +1,6 @@
 """Sweeps on both cores and on a cluster give the single-process results, bit for bit.
 
-The poses go in fixed chunks (spm_vib.sweep.CHUNK_SIZE) whose assemblies start from home, so
+The poses go in fixed chunks (spm_vib.sweeps.sweep.CHUNK_SIZE) whose assemblies start from home, so
 the results cannot depend on where the chunks run: ``workers=2`` (a local process pool), a
 ``concurrent.futures`` executor and a ``dask.distributed`` ``LocalCluster`` of two worker
 processes must equal one worker exactly (``np.array_equal``), in pose order, failures and
@@ -26,11 +26,11 @@ import numpy as np
 import pytest
 from _helpers import robot, sample_targets
 
-from spm_vib import worker_pool
-from spm_vib.cli import main
-from spm_vib.errors import InvalidArgumentError, WorkerError
-from spm_vib.pose import Pose
-from spm_vib.sweep import (
+from spm_vib.base.errors import InvalidArgumentError, WorkerError
+from spm_vib.base.pose import Pose
+from spm_vib.cli.app import main
+from spm_vib.sweeps import worker_pool
+from spm_vib.sweeps.sweep import (
     CHUNK_SIZE,
     SweepResult,
     sweep_design,
@@ -132,7 +132,7 @@ def test_chunks_go_out_in_even_runs_of_one_robot_each():
     chunk of each other's length; a client gets one run per chunk."""
     from types import SimpleNamespace
 
-    from spm_vib.sweep import _runs_of_chunks
+    from spm_vib.sweeps.sweep import _runs_of_chunks
 
     jobs = [SimpleNamespace(starts=range(0, n * CHUNK_SIZE, CHUNK_SIZE)) for n in (20, 0, 1, 7)]
     for n_runs in (None, 1, 4, 16, 100):
@@ -215,7 +215,7 @@ def test_bad_parallel_arguments():
 
 def test_poses_travel_to_workers_unchanged():
     """A pickled Pose (as a pool sends targets) has the same values, bit for bit, and stays read-only."""
-    from spm_vib.pose import Pose
+    from spm_vib.base.pose import Pose
 
     rng = np.random.default_rng(11)
     for values in rng.uniform(-3.0, 3.0, size=(20, 6)):
@@ -231,8 +231,8 @@ def test_a_chunk_of_targets_travels_to_workers_unchanged():
     """A chunk as a pool sends it: Poses (packed as one array) come back as a list of Poses with
     the same values, bit for bit, read-only; a chunk of Poses and dicts of numbers comes back
     equal to the list it was."""
-    from spm_vib.pose import Pose
-    from spm_vib.transport import ChunkTargets
+    from spm_vib.base.pose import Pose
+    from spm_vib.sweeps.transport import ChunkTargets
 
     rng = np.random.default_rng(12)
     poses = [Pose.from_vector(values) for values in rng.uniform(-3.0, 3.0, size=(50, 6))]
@@ -336,7 +336,7 @@ def test_targets_that_do_not_pickle_give_on_workers_what_they_give_here():
 
 def _robots_from(blobs: list[bytes], answer) -> None:
     """In a forked child: the ids of the robots these pickles give (tickets turned into robots)."""
-    from spm_vib.transport import RobotTicket
+    from spm_vib.sweeps.transport import RobotTicket
 
     loaded = [pickle.loads(blob) for blob in blobs]
     answer.send([id(item.mechanism() if isinstance(item, RobotTicket) else item) for item in loaded])
@@ -358,8 +358,8 @@ def test_a_shared_robot_is_what_a_forked_worker_takes_and_copies_are_new():
     forked from this process takes the very robot (its tables built) from each of its tickets.
     A pickled or deep-copied robot is a new one (same spec and home, its own Pinocchio model),
     here, and in a forked child too, shared or not."""
-    from spm_vib.loading import load_robot
-    from spm_vib.transport import RobotTicket, share_with_forked_workers
+    from spm_vib.mechanism.loading import load_robot
+    from spm_vib.sweeps.transport import RobotTicket, share_with_forked_workers
 
     shared, other = load_robot("tricept"), load_robot("gough_stewart")
     shared.home  # noqa: B018 - assembled before it is shared, as a sweep's robot is

@@ -20,11 +20,11 @@ from _helpers import ROBOT_NAMES, assembled_poses, read_robot, robot, write_robo
 from test_cli import run_many
 
 import spm_vib
-from spm_vib.conventions import DIRECTION_NAMES, platform_state_from_pinocchio
+from spm_vib.base.conventions import DIRECTION_NAMES, platform_state_from_pinocchio
+from spm_vib.checks.pinocchio_reference import ClosedLoopTree
 from spm_vib.description.mechanism import Mechanism
-from spm_vib.dynamics import platform_acceleration
-from spm_vib.pinocchio_reference import ClosedLoopTree
-from spm_vib.sweep import SweepResult, sweep_poses
+from spm_vib.mechanism.dynamics import platform_acceleration
+from spm_vib.sweeps.sweep import SweepResult, sweep_poses
 
 #: The models the command line offers (extend with "compliant" when it lands).
 CLI_MODELS: tuple[str, ...] = ("overall", "ideal", "compliant")

@@ -1,4 +1,4 @@
-"""The compiled stacked eigen-solver, inverse and triangular inverse of spm_vib.stacked_linalg.
+"""The compiled stacked eigen-solver, inverse and triangular inverse of spm_vib.numerics.stacked_linalg.
 
 References, independent of ``spm_vib``: ``scipy.linalg.eigh`` per matrix (LAPACK),
 ``numpy.linalg.inv`` and ``scipy.linalg.solve_triangular``, and the defining identities ``A V = V diag(w)``,
@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from spm_vib.errors import InvalidArgumentError
-from spm_vib.stacked_linalg import JACOBI_MAX_SWEEPS, inverses, lower_inverse, symmetric_eigen
+from spm_vib.base.errors import InvalidArgumentError
+from spm_vib.numerics.stacked_linalg import JACOBI_MAX_SWEEPS, inverses, lower_inverse, symmetric_eigen
 
 EPS = np.finfo(float).eps
 

@@ -1,4 +1,4 @@
-"""The sweep API (spm_vib.sweep): grids, per-pose equality, failures kept, files, global VRI.
+"""The sweep API (spm_vib.sweeps.sweep): grids, per-pose equality, failures kept, files, global VRI.
 
 References are per-pose calls of ``vibration_model`` (the function the sweep loops over), so
 these tests check the sweep's bookkeeping: warm starts, ordering, NaN rows, reasons, files.
@@ -23,10 +23,10 @@ from spm_vib import (
     load_description,
     vibration_model,
 )
+from spm_vib.base.errors import InvalidArgumentError
+from spm_vib.base.pose import COORDINATE_NAMES
 from spm_vib.description.builder import build_robot
-from spm_vib.errors import InvalidArgumentError
-from spm_vib.pose import COORDINATE_NAMES
-from spm_vib.sweep import DesignSweep, SweepResult, sweep_design, sweep_poses, workspace_grid
+from spm_vib.sweeps.sweep import DesignSweep, SweepResult, sweep_design, sweep_poses, workspace_grid
 
 TIGHT = 1e-12
 
@@ -294,7 +294,7 @@ def test_design_sweep_goes_past_a_value_that_gives_no_robot():
 
 
 def test_design_sweep_options_are_checked_before_any_robot_is_built(monkeypatch):
-    import spm_vib.sweep as sweep_module
+    import spm_vib.sweeps.sweep as sweep_module
 
     def never(*args):
         raise AssertionError("a robot was built before the options were checked")
@@ -355,8 +355,8 @@ def test_bad_grid_design_and_robot_arguments_are_invalid_argument_errors(tricept
 
 def test_api_calls_given_no_mechanism_say_how_to_load_one():
     import spm_vib
-    from spm_vib.sweep import grid_coordinates
-    from spm_vib.workload import plan_grid_sweep
+    from spm_vib.sweeps.sweep import grid_coordinates
+    from spm_vib.sweeps.workload import plan_grid_sweep
 
     message = r"^mechanism must be a Mechanism \(spm_vib.load_robot\(name or spec path\) loads one\), got "
     for call in (

@@ -1,5 +1,5 @@
-"""The stacked forward kinematics (spm_vib.tree_kinematics, compiled loops of spm_vib.kernels) and rotation conversions
-(spm_vib.rotations) against Pinocchio's own algorithms, configuration by configuration.
+"""The stacked forward kinematics (spm_vib.mechanism.tree_kinematics, compiled loops of spm_vib.numerics.kernels) and rotation conversions
+(spm_vib.numerics.rotations) against Pinocchio's own algorithms, configuration by configuration.
 
 References: ``forwardKinematics`` / ``computeJointJacobians`` (``data.oMi``, ``data.J``),
 ``updateFramePlacements`` (``data.oMf``),
@@ -15,14 +15,14 @@ import pytest
 from _helpers import robot
 
 import spm_vib
-from spm_vib.conventions import twist_from_pinocchio
-from spm_vib.kernels import log3
-from spm_vib.rotations import (
+from spm_vib.base.conventions import twist_from_pinocchio
+from spm_vib.mechanism.tree_kinematics import tree_kinematics
+from spm_vib.numerics.kernels import log3
+from spm_vib.numerics.rotations import (
     quaternion_from_rotation,
     rotation_from_rpy,
     rpy_from_rotation,
 )
-from spm_vib.tree_kinematics import tree_kinematics
 
 TIGHT = 1e-12
 

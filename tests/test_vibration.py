@@ -12,10 +12,10 @@ from _helpers import ROBOT_NAMES, robot
 from scipy.optimize import curve_fit
 
 import spm_vib
+from spm_vib.base.errors import InvalidArgumentError, ResonanceError, UnstableModelError
+from spm_vib.checks.pinocchio_reference import ClosedLoopTree
 from spm_vib.description.builder import build_robot
 from spm_vib.description.serial import serial_arm_description
-from spm_vib.errors import InvalidArgumentError, ResonanceError, UnstableModelError
-from spm_vib.pinocchio_reference import ClosedLoopTree
 from spm_vib.vibration.response import oscillator_free_response
 
 IDEAL_DOF = {"gough_stewart": 6, "a3_head": 3, "rps2_ups2": 4, "tricept": 3}
@@ -333,7 +333,7 @@ def test_undamped_modes_fix_the_basis_of_repeated_frequencies():
 
 
 def test_a_mass_matrix_that_is_not_positive_definite_names_its_eigenvalue():
-    from spm_vib.errors import ModelError
+    from spm_vib.base.errors import ModelError
     from spm_vib.vibration.modes import undamped_modes
 
     M = np.diag([1.0, -2.0, 3.0])

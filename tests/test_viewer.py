@@ -20,9 +20,9 @@ import pytest
 from browser import find_browser, launch
 
 import spm_vib
-from spm_vib import viewer
+from spm_vib.base.errors import InvalidArgumentError
 from spm_vib.description.catalog import robot_spec_path
-from spm_vib.errors import InvalidArgumentError
+from spm_vib.display import viewer
 
 ARTIFACTS = Path(__file__).parent / "artifacts"
 
@@ -435,8 +435,8 @@ def test_static_html_with_meshes_in_chromium(mesh_robot, browser, tmp_path):
 
 
 def test_a_missing_or_unreadable_mesh_is_one_clear_error(tmp_path, capsys):
-    from spm_vib.cli import main
-    from spm_vib.errors import DescriptionError
+    from spm_vib.base.errors import DescriptionError
+    from spm_vib.cli.app import main
 
     spec = _write_mesh_robot(tmp_path / "missing")
     (spec.parent.parent / "meshes" / "leg.stl").unlink()
@@ -458,7 +458,7 @@ def test_a_missing_or_unreadable_mesh_is_one_clear_error(tmp_path, capsys):
 
 
 def test_mesh_filenames_resolve_relative_to_the_urdf_and_upwards_for_packages(tmp_path, monkeypatch):
-    from spm_vib.urdf_visuals import resolve_mesh_path
+    from spm_vib.display.urdf_visuals import resolve_mesh_path
 
     urdf = tmp_path / "ws" / "pkg" / "urdf" / "r.urdf"
     (tmp_path / "ws" / "pkg" / "meshes").mkdir(parents=True)
@@ -503,7 +503,7 @@ def test_animation_of_a_turned_robot_is_the_turned_animation(tricept):
 def test_a_collada_mesh_is_read(tmp_path):
     import trimesh
 
-    from spm_vib.urdf_visuals import mechanism_visuals
+    from spm_vib.display.urdf_visuals import mechanism_visuals
 
     mesh = trimesh.creation.box(extents=STL["extents"])
     mesh.apply_translation([0.0, 0.0, STL["lift"]])

@@ -1,4 +1,4 @@
-"""The local process pool that sweeps keep between calls (spm_vib.worker_pool).
+"""The local process pool that sweeps keep between calls (spm_vib.sweeps.worker_pool).
 
 A kept pool is reused by the next call that asks for as many workers, replaced when it has lost a
 worker or another size is asked for, ended when idle and by ``close_workers`` (after a call still
@@ -26,11 +26,11 @@ import numpy as np
 import pytest
 from _helpers import robot, sample_targets
 
-from spm_vib import worker_pool
-from spm_vib.errors import InvalidArgumentError, SpmVibError, WorkerError
-from spm_vib.pose import Pose
-from spm_vib.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
-from spm_vib.worker_pool import close_workers, kept_pool
+from spm_vib.base.errors import InvalidArgumentError, SpmVibError, WorkerError
+from spm_vib.base.pose import Pose
+from spm_vib.sweeps import worker_pool
+from spm_vib.sweeps.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
+from spm_vib.sweeps.worker_pool import close_workers, kept_pool
 
 #: Seconds a test waits for a process to end or a pool to notice it before it fails.
 PATIENCE = 30.0
@@ -192,7 +192,7 @@ import numpy as np
 if __name__ == "__main__":
     multiprocessing.set_start_method(sys.argv[1])
     import spm_vib
-    from spm_vib.sweep import sweep_poses, workspace_grid
+    from spm_vib.sweeps.sweep import sweep_poses, workspace_grid
     tricept = spm_vib.load_robot("tricept")
     targets, _ = workspace_grid(tricept, 33)
     one, two = sweep_poses(tricept, targets, progress=False), sweep_poses(tricept, targets, progress=False, workers=2)
@@ -297,7 +297,7 @@ def test_workers_ignore_an_interrupt():
 
 _KEEP_A_POOL_AND_WAIT = """
 import os, sys, time
-from spm_vib.worker_pool import kept_pool
+from spm_vib.sweeps.worker_pool import kept_pool
 with kept_pool(2) as pool:
     pids = {pool.submit(time.sleep, 0.3) and pool.submit(os.getpid).result() for _ in range(8)}
 print(" ".join(map(str, sorted(pids))), flush=True)

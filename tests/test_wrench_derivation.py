@@ -1,4 +1,4 @@
-"""Wrench systems derived for the user (spm_vib.wrench_derivation, ``spm-vib wrenches``).
+"""Wrench systems derived for the user (spm_vib.mechanism.wrench_derivation, ``spm-vib wrenches``).
 
 References: the derived constraint system is reciprocal to the chain's twist system as Pinocchio
 gives it (frame Jacobians of the closed tree, not the chain screws) and has rank 6 - d; the
@@ -20,8 +20,8 @@ import yaml
 from _helpers import ROBOT_NAMES, read_robot, robot, write_robot_copy
 
 import spm_vib
-from spm_vib.pinocchio_reference import ClosedLoopTree
-from spm_vib.wrench_derivation import derived_wrench_system, wrenches_yaml
+from spm_vib.checks.pinocchio_reference import ClosedLoopTree
+from spm_vib.mechanism.wrench_derivation import derived_wrench_system, wrenches_yaml
 
 TOLERANCE = 1e-9
 
@@ -90,7 +90,7 @@ def test_hand_written_constraint_wrenches_lie_in_the_derived_system(name):
     mechanism = robot(name)
     kinematics = spm_vib.mechanism_kinematics(mechanism, mechanism.home)
     derived = derived_wrench_system(mechanism)
-    from spm_vib.wrench_system import unit_wrench
+    from spm_vib.mechanism.wrench_system import unit_wrench
 
     for wrench in mechanism.wrenches:
         if wrench.spec.kind != "constraint":
@@ -108,7 +108,7 @@ def test_pasted_block_gives_the_hand_written_stiffness(name, tmp_path):
     wrench on the same line (|cos| = 1), replaces the spec's wrenches: same K to 1e-9 at home."""
     mechanism = robot(name)
     kinematics = spm_vib.mechanism_kinematics(mechanism, mechanism.home)
-    from spm_vib.wrench_system import unit_wrench
+    from spm_vib.mechanism.wrench_system import unit_wrench
 
     written = {w.name: unit_wrench(kinematics, w) for w in mechanism.wrenches}
     block = yaml.safe_load(wrenches_yaml(derived_wrench_system(mechanism)))["wrenches"]
@@ -131,7 +131,7 @@ def test_derived_forms_hold_away_from_home():
     """The Tricept's passive-leg wrenches, derived at home and checked near it, are still in the
     chain's constraint system at a pose 2 cm away (Pinocchio's twist system there)."""
     from spm_vib.description.spec import parse_spec
-    from spm_vib.wrench_system import check_wrench_reciprocity
+    from spm_vib.mechanism.wrench_system import check_wrench_reciprocity
 
     mechanism = robot("tricept")
     derived = derived_wrench_system(mechanism)

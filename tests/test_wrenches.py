@@ -16,12 +16,12 @@ from _helpers import (
     urdf_joints,
 )
 
-from spm_vib.assembly import assemble
+from spm_vib.base.errors import DescriptionError, InvalidArgumentError
 from spm_vib.description.builder import build_robot
-from spm_vib.errors import DescriptionError, InvalidArgumentError
-from spm_vib.kinematics import mechanism_kinematics
-from spm_vib.loading import load_description
-from spm_vib.wrench_system import (
+from spm_vib.mechanism.assembly import assemble
+from spm_vib.mechanism.kinematics import mechanism_kinematics
+from spm_vib.mechanism.loading import load_description
+from spm_vib.mechanism.wrench_system import (
     check_wrench_reciprocity,
     deformation_jacobian,
     unit_wrenches,

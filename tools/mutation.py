@@ -19,12 +19,12 @@ would credit each cached computation to the first test only. Instead, for each m
 Usage (from the repository root, in the project's venv with ``mutmut`` installed)::
 
     python tools/mutation.py run --jobs 2 --out mutation-results.json      # every mutant
-    python tools/mutation.py run --module spm_vib/screws.py --out r.json    # one module
-    python tools/mutation.py run --module spm_vib/screws.py --only spm_vib.screws.x_cross__mutmut_3 --out r.json
+    python tools/mutation.py run --module spm_vib/numerics/screws.py --out r.json    # one module
+    python tools/mutation.py run --module spm_vib/numerics/screws.py --only spm_vib.numerics.screws.x_cross__mutmut_3 --out r.json
     python tools/mutation.py report mutation-results.json                    # counts, survivors
-    python tools/mutation.py show spm_vib.screws:12                          # the mutant's diff
+    python tools/mutation.py show spm_vib.numerics.screws:12                          # the mutant's diff
 
-A mutant's id is mutmut's name (``spm_vib.screws.x_cross__mutmut_3``) for mutants inside
+A mutant's id is mutmut's name (``spm_vib.numerics.screws.x_cross__mutmut_3``) for mutants inside
 functions, run through mutmut's trampolines, or ``<module>:<n>`` (``n`` its index in mutmut's
 generation order) for module-level code, run as a mutated file; the report prints the line and
 the changed code. Results of this branch's run: docs/mutation.md.
@@ -48,8 +48,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: Test files run for each module's mutants, most specific first (``-x`` stops at the first failure).
 SELECTION: dict[str, list[str]] = {
-    "spm_vib/screws.py": ["tests/test_kinematics.py", "tests/test_dynamics.py", "tests/test_wrenches.py", "tests/test_vibration.py"],
-    "spm_vib/conventions.py": [
+    "spm_vib/numerics/screws.py": ["tests/test_kinematics.py", "tests/test_dynamics.py", "tests/test_wrenches.py", "tests/test_vibration.py"],
+    "spm_vib/base/conventions.py": [
         "tests/test_kinematics.py",
         "tests/test_dynamics.py",
         "tests/test_wrenches.py",
@@ -57,7 +57,7 @@ SELECTION: dict[str, list[str]] = {
         "tests/test_compliant.py",
         "tests/test_one_kernel.py",
     ],
-    "spm_vib/kinematics.py": [
+    "spm_vib/mechanism/kinematics.py": [
         "tests/test_kinematics.py",
         "tests/test_dynamics.py",
         "tests/test_wrenches.py",
@@ -66,14 +66,14 @@ SELECTION: dict[str, list[str]] = {
         "tests/test_compliant.py",
         "tests/test_errors.py",
     ],
-    "spm_vib/wrench_system.py": [
+    "spm_vib/mechanism/wrench_system.py": [
         "tests/test_wrenches.py",
         "tests/test_vibration.py",
         "tests/test_compliant.py",
         "tests/test_invariance.py",
         "tests/test_one_kernel.py",
     ],
-    "spm_vib/dynamics.py": ["tests/test_dynamics.py", "tests/test_vibration.py", "tests/test_references.py"],
+    "spm_vib/mechanism/dynamics.py": ["tests/test_dynamics.py", "tests/test_vibration.py", "tests/test_references.py"],
     "spm_vib/vibration/model.py": [
         "tests/test_vibration.py",
         "tests/test_references.py",

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ..errors import InvalidArgumentError, shown
+from ..base.errors import InvalidArgumentError, shown
 
 __all__ = ["ROBOT_NAMES", "GeneratedRobot", "build_robot", "main", "write_robot"]
 

@@ -1,7 +1,7 @@
 """Where robots are: bundled ones by name, a user's by the path of its spec file.
 
 Loading them (assembling the home pose and checking the wrenches, which needs the algorithms
-above this layer) is :mod:`spm_vib.loading`. The bundled robots live in the package ``spm_vib.robots`` (the source tree's ``robots/``
+above this layer) is :mod:`spm_vib.mechanism.loading`. The bundled robots live in the package ``spm_vib.robots`` (the source tree's ``robots/``
 folder), so they resolve from an installed package as well as from a checkout.
 """
 
@@ -10,7 +10,7 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-from ..errors import UnknownRobotError
+from ..base.errors import UnknownRobotError
 
 __all__ = ["bundled_robot_names", "robot_spec_path"]
 

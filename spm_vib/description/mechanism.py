@@ -19,8 +19,8 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ..errors import DescriptionError, InvalidArgumentError
-from ..interrupts import interrupt_held
+from ..base.errors import DescriptionError, InvalidArgumentError
+from ..base.interrupts import interrupt_held
 from .parser_output import captured_output
 from .plausibility import check_clearances
 from .spec import ChainSpec, ClosureSpec, RobotSpec, WrenchSpec
@@ -43,7 +43,7 @@ __all__ = [
 ]
 
 #: What :attr:`Mechanism.home` and :meth:`Mechanism.warm_start` call: installed by
-#: :mod:`spm_vib.assembly` when it is imported (``import spm_vib`` does). The description layer
+#: :mod:`spm_vib.mechanism.assembly` when it is imported (``import spm_vib`` does). The description layer
 #: never imports the algorithms above it; they register here instead.
 ASSEMBLY_HOOKS: dict[str, Callable[[Mechanism], Any]] = {}
 
@@ -52,7 +52,7 @@ def _hook(name: str) -> Callable[[Mechanism], Any]:
     try:
         return ASSEMBLY_HOOKS[name]
     except KeyError:
-        raise RuntimeError(f"Mechanism.{name} needs spm_vib.assembly: import spm_vib (or spm_vib.assembly) first") from None
+        raise RuntimeError(f"Mechanism.{name} needs spm_vib.mechanism.assembly: import spm_vib (or spm_vib.mechanism.assembly) first") from None
 
 
 def _rebuilt(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mechanism:
@@ -330,27 +330,27 @@ class Mechanism:
         for frame in reversed(self.model.frames):  # the first BODY frame of a joint is its link
             if frame.type == pin.BODY:
                 self._link_names[frame.parentJoint] = frame.name
-        self._home = None  # written by spm_vib.assembly.home_configuration only
+        self._home = None  # written by spm_vib.mechanism.assembly.home_configuration only
         self._built_fingerprint = robot_fingerprint(self)  # see check_unedited
 
     @property
     def home(self):
         """The configuration at the spec's home pose, assembled once and cached by
-        :func:`spm_vib.assembly.home_configuration` (the description layer does not assemble)."""
+        :func:`spm_vib.mechanism.assembly.home_configuration` (the description layer does not assemble)."""
         if self._home is None:
             return _hook("home")(self)
         return self._home
 
     def warm_start(self) -> np.ndarray:
         """A configuration to start an assembly from: home if known, else a neutral guess
-        (:func:`spm_vib.assembly.warm_start`)."""
+        (:func:`spm_vib.mechanism.assembly.warm_start`)."""
         return _hook("warm_start")(self)
 
     def __reduce__(self):
         """Pickled as its spec, URDF and cached home (for process pools and clusters); the
         Pinocchio model is rebuilt from the URDF on the other side, so a copy (``pickle``,
         ``copy.deepcopy``) is a new robot. Sweeps send a robot to their workers by
-        :class:`spm_vib.transport.RobotTicket`, which a worker builds once."""
+        :class:`spm_vib.sweeps.transport.RobotTicket`, which a worker builds once."""
         return (_rebuilt, (self.spec, self.urdf_xml, self._urdf_source, self._home))
 
     @classmethod

@@ -21,7 +21,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from ..errors import ImplausibleValueError
+from ..base.errors import ImplausibleValueError
 
 if TYPE_CHECKING:
     from .spec import WrenchSpec

@@ -16,8 +16,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pinocchio as pin
 
-from ..errors import DescriptionError
-from ..pose import Pose
+from ..base.errors import DescriptionError
+from ..base.pose import Pose
 from .mechanism import Mechanism
 
 __all__ = ["moved_mechanism", "moved_pose", "random_placement"]

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ..errors import DescriptionError
+from ..base.errors import DescriptionError
 
 __all__ = ["serial_arm_description"]
 

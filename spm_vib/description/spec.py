@@ -5,7 +5,7 @@ that do not need the URDF. Names that refer to the URDF (joints, frames, links) 
 and checked against the Pinocchio model in :mod:`spm_vib.description.mechanism`.
 
 Keys are strict: every key of a mapping must be one the parser reads for that mapping (a key
-it does not read is an :class:`~spm_vib.errors.UnknownKeyError` suggesting the nearest valid
+it does not read is an :class:`~spm_vib.base.errors.UnknownKeyError` suggesting the nearest valid
 key, so a typo such as ``clearence`` cannot silently leave a default in place). The accepted
 keys are exactly those read: :class:`_Fields` records each key it is asked for. Stiffness and
 damping must be plausible (:mod:`spm_vib.description.plausibility`). Files are read by
@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import DescriptionError, UnknownKeyError
-from ..pose import COORDINATE_NAMES, Pose
+from ..base.errors import DescriptionError, UnknownKeyError
+from ..base.pose import COORDINATE_NAMES, Pose
 from .plausibility import check_wrench_numbers
 from .yaml_loader import load_yaml_file
 
@@ -469,8 +469,8 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
 
     Raises:
         DescriptionError: naming ``source`` and the field at fault (an
-            :class:`~spm_vib.errors.UnknownKeyError` for a key the parser does not read, an
-            :class:`~spm_vib.errors.ImplausibleValueError` for a stiffness or damping out of
+            :class:`~spm_vib.base.errors.UnknownKeyError` for a key the parser does not read, an
+            :class:`~spm_vib.base.errors.ImplausibleValueError` for a stiffness or damping out of
             its sane range).
     """
     top = _Fields(source, "", data)

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import FileFormatError, ImplausibleValueError
+from ..base.errors import FileFormatError, ImplausibleValueError
 from .yaml_loader import decode_utf8
 
 __all__ = ["MAX_URDF_BYTES", "TRIANGLE_TOLERANCE", "UrdfSummary", "check_urdf", "tree_extent"]

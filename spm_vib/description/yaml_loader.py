@@ -1,7 +1,7 @@
 """Strict, bounded reading of a spec YAML file.
 
-Differences from ``yaml.safe_load``, each a :class:`~spm_vib.errors.FileFormatError` or
-:class:`~spm_vib.errors.UnknownKeyError` naming the file (and the line where there is one):
+Differences from ``yaml.safe_load``, each a :class:`~spm_vib.base.errors.FileFormatError` or
+:class:`~spm_vib.base.errors.UnknownKeyError` naming the file (and the line where there is one):
 
 - the file must be a regular file of at most :data:`MAX_SPEC_BYTES` bytes (checked before it is
   read, so ``/dev/zero`` or a huge file is refused at once);
@@ -25,7 +25,7 @@ from typing import Any
 import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from ..errors import DescriptionError, FileFormatError, UnknownKeyError
+from ..base.errors import DescriptionError, FileFormatError, UnknownKeyError
 
 __all__ = ["MAX_ALIASES", "MAX_DEPTH", "MAX_EXPANDED_NODES", "MAX_SPEC_BYTES", "load_yaml_bytes", "load_yaml_file", "read_limited"]
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import check_choice
+from ..base.errors import check_choice
 from .writer import ImportReport
 
 __all__ = ["FORMATS", "ImportReport", "import_robot"]

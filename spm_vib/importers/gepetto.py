@@ -15,7 +15,7 @@ from pathlib import Path
 import pinocchio as pin
 import yaml
 
-from ..errors import DescriptionError
+from ..base.errors import DescriptionError
 from .graph import Edge, Graph, graph_from_pinocchio
 
 __all__ = ["read_gepetto"]

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import pinocchio as pin
 
-from ..errors import DescriptionError
+from ..base.errors import DescriptionError
 
 __all__ = ["Body", "Edge", "Graph", "Layout", "graph_from_pinocchio"]
 

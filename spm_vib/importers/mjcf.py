@@ -26,7 +26,7 @@ from pathlib import Path
 
 import pinocchio as pin
 
-from ..errors import DescriptionError
+from ..base.errors import DescriptionError
 from .graph import Edge, Graph, graph_from_pinocchio
 
 __all__ = ["WRAPPER_BODY", "read_mjcf"]

@@ -4,7 +4,7 @@ It writes ``DIR/<name>.urdf`` (the open tree in spm_vib's format: ``base``, the 
 floating joint, each chain a branch from the base, every named source frame a massless fixed
 link, each closure's two frames) and ``DIR/<name>.yaml`` (the spec), then loads the folder like
 a bundled robot to check it. The spec's home pose is the closed configuration nearest to the
-source's reference (q = 0; :func:`spm_vib.assembly_modes.nearest_configuration`, the platform
+source's reference (q = 0; :func:`spm_vib.mechanism.assembly_modes.nearest_configuration`, the platform
 free), kept by ``assembly_mode``; its independent coordinates are chosen among
 ``x y z roll pitch yaw`` by a pivoted QR of their rates on the closed mechanism's motions; its
 wrenches are derived (as ``spm-vib wrenches`` does), every stiffness and damping a marked
@@ -22,8 +22,8 @@ import pinocchio as pin
 import scipy.linalg
 import yaml
 
-from ..errors import DescriptionError
-from ..pose import COORDINATE_NAMES, Pose
+from ..base.errors import DescriptionError
+from ..base.pose import COORDINATE_NAMES, Pose
 from .graph import DEFAULT_LIMITS, Layout
 
 __all__ = ["ImportReport", "write_robot"]
@@ -172,7 +172,7 @@ def _pose_dict(pose: Pose) -> dict:
 
 def _independent_coordinates(mechanism, q: np.ndarray, source: str) -> tuple[list[str] | None, int]:
     """The platform coordinates (of ``x y z roll pitch yaw``) that best fix the closed mechanism's motion at ``q``."""
-    from ..assembly import closure_system
+    from ..mechanism.assembly import closure_system
 
     # the closures' rows, then the rows of the six platform coordinates (the rates of x y z roll pitch yaw)
     system = closure_system(mechanism, COORDINATE_NAMES[:6], platform_fixed=False)
@@ -197,11 +197,11 @@ def write_robot(layout: Layout, out: str | Path, name: str, source: str, descrip
         DescriptionError: the layout cannot be written or the written robot does not load
             (naming ``source``); AssemblyError: no closed configuration near the source's q = 0.
     """
-    from ..assembly_modes import nearest_configuration
     from ..description.mechanism import Mechanism
     from ..description.spec import parse_spec
-    from ..loading import load_robot
-    from ..wrench_derivation import derived_wrench_system, wrenches_yaml
+    from ..mechanism.assembly_modes import nearest_configuration
+    from ..mechanism.loading import load_robot
+    from ..mechanism.wrench_derivation import derived_wrench_system, wrenches_yaml
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

@@ -18,25 +18,25 @@ mechanism behind it, with no pseudo-inverse and no metric:
 
 No tree is built. At every virtual joint zero the extended tree's bodies and frames sit where
 the robot's do, so its velocity columns are the robot tree's world joint screws
-(:attr:`KinematicsStack.screws <spm_vib.kinematics.KinematicsStack>`) followed by one column per
+(:attr:`KinematicsStack.screws <spm_vib.mechanism.kinematics.KinematicsStack>`) followed by one column per
 virtual joint, a prismatic's ``[0; a]`` or a revolute's ``[a; p x a]``; and which columns move
 which body and frame is fixed by the topology (:class:`_Topology`, once per mechanism). Then, for
 all poses at once: the rigid closures' rows (the assembly's closure formulas,
-:func:`spm_vib.kernels.closure_jacobians`) and the locked actuated joints' rows, their null space
+:func:`spm_vib.numerics.kernels.closure_jacobians`) and the locked actuated joints' rows, their null space
 ``N``, ``A = P N`` (``P``: platform ``q_dot`` per tree velocity) and
 
 - if ``A`` has rank 6: ``G = [N A^+, N V_int]`` (``V_int`` spans the null space of ``A``),
   coordinates ``x = [q; internal]`` (internal: chain motions with the platform held), ``basis =
   [I, 0]``; otherwise ``G = N`` and ``basis = A``;
 - each body's twist per coordinate ``T_b = S diag(columns of b) G``, ``M_c`` and the gravity
-  force from them (:func:`~spm_vib.dynamics.body_mass_matrix`,
-  :func:`~spm_vib.dynamics.body_gravity_force`: the platform model's formulas);
+  force from them (:func:`~spm_vib.mechanism.dynamics.body_mass_matrix`,
+  :func:`~spm_vib.mechanism.dynamics.body_gravity_force`: the platform model's formulas);
 - the springs' deformation per coordinate ``R = G[spring columns]``: ``K_c = R^T diag(k) R``,
   ``C_c = R^T diag(c) R``, clearance force ``R^T (k l)``.
 
 The extended tree needs no closure check: its bodies and frames are the robot's, whose closures
-the assembly (or :meth:`AssemblyStack.of <spm_vib.assembly.AssemblyStack.of>`) checked. Nothing
-here depends on where the world origin is. ``spm_vib.pinocchio_reference`` builds the
+the assembly (or :meth:`AssemblyStack.of <spm_vib.mechanism.assembly.AssemblyStack.of>`) checked. Nothing
+here depends on where the world origin is. ``spm_vib.checks.pinocchio_reference`` builds the
 same model as a Pinocchio tree, pose by pose (the test's reference).
 """
 
@@ -48,17 +48,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import kernels
-from ..conventions import RANK_RATIO
+from ..base.conventions import RANK_RATIO
+from ..base.errors import ModelError, SpmVibError
 from ..description.mechanism import Mechanism
-from ..dynamics import body_gravity_force, body_mass_matrix
-from ..errors import ModelError, SpmVibError
-from ..kinematics import KinematicsStack, body_joints, kinematics_stack, point_velocity_maps
-from ..per_mechanism import per_mechanism
-from ..screws import revolute_screw
-from ..stacked_linalg import certified, inverses, row_null_space
-from ..tree_kinematics import tree_kinematics
-from ..wrench_system import unit_wrench_stack
+from ..mechanism.dynamics import body_gravity_force, body_mass_matrix
+from ..mechanism.kinematics import KinematicsStack, body_joints, kinematics_stack, point_velocity_maps
+from ..mechanism.per_mechanism import per_mechanism
+from ..mechanism.tree_kinematics import tree_kinematics
+from ..mechanism.wrench_system import unit_wrench_stack
+from ..numerics import kernels
+from ..numerics.screws import revolute_screw
+from ..numerics.stacked_linalg import certified, inverses, row_null_space
 
 __all__ = ["CompliantStack", "compliant_stack"]
 
@@ -74,7 +74,7 @@ class CompliantStack:
         gravity_force, clearance_force: N x n (N, N m).
         strain_rows: N x m x n, each wrench's spring deformation per coordinate (m or rad).
         body_twist_maps: N x b x 6 x n, each body's world twist ``[w; v_o]`` per coordinate
-            rate (the bodies of :attr:`KinematicsStack.masses <spm_vib.kinematics.KinematicsStack>`).
+            rate (the bodies of :attr:`KinematicsStack.masses <spm_vib.mechanism.kinematics.KinematicsStack>`).
     """
 
     M: np.ndarray
@@ -231,11 +231,11 @@ class _Topology:
         """``(N, dims)``: N x n_columns x k, an orthonormal basis of the extended tree's velocities
         that keep the closures rigid and the locked joints still (zero padded beyond ``dims``).
 
-        The closures' rows (:func:`spm_vib.kernels.closure_jacobians`: the closure formulas of
+        The closures' rows (:func:`spm_vib.numerics.kernels.closure_jacobians`: the closure formulas of
         docs/method.md section 1 on the frames' LOCAL_WORLD_ALIGNED velocities) are formed on
         the columns that are not locked (a locked joint's rate is zero, its row of ``N`` too), and
-        their null space is :func:`~spm_vib.stacked_linalg.row_null_space` (rank threshold
-        :data:`~spm_vib.conventions.RANK_RATIO`)."""
+        their null space is :func:`~spm_vib.numerics.stacked_linalg.row_null_space` (rank threshold
+        :data:`~spm_vib.base.conventions.RANK_RATIO`)."""
         rows = np.zeros((len(S), self.n_closure_rows, self.n_columns))
         frames = self.closure_frames
         R = np.ascontiguousarray(kinematics.frame_rotations[:, frames])
@@ -264,8 +264,8 @@ def _coordinates(N: np.ndarray, A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     and ``basis = [I, 0]``; elsewhere ``G = N``, ``basis = A``.
 
     With n = 6 the rank is first certified for every pose by the bound of
-    :func:`~spm_vib.stacked_linalg.certified` (``A^+ = A^-1`` there); the SVD decides the other
-    poses (threshold :data:`~spm_vib.conventions.RANK_RATIO`)."""
+    :func:`~spm_vib.numerics.stacked_linalg.certified` (``A^+ = A^-1`` there); the SVD decides the other
+    poses (threshold :data:`~spm_vib.base.conventions.RANK_RATIO`)."""
     n_poses, _, size = N.shape
     G, basis = N.copy(), A.copy()
     if size < 6:
@@ -303,7 +303,7 @@ def compliant_stack(
         failures: per pose, a failure found before (default the stack's): those poses are skipped.
 
     Returns:
-        the stack; a pose fails with a :class:`~spm_vib.errors.ModelError` where the closures
+        the stack; a pose fails with a :class:`~spm_vib.base.errors.ModelError` where the closures
         and locked joints leave no motion, or where they leave another number of coordinates
         than at home. The other poses are unaffected.
     """

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from ..errors import InvalidArgumentError
+from ..base.errors import InvalidArgumentError
 
 __all__ = ["parallel_clearance", "parallel_damping", "parallel_stiffness", "series_clearance", "series_damping", "series_stiffness"]
 

@@ -1,7 +1,7 @@
 """Frequency response functions from a force or moment at a platform point to its motion there.
 
 For a model ``M x'' + C x' + K x = F`` with ``q = B x`` (``B`` its ``basis``) and a platform point
-with ``u = A q`` (:mod:`.tool_point`, robot axes, order :data:`~spm_vib.conventions.DIRECTION_NAMES`),
+with ``u = A q`` (:mod:`.tool_point`, robot axes, order :data:`~spm_vib.base.conventions.DIRECTION_NAMES`),
 a harmonic load ``L e^{i w t}`` (``L = [m; f]`` at the input point) gives ``u = H(w) L e^{i w t}``:
 
     receptance   H(w) = A_out B (K - w^2 M + i w C)^-1 B^T A_in^T      (m/N, rad/(N m), ...)
@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..conventions import DIRECTION_NAMES
-from ..errors import InvalidArgumentError, check_choice
+from ..base.conventions import DIRECTION_NAMES
+from ..base.errors import InvalidArgumentError, check_choice
 from .tool_point import platform_point
 
 __all__ = ["FRF_KINDS", "FrequencyResponse", "frequency_axis", "frequency_response"]

@@ -21,16 +21,16 @@ from typing import Any
 
 import numpy as np
 
-from ..assembly import AssemblyStack, Configuration, Target, assemble_stack
+from ..base.errors import InvalidArgumentError, ModelError, SpmVibError, at_pose, check_choice
+from ..base.finite import finite_number
+from ..base.options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
 from ..description.mechanism import Mechanism, check_mechanism
-from ..dynamics import GRAVITY, gravity_vector, mass_matrix
-from ..errors import InvalidArgumentError, ModelError, SpmVibError, at_pose, check_choice
-from ..finite import finite_number
-from ..kinematics import KinematicsStack, MechanismKinematics, body_joints, kinematics_stack
-from ..options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
-from ..per_mechanism import per_mechanism
-from ..tree_kinematics import tree_kinematics
-from ..wrench_system import deformation_jacobians, stiffness_failures
+from ..mechanism.assembly import AssemblyStack, Configuration, Target, assemble_stack
+from ..mechanism.dynamics import GRAVITY, gravity_vector, mass_matrix
+from ..mechanism.kinematics import KinematicsStack, MechanismKinematics, body_joints, kinematics_stack
+from ..mechanism.per_mechanism import per_mechanism
+from ..mechanism.tree_kinematics import tree_kinematics
+from ..mechanism.wrench_system import deformation_jacobians, stiffness_failures
 from . import response, vri
 from .compliant import CompliantStack, compliant_stack
 from .modes import DampedModes, Modes, damped_modes, undamped_modes
@@ -280,7 +280,7 @@ class ModelStack:
     leading pose axis.
 
     Attributes:
-        assembly: the configurations (:class:`~spm_vib.assembly.AssemblyStack`).
+        assembly: the configurations (:class:`~spm_vib.mechanism.assembly.AssemblyStack`).
         kinematics: the chain kinematics of the assembled poses (``kinematics_index`` maps a
             pose to its row there, -1 where the assembly failed); ``None`` if none assembled.
         M, K, C: (N, 6, 6); gravity_force, clearance_force: (N, 6); J: (N, m, 6). NaN where a pose failed.
@@ -345,7 +345,7 @@ class ModelStack:
         """The ``"overall"``, ``"ideal"`` or ``"compliant"`` model at every pose.
 
         The ideal model has the robot's DOFs as coordinates; a pose where the followable twists
-        have another dimension (a singular pose) fails with a :class:`~spm_vib.errors.ModelError`.
+        have another dimension (a singular pose) fails with a :class:`~spm_vib.base.errors.ModelError`.
         The compliant model (:func:`~spm_vib.vibration.compliant.compliant_stack`) has the
         coordinates it has at home; a pose where its closures leave another number fails
         likewise.
@@ -409,7 +409,7 @@ def vibration_model(
     """Assemble ``mechanism`` at ``pose`` (default home) and form its overall vibration model.
 
     Args:
-        rows: ``"paper"`` or ``"reciprocal"`` deformation rows (:mod:`spm_vib.wrench_system`).
+        rows: ``"paper"`` or ``"reciprocal"`` deformation rows (:mod:`spm_vib.mechanism.wrench_system`).
         gravity: m/s^2 (zero to switch gravity off).
         initial_q: warm start for the assembly.
         constraint_stiffness_scale: factor on every constraint wrench's stiffness (a large
@@ -417,7 +417,7 @@ def vibration_model(
         configuration: an already assembled configuration (skips the assembly).
         metric: the chain pseudo-inverse metric, ``"mechanism"`` (default, invariant) or
             ``"world_origin"`` (the paper's literal form, which depends on where the robot sits;
-            see :mod:`spm_vib.kinematics`).
+            see :mod:`spm_vib.mechanism.kinematics`).
 
     Raises:
         AssemblyError: the pose cannot be assembled.

@@ -16,10 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from ..errors import InvalidArgumentError, ModelError, SpmVibError, UnstableModelError, check_choice
-from ..finite import require_finite
-from ..options import NORMALISATIONS, Normalisation
-from ..stacked_linalg import lower_inverse, symmetric_eigen
+from ..base.errors import InvalidArgumentError, ModelError, SpmVibError, UnstableModelError, check_choice
+from ..base.finite import require_finite
+from ..base.options import NORMALISATIONS, Normalisation
+from ..numerics.stacked_linalg import lower_inverse, symmetric_eigen
 
 __all__ = [
     "NORMALISATIONS",
@@ -250,8 +250,8 @@ def undamped_modes_stack(
 
     ``M = L L^T`` (Cholesky), ``A = L^-1 K L^-T`` is symmetric with the eigenvalues ``w^2`` and
     the eigenvectors ``v``, and ``u = L^-T v`` are the mass-normalised modes, all batched over
-    the stack (``L^-1`` by :func:`~spm_vib.stacked_linalg.lower_inverse`, ``w^2`` and ``v`` by
-    the Jacobi solver :func:`~spm_vib.stacked_linalg.symmetric_eigen`). Repeated eigenspaces get the basis of :func:`canonical_repeated_basis`, then the
+    the stack (``L^-1`` by :func:`~spm_vib.numerics.stacked_linalg.lower_inverse`, ``w^2`` and ``v`` by
+    the Jacobi solver :func:`~spm_vib.numerics.stacked_linalg.symmetric_eigen`). Repeated eigenspaces get the basis of :func:`canonical_repeated_basis`, then the
     columns are scaled (``normalisation``) and oriented (:func:`orient_columns`). ``M``, ``K``
     and ``C`` are symmetric (``M`` is read from its lower triangle).
 
@@ -263,9 +263,9 @@ def undamped_modes_stack(
 
     Returns:
         the modes; ``failures[i]`` is the error of pose ``i``, in the order the checks run:
-        :class:`~spm_vib.errors.NonFiniteResultError` for a non-finite ``M``, ``K`` or ``C``
-        (then for non-finite modes), :class:`~spm_vib.errors.ModelError` for an ``M`` that is
-        not positive definite, :class:`~spm_vib.errors.UnstableModelError` for a ``K`` that
+        :class:`~spm_vib.base.errors.NonFiniteResultError` for a non-finite ``M``, ``K`` or ``C``
+        (then for non-finite modes), :class:`~spm_vib.base.errors.ModelError` for an ``M`` that is
+        not positive definite, :class:`~spm_vib.base.errors.UnstableModelError` for a ``K`` that
         leaves a motion without stiffness (naming it, oriented as the modes are).
 
     Raises:

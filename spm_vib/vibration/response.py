@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..errors import InvalidArgumentError, ModelError, ResonanceError
-from ..finite import finite_number, require_finite
+from ..base.errors import InvalidArgumentError, ModelError, ResonanceError
+from ..base.finite import finite_number, require_finite
 from .modes import Modes
 
 __all__ = ["ModalResponse", "forced_steady_state", "free_response", "integrate_response", "modal_receptances", "oscillator_free_response"]

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidArgumentError
+from ..base.errors import InvalidArgumentError
 from .modes import REPEATED_TOLERANCE, undamped_modes
 from .parameters import ParametrisedModel, parametrised_model
 from .vri import free_vri
@@ -166,9 +166,9 @@ def _override(name: str, parameter: str, delta: float) -> tuple[dict, float]:
 
 
 def _rebuilt_model(model, robot: str, overrides: dict):
+    from ..base.pose import pose_coordinates
     from ..description.builder import build_robot
-    from ..loading import load_description
-    from ..pose import pose_coordinates
+    from ..mechanism.loading import load_description
     from .model import vibration_model
 
     built = build_robot(robot, **overrides)

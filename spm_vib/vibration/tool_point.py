@@ -6,7 +6,7 @@ the platform mass centre in m; robot axes, docs/conventions.md) move a platform 
     u = [dtheta; dp] = A q,   dp = dc + dtheta x r = dc - skew(r) dtheta,   A = [[I, 0], [-skew(r), I]]
 
 with ``r = p - c`` (robot axes). ``u`` is in the order of ``q`` and of
-:data:`~spm_vib.conventions.DIRECTION_NAMES` (``about_x`` ... ``along_z``). The load dual to
+:data:`~spm_vib.base.conventions.DIRECTION_NAMES` (``about_x`` ... ``along_z``). The load dual to
 ``u`` is ``L = [m; f]``: the moment about ``p`` (N m) and the force at ``p`` (N), robot axes,
 so that ``L . u`` is the work; its generalised force on ``q`` is ``Q = A^T L``. A load written
 as a wrench in the project's order ``[f; m]`` is the same six numbers with the halves swapped.
@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..conventions import DIRECTION_NAMES, skew
-from ..errors import InvalidArgumentError
+from ..base.conventions import DIRECTION_NAMES, skew
+from ..base.errors import InvalidArgumentError
 
 __all__ = ["PlatformPoint", "load_vector", "platform_point"]
 

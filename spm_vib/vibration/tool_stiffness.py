@@ -2,7 +2,7 @@
 
 Frame and order (docs/conventions.md, "Tool point"): robot axes at the point; deflection
 ``u = [dtheta; dp]`` (rad; m, the point's translation) and load ``L = [m; f]`` (N m about the
-point; N), both in the order of :data:`~spm_vib.conventions.DIRECTION_NAMES`, so ``L . u`` is
+point; N), both in the order of :data:`~spm_vib.base.conventions.DIRECTION_NAMES`, so ``L . u`` is
 the work and the matrices are symmetric (:mod:`.tool_point`). For a model ``M x'' + C x' + K x
 = F`` with ``q = B x`` (``B`` its ``basis``):
 
@@ -29,8 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..conventions import RANK_RATIO
-from ..errors import InvalidArgumentError
+from ..base.conventions import RANK_RATIO
+from ..base.errors import InvalidArgumentError
 from .modes import orient_columns
 from .tool_point import PlatformPoint, platform_point
 

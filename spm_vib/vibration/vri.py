@@ -22,11 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..conventions import DIRECTION_NAMES
-from ..errors import InvalidArgumentError, SpmVibError, check_choice
-from ..finite import finite_number, finite_vector, require_finite
-from ..options import NORMALISATIONS, OFFSET_MODES, Normalisation, Offset
-from ..stacked_linalg import inverses
+from ..base.conventions import DIRECTION_NAMES
+from ..base.errors import InvalidArgumentError, SpmVibError, check_choice
+from ..base.finite import finite_number, finite_vector, require_finite
+from ..base.options import NORMALISATIONS, OFFSET_MODES, Normalisation, Offset
+from ..numerics.stacked_linalg import inverses
 from .modes import Modes, ModesStack, _caught
 from .response import modal_receptances
 
@@ -79,7 +79,7 @@ class VriOptions:
 
 
 def named(values: np.ndarray) -> dict[str, float]:
-    """The six per-direction values keyed by :data:`~spm_vib.conventions.DIRECTION_NAMES`."""
+    """The six per-direction values keyed by :data:`~spm_vib.base.conventions.DIRECTION_NAMES`."""
     return dict(zip(DIRECTION_NAMES, (float(v) for v in values)))
 
 
@@ -165,7 +165,7 @@ def free_vri_stack(modes: ModesStack, basis: np.ndarray, static_force: np.ndarra
 
     Returns:
         the values and, per pose, the failure of its modes, else a
-        :class:`~spm_vib.errors.NonFiniteResultError` for a non-finite static force or VRI.
+        :class:`~spm_vib.base.errors.NonFiniteResultError` for a non-finite static force or VRI.
     """
     options = options or VriOptions()
     failures = list(modes.failures)

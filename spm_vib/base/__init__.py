@@ -1,0 +1,1 @@
+"""Foundations every layer uses: the exception tree, conventions, poses, argument checks."""

@@ -1,0 +1,5 @@
+"""The spm-vib command line."""
+
+from .app import main
+
+__all__ = ["main"]

@@ -1,0 +1,104 @@
+"""What the command-line modules share: pose arguments, loading a robot at a pose, printing
+coordinates, figure paths. :mod:`spm_vib.cli` and :mod:`spm_vib.cli.design` both import it (so
+neither imports the other).
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..base.errors import InvalidArgumentError
+from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates
+from ..description.mechanism import Mechanism
+from ..mechanism.loading import load_robot
+from ..vibration.model import vibration_model
+
+__all__ = ["parse_pose", "pose_target"]
+
+_SIX_DOF = COORDINATE_NAMES[:6]
+
+
+# --- pose arguments ------------------------------------------------------------------------
+
+
+def parse_pose(text: str) -> dict[str, float]:
+    """``"x=0.01,y=0,z=0.8"`` -> ``{"x": 0.01, "y": 0.0, "z": 0.8}`` (names of :data:`COORDINATE_NAMES`).
+
+    Raises:
+        InvalidArgumentError: a malformed item, an unknown or repeated name, a value that is not
+            a finite number.
+    """
+    values: dict[str, float] = {}
+    items = [item.strip() for item in text.split(",")]
+    text = text if len(text) <= 80 else text[:77] + "..."  # as the messages quote it
+    if not text.strip() or any(not item for item in items):
+        raise InvalidArgumentError(f"bad --pose {text!r}: expected name=value pairs separated by commas, e.g. x=0.01,z=0.8")
+    for item in items:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise InvalidArgumentError(f"bad --pose {text!r}: {item[:40]!r} is not name=value")
+        if name not in COORDINATE_NAMES:
+            raise InvalidArgumentError(f"bad --pose {text!r}: unknown coordinate {name[:40]!r}; coordinates: {', '.join(COORDINATE_NAMES)}")
+        if name in values:
+            raise InvalidArgumentError(f"bad --pose {text!r}: {name} is given twice")
+        try:
+            number = float(value)
+        except ValueError:
+            number = math.nan
+        if not math.isfinite(number):
+            raise InvalidArgumentError(f"bad --pose {text!r}: {name}={value.strip()[:40]!r} is not a finite number")
+        values[name] = number
+    return values
+
+
+def pose_target(mechanism: Mechanism, values: dict[str, float] | None) -> Pose | dict[str, float] | None:
+    """The assembly target of ``--pose`` values; missing coordinates take their home values.
+
+    A 6-DOF robot takes ``x y z roll pitch yaw`` (a :class:`Pose`); a robot with fewer DOFs
+    takes its independent coordinates (a mapping). ``None`` (no ``--pose``) is the home pose.
+
+    Raises:
+        InvalidArgumentError: a coordinate the robot is not placed by.
+    """
+    if values is None:
+        return None
+    spec = mechanism.spec
+    home = pose_coordinates(mechanism.home.pose, spec.tool_point)
+    if spec.independent_coordinates is None:
+        allowed, what = _SIX_DOF, "a 6-DOF robot: --pose takes"
+    else:
+        allowed, what = tuple(spec.independent_coordinates), f"a {len(spec.independent_coordinates)}-DOF robot: --pose takes its independent coordinates"
+    extra = [name for name in values if name not in allowed]
+    if extra:
+        raise InvalidArgumentError(f"{spec.name} is {what} {', '.join(allowed)}; got {', '.join(extra)}")
+    full = {name: values.get(name, home[name]) for name in allowed}
+    if spec.independent_coordinates is None:
+        return Pose.from_vector([full[name] for name in _SIX_DOF])
+    return full
+
+
+def _clean(value: float) -> float:
+    """Round-off (|v| < 1e-12, and -0) printed as 0."""
+    return 0.0 if abs(value) < 1e-12 else float(value)
+
+
+def _fmt_coordinates(values: dict[str, float]) -> str:
+    return ", ".join(f"{k}={_clean(v):.6g}" for k, v in values.items())
+
+
+def _pose_dict(mechanism: Mechanism, model) -> dict[str, float]:
+    return pose_coordinates(model.configuration.pose, mechanism.spec.tool_point)
+
+
+def _independent(mechanism: Mechanism, pose: dict[str, float]) -> dict[str, float]:
+    names = mechanism.spec.independent_coordinates or _SIX_DOF
+    return {name: pose[name] for name in names}
+
+
+def _load(args) -> tuple[Mechanism, object]:
+    values = parse_pose(args.pose) if args.pose is not None else None
+    mechanism = load_robot(args.robot)
+    target = pose_target(mechanism, values)
+    model = vibration_model(mechanism, target, rows=getattr(args, "rows", "paper"), metric=getattr(args, "metric", "mechanism"))
+    return mechanism, model

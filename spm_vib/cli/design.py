@@ -1,0 +1,419 @@
+"""The designer's commands of ``spm-vib``: tool stiffness, FRFs, modal energy, sensitivities, stiffness maps.
+
+::
+
+    spm-vib stiffness ROBOT [--pose ...] [--model overall|ideal|compliant] [--json]
+    spm-vib frf ROBOT --input along_x --output along_x [--kind receptance|accelerance] [--model ...]
+                      [--fmin HZ] [--fmax HZ] [--points N] [--png FILE] [--csv FILE]
+    spm-vib sensitivity ROBOT [--pose ...] [--model ...] [--parameter NAME ...] [--json]
+    spm-vib modes ROBOT --energy                     (strain- and kinetic-energy shares)
+    spm-vib map ROBOT --quantity min_translational_stiffness|tool_deflection [--load along_z=-100]
+
+Tool-point quantities are in robot axes at the tool point, in the order ``about_x ... along_z``
+(docs/conventions.md, "Tool point"). :mod:`spm_vib.cli` registers these commands and options.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..base.conventions import DIRECTION_NAMES
+from ..base.errors import InvalidArgumentError, SpmVibError
+from ..vibration.frf import FRF_KINDS, frequency_axis, frequency_response
+from ..vibration.modal_energy import modal_energy
+from ..vibration.sensitivity import sensitivity
+from ..vibration.tool_point import load_vector
+from ..vibration.tool_stiffness import tool_stiffness
+
+__all__ = ["MAP_QUANTITIES", "add_design_commands", "energy_report", "parse_load", "print_energy", "run_quantity_map", "stiffness_report"]
+
+#: What ``spm-vib map --quantity`` can map; the first two are the original map (both printed).
+MAP_QUANTITIES: tuple[str, ...] = ("first_frequency", "vri", "min_translational_stiffness", "tool_deflection")
+DEFAULT_LOAD = "along_z=-100"
+
+
+def _json_number(value: float) -> float | None:
+    """JSON has no infinity: ``None`` (null) stands for an infinite (rigid) stiffness."""
+    return None if not math.isfinite(value) else float(value)
+
+
+def parse_load(text: str) -> np.ndarray:
+    """``"along_z=-100,about_x=2"`` -> ``L = [m; f]`` (N m, N) at the tool point.
+
+    Raises:
+        InvalidArgumentError: malformed text, unknown component.
+    """
+    components = {}
+    for item in text.split(","):
+        name, sep, value = item.strip().partition("=")
+        if not sep:
+            raise InvalidArgumentError(f"bad --load {text!r}: expected name=value pairs, e.g. along_z=-100,about_x=2")
+        components[name.strip()] = value.strip()
+    return load_vector(components)
+
+
+# --- stiffness ---------------------------------------------------------------------------
+
+
+def stiffness_report(mechanism, model, kind: str) -> dict:
+    """Everything ``spm-vib stiffness`` prints, JSON-ready (``null`` = infinite stiffness)."""
+    from .common import _independent, _pose_dict
+
+    result = tool_stiffness(model, kind)
+    pose = _pose_dict(mechanism, model)
+
+    def principal(p):
+        return {"stiffness": [_json_number(v) for v in p.values], "directions": p.directions.T.tolist()}
+
+    return {
+        "robot": mechanism.name,
+        "model": kind,
+        "pose": pose,
+        "independent_coordinates": _independent(mechanism, pose),
+        "frame": "robot axes at the tool point",
+        "tool_point_platform_frame_m": result.point.point.tolist(),
+        "tool_point_world_m": result.point.world.tolist(),
+        "order": list(DIRECTION_NAMES),
+        "deflection": "[rotation (rad); tool-point translation (m)]",
+        "load": "[moment about the tool point (N m); force (N)]",
+        "compliance": result.compliance.tolist(),
+        "stiffness": result.stiffness.tolist(),
+        "rank": result.rank,
+        "stiffness_note": "full inverse"
+        if result.rank == 6
+        else f"pseudo-inverse on the {result.rank}-dimensional mobility subspace; infinite against any deflection outside it",
+        "mobility": result.mobility.T.tolist(),
+        "translational_principal": principal(result.translational),
+        "rotational_principal": principal(result.rotational),
+        "min_translational_stiffness_n_per_m": _json_number(result.min_translational_stiffness),
+    }
+
+
+def _fmt_stiffness(value: float | None, unit: str) -> str:
+    return f"{'inf (rigid)':>14}" if value is None else f"{value:>14.6e} {unit}"
+
+
+def _cmd_stiffness(args) -> int:
+    from .common import _fmt_coordinates, _load
+
+    mechanism, model = _load(args)
+    report = stiffness_report(mechanism, model, args.model)
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    print(
+        f"{report['robot']}: {report['model']} model, stiffness at the tool point {np.round(report['tool_point_platform_frame_m'], 6).tolist()} m (platform frame)"
+    )
+    print(f"pose: {_fmt_coordinates(report['independent_coordinates'])}")
+    print("frame: robot axes at the tool point; order about_x about_y about_z along_x along_y along_z")
+    print("deflection u = [rotation (rad); translation (m)], load L = [moment (N m); force (N)], u = C L, L = K u")
+    if report["rank"] < 6:
+        print(f"rank {report['rank']}: {report['stiffness_note']}")
+    for title, key in (("compliance C", "compliance"), ("stiffness K", "stiffness")):
+        print(f"\n{title}:")
+        for name, row in zip(DIRECTION_NAMES, report[key]):
+            print(f"  {name:<8}" + "".join(f"{v:>13.4e}" for v in row))
+    for title, key, unit in (("translational (pure force)", "translational_principal", "N/m"), ("rotational (pure moment)", "rotational_principal", "N m/rad")):
+        print(f"\nprincipal {title}, softest first:")
+        for value, direction in zip(report[key]["stiffness"], report[key]["directions"]):
+            print(f"  {_fmt_stiffness(value, unit)}  along [{', '.join(f'{v:+.4f}' for v in direction)}]")
+    return 0
+
+
+# --- frf -----------------------------------------------------------------------------------
+
+
+def _cmd_frf(args) -> int:
+    from ..display.outputs import OutputFiles
+
+    with OutputFiles() as outputs:
+        return _frf(args, outputs)
+
+
+def _frf(args, outputs) -> int:
+    """``spm-vib frf``; its files go through ``outputs`` (checked first, written atomically)."""
+    from ..base.finite import require_finite
+    from ..display.outputs import FIGURE_SUFFIXES
+    from .common import _load
+
+    csv_target = outputs.request("--csv", args.csv) if args.csv else None
+    png_target = outputs.request("--png", args.png, FIGURE_SUFFIXES) if args.png else None
+    if args.points < 2:
+        raise InvalidArgumentError(f"--points must be at least 2, got {args.points}")
+    mechanism, model = _load(args)
+    structural = model.structural(args.model)
+    frequencies = frequency_axis(structural.damped_modes(), args.fmin, args.fmax, args.points)
+    response = frequency_response(model, args.input, args.output, args.kind, args.model, frequencies)
+    title = f"{mechanism.name}: {args.kind} {args.output} / {args.input} at the tool point ({args.model} model)"
+    require_finite(f"{mechanism.name} frequency response", response.values, f"the spec {mechanism.spec.source} (stiffness, damping) and --fmin/--fmax")
+    peak = int(np.argmax(response.magnitude))
+    print(title)
+    print(
+        f"{response.frequency_hz.size} frequencies {response.frequency_hz[0]:.4g} .. {response.frequency_hz[-1]:.4g} Hz (log-spaced, refined at the damped natural frequencies)"
+    )
+    print(f"damped natural frequencies (Hz): {', '.join(f'{f:.4f}' for f in response.damped_frequencies_hz)}")
+    print(f"peak |H| = {response.magnitude[peak]:.6e} {response.unit} at {response.frequency_hz[peak]:.4f} Hz")
+    if csv_target is not None:
+        with outputs.stage(csv_target).open("w", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(["frequency_hz", f"magnitude_{response.unit}", "phase_rad", "real", "imag"])
+            for f, h in zip(response.frequency_hz, response.values):
+                writer.writerow([repr(float(f)), repr(float(abs(h))), repr(float(np.angle(h))), repr(float(h.real)), repr(float(h.imag))])
+    if png_target is not None:
+        from ..display.plots import save_bode
+
+        save_bode(outputs.stage(png_target), response, title)
+    outputs.commit()
+    if csv_target is not None:
+        print(f"wrote {csv_target} ({response.frequency_hz.size} frequencies)")
+    if png_target is not None:
+        print(f"wrote {png_target}")
+    return 0
+
+
+# --- energy (modes --energy) -----------------------------------------------------------------
+
+
+def energy_report(model, kind: str) -> dict:
+    """Strain- and kinetic-energy shares per mode, JSON-ready."""
+    energy = modal_energy(model, kind)
+    return {
+        "frequencies_hz": energy.frequencies_hz.tolist(),
+        "wrenches": list(energy.wrench_names),
+        "rigid_wrenches": [n for n, r in zip(energy.wrench_names, energy.rigid) if r],
+        "strain_energy_share": energy.strain.tolist(),
+        "bodies": list(energy.body_names),
+        "kinetic_energy_share": energy.kinetic.tolist(),
+    }
+
+
+def print_energy(report: dict) -> None:
+    """The energy tables (rows: springs or bodies; columns: modes; percent)."""
+    n = len(report["frequencies_hz"])
+    header = "".join(f"{f'mode {k + 1}':>10}" for k in range(n))
+    print("\nmodal strain energy share per wrench spring (%, columns = modes; e_n = k_n (R_n phi)^2 / phi^T K phi):")
+    print(f"  {'wrench':<18}{header}")
+    for name, row in zip(report["wrenches"], report["strain_energy_share"]):
+        rigid = "  (rigid in this model)" if name in report["rigid_wrenches"] else ""
+        print(f"  {name:<18}" + "".join(f"{100 * v:>10.2f}" for v in row) + rigid)
+    print("\nkinetic energy share per body (%, columns = modes):")
+    print(f"  {'body':<18}{header}")
+    for name, row in zip(report["bodies"], report["kinetic_energy_share"]):
+        print(f"  {name:<18}" + "".join(f"{100 * v:>10.2f}" for v in row))
+
+
+# --- sensitivity -----------------------------------------------------------------------------
+
+
+def _cmd_sensitivity(args) -> int:
+    from ..description.builder import ROBOT_NAMES
+    from .common import _fmt_coordinates, _independent, _load, _pose_dict
+
+    mechanism, model = _load(args)
+    bundled = args.robot in ROBOT_NAMES
+    if args.parameter and not bundled:
+        raise InvalidArgumentError(f"--parameter needs a bundled robot ({', '.join(ROBOT_NAMES)}), got {args.robot!r}")
+    result = sensitivity(model, args.model, builder=args.robot if bundled and not args.no_builder else None, parameters=args.parameter or None)
+    pose = _independent(mechanism, _pose_dict(mechanism, model))
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "robot": mechanism.name,
+                    "model": args.model,
+                    "pose": pose,
+                    "frequencies_hz": result.frequencies_hz.tolist(),
+                    "vri": dict(zip(DIRECTION_NAMES, result.vri.tolist())),
+                    "parameters": [{"name": p.name, "kind": p.kind, "value": p.value, "unit": p.unit, "method": p.method} for p in result.parameters],
+                    "d_frequency_hz_per_unit": result.d_frequency_hz.tolist(),
+                    "relative_frequency_sensitivity": result.relative_frequency.tolist(),
+                    "d_vri_per_unit": [[_json_number(v) for v in row] for row in result.d_vri],
+                    "repeated_modes": [list(c) for c in result.repeated],
+                    "splits_repeated_modes": list(result.splits),
+                    "note": "d_vri null: not defined (the parameter splits a repeated eigenspace and the VRI's mode basis jumps)",
+                },
+                indent=2,
+            )
+        )
+        return 0
+    n = result.frequencies_hz.size
+    print(f"{mechanism.name}: {args.model} model, pose {_fmt_coordinates(pose)}")
+    print(f"frequencies (Hz): {', '.join(f'{f:.4f}' for f in result.frequencies_hz)}")
+    if result.repeated:
+        print(f"repeated modes: {', '.join('-'.join(str(i + 1) for i in c) for c in result.repeated)} (one-sided derivatives for an increase)")
+    print("\nrelative frequency sensitivity (p/f) df/dp (columns = modes):")
+    print(f"  {'parameter':<34}{'value':>12}" + "".join(f"{f'mode {k + 1}':>10}" for k in range(n)) + "  method")
+    for p, row in zip(result.parameters, result.relative_frequency):
+        print(f"  {p.name:<34}{p.value:>12.4g}" + "".join(f"{_tidy(v):>10.4f}" for v in row) + f"  {p.method}")
+    print("\nVRI sensitivity dVRI/dp per parameter unit (central differences; nan: not defined, splits repeated modes):")
+    print(f"  {'parameter':<34}" + "".join(f"{d:>12}" for d in DIRECTION_NAMES))
+    for p, row in zip(result.parameters, result.d_vri):
+        print(f"  {p.name:<34}" + "".join(f"{_tidy(v):>12.4e}" for v in row))
+    return 0
+
+
+def _tidy(value: float) -> float:
+    return 0.0 if math.isfinite(value) and abs(value) < 1e-12 else value
+
+
+# --- map --quantity --------------------------------------------------------------------------
+
+
+def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
+    """``spm-vib map --quantity min_translational_stiffness|tool_deflection``: pose by pose,
+    warm-started, a failed pose kept with its reason (NaN). ``outputs`` (an
+    :class:`~spm_vib.display.outputs.OutputFiles` whose ``--out``/``--png`` the caller has requested)
+    writes the files atomically."""
+    from ..display.outputs import OutputFiles
+
+    if outputs is None:
+        with OutputFiles() as own:
+            return run_quantity_map(args, mechanism, targets, axes, own)
+    from ..base.finite import require_finite
+    from ..base.pose import pose_coordinates
+    from ..vibration.model import vibration_model
+    from .common import _fmt_coordinates
+
+    load = parse_load(args.load)
+    names = list(mechanism.spec.independent_coordinates or ("x", "y", "z", "roll", "pitch", "yaw"))
+    values = np.full(len(targets), np.nan)
+    reasons = [""] * len(targets)
+    coordinates = {name: np.full(len(targets), np.nan) for name in names}
+    initial_q = None
+    for i, target in enumerate(targets):
+        try:
+            model = vibration_model(mechanism, target, rows=args.rows, initial_q=initial_q, metric=args.metric)
+            result = tool_stiffness(model, args.model)
+            value = (
+                result.min_translational_stiffness if args.quantity == "min_translational_stiffness" else float(np.linalg.norm(result.deflection(load)[3:6]))
+            )
+            require_finite(f"the {args.quantity}", value, "the load and the robot's stiffness")
+            values[i] = value
+        except SpmVibError as error:
+            reasons[i] = str(error) or type(error).__name__
+            continue
+        initial_q = model.configuration.q
+        reached = pose_coordinates(model.configuration.pose, mechanism.spec.tool_point)
+        for name in names:
+            coordinates[name][i] = reached[name]
+    if args.quantity == "min_translational_stiffness":
+        label, unit = "smallest principal translational stiffness at the tool", "N/m"
+    else:
+        label, unit = f"tool deflection |dp| under L = {_load_text(load)}", "m"
+    ok = np.isfinite(values) | np.isinf(values)
+    print(
+        f"{mechanism.name}: {label} ({args.model} model) on {' x '.join(str(a.size) for a in axes.values())} poses over {', '.join(axes)}; {int(np.sum(~ok))} failed"
+    )
+    for i in np.flatnonzero(~ok)[:5]:
+        print(f"  failed pose {i}: {reasons[i]}")
+    finite = np.flatnonzero(np.isfinite(values))
+    if finite.size:
+        low, high = finite[np.argmin(values[finite])], finite[np.argmax(values[finite])]
+        print(f"  smallest {values[low]:.6e} {unit} at {_fmt_coordinates({n: coordinates[n][low] for n in names})}")
+        print(f"  largest  {values[high]:.6e} {unit} at {_fmt_coordinates({n: coordinates[n][high] for n in names})}")
+    written = []
+    if args.out:
+        path = Path(args.out)
+        staged = outputs.stage(path)
+        written.append(path)
+        column = f"{args.quantity}_{unit.replace('/', '_per_')}"
+        if path.suffix.lower() == ".npz":
+            with staged.open("wb") as handle:
+                np.savez(handle, values=values, ok=ok, reasons=np.array(reasons, dtype=str), load=load, **{f"coordinate_{n}": coordinates[n] for n in names})
+        else:
+            with staged.open("w", newline="", encoding="utf-8") as handle:
+                writer = csv.writer(handle)
+                writer.writerow([*names, "ok", "reason", column])
+                for i in range(len(targets)):
+                    writer.writerow([*(repr(float(coordinates[n][i])) for n in names), int(ok[i]), reasons[i], repr(float(values[i]))])
+    if args.png:
+        from ..display.plots import save_quantity_map
+
+        save_quantity_map(outputs.stage(Path(args.png)), axes, values, label, unit, f"{mechanism.name}: {args.model} model")
+        written.append(Path(args.png))
+    outputs.commit()
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def _load_text(load: np.ndarray) -> str:
+    parts = [f"{name}={value:g}" for name, value in zip(DIRECTION_NAMES, load) if value != 0.0]
+    return ", ".join(parts) or "0"
+
+
+# --- registration ----------------------------------------------------------------------------
+
+
+def add_design_commands(commands, common, model_options) -> None:
+    """Add ``stiffness``, ``frf`` and ``sensitivity`` to the ``spm-vib`` sub-parsers."""
+    sub = commands.add_parser(
+        "stiffness",
+        help="6x6 stiffness and compliance at the tool point, principal stiffnesses",
+        description="Static stiffness and compliance at the tool point (robot axes, order about_x .. along_z; "
+        "deflection [rotation; translation], load [moment; force]) and the principal stiffnesses under a pure force or moment.",
+    )
+    common(sub)
+    model_options(sub, rows_and_normalisation=False)
+    sub.add_argument("--json", action="store_true", help="print one JSON object (null stiffness = infinite)")
+    sub.set_defaults(run=_cmd_stiffness, rows="paper")
+
+    sub = commands.add_parser(
+        "frf",
+        help="frequency response at the tool point (Bode plot, CSV)",
+        description="Receptance or accelerance from a force (along_*) or moment (about_*) at the tool point to the tool point's "
+        "translation (along_*) or rotation (about_*), over log-spaced frequencies refined at the damped natural frequencies.",
+    )
+    common(sub)
+    sub.add_argument("--input", choices=DIRECTION_NAMES, default="along_x", help="load: force along_* (N) or moment about_* (N m) (default along_x)")
+    sub.add_argument(
+        "--output", choices=DIRECTION_NAMES, default="along_x", help="response: translation along_* (m) or rotation about_* (rad) (default along_x)"
+    )
+    sub.add_argument("--kind", choices=FRF_KINDS, default="receptance", help="receptance (displacement per load, default) or accelerance")
+    model_options(sub, rows_and_normalisation=False)
+    sub.add_argument("--fmin", type=float, metavar="HZ", help="lowest frequency (default a tenth of the first natural frequency)")
+    sub.add_argument("--fmax", type=float, metavar="HZ", help="highest frequency (default twice the highest natural frequency)")
+    sub.add_argument("--points", type=int, default=400, metavar="N", help="log-spaced points before refinement (default 400)")
+    sub.add_argument("--csv", metavar="FILE", help="write frequency, magnitude, phase, real and imaginary parts")
+    sub.add_argument("--png", metavar="FILE", help="Bode plot (PNG or .svg)")
+    sub.set_defaults(run=_cmd_frf, rows="paper")
+
+    sub = commands.add_parser(
+        "sensitivity",
+        help="derivatives of the frequencies and the VRI w.r.t. stiffness, damping, mass, design",
+        description="Analytic frequency derivatives w.r.t. every wrench stiffness and damping and every body mass; VRI derivatives by "
+        "central differences; builder parameters of a bundled robot by central differences through the builder.",
+    )
+    common(sub)
+    model_options(sub, rows_and_normalisation=False)
+    sub.add_argument(
+        "--parameter",
+        action="append",
+        metavar="NAME",
+        help="builder parameter (top-level or group.leaf, e.g. platform.mass); repeatable; default every top-level number",
+    )
+    sub.add_argument("--no-builder", action="store_true", help="skip the builder parameters")
+    sub.add_argument("--json", action="store_true", help="print one JSON object")
+    sub.set_defaults(run=_cmd_sensitivity, rows="paper")
+
+
+def add_map_options(sub: argparse.ArgumentParser) -> None:
+    """``--quantity`` and ``--load`` of ``spm-vib map``."""
+    sub.add_argument(
+        "--quantity",
+        choices=MAP_QUANTITIES,
+        default="first_frequency",
+        help="what to map: first_frequency or vri (the default map: both, as before), min_translational_stiffness (N/m) or tool_deflection (m, under --load)",
+    )
+    sub.add_argument(
+        "--load",
+        default=DEFAULT_LOAD,
+        metavar="NAME=VALUE,...",
+        help=f"tool load of tool_deflection: along_* forces (N), about_* moments (N m), robot axes (default {DEFAULT_LOAD})",
+    )

@@ -1,0 +1,1 @@
+"""What the user sees: the meshcat viewer, plots, URDF visuals and output files."""

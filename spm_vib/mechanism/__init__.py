@@ -1,0 +1,1 @@
+"""The mechanism: tree kinematics, assembly, chain kinematics, wrench systems, dynamics, loading."""

@@ -1,0 +1,1 @@
+"""Numerics: compiled kernels, stacked linear algebra, rotations and screws."""
