@@ -1,10 +1,11 @@
 """The layers of spm_vib import one way, and no module imports itself back through others.
 
 Every ``import`` / ``from ... import`` of every module of the package (at top level and inside
-functions, parsed with ``ast``, nothing executed) is an edge of a graph of spm_vib modules. The
-description layer (spm_vib.description.*) may import only itself and the base modules; every
-module has a layer number and may import only modules of its own layer or below; and the graph
-has no cycle.
+functions, parsed with ``ast``, nothing executed) is an edge of a graph of spm_vib modules.
+Every module lives in one of the packages of :data:`PACKAGE_ORDER`, which lists them from the
+bottom up; a module may import modules of its own package or of packages below it. The
+description (spm_vib.description.*) may import only itself and spm_vib.base; and the graph has
+no cycle, not even through imports made only for type checkers.
 """
 
 from __future__ import annotations
@@ -16,54 +17,23 @@ import spm_vib
 
 PACKAGE = Path(spm_vib.__file__).resolve().parent
 
-#: Lower numbers lie below. A module not listed here fails the test until it is given a layer.
-LAYERS: dict[str, int] = {
-    "spm_vib.base": 0,
-    "spm_vib.numerics": 0,
-    "spm_vib.mechanism": 2,
-    "spm_vib.sweeps": 8,
-    "spm_vib.checks": 8,
-    "spm_vib.display": 8,
-    "spm_vib.base.errors": 0,
-    "spm_vib.base.conventions": 0,
-    "spm_vib.base.pose": 0,
-    "spm_vib.numerics.screws": 0,
-    "spm_vib.base.options": 0,
-    "spm_vib.base.finite": 0,
-    "spm_vib.numerics.stacked_linalg": 0,
-    "spm_vib.display.outputs": 0,
-    "spm_vib.numerics.rotations": 0,
-    "spm_vib.sweeps.allocator": 0,
-    "spm_vib.base.interrupts": 0,  # a Ctrl-C held over imports that would swallow it  # glibc malloc thresholds for the sweeps' chunk arrays
-    "spm_vib.numerics.kernels": 0,  # compiled loops (numba): forward kinematics and closure equations
-    "spm_vib.description": 1,
-    "spm_vib.mechanism.per_mechanism": 1,
-    "spm_vib.mechanism.tree_kinematics": 2,  # the stacked forward kinematics of the Pinocchio tree (assembly and kinematics read it)
-    "spm_vib.mechanism.assembly": 2,
-    "spm_vib.mechanism.kinematics": 3,
-    "spm_vib.mechanism.wrench_system": 4,
-    "spm_vib.mechanism.dynamics": 5,
-    "spm_vib.mechanism.assembly_modes": 5,  # assembly modes (assembly) and the conditioning of the Jacobians (kinematics, wrenches)
-    "spm_vib.vibration": 6,
-    "spm_vib.checks.pinocchio_reference": 6,
-    "spm_vib.mechanism.wrench_derivation": 6,
-    "spm_vib.mechanism.loading": 7,
-    "spm_vib.vibration.sensitivity": 8,  # rebuilds robots (loading) for design derivatives
-    "spm_vib.sweeps.sweep": 8,
-    "spm_vib.sweeps.worker_pool": 8,
-    "spm_vib.sweeps.transport": 2,  # how a sweep's robot and targets travel to a worker  # the local process pool sweeps keep between calls
-    "spm_vib.checks.cross_checks": 8,
-    "spm_vib.display.plots": 8,
-    "spm_vib.display.viewer": 8,
-    "spm_vib.display.urdf_visuals": 7,
-    "spm_vib.importers": 9,  # write a robot folder, then load it (loading) and derive its wrenches
-    "spm_vib.sweeps.workload": 9,  # estimates a sweep's run time by timing a few poses (sweep)
-    "spm_vib.cli.common": 9,
-    "spm_vib.cli.design": 9,
-    "spm_vib.cli": 10,
-    "spm_vib": 11,  # the package's __init__: the public API
-}
-BASE = {name for name, layer in LAYERS.items() if layer == 0}
+#: The packages of spm_vib from the bottom up: a module may import modules of its own package
+#: or of a package below it, never above. A package not listed here fails the test until it
+#: is given its place.
+PACKAGE_ORDER: tuple[str, ...] = (
+    "base",  # the exception tree, conventions and the Pinocchio boundary, poses, argument checks
+    "numerics",  # compiled kernels (numba), stacked linear algebra, rotations, screws
+    "description",  # spec format, URDF + spec -> Mechanism, the parametric builder
+    "mechanism",  # tree kinematics, assembly, chain kinematics, wrench systems, dynamics, loading
+    "vibration",  # M, K, C, modes, responses, the VRI and the designer outputs
+    "checks",  # the cross-checks and the independent Pinocchio references
+    "sweeps",  # sweeps over poses and designs, the kept worker pool, transport, workload
+    "importers",  # robots from other formats, written as a robot folder and loaded
+    "display",  # viewer, plots, URDF visuals, output files
+    "cli",  # the spm-vib command line
+)
+#: The package's own ``__init__`` (the public API) lies above every package.
+TOP = len(PACKAGE_ORDER)
 
 
 def _module_name(path: Path) -> str:
@@ -71,8 +41,9 @@ def _module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-def _imports(path: Path, name: str) -> set[str]:
-    """The spm_vib modules ``path`` imports (relative imports resolved)."""
+def _imports(path: Path, name: str, typing_too: bool = False) -> set[str]:
+    """The spm_vib modules ``path`` imports (relative imports resolved); with ``typing_too``
+    also those imported only under ``if TYPE_CHECKING:``."""
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found = set()
     tree = ast.parse(path.read_text(encoding="utf-8"))
@@ -83,7 +54,7 @@ def _imports(path: Path, name: str) -> set[str]:
         for inner in ast.walk(node)
     }
     for node in ast.walk(tree):
-        if id(node) in typing_only:
+        if id(node) in typing_only and not typing_too:
             continue
         if isinstance(node, ast.Import):
             found |= {alias.name for alias in node.names if alias.name.split(".")[0] == "spm_vib"}
@@ -107,58 +78,97 @@ def _exists(module: str) -> bool:
     return (PACKAGE / relative).with_suffix(".py").is_file() or (PACKAGE / relative / "__init__.py").is_file()
 
 
-def _graph() -> dict[str, set[str]]:
-    return {_module_name(p): _imports(p, _module_name(p)) for p in sorted(PACKAGE.rglob("*.py"))}
+def _graph(typing_too: bool = False) -> dict[str, set[str]]:
+    return {_module_name(p): _imports(p, _module_name(p), typing_too) for p in sorted(PACKAGE.rglob("*.py"))}
+
+
+def _package(module: str) -> str:
+    """The package of ``module`` below spm_vib (``""`` for spm_vib's own ``__init__``)."""
+    parts = module.split(".")
+    assert parts[0] == "spm_vib" and (len(parts) == 1 or len(parts) > 2 or parts[1] in PACKAGE_ORDER), f"{module}: every module lives in a package"
+    return parts[1] if len(parts) > 1 else ""
 
 
 def _layer(module: str) -> int:
-    while module not in LAYERS:
-        assert "." in module, f"{module} has no layer in tests/test_layers.py LAYERS"
-        module = module.rpartition(".")[0]
-    return LAYERS[module]
+    package = _package(module)
+    if not package:
+        return TOP
+    assert package in PACKAGE_ORDER, f"package spm_vib.{package} has no place in tests/test_layers.py PACKAGE_ORDER"
+    return PACKAGE_ORDER.index(package)
 
 
-def test_every_import_goes_down_or_sideways():
-    upward = [
+def test_every_module_lives_in_a_listed_package():
+    """No module sits at the top level beside the packages (only ``__init__``), and every
+    package has its place in the order."""
+    loose = sorted(p.name for p in PACKAGE.glob("*.py") if p.name != "__init__.py")
+    assert not loose, f"modules outside a package: {loose}"
+    folders = sorted(p.parent.name for p in PACKAGE.glob("*/__init__.py"))
+    assert sorted(PACKAGE_ORDER) == folders, f"packages {folders} against PACKAGE_ORDER {sorted(PACKAGE_ORDER)}"
+
+
+def _upward(graph: dict[str, set[str]]) -> list[str]:
+    return [
         f"{module} (layer {_layer(module)}) imports {target} (layer {_layer(target)})"
-        for module, targets in _graph().items()
+        for module, targets in graph.items()
         for target in sorted(targets)
         if _layer(target) > _layer(module)
     ]
-    assert not upward, "upward imports:\n" + "\n".join(upward)
 
 
-def test_the_description_imports_only_itself_and_the_base():
-    bad = [
-        f"{module} imports {target}"
-        for module, targets in _graph().items()
-        if module.startswith("spm_vib.description")
-        for target in sorted(targets)
-        if not target.startswith("spm_vib.description") and target not in BASE
-    ]
-    assert not bad, "\n".join(bad)
-
-
-def test_no_import_cycle():
-    graph = _graph()
+def _cycle(graph: dict[str, set[str]]) -> list[str]:
+    """One import cycle of ``graph`` as its modules in order (the first repeated), or []."""
     state: dict[str, int] = {}
     path: list[str] = []
 
-    def visit(module: str) -> None:
+    def visit(module: str) -> list[str]:
         state[module] = 1
         path.append(module)
         for target in sorted(graph.get(module, ())):
             if target == "spm_vib" or module == "spm_vib":
                 continue  # the package __init__ re-exports; submodules never import it (upward test)
-            assert state.get(target) != 1, "import cycle: " + " -> ".join([*path[path.index(target) :], target])
-            if target not in state:
-                visit(target)
+            if state.get(target) == 1:
+                return [*path[path.index(target) :], target]
+            if target not in state and (found := visit(target)):
+                return found
         path.pop()
         state[module] = 2
+        return []
 
     for module in sorted(graph):
-        if module not in state:
-            visit(module)
+        if module not in state and (found := visit(module)):
+            return found
+    return []
+
+
+def test_every_import_goes_down_or_sideways():
+    upward = _upward(_graph())
+    assert not upward, "upward imports:\n" + "\n".join(upward)
+
+
+def test_the_description_imports_only_itself_and_the_base():
+    """The description layer reads files and builds the Pinocchio model; it uses no numerics."""
+    bad = [
+        f"{module} imports {target}"
+        for module, targets in _graph().items()
+        if _package(module) == "description"
+        for target in sorted(targets)
+        if _package(target) not in {"description", "base"}
+    ]
+    assert not bad, "\n".join(bad)
+
+
+def test_no_import_cycle():
+    """Not even through imports made only for type checkers."""
+    cycle = _cycle(_graph(typing_too=True))
+    assert not cycle, "import cycle: " + " -> ".join(cycle)
+
+
+def test_the_checks_catch_an_upward_import_and_a_cycle():
+    """A test of the tests: an upward edge and a two-module cycle are found."""
+    upward = {"spm_vib.base.errors": {"spm_vib.cli.app"}, "spm_vib.cli.app": set()}
+    assert _upward(upward) == ["spm_vib.base.errors (layer 0) imports spm_vib.cli.app (layer 9)"]
+    looped = {"spm_vib.description.spec": {"spm_vib.description.plausibility"}, "spm_vib.description.plausibility": {"spm_vib.description.spec"}}
+    assert _cycle(looped) == ["spm_vib.description.plausibility", "spm_vib.description.spec", "spm_vib.description.plausibility"]
 
 
 def test_the_graph_sees_the_imports():

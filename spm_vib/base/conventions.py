@@ -24,8 +24,6 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ..numerics.screws import cross
-
 __all__ = [
     "DIRECTION_NAMES",
     "RANK_RATIO",
@@ -90,7 +88,7 @@ def platform_velocity_to_pinocchio(placement: pin.SE3, r_com: np.ndarray, q_dot:
         robot_axes: ``R0`` (3x3), the robot axes in the world.
     """
     w, v_c = robot_axes @ q_dot[0:3], robot_axes @ q_dot[3:6]
-    v_origin = v_c + cross(w, placement.translation - r_com)
+    v_origin = v_c + np.cross(w, placement.translation - r_com)
     R = placement.rotation
     return np.concatenate([R.T @ v_origin, R.T @ w])
 
@@ -107,9 +105,9 @@ def platform_state_from_pinocchio(
     R = placement.rotation
     v_o, w = R @ v_local[0:3], R @ v_local[3:6]
     dv_o, alpha = R @ a_local[0:3], R @ a_local[3:6]
-    a_origin = dv_o + cross(w, v_o)  # classical acceleration of the joint origin
+    a_origin = dv_o + np.cross(w, v_o)  # classical acceleration of the joint origin
     lever = r_com - placement.translation
-    v_c = v_o + cross(w, lever)
-    a_c = a_origin + cross(alpha, lever) + cross(w, cross(w, lever))
+    v_c = v_o + np.cross(w, lever)
+    a_c = a_origin + np.cross(alpha, lever) + np.cross(w, np.cross(w, lever))
     to_robot = robot_axes.T
     return np.concatenate([to_robot @ w, to_robot @ v_c]), np.concatenate([to_robot @ alpha, to_robot @ a_c])

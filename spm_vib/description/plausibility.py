@@ -19,12 +19,9 @@ Limits (SI units; forces N/m, N s/m, m; torques N m/rad, N m s/rad, rad):
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from ..base.errors import ImplausibleValueError
-
-if TYPE_CHECKING:
-    from .spec import WrenchSpec
 
 __all__ = [
     "MAX_ANGULAR_CLEARANCE",
@@ -34,6 +31,7 @@ __all__ = [
     "MAX_STIFFNESS",
     "MAX_STIFFNESS_SPREAD",
     "MIN_STIFFNESS",
+    "WrenchNumbers",
     "check_clearances",
     "check_wrench_numbers",
 ]
@@ -47,7 +45,17 @@ MAX_CLEARANCE_FRACTION = 0.05
 MAX_ANGULAR_CLEARANCE = 0.1
 
 
-def _units(wrench: WrenchSpec) -> tuple[str, str]:
+class WrenchNumbers(Protocol):
+    """What these checks read of a wrench (a :class:`~spm_vib.description.spec.WrenchSpec` has it)."""
+
+    name: str
+    type: str  # "force", "torque" or a joint wrench
+    stiffness: float
+    damping: float
+    clearance: float
+
+
+def _units(wrench: WrenchNumbers) -> tuple[str, str]:
     """(stiffness unit, damping unit) of a wrench."""
     if wrench.type == "torque":
         return "N m/rad", "N m s/rad"
@@ -56,7 +64,7 @@ def _units(wrench: WrenchSpec) -> tuple[str, str]:
     return "joint units", "joint units"
 
 
-def check_wrench_numbers(source: str, wrenches: Sequence[WrenchSpec]) -> None:
+def check_wrench_numbers(source: str, wrenches: Sequence[WrenchNumbers]) -> None:
     """Stiffness and damping of every wrench within the module's ranges.
 
     Raises:
@@ -92,7 +100,7 @@ def check_wrench_numbers(source: str, wrenches: Sequence[WrenchSpec]) -> None:
             )
 
 
-def check_clearances(source: str, wrenches: Sequence[WrenchSpec], robot_size: float) -> None:
+def check_clearances(source: str, wrenches: Sequence[WrenchNumbers], robot_size: float) -> None:
     """Every clearance small against the robot: forces at most
     :data:`MAX_CLEARANCE_FRACTION` x ``robot_size`` (m), torques at most
     :data:`MAX_ANGULAR_CLEARANCE` rad.
