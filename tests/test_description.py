@@ -7,6 +7,7 @@ import pinocchio as pin
 import pytest
 from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, forward, robot_files
 
+from spm_vib.base.errors import InvalidArgumentError
 from spm_vib.description.builder import build_robot
 from spm_vib.description.catalog import bundled_robot_names
 from spm_vib.description.mechanism import Mechanism
@@ -66,6 +67,13 @@ def test_builder_rejects_unknown_names():
         build_robot("no_such_robot")
     with pytest.raises(ValueError, match="platform_radius"):
         build_robot("tricept", no_such_parameter=1.0)
+
+
+def test_builder_refuses_massive_delta_rods_before_writing_any_link():
+    """The delta builder models massless rods only: a rod mass is refused as an argument error."""
+    with pytest.raises(InvalidArgumentError, match=r"massive rods .*rods.mass must be 0"):
+        build_robot("delta", rods={"mass": 0.1})
+    assert build_robot("delta", rods={"mass": 0.0}).spec["name"] == "delta"
 
 
 def test_tricept_with_larger_platform_radius():

@@ -861,7 +861,9 @@ def _delta(params: dict[str, Any]) -> GeneratedRobot:
     _add_mass_link(robot, "platform", plate["mass"], plate["com"], np.diag(plate["inertia_diagonal"]))
     _add_joint(robot, "platform_joint", "floating", "base", "platform")
     half = params["bar_width"] / 2.0
-    arm_numbers, rod_mass = params["arm"], params["rods"]["mass"]
+    arm_numbers = params["arm"]
+    if params["rods"]["mass"] > 0:
+        raise InvalidArgumentError("delta: massive rods are not supported by the builder yet (rods.mass must be 0)")
     chains, wrenches = [], []
     per_leg = params["wrenches_per_leg"]
     for i, (a, B, E, P, r) in enumerate(legs, start=1):
@@ -878,9 +880,6 @@ def _delta(params: dict[str, Any]) -> GeneratedRobot:
             Es, Ps = E + sign * half * a, P + sign * half * a
             _add_link(robot, f"{n}_{side}_cross")
             _add_joint(robot, f"{n}_{side}_u1", "revolute", f"{n}_arm", f"{n}_{side}_cross", xyz=Es - B, axis=a, limits=_REVOLUTE_LIMITS)
-            if rod_mass > 0:
-                _add_link(robot, f"{n}_rod_{side}", {"mass": rod_mass, "length": params["rod_length"], "radius": 0.005})
-                raise InvalidArgumentError("delta: massive rods are not supported by the builder yet (rods.mass must be 0)")
             _add_link(robot, f"{n}_rod_{side}")
             _add_joint(robot, f"{n}_{side}_u2", "revolute", f"{n}_{side}_cross", f"{n}_rod_{side}", axis=b, limits=_REVOLUTE_LIMITS)
             _add_link(robot, f"{n}_{side}_s")

@@ -25,7 +25,6 @@ __all__ = [
     "quantity_map_figure",
     "response_figure",
     "save_bode",
-    "save_figure",
     "save_heat_maps",
     "save_quantity_map",
     "save_response",
@@ -59,17 +58,9 @@ def check_figure_path(path: str | Path, name: str = "a figure file") -> Path:
     return path
 
 
-def save_figure(figure: Figure, path: str | Path, dpi: int = 120) -> Path:
-    """Write ``figure`` as PNG or SVG (by suffix) and return the path.
-
-    Raises:
-        InvalidArgumentError: another suffix.
-    """
-    return _write(figure, check_figure_path(path), dpi)
-
-
 def _write(figure: Figure, path: Path, dpi: int = 120) -> Path:
-    """:func:`save_figure` for a ``path`` already checked by :func:`check_figure_path`."""
+    """Write ``figure`` as PNG or SVG (by suffix) to a ``path`` already checked by
+    :func:`check_figure_path`, and return the path."""
     FigureCanvasAgg(figure)
     figure.savefig(path, dpi=dpi, format=path.suffix.lower()[1:])
     return path

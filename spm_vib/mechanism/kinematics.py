@@ -58,7 +58,6 @@ __all__ = [
     "body_joints",
     "kinematics_stack",
     "mechanism_kinematics",
-    "metric_weight",
     "point_velocity_maps",
     "tree_arrays",
 ]
@@ -127,7 +126,7 @@ class ChainKinematics:
     Attributes:
         screws: 6 x s, the chain's screws (joints first, in the chain's order).
         inverse: s x 6, the chain-wise (pseudo-)inverse: ``theta = inverse @ V``. For a serial
-            chain ``J_i^-1`` or ``(W J_i)^+ W`` in the metric ``W`` of :func:`metric_weight`; in
+            chain ``J_i^-1`` or ``(W J_i)^+ W`` in the metric ``W`` of :func:`_metric_pair`; in
             general ``A^+ B P`` with ``P`` the projector below.
         projector: 6 x 6, ``P``: the twist the chain follows for a platform twist, the projection
             (orthogonal in the metric) on its twist system.
@@ -160,11 +159,6 @@ class ChainKinematics:
     def follow_error(self, twist: np.ndarray) -> float:
         """``|P V - V|``: zero for a twist the chain can follow."""
         return float(np.linalg.norm(self.projector @ twist - twist))
-
-    def link_twist_map(self, position: int) -> np.ndarray:
-        """``sum_j $_ij e_j J_i^+`` over the joints from the base to joint ``position`` (6x6, Eq. 9):
-        twist of the link it carries per platform twist."""
-        return self.link_maps[position]
 
 
 @dataclass(frozen=True)
@@ -336,20 +330,13 @@ def body_joints(mechanism: Mechanism) -> np.ndarray:
     return _tables(mechanism).body_joints
 
 
-def metric_weight(metric: Metric, reference_point: np.ndarray, length: float) -> np.ndarray:
-    """``B`` (6x6) with ``|B V|`` the twist norm of ``metric`` for world twists ``V = [w; v_o]``.
-
-    ``"mechanism"``: ``B V = [w; (v_o + w x c) / L]``, the twist about ``reference_point`` ``c``
-    (m) with its linear part over ``length`` ``L`` (m). ``"world_origin"``: ``B = I``. A stack
-    of reference points (..., 3) gives a stack (..., 6, 6).
-    """
-    check_choice("metric", metric, METRICS)
-    return _metric_pair(metric, np.asarray(reference_point, dtype=float), length)[0]
-
-
 def _metric_pair(metric: str, reference_point: np.ndarray, length: float) -> tuple[np.ndarray, np.ndarray]:
-    """``B`` of :func:`metric_weight` and ``B^-1`` in closed form, ``[[I, 0], [skew(c), L I]]``
-    (stacked like ``reference_point``)."""
+    """The metric weight ``B`` (6x6) and ``B^-1`` in closed form, ``[[I, 0], [skew(c), L I]]``,
+    stacked like ``reference_point`` (..., 3).
+
+    ``|B V|`` is the twist norm of ``metric`` for world twists ``V = [w; v_o]``:
+    ``"mechanism"``: ``B V = [w; (v_o + w x c) / L]``, the twist about ``reference_point`` ``c``
+    (m) with its linear part over ``length`` ``L`` (m); ``"world_origin"``: ``B = I``."""
     diagonals = _metric_diagonals(metric, length)
     B, inverse = np.empty(reference_point.shape[:-1] + (6, 6)), np.empty(reference_point.shape[:-1] + (6, 6))
     B[...], inverse[...] = diagonals
@@ -931,7 +918,7 @@ def kinematics_stack(
 
 def mechanism_kinematics(mechanism: Mechanism, configuration: Configuration, metric: Metric = "mechanism") -> MechanismKinematics:
     """Chain-wise kinematics of ``mechanism`` at an assembled ``configuration``: one
-    ``computeJointJacobians`` call (:meth:`TreeKinematics.placements
+    evaluation of the compiled tree placements (:meth:`TreeKinematics.placements
     <spm_vib.mechanism.tree_kinematics.TreeKinematics.placements>` of a stack of one), then
     :func:`kinematics_stack` on a stack of one.
 
