@@ -18,8 +18,8 @@ from _helpers import coordinate_error, coordinates_of, forward, robot, sample_ta
 
 import spm_vib
 from spm_vib.base.errors import AssemblyError, PoseOutsideWorkspaceError, SpmVibError
-from spm_vib.base.pose import COORDINATE_NAMES, Pose
-from spm_vib.mechanism.assembly import assemble, assemble_stack, check_targets, closure_system
+from spm_vib.base.pose import COORDINATE_NAMES, Pose, pose_coordinates
+from spm_vib.mechanism.assembly import assemble, assemble_stack, check_target, check_targets, closure_system
 
 RESIDUAL = 1e-10
 
@@ -92,18 +92,40 @@ def test_a_mixed_stack_keeps_each_targets_own_error_and_solves_the_rest(name):
             continue
         assert stack.failures[i] is None
         np.testing.assert_allclose(stack.q[i], alone.q, atol=1e-12)
-    assert isinstance(stack.failures[1], PoseOutsideWorkspaceError)
-    assert all(isinstance(stack.failures[k], AssemblyError) for k in (1, 2, 4, 5, 6))
+    assert isinstance(stack.failures[1], PoseOutsideWorkspaceError) and isinstance(stack.failures[6], AssemblyError)
+    assert all(isinstance(stack.failures[k], spm_vib.InvalidArgumentError) for k in (2, 4, 5))  # bad arguments, not poses
 
 
-def test_check_targets_messages_name_the_coordinate_and_the_workspace():
+def test_check_targets_errors_name_the_coordinate_and_the_workspace():
     mechanism = robot("tricept")
     values, failures = check_targets(mechanism, _bad_targets(mechanism))
-    assert "outside the workspace: tool_x=" in str(failures[0])
-    assert "tool_x=nan is not a finite number" in str(failures[1])
-    assert "got nonsense" in str(failures[2])
-    assert "got str" in str(failures[3])
+    outside = failures[0]
+    assert "outside the workspace: tool_x=" in str(outside)
+    lower, upper = mechanism.spec.workspace["tool_x"]
+    assert outside.field == "workspace.tool_x" and outside.value == pytest.approx(upper + 0.5 * (upper - lower) + 0.01, abs=1e-15)
+    assert outside.pose["tool_x"] == outside.value
+    assert "tool_x=nan is not a finite number" in str(failures[1]) and failures[1].field == "target.tool_x"
+    assert "'nonsense' is none of them" in str(failures[2]) and failures[2].field == "target.nonsense"
+    assert "got str" in str(failures[3]) and failures[3].field == "target" and failures[3].value == "str"
     assert np.all(np.isnan(values[:4]))
+
+
+@pytest.mark.parametrize("name", ["tricept", "gough_stewart"])
+def test_coordinates_left_out_stay_at_home(name):
+    """A mapping may give some coordinates only: the others keep their home values, and the
+    assembled platform is where the full set puts it (checked against the home pose's own
+    coordinates, moved in one coordinate)."""
+    mechanism = robot(name)
+    names = mechanism.spec.independent_coordinates or ("x", "y", "z", "roll", "pitch", "yaw")
+    home = pose_coordinates(mechanism.home.pose, mechanism.spec.tool_point)
+    moved = names[-1]
+    lower, upper = mechanism.spec.workspace.get(moved, (home[moved] - 0.1, home[moved] + 0.1))
+    target = 0.5 * (home[moved] + upper)
+    partial = assemble(mechanism, {moved: target})
+    reached = pose_coordinates(partial.pose, mechanism.spec.tool_point)
+    expected = {**{n: home[n] for n in names}, moved: target}
+    assert {n: reached[n] for n in names} == pytest.approx(expected, abs=1e-9)
+    assert check_target(mechanism, {moved: target}) == pytest.approx(expected, abs=0)
 
 
 def test_an_empty_stack_is_empty():
@@ -138,7 +160,7 @@ def test_hostile_targets_fail_alone_and_a_single_target_is_not_a_list():
     stack = assemble_stack(mechanism, [good, {**good, "tool_x": 10**400}, {**good, "tool_x": True}, {**good, "tool_x": np.True_}])
     assert stack.ok.tolist() == [True, False, False, False]
     for failure in stack.failures[1:]:
-        assert isinstance(failure, AssemblyError) and "is not a finite number" in str(failure)
+        assert isinstance(failure, spm_vib.InvalidArgumentError) and "is not a finite number" in str(failure) and failure.field == "target.tool_x"
     for single in (good, Pose(np.zeros(3))):
         with pytest.raises(spm_vib.InvalidArgumentError, match="must be a sequence of targets"):
             assemble_stack(mechanism, single)

@@ -7,11 +7,11 @@ import pinocchio as pin
 import pytest
 from _helpers import LOOP_ROBOT_NAMES, MORE_ROBOT_NAMES, ROBOT_NAMES, forward, robot_files
 
-from spm_vib.base.errors import InvalidArgumentError
+from spm_vib.base.errors import InvalidArgumentError, ModelError
 from spm_vib.description.builder import build_robot
 from spm_vib.description.catalog import bundled_robot_names
 from spm_vib.description.mechanism import Mechanism
-from spm_vib.mechanism.assembly import assemble
+from spm_vib.mechanism.assembly import assemble, home_configuration
 from spm_vib.mechanism.kinematics import mechanism_kinematics
 from spm_vib.mechanism.loading import load_description, load_robot
 
@@ -67,6 +67,21 @@ def test_builder_rejects_unknown_names():
         build_robot("no_such_robot")
     with pytest.raises(ValueError, match="platform_radius"):
         build_robot("tricept", no_such_parameter=1.0)
+
+
+def test_a_mechanism_built_directly_is_assembled_at_home_on_request():
+    """The description layer never assembles: a Mechanism made from its spec and URDF has no
+    home until the assembly makes it (loading does), and says how to get one."""
+    mech = Mechanism.from_spec_file(robot_files("tricept")[1])
+    assert not mech.has_home
+    with pytest.raises(ModelError, match=r"'tricept' has not been assembled at home: load it with spm_vib.load_robot"):
+        _ = mech.home
+    home = home_configuration(mech)
+    assert mech.has_home and mech.home is home
+    # the platform frame sits where the spec's home pose puts it, and every chain is closed
+    np.testing.assert_allclose(home.pose.position, mech.spec.home_pose.position, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(home.pose.rotation, mech.spec.home_pose.rotation, rtol=0, atol=1e-12)
+    assert home.residual < 1e-10
 
 
 def test_builder_refuses_massive_delta_rods_before_writing_any_link():

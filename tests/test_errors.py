@@ -15,6 +15,7 @@ from _helpers import ROBOT_NAMES, read_robot, robot, write_robot_copy
 from spm_vib.base.errors import (
     AssemblyError,
     DescriptionError,
+    InvalidArgumentError,
     PoseOutsideWorkspaceError,
     SpmVibError,
     UnknownRobotError,
@@ -269,18 +270,21 @@ def test_unknown_robot_name():
     ],
 )
 def test_nan_pose_coordinate(name, target):
-    with pytest.raises(AssemblyError) as excinfo:
+    """A coordinate that is no finite number is a bad argument, naming the coordinate."""
+    with pytest.raises(InvalidArgumentError) as excinfo:
         assemble(robot(name), target)
-    assert type(excinfo.value) is AssemblyError
+    assert not isinstance(excinfo.value, AssemblyError)
     bad = next(k for k, v in target.items() if not np.isfinite(v))
     assert name in str(excinfo.value) and f"{bad}=" in str(excinfo.value)
+    assert excinfo.value.field == f"target.{bad}" and not np.isfinite(excinfo.value.value)
 
 
 def test_wrong_coordinates_for_robot():
-    with pytest.raises(AssemblyError) as excinfo:
-        assemble(robot("a3_head"), {"z": 0.7, "roll": 0.0})
-    message = str(excinfo.value)
-    assert "z, roll, pitch" in message
+    """A coordinate the robot is not placed by is refused, listing the ones it is placed by."""
+    with pytest.raises(InvalidArgumentError) as excinfo:
+        assemble(robot("a3_head"), {"z": 0.7, "x": 0.0})
+    assert "z, roll, pitch" in str(excinfo.value) and "'x' is none of them" in str(excinfo.value)
+    assert excinfo.value.field == "target.x" and excinfo.value.value == "x"
 
 
 def test_nan_in_pose_object_is_an_spm_vib_error():
@@ -371,15 +375,15 @@ def test_chain_with_more_than_six_screws_is_rejected():
 
 
 def test_targets_of_the_wrong_type_are_errors_and_sweeps_keep_them():
-    from spm_vib.base.errors import AssemblyError, InvalidArgumentError
+    from spm_vib.base.errors import InvalidArgumentError
     from spm_vib.sweeps.sweep import sweep_poses
 
-    with pytest.raises(AssemblyError, match="Pose or a mapping"):
+    with pytest.raises(InvalidArgumentError, match="Pose or a mapping"):
         assemble(robot("tricept"), [0.0, 0.0, 1.2])
     with pytest.raises(InvalidArgumentError, match="position"):
         Pose("abc")
     result = sweep_poses(robot("tricept"), [[0.0, 0.0, 1.2], {"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}], progress=False)
-    assert list(result.ok) == [False, True] and result.error_types[0] == "AssemblyError"
+    assert list(result.ok) == [False, True] and result.error_types[0] == "InvalidArgumentError"
 
 
 def test_sweep_with_an_invalid_target_saves_and_loads(tmp_path):

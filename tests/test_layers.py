@@ -171,6 +171,47 @@ def test_the_checks_catch_an_upward_import_and_a_cycle():
     assert _cycle(looped) == ["spm_vib.description.plausibility", "spm_vib.description.spec", "spm_vib.description.plausibility"]
 
 
+def _imported_names(tree: ast.Module) -> set[str]:
+    """Names a module binds by ``from spm_vib... import`` (relative or absolute) at its top level."""
+    return {
+        alias.asname or alias.name
+        for node in tree.body
+        if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").split(".")[0] == "spm_vib")
+        for alias in node.names
+    }
+
+
+def _import_time_mutations(tree: ast.Module) -> list[str]:
+    """Top-level statements that change an object imported from another spm_vib module (a
+    registry filled at import time, such as ``HOOKS.update(...)`` or ``HOOKS["x"] = f``)."""
+    imported = _imported_names(tree)
+
+    def base(node: ast.expr) -> str | None:
+        while isinstance(node, (ast.Attribute, ast.Subscript)):
+            node = node.value
+        return node.id if isinstance(node, ast.Name) else None
+
+    found = []
+    for node in tree.body:
+        if isinstance(node, ast.Expr) and isinstance(node.value, ast.Call) and isinstance(node.value.func, ast.Attribute):
+            if base(node.value.func) in imported:
+                found.append(f"line {node.lineno}: {ast.unparse(node)}")
+        elif isinstance(node, (ast.Assign, ast.AugAssign, ast.AnnAssign)):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            if any(isinstance(t, (ast.Attribute, ast.Subscript)) and base(t) in imported for t in targets):
+                found.append(f"line {node.lineno}: {ast.unparse(node)}")
+    return found
+
+
+def test_no_import_time_hook_table():
+    """No module fills another module's table when it is imported, so that a lower layer could
+    call a higher one through it: layers call down, by import."""
+    found = {_module_name(p): m for p in sorted(PACKAGE.rglob("*.py")) if (m := _import_time_mutations(ast.parse(p.read_text(encoding="utf-8"))))}
+    assert not found, f"import-time changes of imported objects: {found}"
+    planted = ast.parse("from ..description.mechanism import HOOKS\nHOOKS.update(home=f)\nHOOKS['x'] = g\n")
+    assert _import_time_mutations(planted) == ["line 2: HOOKS.update(home=f)", "line 3: HOOKS['x'] = g"]
+
+
 def test_the_graph_sees_the_imports():
     """The parser finds known edges (a test of the test)."""
     graph = _graph()

@@ -325,7 +325,7 @@ def test_targets_that_do_not_pickle_give_on_workers_what_they_give_here():
     evaluated = [0, 1, 6, 8, 9, 12]  # the odd targets that are poses (above: proxy, defaultdict, enum keys, mm, local float, subclasses)
     assert [i for i in range(odd) if here.ok[first + i]] == evaluated and here.ok.sum() == len(targets) - 2 * (odd - len(evaluated))
     assert "tool_x=an int of 16610 bits is not a finite number" in here.reasons[first + 10]
-    assert "got _Axis.tool_x, _Axis.tool_y" in here.reasons[first + 7]
+    assert "'_Axis.tool_x', '_Axis.tool_y' is none of them" in here.reasons[first + 7]
     assert "tool_x=Reading(nan) is not a finite number" in here.reasons[first + 11]
     assert "_LabelledPose(position=array([0.   , 0.   , 0.888]), rpy=array([0.   , 0.   , 0.001]), label='not reachable')" in here.reasons[first + 13]
     assert "tool_x=<function" in here.reasons[first + 2] and here.coordinates["tool_x"][first + 3] == 0.01

@@ -299,7 +299,7 @@ def test_design_sweep_options_are_checked_before_any_robot_is_built(monkeypatch)
     def never(*args):
         raise AssertionError("a robot was built before the options were checked")
 
-    monkeypatch.setattr(sweep_module, "_rebuilt", never)
+    monkeypatch.setattr(sweep_module, "_design_robot", never)
     for kwargs, fragment in (
         ({"model": "bogus"}, "model.*overall"),
         ({"workers": 0}, "workers must be a positive integer"),

@@ -1,12 +1,18 @@
 """The exception tree of spm_vib: every error a user can cause is a :class:`SpmVibError`.
 
 Each message names what is at fault (file, field, chain, joint, wrench or pose) and, where
-there is a closed set of valid values, lists them.
+there is a closed set of valid values, lists them. The same facts are fields of the error
+(:data:`ERROR_FIELDS`, ``None`` where they do not apply), so that a program reads
+``error.field`` or ``error.pose`` instead of parsing the message; an error pickles with its
+type, message and fields (sweeps return the failures of their workers so).
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 __all__ = [
+    "ERROR_FIELDS",
     "AssemblyError",
     "DescriptionError",
     "FileFormatError",
@@ -31,8 +37,79 @@ __all__ = [
 ]
 
 
+#: The fields every :class:`SpmVibError` carries besides its message:
+#:
+#: - ``file``: the file (or other origin, such as ``"<in memory>"``) of a description;
+#: - ``field``: the field or argument at fault, as a dotted path (``chains[2].joints[0]``,
+#:   ``normalisation``);
+#: - ``pose``: the pose at fault, as a dict of coordinate names to values (m, rad);
+#: - ``chain``, ``joint``, ``wrench``: names from the robot's spec;
+#: - ``value``: the offending value, as given (for a value that cannot be pickled, its repr
+#:   once pickled).
+ERROR_FIELDS: tuple[str, ...] = ("file", "field", "pose", "chain", "joint", "wrench", "value")
+
+
 class SpmVibError(Exception):
-    """Root of every error raised on purpose by spm_vib."""
+    """Root of every error raised on purpose by spm_vib.
+
+    Args:
+        message: what is wrong, for a person (``str(error)``).
+        file, field, pose, chain, joint, wrench, value: what it is about (:data:`ERROR_FIELDS`).
+    """
+
+    file: str | None
+    field: str | None
+    pose: dict[str, float] | None
+    chain: str | None
+    joint: str | None
+    wrench: str | None
+    value: Any
+
+    def __init__(
+        self,
+        message: str = "",
+        *,
+        file: str | None = None,
+        field: str | None = None,
+        pose: dict[str, float] | None = None,
+        chain: str | None = None,
+        joint: str | None = None,
+        wrench: str | None = None,
+        value: Any = None,
+    ) -> None:
+        super().__init__(message)
+        self.file, self.field, self.chain, self.joint, self.wrench, self.value = file, field, chain, joint, wrench, value
+        self.pose = None if pose is None else {str(k): float(v) for k, v in pose.items()}
+
+    @property
+    def message(self) -> str:
+        """The message alone (``str(error)``)."""
+        return str(self.args[0]) if self.args else ""
+
+    @property
+    def fields(self) -> dict[str, Any]:
+        """The fields of :data:`ERROR_FIELDS` that are set."""
+        return {name: getattr(self, name) for name in ERROR_FIELDS if getattr(self, name, None) is not None}
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        state = dict(self.__dict__)
+        if not _plain(state.get("value")):
+            state["value"] = shown(state["value"])
+        return (_restored, (type(self), self.args), state)
+
+
+def _plain(value: object) -> bool:
+    """Numbers, strings, ``None`` and tuples or lists of them: what pickles anywhere."""
+    if isinstance(value, (list, tuple)):
+        return all(_plain(v) for v in value)
+    return value is None or isinstance(value, (bool, int, float, complex, str, bytes))
+
+
+def _restored(cls: type[SpmVibError], args: tuple[Any, ...]) -> SpmVibError:
+    """An unpickled error: its type and message; pickle then sets its fields."""
+    error = cls.__new__(cls)
+    Exception.__init__(error, *args)
+    return error
 
 
 class DescriptionError(SpmVibError):
@@ -44,12 +121,15 @@ class DescriptionError(SpmVibError):
         problem: what is wrong with it.
     """
 
-    def __init__(self, source: str, field: str, problem: str) -> None:
-        self.source = source
-        self.field = field
-        self.problem = problem
+    def __init__(self, source: str, field: str, problem: str, **about: Any) -> None:
         where = f"{source}: {field}" if field else source
-        super().__init__(f"{where}: {problem}")
+        super().__init__(f"{where}: {problem}", file=source, field=field or None, **about)
+        self.problem = problem
+
+    @property
+    def source(self) -> str:
+        """The file (or other origin) of the description: :attr:`file`."""
+        return self.file or ""
 
 
 class FileFormatError(DescriptionError):
@@ -75,6 +155,7 @@ class UnknownRobotError(DescriptionError):
             name if len(name) <= 120 else name[:117] + "...",
             "",
             "not a bundled robot nor an existing spec file; bundled robots: " + ", ".join(valid_names),
+            value=name,
         )
 
 
@@ -111,10 +192,11 @@ class NonFiniteResultError(ModelError):
     names the input that produced it."""
 
 
-def at_pose(error: ModelError, label: str) -> ModelError:
+def at_pose(error: ModelError, label: str, pose: dict[str, float] | None = None) -> ModelError:
     """``error`` (of the modes or the VRI, which see only matrices) with the robot and pose
-    ``label`` names (``"<robot> at <pose>"``) in front of its message, of the same type."""
-    return type(error)(f"{label}: {error}")
+    ``label`` names (``"<robot> at <pose>"``) in front of its message, of the same type and
+    with the same fields, and ``pose`` (coordinate name -> m or rad) if given."""
+    return type(error)(f"{label}: {error}", **{**error.fields, **({"pose": pose} if pose is not None else {})})
 
 
 class InvalidArgumentError(SpmVibError, ValueError):
@@ -149,5 +231,5 @@ def shown(value: object) -> str:
 def check_choice(name: str, value: str, valid: tuple[str, ...]) -> str:
     """Return ``value`` if it is one of ``valid``, else raise :class:`InvalidArgumentError`."""
     if value not in valid:
-        raise InvalidArgumentError(f"{name} must be one of {', '.join(valid)}, got {value!r}")
+        raise InvalidArgumentError(f"{name} must be one of {', '.join(valid)}, got {shown(value)}", field=name, value=value)
     return value

@@ -29,7 +29,7 @@ from ..base.conventions import RANK_RATIO
 from ..base.errors import SpmVibError
 from ..description.mechanism import Mechanism
 from ..description.relocation import moved_mechanism, moved_pose, random_placement
-from ..mechanism.assembly import Configuration
+from ..mechanism.assembly import Configuration, home_configuration
 from ..mechanism.dynamics import GRAVITY, mass_matrix, platform_acceleration
 from ..mechanism.kinematics import mechanism_kinematics
 from ..vibration.model import MODEL_KINDS, StructuralModel, VibrationModel, vibration_model
@@ -226,7 +226,7 @@ def _singularity_checks(mechanism: Mechanism, home: Configuration) -> list[Check
 
 def run_checks(mechanism: Mechanism, seed: int = 0, gravity: np.ndarray = GRAVITY) -> list[Check]:
     """Every cross-check of the module docstring, at the home pose of ``mechanism``."""
-    home = mechanism.home
+    home = home_configuration(mechanism)
     checks: list[Check] = []
     try:
         checks += _kinematics_checks(mechanism, home)

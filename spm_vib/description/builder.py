@@ -29,7 +29,14 @@ import yaml
 
 from ..base.errors import InvalidArgumentError, shown
 
-__all__ = ["ROBOT_NAMES", "GeneratedRobot", "build_robot", "main", "write_robot"]
+__all__ = [
+    "ROBOT_NAMES",
+    "GeneratedRobot",
+    "build_robot",
+    "load_parameters",
+    "main",
+    "write_robot",
+]
 
 ROBOT_NAMES: tuple[str, ...] = ("a3_head", "gough_stewart", "rps2_ups2", "tricept", "upu3", "rrr3_planar", "rrr3_spherical", "ups8", "delta")
 
@@ -175,7 +182,7 @@ def build_robot(name: str, **overrides: Any) -> GeneratedRobot:
     """
     if name not in ROBOT_NAMES:
         raise InvalidArgumentError(f"unknown robot {name!r}; valid names: {', '.join(ROBOT_NAMES)}")
-    params = dict(_load_parameters()[name])
+    params = dict(load_parameters()[name])
     unknown = sorted(set(overrides) - set(params))
     if unknown:
         raise InvalidArgumentError(f"unknown parameter(s) {', '.join(unknown)} for robot {name!r}; valid names: {', '.join(params)}")
@@ -215,7 +222,7 @@ def main(argv: Sequence[str] | None = None) -> None:
 # --- parameters and geometry -------------------------------------------------------------
 
 
-def _load_parameters() -> dict[str, dict[str, Any]]:
+def load_parameters() -> dict[str, dict[str, Any]]:
     """Read ``benchmark_parameters.yaml``."""
     resource = resources.files("spm_vib.description") / "benchmark_parameters.yaml"
     return yaml.safe_load(resource.read_text(encoding="utf-8"))

@@ -11,7 +11,6 @@ from __future__ import annotations
 import hashlib
 import io
 import pickle
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -19,7 +18,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ..base.errors import DescriptionError, InvalidArgumentError
+from ..base.errors import DescriptionError, InvalidArgumentError, ModelError
 from ..base.interrupts import interrupt_held
 from .parser_output import captured_output
 from .plausibility import check_clearances
@@ -28,7 +27,6 @@ from .urdf_check import MAX_URDF_BYTES, check_urdf, tree_extent
 from .yaml_loader import decode_utf8, read_limited
 
 __all__ = [
-    "ASSEMBLY_HOOKS",
     "CLOSURE_EQUATIONS",
     "CLOSURE_SCREWS",
     "TOOL_FRAME",
@@ -39,23 +37,12 @@ __all__ = [
     "check_mechanism",
     "check_unedited",
     "model_fingerprint",
+    "rebuilt_mechanism",
     "robot_fingerprint",
 ]
 
-#: What :attr:`Mechanism.home` and :meth:`Mechanism.warm_start` call: installed by
-#: :mod:`spm_vib.mechanism.assembly` when it is imported (``import spm_vib`` does). The description layer
-#: never imports the algorithms above it; they register here instead.
-ASSEMBLY_HOOKS: dict[str, Callable[[Mechanism], Any]] = {}
 
-
-def _hook(name: str) -> Callable[[Mechanism], Any]:
-    try:
-        return ASSEMBLY_HOOKS[name]
-    except KeyError:
-        raise RuntimeError(f"Mechanism.{name} needs spm_vib.mechanism.assembly: import spm_vib (or spm_vib.mechanism.assembly) first") from None
-
-
-def _rebuilt(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mechanism:
+def rebuilt_mechanism(spec: RobotSpec, urdf_xml: str, urdf_source: str, home: Any) -> Mechanism:
     """The robot :meth:`Mechanism.__reduce__` pickled: built anew from its spec and URDF, with
     its cached home."""
     mechanism = Mechanism(spec, urdf_xml, urdf_source)
@@ -330,28 +317,43 @@ class Mechanism:
         for frame in reversed(self.model.frames):  # the first BODY frame of a joint is its link
             if frame.type == pin.BODY:
                 self._link_names[frame.parentJoint] = frame.name
-        self._home = None  # written by spm_vib.mechanism.assembly.home_configuration only
+        self._home: Any = None  # the assembled home, kept by keep_home
         self._built_fingerprint = robot_fingerprint(self)  # see check_unedited
 
     @property
-    def home(self):
-        """The configuration at the spec's home pose, assembled once and cached by
-        :func:`spm_vib.mechanism.assembly.home_configuration` (the description layer does not assemble)."""
+    def home(self) -> Any:
+        """The configuration at the spec's home pose (a
+        :class:`~spm_vib.mechanism.assembly.Configuration`), assembled when the robot was loaded
+        (:func:`spm_vib.load_robot`, :func:`spm_vib.load_description`).
+
+        Raises:
+            ModelError: a mechanism built directly from its spec and URDF, never assembled
+                (:func:`spm_vib.mechanism.assembly.home_configuration` assembles it).
+        """
         if self._home is None:
-            return _hook("home")(self)
+            raise ModelError(
+                f"robot {self.spec.name!r} has not been assembled at home: load it with spm_vib.load_robot or spm_vib.load_description "
+                "(or call spm_vib.mechanism.assembly.home_configuration on it)"
+            )
         return self._home
 
-    def warm_start(self) -> np.ndarray:
-        """A configuration to start an assembly from: home if known, else a neutral guess
-        (:func:`spm_vib.mechanism.assembly.warm_start`)."""
-        return _hook("warm_start")(self)
+    @property
+    def has_home(self) -> bool:
+        """Whether :attr:`home` has been assembled."""
+        return self._home is not None
+
+    def keep_home(self, configuration: Any) -> None:
+        """Keep ``configuration`` as :attr:`home`: the assembly's
+        :func:`~spm_vib.mechanism.assembly.home_configuration` calls it once it has assembled the
+        spec's home pose (the description layer itself never assembles)."""
+        self._home = configuration
 
     def __reduce__(self):
         """Pickled as its spec, URDF and cached home (for process pools and clusters); the
         Pinocchio model is rebuilt from the URDF on the other side, so a copy (``pickle``,
         ``copy.deepcopy``) is a new robot. Sweeps send a robot to their workers by
         :class:`spm_vib.sweeps.transport.RobotTicket`, which a worker builds once."""
-        return (_rebuilt, (self.spec, self.urdf_xml, self._urdf_source, self._home))
+        return (rebuilt_mechanism, (self.spec, self.urdf_xml, self._urdf_source, self._home))
 
     @classmethod
     def from_spec_file(cls, spec_path: str | Path) -> Mechanism:

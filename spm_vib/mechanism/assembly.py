@@ -25,7 +25,7 @@ import scipy.linalg
 from ..base.conventions import RANK_RATIO, format_singular_value
 from ..base.errors import AssemblyError, InvalidArgumentError, PoseOutsideWorkspaceError, SingularPoseError, UnreachablePoseError, shown
 from ..base.pose import COORDINATE_NAMES, Pose, format_coordinates, pose_coordinates, trusted_pose, wrap_angle
-from ..description.mechanism import ASSEMBLY_HOOKS, Closure, Mechanism, check_mechanism
+from ..description.mechanism import Closure, Mechanism, check_mechanism
 from ..numerics import kernels
 from ..numerics.rotations import rotation_from_rpy
 from .per_mechanism import per_mechanism
@@ -49,10 +49,13 @@ __all__ = [
     "closure_system",
     "home_configuration",
     "initial_guess",
+    "is_revolute_joint",
+    "joint_indices",
     "nearest_configuration",
     "platform_configuration",
     "platform_configurations",
     "target_coordinate_names",
+    "target_list",
     "warm_start",
 ]
 
@@ -111,17 +114,14 @@ def initial_guess(mechanism: Mechanism) -> np.ndarray:
 def home_configuration(mechanism: Mechanism) -> Configuration:
     """The configuration at the spec's home pose (``Mechanism.home``): assembled from
     :func:`initial_guess` the first time, then cached on the mechanism."""
-    if mechanism._home is None:
-        mechanism._home = assemble(mechanism, mechanism.spec.home_pose)
-    return mechanism._home
+    if not mechanism.has_home:
+        mechanism.keep_home(assemble(mechanism, mechanism.spec.home_pose))
+    return mechanism.home
 
 
 def warm_start(mechanism: Mechanism) -> np.ndarray:
     """A configuration to start an assembly from (a copy): home if known, else :func:`initial_guess`."""
-    return (mechanism._home.q if mechanism._home is not None else initial_guess(mechanism)).copy()
-
-
-ASSEMBLY_HOOKS.update(home=home_configuration, warm_start=warm_start)
+    return (mechanism.home.q if mechanism.has_home else initial_guess(mechanism)).copy()
 
 
 def platform_configuration(mechanism: Mechanism, pose: Pose) -> np.ndarray:
@@ -148,12 +148,15 @@ def check_target(mechanism: Mechanism, target: Target) -> dict[str, float]:
     """Validate a target against the robot's DOFs and workspace; return its coordinates
     (:func:`check_targets` of one).
 
-    A 6-DOF robot takes a :class:`Pose` or a mapping of ``x y z roll pitch yaw``. A robot with
-    fewer DOFs takes a mapping of exactly its independent coordinates, or a :class:`Pose` from
-    which they are read (the rest of that pose is checked after assembly).
+    A 6-DOF robot takes a :class:`Pose` or a mapping of some of ``x y z roll pitch yaw``. A
+    robot with fewer DOFs takes a mapping of some of its independent coordinates, or a
+    :class:`Pose` from which they are read (the rest of that pose is checked after assembly).
+    Coordinates a mapping leaves out take their values at the home pose, so the returned
+    coordinates are always the full set.
 
     Raises:
-        AssemblyError: wrong coordinates or a value that is not finite.
+        InvalidArgumentError: a target that is no Pose or mapping, a coordinate the robot is
+            not placed by, or a value that is not a finite number (``field`` names it).
         PoseOutsideWorkspaceError: a coordinate outside the spec's workspace box.
     """
     values, failures = check_targets(mechanism, [target])
@@ -180,7 +183,13 @@ def _finite(value: float) -> bool:
         return False
 
 
-def _target_list(targets: object) -> list:
+def _home_coordinates(mechanism: Mechanism, names: Sequence[str]) -> dict[str, float]:
+    """The coordinates ``names`` at the spec's home pose (m, rad)."""
+    home = pose_coordinates(home_configuration(mechanism).pose, mechanism.spec.tool_point)
+    return {name: home[name] for name in names}
+
+
+def target_list(targets: object) -> list:
     """``targets`` as a list; a single target given where a list is expected is refused."""
     if isinstance(targets, (Pose, Mapping, str, bytes)):
         raise InvalidArgumentError(f"targets must be a sequence of targets (Pose objects or mappings of coordinates), got one {type(targets).__name__}")
@@ -233,15 +242,24 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
         if type(target) is Pose or (type(target) is not dict and isinstance(target, Pose)):
             continue
         if type(target) is not dict and not isinstance(target, Mapping):
-            failures[i] = AssemblyError(
+            failures[i] = InvalidArgumentError(
                 f"{spec.name}: a pose target is a Pose or a mapping of the coordinates {', '.join(needed)}; got {type(target).__name__}"
-                + (" (a vector [x, y, z, roll, pitch, yaw] is Pose.from_vector(vector))" if isinstance(target, (list, tuple, np.ndarray)) else "")
+                + (" (a vector [x, y, z, roll, pitch, yaw] is Pose.from_vector(vector))" if isinstance(target, (list, tuple, np.ndarray)) else ""),
+                field="target",
+                value=type(target).__name__,
             )
             continue
         values = target if target.keys() == needed_set else {str(k): target[k] for k in target}
         if values.keys() != needed_set:
-            failures[i] = AssemblyError(f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; got {', '.join(values) or 'none'}")
-            continue
+            unknown = [name for name in values if name not in needed_set]
+            if unknown:
+                failures[i] = InvalidArgumentError(
+                    f"{spec.name}: a pose is given by the coordinates {', '.join(needed)}; {', '.join(map(repr, unknown))} is none of them",
+                    field=f"target.{unknown[0]}",
+                    value=unknown[0],
+                )
+                continue
+            values = {**_home_coordinates(mechanism, needed), **values}  # coordinates left out stay at home
         mapped.append(i)
         mappings.append(values)
     if mapped:
@@ -256,7 +274,9 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
                     ((name, values[name]) for name in values if not (type(values[name]) is float or _is_real(values[name])) or not _finite(values[name])), None
                 )
                 if bad is not None:
-                    failures[i] = AssemblyError(f"{spec.name}: pose coordinate {bad[0]}={shown(bad[1])} is not a finite number")
+                    failures[i] = InvalidArgumentError(
+                        f"{spec.name}: pose coordinate {bad[0]}={shown(bad[1])} is not a finite number", field=f"target.{bad[0]}", value=bad[1]
+                    )
             passed = [k for k, i in enumerate(mapped) if failures[i] is None]
             mapped, given = [mapped[k] for k in passed], [[mappings[k][name] for name in needed] for k in passed]
         if mapped:
@@ -269,7 +289,10 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
             if failures[i] is None:
                 given = {k: float(every[i, COORDINATE_NAMES.index(k)]) for k in needed if not np.isnan(every[i, COORDINATE_NAMES.index(k)])}
                 failures[i] = PoseOutsideWorkspaceError(
-                    f"{spec.name}: pose ({format_coordinates(given)}) is outside the workspace: {names[j]}={bounded[i, j]:.6g} not in [{lower[j]:.6g}, {upper[j]:.6g}]"
+                    f"{spec.name}: pose ({format_coordinates(given)}) is outside the workspace: {names[j]}={bounded[i, j]:.6g} not in [{lower[j]:.6g}, {upper[j]:.6g}]",
+                    field=f"workspace.{names[j]}",
+                    pose=given,
+                    value=float(bounded[i, j]),
                 )
     values = every[:, columns]
     values[[f is not None for f in failures]] = np.nan
@@ -623,13 +646,13 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     """
     check_mechanism(mechanism)
     spec = mechanism.spec
-    targets = _target_list(targets)
+    targets = target_list(targets)
     n = len(targets)
     values, failures = check_targets(mechanism, targets)
     names = target_coordinate_names(mechanism)
     six_dof = spec.independent_coordinates is None
     q = np.empty((n, mechanism.model.nq))
-    q[:] = mechanism.warm_start() if initial_q is None else _checked_start(mechanism, initial_q, n)
+    q[:] = warm_start(mechanism) if initial_q is None else _checked_start(mechanism, initial_q, n)
     tree = tree_kinematics(mechanism)
     active = np.array([f is None for f in failures], dtype=bool)
     index = np.flatnonzero(active)
@@ -642,14 +665,18 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     residuals = np.full((n, len(mechanism.chains)), np.nan)
     rotations[index], positions[index], residuals[index] = state.platform_rotation, state.platform_position, state.chain_errors
 
+    def where(k: int) -> dict[str, float]:
+        return dict(zip(names, values[index[k]]))
+
     def label(k: int) -> str:
-        return f"{spec.name} at ({format_coordinates(dict(zip(names, values[index[k]])))})"
+        return f"{spec.name} at ({format_coordinates(where(k))})"
 
     for k in np.flatnonzero(~converged):
         errors = state.chain_errors[k]
         worst = int(np.argmax(errors))
         failures[index[k]] = UnreachablePoseError(
-            f"{label(k)}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} left with a closure error of {errors[worst]:.3g})"
+            f"{label(k)}: the chains cannot be closed (no solution found; chain {mechanism.chains[worst].name!r} left with a closure error of {errors[worst]:.3g})",
+            chain=mechanism.chains[worst].name,
         )
     singular = _rank_failures(mechanism, system, state.jacobian, certified | ~converged, label)
     for k, error in singular.items():
@@ -664,6 +691,10 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
             i = index[k]
             if failures[i] is None and isinstance(targets[i], Pose):
                 failures[i] = _dependent_coordinates_failure(mechanism, targets[i], rotations[i], positions[i], label(k))
+    for k in range(len(index)):  # every failure of a solved pose names it as requested
+        failure = failures[index[k]]
+        if failure is not None and failure.pose is None:
+            failure.pose = where(k)
     return AssemblyStack(mechanism, values, q, rotations, positions, residuals, tuple(failures))
 
 
@@ -772,7 +803,8 @@ def _rank_failures(
             chain = max(mechanism.chains, key=lambda ch: np.linalg.norm(lost[list(ch.v_indices)]))
             failures[int(k)] = SingularPoseError(
                 f"{label(k)}: singular configuration (closure equations lose rank, smallest singular value "
-                f"{format_singular_value(singular_values[-1], singular_values[0])}); the lost motion is mostly in chain {chain.name!r}"
+                f"{format_singular_value(singular_values[-1], singular_values[0])}); the lost motion is mostly in chain {chain.name!r}",
+                chain=chain.name,
             )
     return failures
 
@@ -788,7 +820,10 @@ def _limit_failures(mechanism: Mechanism, q: np.ndarray, label: Callable[[int], 
         chain, joint_id, i = tables.limit_joints[int(np.argmax(outside[k]))]
         lower, upper = mechanism.model.lowerPositionLimit[i], mechanism.model.upperPositionLimit[i]
         failures[int(k)] = UnreachablePoseError(
-            f"{label(k)}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[k, i]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
+            f"{label(k)}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[k, i]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]",
+            chain=chain.name,
+            joint=mechanism.joint_name(joint_id),
+            value=float(q[k, i]),
         )
     return failures
 
@@ -810,12 +845,12 @@ def _dependent_coordinates_failure(mechanism: Mechanism, target: Pose, rotation:
 _MAX_STEPS = 200
 
 
-def _joint_columns(mechanism: Mechanism) -> dict[str, tuple[int, int]]:
+def joint_indices(mechanism: Mechanism) -> dict[str, tuple[int, int]]:
     """Joint name -> (q index, v index) of every chain joint."""
     return {name: (qi, vi) for c in mechanism.chains for name, qi, vi in zip(c.spec.joints, c.q_indices, c.v_indices)}
 
 
-def _is_revolute(mechanism: Mechanism, name: str) -> bool:
+def is_revolute_joint(mechanism: Mechanism, name: str) -> bool:
     return mechanism.model.joints[mechanism.model.getJointId(name)].shortname().startswith("JointModelR")
 
 
@@ -842,7 +877,7 @@ def nearest_configuration(
     """
     spec = mechanism.spec
     model = mechanism.model
-    columns = _joint_columns(mechanism)
+    columns = joint_indices(mechanism)
     for name in (*joint_values, *hold):
         if name not in columns:
             raise AssemblyError(f"{spec.name}: no chain joint {name!r}; joints: {', '.join(columns)}")
@@ -906,13 +941,16 @@ def nearest_configuration(
     if np.max(np.abs(residual)) > RESIDUAL_TOLERANCE:
         worst = int(np.argmax(chain_errors))
         raise UnreachablePoseError(
-            f"{label}: the chains cannot be closed (chain {mechanism.chains[worst].name!r} left with a closure error of {chain_errors[worst]:.3g})"
+            f"{label}: the chains cannot be closed (chain {mechanism.chains[worst].name!r} left with a closure error of {chain_errors[worst]:.3g})",
+            chain=mechanism.chains[worst].name,
         )
     for name, (qi, _) in columns.items():
         lower, upper = model.lowerPositionLimit[qi], model.upperPositionLimit[qi]
         if not lower - LIMIT_SLACK <= q[qi] <= upper + LIMIT_SLACK:
             raise UnreachablePoseError(
-                f"{label}: the nearest closed configuration needs joint {name!r} at {q[qi]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]"
+                f"{label}: the nearest closed configuration needs joint {name!r} at {q[qi]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]",
+                joint=name,
+                value=float(q[qi]),
             )
     pose = Pose(state.platform_position[0].copy(), pin.rpy.matrixToRpy(state.platform_rotation[0]))
     return Configuration(q=q, pose=pose, closure_residuals=tuple(float(e) for e in chain_errors))

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..base.errors import AssemblyError
 from ..description.mechanism import Mechanism
-from .assembly import Configuration, Target, _is_revolute, _joint_columns, check_target, closure_system, nearest_configuration
+from .assembly import Configuration, Target, check_target, closure_system, is_revolute_joint, joint_indices, nearest_configuration
 
 __all__ = [
     "MODE_TOLERANCE",
@@ -59,14 +59,14 @@ class AssemblyMode:
 
 def joint_values(mechanism: Mechanism, configuration: Configuration) -> dict[str, float]:
     """Chain joint name -> value of a configuration."""
-    return {name: float(configuration.q[qi]) for name, (qi, _) in _joint_columns(mechanism).items()}
+    return {name: float(configuration.q[qi]) for name, (qi, _) in joint_indices(mechanism).items()}
 
 
 def _distance(mechanism: Mechanism, a: dict[str, float], b: dict[str, float]) -> float:
     gaps = []
     for name, value in a.items():
         d = value - b[name]
-        if _is_revolute(mechanism, name):
+        if is_revolute_joint(mechanism, name):
             d = math.remainder(d, 2 * math.pi)
         gaps.append(abs(d))
     return max(gaps, default=0.0)
@@ -98,9 +98,9 @@ def assembly_modes(
         seed_list = []
         for _ in range(seeds):
             values = {}
-            for name, (qi, _) in _joint_columns(mechanism).items():
+            for name, (qi, _) in joint_indices(mechanism).items():
                 lower, upper = model.lowerPositionLimit[qi], model.upperPositionLimit[qi]
-                span = math.pi if _is_revolute(mechanism, name) else 1.0
+                span = math.pi if is_revolute_joint(mechanism, name) else 1.0
                 values[name] = float(rng.uniform(max(lower, -span), min(upper, span)))
             seed_list.append(values)
     else:

@@ -27,9 +27,12 @@ import pinocchio as pin
 import scipy.linalg
 
 from ..base.conventions import RANK_RATIO
+from ..base.errors import AssemblyError
+from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates
 from ..description.mechanism import Mechanism, check_mechanism
 from ..numerics.screws import force_wrench, torque_wrench, wrench_row
-from .kinematics import ChainKinematics, MechanismKinematics
+from .assembly import assemble, home_configuration
+from .kinematics import ChainKinematics, MechanismKinematics, mechanism_kinematics
 from .wrench_system import joint_axis
 
 __all__ = [
@@ -302,13 +305,9 @@ def wrenches_yaml(derived: tuple[ChainWrenches, ...]) -> str:
 def nearby_configuration(mechanism: Mechanism, seed: int = 0, size: float = 1e-2, attempts: int = 5):
     """A configuration near home (independent coordinates moved by about ``size`` m or rad,
     seeded), to check that derived direction forms hold away from home; ``None`` if none assembles."""
-    from ..base.errors import AssemblyError
-    from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates
-    from .assembly import assemble
-
     rng = np.random.default_rng(seed)
     names = mechanism.spec.independent_coordinates or COORDINATE_NAMES[:6]
-    home = pose_coordinates(mechanism.home.pose, mechanism.spec.tool_point)
+    home = pose_coordinates(home_configuration(mechanism).pose, mechanism.spec.tool_point)
     for _ in range(attempts):
         values = {n: home[n] + size * rng.uniform(-1.0, 1.0) for n in names}
         target = Pose.from_vector([values[n] for n in names]) if mechanism.spec.independent_coordinates is None else values
@@ -321,8 +320,6 @@ def nearby_configuration(mechanism: Mechanism, seed: int = 0, size: float = 1e-2
 
 def derived_wrench_system(mechanism: Mechanism) -> tuple[ChainWrenches, ...]:
     """:func:`derive_wrenches` at the home pose, with direction forms checked at a nearby pose."""
-    from .kinematics import mechanism_kinematics
-
-    home = mechanism_kinematics(check_mechanism(mechanism), mechanism.home)
+    home = mechanism_kinematics(check_mechanism(mechanism), home_configuration(check_mechanism(mechanism)))
     nearby = nearby_configuration(mechanism)
     return derive_wrenches(home, () if nearby is None else (mechanism_kinematics(mechanism, nearby),))

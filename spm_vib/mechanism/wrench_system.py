@@ -30,6 +30,7 @@ from ..description.mechanism import Mechanism, ResolvedWrench
 from ..numerics import kernels
 from ..numerics.screws import reciprocal_product, wrench_row
 from ..numerics.stacked_linalg import certified, full_rank_by_svd, inverses
+from .assembly import home_configuration
 from .kinematics import KinematicsStack, MechanismKinematics, mechanism_kinematics
 from .per_mechanism import per_mechanism
 
@@ -393,7 +394,7 @@ def missing_stiffness(kinematics: MechanismKinematics, J: np.ndarray) -> str | N
         return f"{head}: these wrenches are the same wrench (listed twice?): {pairs}"
     if J.shape[0] < 6:
         return f"{head}: only {J.shape[0]} wrenches, the overall model needs a wrench system of rank 6"
-    home = mech.home
+    home = home_configuration(mech)
     at_home = kinematics if kinematics.configuration is home else mechanism_kinematics(mech, home, kinematics.metric)
     rank_home = _rank(unit_wrenches(at_home))
     if rank_home < 6:

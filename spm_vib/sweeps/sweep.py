@@ -44,7 +44,7 @@ from ..base.errors import (
 from ..base.finite import finite_number
 from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates
 from ..description.mechanism import Mechanism, check_mechanism, check_unedited
-from ..mechanism.assembly import Target, _target_list, assemble_from_neighbours
+from ..mechanism.assembly import Target, assemble_from_neighbours, home_configuration, target_list
 from ..mechanism.kinematics import METRICS
 from ..mechanism.loading import load_description
 from ..mechanism.wrench_system import ROW_KINDS
@@ -599,9 +599,9 @@ def _options(model: str, rows: str, metric: str, settings: VriOptions) -> dict[s
 def _job(mechanism: Mechanism, targets: Iterable[Target], options: dict[str, Any]) -> _Job:
     """The sweep of ``targets`` with :func:`_options` ``options``."""
     check_unedited(check_mechanism(mechanism))
-    targets = _target_list(targets)
+    targets = target_list(targets)
     model = options["model"]
-    n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=mechanism.home).compliant().n
+    n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=home_configuration(mechanism)).compliant().n
     return _Job(mechanism, targets, n_modes, options, _SweepArrays.empty(len(targets), n_modes))
 
 
@@ -802,7 +802,7 @@ class DesignSweep:
         return [r.global_vri() if r is not None else None for r in self.results]
 
 
-def _rebuilt(name: str, parameter: str, value: Any) -> Mechanism | SpmVibError:
+def _design_robot(name: str, parameter: str, value: Any) -> Mechanism | SpmVibError:
     """The robot rebuilt with ``parameter = value``, or why that value gives none (a
     description or assembly error, its message naming the value)."""
     from ..description.builder import build_robot
@@ -870,7 +870,7 @@ def sweep_design(
         raise InvalidArgumentError(f"targets_fn must be a function of the rebuilt robot returning its targets, got {type(targets_fn).__name__}")
     settings = VriOptions(**{key: given.pop(key) for key in ("c1", "c2", "gravity", "clearance", "offset", "normalisation")})
     options = _options(given["model"], given["rows"], given["metric"], settings)
-    built = [_rebuilt(name, parameter, value) for value in values]
+    built = [_design_robot(name, parameter, value) for value in values]
     mechanisms = [m if isinstance(m, Mechanism) else None for m in built]
     failures = [None if isinstance(m, Mechanism) else m for m in built]
     jobs = [_job(m, targets_fn(m), options) if m is not None else None for m in mechanisms]

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..base.errors import shown
 from ..base.pose import Pose, poses_from_vectors
-from ..description.mechanism import Mechanism, _rebuilt
+from ..description.mechanism import Mechanism, rebuilt_mechanism
 from ..description.spec import RobotSpec
 
 __all__ = ["ChunkTargets", "RobotTicket", "sendable", "share_with_forked_workers"]
@@ -76,7 +76,7 @@ class RobotTicket:
             return self.here
         mechanism = _KNOWN.get(self.fingerprint)
         if mechanism is None:
-            mechanism = _rebuilt(self.spec, self.urdf_xml, self.urdf_source, self.home)
+            mechanism = rebuilt_mechanism(self.spec, self.urdf_xml, self.urdf_source, self.home)
             _remember(self.fingerprint, mechanism)
         return mechanism
 

@@ -51,6 +51,7 @@ import numpy as np
 from ..base.conventions import RANK_RATIO
 from ..base.errors import ModelError, SpmVibError
 from ..description.mechanism import Mechanism
+from ..mechanism.assembly import home_configuration
 from ..mechanism.dynamics import body_gravity_force, body_mass_matrix
 from ..mechanism.kinematics import KinematicsStack, body_joints, kinematics_stack, point_velocity_maps
 from ..mechanism.per_mechanism import per_mechanism
@@ -205,8 +206,9 @@ class _Topology:
         """Coordinates of the compliant model at the home pose (the null space's dimension there)."""
         if self._home_size is None:
             tree = tree_kinematics(mechanism)
-            placements = tree.placements(mechanism.home.q[None])
-            home = kinematics_stack(mechanism, placements, tree.joint_screws(placements), configurations=(mechanism.home,))
+            configuration = home_configuration(mechanism)
+            placements = tree.placements(configuration.q[None])
+            home = kinematics_stack(mechanism, placements, tree.joint_screws(placements), configurations=(configuration,))
             self._home_size = int(self.null_spaces(home, self.screws(home))[1][0])
         return self._home_size
 

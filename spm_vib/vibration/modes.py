@@ -30,6 +30,7 @@ __all__ = [
     "canonical_repeated_basis",
     "damped_modes",
     "orient_columns",
+    "raised_error",
     "undamped_modes",
     "undamped_modes_stack",
 ]
@@ -204,7 +205,7 @@ class ModesStack:
         )
 
 
-def _caught(check: Callable[..., object], *args: object) -> SpmVibError | None:
+def raised_error(check: Callable[..., object], *args: object) -> SpmVibError | None:
     """The error ``check(*args)`` raises, or ``None``."""
     try:
         check(*args)
@@ -282,7 +283,7 @@ def undamped_modes_stack(
     if not np.all(finite):
         for (label, matrix, source), ok in zip(inputs, finite):
             for i in np.flatnonzero(~ok):
-                failures[i] = failures[i] or _caught(require_finite, f"the matrix {label}", matrix[i], source)
+                failures[i] = failures[i] or raised_error(require_finite, f"the matrix {label}", matrix[i], source)
         bad = ~np.logical_and.reduce(finite)
         M, K, C = (np.where(bad[:, None, None], np.eye(n), matrix) for matrix in (M, K, C))  # solved, then NaN
     L_inv = _inverse_cholesky(M, failures)
@@ -326,7 +327,7 @@ def undamped_modes_stack(
     if not np.all(failed | np.logical_and.reduce(finite)):
         for (name, values), ok in zip(fields.items(), finite):
             for i in np.flatnonzero(~failed & ~ok):
-                failures[i] = failures[i] or _caught(require_finite, f"the undamped modes ({name})", values[i], _MODES_SOURCE)
+                failures[i] = failures[i] or raised_error(require_finite, f"the undamped modes ({name})", values[i], _MODES_SOURCE)
         failed = np.array([failure is not None for failure in failures])
     for values in fields.values():
         values[failed] = np.nan

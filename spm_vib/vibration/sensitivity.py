@@ -144,16 +144,16 @@ def _perturbed(values: np.ndarray, index: int, delta: float) -> np.ndarray:
 
 def builder_parameters(name: str) -> tuple[str, ...]:
     """The default builder parameters of bundled robot ``name``: its top-level numbers."""
-    from ..description.builder import _load_parameters
+    from ..description.builder import load_parameters
 
-    params = _load_parameters()[name]
+    params = load_parameters()[name]
     return tuple(k for k, v in params.items() if isinstance(v, (int, float)) and not isinstance(v, bool))
 
 
 def _override(name: str, parameter: str, delta: float) -> tuple[dict, float]:
-    from ..description.builder import _load_parameters
+    from ..description.builder import load_parameters
 
-    params = _load_parameters()[name]
+    params = load_parameters()[name]
     head, _, leaf = parameter.partition(".")
     if head not in params or (leaf and not (isinstance(params[head], dict) and leaf in params[head])):
         raise InvalidArgumentError(f"unknown builder parameter {parameter!r} of {name!r}; top-level: {', '.join(params)}")

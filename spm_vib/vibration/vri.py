@@ -27,7 +27,7 @@ from ..base.errors import InvalidArgumentError, SpmVibError, check_choice
 from ..base.finite import finite_number, finite_vector, require_finite
 from ..base.options import NORMALISATIONS, OFFSET_MODES, Normalisation, Offset
 from ..numerics.stacked_linalg import inverses
-from .modes import Modes, ModesStack, _caught
+from .modes import Modes, ModesStack, raised_error
 from .response import modal_receptances
 
 __all__ = [
@@ -172,13 +172,13 @@ def free_vri_stack(modes: ModesStack, basis: np.ndarray, static_force: np.ndarra
     if static_force is not None:
         static_force = np.asarray(static_force, dtype=float)
         for i in np.flatnonzero(~np.all(np.isfinite(static_force), axis=1)):
-            failures[i] = failures[i] or _caught(_check_static, static_force[i])
+            failures[i] = failures[i] or raised_error(_check_static, static_force[i])
     with np.errstate(over="ignore", invalid="ignore"):  # a non-finite value is a failure of its pose, reported below
         offsets = _static_offsets(modes.shapes, modes.modal_stiffness, static_force)
         values = free_vri_from_shapes(basis @ modes.shapes, modes.shapes, modes.omega, offsets, options.c1, options.c2, options.offset)
     inputs = f"c1={options.c1:g}, c2={options.c2:g} and the static force (gravity, clearance)"
     for i in np.flatnonzero(~np.all(np.isfinite(values), axis=1)):
-        failures[i] = failures[i] or _caught(require_finite, "the free-vibration VRI", values[i], inputs)
+        failures[i] = failures[i] or raised_error(require_finite, "the free-vibration VRI", values[i], inputs)
     values[[failure is not None for failure in failures]] = np.nan
     return VriStack(values=values, failures=tuple(failures))
 
