@@ -434,3 +434,27 @@ def test_implausible_gravity_is_refused(gravity):
 
     with pytest.raises(InvalidArgumentError, match=r"gravity of .* m/s\^2 is implausible \(at most 981 m/s\^2"):
         vibration_model(robot("tricept"), gravity=gravity)
+
+
+def test_errors_carry_their_fields_through_pickle_and_at_pose():
+    """The fields travel with the error (sweeps' workers send failures so); a value that cannot
+    be pickled travels as its repr; at_pose keeps the fields and adds the pose."""
+    import pickle
+    import threading
+
+    from spm_vib.base.errors import ERROR_FIELDS, NonFiniteResultError, at_pose
+
+    description = DescriptionError("robot.yaml", "chains[1].joints[0]", "no joint 'j9' in the URDF", chain="leg1", joint="j9")
+    back = pickle.loads(pickle.dumps(description))
+    assert type(back) is DescriptionError and str(back) == "robot.yaml: chains[1].joints[0]: no joint 'j9' in the URDF"
+    assert back.fields == {"file": "robot.yaml", "field": "chains[1].joints[0]", "chain": "leg1", "joint": "j9"}
+    assert back.source == "robot.yaml" and back.problem == "no joint 'j9' in the URDF"
+    unknown = pickle.loads(pickle.dumps(UnknownRobotError("no_such", ("tricept",))))
+    assert type(unknown) is UnknownRobotError and unknown.value == "no_such" and "bundled robots: tricept" in str(unknown)
+    lock = threading.Lock()
+    argument = pickle.loads(pickle.dumps(InvalidArgumentError("bad target", field="target", value=lock)))
+    assert argument.field == "target" and argument.value == repr(lock)
+    located = at_pose(NonFiniteResultError("the VRI is not finite", field="vri"), "tricept at (tool_z=1.2)", {"tool_z": 1.2})
+    assert type(located) is NonFiniteResultError and str(located) == "tricept at (tool_z=1.2): the VRI is not finite"
+    assert located.fields == {"field": "vri", "pose": {"tool_z": 1.2}}
+    assert set(located.fields) <= set(ERROR_FIELDS)
