@@ -64,13 +64,13 @@ print("natural frequencies (Hz):", modes.frequencies_hz)
 # to translate), softest first.
 
 # %%
-tool = tool_stiffness(model, "overall")
+tool = tool_stiffness(model, model="overall")
 print("tool compliance C_u (rad/(N m), rad/N, m/(N m), m/N):")
 print(tidy(tool.compliance))
 for label, principal, unit in (("translational", tool.translational, "N/m"), ("rotational", tool.rotational, "N m/rad")):
     for value, direction in zip(principal.values, principal.directions.T):
         print(f"{label:13s} {value:10.4g} {unit:8s} along {tidy(np.round(direction, 4))}")
-ideal_tool = tool_stiffness(model, "ideal")
+ideal_tool = tool_stiffness(model, model="ideal")
 print(f"ideal model (rigid PU chain): softest translational {ideal_tool.min_translational_stiffness:.4g} N/m, rank {ideal_tool.rank}")
 
 # Which springs take a lateral tool force? Strain-energy shares of the static deflection.
@@ -114,7 +114,7 @@ plt.show()
 # between the two depends on the basis chosen for the pair, the sum over the pair does not.
 
 # %%
-energy = modal_energy(model, "overall")
+energy = modal_energy(model, model="overall")
 print(f"{'strain energy (%)':18s}" + "".join(f"  mode {i + 1} {f:6.1f} Hz" for i, f in enumerate(energy.frequencies_hz)))
 for name, row in zip(energy.wrench_names, energy.strain):
     print(f"{name:18s}" + "".join(f"{100 * v:17.2f}" for v in tidy(row)))
@@ -151,7 +151,7 @@ plt.show()
 # (the eigenvalues of the derivative projected on the pair), ascending.
 
 # %%
-sens = sensitivity(model, "overall")
+sens = sensitivity(model, model="overall")
 stiffness_rows = [sens.row(f"stiffness:{n}") for n in names]
 print("repeated eigenspaces (0-based modes):", sens.repeated)
 print(f"{'d f / d k (Hz per N/m or per N m/rad)':40s}" + "".join(f"{'mode ' + str(i + 1):>11s}" for i in range(6)))
@@ -169,7 +169,7 @@ for name, row in zip(names, stiffness_rows):
 # is the eigenvalue of the pair's projected derivative `Phi^T (J_4^T J_4 + J_5^T J_5) Phi`:
 
 # %%
-mass_modes = model.modes("mass")
+mass_modes = model.modes(normalisation="mass")
 pair = mass_modes.shapes[:, 0:2]
 projected = sum(np.outer(pair.T @ model.J[i], pair.T @ model.J[i]) for i in lateral)
 w1 = mass_modes.omega[0]
@@ -219,7 +219,7 @@ print("leg4_force_u2 alone, modes 1-2: analytic one-sided", one_sided[0:2], "for
 # linear prediction of the derivative:
 
 # %%
-parts = parametrised_model(model, "overall")
+parts = parametrised_model(model, model="overall")
 scales = np.linspace(0.5, 2.5, 81)
 
 
@@ -264,7 +264,7 @@ plt.show()
 # 0 Hz the receptance is the static tool compliance of section 1.
 
 # %%
-responses = {d: frequency_response(model, input=d, output=d, kind="receptance") for d in ("along_x", "along_z")}
+responses = {d: frequency_response(model, input=d, output=d, frf_kind="receptance") for d in ("along_x", "along_z")}
 fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
 for d, response in responses.items():
     ax1.loglog(response.frequency_hz, response.magnitude, label=f"{d} / {d}")
@@ -287,12 +287,12 @@ print("tool translation per rad of tilt, modes 1, 2 (m/rad):", tidy(np.linalg.no
 print("platform mass centre's translation per rad of tilt, modes 1, 2 (m/rad):", tidy(np.linalg.norm(modes.shapes[3:6, 0:2], axis=0) / np.linalg.norm(modes.shapes[0:3, 0:2], axis=0)))
 x_response = responses["along_x"]
 peak = int(np.argmax(x_response.magnitude))
-static = frequency_response(model, "along_x", "along_x", frequency_hz=np.array([0.0])).values[0]
+static = frequency_response(model, input="along_x", output="along_x", frequency_hz=np.array([0.0])).values[0]
 print(f"along x: peak {x_response.magnitude[peak]:.4g} m/N at {x_response.frequency_hz[peak]:.2f} Hz, "
       f"{x_response.magnitude[peak] / abs(static):.1f} x the static compliance {static.real:.4g} m/N "
       f"(tool compliance C_u[along_x, along_x] = {tool.compliance[3, 3]:.4g} m/N)")
 samples_hz = np.array([50.0, 300.0, 488.0, 600.0, 824.0, 1500.0])
-samples = frequency_response(model, "along_x", "along_x", frequency_hz=samples_hz).values
+samples = frequency_response(model, input="along_x", output="along_x", frequency_hz=samples_hz).values
 
 # %% [markdown]
 # ## Answer

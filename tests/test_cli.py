@@ -163,8 +163,8 @@ def test_modes_variants_against_python_api(tmp_path):
     data = json.loads(ideal.stdout)
     target = {"tool_x": 0.01, "tool_y": pose_coordinates(robot.home.pose, robot.spec.tool_point)["tool_y"], "tool_z": 1.21}
     structural = spm_vib.vibration_model(robot, target).ideal()
-    np.testing.assert_allclose(data["frequencies_hz"], structural.modes("mass").frequencies_hz, rtol=1e-9)
-    np.testing.assert_allclose(np.array(data["mode_shapes"]), structural.basis @ structural.modes("mass").shapes, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(data["frequencies_hz"], structural.modes(normalisation="mass").frequencies_hz, rtol=1e-9)
+    np.testing.assert_allclose(np.array(data["mode_shapes"]), structural.basis @ structural.modes(normalisation="mass").shapes, rtol=1e-8, atol=1e-12)
     assert data["model"] == "ideal" and data["mode_shape_normalisation"] == "mass" and len(data["frequencies_hz"]) == 3
     assert np.array(data["mode_shapes"]).shape == (6, 3)
     assert data["pose"]["tool_x"] == pytest.approx(0.01, abs=1e-10) and data["pose"]["tool_z"] == pytest.approx(1.21, abs=1e-10)

@@ -43,12 +43,12 @@ def test_receptance_and_accelerance_equal_the_direct_harmonic_solve(name):
     model = spm_vib.vibration_model(robot(name))
     A = _tool_map(model)
     for input, output in (("along_x", "along_x"), ("along_z", "about_y"), ("about_x", "along_y")):
-        result = frequency_response(model, input, output)
+        result = frequency_response(model, input=input, output=output)
         e_in, e_out = A.T[:, DIRECTIONS.index(input)], A[DIRECTIONS.index(output)]
         omega = 2 * np.pi * result.frequency_hz
         expected = np.array([e_out @ np.linalg.solve(model.K - w**2 * model.M + 1j * w * model.C, e_in) for w in omega])
         np.testing.assert_allclose(result.values, expected, rtol=1e-10, atol=1e-10 * np.max(np.abs(expected)))
-        accelerance = frequency_response(model, input, output, kind="accelerance", frequency_hz=result.frequency_hz)
+        accelerance = frequency_response(model, input=input, output=output, frf_kind="accelerance", frequency_hz=result.frequency_hz)
         np.testing.assert_allclose(accelerance.values, -(omega**2) * expected, rtol=1e-10, atol=1e-10 * np.max(np.abs(omega**2 * expected)))
     # the axis is refined around every damped natural frequency: >= 10 points in the half-power band
     damped = model.damped_modes()
@@ -63,7 +63,7 @@ def test_receptance_equals_the_steady_state_of_a_time_integration():
     A = _tool_map(model)
     f1 = model.damped_modes().damped_frequencies_hz[0]
     frequencies = np.array([0.5 * f1, f1, 1.7 * f1])
-    result = frequency_response(model, "along_x", "along_x", frequency_hz=frequencies)
+    result = frequency_response(model, input="along_x", output="along_x", frequency_hz=frequencies)
     n = 6
     M_inv = np.linalg.inv(model.M)
     e_in, e_out = A.T[:, 3], A[3]

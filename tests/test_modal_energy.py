@@ -34,7 +34,7 @@ def _log_derivative(name, where, kind, **change):
 @pytest.mark.parametrize("name", ROBOT_NAMES)
 def test_strain_and_kinetic_shares_are_log_derivatives_of_the_frequencies(name, kind):
     model = perturbed_model(name, "workspace")
-    energy = modal_energy(model, kind)
+    energy = modal_energy(model, model=kind)
     assert np.all(np.diff(energy.frequencies_hz) > 1e-6 * energy.frequencies_hz[1:]), "this pose must have distinct frequencies"
     np.testing.assert_allclose(energy.strain.sum(axis=0), 1.0, atol=1e-12)
     np.testing.assert_allclose(energy.kinetic.sum(axis=0), 1.0, atol=1e-12)
@@ -54,7 +54,7 @@ def test_tricept_home_repeated_eigenspaces_share_sums_and_the_first_mode_lives_i
     derivative of the sum of its w^2 (a smooth function). And the issue's claim: the first mode's
     strain energy is almost all (97 %) in a lateral spring of the passive PU leg."""
     model = perturbed_model("tricept", "home")
-    energy = modal_energy(model, "overall")
+    energy = modal_energy(model, model="overall")
     w2 = omega2("tricept", "home", "overall")
     for n, wrench in enumerate(energy.wrench_names):
         plus = omega2("tricept", "home", "overall", wrench=wrench, factor=1 + EPS)

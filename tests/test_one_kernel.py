@@ -77,7 +77,7 @@ def _per_pose(
         try:
             overall = spm_vib.vibration_model(mechanism, target, rows=rows, metric=metric, initial_q=start)
             structural = overall.structural(model)
-            frequencies = structural.modes(normalisation).frequencies_hz
+            frequencies = structural.modes(normalisation=normalisation).frequencies_hz
             vri = structural.vri(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
         except SpmVibError as error:
             out.append((type(error).__name__, str(error)))

@@ -124,7 +124,7 @@ def test_vri_closed_form_with_non_orthogonal_modes():
                 F = gravity * Fg + clearance * Fc
                 expected = eq51(M, K, F, c1, c2, normalisation, offset)
                 got = model.vri(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
-                assert list(got) == list(DIRECTION_NAMES)
+                assert list(got.keys()) == list(DIRECTION_NAMES)
                 np.testing.assert_allclose(list(got.values()), expected, rtol=1e-10, atol=0)
 
 

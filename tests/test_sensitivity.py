@@ -44,7 +44,7 @@ def _central(fn, name, where, kind, value, eps, **change):
 @pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("name", ROBOT_NAMES)
 def test_frequency_derivatives_equal_central_differences(name, kind):
-    result = sensitivity(perturbed_model(name, "workspace"), kind)
+    result = sensitivity(perturbed_model(name, "workspace"), model=kind)
     assert not result.repeated
     for p, row in zip(result.parameters, result.d_frequency_hz):
         what = p.name.split(":", 1)[1]
@@ -61,7 +61,7 @@ def test_frequency_derivatives_equal_central_differences(name, kind):
 
 @pytest.mark.parametrize("name", ROBOT_NAMES)
 def test_vri_derivatives_equal_central_differences(name):
-    result = sensitivity(perturbed_model(name, "workspace"), "overall")
+    result = sensitivity(perturbed_model(name, "workspace"), model="overall")
     for p, row in zip(result.parameters, result.d_vri):
         what = p.name.split(":", 1)[1]
         change = {"wrench": what} if p.kind == "stiffness" else {"wrench": what, "field": "damping"} if p.kind == "damping" else {"body": what}
@@ -73,7 +73,7 @@ def test_repeated_frequencies_get_the_one_sided_derivatives():
     """Tricept at home: modes 1-2 and 5-6 repeated. A forward difference splits each pair; the
     sorted perturbed frequencies move by the eigenvalues of the projected derivative matrix."""
     model = perturbed_model("tricept", "home")
-    result = sensitivity(model, "overall")
+    result = sensitivity(model, model="overall")
     assert result.repeated == ((0, 1), (4, 5))
     base = _frequencies("tricept", "home", "overall")
     for p, row in zip(result.parameters, result.d_frequency_hz):
@@ -90,7 +90,7 @@ def test_repeated_frequencies_get_the_one_sided_derivatives():
 
 def test_builder_parameter_derivatives_equal_a_wider_central_difference():
     model = spm_vib.vibration_model(spm_vib.load_robot("tricept"))
-    result = sensitivity(model, "overall", builder="tricept", parameters=["platform_radius", "platform.mass"])
+    result = sensitivity(model, model="overall", builder="tricept", parameters=["platform_radius", "platform.mass"])
 
     def evaluate(**overrides):
         built = build_robot("tricept", **overrides)

@@ -65,7 +65,7 @@ def _compliance_error(name: str, kind: str, where: str) -> tuple[float, float]:
     """Largest error of ``C_u L`` against the central difference of the equilibrium, and the
     deflection's size (both with rotations as ``L dtheta``)."""
     model = _model(name, where)
-    stiffness = tool_stiffness(model, kind)
+    stiffness = tool_stiffness(model, model=kind)
     rng = np.random.default_rng(7)
     # about 1e-6 m / 1e-6 rad of deflection: moments ~1 N m, forces ~10 N
     load = np.concatenate([rng.standard_normal(3), 10.0 * rng.standard_normal(3)])
@@ -84,7 +84,7 @@ def test_softest_translational_direction_deflects_along_itself(name):
     """A force along the softest principal direction deflects the tool along it by |f| / k_min
     (nonlinear equilibrium, compliant model, 1e-6)."""
     model = _model(name, "workspace")
-    result = tool_stiffness(model, "compliant")
+    result = tool_stiffness(model, model="compliant")
     direction = result.translational.directions[:, 0]
     load = np.concatenate([np.zeros(3), 5.0 * direction])
     u = 0.5 * (static_deflection(model, load, model.mechanism.spec.tool_point) - static_deflection(model, -load, model.mechanism.spec.tool_point))
@@ -96,7 +96,7 @@ def test_ideal_tricept_is_rigid_in_torsion_and_stiffness_is_the_pseudo_inverse()
     under a moment about z does not rotate (< 1e-12 rad), the reported rotational stiffness
     about z is infinite, rank 3, and K_u C_u is the projector on the mobility subspace."""
     model = _model("tricept", "home")
-    result = tool_stiffness(model, "ideal")
+    result = tool_stiffness(model, model="ideal")
     assert result.rank == 3
     assert np.isinf(result.rotational.values[-1])
     np.testing.assert_allclose(np.abs(result.rotational.directions[:, -1]), [0, 0, 1], atol=1e-9)
@@ -104,5 +104,5 @@ def test_ideal_tricept_is_rigid_in_torsion_and_stiffness_is_the_pseudo_inverse()
     assert np.max(np.abs(u)) < 1e-12
     P = result.mobility @ result.mobility.T
     np.testing.assert_allclose(result.stiffness @ result.compliance, P, atol=1e-9)
-    overall = tool_stiffness(model, "overall")
+    overall = tool_stiffness(model, model="overall")
     np.testing.assert_allclose(overall.stiffness @ overall.compliance, np.eye(6), atol=1e-9)

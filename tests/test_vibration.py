@@ -38,7 +38,7 @@ def test_matrices_structure(model):
 
 def test_modes_are_mass_orthogonal_and_solve_the_eigenproblem(model):
     for normalisation in ("unit", "mass"):
-        modes = model.modes(normalisation)
+        modes = model.modes(normalisation=normalisation)
         Phi = modes.shapes
         assert modes.normalisation == normalisation
         modal_M = Phi.T @ model.M @ Phi
@@ -46,9 +46,9 @@ def test_modes_are_mass_orthogonal_and_solve_the_eigenproblem(model):
         residual = model.K @ Phi - model.M @ Phi * modes.omega**2
         assert np.abs(residual).max() <= 1e-9 * np.abs(model.K).max()
         assert np.all(np.diff(modes.omega) >= 0)
-    assert np.allclose(np.linalg.norm(model.modes("unit").shapes, axis=0), 1.0)
-    assert np.allclose(np.diag(model.modes("mass").shapes.T @ model.M @ model.modes("mass").shapes), 1.0)
-    assert np.allclose(model.modes("unit").omega, model.modes("mass").omega, rtol=1e-12)
+    assert np.allclose(np.linalg.norm(model.modes(normalisation="unit").shapes, axis=0), 1.0)
+    assert np.allclose(np.diag(model.modes(normalisation="mass").shapes.T @ model.M @ model.modes(normalisation="mass").shapes), 1.0)
+    assert np.allclose(model.modes(normalisation="unit").omega, model.modes(normalisation="mass").omega, rtol=1e-12)
 
 
 def test_damped_modes_match_state_space_determinant(model):
@@ -218,7 +218,7 @@ def test_vri_closed_form_on_a_diagonal_system():
     for offset, sign in (("subtract", -1.0), ("add", 1.0)):
         expected = np.sqrt(np.sum((dynamic + sign * np.abs(F) / k) ** 2))
         np.testing.assert_allclose(list(model.vri(c1=c1, c2=c2, offset=offset).values()), expected, rtol=1e-12)
-    assert list(model.vri()) == list(spm_vib.DIRECTION_NAMES)
+    assert list(model.vri().keys()) == list(spm_vib.DIRECTION_NAMES)
     # Forced VRI (Eq. 54): sum_j (|F_j / (k_j - m_j W^2)| + |s_j|)^2 with the same diagonal modes.
     amplitude = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
     W = 30.0
@@ -344,7 +344,7 @@ def test_a_mass_matrix_that_is_not_positive_definite_names_its_eigenvalue():
 @pytest.mark.parametrize(
     ("arguments", "message"),
     [
-        ({"gravity": "abc"}, "gravity must be three finite numbers"),
+        ({"gravity": "abc"}, "gravity must be True, False or three finite numbers"),
         ({"constraint_stiffness_scale": "x"}, "constraint_stiffness_scale must be a finite number"),
         ({"constraint_stiffness_scale": True}, "constraint_stiffness_scale must be a finite number"),
         ({"constraint_stiffness_scale": 1e300}, "constraint_stiffness_scale must be <= 1e\\+12"),

@@ -108,7 +108,7 @@ def _model_checks(model: StructuralModel) -> list[Check]:
     checks.append(Check("K positive semi-definite (negative part of smallest / largest eigenvalue)", float(max(0.0, -eig_K[0] / eig_K[-1])), 1e-12))
     checks.append(Check(f"K rank (eigenvalues above {RANK_RATIO:g} x largest)", float(np.sum(eig_K > RANK_RATIO * eig_K[-1])), float(model.n), "=="))
     try:
-        modes = model.modes("mass")
+        modes = model.modes(normalisation="mass")
     except SpmVibError as error:
         return [*checks, _failed("modes", error, 1e-9)]
     Phi = modes.shapes

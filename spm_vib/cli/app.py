@@ -129,7 +129,7 @@ def metric_note(model) -> str | None:
 def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", normalisation: str = "unit") -> dict:
     """Everything ``spm-vib modes`` prints, as JSON-ready data."""
     structural = model.structural(model_kind)
-    modes = structural.modes(normalisation)
+    modes = structural.modes(normalisation=normalisation)
     damped = structural.damped_modes()
     shapes = structural.basis @ modes.shapes
     dominant = dominant_directions(shapes, mechanism.characteristic_length)
@@ -152,7 +152,7 @@ def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", norma
         "dominant_directions": dominant,
         "mode_shapes": shapes.tolist(),
         "mode_shape_normalisation": normalisation,
-        "vri": structural.vri(normalisation=normalisation),
+        "vri": structural.vri(normalisation=normalisation).as_dict(),
         "mass_matrix": structural.M.tolist(),
         "stiffness_matrix": structural.K.tolist(),
         "damping_matrix": structural.C.tolist(),

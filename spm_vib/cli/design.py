@@ -65,7 +65,7 @@ def stiffness_report(mechanism, model, kind: str) -> dict:
     """Everything ``spm-vib stiffness`` prints, JSON-ready (``null`` = infinite stiffness)."""
     from .common import _independent, _pose_dict
 
-    result = tool_stiffness(model, kind)
+    result = tool_stiffness(model, model=kind)
     pose = _pose_dict(mechanism, model)
 
     def principal(p):
@@ -149,7 +149,7 @@ def _frf(args, outputs) -> int:
     mechanism, model = _load(args)
     structural = model.structural(args.model)
     frequencies = frequency_axis(structural.damped_modes(), args.fmin, args.fmax, args.points)
-    response = frequency_response(model, args.input, args.output, args.kind, args.model, frequencies)
+    response = frequency_response(model, input=args.input, output=args.output, frf_kind=args.kind, model=args.model, frequency_hz=frequencies)
     title = f"{mechanism.name}: {args.kind} {args.output} / {args.input} at the tool point ({args.model} model)"
     require_finite(f"{mechanism.name} frequency response", response.values, f"the spec {mechanism.spec.source} (stiffness, damping) and --fmin/--fmax")
     peak = int(np.argmax(response.magnitude))
@@ -182,7 +182,7 @@ def _frf(args, outputs) -> int:
 
 def energy_report(model, kind: str) -> dict:
     """Strain- and kinetic-energy shares per mode, JSON-ready."""
-    energy = modal_energy(model, kind)
+    energy = modal_energy(model, model=kind)
     return {
         "frequencies_hz": energy.frequencies_hz.tolist(),
         "wrenches": list(energy.wrench_names),
@@ -219,7 +219,7 @@ def _cmd_sensitivity(args) -> int:
     bundled = args.robot in ROBOT_NAMES
     if args.parameter and not bundled:
         raise InvalidArgumentError(f"--parameter needs a bundled robot ({', '.join(ROBOT_NAMES)}), got {args.robot!r}")
-    result = sensitivity(model, args.model, builder=args.robot if bundled and not args.no_builder else None, parameters=args.parameter or None)
+    result = sensitivity(model, model=args.model, builder=args.robot if bundled and not args.no_builder else None, parameters=args.parameter or None)
     pose = _independent(mechanism, _pose_dict(mechanism, model))
     if args.json:
         print(
@@ -289,7 +289,7 @@ def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
     for i, target in enumerate(targets):
         try:
             model = vibration_model(mechanism, target, rows=args.rows, initial_q=initial_q, metric=args.metric)
-            result = tool_stiffness(model, args.model)
+            result = tool_stiffness(model, model=args.model)
             value = (
                 result.min_translational_stiffness if args.quantity == "min_translational_stiffness" else float(np.linalg.norm(result.deflection(load)[3:6]))
             )

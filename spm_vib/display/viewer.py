@@ -419,7 +419,7 @@ def mode_animation(
             range, a non-positive amplitude, a mode that does not move the platform.
     """
     structural = model.structural(model_kind)
-    modes = structural.modes("unit")
+    modes = structural.modes(normalisation="unit")
     count = modes.omega.size
     if not isinstance(mode, (int, np.integer)) or not 1 <= mode <= count:
         raise InvalidArgumentError(f"mode must be an integer from 1 to {count} (the {model_kind} model has {count} modes), got {mode!r}")

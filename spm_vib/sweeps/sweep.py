@@ -51,7 +51,7 @@ from ..mechanism.wrench_system import ROW_KINDS
 from ..numerics.rotations import rpy_from_rotation
 from ..vibration.model import MODEL_KINDS, vibration_model, vibration_model_stack
 from ..vibration.modes import undamped_modes_stack
-from ..vibration.vri import VriOptions, free_vri_stack
+from ..vibration.vri import VriArray, VriOptions, free_vri_stack
 from .allocator import keep_freed_memory
 from .transport import ChunkTargets, RobotTicket, share_with_forked_workers
 from .worker_pool import check_workers, kept_pool, lost_worker
@@ -211,7 +211,7 @@ class SweepResult:
         error_types: per pose, the class name of the error ('' if ok).
         frequencies_hz: natural frequencies (n_poses x n_modes, Hz, ascending); NaN rows
             where not ok: always select with ``ok``.
-        vri: local free-vibration VRI per direction (n_poses x 6, columns in
+        vri: local free-vibration VRI per direction, a :class:`~spm_vib.vibration.vri.VriArray` (n_poses x 6, columns in
             :data:`~spm_vib.base.conventions.DIRECTION_NAMES` order); NaN rows where not ok.
         mode_shape_normalisation: ``"unit"`` or ``"mass"`` (the VRI depends on it).
         robot, model, rows, gravity, clearance, offset: how the sweep was run.
@@ -222,7 +222,7 @@ class SweepResult:
     ok: np.ndarray
     reasons: list[str]
     frequencies_hz: np.ndarray
-    vri: np.ndarray
+    vri: VriArray
     mode_shape_normalisation: str
     error_types: list[str] = field(default_factory=list)
     robot: str = ""
@@ -234,6 +234,7 @@ class SweepResult:
     offset: str = "subtract"
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "vri", VriArray(self.vri))  # as one pose's VRI is: indexed by direction name too
         if not self.error_types:
             object.__setattr__(self, "error_types", ["" if ok else "SpmVibError" for ok in self.ok])
 

@@ -21,6 +21,8 @@ import numpy as np
 
 from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import InvalidArgumentError, check_choice
+from ..base.options import ModelKind
+from .model import VibrationModel
 from .tool_point import platform_point
 
 __all__ = ["FRF_KINDS", "FrequencyResponse", "frequency_axis", "frequency_response"]
@@ -97,21 +99,23 @@ def _unit(kind: str, direction_in: str, direction_out: str) -> str:
 
 
 def frequency_response(
-    model,
+    vibration: VibrationModel,
+    *,
     input: str = "along_x",
     output: str = "along_x",
-    kind: str = "receptance",
-    structural_kind: str = "overall",
+    frf_kind: str = "receptance",
+    model: ModelKind = "overall",
     frequency_hz: np.ndarray | None = None,
     input_point: np.ndarray | None = None,
     output_point: np.ndarray | None = None,
 ) -> FrequencyResponse:
-    """The FRF of ``model.structural(structural_kind)`` from ``input`` at ``input_point`` to
+    """The FRF of ``vibration.structural(model)`` from ``input`` at ``input_point`` to
     ``output`` at ``output_point`` (platform frame, m; default both the tool point).
 
     Args:
         input, output: one of :data:`DIRECTION_NAMES`.
-        kind: ``"receptance"`` or ``"accelerance"``.
+        frf_kind: ``"receptance"`` or ``"accelerance"``.
+        model: ``"overall"``, ``"ideal"`` or ``"compliant"``.
         frequency_hz: the frequencies (Hz); default :func:`frequency_axis`.
 
     Raises:
@@ -119,32 +123,32 @@ def frequency_response(
     """
     check_choice("input", input, DIRECTION_NAMES)
     check_choice("output", output, DIRECTION_NAMES)
-    check_choice("FRF kind", kind, FRF_KINDS)
-    structural = model.structural(structural_kind)
+    check_choice("frf_kind", frf_kind, FRF_KINDS)
+    structural = vibration.structural(model)
     damped = structural.damped_modes()
     if frequency_hz is None:
         frequency_hz = frequency_axis(damped)
     frequency_hz = np.asarray(frequency_hz, dtype=float).reshape(-1)
     if frequency_hz.size == 0 or not np.all(np.isfinite(frequency_hz)) or np.any(frequency_hz < 0):
         raise InvalidArgumentError("frequencies must be finite and non-negative (Hz)")
-    source, target = platform_point(model, input_point), platform_point(model, output_point)
+    source, target = platform_point(vibration, input_point), platform_point(vibration, output_point)
     B = structural.basis
     force = B.T @ source.A.T[:, DIRECTION_NAMES.index(input)]
     pick = target.A[DIRECTION_NAMES.index(output)] @ B
     omega = 2 * np.pi * frequency_hz
     values = np.array([pick @ np.linalg.solve(structural.K - w * w * structural.M + 1j * w * structural.C, force) for w in omega])
-    if kind == "accelerance":
+    if frf_kind == "accelerance":
         values = -(omega**2) * values
     return FrequencyResponse(
         frequency_hz=frequency_hz,
         values=values,
-        kind=kind,
+        kind=frf_kind,
         input=input,
         output=output,
-        model=structural_kind,
+        model=model,
         input_point=source.point,
         output_point=target.point,
-        unit=_unit(kind, input, output),
+        unit=_unit(frf_kind, input, output),
         natural_frequencies_hz=structural.modes().frequencies_hz,
         damped_frequencies_hz=damped.damped_frequencies_hz,
     )

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..base.options import ModelKind
+from .model import VibrationModel
 from .parameters import ParametrisedModel, parametrised_model
 
 __all__ = ["ModalEnergy", "modal_energy"]
@@ -58,13 +60,13 @@ def shares(parts: ParametrisedModel, shapes: np.ndarray) -> tuple[np.ndarray, np
     return strain, kinetic
 
 
-def modal_energy(model, kind: str = "overall") -> ModalEnergy:
-    """Energy shares of every mode of ``model.structural(kind)`` (module docstring).
+def modal_energy(vibration: VibrationModel, *, model: ModelKind = "overall") -> ModalEnergy:
+    """Energy shares of every mode of ``vibration.structural(model)`` (module docstring).
 
     Raises:
-        InvalidArgumentError: unknown ``kind``.
+        InvalidArgumentError: unknown ``model``.
     """
-    parts = parametrised_model(model, kind)
-    modes = model.structural(kind).modes()
+    parts = parametrised_model(vibration, model=model)
+    modes = vibration.structural(model).modes()
     strain, kinetic = shares(parts, modes.shapes)
-    return ModalEnergy(kind, modes.frequencies_hz, parts.wrench_names, parts.rigid, strain, parts.body_names, kinetic)
+    return ModalEnergy(model, modes.frequencies_hz, parts.wrench_names, parts.rigid, strain, parts.body_names, kinetic)

@@ -13,17 +13,15 @@ actuation stiffness only): ``T^T M T``, ``T^T K_act T``, ``T^T C_act T``.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
 
 import numpy as np
 
-from ..base.errors import InvalidArgumentError, ModelError, SpmVibError, at_pose, check_choice
+from ..base.errors import InvalidArgumentError, ModelError, SpmVibError, at_pose, check_choice, shown
 from ..base.finite import finite_number
-from ..base.options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Rows
+from ..base.options import MODEL_KINDS, ROW_KINDS, Metric, ModelKind, Normalisation, Offset, Rows
 from ..description.mechanism import Mechanism, check_mechanism
 from ..mechanism.assembly import AssemblyStack, Configuration, Target, assemble_stack
 from ..mechanism.dynamics import GRAVITY, gravity_vector, mass_matrix
@@ -64,15 +62,15 @@ class StructuralModel:
     def n(self) -> int:
         return self.M.shape[0]
 
-    def static_force(self, gravity: bool = True, clearance: bool = True) -> np.ndarray:
-        """Gravity and/or clearance generalised force."""
+    def static_force(self, *, gravity: bool = True, clearance: bool = True) -> np.ndarray:
+        """Gravity and/or clearance generalised force (N m, N)."""
         return gravity * self.gravity_force + clearance * self.clearance_force
 
     @cached_property
     def _modes(self) -> dict[str, Modes]:
         return {}
 
-    def modes(self, normalisation: Normalisation = "unit") -> Modes:
+    def modes(self, *, normalisation: Normalisation = "unit") -> Modes:
         """Undamped modes (see :mod:`spm_vib.vibration.modes`); ``normalisation`` ``"unit"`` or
         ``"mass"``. Solved once per normalisation."""
         if normalisation not in self._modes:
@@ -86,57 +84,77 @@ class StructuralModel:
         """Exact damped modes (state-space), aligned with :meth:`modes`."""
         return damped_modes(self.M, self.K, self.C, self.modes())
 
-    def platform_shapes(self, normalisation: Normalisation = "unit") -> np.ndarray:
+    def platform_shapes(self, *, normalisation: Normalisation = "unit") -> np.ndarray:
         """Mode shapes as platform motions ``q`` (6 x n)."""
-        return self.basis @ self.modes(normalisation).shapes
+        return self.basis @ self.modes(normalisation=normalisation).shapes
 
     def free_response(
-        self, t: np.ndarray, x0: np.ndarray, v0: np.ndarray | None = None, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
+        self,
+        t: np.ndarray,
+        x0: np.ndarray,
+        v0: np.ndarray | None = None,
+        *,
+        gravity: bool = True,
+        clearance: bool = True,
+        normalisation: Normalisation = "unit",
     ) -> response.ModalResponse:
         """Free vibration by modal superposition (Eq. 42) about the static equilibrium."""
-        return response.free_response(self.modes(normalisation), t, x0, v0, self.static_force(gravity, clearance))
+        return response.free_response(self.modes(normalisation=normalisation), t, x0, v0, self.static_force(gravity=gravity, clearance=clearance))
 
     def forced_response(
-        self, t: np.ndarray, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
+        self, t: np.ndarray, amplitude: np.ndarray, frequency: float, *, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
     ) -> response.ModalResponse:
         """Steady response to ``amplitude cos(frequency t)`` (rad/s) plus the static forces (Eq. 43)."""
-        return response.forced_steady_state(self.modes(normalisation), t, amplitude, frequency, self.static_force(gravity, clearance))
+        return response.forced_steady_state(
+            self.modes(normalisation=normalisation), t, amplitude, frequency, self.static_force(gravity=gravity, clearance=clearance)
+        )
 
     def integrate(
         self,
         t: np.ndarray,
         x0: np.ndarray,
         v0: np.ndarray | None = None,
+        *,
         gravity: bool = True,
         clearance: bool = True,
         amplitude: np.ndarray | None = None,
         frequency: float = 0.0,
     ) -> np.ndarray:
         """Direct time integration of the matrix equation (check of the modal responses)."""
-        return response.integrate_response(self.M, self.C, self.K, t, x0, v0, self.static_force(gravity, clearance), amplitude, frequency)
+        return response.integrate_response(self.M, self.C, self.K, t, x0, v0, self.static_force(gravity=gravity, clearance=clearance), amplitude, frequency)
 
-    def vri(self, options: vri.VriOptions | None = None, **settings: Any) -> dict[str, float]:
-        """Local free-vibration VRI (Eq. 51-52) per platform direction, named
-        ``about_x about_y about_z along_x along_y along_z``.
+    def vri(
+        self,
+        *,
+        normalisation: Normalisation = "unit",
+        gravity: bool = True,
+        clearance: bool = True,
+        offset: Offset = "subtract",
+        c1: float = 1.0,
+        c2: float = 1.0,
+    ) -> vri.VriArray:
+        """Local free-vibration VRI (Eq. 51-52) per platform direction, as a
+        :class:`~spm_vib.vibration.vri.VriArray` (``about_x about_y about_z along_x along_y along_z``).
 
         Args:
-            options: the VRI settings (:class:`~spm_vib.vibration.vri.VriOptions`); default all defaults.
-            settings: fields of :class:`~spm_vib.vibration.vri.VriOptions` to change
-                (``c1``, ``c2``, ``gravity``, ``clearance``, ``offset``, ``normalisation``).
+            normalisation: of the mode shapes, ``"unit"`` or ``"mass"`` (the VRI depends on it).
+            gravity, clearance: include their static offsets.
+            offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
+            c1, c2: sizes of the initial displacement (m or rad) and velocity (m/s or rad/s).
         """
-        options = dataclasses.replace(options or vri.VriOptions(), **settings)
-        modes = self.modes(options.normalisation)
+        options = vri.VriOptions(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
+        modes = self.modes(normalisation=options.normalisation)
         try:
-            return vri.named(vri.free_vri(modes, self.basis, self.static_force(options.gravity, options.clearance), options))
+            return vri.named(vri.free_vri(modes, self.basis, self.static_force(gravity=options.gravity, clearance=options.clearance), options))
         except ModelError as error:
             raise at_pose(error, self.label) if self.label else error from None
 
     def forced_vri(
-        self, amplitude: np.ndarray, frequency: float, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
-    ) -> dict[str, float]:
+        self, amplitude: np.ndarray, frequency: float, *, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
+    ) -> vri.VriArray:
         """Local forced-vibration VRI (Eq. 54) for a generalised force amplitude at ``frequency`` (rad/s)."""
-        modes = self.modes(normalisation)
-        return vri.named(vri.forced_vri(modes, self.basis, amplitude, frequency, self.static_force(gravity, clearance)))
+        modes = self.modes(normalisation=normalisation)
+        return vri.named(vri.forced_vri(modes, self.basis, amplitude, frequency, self.static_force(gravity=gravity, clearance=clearance)))
 
 
 @dataclass(frozen=True)
@@ -177,11 +195,11 @@ class VibrationModel(StructuralModel):
         stack, row = self.kinematics_source
         return stack.at(row)
 
-    def structural(self, kind: ModelKind) -> StructuralModel:
+    def structural(self, model: ModelKind) -> StructuralModel:
         """The ``"overall"`` model (this one), the ``"ideal"`` one (:meth:`ideal`) or the
         ``"compliant"`` one (:meth:`compliant`)."""
-        check_choice("model", kind, MODEL_KINDS)
-        return {"overall": lambda: self, "ideal": self.ideal, "compliant": self.compliant}[kind]()
+        check_choice("model", model, MODEL_KINDS)
+        return {"overall": lambda: self, "ideal": self.ideal, "compliant": self.compliant}[model]()
 
     def compliant(self) -> StructuralModel:
         """The compliant (virtual-joint) model of the same spec at the same configuration
@@ -399,18 +417,22 @@ MIN_STIFFNESS_SCALE, MAX_STIFFNESS_SCALE = 1e-12, 1e12
 def vibration_model(
     mechanism: Mechanism,
     pose: Target | None = None,
+    *,
     rows: Rows = "paper",
-    gravity: np.ndarray = GRAVITY,
+    metric: Metric = "mechanism",
+    gravity: bool | np.ndarray = True,
     initial_q: np.ndarray | None = None,
     constraint_stiffness_scale: float = 1.0,
     configuration: Configuration | None = None,
-    metric: Metric = "mechanism",
 ) -> VibrationModel:
     """Assemble ``mechanism`` at ``pose`` (default home) and form its overall vibration model.
 
     Args:
+        pose: a :class:`~spm_vib.base.pose.Pose` or a mapping of some of the robot's
+            coordinates; those left out keep their home values (:func:`~spm_vib.mechanism.assembly.check_target`).
         rows: ``"paper"`` or ``"reciprocal"`` deformation rows (:mod:`spm_vib.mechanism.wrench_system`).
-        gravity: m/s^2 (zero to switch gravity off).
+        gravity: the gravity the robot feels: ``True`` (:data:`~spm_vib.mechanism.dynamics.GRAVITY`,
+            9.81 m/s^2 along the world's -z), ``False`` (none) or a world vector (m/s^2).
         initial_q: warm start for the assembly.
         constraint_stiffness_scale: factor on every constraint wrench's stiffness (a large
             value approaches the ideal model).
@@ -444,19 +466,24 @@ def _spec_wrench_parameters(mechanism: Mechanism) -> tuple[np.ndarray, np.ndarra
 _wrench_parameters = per_mechanism(_spec_wrench_parameters)
 
 
-def _checked_arguments(gravity: np.ndarray, constraint_stiffness_scale: float, rows: Rows) -> np.ndarray:
-    """Gravity (3,) as an array, after checking it and the other whole-model arguments.
+def _checked_arguments(gravity: bool | np.ndarray, constraint_stiffness_scale: float, rows: Rows) -> np.ndarray:
+    """Gravity (3,) as an array (``True``: :data:`GRAVITY`, ``False``: zero), after checking it
+    and the other whole-model arguments.
 
     Raises:
-        InvalidArgumentError: gravity not three finite numbers or above :data:`MAX_GRAVITY`, a
-            stiffness scale that is not a finite positive number, unknown rows.
+        InvalidArgumentError: gravity not a bool nor three finite numbers, or above
+            :data:`MAX_GRAVITY`; a stiffness scale that is not a finite positive number; unknown rows.
     """
+    if isinstance(gravity, (bool, np.bool_)):
+        gravity = GRAVITY.copy() if gravity else np.zeros(3)
     try:
         gravity = np.asarray(gravity, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}") from None
+        raise InvalidArgumentError(
+            f"gravity must be True, False or three finite numbers (m/s^2), got {shown(gravity)}", field="gravity", value=gravity
+        ) from None
     if gravity.shape != (3,) or not np.all(np.isfinite(gravity)):
-        raise InvalidArgumentError(f"gravity must be three finite numbers (m/s^2), got {gravity!r}")
+        raise InvalidArgumentError(f"gravity must be True, False or three finite numbers (m/s^2), got {shown(gravity)}", field="gravity", value=gravity)
     size = math.hypot(*gravity.tolist())  # |g|, without overflow
     if size > MAX_GRAVITY:
         raise InvalidArgumentError(f"gravity of {size:.3g} m/s^2 is implausible (at most {MAX_GRAVITY:g} m/s^2, 100 g)")

@@ -26,6 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..base.options import ModelKind
+from .model import VibrationModel
+
 __all__ = ["ParametrisedModel", "parametrised_model"]
 
 
@@ -88,29 +91,30 @@ def _root(inertia: np.ndarray) -> np.ndarray:
     return np.sqrt(np.clip(values, 0.0, None))[:, None] * vectors.T
 
 
-def parametrised_model(model, kind: str = "overall") -> ParametrisedModel:
-    """The model ``kind`` of ``model`` (a :class:`~spm_vib.vibration.model.VibrationModel`) split by parameter.
+def parametrised_model(vibration: VibrationModel, *, model: ModelKind = "overall") -> ParametrisedModel:
+    """The ``model`` (``"overall"``, ``"ideal"`` or ``"compliant"``) of ``vibration`` (a
+    :class:`~spm_vib.vibration.model.VibrationModel`) split by parameter.
 
     Raises:
-        InvalidArgumentError: unknown ``kind``.
+        InvalidArgumentError: unknown ``model``.
     """
-    structural = model.structural(kind)
-    rigid = np.zeros(len(model.wrench_names), dtype=bool)
-    bodies = model.kinematics.bodies
-    if kind == "compliant":  # each body's twist per compliant coordinate
-        parts = model.compliant_parts
+    structural = vibration.structural(model)
+    rigid = np.zeros(len(vibration.wrench_names), dtype=bool)
+    bodies = vibration.kinematics.bodies
+    if model == "compliant":  # each body's twist per compliant coordinate
+        parts = vibration.compliant_parts
         bodies = [dataclasses.replace(b, twist_map=twist_map) for b, twist_map in zip(bodies, parts.body_twist_maps[0])]
         T, rows = np.eye(structural.n), parts.strain_rows[0]
     else:
-        T = np.eye(6) if kind == "overall" else structural.basis
-        rows = model.J @ T
-        if kind == "ideal":
-            rigid = ~model.is_actuation
+        T = np.eye(6) if model == "overall" else structural.basis
+        rows = vibration.J @ T
+        if model == "ideal":
+            rigid = ~vibration.is_actuation
             rows = np.where(rigid[:, None], 0.0, rows)
     bodies = [b for b in bodies if b.mass > 0.0]
     names = tuple(b.name for b in bodies)
     masses = np.array([b.mass for b in bodies])
-    R0 = model.mechanism.robot_axes
+    R0 = vibration.mechanism.robot_axes
     com_maps = np.array([R0.T @ b.com_velocity_map @ T for b in bodies])
     kinetic = []
     for b in bodies:
@@ -119,11 +123,11 @@ def parametrised_model(model, kind: str = "overall") -> ParametrisedModel:
     kinetic = np.array(kinetic)
     M_rest = structural.M - np.einsum("b,bij,bik->jk", masses, com_maps, com_maps)
     return ParametrisedModel(
-        kind=kind,
-        wrench_names=model.wrench_names,
-        stiffness=model.stiffness.copy(),
-        damping=model.damping.copy(),
-        clearance=model.clearance.copy(),
+        kind=model,
+        wrench_names=vibration.wrench_names,
+        stiffness=vibration.stiffness.copy(),
+        damping=vibration.damping.copy(),
+        clearance=vibration.clearance.copy(),
         rigid=rigid,
         strain_rows=rows,
         body_names=names,
@@ -131,6 +135,6 @@ def parametrised_model(model, kind: str = "overall") -> ParametrisedModel:
         com_maps=com_maps,
         kinetic_maps=kinetic,
         M_rest=M_rest,
-        gravity=model.mechanism.robot_axes.T @ model.gravity,
+        gravity=vibration.mechanism.robot_axes.T @ vibration.gravity,
         basis=structural.basis,
     )

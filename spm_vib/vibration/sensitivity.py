@@ -40,6 +40,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..base.errors import InvalidArgumentError
+from ..base.options import ModelKind
+from .model import VibrationModel
 from .modes import REPEATED_TOLERANCE, undamped_modes
 from .parameters import ParametrisedModel, parametrised_model
 from .vri import free_vri
@@ -183,20 +185,20 @@ def _rebuilt_model(model, robot: str, overrides: dict):
     return vibration_model(mech, target, rows=model.rows, gravity=model.gravity, metric=model.metric)
 
 
-def sensitivity(model, kind: str = "overall", builder: str | None = None, parameters: Sequence[str] | None = None) -> Sensitivity:
-    """Derivatives of the frequencies and the VRI of ``model.structural(kind)`` (module docstring).
+def sensitivity(vibration: VibrationModel, *, model: ModelKind = "overall", builder: str | None = None, parameters: Sequence[str] | None = None) -> Sensitivity:
+    """Derivatives of the frequencies and the VRI of ``vibration.structural(model)`` (module docstring).
 
     Args:
-        model: a :class:`~spm_vib.vibration.model.VibrationModel`.
+        vibration: a :class:`~spm_vib.vibration.model.VibrationModel`.
         builder: the bundled robot to rebuild for builder parameters (``None``: none).
         parameters: builder parameters (default :func:`builder_parameters` of ``builder``).
 
     Raises:
-        InvalidArgumentError: unknown ``kind``, builder robot or parameter.
+        InvalidArgumentError: unknown ``model``, builder robot or parameter.
     """
-    parts = parametrised_model(model, kind)
-    structural = model.structural(kind)
-    modes = structural.modes("mass")
+    parts = parametrised_model(vibration, model=model)
+    structural = vibration.structural(model)
+    modes = structural.modes(normalisation="mass")
     w2 = modes.omega**2
     phi = modes.shapes
     clusters = _clusters(w2)
@@ -208,7 +210,7 @@ def sensitivity(model, kind: str = "overall", builder: str | None = None, parame
     d_vri: list[np.ndarray] = []
     splits: list[str] = []
     units = {"force": ("N/m", "N s/m"), "torque": ("N m/rad", "N m s/rad")}
-    for i, wrench in enumerate(model.mechanism.wrenches):
+    for i, wrench in enumerate(vibration.mechanism.wrenches):
         k_unit, c_unit = units["force" if wrench.is_force else "torque"]
         R = parts.strain_rows[i]
         derivative, split = _eigenvalue_derivatives(phi, w2, np.outer(R, R), zero, clusters)
@@ -219,7 +221,7 @@ def sensitivity(model, kind: str = "overall", builder: str | None = None, parame
         d_w2.append(derivative)
         d_vri.append(np.full(6, np.nan) if split else vri)
         splits += [name] if split else []
-    for i, wrench in enumerate(model.mechanism.wrenches):
+    for i, wrench in enumerate(vibration.mechanism.wrenches):
         _, c_unit = units["force" if wrench.is_force else "torque"]
         h = STEP * max(parts.damping[i], 1.0)
         vri = (_vri(parts, damping=_perturbed(parts.damping, i, h)) - _vri(parts, damping=_perturbed(parts.damping, i, -h))) / (2 * h)
@@ -241,9 +243,9 @@ def sensitivity(model, kind: str = "overall", builder: str | None = None, parame
         for parameter in parameters if parameters is not None else builder_parameters(builder):
             _, value = _override(builder, parameter, 0.0)
             h = BUILDER_STEP * abs(value) if value != 0.0 else BUILDER_STEP
-            sides = [_rebuilt_model(model, builder, _override(builder, parameter, s * h)[0]).structural(kind) for s in (1.0, -1.0)]
+            sides = [_rebuilt_model(vibration, builder, _override(builder, parameter, s * h)[0]).structural(model) for s in (1.0, -1.0)]
             if any(s.n != n for s in sides):
-                raise InvalidArgumentError(f"builder parameter {parameter!r} changes the number of modes of the {kind} model")
+                raise InvalidArgumentError(f"builder parameter {parameter!r} changes the number of modes of the {model} model")
             f = [s.modes().frequencies_hz for s in sides]
             split = any(len(c) > 1 and np.ptp(fs[c] ** 2) > REPEATED_TOLERANCE * np.max(fs[c] ** 2) for c in clusters for fs in f)
             name = f"builder:{parameter}"
@@ -252,7 +254,7 @@ def sensitivity(model, kind: str = "overall", builder: str | None = None, parame
             d_vri.append(np.full(6, np.nan) if split else (np.array(list(sides[0].vri().values())) - np.array(list(sides[1].vri().values()))) / (2 * h))
             splits += [name] if split else []
     return Sensitivity(
-        model=kind,
+        model=model,
         frequencies_hz=modes.frequencies_hz,
         vri=base_vri,
         parameters=tuple(rows),

@@ -31,6 +31,8 @@ import numpy as np
 
 from ..base.conventions import RANK_RATIO
 from ..base.errors import InvalidArgumentError
+from ..base.options import ModelKind
+from .model import VibrationModel
 from .modes import orient_columns
 from .tool_point import PlatformPoint, platform_point
 
@@ -95,8 +97,8 @@ def _principal(block: np.ndarray, reference: float) -> PrincipalStiffness:
     return PrincipalStiffness(values[order], orient_columns(vectors[:, order]))
 
 
-def tool_stiffness(model, kind: str = "overall", point: np.ndarray | None = None) -> ToolStiffness:
-    """Stiffness and compliance of ``model.structural(kind)`` at ``point`` (platform frame, m;
+def tool_stiffness(vibration: VibrationModel, *, model: ModelKind = "overall", point: np.ndarray | None = None) -> ToolStiffness:
+    """Stiffness and compliance of ``vibration.structural(model)`` at ``point`` (platform frame, m;
     default the tool point).
 
     Rank and rigid directions are judged on the compliance made homogeneous with the robot's
@@ -104,18 +106,18 @@ def tool_stiffness(model, kind: str = "overall", point: np.ndarray | None = None
     ``m / L``), so rad and m are not compared directly.
 
     Args:
-        model: a :class:`~spm_vib.vibration.model.VibrationModel`.
-        kind: ``"overall"``, ``"ideal"`` or ``"compliant"``.
+        vibration: a :class:`~spm_vib.vibration.model.VibrationModel`.
+        model: ``"overall"``, ``"ideal"`` or ``"compliant"``.
 
     Raises:
-        InvalidArgumentError: unknown ``kind`` or a bad ``point``.
+        InvalidArgumentError: unknown ``model`` or a bad ``point``.
     """
-    structural = model.structural(kind)
-    where = platform_point(model, point)
+    structural = vibration.structural(model)
+    where = platform_point(vibration, point)
     B = structural.basis
     compliance = where.A @ B @ np.linalg.solve(structural.K, B.T) @ where.A.T
     compliance = 0.5 * (compliance + compliance.T)
-    length = model.mechanism.characteristic_length
+    length = vibration.mechanism.characteristic_length
     weight = np.array([length] * 3 + [1.0] * 3)
     homogeneous = compliance * weight[:, None] * weight[None, :]  # m/N throughout
     U, s, _ = np.linalg.svd(homogeneous)
@@ -124,7 +126,7 @@ def tool_stiffness(model, kind: str = "overall", point: np.ndarray | None = None
     mobility, _ = np.linalg.qr(mobility)
     stiffness = mobility @ np.linalg.inv(mobility.T @ compliance @ mobility) @ mobility.T
     return ToolStiffness(
-        model=kind,
+        model=model,
         point=where,
         compliance=compliance,
         stiffness=0.5 * (stiffness + stiffness.T),

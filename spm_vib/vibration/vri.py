@@ -19,6 +19,7 @@ so the VRI is reproducible and does not change when the robot is moved or turned
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -33,6 +34,7 @@ from .response import modal_receptances
 __all__ = [
     "MAX_INITIAL_CONDITION",
     "OFFSET_MODES",
+    "VriArray",
     "VriOptions",
     "VriStack",
     "forced_vri",
@@ -78,9 +80,51 @@ class VriOptions:
         check_choice("normalisation", self.normalisation, NORMALISATIONS)
 
 
-def named(values: np.ndarray) -> dict[str, float]:
-    """The six per-direction values keyed by :data:`~spm_vib.base.conventions.DIRECTION_NAMES`."""
-    return dict(zip(DIRECTION_NAMES, (float(v) for v in values)))
+class VriArray(np.ndarray):
+    """VRI values per platform direction, the last axis in :data:`~spm_vib.base.conventions.DIRECTION_NAMES`
+    order: shape (6,) at one pose, (N, 6) over a sweep's poses (dimensionless: Eq. 51-55).
+
+    An array in every respect, whose directions also index it by name: ``vri["along_z"]`` is
+    the value at one pose and the column of a sweep; :meth:`keys`, :meth:`values`,
+    :meth:`items` and :meth:`as_dict` read it as a mapping of direction to value (``dict(vri)``
+    works too). Iterating it iterates the array, as for any array.
+    """
+
+    directions: tuple[str, ...] = DIRECTION_NAMES
+
+    def __new__(cls, values: Any) -> VriArray:
+        array = np.asarray(values, dtype=float)
+        if array.shape[-1:] != (len(DIRECTION_NAMES),):
+            raise InvalidArgumentError(f"a VRI has {len(DIRECTION_NAMES)} directions on its last axis, got shape {array.shape}")
+        return array.view(cls)
+
+    def __getitem__(self, key: Any) -> Any:
+        if isinstance(key, str):
+            check_choice("direction", key, DIRECTION_NAMES)
+            column = np.asarray(self)[..., DIRECTION_NAMES.index(key)]
+            return float(column) if column.ndim == 0 else column
+        return super().__getitem__(key)
+
+    def keys(self) -> tuple[str, ...]:
+        """The directions, in order."""
+        return DIRECTION_NAMES
+
+    def values(self) -> list[Any]:
+        """The values in direction order: floats at one pose, columns over a sweep."""
+        return [self[name] for name in DIRECTION_NAMES]
+
+    def items(self) -> list[tuple[str, Any]]:
+        """``(direction, value)`` pairs: floats at one pose, columns over a sweep."""
+        return [(name, self[name]) for name in DIRECTION_NAMES]
+
+    def as_dict(self) -> dict[str, Any]:
+        """The values keyed by direction (floats at one pose; plain arrays over a sweep)."""
+        return dict(self.items())
+
+
+def named(values: np.ndarray) -> VriArray:
+    """The six per-direction values as a :class:`VriArray`."""
+    return VriArray(values)
 
 
 def _direction_weights(platform_shapes: np.ndarray) -> np.ndarray:
