@@ -601,7 +601,7 @@ def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.n
 
     Raises:
         PoseOutsideWorkspaceError, UnreachablePoseError, SingularPoseError: naming the pose and,
-        where one is at fault, the chain and joint.
+            where one is at fault, the chain and joint.
     """
     check_mechanism(mechanism)
     target = mechanism.spec.home_pose if target is None else target
