@@ -26,7 +26,12 @@ rates, less sensitive to other loads, are printed beside wall-clock ones):
 - peak memory of a sweep at 10^2 .. 10^5 poses (each in a fresh process: max resident set
   size growth over the loaded robot; the poses go in chunks of ``spm_vib.sweeps.sweep.CHUNK_SIZE``).
 
-    python benchmarks/pipeline.py [--runs 5] [--memory-max 100000] [--profile]
+    python benchmarks/pipeline.py [--runs 5] [--memory-max 100000] [--profile] [--markdown FILE]
+
+``--markdown FILE`` also writes the printed report, with the date and the command, as the
+Markdown file that the documentation site's benchmarks page includes
+(``docs/_generated/benchmark_run.md``): the site shows the last run made, never one made by the
+site's build (a run takes minutes and wants an idle machine).
 
 Not a test: numbers depend on the machine.
 """
@@ -39,6 +44,8 @@ for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", 
     os.environ[_variable] = "1"  # one core per process: before numpy (and its BLAS) is imported
 
 import argparse
+import datetime
+import io
 import json
 import platform
 import resource
@@ -238,11 +245,39 @@ def memory(name: str, sizes: list[int]) -> list[dict]:
     return rows
 
 
+class _Tee(io.TextIOBase):
+    """Standard output that is also kept, for ``--markdown``."""
+
+    def __init__(self, stream) -> None:
+        self.stream, self.kept = stream, io.StringIO()
+
+    def write(self, text: str) -> int:
+        self.kept.write(text)
+        return self.stream.write(text)
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+
+def write_markdown(path: str, report: str, argv: list[str]) -> None:
+    """The report as the Markdown file the benchmarks page includes."""
+    when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    command = " ".join(["python", "benchmarks/pipeline.py", *argv])
+    text = (
+        f"<!-- written by {command}; do not edit: run it again -->\n"
+        f"Run of {when}, `{command}`, on the machine its first lines describe:\n\n"
+        f"```text\n{report.rstrip()}\n```\n"
+    )
+    with open(path, "w", encoding="utf-8") as handle:
+        handle.write(text)
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5, help="timed runs; medians are reported (default 5)")
     parser.add_argument("--memory-max", type=int, default=100000, help="largest sweep of the memory table (default 1e5)")
     parser.add_argument("--profile", action="store_true", help="print a pyinstrument profile of one Tricept sweep")
+    parser.add_argument("--markdown", metavar="FILE", help="also write the report as Markdown (the site's docs/_generated/benchmark_run.md)")
     parser.add_argument("--memory-child", nargs=2, help=argparse.SUPPRESS)
     parser.add_argument("--scaling-child", nargs=2, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -254,6 +289,8 @@ def main(argv: list[str] | None = None) -> None:
         return
     if args.runs < 1:
         parser.error("--runs must be >= 1")
+    if args.markdown:
+        sys.stdout = _Tee(sys.stdout)
     print("machine:")
     for key, value in machine().items():
         print(f"  {key:10s} {value}")
@@ -320,6 +357,9 @@ def main(argv: list[str] | None = None) -> None:
         profiler.stop()
         print(profiler.output_text(unicode=False, color=False))
     sys.stdout.flush()
+    if args.markdown:
+        write_markdown(args.markdown, sys.stdout.kept.getvalue(), sys.argv[1:] if argv is None else argv)
+        sys.stdout = sys.stdout.stream
 
 
 if __name__ == "__main__":
