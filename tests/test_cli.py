@@ -28,6 +28,8 @@ from spm_vib.base.conventions import DIRECTION_NAMES
 from spm_vib.base.pose import pose_coordinates
 from spm_vib.description.catalog import robot_spec_path
 
+pytestmark = pytest.mark.slow  # every test runs spm-vib in a subprocess
+
 COMMANDS = ("modes", "response", "map", "show", "check")
 _PARALLEL = 4
 _TIMEOUT = 240

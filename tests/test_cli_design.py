@@ -15,11 +15,14 @@ import json
 
 import numpy as np
 import pinocchio as pin
+import pytest
 from _perturbed import perturbed_model
 from _statics import static_deflection
 from test_cli import _assert_user_error, run_many
 
 import spm_vib
+
+pytestmark = pytest.mark.slow  # runs spm-vib in subprocesses
 
 
 def test_design_commands(tmp_path):

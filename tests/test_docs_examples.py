@@ -45,6 +45,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow  # runs every example of the docs
+
 ROOT = Path(__file__).resolve().parents[1]
 RUN = {"python", "sh", "console"}
 REFUSED = {"bash", "shell", "py", "pycon", "python3", "zsh"}

@@ -58,6 +58,7 @@ def test_receptance_and_accelerance_equal_the_direct_harmonic_solve(name):
             assert np.sum(np.abs(result.frequency_hz - f_d) <= zeta * f_d) >= 10, (f_d, zeta)
 
 
+@pytest.mark.slow
 def test_receptance_equals_the_steady_state_of_a_time_integration():
     model = spm_vib.vibration_model(robot("tricept"))
     A = _tool_map(model)

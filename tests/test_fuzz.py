@@ -38,6 +38,7 @@ def process_runs(tmp_path_factory) -> list[tuple[_fuzz.CliCase, _fuzz.CliRun]]:
     return list(zip(cases, _fuzz.run_cli_processes(cases, root, parallel=4)))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("index", range(N_BATCH_CASES))
 def test_cli_case(batch_runs, index):
     case, run = batch_runs[index]
@@ -45,6 +46,7 @@ def test_cli_case(batch_runs, index):
     assert not problems, (case.kind, case.argv, problems, run.stderr[-600:])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("index", range(len(_fuzz.CLI_GENERATORS)))
 def test_cli_case_as_its_own_process(process_runs, index):
     case, run = process_runs[index]
@@ -53,6 +55,7 @@ def test_cli_case_as_its_own_process(process_runs, index):
     assert run.status >= 0, f"killed by signal {-run.status}"
 
 
+@pytest.mark.slow
 def test_every_class_is_drawn(batch_runs):
     drawn = {case.kind.split(" (")[0].split(" --")[0] for case, _ in batch_runs}
     for name in _fuzz.CLI_GENERATORS:

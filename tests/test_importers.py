@@ -26,6 +26,8 @@ import spm_vib
 from spm_vib.base.errors import DescriptionError
 from spm_vib.importers import import_robot
 
+pytestmark = pytest.mark.slow  # imports robots and runs spm-vib import
+
 TOLERANCE = 1e-9
 
 

@@ -11,6 +11,7 @@ no cycle, not even through imports made only for type checkers.
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 import spm_vib
@@ -78,6 +79,7 @@ def _exists(module: str) -> bool:
     return (PACKAGE / relative).with_suffix(".py").is_file() or (PACKAGE / relative / "__init__.py").is_file()
 
 
+@functools.cache  # every test reads the same files: parse them once
 def _graph(typing_too: bool = False) -> dict[str, set[str]]:
     return {_module_name(p): _imports(p, _module_name(p), typing_too) for p in sorted(PACKAGE.rglob("*.py"))}
 

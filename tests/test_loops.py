@@ -170,6 +170,7 @@ def test_bundled_delta_against_the_closed_form_and_the_joint_by_joint_model():
     np.testing.assert_allclose(model.compliant().modes().frequencies_hz, _delta.compliant_reference_frequencies(delta), rtol=TOLERANCE, atol=0)
 
 
+@pytest.mark.slow
 def test_bundled_delta_passes_every_applicable_check():
     from spm_vib.checks.cross_checks import run_checks
 

@@ -30,6 +30,7 @@ def _log_derivative(name, where, kind, **change):
     return (plus - minus) / (2 * EPS) / omega2(name, where, kind)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("name", ROBOT_NAMES)
 def test_strain_and_kinetic_shares_are_log_derivatives_of_the_frequencies(name, kind):
@@ -49,6 +50,7 @@ def test_strain_and_kinetic_shares_are_log_derivatives_of_the_frequencies(name, 
         np.testing.assert_allclose(energy.kinetic[b], expected, atol=TOLERANCE, err_msg=body)
 
 
+@pytest.mark.slow
 def test_tricept_home_repeated_eigenspaces_share_sums_and_the_first_mode_lives_in_the_passive_leg():
     """At home (frequencies 1-2 and 5-6 repeated) the share sums over each eigenspace equal the
     derivative of the sum of its w^2 (a smooth function). And the issue's claim: the first mode's

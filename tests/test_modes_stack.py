@@ -44,6 +44,7 @@ def _stack(rng: np.random.Generator, N: int, n: int) -> tuple[np.ndarray, np.nda
     return M, K, C
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", [1, 6, 11])
 def test_stack_matches_scipy_generalised_eigh_per_pose(n):
     """Reference: ``scipy.linalg.eigh(K_i, M_i)`` per pose of a seeded random SPD stack.

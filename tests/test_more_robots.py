@@ -84,6 +84,7 @@ def test_loads_by_name_with_its_wrench_system(name):
     assert locked == {(c.name, j) for c in mechanism.spec.chains for j in c.actuated}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", MORE_ROBOT_NAMES)
 def test_compliant_frequencies_equal_the_independent_pinocchio_model(name):
     expected = _reference(name).frequencies_hz
@@ -92,6 +93,7 @@ def test_compliant_frequencies_equal_the_independent_pinocchio_model(name):
     np.testing.assert_allclose(compliant.modes().frequencies_hz, expected, rtol=TOLERANCE, atol=0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", MORE_ROBOT_NAMES)
 def test_ideal_frequencies_equal_the_reference_with_rigid_constraints(name):
     expected = _reference(name, rigid_constraints=True).frequencies_hz
@@ -124,6 +126,7 @@ def test_every_wrench_is_reciprocal_to_its_chain_across_the_workspace(name):
         check_wrench_reciprocity(case.kin)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", MORE_ROBOT_NAMES)
 def test_check_has_no_failure(name):
     checks = run_checks(robot(name))
@@ -155,6 +158,7 @@ def _six_of_eight(tmp_path, passive: tuple[int, int]) -> spm_vib.Mechanism:
     return spm_vib.load_robot(write_robot_copy(tmp_path / f"passive_{passive[0]}{passive[1]}", "ups8", spec, urdf))
 
 
+@pytest.mark.slow
 def test_six_of_eight_actuators_is_a_different_robot(tmp_path):
     """Every choice of six actuators out of eight: either the six wrenches are singular (spm_vib
     refuses the model, and the reference stiffness has a null direction too), or the robot's
@@ -178,6 +182,7 @@ def test_six_of_eight_actuators_is_a_different_robot(tmp_path):
     assert singular and regular  # both kinds occur in this layout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [*MORE_ROBOT_NAMES, "delta"])
 def test_new_robots_go_through_sweeps_and_the_viewer(name, tmp_path):
     """Each new bundled robot sweeps a 2 x 2 workspace grid with every pose ok and each pose's

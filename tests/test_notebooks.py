@@ -39,6 +39,8 @@ import spm_vib
 from spm_vib import DIRECTION_NAMES, load_description, load_robot, vibration_model
 from spm_vib.description.builder import build_robot
 
+pytestmark = [pytest.mark.slow, pytest.mark.notebook]  # executes the notebooks
+
 NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 NOTEBOOKS = ("01_four_applications", "02_tricept_experiment", "03_vri_workspace", "04_your_own_robot", "05_tricept_designer")
 #: The paper's applications I-IV, the robots of notebook 01.

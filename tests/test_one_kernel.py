@@ -155,6 +155,7 @@ def test_unreachable_and_singular_poses_keep_their_reasons():
     _compare(result, _per_pose(mechanism, targets))
 
 
+@pytest.mark.slow
 def test_chunks_start_from_home():
     """Across a chunk boundary the sweep equals the per-pose API started as documented."""
     mechanism = robot("tricept")

@@ -543,6 +543,7 @@ def state_space_damping(M: np.ndarray, K: np.ndarray, C: np.ndarray) -> tuple[np
     return np.sort(frequencies), np.sort(ratios), real.size // 2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model_kind", CLI_MODELS)
 def test_cli_modes_json_fields_belong_to_the_chosen_model(cli_runs, model_kind):
     """``spm-vib modes tricept --model M --normalise N --json`` for each model and both
@@ -605,6 +606,7 @@ def test_cli_modes_json_fields_belong_to_the_chosen_model(cli_runs, model_kind):
     assert np.max(np.abs(vris["unit"] - vris["mass"])) > 0.1 * vris["unit"].max()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model_kind", CLI_MODELS)
 def test_cli_map_normalise_changes_the_vri(cli_runs, model_kind):
     """``spm-vib map tricept --grid 2 --model M --normalise N --out F.npz``: the saved VRI of

@@ -41,6 +41,7 @@ def _central(fn, name, where, kind, value, eps, **change):
     return (fn(name, where, kind, factor=1 + eps, **change) - fn(name, where, kind, factor=1 - eps, **change)) / (2 * eps * value)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("name", ROBOT_NAMES)
 def test_frequency_derivatives_equal_central_differences(name, kind):
@@ -59,6 +60,7 @@ def test_frequency_derivatives_equal_central_differences(name, kind):
         np.testing.assert_allclose(row, expected, rtol=0, atol=1e-5 * max(np.max(np.abs(expected)), 1e-12), err_msg=p.name)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ROBOT_NAMES)
 def test_vri_derivatives_equal_central_differences(name):
     result = sensitivity(perturbed_model(name, "workspace"), model="overall")
@@ -88,6 +90,7 @@ def test_repeated_frequencies_get_the_one_sided_derivatives():
     assert np.all(np.isfinite(result.d_vri[result.row("mass:platform")]))  # keeps the symmetry
 
 
+@pytest.mark.slow
 def test_builder_parameter_derivatives_equal_a_wider_central_difference():
     model = spm_vib.vibration_model(spm_vib.load_robot("tricept"))
     result = sensitivity(model, model="overall", builder="tricept", parameters=["platform_radius", "platform.mass"])

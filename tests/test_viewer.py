@@ -24,6 +24,8 @@ from spm_vib.base.errors import InvalidArgumentError
 from spm_vib.description.catalog import robot_spec_path
 from spm_vib.display import viewer
 
+pytestmark = pytest.mark.slow  # builds animations; some drive Chromium
+
 ARTIFACTS = Path(__file__).parent / "artifacts"
 
 
@@ -163,6 +165,7 @@ def _robot_pixels(png: bytes) -> tuple[np.ndarray, int]:
     return image, int(np.count_nonzero(saturation > 60))
 
 
+@pytest.mark.browser
 def test_static_html_mode_shape_in_chromium(gough, browser, tmp_path):
     page = tmp_path / "gough_stewart_mode1.html"
     animation = viewer.write_static_html(page, gough, mode=1)
@@ -228,6 +231,7 @@ def test_live_viewer_serves_the_scene(tricept):
     session.close()  # idempotent
 
 
+@pytest.mark.browser
 def test_live_viewer_in_chromium(gough, browser):
     with viewer.MeshcatSession() as session:
         url = session.url
@@ -363,6 +367,7 @@ def test_sketch_keeps_simple_shapes_only_where_links_have_no_geometry(mesh_robot
     assert "platform/disc" in plain.objects() and not plain.visuals
 
 
+@pytest.mark.browser
 def test_static_html_with_meshes_in_chromium(mesh_robot, browser, tmp_path):
     mech = spm_vib.load_robot(mesh_robot)
     model = spm_vib.vibration_model(mech)

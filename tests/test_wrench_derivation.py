@@ -145,6 +145,7 @@ def test_derived_forms_hold_away_from_home():
     check_wrench_reciprocity(spm_vib.mechanism_kinematics(other, far))  # raises if a derived form is not reciprocal there
 
 
+@pytest.mark.slow
 def test_cli_wrenches_prints_and_writes_the_block(tmp_path):
     out = tmp_path / "wrenches.yaml"
     result = subprocess.run(
