@@ -7,7 +7,7 @@ its independent coordinates, a mapping from names in :data:`COORDINATE_NAMES` to
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -76,7 +76,7 @@ class Pose:
         """``[x, y, z, roll, pitch, yaw]`` (m, rad)."""
         return np.concatenate([self.position, self.rpy])
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[Callable[[tuple[float, ...]], Pose], tuple[tuple[float, ...]]]:
         """Pickled as its six floats (a process pool sends a sweep's targets: numpy arrays and
         the checks of ``__post_init__`` made that 20 us a pose, in the process that feeds the
         workers); restored as checked when made."""

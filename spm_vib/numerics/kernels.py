@@ -21,8 +21,11 @@ Pinocchio configuration, the Pinocchio reference of the compliant model) all cal
 
 from __future__ import annotations
 
+from typing import TypeAlias
+
 import numpy as np
 from numba import njit
+from numpy.typing import NDArray
 
 __all__ = [
     "CLOSURE_KINDS",
@@ -63,9 +66,39 @@ CLOSURE_KINDS = {"point": 0, "weld": 1, "revolute": 2}
 #: joints' axes, the normal of three frames' plane, a vector fixed in a frame, two frames' origins.
 AXIS_OF_JOINT, NORMAL_OF_JOINTS, NORMAL_OF_PLANE, VECTOR_IN_FRAME, FROM_FRAME_TO_FRAME = 0, 1, 2, 3, 4
 
+# Types of the arguments (numba compiles from the values; these are for readers and mypy).
+Floats: TypeAlias = NDArray[np.float64]
+Ints: TypeAlias = NDArray[np.int64]
+Bools: TypeAlias = NDArray[np.bool_]
+Three: TypeAlias = tuple[float, float, float]
+Six: TypeAlias = tuple[float, float, float, float, float, float]
+#: A rotation's nine entries row by row; with a translation's three.
+Rotation9: TypeAlias = tuple[float, float, float, float, float, float, float, float, float]
+Motion12: TypeAlias = tuple[float, float, float, float, float, float, float, float, float, float, float, float]
+#: (parents, kinds, R_place, t_place, axes, idx_q, idx_v) of :class:`~spm_vib.mechanism.tree_kinematics.TreeKinematics`.
+Tree: TypeAlias = tuple[Ints, Ints, Floats, Floats, Floats, Ints, Ints]
+#: (joint, R_frame, t_frame) of the frames the closure equations read.
+FrameTables: TypeAlias = tuple[Ints, Floats, Floats]
+#: (kind, chain, first row, columns of a, count, columns of b, count) per closure.
+Closures: TypeAlias = tuple[Ints, Ints, Ints, Ints, Ints, Ints, Ints]
+#: (code, first row, columns moving the platform frame) of the coordinates that fix the pose.
+Coordinates: TypeAlias = tuple[Ints, int, Ints]
+#: (rows, row counts, columns, column counts) of the independent blocks.
+Blocks: TypeAlias = tuple[Ints, Ints, Ints, Ints]
+#: (LU factors, pivots, regular) of every block.
+Factored: TypeAlias = tuple[Floats, Ints, Bools]
+#: (matrix, one-column right-hand side) workspaces of the largest block.
+BlockWork: TypeAlias = tuple[Floats, Floats]
+#: (q index of each unknown's column, the free-flyer's q index, its columns among the unknowns).
+Integration: TypeAlias = tuple[Ints, np.int64, Ints]
+#: (iterations, Newton tolerance, residual tolerance, rank ratio).
+Settings: TypeAlias = tuple[int, float, float, float]
+#: Joint and frame placements, screws and a closure's error (:func:`_work`).
+Work: TypeAlias = tuple[Floats, Floats, Floats, Floats, Floats, Floats]
+
 
 @njit(cache=True, inline="always")
-def _unit_quaternion(quaternion):  # pragma: no cover - compiled
+def _unit_quaternion(quaternion: Floats) -> tuple[float, float, float, float]:  # pragma: no cover - compiled
     """``quaternion`` ``[x, y, z, w]`` normalised, as four floats."""
     x, y, z, w = quaternion[0], quaternion[1], quaternion[2], quaternion[3]
     norm = np.sqrt(x * x + y * y + z * z + w * w)
@@ -73,7 +106,7 @@ def _unit_quaternion(quaternion):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _quaternion_matrix(x, y, z, w):  # pragma: no cover - compiled
+def _quaternion_matrix(x: float, y: float, z: float, w: float) -> Rotation9:  # pragma: no cover - compiled
     """The rotation of the unit quaternion ``[x, y, z, w]``, as its nine entries row by row."""
     return (
         1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
@@ -83,7 +116,7 @@ def _quaternion_matrix(x, y, z, w):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _joint_motion(kind, axis, q, i):  # pragma: no cover - compiled
+def _joint_motion(kind: int, axis: Floats, q: Floats, i: int) -> Motion12:  # pragma: no cover - compiled
     """A joint's motion at its coordinates ``q[i:]``: its rotation's nine entries row by row,
     then its translation's three (a free-flyer's ``[x y z, quaternion]``, a revolute's rotation
     by ``q[i]`` about ``axis``, a prismatic's translation by ``q[i]`` along it)."""
@@ -104,7 +137,9 @@ def _joint_motion(kind, axis, q, i):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragma: no cover - compiled
+def _pose_placements(
+    q: Floats, parents: Ints, kinds: Ints, R_place: Floats, t_place: Floats, axes: Floats, idx_q: Ints, R: Floats, t: Floats
+) -> None:  # pragma: no cover - compiled
     """World placement of every joint of one configuration ``q`` into ``R`` (nj, 3, 3), ``t`` (nj, 3):
     the parent's placement, times the joint's placement in it, times the joint's motion."""
     for a in range(3):
@@ -125,7 +160,9 @@ def _pose_placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  #
 
 
 @njit(cache=True)
-def placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragma: no cover - compiled
+def placements(
+    q: Floats, parents: Ints, kinds: Ints, R_place: Floats, t_place: Floats, axes: Floats, idx_q: Ints, R: Floats, t: Floats
+) -> None:  # pragma: no cover - compiled
     """World placement of every joint of each configuration of ``q`` (N, nq) into ``R``
     (N, nj, 3, 3) and ``t`` (N, nj, 3): Pinocchio's ``data.oMi``."""
     for k in range(q.shape[0]):
@@ -133,7 +170,7 @@ def placements(q, parents, kinds, R_place, t_place, axes, idx_q, R, t):  # pragm
 
 
 @njit(cache=True)
-def _pose_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
+def _pose_screws(R: Floats, t: Floats, kinds: Ints, axes: Floats, idx_v: Ints, S: Floats) -> None:  # pragma: no cover - compiled
     """Every velocity column's world unit screw ``[w; v_o]`` of one configuration into ``S`` (6, nv)."""
     for j in range(1, kinds.shape[0]):
         i = idx_v[j]
@@ -162,7 +199,7 @@ def _pose_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def joint_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
+def joint_screws(R: Floats, t: Floats, kinds: Ints, axes: Floats, idx_v: Ints, S: Floats) -> None:  # pragma: no cover - compiled
     """Every velocity column's world unit screw of each configuration into ``S`` (N, 6, nv),
     from the placements ``R`` (N, nj, 3, 3), ``t`` (N, nj, 3): Pinocchio's ``data.J``, ``[w; v]``."""
     for k in range(R.shape[0]):
@@ -170,7 +207,7 @@ def joint_screws(R, t, kinds, axes, idx_v, S):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def log3(R, out):  # pragma: no cover - compiled
+def log3(R: Floats, out: Floats) -> None:  # pragma: no cover - compiled
     """``out = log3(R)`` (rad, Pinocchio's ``log3``), ``|out| <= pi``; the axis from the symmetric part near a half turn."""
     sx, sy, sz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
     cos = (R[0, 0] + R[1, 1] + R[2, 2] - 1.0) / 2.0
@@ -200,7 +237,7 @@ def log3(R, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def closure_error(kind, R_a, p_a, R_b, p_b, out):  # pragma: no cover - compiled
+def closure_error(kind: int, R_a: Floats, p_a: Floats, R_b: Floats, p_b: Floats, out: Floats) -> None:  # pragma: no cover - compiled
     """Residual (m, rad) of a closure of ``kind`` (:data:`CLOSURE_KINDS`) between its frame
     ``a`` (on the chain) at ``(R_a, p_a)`` and ``b`` at ``(R_b, p_b)``, into ``out``.
 
@@ -221,7 +258,7 @@ def closure_error(kind, R_a, p_a, R_b, p_b, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def closure_rotation_axes(kind, R_a, R_b):  # pragma: no cover - compiled
+def closure_rotation_axes(kind: int, R_a: Floats, R_b: Floats) -> Six:  # pragma: no cover - compiled
     """The axes whose dot products with a column's angular velocity are the rotation rows of a
     revolute closure (``z_a x x_b`` and ``z_a x y_b``, six floats); zeros for other kinds."""
     if kind != 2:
@@ -232,7 +269,7 @@ def closure_rotation_axes(kind, R_a, R_b):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def add_closure_rows(kind, axes, w, v, sign, out, column):  # pragma: no cover - compiled
+def add_closure_rows(kind: int, axes: Six, w: Three, v: Three, sign: float, out: Floats, column: int) -> None:  # pragma: no cover - compiled
     """Add ``sign`` times one velocity column's rows of :func:`closure_error` to column
     ``column`` of ``out`` (n_equations, columns), for the column's angular velocity ``w`` and
     velocity ``v`` of the frame's origin (3-tuples; ``sign`` +1 for frame ``a``, -1 for ``b``).
@@ -254,7 +291,7 @@ def add_closure_rows(kind, axes, w, v, sign, out, column):  # pragma: no cover -
 
 
 @njit(cache=True)
-def add_closure_rows_of_frame(kind, R_a, R_b, J, sign, out):  # pragma: no cover - compiled
+def add_closure_rows_of_frame(kind: int, R_a: Floats, R_b: Floats, J: Floats, sign: float, out: Floats) -> None:  # pragma: no cover - compiled
     """:func:`add_closure_rows` for every column of a frame Jacobian ``J`` (6, nv) in Pinocchio's
     ``LOCAL_WORLD_ALIGNED`` order ``[v; w]``, into ``out`` (n_equations, nv)."""
     axes = closure_rotation_axes(kind, R_a, R_b)
@@ -265,7 +302,7 @@ def add_closure_rows_of_frame(kind, R_a, R_b, J, sign, out):  # pragma: no cover
 
 
 @njit(cache=True, inline="always")
-def _frame(R, t, joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - compiled
+def _frame(R: Floats, t: Floats, joint: int, R_frame: Floats, t_frame: Floats, R_out: Floats, p_out: Floats) -> None:  # pragma: no cover - compiled
     for a in range(3):
         p_out[a] = t[joint, a]
         for b in range(3):
@@ -274,7 +311,7 @@ def _frame(R, t, joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - c
 
 
 @njit(cache=True, inline="always")
-def _rpy(R):  # pragma: no cover - compiled
+def _rpy(R: Floats) -> Three:  # pragma: no cover - compiled
     """Roll, pitch, yaw (rad) of ``R = Rz(yaw) Ry(pitch) Rx(roll)``, pitch in ``[-pi/2, pi/2]``
     (roll and yaw are not unique at ``|pitch| = pi/2``)."""
     pitch = np.arctan2(-R[2, 0], np.sqrt(R[0, 0] * R[0, 0] + R[1, 0] * R[1, 0]))
@@ -282,7 +319,7 @@ def _rpy(R):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def quaternions(R, out):  # pragma: no cover - compiled
+def quaternions(R: Floats, out: Floats) -> None:  # pragma: no cover - compiled
     """Unit quaternions ``[x, y, z, w]``, ``w >= 0``, of every rotation of ``R`` (N, 3, 3) into
     ``out`` (N, 4): each from the largest of ``1 + trace`` and ``1 + 2 R_kk - trace`` (``4 w^2``
     and ``4 x_k^2``, the well-conditioned branch of the four)."""
@@ -312,14 +349,14 @@ def quaternions(R, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def rpy(R, out):  # pragma: no cover - compiled
+def rpy(R: Floats, out: Floats) -> None:  # pragma: no cover - compiled
     """Roll, pitch, yaw (rad) of every rotation of ``R`` (N, 3, 3) into ``out`` (N, 3) (:func:`_rpy`)."""
     for n in range(R.shape[0]):
         out[n, 0], out[n, 1], out[n, 2] = _rpy(R[n])
 
 
 @njit(cache=True)
-def frames(R, t, frame_joint, R_frame, t_frame, R_out, p_out):  # pragma: no cover - compiled
+def frames(R: Floats, t: Floats, frame_joint: Ints, R_frame: Floats, t_frame: Floats, R_out: Floats, p_out: Floats) -> None:  # pragma: no cover - compiled
     """World placement of frames (each on joint ``frame_joint[f]`` at ``(R_frame[f], t_frame[f])``)
     for every configuration's joint placements ``R`` (N, nj, 3, 3), ``t`` (N, nj, 3), into
     ``R_out`` (N, k, 3, 3) and ``p_out`` (N, k, 3): Pinocchio's ``data.oMf``."""
@@ -329,14 +366,16 @@ def frames(R, t, frame_joint, R_frame, t_frame, R_out, p_out):  # pragma: no cov
 
 
 @njit(cache=True, inline="always")
-def _point_velocity(S, column, p):  # pragma: no cover - compiled
+def _point_velocity(S: Floats, column: int, p: Three) -> tuple[Three, Three]:  # pragma: no cover - compiled
     """The angular velocity and the velocity of point ``p`` (3-tuples) of screw column ``column`` of ``S``."""
     wx, wy, wz = S[0, column], S[1, column], S[2, column]
     return (wx, wy, wz), (S[3, column] + wy * p[2] - wz * p[1], S[4, column] + wz * p[0] - wx * p[2], S[5, column] + wx * p[1] - wy * p[0])
 
 
 @njit(cache=True, inline="always")
-def _add_frame_columns(kind, axes, p, columns, count, sign, S, screw_of, out):  # pragma: no cover - compiled
+def _add_frame_columns(
+    kind: int, axes: Six, p: Three, columns: Ints, count: int, sign: float, S: Floats, screw_of: Ints, out: Floats
+) -> None:  # pragma: no cover - compiled
     """:func:`add_closure_rows` of the columns ``columns[:count]`` that move one frame of a closure
     (at ``p``, a 3-tuple; ``sign`` +1 for frame ``a``, -1 for ``b``) by the screws ``S[:, screw_of[column]]``."""
     for m in range(count):
@@ -346,7 +385,9 @@ def _add_frame_columns(kind, axes, p, columns, count, sign, S, screw_of, out):  
 
 
 @njit(cache=True, inline="always")
-def _add_closure_jacobian(kind, R_a, R_b, p_a, p_b, cols_a, n_a, cols_b, n_b, S, screw_of, out):  # pragma: no cover - compiled
+def _add_closure_jacobian(
+    kind: int, R_a: Floats, R_b: Floats, p_a: Floats, p_b: Floats, cols_a: Ints, n_a: int, cols_b: Ints, n_b: int, S: Floats, screw_of: Ints, out: Floats
+) -> None:  # pragma: no cover - compiled
     """Add one closure's rows of :func:`add_closure_rows` into ``out`` (its rows, c): column
     ``cols_a[m]`` (``m < n_a``) moves its frame ``a`` at ``p_a`` by the screw
     ``S[:, screw_of[cols_a[m]]]``, column ``cols_b[m]`` (``m < n_b``) its frame ``b`` at ``p_b``."""
@@ -356,7 +397,21 @@ def _add_closure_jacobian(kind, R_a, R_b, p_a, p_b, cols_a, n_a, cols_b, n_b, S,
 
 
 @njit(cache=True)
-def closure_jacobians(kinds, sizes, first, frame_a, frame_b, columns_a, count_a, columns_b, count_b, R, p, S, out):  # pragma: no cover - compiled
+def closure_jacobians(
+    kinds: Ints,
+    sizes: Ints,
+    first: Ints,
+    frame_a: Ints,
+    frame_b: Ints,
+    columns_a: Ints,
+    count_a: Ints,
+    columns_b: Ints,
+    count_b: Ints,
+    R: Floats,
+    p: Floats,
+    S: Floats,
+    out: Floats,
+) -> None:  # pragma: no cover - compiled
     """The closure rows of :func:`add_closure_rows` of every pose, added into ``out`` (N, r, c)
     (zero on entry): closure ``k`` of kind ``kinds[k]`` has ``sizes[k]`` rows from row ``first[k]``,
     between frames ``frame_a[k]`` and ``frame_b[k]`` (world placements ``R`` (N, f, 3, 3), ``p``
@@ -373,9 +428,22 @@ def closure_jacobians(kinds, sizes, first, frame_a, frame_b, columns_a, count_a,
 
 
 @njit(cache=True)
-def _evaluate_pose(
-    q, targets, tree, frames, columns, closures, coordinates, with_jacobian, work, residual, jacobian, chain_errors, platform_R, platform_p
-):  # pragma: no cover - compiled
+def _evaluate_pose(  # pragma: no cover - compiled
+    q: Floats,
+    targets: Floats,
+    tree: Tree,
+    frames: FrameTables,
+    columns: Ints,
+    closures: Closures,
+    coordinates: Coordinates,
+    with_jacobian: bool,
+    work: Work,
+    residual: Floats,
+    jacobian: Floats,
+    chain_errors: Floats,
+    platform_R: Floats,
+    platform_p: Floats,
+) -> None:
     """The assembly equations of one configuration (see :func:`closure_system`): residual (r,),
     jacobian (r, c) (written when ``with_jacobian``), chain_errors (chains,), the platform frame."""
     parents, kinds, R_place, t_place, axes, idx_q, idx_v = tree
@@ -408,28 +476,28 @@ def _evaluate_pose(
 
 
 @njit(cache=True)
-def _work(nj, nf, nv):  # pragma: no cover - compiled
+def _work(nj: int, nf: int, nv: int) -> Work:  # pragma: no cover - compiled
     """Workspaces of :func:`_evaluate_pose`: joint and frame placements, screws and a closure's error (6)."""
     return np.empty((nj, 3, 3)), np.empty((nj, 3)), np.empty((nf, 3, 3)), np.empty((nf, 3)), np.zeros((6, nv)), np.empty(6)
 
 
 @njit(cache=True)
 def closure_system(  # pragma: no cover - compiled
-    q,
-    nv,
-    targets,
-    tree,
-    frames,
-    columns,
-    closures,
-    coordinates,
-    with_jacobian,
-    residual,
-    jacobian,
-    chain_errors,
-    platform_R,
-    platform_p,
-):
+    q: Floats,
+    nv: int,
+    targets: Floats,
+    tree: Tree,
+    frames: FrameTables,
+    columns: Ints,
+    closures: Closures,
+    coordinates: Coordinates,
+    with_jacobian: bool,
+    residual: Floats,
+    jacobian: Floats,
+    chain_errors: Floats,
+    platform_R: Floats,
+    platform_p: Floats,
+) -> None:
     """The assembly equations of every configuration of ``q`` (N, nq) (see
     :class:`~spm_vib.mechanism.assembly.ClosureSystem`, which builds the tables and documents them).
 
@@ -467,7 +535,19 @@ def closure_system(  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, pF, with_jacobian, residual, jacobian):  # pragma: no cover - compiled
+def _coordinates(
+    targets: Floats,
+    codes: Ints,
+    coordinate_row: int,
+    platform_cols: Ints,
+    columns: Ints,
+    S: Floats,
+    RF: Floats,
+    pF: Floats,
+    with_jacobian: bool,
+    residual: Floats,
+    jacobian: Floats,
+) -> None:  # pragma: no cover - compiled
     """The coordinates that fix the pose: values ``coordinate - target`` (angles wrapped) and rows."""
     R = RF[0]
     rpy = _rpy(R)
@@ -502,7 +582,7 @@ def _coordinates(targets, codes, coordinate_row, platform_cols, columns, S, RF, 
 
 
 @njit(cache=True, inline="always")
-def _equal(a, b):  # pragma: no cover - compiled
+def _equal(a: Floats, b: Floats) -> bool:  # pragma: no cover - compiled
     """``a == b`` entry by entry (False where either holds a NaN)."""
     for k in range(a.shape[0]):
         if a[k] != b[k]:
@@ -511,7 +591,7 @@ def _equal(a, b):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _norm(x):  # pragma: no cover - compiled
+def _norm(x: Floats) -> float:  # pragma: no cover - compiled
     """``|x|_2`` of a vector."""
     total = 0.0
     for value in x:
@@ -520,7 +600,7 @@ def _norm(x):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _distance(A, B):  # pragma: no cover - compiled
+def _distance(A: Floats, B: Floats) -> float:  # pragma: no cover - compiled
     """``|A - B|_F`` of two matrices of one shape."""
     total = 0.0
     for i in range(A.shape[0]):
@@ -530,7 +610,7 @@ def _distance(A, B):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _max_abs(x):  # pragma: no cover - compiled
+def _max_abs(x: Floats) -> float:  # pragma: no cover - compiled
     """``max |x|``, infinite where ``x`` holds a NaN (so that NaN never passes a tolerance)."""
     largest = 0.0
     for value in x:
@@ -540,7 +620,7 @@ def _max_abs(x):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _lu_factor(A, pivots):  # pragma: no cover - compiled
+def _lu_factor(A: Floats, pivots: Ints) -> bool:  # pragma: no cover - compiled
     """``A = P L U`` in place (Gaussian elimination with partial pivoting, row swaps in
     ``pivots``); False where a pivot is exactly zero (``A`` singular), as LAPACK's ``getrf``."""
     n = A.shape[0]
@@ -565,7 +645,7 @@ def _lu_factor(A, pivots):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _lu_solve(LU, pivots, X):  # pragma: no cover - compiled
+def _lu_solve(LU: Floats, pivots: Ints, X: Floats) -> None:  # pragma: no cover - compiled
     """``X <- A^-1 X`` in place (``X`` n x k) from :func:`_lu_factor`'s factors: the rows
     swapped as the pivots were, then solved by ``L`` and by ``U`` row by row."""
     n, k = X.shape
@@ -589,7 +669,7 @@ def _lu_solve(LU, pivots, X):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def inverses(A, out, invertible):  # pragma: no cover - compiled
+def inverses(A: Floats, out: Floats, invertible: Bools) -> None:  # pragma: no cover - compiled
     """``out[k] = A[k]^-1`` for each square matrix of ``A`` (N, n, n): :func:`_lu_factor`, then
     :func:`_lu_solve` of the identity; ``invertible[k]`` False (and ``out[k]`` zero) where a
     pivot is exactly zero, as LAPACK's ``getrf`` reports a singular matrix."""
@@ -608,7 +688,7 @@ def inverses(A, out, invertible):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _block(J, rows, n_rows, cols, n_cols, b, A):  # pragma: no cover - compiled
+def _block(J: Floats, rows: Ints, n_rows: Ints, cols: Ints, n_cols: Ints, b: int, A: Floats) -> Floats:  # pragma: no cover - compiled
     """Block ``b`` of ``J`` into the leading part of ``A``; returns that view."""
     A = A[: n_rows[b], : n_cols[b]]
     for i in range(n_rows[b]):
@@ -618,7 +698,7 @@ def _block(J, rows, n_rows, cols, n_cols, b, A):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _factor_blocks(J, blocks, factored):  # pragma: no cover - compiled
+def _factor_blocks(J: Floats, blocks: Blocks, factored: Factored) -> None:  # pragma: no cover - compiled
     """The LU factors (:func:`_lu_factor`) of every block of ``J``: ``factored`` = (factors (B,
     r_max, c_max), pivots (B, r_max), regular (B,)), ``regular[b]`` False where block ``b`` is
     not square or a pivot is zero (its factors are then not to be used)."""
@@ -630,7 +710,7 @@ def _factor_blocks(J, blocks, factored):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _solve_blocks(J, r, blocks, factored, step, work):  # pragma: no cover - compiled
+def _solve_blocks(J: Floats, r: Floats, blocks: Blocks, factored: Factored, step: Floats, work: BlockWork) -> None:  # pragma: no cover - compiled
     """The Gauss-Newton step ``-J^+ r`` block by independent block: from the LU factors of
     :func:`_factor_blocks` where a block is square and regular, the least-squares
     (minimum-norm) solution otherwise. ``work``: (matrix, one-column right-hand side)
@@ -654,7 +734,7 @@ def _solve_blocks(J, r, blocks, factored, step, work):  # pragma: no cover - com
 
 
 @njit(cache=True, inline="always")
-def _upper_inverse_column(U, j, column):  # pragma: no cover - compiled
+def _upper_inverse_column(U: Floats, j: int, column: Floats) -> None:  # pragma: no cover - compiled
     """Column ``j`` of ``U^-1`` (``U`` upper triangular with a non-zero diagonal, read from the
     upper triangle) into ``column[: j + 1]`` by back substitution; its entries below ``j`` are zero."""
     column[j] = 1.0 / U[j, j]
@@ -666,7 +746,7 @@ def _upper_inverse_column(U, j, column):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _triangular_inverse_bound(LU, upper, x):  # pragma: no cover - compiled
+def _triangular_inverse_bound(LU: Floats, upper: bool, x: Floats) -> float:  # pragma: no cover - compiled
     """An upper bound on ``|T^-1|_2`` for a factor ``T`` of :func:`_lu_factor` (``upper``:
     ``U``, read from the upper triangle; otherwise the unit lower ``L`` below it), in ``n^2``
     multiply-adds: ``T``'s comparison matrix ``C`` (``|t_ii|`` on the diagonal, ``-|t_ij|`` off
@@ -692,7 +772,7 @@ def _triangular_inverse_bound(LU, upper, x):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _certified(J, blocks, factored, change, ratio, x):  # pragma: no cover - compiled
+def _certified(J: Floats, blocks: Blocks, factored: Factored, change: float, ratio: float, x: Floats) -> bool:  # pragma: no cover - compiled
     """True when ``J`` certainly has ``s_min >= ratio s_max``. ``J`` is block diagonal (the
     blocks of :func:`_solve_blocks`), so its singular values are its blocks': ``s_max <=
     max_b |A_b|_F`` and ``s_min >= 1 / max_b |A_b^-1|_2``, with ``|A^-1|_2 <= |U^-1|_2
@@ -722,7 +802,7 @@ def _certified(J, blocks, factored, change, ratio, x):  # pragma: no cover - com
 
 
 @njit(cache=True)
-def _integrate(q, step, scale, integration, out):  # pragma: no cover - compiled
+def _integrate(q: Floats, step: Floats, scale: float, integration: Integration, out: Floats) -> None:  # pragma: no cover - compiled
     """``out = pin.integrate(q, dv)`` for the unknowns' step ``scale * step``: 1-DOF joints add,
     the free-flyer (if an unknown) moves by ``exp6`` of its local ``[v; w]``."""
     column_q, ff_q, ff_pos = integration
@@ -759,7 +839,7 @@ def _integrate(q, step, scale, integration, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def integrate(q, dv, integration, out):  # pragma: no cover - compiled
+def integrate(q: Floats, dv: Floats, integration: Integration, out: Floats) -> None:  # pragma: no cover - compiled
     """``out[k] = pin.integrate(q[k], dv[k])`` for every row: ``integration`` as in :func:`newton`
     with every velocity column an unknown."""
     for k in range(q.shape[0]):
@@ -768,25 +848,25 @@ def integrate(q, dv, integration, out):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def newton(  # pragma: no cover - compiled
-    q,
-    nv,
-    targets,
-    tree,
-    frames,
-    columns,
-    closures,
-    coordinates,
-    blocks,
-    integration,
-    settings,
-    residual,
-    jacobian,
-    chain_errors,
-    platform_R,
-    platform_p,
-    converged,
-    certified,
-):
+    q: Floats,
+    nv: int,
+    targets: Floats,
+    tree: Tree,
+    frames: FrameTables,
+    columns: Ints,
+    closures: Closures,
+    coordinates: Coordinates,
+    blocks: Blocks,
+    integration: Integration,
+    settings: Settings,
+    residual: Floats,
+    jacobian: Floats,
+    chain_errors: Floats,
+    platform_R: Floats,
+    platform_p: Floats,
+    converged: Bools,
+    certified: Bools,
+) -> None:
     """The damped Gauss-Newton iteration of :func:`spm_vib.mechanism.assembly.assemble_stack` for every
     configuration of ``q`` (N, nq), in place: full steps, halved (down to 1e-6) until the
     residual norm decreases.
@@ -903,7 +983,7 @@ def newton(  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def triad_inverse(screws, centre, inverse, invertible):  # pragma: no cover - compiled
+def triad_inverse(screws: Floats, centre: Floats, inverse: Floats, invertible: Bools) -> None:  # pragma: no cover - compiled
     """``J_i^-1`` of each chain ``J_i = [a, T]`` (``screws`` N x 6 x 6) whose last three screws
     are a point closure's triad ``T = [I; skew(p)]`` about ``centre`` ``p`` (N x 3, m), into
     ``inverse`` (N x 6 x 6), and whether it exists into ``invertible`` (N, bool).
@@ -951,7 +1031,7 @@ def triad_inverse(screws, centre, inverse, invertible):  # pragma: no cover - co
 
 
 @njit(cache=True)
-def link_maps(screws, inverse, supports, out):  # pragma: no cover - compiled
+def link_maps(screws: Floats, inverse: Floats, supports: Floats, out: Floats) -> None:  # pragma: no cover - compiled
     """Every link's twist map of each chain into ``out`` (N x n x 6 x 6), paper Eq. 9:
     ``sum_{j in supports(k)} $_j e_j J_i^+``, the screws ``$_j`` (``screws`` N x 6 x >= n, the
     chain's joints first) times the rows ``j`` of ``J_i^+`` (``inverse`` N x >= n x 6) over the
@@ -970,7 +1050,7 @@ def link_maps(screws, inverse, supports, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def body_twist_maps(link_maps, rows, platform_map, bodies, out):  # pragma: no cover - compiled
+def body_twist_maps(link_maps: Floats, rows: Ints, platform_map: Floats, bodies: Ints, out: Floats) -> None:  # pragma: no cover - compiled
     """``out[n, bodies[i]] = link_maps[n, rows[i]] @ platform_map[n]`` (6 x 6 each): the twist
     maps of massive links from their chains' link maps (``link_maps`` N x k x 6 x 6) and the
     platform twist map ``J_p`` (N x 6 x 6), paper Eq. 9 times Eq. 5."""
@@ -984,7 +1064,7 @@ def body_twist_maps(link_maps, rows, platform_map, bodies, out):  # pragma: no c
 
 
 @njit(cache=True)
-def point_velocity_maps(twist_maps, points, out):  # pragma: no cover - compiled
+def point_velocity_maps(twist_maps: Floats, points: Floats, out: Floats) -> None:  # pragma: no cover - compiled
     """``out[i] = J_v - r x J_w`` (3 x k) of each twist map ``twist_maps[i]`` (6 x k, rows
     ``[w; v_o]``) and point ``points[i]`` (3,): the velocity of the point, ``v_o + w x r``."""
     for i in range(twist_maps.shape[0]):
@@ -995,7 +1075,7 @@ def point_velocity_maps(twist_maps, points, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def body_mass_matrices(mass, J_v, J_w, inertia, out):  # pragma: no cover - compiled
+def body_mass_matrices(mass: Floats, J_v: Floats, J_w: Floats, inertia: Floats, out: Floats) -> None:  # pragma: no cover - compiled
     """``out[i] = sum_b m_b J_v^T J_v + J_w^T I_b J_w`` for each stack entry ``i`` of the bodies'
     velocity maps ``J_v``, ``J_w`` (N, b, 3, n) and world inertias (N, b, 3, 3), masses (b,):
     the upper triangle summed body by body, then mirrored (exactly symmetric)."""
@@ -1018,7 +1098,7 @@ def body_mass_matrices(mass, J_v, J_w, inertia, out):  # pragma: no cover - comp
 
 
 @njit(cache=True)
-def body_gravity_forces(mass, J_v, gravity, out):  # pragma: no cover - compiled
+def body_gravity_forces(mass: Floats, J_v: Floats, gravity: Floats, out: Floats) -> None:  # pragma: no cover - compiled
     """``out[i] = sum_b m_b J_v^T g`` for each stack entry ``i`` of the mass-centre velocity maps
     ``J_v`` (N, b, 3, n), masses (b,) and gravity ``g`` (3,)."""
     gx, gy, gz = gravity[0], gravity[1], gravity[2]
@@ -1032,7 +1112,7 @@ def body_gravity_forces(mass, J_v, gravity, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def bodies_in_world(R, t, joints, lever, inertia, coms, inertias):  # pragma: no cover - compiled
+def bodies_in_world(R: Floats, t: Floats, joints: Ints, lever: Floats, inertia: Floats, coms: Floats, inertias: Floats) -> None:  # pragma: no cover - compiled
     """Mass centres ``c = R_j l + t_j`` (m) into ``coms`` (N x b x 3) and world inertias
     ``R_j I R_j^T`` (kg m^2) into ``inertias`` (N x b x 3 x 3) of the bodies on the joints
     ``joints`` (b), from the joint placements ``R`` (N x nj x 3 x 3), ``t`` (N x nj x 3) and the
@@ -1051,14 +1131,16 @@ def bodies_in_world(R, t, joints, lever, inertia, coms, inertias):  # pragma: no
 
 
 @njit(cache=True, inline="always")
-def _joint_axis(S, column, prismatic, out):  # pragma: no cover - compiled
+def _joint_axis(S: Floats, column: int, prismatic: bool, out: Floats) -> None:  # pragma: no cover - compiled
     """A 1-DOF joint's world axis from its screw column: the angular part, or the linear part of a prismatic."""
     for a in range(3):
         out[a] = S[3 + a, column] if prismatic else S[a, column]
 
 
 @njit(cache=True)
-def unit_wrenches(screws, positions, rotations, table, vectors, out, zero):  # pragma: no cover - compiled
+def unit_wrenches(
+    screws: Floats, positions: Floats, rotations: Floats, table: Ints, vectors: Floats, out: Floats, zero: Bools
+) -> None:  # pragma: no cover - compiled
     """The unit wrenches ``[f; m_o]`` of force and torque wrenches at each pose, into ``out``
     (N, m, 6), and whether each has no direction there (zero-length vector) into ``zero`` (N, m).
 
@@ -1116,7 +1198,7 @@ def unit_wrenches(screws, positions, rotations, table, vectors, out, zero):  # p
 
 
 @njit(cache=True)
-def qr_with_inverse(A, Q, R, R_inverse, invertible):  # pragma: no cover - compiled
+def qr_with_inverse(A: Floats, Q: Floats, R: Floats, R_inverse: Floats, invertible: Bools) -> None:  # pragma: no cover - compiled
     """Thin QR ``A = Q R`` of each matrix of ``A`` (N, m, n), ``m >= n``, by Householder
     reflections, into ``Q`` (N, m, n, orthonormal columns) and ``R`` (N, n, n, upper
     triangular), with ``R^-1`` into ``R_inverse`` (N, n, n) where ``R`` has no zero (or

@@ -23,6 +23,7 @@ from numba import njit
 from ..base.conventions import RANK_RATIO
 from ..base.errors import InvalidArgumentError
 from . import kernels
+from .kernels import Bools, Floats
 
 __all__ = ["JACOBI_MAX_SWEEPS", "certified", "full_rank_by_svd", "inverses", "lower_inverse", "null_space", "row_null_space", "symmetric_eigen"]
 
@@ -114,7 +115,7 @@ def row_null_space(matrices: np.ndarray, rcond: float) -> tuple[np.ndarray, np.n
 
 
 @njit(cache=True)
-def _rotate(x, y, c, s, lanes):  # pragma: no cover - compiled
+def _rotate(x: Floats, y: Floats, c: Floats, s: Floats, lanes: int) -> None:  # pragma: no cover - compiled
     """``[x, y] <- [c x - s y, s x + c y]`` in each of the first ``lanes`` lanes."""
     for lane in range(lanes):
         x_, y_ = x[lane], y[lane]
@@ -123,7 +124,7 @@ def _rotate(x, y, c, s, lanes):  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")  # float division by zero gives inf or NaN (selected away), as numpy does
-def _jacobi_sweep(a, vt, active, c, s, lanes):  # pragma: no cover - compiled
+def _jacobi_sweep(a: Floats, vt: Floats, active: Bools, c: Floats, s: Floats, lanes: int) -> None:  # pragma: no cover - compiled
     """One cyclic sweep of Jacobi rotations, row by row over the pairs ``p < q``, on the upper
     triangles ``a`` (n, n, lanes) and the transposed eigenvectors ``vt``. A lane not ``active``
     gets ``c = 1, s = 0``: its diagonal and eigenvectors stay exactly as they are."""
@@ -154,7 +155,7 @@ def _jacobi_sweep(a, vt, active, c, s, lanes):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _jacobi_eigen(A, max_sweeps, w, V, converged):  # pragma: no cover - compiled
+def _jacobi_eigen(A: Floats, max_sweeps: int, w: Floats, V: Floats, converged: Bools) -> None:  # pragma: no cover - compiled
     """Cyclic Jacobi on each matrix of ``A`` (N, n, n; its lower triangle read) into ``w`` (N, n),
     ``V`` (N, n, n) and ``converged`` (N,), as :func:`symmetric_eigen` documents.
 
@@ -258,7 +259,7 @@ def symmetric_eigen(A: np.ndarray, max_sweeps: int = JACOBI_MAX_SWEEPS) -> tuple
 
 
 @njit(cache=True, error_model="numpy")
-def _lower_inverse(L, out):  # pragma: no cover - compiled
+def _lower_inverse(L: Floats, out: Floats) -> None:  # pragma: no cover - compiled
     """``out[m] = L[m]^-1`` by forward substitution, column by column, for each lower triangular ``L[m]``."""
     n = L.shape[1]
     for m in range(L.shape[0]):
