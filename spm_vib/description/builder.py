@@ -22,7 +22,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeAlias
 
 import numpy as np
 import yaml
@@ -237,18 +237,21 @@ def _chain_kinds(params: dict[str, Any]) -> list[str]:
     return list(chains)
 
 
+#: A 3-vector or a list of numbers: a list, a tuple or a numpy array.
+Vector: TypeAlias = Sequence[float] | np.ndarray
+
 # The committed robot files are compared with this builder's output byte for byte, so its
 # arithmetic must give the same last digit on every CPU: BLAS (numpy's dot, matmul and norm)
 # picks kernels by CPU, which round differently. Dot products here are exactly rounded sums
 # of Python floats instead.
 
 
-def _dot(a: Sequence[float], b: Sequence[float]) -> float:
+def _dot(a: Vector, b: Vector) -> float:
     """``a . b``, exactly rounded (``math.fsum``): the same on every machine."""
     return math.fsum(float(x) * float(y) for x, y in zip(a, b, strict=True))
 
 
-def _norm(vector: Sequence[float]) -> float:
+def _norm(vector: Vector) -> float:
     """Euclidean length (m or unitless), by :func:`_dot`."""
     return math.sqrt(_dot(vector, vector))
 
@@ -335,12 +338,12 @@ def _fmt(value: float) -> str:
     return repr(0.0 if abs(value) < 1e-15 else value)
 
 
-def _vec(values: Sequence[float]) -> str:
+def _vec(values: Vector) -> str:
     """Space-separated floats, as URDF writes vectors."""
     return " ".join(_fmt(v) for v in values)
 
 
-def _add_link(robot: ET.Element, name: str, cylinder: dict[str, float] | None = None, com: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+def _add_link(robot: ET.Element, name: str, cylinder: dict[str, float] | None = None, com: Vector = (0.0, 0.0, 0.0)) -> None:
     """Add a link; with ``cylinder`` (mass kg, length m, radius m) a solid cylinder along z
     with its mass centre at ``com`` (m, link frame), otherwise a massless link."""
     link = ET.SubElement(robot, "link", name=name)
@@ -362,10 +365,10 @@ def _add_joint(
     parent: str,
     child: str,
     *,
-    xyz: Sequence[float] = (0.0, 0.0, 0.0),
-    rpy: Sequence[float] = (0.0, 0.0, 0.0),
-    axis: Sequence[float] | None = None,
-    limits: Sequence[float] | None = None,
+    xyz: Vector = (0.0, 0.0, 0.0),
+    rpy: Vector = (0.0, 0.0, 0.0),
+    axis: Vector | None = None,
+    limits: Vector | None = None,
 ) -> None:
     """Add a joint with origin ``xyz`` (m) / ``rpy`` (rad) in the parent link frame, ``axis``
     in the child frame and ``limits`` [lower, upper] (m or rad)."""
@@ -821,7 +824,7 @@ def _rrr_spec(name: str, params: dict[str, Any], chains: list[_RRRChain]) -> dic
 # --- Delta (parallelograms closing through the platform) -----------------------------------
 
 
-def _add_mass_link(robot: ET.Element, name: str, mass: float, com: Sequence[float], inertia: np.ndarray) -> None:
+def _add_mass_link(robot: ET.Element, name: str, mass: float, com: Vector, inertia: np.ndarray) -> None:
     """A link with mass ``mass`` at ``com`` (link frame) and ``inertia`` about it (link axes)."""
     link = ET.SubElement(robot, "link", name=name)
     inertial = ET.SubElement(link, "inertial")
@@ -839,7 +842,7 @@ def _add_mass_link(robot: ET.Element, name: str, mass: float, com: Sequence[floa
     )
 
 
-def _delta_geometry(params: dict[str, Any]) -> tuple[list[tuple[np.ndarray, ...]], np.ndarray]:
+def _delta_geometry(params: dict[str, Any]) -> tuple[list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]], np.ndarray]:
     """Per leg (a, B, E, P, r) at home, world: motor axis, motor point, elbow, platform pair
     centre, unit rod direction; and the platform origin (below the base)."""
     angle = math.radians(params["arm_angle_deg"])

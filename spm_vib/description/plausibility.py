@@ -48,11 +48,16 @@ MAX_ANGULAR_CLEARANCE = 0.1
 class WrenchNumbers(Protocol):
     """What these checks read of a wrench (a :class:`~spm_vib.description.spec.WrenchSpec` has it)."""
 
-    name: str
-    type: str  # "force", "torque" or a joint wrench
-    stiffness: float
-    damping: float
-    clearance: float
+    @property
+    def name(self) -> str: ...
+    @property
+    def type(self) -> str: ...  # "force", "torque" or a joint wrench
+    @property
+    def stiffness(self) -> float: ...
+    @property
+    def damping(self) -> float: ...
+    @property
+    def clearance(self) -> float: ...
 
 
 def _units(wrench: WrenchNumbers) -> tuple[str, str]:

@@ -27,9 +27,17 @@ def _numbers(text: str | None) -> np.ndarray:
     return np.array([float(v) for v in (text or "0 0 0").split()])
 
 
+def _end(joint: ET.Element, end: str) -> str:
+    """The link that a joint's ``<parent>`` or ``<child>`` names: there is one, and every link has
+    a name, in a mechanism's URDF (:func:`~.urdf_check.check_urdf` made sure of it)."""
+    tag = joint.find(end)
+    assert tag is not None, f"check_urdf: every joint has a <{end}>"
+    return tag.attrib["link"]
+
+
 def _root_link(root: ET.Element, source: str) -> str:
-    links = {link.get("name") for link in root.findall("link")}
-    children = {joint.find("child").get("link") for joint in root.findall("joint")}
+    links = {link.attrib["name"] for link in root.findall("link")}
+    children = {_end(joint, "child") for joint in root.findall("joint")}
     roots = sorted(links - children)
     if len(roots) != 1:
         raise DescriptionError(source, "", f"the URDF must have one root link to be moved, it has {len(roots)}: {', '.join(roots)}")
@@ -51,7 +59,7 @@ def moved_mechanism(mechanism: Mechanism, placement: pin.SE3) -> Mechanism:
     """
     root = ET.fromstring(mechanism.urdf_xml)
     base = _root_link(root, mechanism.spec.source)
-    moved = [j for j in root.findall("joint") if j.find("parent").get("link") == base]
+    moved = [j for j in root.findall("joint") if _end(j, "parent") == base]
     base_link = next(link for link in root.findall("link") if link.get("name") == base)
     moved += base_link.findall("visual") + base_link.findall("collision")  # the base's own geometry
     for element in moved:

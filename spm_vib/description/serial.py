@@ -27,7 +27,7 @@ def _inertial_element(inertia: pin.Inertia) -> ET.Element:
     ET.SubElement(element, "origin", xyz=" ".join(repr(float(v)) for v in inertia.lever), rpy="0 0 0")
     ET.SubElement(element, "mass", value=repr(float(inertia.mass)))
     matrix = inertia.inertia
-    ET.SubElement(element, "inertia", **{f"i{a}{b}": repr(float(matrix["xyz".index(a), "xyz".index(b)])) for a, b in ("xx", "xy", "xz", "yy", "yz", "zz")})
+    ET.SubElement(element, "inertia", {f"i{a}{b}": repr(float(matrix["xyz".index(a), "xyz".index(b)])) for a, b in ("xx", "xy", "xz", "yy", "yz", "zz")})
     return element
 
 
@@ -53,7 +53,7 @@ def serial_arm_description(
         raise DescriptionError(name, "joint_names", "a serial arm as a mechanism needs six joints and six stiffnesses")
     from .urdf_check import check_urdf
 
-    check_urdf(urdf_xml, f"{name} (URDF)")
+    summary = check_urdf(urdf_xml, f"{name} (URDF)")
     try:
         model = pin.buildModelFromXML(urdf_xml)
     except (RuntimeError, ValueError) as error:
@@ -71,12 +71,11 @@ def serial_arm_description(
     tip_links = {f.name for f in model.frames if f.type == pin.BODY and f.parentJoint == tip_joint}
 
     root = ET.fromstring(urdf_xml)
-    children = {j.find("child").get("link") for j in root.findall("joint")}
-    base = next(link.get("name") for link in root.findall("link") if link.get("name") not in children)
-    tip_link = next(j.find("child").get("link") for j in root.findall("joint") if j.get("name") == joint_names[-1])
+    base = summary.root  # the one link that is no joint's child
+    tip_link = summary.joints[joint_names[-1]][1]
     for link in root.findall("link"):
-        if link.get("name") in tip_links and link.find("inertial") is not None:
-            link.remove(link.find("inertial"))
+        if link.get("name") in tip_links and (inertial := link.find("inertial")) is not None:
+            link.remove(inertial)
     platform = ET.SubElement(root, "link", name=PLATFORM)
     platform.append(_inertial_element(model.inertias[tip_joint]))
     floating = ET.SubElement(root, "joint", name="platform_joint", type="floating")

@@ -20,7 +20,7 @@ import reprlib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 
@@ -113,7 +113,9 @@ class ClosureSpec:
 
     @property
     def other_frame(self) -> str:
-        return self.platform_frame if self.platform_frame is not None else self.link_frame
+        frame = self.platform_frame if self.platform_frame is not None else self.link_frame
+        assert frame is not None, "a closure has a platform_frame or a link_frame (_parse_closure requires one)"
+        return frame
 
 
 @dataclass(frozen=True)
@@ -267,6 +269,10 @@ class _Fields:
             raise self.fail(key, "is missing")
         return self.data[key]
 
+    @overload
+    def text(self, key: str, optional: Literal[False] = False) -> str: ...
+    @overload
+    def text(self, key: str, optional: bool) -> str | None: ...
     def text(self, key: str, optional: bool = False) -> str | None:
         if optional and not self.has(key):
             return None
@@ -310,6 +316,10 @@ class _Fields:
             raise self.fail(key, f"must be a list of {size} finite numbers, got {_show(value)}")
         return array
 
+    @overload
+    def names(self, key: str, optional: Literal[False] = False) -> tuple[str, ...]: ...
+    @overload
+    def names(self, key: str, optional: bool) -> tuple[str, ...] | None: ...
     def names(self, key: str, optional: bool = False) -> tuple[str, ...] | None:
         if optional and not self.has(key):
             return None
@@ -362,6 +372,7 @@ def _parse_chain(fields: _Fields) -> ChainSpec:
             raise fields.fail("actuated", f"joint {joint!r} is not in the chain's joints {list(joints)}")
     if fields.has("closure") == fields.has("closures"):
         raise fields.fail("closure", "give either closure: {...} (one closure on the platform) or closures: [...]")
+    closures: tuple[ClosureSpec, ...]
     if fields.has("closure"):
         closures = (_parse_closure(fields.sub("closure"), "closure"),)
     else:
@@ -402,7 +413,8 @@ def _parse_direction(fields: _Fields) -> DirectionSpec:
         vector = fields.vector("vector", 3)
         if not np.any(vector):  # any other finite vector gives a direction (it is scaled to unit length)
             raise fields.fail("vector", "must not be zero")
-        return DirectionSpec(vector=tuple(float(v) for v in vector), frame=fields.text("frame"))
+        x, y, z = (float(v) for v in vector)
+        return DirectionSpec(vector=(x, y, z), frame=fields.text("frame"))
     raise DescriptionError(
         fields.source,
         fields.path,
