@@ -25,6 +25,7 @@ Edge convention: an edge joins frame ``Ea`` on body ``a`` to frame ``Eb`` on bod
 from __future__ import annotations
 
 import math
+from collections.abc import Set
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -259,7 +260,7 @@ class Graph:
                 break
         return edges
 
-    def _choose_platform(self, bodies, edges, platform, floating, notes) -> int:
+    def _choose_platform(self, bodies: list[Body], edges: list[Edge], platform: str | None, floating: list[Edge], notes: list[str]) -> int:
         if platform is not None:
             P = self._group_of_name(bodies, platform)
             if floating and floating[0].b != P:
@@ -273,7 +274,7 @@ class Graph:
         if not candidates:
             raise self.fail("", "no moving body to be the platform")
 
-        def score(g):
+        def score(g: int) -> tuple[int, bool, float]:
             degree = sum(g in (e.a, e.b) for e in edges)
             marked = any(w in name.lower() for name in (bodies[g].name, *bodies[g].frames) for w in _EFFECTOR_WORDS)
             return (degree, marked, bodies[g].inertia.mass)
@@ -360,7 +361,9 @@ class Graph:
     def _closure(edge: Edge, on_platform: bool) -> Closure:
         if edge.kind == "spherical":
             return Closure(edge.name, "point", edge.a, edge.Ea, edge.b, edge.Eb, on_platform)
-        # a revolute closure: the frames' z axes along the joint axis
+        # a revolute closure: the frames' z axes along the joint axis (welds were merged, prismatic
+        # closures refused, so the joint is revolute and has its axis)
+        assert edge.axis is not None, f"closure {edge.name!r} of kind {edge.kind!r} has no axis"
         R = _rotation_z_to(edge.axis)
         return Closure(edge.name, "revolute", edge.a, edge.Ea * R, edge.b, edge.Eb * R, on_platform)
 
@@ -399,7 +402,7 @@ def graph_from_pinocchio(
     model: pin.Model,
     source: str,
     joint_names: dict[int, list[str]] | None = None,
-    actuated: set[str] = frozenset(),
+    actuated: Set[str] = frozenset(),
     limits: dict[str, tuple[float, float] | None] | None = None,
 ) -> tuple[Graph, dict[int, int]]:
     """The graph of a Pinocchio model's tree (no closures yet) and the body index of each joint.
@@ -417,7 +420,7 @@ def graph_from_pinocchio(
     body_of_joint = {0: 0}
     graph.bodies.append(Body("base", pin.Inertia.Zero(), pin.SE3.Identity()))
 
-    def add_edge(name, joint, a, Ea, b, lower, upper):
+    def add_edge(name: str, joint: pin.JointModel, a: int, Ea: pin.SE3, b: int, lower: float, upper: float) -> None:
         try:
             kind, axis = _joint_kind(joint)
         except ValueError:

@@ -91,7 +91,8 @@ def read_mjcf(source: str | Path) -> Graph:
                 limits[name] = (lower * scale, upper * scale)
             else:
                 limits[name] = None
-    actuated = {a.get("joint") for a in (root.find("actuator") if root.find("actuator") is not None else []) if a.get("joint")}
+    actuator = root.find("actuator")
+    actuated = {joint_name for joint_name in (a.get("joint") for a in (actuator if actuator is not None else [])) if joint_name}
     with tempfile.TemporaryDirectory() as folder:
         wrapped = Path(folder) / path.name
         wrapped.write_text(ET.tostring(root, encoding="unicode"))
@@ -101,7 +102,8 @@ def read_mjcf(source: str | Path) -> Graph:
             raise DescriptionError(where, "", f"Pinocchio cannot parse it ({str(error).strip().splitlines()[0]})") from None
     joint_names: dict[int, list[str]] = {}
     arrived: list[str] = []
-    by_first = {joints[0].get("name"): [j.get("name") for j in joints] for _, joints in _joints_by_body(worldbody)}
+    # every joint has a name (checked above)
+    by_first = {joints[0].attrib["name"]: [j.attrib["name"] for j in joints] for _, joints in _joints_by_body(worldbody)}
     for j in range(1, model.njoints):
         name = model.names[j]
         if model.joints[j].shortname() == "JointModelComposite":

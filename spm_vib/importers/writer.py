@@ -14,8 +14,10 @@ placeholder.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -25,6 +27,9 @@ import yaml
 from ..base.errors import DescriptionError
 from ..base.pose import COORDINATE_NAMES, Pose
 from .graph import DEFAULT_LIMITS, Layout
+
+if TYPE_CHECKING:
+    from ..description.mechanism import Mechanism
 
 __all__ = ["ImportReport", "write_robot"]
 
@@ -51,7 +56,7 @@ class ImportReport:
         return "\n".join(lines)
 
 
-def _v(values) -> str:
+def _v(values: Iterable[float]) -> str:
     return " ".join(repr(float(0.0 if abs(x) < 1e-300 else x)) for x in values)
 
 
@@ -82,7 +87,7 @@ class _Names:
         return candidate
 
 
-def _urdf_and_chains(layout: Layout, name: str) -> tuple[str, list[dict], dict[str, str]]:
+def _urdf_and_chains(layout: Layout, name: str) -> tuple[str, list[dict[str, Any]], dict[int, str]]:
     bodies, P = layout.bodies, layout.platform
     names = _Names()
     T = {0: pin.SE3.Identity(), P: layout.platform_frame}
@@ -105,6 +110,7 @@ def _urdf_and_chains(layout: Layout, name: str) -> tuple[str, list[dict], dict[s
     parts.append(f'  <joint name="{platform_joint}" type="floating"><parent link="base" /><child link="{link[P]}" />{_origin(pin.SE3.Identity())}</joint>')
     for chain in layout.chains:
         for e in chain.edges:
+            assert e.axis is not None, "a chain's tree joints are revolute or prismatic (Graph.layout), so they have an axis"
             lower, upper = e.limits or DEFAULT_LIMITS[e.kind]
             parts.append(
                 f'  <joint name="{e.name}" type="{e.kind}"><parent link="{link[e.a]}" /><child link="{link[e.b]}" />'
@@ -142,7 +148,7 @@ def _urdf_and_chains(layout: Layout, name: str) -> tuple[str, list[dict], dict[s
     return "\n".join(parts), chains, link
 
 
-def _dummy_wrenches(chains: list[dict], link_names: list[str]) -> list[dict]:
+def _dummy_wrenches(chains: list[dict[str, Any]], link_names: list[str]) -> list[dict[str, Any]]:
     """Stand-ins so that the spec parses before its wrenches are derived."""
     wrenches = [
         {"name": f"{c['name']}_{j}_stand_in", "chain": c["name"], "kind": "actuation", "type": "joint", "joint": j, "stiffness": 1.0, "damping": 0.0}
@@ -166,17 +172,19 @@ def _dummy_wrenches(chains: list[dict], link_names: list[str]) -> list[dict]:
     return wrenches
 
 
-def _pose_dict(pose: Pose) -> dict:
+def _pose_dict(pose: Pose) -> dict[str, list[float]]:
     return {"position": [float(v) for v in pose.position], "rpy": [float(v) for v in pose.rpy]}
 
 
-def _independent_coordinates(mechanism, q: np.ndarray, source: str) -> tuple[list[str] | None, int]:
+def _independent_coordinates(mechanism: Mechanism, q: np.ndarray, source: str) -> tuple[list[str] | None, int]:
     """The platform coordinates (of ``x y z roll pitch yaw``) that best fix the closed mechanism's motion at ``q``."""
     from ..mechanism.assembly import closure_system
 
     # the closures' rows, then the rows of the six platform coordinates (the rates of x y z roll pitch yaw)
     system = closure_system(mechanism, COORDINATE_NAMES[:6], platform_fixed=False)
-    J = system.evaluate(q[None], np.zeros((1, 6))).jacobian[0]
+    J = system.evaluate(q[None], np.zeros((1, 6)), with_jacobian=True).jacobian
+    assert J is not None, "evaluated with its Jacobian"
+    J = J[0]
     closures, coordinates = J[:-6], J[-6:]
     N = scipy.linalg.null_space(closures, rcond=1e-9)
     d = N.shape[1]
@@ -208,7 +216,7 @@ def write_robot(layout: Layout, out: str | Path, name: str, source: str, descrip
     urdf, chains, link = _urdf_and_chains(layout, name)
     link_names = [link[e.b] for c in layout.chains for e in c.edges]
     P = layout.platform
-    spec = {
+    spec: dict[str, Any] = {
         "name": name,
         "description": description or f"imported from {source}",
         "urdf": f"{name}.urdf",
@@ -248,8 +256,8 @@ def write_robot(layout: Layout, out: str | Path, name: str, source: str, descrip
         )
     n_wrenches = sum(len(c.actuation) + len(c.constraint) for c in derived)
     report.todo.append(f"wrenches: stiffness and damping of all {n_wrenches} wrenches are PLACEHOLDERS (1e7, 1e3) in {spec_path.name}: fill in each one")
-    for chain in derived:
-        for w in (*chain.actuation, *chain.constraint):
+    for chain_wrenches in derived:
+        for w in (*chain_wrenches.actuation, *chain_wrenches.constraint):
             if not w.named:
                 report.todo.append(f"wrench {w.entry['name']!r}: no direction form fits; written as a fixed vector valid near home only: check it")
     report.todo.append("workspace: none given (optional): add a workspace box to reject poses outside it")
