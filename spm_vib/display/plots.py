@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -16,6 +17,11 @@ from matplotlib.figure import Figure
 from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import InvalidArgumentError
 from .outputs import FIGURE_SUFFIXES
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from ..vibration.frf import FrequencyResponse
 
 __all__ = [
     "FIGURE_SUFFIXES",
@@ -71,7 +77,7 @@ def _axis_label(name: str) -> str:
     return f"{name} ({unit})" if unit else name
 
 
-def _map_panel(figure: Figure, ax, axes: Sequence[tuple[str, np.ndarray]], values: np.ndarray, title: str, colour_label: str, cmap: str) -> None:
+def _map_panel(figure: Figure, ax: Axes, axes: Sequence[tuple[str, np.ndarray]], values: np.ndarray, title: str, colour_label: str, cmap: str) -> None:
     (name_1, axis_1), (name_2, axis_2) = axes
     grid = np.ma.masked_invalid(values.reshape(axis_1.size, axis_2.size))
     mesh = ax.pcolormesh(axis_2, axis_1, grid, shading="nearest", cmap=cmap)
@@ -101,7 +107,7 @@ def heat_map_figure(
         first_frequency_hz: per grid point (flat, NaN where the pose failed).
         vri: per grid point and direction (n x 6, :data:`DIRECTION_NAMES` order).
     """
-    axes = [(str(k), np.asarray(v, dtype=float)) for k, v in axes.items()]
+    grid_axes = [(str(k), np.asarray(v, dtype=float)) for k, v in axes.items()]
     first_frequency_hz = np.asarray(first_frequency_hz, dtype=float).reshape(-1)
     vri = np.asarray(vri, dtype=float).reshape(-1, len(DIRECTION_NAMES))
     figure = Figure(figsize=(16, 7.5), layout="constrained")
@@ -110,7 +116,7 @@ def heat_map_figure(
     series = [("first natural frequency", first_frequency_hz, "Hz", "viridis")]
     series += [(f"local VRI {d}", vri[:, k], "VRI", "magma") for k, d in enumerate(DIRECTION_NAMES)]
     for ax, (label, values, unit, cmap) in zip(flat, series):
-        _grid_panel(figure, ax, axes, values, label, unit, cmap)
+        _grid_panel(figure, ax, grid_axes, values, label, unit, cmap)
     for ax in flat[len(series) :]:
         ax.set_visible(False)
     if title:
@@ -155,7 +161,7 @@ def save_response(path: str | Path, time: np.ndarray, coordinates: np.ndarray, t
     return _write(response_figure(time, coordinates, title), path)
 
 
-def bode_figure(response, title: str = "") -> Figure:
+def bode_figure(response: FrequencyResponse, title: str = "") -> Figure:
     """Bode plot of a :class:`~spm_vib.vibration.frf.FrequencyResponse`: magnitude (log-log)
     and phase (degrees) against frequency (Hz), the damped natural frequencies marked."""
     figure = Figure(figsize=(9, 6.5), layout="constrained")
@@ -175,13 +181,13 @@ def bode_figure(response, title: str = "") -> Figure:
     return figure
 
 
-def save_bode(path: str | Path, response, title: str = "") -> Path:
+def save_bode(path: str | Path, response: FrequencyResponse, title: str = "") -> Path:
     """:func:`bode_figure` written to ``path`` (PNG or SVG; checked before drawing)."""
     path = check_figure_path(path)
     return _write(bode_figure(response, title), path)
 
 
-def _grid_panel(figure: Figure, ax, axes: list[tuple[str, np.ndarray]], values: np.ndarray, label: str, unit: str, cmap: str) -> None:
+def _grid_panel(figure: Figure, ax: Axes, axes: list[tuple[str, np.ndarray]], values: np.ndarray, label: str, unit: str, cmap: str) -> None:
     """One quantity on one panel: a heat map over two grid axes, a line over one."""
     if len(axes) >= 2:
         _map_panel(figure, ax, axes[:2], values, label, unit, cmap)
@@ -196,10 +202,10 @@ def _grid_panel(figure: Figure, ax, axes: list[tuple[str, np.ndarray]], values: 
 
 def quantity_map_figure(axes: Mapping[str, np.ndarray], values: np.ndarray, label: str, unit: str, title: str = "") -> Figure:
     """One quantity over a workspace grid (two axes: a heat map; one axis: a line), NaN where the pose failed."""
-    axes = [(str(k), np.asarray(v, dtype=float)) for k, v in axes.items()]
+    grid_axes = [(str(k), np.asarray(v, dtype=float)) for k, v in axes.items()]
     values = np.asarray(values, dtype=float).reshape(-1)
     figure = Figure(figsize=(7, 5.5), layout="constrained")
-    _grid_panel(figure, figure.subplots(), axes, values, label, unit, "viridis")
+    _grid_panel(figure, figure.subplots(), grid_axes, values, label, unit, "viridis")
     if title:
         figure.suptitle(title)
     return figure

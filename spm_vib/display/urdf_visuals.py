@@ -29,6 +29,8 @@ import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from types import ModuleType
+from typing import Any
 from urllib.parse import unquote, urlparse
 
 import numpy as np
@@ -132,7 +134,7 @@ def resolve_mesh_path(filename: str, urdf_path: Path | None) -> tuple[Path | Non
     return (candidate if candidate.is_file() else None), tried
 
 
-def _meshcat_geometry():
+def _meshcat_geometry() -> ModuleType:
     import warnings
 
     with warnings.catch_warnings():  # meshcat's server module imports the deprecated zmq.eventloop.ioloop
@@ -146,7 +148,8 @@ def _box_corners(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     return np.array([[x, y, z] for x in (lower[0], upper[0]) for y in (lower[1], upper[1]) for z in (lower[2], upper[2])])
 
 
-def _load_mesh(path: Path, scale: np.ndarray, source: str, field: str, filename: str):
+def _load_mesh(path: Path, scale: np.ndarray, source: str, field: str, filename: str) -> tuple[Any, np.ndarray, tuple[float, ...] | None]:
+    """The meshcat geometry of a mesh file (scaled), its bounding box's corners and its own colour (if any)."""
     with interrupt_held():  # trimesh would swallow a Ctrl-C in its own imports
         import trimesh
 
@@ -161,8 +164,7 @@ def _load_mesh(path: Path, scale: np.ndarray, source: str, field: str, filename:
     vertices = np.asarray(loaded.vertices, dtype=float) * scale[None, :]
     colour = None
     visual = getattr(loaded, "visual", None)
-    with_colour = visual is not None and getattr(visual, "kind", None) is not None
-    if with_colour:
+    if visual is not None and getattr(visual, "kind", None) is not None:
         main = getattr(visual, "main_color", None)
         if main is None and getattr(visual, "material", None) is not None:
             main = getattr(visual.material, "main_color", None)
@@ -172,7 +174,8 @@ def _load_mesh(path: Path, scale: np.ndarray, source: str, field: str, filename:
     return geometry, _box_corners(vertices.min(axis=0), vertices.max(axis=0)), colour
 
 
-def _material_colour(material, materials: dict, default):
+def _material_colour(material: Any, materials: dict[str, Any], default: tuple[float, ...] | None) -> tuple[float, ...] | None:
+    """The rgba of a yourdfpy material (or of the robot's material of its name), else ``default``."""
     if material is None:
         return default
     if material.color is not None:
@@ -237,8 +240,9 @@ def mechanism_visuals(mechanism: Mechanism) -> tuple[Visual, ...]:
                 raise DescriptionError(source, field, "a visual without a box, cylinder, sphere or mesh")
             if rgba is None:
                 rgba = DEFAULT_COLOUR
-            rgba = tuple(rgba) + (1.0,) * (4 - len(rgba))
-            if not all(math.isfinite(c) for c in rgba):
-                rgba = DEFAULT_COLOUR
-            out.append(Visual(link.name, index, frame_id, joint_id, kind, local, rgba, geometry, corners, filename, resolved))
+            padded = tuple(rgba) + (1.0,) * (4 - len(rgba))  # (at most four: an rgba, or a mesh's colour[:4])
+            colour = (padded[0], padded[1], padded[2], padded[3])
+            if not all(math.isfinite(c) for c in colour):
+                colour = DEFAULT_COLOUR
+            out.append(Visual(link.name, index, frame_id, joint_id, kind, local, colour, geometry, corners, filename, resolved))
     return tuple(out)

@@ -45,9 +45,10 @@ import numpy as np
 import pinocchio as pin
 
 from ..base.errors import InvalidArgumentError
+from ..base.options import ModelKind
 from ..base.pose import Pose
-from ..description.mechanism import Mechanism
-from ..mechanism.assembly import platform_configuration
+from ..description.mechanism import Chain, Mechanism
+from ..mechanism.assembly import Configuration, platform_configuration
 from ..vibration.model import MODEL_KINDS, VibrationModel
 from .urdf_visuals import Visual, mechanism_visuals
 
@@ -182,7 +183,7 @@ class RobotSketch:
             n = chain.n_joints
             seen: list[np.ndarray] = []
 
-            def add_sphere(key: tuple, where: np.ndarray, bodies: tuple[int, ...], seen=seen, chain=chain, ci=ci) -> None:
+            def add_sphere(key: tuple, where: np.ndarray, bodies: tuple[int, ...], seen: list[np.ndarray] = seen, chain: Chain = chain, ci: int = ci) -> None:
                 if all(np.linalg.norm(where - p) > _MIN_LENGTH for p in seen):
                     seen.append(where)
                     if not all(own(b) for b in bodies):  # a joint between bodies that all have geometry: none
@@ -331,11 +332,18 @@ class RobotSketch:
         for visual in self.visuals:
             T = placements[visual.name][0]
             pts += list(visual.corners @ T[:3, :3].T + T[:3, 3])
-        pts = np.array(pts)
-        return pts.min(axis=0), pts.max(axis=0)
+        every = np.array(pts)
+        return every.min(axis=0), every.max(axis=0)
 
 
 # --- the mode animation ------------------------------------------------------------------------
+
+
+def _robot(model: VibrationModel) -> tuple[Mechanism, Configuration]:
+    """The mechanism and configuration of ``model``: :func:`~spm_vib.vibration.model.vibration_model`
+    sets both (the fields default to ``None`` only because the dataclass inherits defaults)."""
+    assert model.mechanism is not None and model.configuration is not None, "a VibrationModel from vibration_model() has its mechanism and configuration"
+    return model.mechanism, model.configuration
 
 
 @dataclass(frozen=True)
@@ -396,7 +404,7 @@ def mode_animation(
     model: VibrationModel,
     mode: int = 1,
     amplitude: float | None = None,
-    model_kind: str = "overall",
+    model_kind: ModelKind = "overall",
     n_frames: int = 48,
     sketch: RobotSketch | None = None,
 ) -> ModeAnimation:
@@ -427,8 +435,8 @@ def mode_animation(
         raise InvalidArgumentError(f"amplitude must be a positive length (m), got {amplitude!r}")
     if n_frames < 4:
         raise InvalidArgumentError(f"n_frames must be at least 4, got {n_frames}")
-    mech = model.mechanism
-    q_home = model.configuration.q
+    mech, configuration = _robot(model)
+    q_home = configuration.q
     sketch = sketch or RobotSketch(mech, q_home)
     shape = structural.basis @ modes.shapes[:, mode - 1]
     norm = float(np.linalg.norm(shape))
@@ -438,6 +446,7 @@ def mode_animation(
         )
     shape = shape / norm
     kin = model.kinematics
+    assert kin is not None, "vibration_model() gives a model its kinematics"
     placement0 = kin.platform_placement
     com0 = np.array(kin.platform.com)
     v = kin.tree_velocity(shape)
@@ -449,7 +458,7 @@ def mode_animation(
     amplitude = float(amplitude) if amplitude is not None else DEFAULT_AMPLITUDE_FRACTION * sketch.platform_radius
     scale = amplitude / per_unit
     iq = mech.model.idx_qs[mech.platform_joint_id]
-    home_frame = model.configuration.pose.placement  # the platform frame at home
+    home_frame = configuration.pose.placement  # the platform frame at home
     phases = np.linspace(0.0, 2.0 * np.pi, n_frames + 1)
     frames, coms = [], []
     for phase in phases:
@@ -500,8 +509,8 @@ def draw_mode(
     camera's orbit centre), the grid is hidden (the base plate is the ground), the world axes sit at the world
     origin and the background is white.
     """
-    mech = model.mechanism
-    q_home = model.configuration.q
+    mech, configuration = _robot(model)
+    q_home = configuration.q
     sketch = sketch or RobotSketch(mech, q_home)
     lower, upper = sketch.bounding_box(q_home)
     centre = 0.5 * (lower + upper)
@@ -523,6 +532,7 @@ def draw_mode(
     trace = animation.com
     if np.max(np.linalg.norm(trace - trace[0], axis=1)) > 1e-9:
         root["mode/trace"].set_object(g.Line(g.PointsGeometry(trace.T.astype(np.float32)), g.LineBasicMaterial(color=_COLOURS["trace"], linewidth=3)))
+    assert animation.world_motion is not None, "mode_animation() sets the world motion"
     w, v_c = animation.world_motion[:3], animation.world_motion[3:]
     translational = np.linalg.norm(v_c) >= np.linalg.norm(w) * sketch.platform_radius
     direction = v_c if translational else w
@@ -579,13 +589,14 @@ class MeshcatSession:
                 proc.wait()
         if proc is not None:
             for stream in (proc.stdout, proc.stderr):
-                with contextlib.suppress(Exception):
-                    stream.close()
+                if stream is not None:
+                    with contextlib.suppress(Exception):
+                        stream.close()
 
     def __enter__(self) -> Self:
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
 
@@ -609,7 +620,7 @@ def _caption_png(caption: str, width_chars: int = 96) -> tuple[bytes, float]:
     line_height = max(b[3] for b in boxes) + 6
     width = max(b[2] for b in boxes) + 24
     height = line_height * len(lines) + 16
-    image = Image.new("RGBA", (width, height), (255, 255, 255, 215))
+    image = Image.new("RGBA", (int(width), int(height)), (255, 255, 255, 215))  # (integers already: a bitmap's box)
     draw = ImageDraw.Draw(image)
     for k, line in enumerate(lines):
         draw.text((12, 8 + k * line_height), line, font=font, fill=(17, 17, 17, 255))
@@ -636,7 +647,7 @@ def _draw_caption_hud(vis: meshcat.Visualizer, caption: str) -> None:
 
 
 def show_mode(
-    session: MeshcatSession, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True
+    session: MeshcatSession, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: ModelKind = "overall", visuals: bool = True
 ) -> ModeAnimation:
     """Draw mode ``mode`` of ``model`` into a live meshcat session; return its animation.
 
@@ -644,7 +655,8 @@ def show_mode(
     caption is a panel in front of the camera (:data:`HUD_CAPTION_PATH`; meshcat's own page
     carries no HTML of ours).
     """
-    sketch = RobotSketch(model.mechanism, model.configuration.q, visuals)
+    mech, configuration = _robot(model)
+    sketch = RobotSketch(mech, configuration.q, visuals)
     animation = mode_animation(model, mode, amplitude, model_kind, sketch=sketch)
     draw_mode(session.vis, model, animation, sketch)
     _draw_caption_hud(session.vis, animation.caption)
@@ -669,11 +681,12 @@ def _with_caption(html: str, caption: str) -> str:
 
 
 def static_mode_html(
-    model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True
+    model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: ModelKind = "overall", visuals: bool = True
 ) -> tuple[str, ModeAnimation]:
     """Self-contained HTML (meshcat's ``static_html``, meshes embedded) playing the animation of
     ``mode``, with the caption (:attr:`ModeAnimation.caption`) in the element :data:`CAPTION_ID`."""
-    sketch = RobotSketch(model.mechanism, model.configuration.q, visuals)
+    mech, configuration = _robot(model)
+    sketch = RobotSketch(mech, configuration.q, visuals)
     animation = mode_animation(model, mode, amplitude, model_kind, sketch=sketch)
     with MeshcatSession() as session:
         draw_mode(session.vis, model, animation, sketch)
@@ -682,7 +695,7 @@ def static_mode_html(
 
 
 def write_static_html(
-    path: str | Path, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: str = "overall", visuals: bool = True
+    path: str | Path, model: VibrationModel, mode: int = 1, amplitude: float | None = None, model_kind: ModelKind = "overall", visuals: bool = True
 ) -> ModeAnimation:
     """Write :func:`static_mode_html` to ``path``; return the animation drawn."""
     html, animation = static_mode_html(model, mode, amplitude, model_kind, visuals)
