@@ -47,7 +47,7 @@ class Pose:
             object.__setattr__(self, name, value)
 
     @classmethod
-    def from_vector(cls, values: np.ndarray) -> Pose:
+    def from_vector(cls, values: Sequence[float] | np.ndarray) -> Pose:
         """Pose from ``[x, y, z, roll, pitch, yaw]`` (m, rad)."""
         try:
             values = np.asarray(values, dtype=float).reshape(-1)

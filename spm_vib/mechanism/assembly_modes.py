@@ -23,12 +23,16 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..base.errors import AssemblyError
 from ..description.mechanism import Mechanism
 from .assembly import Configuration, Target, check_target, closure_system, is_revolute_joint, joint_indices, nearest_configuration
+
+if TYPE_CHECKING:
+    from .kinematics import MechanismKinematics
 
 __all__ = [
     "MODE_TOLERANCE",
@@ -145,7 +149,7 @@ def _inverse_condition(matrix: np.ndarray) -> float:
     return float(s[-1] / s[0])
 
 
-def conditioning(mechanism: Mechanism, configuration: Configuration, kinematics=None) -> Conditioning:
+def conditioning(mechanism: Mechanism, configuration: Configuration, kinematics: MechanismKinematics | None = None) -> Conditioning:
     """:class:`Conditioning` of ``mechanism`` at ``configuration``."""
     from .kinematics import mechanism_kinematics
     from .wrench_system import deformation_jacobian
@@ -155,7 +159,9 @@ def conditioning(mechanism: Mechanism, configuration: Configuration, kinematics=
     six_dof = spec.independent_coordinates is None
     coordinates = {} if six_dof else check_target(mechanism, configuration.pose)
     system = closure_system(mechanism, tuple(coordinates), platform_fixed=six_dof)
-    J = system.evaluate(configuration.q[None], np.array([list(coordinates.values())], dtype=float)).jacobian[0]
+    jacobian = system.evaluate(configuration.q[None], np.array([list(coordinates.values())], dtype=float), with_jacobian=True).jacobian
+    assert jacobian is not None, "evaluated with its Jacobian"
+    J = jacobian[0]
     row_scale = []
     for chain in mechanism.chains:
         for closure in chain.closures:
@@ -172,7 +178,7 @@ def conditioning(mechanism: Mechanism, configuration: Configuration, kinematics=
         else:
             joint = next(j for j in range(1, model.njoints) if model.idx_vs[j] <= v < model.idx_vs[j] + model.nvs[j])
             column_scale.append(L if model.joints[joint].shortname().startswith("JointModelP") else 1.0)
-    closure = _inverse_condition(np.diag(row_scale) @ J @ np.diag(column_scale))
+    closure_condition = _inverse_condition(np.diag(row_scale) @ J @ np.diag(column_scale))
     kinematics = kinematics if kinematics is not None else mechanism_kinematics(mechanism, configuration)
     D = deformation_jacobian(kinematics)
     rows = []
@@ -181,9 +187,10 @@ def conditioning(mechanism: Mechanism, configuration: Configuration, kinematics=
             rows.append(1.0 / L)
         elif wrench.spec.type == "joint":
             chain = mechanism.chains[wrench.chain]
+            assert wrench.joint_position is not None, "a joint wrench has its joint's place in the chain"
             prismatic = model.joints[chain.joint_ids[wrench.joint_position]].shortname().startswith("JointModelP")
             rows.append(1.0 / L if prismatic else 1.0)
         else:
             rows.append(1.0)
     deformation = _inverse_condition(np.diag(rows) @ D @ np.diag([1.0, 1.0, 1.0, L, L, L]))
-    return Conditioning(closure=closure, deformation=deformation)
+    return Conditioning(closure=closure_condition, deformation=deformation)

@@ -154,7 +154,11 @@ def velocity_terms(kinematics: MechanismKinematics, q_dot: np.ndarray) -> np.nda
     f_p, biases = _link_biases(kinematics, q_dot)
     f = np.zeros(6)
     for body in kinematics.bodies:
-        twist_bias = f_p if body.chain is None else biases[body.chain][body.position]
+        if body.chain is None:
+            twist_bias = f_p
+        else:
+            assert body.position is not None, "a chain link has its place in the chain"
+            twist_bias = biases[body.chain][body.position]
         f_alpha, f_a = _acceleration_bias(body, twist_bias, q_dot)
         J_w = body.angular_map
         w = J_w @ q_dot

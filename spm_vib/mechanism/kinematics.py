@@ -195,7 +195,10 @@ class MechanismKinematics:
     @property
     def label(self) -> str:
         """How messages name the robot and pose: ``"<robot> at <pose>"`` unless given."""
-        return self.given_label if self.given_label is not None else f"{self.mechanism.name} at {self.configuration.pose}"
+        if self.given_label is not None:
+            return self.given_label
+        assert self.configuration is not None, "KinematicsStack.at labels the kinematics of a pose without a configuration"
+        return f"{self.mechanism.name} at {self.configuration.pose}"
 
     @property
     def J_p(self) -> np.ndarray:
@@ -549,11 +552,13 @@ def _closure_screws(kind: str, positions: np.ndarray, rotations: np.ndarray | No
         screws[:, 3:6] = skew(positions)
         return screws
     if kind == "revolute":
+        assert rotations is not None, "the rotations are given for a revolute closure"
         return revolute_screw(rotations[:, :, 2], positions)[:, :, None]
     return np.zeros((len(positions), 6, 0))
 
 
 def _chain_stack(
+    chain: Chain,
     layout: _Layout,
     screws: np.ndarray,
     closure_positions: np.ndarray,
@@ -568,7 +573,8 @@ def _chain_stack(
     ``A theta = B V`` (``B = I`` for a closure on the platform, 0 inside the chain).
 
     Returns:
-        the chains (as one :class:`ChainStack` of M, ``chain`` unset), and per chain the smallest
+        the chains (as one :class:`ChainStack` of M, named after ``chain``, one chain of the layout:
+        :func:`_members` names each), and per chain the smallest
         singular value where it is singular (NaN elsewhere).
     """
     n = len(screws)
@@ -596,7 +602,7 @@ def _chain_stack(
     link_maps = np.empty((n, joints, 6, 6))
     kernels.link_maps(np.ascontiguousarray(screws), np.ascontiguousarray(solved.inverse), layout.mask, link_maps)
     stack = ChainStack(
-        chain=None,
+        chain=chain,
         screws=screws,
         inverse=solved.inverse,
         projector=solved.projector,
@@ -645,11 +651,11 @@ def _chain_kinematics(
     """
     frames = [c.chain_frame_id for c in chain.closures]
     stack, smallest = _chain_stack(
-        _layout(chain, frame_joints), screws[None], positions[None, frames], rotations[None, frames], weight[None], weight_inverse[None]
+        chain, _layout(chain, frame_joints), screws[None], positions[None, frames], rotations[None, frames], weight[None], weight_inverse[None]
     )
     if np.isfinite(smallest[0]):
         raise _singular(label, chain, smallest[0])
-    return dataclasses.replace(stack, chain=chain).at(0)
+    return stack.at(0)
 
 
 @dataclass(frozen=True)
@@ -682,7 +688,7 @@ class KinematicsStack:
     mechanism: Mechanism
     metric: Metric
     labels: tuple[str, ...] | None
-    configurations: tuple[Configuration | None, ...]
+    configurations: Sequence[Configuration | None]
     joint_rotations: np.ndarray
     joint_translations: np.ndarray
     screws: np.ndarray
@@ -755,8 +761,9 @@ class KinematicsStack:
         Raises:
             SpmVibError: the pose's failure, if it failed.
         """
-        if self.failures[i] is not None:
-            raise self.failures[i]
+        failure = self.failures[i]
+        if failure is not None:
+            raise failure
         mech, tables = self.mechanism, _tables(self.mechanism)
         names, masses = tables.names, self.masses
         platform = Body(name=names[0], mass=float(masses[0]), com=self.coms[i, 0], inertia=self.inertias[i, 0], twist_map=self.twist_maps[i, 0])
@@ -780,7 +787,7 @@ class KinematicsStack:
         )
 
 
-def _label(mechanism: Mechanism, labels: tuple[str, ...] | None, configurations: tuple[Configuration | None, ...], i: int) -> str:
+def _label(mechanism: Mechanism, labels: tuple[str, ...] | None, configurations: Sequence[Configuration | None], i: int) -> str:
     if labels is not None:
         return labels[i]
     configuration = configurations[i]
@@ -837,6 +844,9 @@ def kinematics_stack(
     tables = _tables(mechanism)
     model = mechanism.model
     screws = np.asarray(screws, dtype=float)
+    given: tuple[np.ndarray, ...]
+    shape: tuple[object, ...]
+    expected: tuple[object, ...]
     if isinstance(placements, TreePlacements):
         given, shape = (placements.rotations, placements.translations), (placements.rotations.shape, placements.translations.shape)
         expected = ((len(screws), model.njoints, 3, 3), (len(screws), model.njoints, 3))
@@ -847,10 +857,11 @@ def kinematics_stack(
     if shape != expected or screws.shape != (n_poses, 6, model.nv):
         form = f"rotations N x {model.njoints} x 3 x 3 and translations N x {model.njoints} x 3" if len(given) == 2 else f"N x {model.njoints} x 4 x 4"
         raise InvalidArgumentError(f"{mechanism.name}: placements must be {form} and screws N x 6 x {model.nv}, got {shape} and {screws.shape}")
-    configurations = configurations if configurations is not None else (None,) * n_poses  # a sequence; each read on demand
+    # a sequence; each read on demand
+    pose_configurations: Sequence[Configuration | None] = configurations if configurations is not None else (None,) * n_poses
     labels = tuple(labels) if labels is not None else None
-    if len(configurations) != n_poses or (labels is not None and len(labels) != n_poses):
-        raise InvalidArgumentError(f"{mechanism.name}: {n_poses} poses but {len(configurations)} configurations and {len(labels or ())} labels")
+    if len(pose_configurations) != n_poses or (labels is not None and len(labels) != n_poses):
+        raise InvalidArgumentError(f"{mechanism.name}: {n_poses} poses but {len(pose_configurations)} configurations and {len(labels or ())} labels")
     failures: list[SpmVibError | None] = [None] * n_poses
     finite = np.isfinite(screws).all(axis=(1, 2))
     for array in given:
@@ -859,7 +870,7 @@ def kinematics_stack(
     if not finite.all():
         for n in np.flatnonzero(~finite):
             failures[n] = NonFiniteResultError(
-                f"{_label(mechanism, labels, configurations, n)}: non-finite joint placements or screws (was the pose assembled?)"
+                f"{_label(mechanism, labels, pose_configurations, int(n))}: non-finite joint placements or screws (was the pose assembled?)"
             )
         rotations, translations, screws = rotations.copy(), translations.copy(), screws.copy()  # not the caller's
         rotations[~finite], translations[~finite], screws[~finite] = np.eye(3), 0.0, 0.0
@@ -874,13 +885,14 @@ def kinematics_stack(
     r_p = coms[:, 0]
     J_p = platform_twist_map(r_p, mechanism.robot_axes)
     weight, weight_inverse = _metric_pair(metric, r_p, mechanism.characteristic_length)
-    chains: list[ChainStack] = [None] * len(mechanism.chains)
+    chains: dict[int, ChainStack] = {}  # by chain index, filled group by group
     smallest = np.empty((len(mechanism.chains), n_poses))
     twist_maps = np.empty((n_poses, len(tables.mass), 6, 6))
     twist_maps[:, 0] = J_p
     for layout, members, columns, frames, link_rows, bodies in tables.groups:
         c = len(members)
         group, group_smallest = _chain_stack(
+            mechanism.chains[members[0]],
             layout,
             screws[:, :, columns].transpose(0, 2, 1, 3).reshape(n_poses * c, 6, columns.shape[1]),
             frame_positions[:, frames].reshape(n_poses * c, frames.shape[1], 3),
@@ -897,12 +909,12 @@ def kinematics_stack(
     singular = np.isfinite(smallest)  # chains x poses
     for c, n in zip(*np.nonzero(singular)):  # the singular poses only, in chain order as the one-pose path raises
         if failures[n] is None:
-            failures[n] = _singular(_label(mechanism, labels, configurations, n), mechanism.chains[c], smallest[c, n])
+            failures[n] = _singular(_label(mechanism, labels, pose_configurations, int(n)), mechanism.chains[c], smallest[c, n])
     return KinematicsStack(
         mechanism=mechanism,
         metric=metric,
         labels=labels,
-        configurations=configurations,
+        configurations=pose_configurations,
         joint_rotations=rotations,
         joint_translations=translations,
         screws=screws,
@@ -911,7 +923,7 @@ def kinematics_stack(
         coms=coms,
         inertias=inertias,
         twist_maps=twist_maps,
-        chains=tuple(chains),
+        chains=tuple(chains[c] for c in range(len(mechanism.chains))),
         failures=tuple(failures),
     )
 

@@ -14,13 +14,15 @@ from typing import TypeVar
 __all__ = ["per_mechanism"]
 
 Tables = TypeVar("Tables")
+#: The mechanism type a factory reads (weakly referenceable: a cache key).
+Key = TypeVar("Key")
 
 
-def per_mechanism(factory: Callable[[object], Tables]) -> Callable[[object], Tables]:
+def per_mechanism(factory: Callable[[Key], Tables]) -> Callable[[Key], Tables]:
     """``factory(mechanism)``, computed once per mechanism and kept as long as it lives."""
-    cache: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+    cache: weakref.WeakKeyDictionary[Key, Tables] = weakref.WeakKeyDictionary()
 
-    def get(mechanism: object) -> Tables:
+    def get(mechanism: Key) -> Tables:
         tables = cache.get(mechanism)
         if tables is None:
             tables = cache[mechanism] = factory(mechanism)

@@ -31,7 +31,7 @@ from ..base.errors import AssemblyError
 from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates
 from ..description.mechanism import Mechanism, check_mechanism
 from ..numerics.screws import force_wrench, torque_wrench, wrench_row
-from .assembly import assemble, home_configuration
+from .assembly import Configuration, assemble, home_configuration
 from .kinematics import ChainKinematics, MechanismKinematics, mechanism_kinematics
 from .wrench_system import joint_axis
 
@@ -131,17 +131,13 @@ class _Names:
         self.directions: list[tuple[dict, Evaluate]] = []
         joints = [(mech.joint_name(j), j) for j in chain.joint_ids]
         for name, j in joints:
-            self.directions.append(({"along_joint": name}, lambda k, j=j: joint_axis(model, k.tree_jacobians, j)))
+            self.directions.append(({"along_joint": name}, _along_joint(model, j)))
         for (n1, j1), (n2, j2) in itertools.combinations(joints, 2):
-            self.directions.append(
-                ({"normal_to": [n1, n2]}, lambda k, j1=j1, j2=j2: np.cross(joint_axis(model, k.tree_jacobians, j1), joint_axis(model, k.tree_jacobians, j2)))
-            )
+            self.directions.append(({"normal_to": [n1, n2]}, _normal_to_joints(model, j1, j2)))
         frames = self._frames(mech, chain_index)
         for f1, f2 in itertools.combinations(frames, 2):
-            self.directions.append(
-                ({"from": model.frames[f1].name, "to": model.frames[f2].name}, lambda k, f1=f1, f2=f2: k.frame_positions[f2] - k.frame_positions[f1])
-            )
-        self.points: list[tuple[str, Evaluate]] = [(model.frames[f].name, lambda k, f=f: k.frame_positions[f]) for f in frames]
+            self.directions.append(({"from": model.frames[f1].name, "to": model.frames[f2].name}, _from_frame_to_frame(f1, f2)))
+        self.points: list[tuple[str, Evaluate]] = [(model.frames[f].name, _frame_origin(f)) for f in frames]
 
     @staticmethod
     def _frames(mech: Mechanism, chain_index: int) -> list[int]:
@@ -158,10 +154,37 @@ class _Names:
         result: list[tuple[dict, Evaluate]] = []
         for direction, axis in self.directions:
             for point, where in self.points:
-                result.append(({"type": "force", "direction": direction, "point": point}, lambda k, axis=axis, where=where: _unit_force(axis(k), where(k))))
+                result.append(({"type": "force", "direction": direction, "point": point}, _force_along(axis, where)))
         for direction, axis in self.directions:
-            result.append(({"type": "torque", "direction": direction}, lambda k, axis=axis: _unit_couple(axis(k))))
+            result.append(({"type": "torque", "direction": direction}, _couple_about(axis)))
         return result
+
+
+# The candidates' evaluations, each closing over its own joints or frames.
+
+
+def _along_joint(model: pin.Model, j: int) -> Evaluate:
+    return lambda k: joint_axis(model, k.tree_jacobians, j)
+
+
+def _normal_to_joints(model: pin.Model, j1: int, j2: int) -> Evaluate:
+    return lambda k: np.cross(joint_axis(model, k.tree_jacobians, j1), joint_axis(model, k.tree_jacobians, j2))
+
+
+def _from_frame_to_frame(f1: int, f2: int) -> Evaluate:
+    return lambda k: k.frame_positions[f2] - k.frame_positions[f1]
+
+
+def _frame_origin(f: int) -> Evaluate:
+    return lambda k: k.frame_positions[f]
+
+
+def _force_along(axis: Evaluate, where: Evaluate) -> Evaluate:
+    return lambda k: _unit_force(axis(k), where(k))
+
+
+def _couple_about(axis: Evaluate) -> Evaluate:
+    return lambda k: _unit_couple(axis(k))
 
 
 def _unit_force(direction: np.ndarray, point: np.ndarray) -> np.ndarray:
@@ -302,7 +325,7 @@ def wrenches_yaml(derived: tuple[ChainWrenches, ...]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def nearby_configuration(mechanism: Mechanism, seed: int = 0, size: float = 1e-2, attempts: int = 5):
+def nearby_configuration(mechanism: Mechanism, seed: int = 0, size: float = 1e-2, attempts: int = 5) -> Configuration | None:
     """A configuration near home (independent coordinates moved by about ``size`` m or rad,
     seeded), to check that derived direction forms hold away from home; ``None`` if none assembles."""
     rng = np.random.default_rng(seed)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import pinocchio as pin
@@ -86,7 +87,9 @@ def _build_wrench_tables(mechanism: Mechanism) -> _WrenchTables:
     def joint(joint_id: int) -> tuple[int, int]:
         return model.idx_vs[joint_id], int(model.joints[joint_id].shortname().startswith("JointModelP"))
 
-    rows, vectors, vector_frames = [], [], []
+    rows: list[tuple[int, ...]] = []
+    vectors: list[np.ndarray] = []
+    vector_frames: list[int] = []
     for wrench in mechanism.wrenches:
         if wrench.spec.type == "joint":
             continue
@@ -102,12 +105,15 @@ def _build_wrench_tables(mechanism: Mechanism) -> _WrenchTables:
             how = kernels.NORMAL_OF_PLANE
         elif wrench.vector_frame_id is not None:
             a, b, c, prismatic_a, prismatic_b = 0, 0, len(vector_frames), 0, 0
+            assert wrench.vector is not None, "a wrench with a vector_frame_id has its vector"
             how, vector = kernels.VECTOR_IN_FRAME, wrench.vector
             vector_frames.append(wrench.vector_frame_id)
         else:
+            assert wrench.from_frame_id is not None and wrench.to_frame_id is not None, "a direction from a frame to a frame (the only form left)"
             a, b, c, prismatic_a, prismatic_b = wrench.from_frame_id, wrench.to_frame_id, 0, 0, 0
             how = kernels.FROM_FRAME_TO_FRAME
         point = wrench.point_frame_id if wrench.is_force else 0
+        assert point is not None, "a force has the frame its line passes through (the spec requires one)"
         rows.append((int(wrench.is_force), how, a, b, c, prismatic_a, prismatic_b, point))
         vectors.append(vector)
     return _WrenchTables(
@@ -132,7 +138,7 @@ def _unit_wrenches(kinematics: Kinematics) -> tuple[np.ndarray, np.ndarray]:
     mech = kinematics.mechanism
     tables = _wrench_tables(mech)
     one_pose = isinstance(kinematics, MechanismKinematics)
-    if one_pose:
+    if isinstance(kinematics, MechanismKinematics):
         screws, positions = twist_from_pinocchio(kinematics.tree_jacobians)[None], kinematics.frame_positions[None]
     else:
         screws, positions = kinematics.screws, kinematics.frame_positions
@@ -335,7 +341,7 @@ def deformation_jacobians(stack: KinematicsStack, rows: Rows = "paper") -> tuple
     failures = list(stack.failures)
     for n in np.flatnonzero(zero.any(axis=1)):  # poses with a wrench without direction only
         if failures[n] is None:
-            failures[n] = _no_direction(stack.mechanism, stack.mechanism.wrenches[int(np.argmax(zero[n]))], stack.label(n))
+            failures[n] = _no_direction(stack.mechanism, stack.mechanism.wrenches[int(np.argmax(zero[n]))], stack.label(int(n)))
     return J, tuple(failures)
 
 
@@ -354,7 +360,7 @@ def full_rank(J: np.ndarray) -> np.ndarray:
     n_poses, m, _ = J.shape
     if m < 6:
         return np.zeros(n_poses, dtype=bool)
-    R = J if m == 6 else np.linalg.qr(J, mode="r")
+    R = J if m == 6 else cast(np.ndarray, np.linalg.qr(J, mode="r"))  # numpy's stubs say QRResult for every mode; "r" returns R alone
     result = certified(R, *inverses(R))
     pending = np.flatnonzero(~result)
     if pending.size:
@@ -419,5 +425,7 @@ def stiffness_failures(stack: KinematicsStack, J: np.ndarray, failures: Sequence
     result = list(stack.failures if failures is None else failures)
     for n in np.flatnonzero(~full_rank(J)):  # the rank-deficient poses only: their messages
         if result[n] is None:
-            result[n] = UnstableModelError(missing_stiffness(stack.at(n), J[n]))
+            message = missing_stiffness(stack.at(int(n)), J[n])
+            assert message is not None, "full_rank found J[n] short of rank 6, so missing_stiffness says why"
+            result[n] = UnstableModelError(message)
     return tuple(result)
