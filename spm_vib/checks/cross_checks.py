@@ -21,12 +21,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..base.conventions import RANK_RATIO
 from ..base.errors import SpmVibError
+from ..base.options import ModelKind
 from ..description.mechanism import Mechanism
 from ..description.relocation import moved_mechanism, moved_pose, random_placement
 from ..mechanism.assembly import Configuration, home_configuration
@@ -93,7 +95,7 @@ def _kinematics_checks(mechanism: Mechanism, home: Configuration) -> list[Check]
     kinematics = mechanism_kinematics(mechanism, home)
     T = kinematics.followable_basis
     twists = kinematics.J_p @ T
-    follow = max(c.closure_error(twists[:, k]) / max(1.0, np.linalg.norm(twists[:, k])) for c in kinematics.chains for k in range(T.shape[1]))
+    follow = max(c.closure_error(twists[:, k]) / max(1.0, float(np.linalg.norm(twists[:, k]))) for c in kinematics.chains for k in range(T.shape[1]))
     return [Check(f"J_i w_i = V_p (every closure of every chain) on the {T.shape[1]} followable twists (relative)", follow, 1e-10)]
 
 
@@ -157,11 +159,12 @@ def _invariance_checks(mechanism: Mechanism, model: VibrationModel, seed: int) -
     placement = random_placement(np.random.default_rng(seed), distance=1.0)
     moved = moved_mechanism(mechanism, placement)
     home = model.configuration
+    assert home is not None, "vibration_model() gives a model its configuration"
     configuration = Configuration(q=home.q, pose=moved_pose(home.pose, placement), closure_residuals=home.closure_residuals)
     moved_model = vibration_model(moved, configuration=configuration, gravity=placement.rotation @ model.gravity, rows=model.rows, metric=model.metric)
     where = f"moved {np.linalg.norm(placement.translation):.3g} m and turned {np.degrees(_angle(placement.rotation)):.3g} deg"
     checks = []
-    for kind in MODEL_KINDS:
+    for kind in cast("tuple[ModelKind, ...]", MODEL_KINDS):  # (typed tuple[str, ...] in base.options)
         try:
             a, b = model.structural(kind), moved_model.structural(kind)
             frequencies = _relative(a.modes().omega, b.modes().omega)

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import TypedDict
 
 import numpy as np
 import pinocchio as pin
@@ -266,6 +267,21 @@ def _beyond_link(kinematics: MechanismKinematics, chain: Chain, position: int, d
     return data.oMi[joint_id].translation.copy()
 
 
+class _SpringNumbers(TypedDict):
+    """The fields of a :class:`Spring` taken from its wrench."""
+
+    chain: int
+    stiffness: float
+    damping: float
+    clearance: float
+
+
+def _configuration(kinematics: MechanismKinematics) -> Configuration:
+    """The configuration of kinematics made from one (as the compliant model's always are)."""
+    assert kinematics.configuration is not None, "the compliant model is built from kinematics at a configuration"
+    return kinematics.configuration
+
+
 def springs(kinematics: MechanismKinematics, stiffness: np.ndarray, damping: np.ndarray, clearance: np.ndarray) -> tuple[Spring, ...]:
     """The springs of the compliant model, one per wrench (in the spec's order), at the kinematics' configuration.
 
@@ -274,12 +290,13 @@ def springs(kinematics: MechanismKinematics, stiffness: np.ndarray, damping: np.
     """
     mech = kinematics.mechanism
     data = mech.model.createData()
-    pin.forwardKinematics(mech.model, data, kinematics.configuration.q)
+    pin.forwardKinematics(mech.model, data, _configuration(kinematics).q)
     result = []
     for n, wrench in enumerate(mech.wrenches):
         chain = mech.chains[wrench.chain]
-        numbers = dict(chain=wrench.chain, stiffness=float(stiffness[n]), damping=float(damping[n]), clearance=float(clearance[n]))
+        numbers = _SpringNumbers(chain=wrench.chain, stiffness=float(stiffness[n]), damping=float(damping[n]), clearance=float(clearance[n]))
         if wrench.spec.kind == "actuation":
+            assert wrench.joint_position is not None, "an actuation wrench has its joint's place in the chain"
             joint_id = chain.joint_ids[wrench.joint_position]
             default_point = data.oMi[joint_id].translation.copy()
             if wrench.spec.type == "joint":
@@ -287,6 +304,7 @@ def springs(kinematics: MechanismKinematics, stiffness: np.ndarray, damping: np.
                 continue
             before, locks = joint_id, joint_id
         else:
+            assert wrench.link_position is not None, "a constraint wrench has its link's place in the chain"
             before = chain.joint_ids[wrench.link_position]
             default_point, locks = _beyond_link(kinematics, chain, wrench.link_position, data), None
         W = unit_wrench(kinematics, wrench)
@@ -328,7 +346,11 @@ class CompliantTree:
     def constraint_jacobian(self, data: pin.Data) -> np.ndarray:
         """Rows of the rigid closures (``assembly.closure_equations``) and of the locked joints (n_c x nv)."""
         jacobian = lambda frame: pin.getFrameJacobian(self.model, data, frame, pin.LOCAL_WORLD_ALIGNED)  # noqa: E731
-        rows = [closure_equations(c, data, jacobian)[1] for c in self.closures]
+        rows: list[np.ndarray] = []
+        for c in self.closures:
+            _, closure_rows = closure_equations(c, data, jacobian)
+            assert closure_rows is not None, "closure_equations gives the rows when given the Jacobians"
+            rows.append(closure_rows)
         for index in self.locked_v_indices:
             row = np.zeros((1, self.model.nv))
             row[0, index] = 1.0
@@ -373,7 +395,7 @@ def compliant_tree(kinematics: MechanismKinematics, spring_set: tuple[Spring, ..
     mech = kinematics.mechanism
     model = mech.model
     data = model.createData()
-    q = kinematics.configuration.q
+    q = _configuration(kinematics).q
     pin.forwardKinematics(model, data, q)
     before: dict[int, list[int]] = {}
     after: dict[int, list[int]] = {}
