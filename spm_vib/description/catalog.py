@@ -7,7 +7,7 @@ folder), so they resolve from an installed package as well as from a checkout.
 
 from __future__ import annotations
 
-from importlib import resources
+from importlib.util import find_spec
 from pathlib import Path
 
 from ..base.errors import UnknownRobotError
@@ -16,10 +16,13 @@ __all__ = ["bundled_robot_names", "robot_spec_path"]
 
 
 def _robots_root() -> Path:
-    try:
-        return Path(str(resources.files("spm_vib.robots")))
-    except ModuleNotFoundError:  # imported from a source checkout that is not installed
+    """The folder of the package ``spm_vib.robots``, found as the import system finds it (not by
+    :mod:`importlib.resources`, whose import, 20-30 ms of zipfile, tempfile and more, would be a
+    large part of what ``spm-vib --help`` takes)."""
+    spec = find_spec("spm_vib.robots")
+    if spec is None or not spec.submodule_search_locations:  # imported from a source checkout that is not installed
         return Path(__file__).resolve().parents[2] / "robots"
+    return Path(next(iter(spec.submodule_search_locations)))
 
 
 def bundled_robot_names() -> tuple[str, ...]:
