@@ -24,6 +24,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from .options import DIRECTION_NAMES
+
 __all__ = [
     "DIRECTION_NAMES",
     "RANK_RATIO",
@@ -34,9 +36,6 @@ __all__ = [
     "skew",
     "twist_from_pinocchio",
 ]
-
-#: Names of the six platform coordinates, in the order of ``q`` (paper Eq. 4).
-DIRECTION_NAMES: tuple[str, ...] = ("about_x", "about_y", "about_z", "along_x", "along_y", "along_z")
 
 #: Relative singular-value threshold of a rank drop.
 RANK_RATIO = 1e-9

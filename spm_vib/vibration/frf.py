@@ -21,14 +21,11 @@ import numpy as np
 
 from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import InvalidArgumentError, check_choice
-from ..base.options import ModelKind
+from ..base.options import FRF_KINDS, ModelKind
 from .model import VibrationModel
 from .tool_point import platform_point
 
 __all__ = ["FRF_KINDS", "FrequencyResponse", "frequency_axis", "frequency_response"]
-
-#: What an FRF gives per unit load.
-FRF_KINDS: tuple[str, ...] = ("receptance", "accelerance")
 
 
 @dataclass(frozen=True)
