@@ -1,8 +1,9 @@
-"""How the package starts: every public name, imported on first use, resolves to the object its
-module defines.
+"""How the package and the command line start: ``import spm_vib`` and the ``spm-vib`` parser import
+none of the numerics, and every public name still resolves to the object its module defines.
 
 The references are the package's public names as they were imported before they became lazy
-(:data:`DEFINED_IN`, written out here) and the modules' own attributes.
+(:data:`DEFINED_IN`, written out here) and the modules' own attributes. The import checks run in
+fresh interpreters, with their control: a command that runs does import the numerics.
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ from pathlib import Path
 
 import spm_vib
 
+#: Modules that ``import spm_vib`` and the parser must not import.
+HEAVY = ("numpy", "pinocchio", "numba", "scipy", "matplotlib", "yaml", "trimesh", "yourdfpy", "meshcat")
 #: The public names in the order ``spm_vib.__all__`` has always had.
 PUBLIC = [
     "DIRECTION_NAMES",
@@ -139,3 +142,56 @@ def test_type_checkers_see_every_name_from_its_module():
     }
     expected = DEFINED_IN | {"DIRECTION_NAMES": "spm_vib.base.options"}
     assert seen == expected
+
+
+# --- what starting imports --------------------------------------------------------------------
+
+_PROBE = """
+import json, sys
+HEAVY = {heavy!r}
+loaded = {{}}
+import pytest
+
+import spm_vib
+loaded["import spm_vib"] = [m for m in HEAVY if m in sys.modules]
+from spm_vib.cli import main
+loaded["import spm_vib.cli"] = [m for m in HEAVY if m in sys.modules]
+for argv in sys.argv[1:]:
+    status = main(json.loads(argv))
+    loaded[argv] = [status, [m for m in HEAVY if m in sys.modules]]
+print("\\n" + json.dumps(loaded))  # the last line, after what --help printed
+"""
+
+#: Command lines argparse answers: ``--help``, and a usage error of every kind.
+_ANSWERED_BY_THE_PARSER = {
+    '["--help"]': 0,
+    '["map", "--help"]': 0,
+    '["no-such-command"]': 2,
+    '["modes", "tricept", "--no-such-flag"]': 2,
+    '["modes", "tricept", "--model", "no-such-model"]': 2,
+    '["map", "tricept", "--grid", "x"]': 2,
+    '["frf", "tricept", "--input", "sideways"]': 2,
+    '["response", "tricept"]': 2,
+    "[]": 2,
+}
+
+
+def test_the_package_and_the_parser_import_no_numerics(tmp_path):
+    result = _python(_PROBE.format(heavy=HEAVY), *_ANSWERED_BY_THE_PARSER, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    loaded = json.loads(result.stdout.splitlines()[-1])
+    assert loaded.pop("import spm_vib") == []
+    assert loaded.pop("import spm_vib.cli") == []
+    assert loaded == {argv: [status, []] for argv, status in _ANSWERED_BY_THE_PARSER.items()}
+    errors = [line for line in result.stderr.splitlines() if line]
+    assert len(errors) == sum(status == 2 for status in _ANSWERED_BY_THE_PARSER.values())
+    assert all(line.startswith("spm-vib: error: ") for line in errors), result.stderr
+
+
+def test_a_command_that_runs_imports_them(tmp_path):
+    """The control: the probe sees the numerics once a command runs (an unknown robot: the
+    command's module is imported, then the robot is looked up)."""
+    result = _python(_PROBE.format(heavy=HEAVY), '["modes", "no_such_robot"]', cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    status, loaded = json.loads(result.stdout.splitlines()[-1])['["modes", "no_such_robot"]']
+    assert status == 2 and {"numpy", "pinocchio", "numba", "scipy"} <= set(loaded)

@@ -10,7 +10,7 @@
     spm-vib map ROBOT --quantity min_translational_stiffness|tool_deflection [--load along_z=-100]
 
 Tool-point quantities are in robot axes at the tool point, in the order ``about_x ... along_z``
-(docs/conventions.md, "Tool point"). :mod:`spm_vib.cli` registers these commands and options.
+(docs/conventions.md, "Tool point"). Their arguments are in :mod:`spm_vib.cli.parser`.
 """
 
 from __future__ import annotations
@@ -25,17 +25,22 @@ import numpy as np
 
 from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import InvalidArgumentError, SpmVibError
-from ..vibration.frf import FRF_KINDS, frequency_axis, frequency_response
+from ..vibration.frf import frequency_axis, frequency_response
 from ..vibration.modal_energy import modal_energy
 from ..vibration.sensitivity import sensitivity
 from ..vibration.tool_point import load_vector
 from ..vibration.tool_stiffness import tool_stiffness
 
-__all__ = ["MAP_QUANTITIES", "add_design_commands", "energy_report", "parse_load", "print_energy", "run_quantity_map", "stiffness_report"]
-
-#: What ``spm-vib map --quantity`` can map; the first two are the original map (both printed).
-MAP_QUANTITIES: tuple[str, ...] = ("first_frequency", "vri", "min_translational_stiffness", "tool_deflection")
-DEFAULT_LOAD = "along_z=-100"
+__all__ = [
+    "energy_report",
+    "parse_load",
+    "print_energy",
+    "run_frf",
+    "run_quantity_map",
+    "run_sensitivity",
+    "run_stiffness",
+    "stiffness_report",
+]
 
 
 def _json_number(value: float) -> float | None:
@@ -99,7 +104,8 @@ def _fmt_stiffness(value: float | None, unit: str) -> str:
     return f"{'inf (rigid)':>14}" if value is None else f"{value:>14.6e} {unit}"
 
 
-def _cmd_stiffness(args) -> int:
+def run_stiffness(args: argparse.Namespace) -> int:
+    """``spm-vib stiffness``."""
     from .common import _fmt_coordinates, _load
 
     mechanism, model = _load(args)
@@ -129,7 +135,8 @@ def _cmd_stiffness(args) -> int:
 # --- frf -----------------------------------------------------------------------------------
 
 
-def _cmd_frf(args) -> int:
+def run_frf(args: argparse.Namespace) -> int:
+    """``spm-vib frf``."""
     from ..display.outputs import OutputFiles
 
     with OutputFiles() as outputs:
@@ -211,7 +218,8 @@ def print_energy(report: dict) -> None:
 # --- sensitivity -----------------------------------------------------------------------------
 
 
-def _cmd_sensitivity(args) -> int:
+def run_sensitivity(args: argparse.Namespace) -> int:
+    """``spm-vib sensitivity``."""
     from ..description.builder import ROBOT_NAMES
     from .common import _fmt_coordinates, _independent, _load, _pose_dict
 
@@ -346,74 +354,3 @@ def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
 def _load_text(load: np.ndarray) -> str:
     parts = [f"{name}={value:g}" for name, value in zip(DIRECTION_NAMES, load) if value != 0.0]
     return ", ".join(parts) or "0"
-
-
-# --- registration ----------------------------------------------------------------------------
-
-
-def add_design_commands(commands, common, model_options) -> None:
-    """Add ``stiffness``, ``frf`` and ``sensitivity`` to the ``spm-vib`` sub-parsers."""
-    sub = commands.add_parser(
-        "stiffness",
-        help="6x6 stiffness and compliance at the tool point, principal stiffnesses",
-        description="Static stiffness and compliance at the tool point (robot axes, order about_x .. along_z; "
-        "deflection [rotation; translation], load [moment; force]) and the principal stiffnesses under a pure force or moment.",
-    )
-    common(sub)
-    model_options(sub, rows_and_normalisation=False)
-    sub.add_argument("--json", action="store_true", help="print one JSON object (null stiffness = infinite)")
-    sub.set_defaults(run=_cmd_stiffness, rows="paper")
-
-    sub = commands.add_parser(
-        "frf",
-        help="frequency response at the tool point (Bode plot, CSV)",
-        description="Receptance or accelerance from a force (along_*) or moment (about_*) at the tool point to the tool point's "
-        "translation (along_*) or rotation (about_*), over log-spaced frequencies refined at the damped natural frequencies.",
-    )
-    common(sub)
-    sub.add_argument("--input", choices=DIRECTION_NAMES, default="along_x", help="load: force along_* (N) or moment about_* (N m) (default along_x)")
-    sub.add_argument(
-        "--output", choices=DIRECTION_NAMES, default="along_x", help="response: translation along_* (m) or rotation about_* (rad) (default along_x)"
-    )
-    sub.add_argument("--kind", choices=FRF_KINDS, default="receptance", help="receptance (displacement per load, default) or accelerance")
-    model_options(sub, rows_and_normalisation=False)
-    sub.add_argument("--fmin", type=float, metavar="HZ", help="lowest frequency (default a tenth of the first natural frequency)")
-    sub.add_argument("--fmax", type=float, metavar="HZ", help="highest frequency (default twice the highest natural frequency)")
-    sub.add_argument("--points", type=int, default=400, metavar="N", help="log-spaced points before refinement (default 400)")
-    sub.add_argument("--csv", metavar="FILE", help="write frequency, magnitude, phase, real and imaginary parts")
-    sub.add_argument("--png", metavar="FILE", help="Bode plot (PNG or .svg)")
-    sub.set_defaults(run=_cmd_frf, rows="paper")
-
-    sub = commands.add_parser(
-        "sensitivity",
-        help="derivatives of the frequencies and the VRI w.r.t. stiffness, damping, mass, design",
-        description="Analytic frequency derivatives w.r.t. every wrench stiffness and damping and every body mass; VRI derivatives by "
-        "central differences; builder parameters of a bundled robot by central differences through the builder.",
-    )
-    common(sub)
-    model_options(sub, rows_and_normalisation=False)
-    sub.add_argument(
-        "--parameter",
-        action="append",
-        metavar="NAME",
-        help="builder parameter (top-level or group.leaf, e.g. platform.mass); repeatable; default every top-level number",
-    )
-    sub.add_argument("--no-builder", action="store_true", help="skip the builder parameters")
-    sub.add_argument("--json", action="store_true", help="print one JSON object")
-    sub.set_defaults(run=_cmd_sensitivity, rows="paper")
-
-
-def add_map_options(sub: argparse.ArgumentParser) -> None:
-    """``--quantity`` and ``--load`` of ``spm-vib map``."""
-    sub.add_argument(
-        "--quantity",
-        choices=MAP_QUANTITIES,
-        default="first_frequency",
-        help="what to map: first_frequency or vri (the default map: both, as before), min_translational_stiffness (N/m) or tool_deflection (m, under --load)",
-    )
-    sub.add_argument(
-        "--load",
-        default=DEFAULT_LOAD,
-        metavar="NAME=VALUE,...",
-        help=f"tool load of tool_deflection: along_* forces (N), about_* moments (N m), robot axes (default {DEFAULT_LOAD})",
-    )
