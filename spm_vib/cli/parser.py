@@ -95,7 +95,8 @@ def _model(sub: argparse.ArgumentParser, rows_and_normalisation: bool = True) ->
         "--model",
         choices=MODEL_KINDS,
         default="overall",
-        help="overall model of the paper (6 modes, default), ideal model (rigid constraints, one mode per DOF) or compliant model (virtual joints, Pinocchio)",
+        help="overall model of the paper (6 modes, default), ideal model (rigid constraints, one mode per DOF) or compliant model "
+        "(each wrench a spring on a virtual joint in its chain: no pseudo-inverse, no metric)",
     )
     sub.add_argument(
         "--metric",
