@@ -1,9 +1,12 @@
 """How the package and the command line start: ``import spm_vib`` and the ``spm-vib`` parser import
-none of the numerics, and every public name still resolves to the object its module defines.
+none of the numerics, every public name still resolves to the object its module defines, and a
+Ctrl-C at any moment of ``spm-vib``'s run ends it with one line and status 130.
 
 The references are the package's public names as they were imported before they became lazy
 (:data:`DEFINED_IN`, written out here) and the modules' own attributes. The import checks run in
-fresh interpreters, with their control: a command that runs does import the numerics.
+fresh interpreters, and the interrupts in real ``spm-vib`` processes; each has its control: a
+command that runs does import the numerics, an uninterrupted run ends normally, an error that
+no Ctrl-C caused is not taken for one.
 """
 
 from __future__ import annotations
@@ -11,9 +14,13 @@ from __future__ import annotations
 import ast
 import importlib
 import json
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
+
+import pytest
 
 import spm_vib
 
@@ -195,3 +202,108 @@ def test_a_command_that_runs_imports_them(tmp_path):
     assert result.returncode == 0, result.stderr
     status, loaded = json.loads(result.stdout.splitlines()[-1])['["modes", "no_such_robot"]']
     assert status == 2 and {"numpy", "pinocchio", "numba", "scipy"} <= set(loaded)
+
+
+# --- Ctrl-C at any moment ----------------------------------------------------------------------
+
+#: Put before the text of pip's console script for ``spm_vib.cli:main``: an audit hook that
+#: prints ``started`` as ``spm_vib/cli/__init__.py`` begins to import ``spm_vib.cli.app`` (its
+#: first import, a few statements after its first line) and ``working`` as the map begins (it
+#: imports ``spm_vib.sweeps.workload``, then loads the robot, times a few poses and sweeps). The
+#: interrupts' delays count from one of them: not from the interpreter's start (whose own
+#: imports, ``site`` and the ``.pth`` files, are not ours to guard), nor from the hook's own line
+#: (a signal sent at once could land in it), and the map is reached however loaded the machine.
+_MARKERS_HOOK = """
+import os, sys
+
+_MARKERS = {"spm_vib.cli.app": b"started\\n", "spm_vib.sweeps.workload": b"working\\n"}
+
+def _marker(event, args):
+    if event == "import" and args[0] in _MARKERS:
+        os.write(1, _MARKERS[args[0]])
+
+sys.addaudithook(_marker)
+"""
+#: Seconds from ``started`` to the interrupt: the entry module's imports, the parser, the
+#: command's imports (numpy, Pinocchio, numba: a second or more).
+DELAYS_FROM_START_S = (0.0, 0.002, 0.01, 0.03, 0.1, 0.3, 0.6, 1.0)
+#: Seconds from ``working``: loading the robot, timing a few poses, the sweep.
+DELAYS_FROM_WORK_S = (0.0, 0.05, 0.2, 0.4)
+
+
+def _console_script() -> str:
+    """The installed ``spm-vib`` script's text, after :data:`_MARKERS_HOOK`."""
+    script = Path(sys.executable).with_name("spm-vib")
+    assert script.is_file(), f"no console script {script}: the package must be installed (pip install -e .)"
+    text = script.read_text(encoding="utf-8")
+    assert "from spm_vib.cli import main" in text, text
+    return _MARKERS_HOOK + text
+
+
+def _interrupted(marker: bytes, delay: float, cwd: Path) -> tuple[int, str, bool]:
+    """Start ``spm-vib map tricept --grid 41``, send SIGINT ``delay`` s after it printed
+    ``marker``; its exit status, stderr, and whether it was still running when the signal went."""
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _console_script(), "map", "tricept", "--grid", "41"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=cwd
+    )
+    try:
+        assert proc.stdout is not None
+        while (line := proc.stdout.readline()) != marker:
+            assert line, f"the run ended before printing {marker!r}"
+        time.sleep(delay)
+        running = proc.poll() is None
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=240)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return proc.returncode, err.decode(errors="replace"), running
+
+
+def test_a_ctrl_c_at_any_moment_is_one_line_and_status_130(tmp_path):
+    moments = [(b"started\n", delay) for delay in DELAYS_FROM_START_S] + [(b"working\n", delay) for delay in DELAYS_FROM_WORK_S]
+    outcomes = {moment: _interrupted(*moment, tmp_path) for moment in moments}
+    assert all(running for _, _, running in outcomes.values()), "the map ended before an interrupt: make it longer"
+    for moment, (status, err, _) in outcomes.items():
+        assert "Traceback" not in err, (moment, err)
+        assert err.splitlines() == ["spm-vib: interrupted"], (moment, err)
+        assert status == 130, (moment, status, err)
+
+
+def test_without_an_interrupt_the_same_run_ends_normally(tmp_path):
+    """The control: the hook and the console script's text leave the run as it is."""
+    result = subprocess.run(
+        [sys.executable, "-c", _console_script(), "map", "tricept", "--grid", "3"], capture_output=True, text=True, cwd=tmp_path, timeout=240, check=False
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.startswith("started\nworking\ntricept: 9 poses on a 3 x 3 grid"), result.stdout
+    assert result.stderr == ""
+
+
+def _stopped_in_a_compiled_import(args: object) -> int:
+    """What a Ctrl-C in a compiled module's initialisation gives: an ImportError it caused."""
+    try:
+        raise KeyboardInterrupt
+    except KeyboardInterrupt as interrupt:
+        raise ImportError("initialization failed") from interrupt
+
+
+def test_an_error_a_ctrl_c_caused_is_reported_as_the_interrupt(monkeypatch, capsys):
+    from spm_vib.cli import app, commands
+
+    monkeypatch.setattr(commands, "run_check", _stopped_in_a_compiled_import)
+    assert app.main(["check", "tricept"]) == 130
+    assert capsys.readouterr().err == "spm-vib: interrupted\n"
+
+
+def test_an_error_no_ctrl_c_caused_is_not(monkeypatch):
+    """The control: the same ImportError without the interrupt is not taken for one."""
+    from spm_vib.cli import app, commands
+
+    def failed(args: object) -> int:
+        raise ImportError("initialization failed")
+
+    monkeypatch.setattr(commands, "run_check", failed)
+    with pytest.raises(ImportError, match="initialization failed"):
+        app.main(["check", "tricept"])

@@ -31,6 +31,7 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 from ..base.errors import SpmVibError
+from ..base.interrupts import interrupt_held
 from .parser import PROG, CommandFunction, build_parser
 
 if TYPE_CHECKING:
@@ -53,15 +54,38 @@ def __getattr__(name: str) -> object:
 
 
 def _command(run: CommandFunction) -> Callable[..., int]:
-    """The function that runs a command, imported now (with the numerics it needs)."""
-    return getattr(importlib.import_module(f"{__package__}.{run.module}"), run.function)
+    """The function that runs a command, imported now (with the numerics it needs).
+
+    A Ctrl-C meanwhile is raised once the imports are done (up to a second later): landing in
+    the initialisation of a compiled module it becomes an ``ImportError``, which a library's
+    optional import would take for a missing module and go on.
+    """
+    with interrupt_held():
+        module = importlib.import_module(f"{__package__}.{run.module}")
+    return getattr(module, run.function)
+
+
+def _caused_by_interrupt(error: BaseException) -> bool:
+    """Whether a ``KeyboardInterrupt`` is in the causes or contexts of ``error`` (e.g. the
+    ``ImportError`` of a compiled module whose initialisation a Ctrl-C stopped)."""
+    seen: set[int] = set()
+    pending: list[BaseException | None] = [error]
+    while pending:
+        current = pending.pop()
+        if current is None or id(current) in seen:
+            continue
+        if isinstance(current, KeyboardInterrupt):
+            return True
+        seen.add(id(current))
+        pending += [current.__cause__, current.__context__]
+    return False
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``spm-vib`` with ``argv`` (default ``sys.argv[1:]``); return the exit status.
 
     The command line is parsed before the command's modules (and the numerics) are imported, so
-    a usage error is reported at once.
+    a usage error is reported at once; a Ctrl-C at any point is one line and status 130.
     """
     try:
         args = build_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
@@ -89,8 +113,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{PROG}: error: the input is too large to process ({type(error).__name__})", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"{PROG}: interrupted", file=sys.stderr)
-        return 130
+        return _interrupted()
+    except Exception as error:
+        if not _caused_by_interrupt(error):
+            raise
+        return _interrupted()
+
+
+def _interrupted() -> int:
+    """Report a Ctrl-C (one line on stderr); the exit status of a command it ended, 128 + SIGINT."""
+    print(f"{PROG}: interrupted", file=sys.stderr)
+    return 130
 
 
 if __name__ == "__main__":
