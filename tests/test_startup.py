@@ -169,9 +169,10 @@ for argv in sys.argv[1:]:
 print("\\n" + json.dumps(loaded))  # the last line, after what --help printed
 """
 
-#: Command lines argparse answers: ``--help``, and a usage error of every kind.
+#: Command lines argparse answers: ``--help``, ``--version`` and a usage error of every kind.
 _ANSWERED_BY_THE_PARSER = {
     '["--help"]': 0,
+    '["--version"]': 0,
     '["map", "--help"]': 0,
     '["no-such-command"]': 2,
     '["modes", "tricept", "--no-such-flag"]': 2,
@@ -193,6 +194,13 @@ def test_the_package_and_the_parser_import_no_numerics(tmp_path):
     errors = [line for line in result.stderr.splitlines() if line]
     assert len(errors) == sum(status == 2 for status in _ANSWERED_BY_THE_PARSER.values())
     assert all(line.startswith("spm-vib: error: ") for line in errors), result.stderr
+
+
+def test_version_is_the_installed_packages_on_stdout(tmp_path):
+    from importlib.metadata import version
+
+    result = subprocess.run([sys.executable, "-m", "spm_vib.cli", "--version"], capture_output=True, text=True, cwd=tmp_path, timeout=120, check=False)
+    assert (result.returncode, result.stdout, result.stderr) == (0, f"spm-vib {version('spm_vib')}\n", "")
 
 
 def test_a_command_that_runs_imports_them(tmp_path):

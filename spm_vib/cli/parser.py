@@ -62,7 +62,8 @@ class _Version(argparse.Action):
             text = f"{parser.prog} {version('spm_vib')}"
         except PackageNotFoundError:  # pragma: no cover - run from a checkout that is not installed
             text = f"{parser.prog}: version unknown (spm_vib is not installed)"
-        parser.exit(message=text + "\n")
+        print(text)  # on stdout, as argparse's own version action prints it
+        parser.exit()
 
 
 def build_parser() -> argparse.ArgumentParser:
