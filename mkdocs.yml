@@ -25,6 +25,7 @@ nav:
       - Designer outputs: designer.md
       - Sweeps and clusters: sweeps.md
       - The command line: cli.md
+      - Options and flags: options.md
   - The method: method.md
   - Conventions: conventions.md
   - The Tricept of the paper: tricept.md

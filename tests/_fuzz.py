@@ -525,7 +525,7 @@ def _case_valid(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
     folder = ws.folder()
     command = rng.choice(("modes", "modes --json", "response", "map"))
     if command.startswith("modes"):
-        argv = ["modes", name, *command.split()[1:], "--normalise", rng.choice(("unit", "mass"))]
+        argv = ["modes", name, *command.split()[1:], "--normalisation", rng.choice(("unit", "mass"))]
         return CliCase("valid modes", argv, status=0)
     if command == "response":
         out = folder / "r.csv"
@@ -594,9 +594,9 @@ def _case_random_argv(rng: random.Random, ws: _Workspace, name: str) -> CliCase:
     folder = ws.folder()
     command = rng.choice(("modes", "response", "map", "show", "check", "wrenches"))
     options = {
-        "modes": ("--pose", "--model", "--rows", "--normalise", "--json"),
+        "modes": ("--pose", "--model", "--rows", "--normalisation", "--json"),
         "response": ("--pose", "--free", "--force", "--frequency", "--duration", "--samples", "--csv", "--png"),
-        "map": ("--grid", "--model", "--rows", "--normalise", "--out", "--png"),
+        "map": ("--grid", "--model", "--rows", "--normalisation", "--out", "--png"),
         "show": ("--pose", "--mode", "--amplitude", "--model"),
         "check": (),
         "wrenches": ("--yaml",),

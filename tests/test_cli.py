@@ -91,7 +91,7 @@ def test_help_everywhere(tmp_path):
         assert result.returncode == 0, result.stderr
         assert result.stdout.startswith(f"usage: spm-vib {command}"), result.stdout[:200]
         assert "ROBOT" in result.stdout
-    assert "--pose" in results[1].stdout and "--json" in results[1].stdout and "--normalise" in results[1].stdout
+    assert "--pose" in results[1].stdout and "--json" in results[1].stdout and "--normalisation" in results[1].stdout
 
 
 # --- modes -------------------------------------------------------------------------------
@@ -139,7 +139,7 @@ def test_modes_variants_against_python_api(tmp_path):
     results = run_many(
         [
             ["modes", "tricept"],
-            ["modes", "tricept", "--pose", "tool_x=0.01,tool_z=1.21", "--model", "ideal", "--normalise", "mass", "--json"],
+            ["modes", "tricept", "--pose", "tool_x=0.01,tool_z=1.21", "--model", "ideal", "--normalisation", "mass", "--json"],
             ["modes", "gough_stewart", "--pose", "x=0.01,yaw=0.05", "--rows", "reciprocal", "--json"],
         ],
         cwd=tmp_path,
@@ -431,7 +431,7 @@ IN_PROCESS_ERROR_CASES = {
     "unreachable pose (response)": (["response", "{unbounded}", "--pose", "z=0.3", "--free", "0,0,0,0,0,0"], ["outside its range"]),
     "missing robot": (["modes"], ["ROBOT"]),
     "bad choice": (["modes", "gough_stewart", "--model", "foo"], ["--model", "foo"]),
-    "bad normalisation": (["modes", "gough_stewart", "--normalise", "l2"], ["--normalise"]),
+    "bad normalisation": (["modes", "gough_stewart", "--normalisation", "l2"], ["--normalisation"]),
     "short vector": (["response", "gough_stewart", "--free", "1,2"], ["--free", "6"]),
     "not a vector": (["response", "gough_stewart", "--force", "a,b,c,d,e,f", "--frequency", "1"], ["--force"]),
     "bad samples": (["response", "gough_stewart", "--free", "0,0,0,0,0,0", "--samples", "1"], ["--samples"]),

@@ -514,9 +514,9 @@ def cli_runs(tmp_path_factory) -> dict[tuple[str, str, str], object]:
     for model in CLI_MODELS:
         for normalisation in CLI_NORMALISATIONS:
             keys.append(("modes", model, normalisation))
-            argvs.append(["modes", CLI_ROBOT, "--pose", pose, "--model", model, "--normalise", normalisation, "--json"])
+            argvs.append(["modes", CLI_ROBOT, "--pose", pose, "--model", model, "--normalisation", normalisation, "--json"])
             keys.append(("map", model, normalisation))
-            argvs.append(["map", CLI_ROBOT, "--grid", "2", "--model", model, "--normalise", normalisation, "--out", tmp / f"{model}_{normalisation}.npz"])
+            argvs.append(["map", CLI_ROBOT, "--grid", "2", "--model", model, "--normalisation", normalisation, "--out", tmp / f"{model}_{normalisation}.npz"])
     results = dict(zip(keys, run_many(argvs, cwd=tmp)))
     for (command, model, normalisation), result in results.items():
         assert result.returncode == 0, (command, model, normalisation, result.stderr)
@@ -546,13 +546,13 @@ def state_space_damping(M: np.ndarray, K: np.ndarray, C: np.ndarray) -> tuple[np
 @pytest.mark.slow
 @pytest.mark.parametrize("model_kind", CLI_MODELS)
 def test_cli_modes_json_fields_belong_to_the_chosen_model(cli_runs, model_kind):
-    """``spm-vib modes tricept --model M --normalise N --json`` for each model and both
+    """``spm-vib modes tricept --model M --normalisation N --json`` for each model and both
     normalisations. From the JSON's own M, K, C: the frequencies are ``sqrt(eig(K, M)) / 2 pi``
     (scipy, 1e-9 relative); the damped frequencies and damping ratios are those of the exact
     state-space eigenvalues (``scipy.linalg.eig`` of the companion matrix, 1e-8); the mode shapes
     solve ``K u = w^2 M u`` with the declared normalisation (1e-8); the VRI is Eq. 51 worked from
     them (:func:`eq51`, static force from the API model; 1e-8 relative to the largest) and
-    changes with ``--normalise``. M, K, C, basis and the dimension are the chosen model's
+    changes with ``--normalisation``. M, K, C, basis and the dimension are the chosen model's
     (the API's ``structural(M)``, 1e-12)."""
     api = spm_vib.vibration_model(robot(CLI_ROBOT), CLI_POSE).structural(model_kind)
     vris = {}
@@ -609,7 +609,7 @@ def test_cli_modes_json_fields_belong_to_the_chosen_model(cli_runs, model_kind):
 @pytest.mark.slow
 @pytest.mark.parametrize("model_kind", CLI_MODELS)
 def test_cli_map_normalise_changes_the_vri(cli_runs, model_kind):
-    """``spm-vib map tricept --grid 2 --model M --normalise N --out F.npz``: the saved VRI of
+    """``spm-vib map tricept --grid 2 --model M --normalisation N --out F.npz``: the saved VRI of
     every pose equals the API's ``vibration_model(robot, target).structural(M).vri(
     normalisation=N)`` at the saved targets (1e-7 relative to the largest: the batched and
     per-pose paths agree to about 1e-9), the printed global VRI is their maximum (6 digits),

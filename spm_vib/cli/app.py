@@ -3,7 +3,7 @@
 ::
 
     spm-vib modes ROBOT [--pose x=0.01,z=0.8] [--model overall|ideal|compliant] [--metric mechanism|world_origin] [--rows paper|reciprocal]
-                        [--normalise unit|mass] [--json]
+                        [--normalisation unit|mass] [--json]
     spm-vib response ROBOT [--pose ...] (--free X0 | --force F --frequency HZ)
                            [--duration S] [--samples N] [--csv FILE] [--png FILE]
     spm-vib map ROBOT [--grid N] [--workers N] [--allow-long] [--out FILE.npz|FILE.csv] [--png FILE]

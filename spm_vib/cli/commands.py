@@ -164,7 +164,7 @@ def _print_modes(report: dict) -> None:
 def run_modes(args: argparse.Namespace) -> int:
     """``spm-vib modes``."""
     mechanism, model = _load(args)
-    report = modes_report(mechanism, model, args.model, args.normalise)
+    report = modes_report(mechanism, model, args.model, args.normalisation)
     if getattr(args, "energy", False):
         from .design import energy_report
 
@@ -274,7 +274,7 @@ def _map(args, outputs: OutputFiles) -> int:
         raise InvalidArgumentError(f"--grid (points per axis) must be a positive integer, got {args.grid}")
     check_workers(args.workers, "--workers (processes)")
     mechanism = load_robot(args.robot)
-    options = {"model": args.model, "rows": args.rows, "metric": args.metric, "normalisation": args.normalise}
+    options = {"model": args.model, "rows": args.rows, "metric": args.metric, "normalisation": args.normalisation}
     plan = plan_grid_sweep(mechanism, args.grid, allow_long=args.allow_long, workers=args.workers, **options)
     targets, axes = sweep.workspace_grid(mechanism, args.grid)
     if getattr(args, "quantity", "first_frequency") not in ("first_frequency", "vri"):

@@ -3,7 +3,7 @@
 ::
 
     spm-vib stiffness ROBOT [--pose ...] [--model overall|ideal|compliant] [--json]
-    spm-vib frf ROBOT --input along_x --output along_x [--kind receptance|accelerance] [--model ...]
+    spm-vib frf ROBOT --input along_x --output along_x [--frf-kind receptance|accelerance] [--model ...]
                       [--fmin HZ] [--fmax HZ] [--points N] [--png FILE] [--csv FILE]
     spm-vib sensitivity ROBOT [--pose ...] [--model ...] [--parameter NAME ...] [--json]
     spm-vib modes ROBOT --energy                     (strain- and kinetic-energy shares)
@@ -156,8 +156,8 @@ def _frf(args, outputs) -> int:
     mechanism, model = _load(args)
     structural = model.structural(args.model)
     frequencies = frequency_axis(structural.damped_modes(), args.fmin, args.fmax, args.points)
-    response = frequency_response(model, input=args.input, output=args.output, frf_kind=args.kind, model=args.model, frequency_hz=frequencies)
-    title = f"{mechanism.name}: {args.kind} {args.output} / {args.input} at the tool point ({args.model} model)"
+    response = frequency_response(model, input=args.input, output=args.output, frf_kind=args.frf_kind, model=args.model, frequency_hz=frequencies)
+    title = f"{mechanism.name}: {args.frf_kind} {args.output} / {args.input} at the tool point ({args.model} model)"
     require_finite(f"{mechanism.name} frequency response", response.values, f"the spec {mechanism.spec.source} (stiffness, damping) and --fmin/--fmax")
     peak = int(np.argmax(response.magnitude))
     print(title)

@@ -12,7 +12,7 @@ import argparse
 from typing import NamedTuple
 
 from ..base.errors import SpmVibError
-from ..base.options import DIRECTION_NAMES, FRF_KINDS, METRICS, MODEL_KINDS, NORMALISATIONS, ROW_KINDS
+from ..base.options import DIRECTION_NAMES, option
 from ..description.catalog import bundled_robot_names
 
 __all__ = ["MAP_QUANTITIES", "PROG", "CommandFunction", "UsageError", "build_parser"]
@@ -90,24 +90,23 @@ def _robot(sub: argparse.ArgumentParser, pose: bool = True) -> None:
         sub.add_argument("--pose", default=None, metavar="NAME=VALUE,...", help=_POSE_HELP)
 
 
+def _options(sub: argparse.ArgumentParser, *keywords: str) -> None:
+    """The flags of the options ``keywords`` (:data:`~spm_vib.base.options.OPTIONS`): the flag,
+    default, choices and meaning the table gives, stored under the API keyword."""
+    for keyword in keywords:
+        o = option(keyword)
+        assert o.flag is not None, f"{keyword} is an option of the API alone"
+        if o.choices is not None:
+            sub.add_argument(o.flag, dest=o.keyword, choices=o.choices, default=o.default, help=o.help())
+        else:
+            sub.add_argument(o.flag, dest=o.keyword, type=type(o.default), default=o.default, metavar="N", help=o.help())
+
+
 def _model(sub: argparse.ArgumentParser, rows_and_normalisation: bool = True) -> None:
-    """``--model``, ``--metric`` and, unless ``rows_and_normalisation`` is false, ``--rows`` and ``--normalise``."""
-    sub.add_argument(
-        "--model",
-        choices=MODEL_KINDS,
-        default="overall",
-        help="overall model of the paper (6 modes, default), ideal model (rigid constraints, one mode per DOF) or compliant model "
-        "(each wrench a spring on a virtual joint in its chain: no pseudo-inverse, no metric)",
-    )
-    sub.add_argument(
-        "--metric",
-        choices=METRICS,
-        default="mechanism",
-        help="metric of the chain pseudo-inverse: mechanism (mass centre and characteristic length, default) or world_origin (the paper's literal form, which depends on where the robot sits)",
-    )
+    """``--model``, ``--metric`` and, unless ``rows_and_normalisation`` is false, ``--rows`` and ``--normalisation``."""
+    _options(sub, "model", "metric")
     if rows_and_normalisation:
-        sub.add_argument("--rows", choices=ROW_KINDS, default="paper", help="deformation Jacobian rows (default paper)")
-        sub.add_argument("--normalise", choices=NORMALISATIONS, default="unit", help="mode-shape normalisation, also of the VRI: unit 2-norm (default) or mass")
+        _options(sub, "rows", "normalisation")
 
 
 # --- the commands --------------------------------------------------------------------------
@@ -168,7 +167,7 @@ def _add_map(commands: argparse._SubParsersAction) -> None:
     _model(sub)
     sub.add_argument("--out", metavar="FILE", help="save the sweep to FILE.npz or FILE.csv")
     sub.add_argument("--png", metavar="FILE", help="heat maps of the first frequency and the VRI (PNG or .svg)")
-    sub.add_argument("--workers", type=int, default=1, metavar="N", help="processes sharing the poses (default 1; the map is the same for any N)")
+    _options(sub, "workers")
     sub.add_argument(
         "--quantity",
         choices=MAP_QUANTITIES,
@@ -268,7 +267,7 @@ def _add_frf(commands: argparse._SubParsersAction) -> None:
     sub.add_argument(
         "--output", choices=DIRECTION_NAMES, default="along_x", help="response: translation along_* (m) or rotation about_* (rad) (default along_x)"
     )
-    sub.add_argument("--kind", choices=FRF_KINDS, default="receptance", help="receptance (displacement per load, default) or accelerance")
+    _options(sub, "frf_kind")
     _model(sub, rows_and_normalisation=False)
     sub.add_argument("--fmin", type=float, metavar="HZ", help="lowest frequency (default a tenth of the first natural frequency)")
     sub.add_argument("--fmax", type=float, metavar="HZ", help="highest frequency (default twice the highest natural frequency)")

@@ -7,6 +7,8 @@
   ``spm_vib.__all__``, each name linked to the page and anchor of the object it is (so a name
   added to ``__all__`` is listed without editing the page, and one whose object the API pages
   do not render fails the strict build).
+- ``docs/options.md``'s marker ``<!-- options-table -->`` becomes the table of every option
+  (``spm_vib.base.options.options_markdown()``), so the page cannot drift from the code.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from mkdocs.structure.files import File, Files
 ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = ROOT / "notebooks"
 MARKER = "<!-- public-api -->"
+OPTIONS_MARKER = "<!-- options-table -->"
 ROLE = re.compile(r":[a-z]+:`~?\.?([^`]+)`")
 
 
@@ -51,4 +54,6 @@ def _public_api_table() -> str:
 def on_page_markdown(markdown: str, page, config, files) -> str:
     if MARKER in markdown:
         markdown = markdown.replace(MARKER, _public_api_table())
+    if OPTIONS_MARKER in markdown:
+        markdown = markdown.replace(OPTIONS_MARKER, importlib.import_module("spm_vib.base.options").options_markdown())
     return markdown
