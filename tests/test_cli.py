@@ -461,11 +461,20 @@ def test_parse_pose_and_targets():
 
     assert parse_pose("x=0.01, y=0 ,z=0.8,roll=0,pitch=0,yaw=-0.05") == {"x": 0.01, "y": 0.0, "z": 0.8, "roll": 0.0, "pitch": 0.0, "yaw": -0.05}
     gough, tricept = spm_vib.load_robot("gough_stewart"), spm_vib.load_robot("tricept")
-    target = pose_target(gough, {"x": 0.01, "yaw": 0.02})
-    np.testing.assert_allclose(target.vector(), [0.01, 0.0, 0.8, 0.0, 0.0, 0.02])
+    from spm_vib.mechanism.assembly import assemble
+
+    # the coordinates left out stay at home (the Gough-Stewart's home is z = 0.8 m, level)
+    reached = assemble(gough, pose_target(gough, {"x": 0.01, "yaw": 0.02})).pose
+    np.testing.assert_allclose(reached.vector(), [0.01, 0.0, 0.8, 0.0, 0.0, 0.02], rtol=0, atol=1e-9)
     assert pose_target(gough, None) is None
     home_tool = pose_coordinates(tricept.home.pose, tricept.spec.tool_point)
-    assert pose_target(tricept, {"tool_z": 1.22}) == {"tool_x": home_tool["tool_x"], "tool_y": home_tool["tool_y"], "tool_z": 1.22}
+    tool = pose_coordinates(assemble(tricept, pose_target(tricept, {"tool_z": 1.22})).pose, tricept.spec.tool_point)
+    assert {k: tool[k] for k in ("tool_x", "tool_y", "tool_z")} == pytest.approx(
+        {"tool_x": home_tool["tool_x"], "tool_y": home_tool["tool_y"], "tool_z": 1.22}, abs=1e-9
+    )
+    with pytest.raises(spm_vib.InvalidArgumentError, match="6-DOF robot: --pose takes x, y, z, roll, pitch, yaw; got tool_z") as caught:
+        pose_target(gough, {"tool_z": 1.0})
+    assert caught.value.field == "--pose" and caught.value.value == "tool_z"
 
 
 def test_main_returns_status_for_help(capsys):

@@ -214,6 +214,32 @@ def test_no_import_time_hook_table():
     assert _import_time_mutations(planted) == ["line 2: HOOKS.update(home=f)", "line 3: HOOKS['x'] = g"]
 
 
+def _private_imports(tree: ast.Module, name: str, path: Path) -> list[str]:
+    """``from <another spm_vib module> import _name`` statements of a module (dunders aside)."""
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        if node.level:
+            base = package.split(".")
+            source = ".".join(base[: len(base) - node.level + 1] + ([node.module] if node.module else []))
+        else:
+            source = node.module or ""
+        if source.split(".")[0] != "spm_vib" or source == name:
+            continue
+        found += [f"line {node.lineno}: {alias.name} from {source}" for alias in node.names if alias.name.startswith("_") and not alias.name.startswith("__")]
+    return found
+
+
+def test_no_private_name_is_imported_across_modules():
+    """A helper two modules use is public in the lower one: no module imports another's ``_name``."""
+    found = {_module_name(p): m for p in sorted(PACKAGE.rglob("*.py")) if (m := _private_imports(ast.parse(p.read_text(encoding="utf-8")), _module_name(p), p))}
+    assert not found, f"private names imported across modules: {found}"
+    planted = ast.parse("from .common import _load, parse_pose\nfrom ..base import errors\n")
+    assert _private_imports(planted, "spm_vib.cli.design", Path("design.py")) == ["line 1: _load from spm_vib.cli.common"]
+
+
 def test_the_graph_sees_the_imports():
     """The parser finds known edges (a test of the test)."""
     graph = _graph()

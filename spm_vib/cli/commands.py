@@ -22,7 +22,7 @@ from ..description.mechanism import Mechanism
 from ..display.outputs import FIGURE_SUFFIXES, OutputFiles
 from ..mechanism.loading import load_robot
 from ..sweeps.worker_pool import check_workers
-from .common import _clean, _fmt_coordinates, _independent, _load, _pose_dict
+from .common import clean_number, format_pose_coordinates, independent_values, load_model, pose_dict
 from .parser import PROG
 
 __all__ = [
@@ -99,7 +99,7 @@ def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", norma
     damped = structural.damped_modes()
     shapes = structural.basis @ modes.shapes
     dominant = dominant_directions(shapes, mechanism.characteristic_length)
-    pose = _pose_dict(mechanism, model)
+    pose = pose_dict(mechanism, model)
     report = {
         "robot": mechanism.name,
         "model": model_kind,
@@ -109,7 +109,7 @@ def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", norma
         "characteristic_length_m": mechanism.characteristic_length,
         "coordinate_axes": "robot axes: the platform frame's axes at the home pose",
         "pose": pose,
-        "independent_coordinates": _independent(mechanism, pose),
+        "independent_coordinates": independent_values(mechanism, pose),
         "coordinates": list(DIRECTION_NAMES),
         "frequencies_hz": modes.frequencies_hz.tolist(),
         "damped_frequencies_hz": damped.damped_frequencies_hz.tolist(),
@@ -137,9 +137,9 @@ def _print_modes(report: dict) -> None:
     print(f"{report['robot']}: {report['model']} model ({rows}{report['metric']} metric), {len(report['frequencies_hz'])} modes")
     if report["metric_note"]:
         print(f"note: {report['metric_note']}")
-    print(f"pose: {_fmt_coordinates({k: report['pose'][k] for k in _SIX_DOF})}")
+    print(f"pose: {format_pose_coordinates({k: report['pose'][k] for k in _SIX_DOF})}")
     tool = {k: report["pose"][k] for k in COORDINATE_NAMES[6:]}
-    print(f"      {_fmt_coordinates(tool)}  (independent: {', '.join(report['independent_coordinates'])})")
+    print(f"      {format_pose_coordinates(tool)}  (independent: {', '.join(report['independent_coordinates'])})")
     print(f"mode shapes: {norm}; platform coordinates [rotation about x, y, z (rad); mass-centre translation along x, y, z (m)], robot axes")
     print(f"dominant direction: largest platform displacement, rotations counted at L = {report['characteristic_length_m']:.4g} m")
     print()
@@ -154,7 +154,7 @@ def _print_modes(report: dict) -> None:
     shapes = np.array(report["mode_shapes"])
     for name, row in zip(DIRECTION_NAMES, shapes):
         unit = report["mode_shape_normalisation"] == "unit"
-        print(f"  {name:<8}" + "".join(f"{(0.0 if abs(v) < 5e-6 else v):>12.5f}" if unit else f"{_clean(v):>12.4e}" for v in row))
+        print(f"  {name:<8}" + "".join(f"{(0.0 if abs(v) < 5e-6 else v):>12.5f}" if unit else f"{clean_number(v):>12.4e}" for v in row))
     print()
     print("local VRI (free vibration, Eq. 51-52):")
     for name, value in report["vri"].items():
@@ -163,7 +163,7 @@ def _print_modes(report: dict) -> None:
 
 def run_modes(args: argparse.Namespace) -> int:
     """``spm-vib modes``."""
-    mechanism, model = _load(args)
+    mechanism, model = load_model(args)
     report = modes_report(mechanism, model, args.model, args.normalisation)
     if getattr(args, "energy", False):
         from .design import energy_report
@@ -205,7 +205,7 @@ def _response(args, outputs: OutputFiles) -> int:
     force = _vector(args.force, "--force") if args.force is not None else None
     csv_target = outputs.request("--csv", args.csv) if args.csv else None
     png_target = outputs.request("--png", args.png, FIGURE_SUFFIXES) if args.png else None
-    mechanism, model = _load(args)
+    mechanism, model = load_model(args)
     f1 = float(model.modes().frequencies_hz[0])
     if args.duration is not None:
         duration = args.duration
@@ -240,14 +240,14 @@ def _response(args, outputs: OutputFiles) -> int:
         print(f"wrote {csv_target} ({t.size} samples)")
     if png_target is not None:
         print(f"wrote {png_target}")
-    pose = _pose_dict(mechanism, model)
+    pose = pose_dict(mechanism, model)
     if args.csv or args.png:
-        print(f"{title}; pose {_fmt_coordinates(_independent(mechanism, pose))}; {duration:.6g} s")
+        print(f"{title}; pose {format_pose_coordinates(independent_values(mechanism, pose))}; {duration:.6g} s")
         print("peak |q|: " + ", ".join(f"{d}={np.max(np.abs(q[k])):.6g}" for k, d in enumerate(DIRECTION_NAMES)))
         return 0
     print(f"# {title}")
     print(
-        f"# pose {_fmt_coordinates(_independent(mechanism, pose))}; platform displacement q (rad, m; robot axes) from the assembled pose, static offset included"
+        f"# pose {format_pose_coordinates(independent_values(mechanism, pose))}; platform displacement q (rad, m; robot axes) from the assembled pose, static offset included"
     )
     print("".join(f"{h:>16}" for h in header))
     for i in range(t.size):
@@ -316,7 +316,7 @@ def _map(args, outputs: OutputFiles) -> int:
     print(f"first natural frequency: {np.min(finite):.4f} .. {np.max(finite):.4f} Hz")
     print("global VRI (Eq. 55): largest local VRI over the workspace, and its pose")
     for direction, (value, index) in result.global_vri().items():
-        where = _fmt_coordinates({n: float(result.coordinates[n][index]) for n in names})
+        where = format_pose_coordinates({n: float(result.coordinates[n][index]) for n in names})
         print(f"  {direction:<8}  {value:.6e}  at {where}")
     for target in (out_target, png_target):
         if target is not None:
@@ -339,7 +339,7 @@ def _show(args, outputs: OutputFiles) -> int:
     html_target = outputs.request("--html", args.html, (".html", ".htm")) if args.html is not None else None
     if args.amplitude is not None and not (math.isfinite(args.amplitude) and args.amplitude > 0):
         raise InvalidArgumentError(f"--amplitude must be a positive length (m), got {args.amplitude}")
-    mechanism, model = _load(args)
+    mechanism, model = load_model(args)
     if args.amplitude is not None and args.amplitude > mechanism.size:
         raise InvalidArgumentError(f"--amplitude {args.amplitude:g} m is larger than {mechanism.name} itself (size {mechanism.size:.3g} m)")
     if html_target is not None:

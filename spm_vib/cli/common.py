@@ -8,12 +8,12 @@ from __future__ import annotations
 import math
 
 from ..base.errors import InvalidArgumentError
-from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates
+from ..base.pose import COORDINATE_NAMES, pose_coordinates
 from ..description.mechanism import Mechanism
 from ..mechanism.loading import load_robot
 from ..vibration.model import vibration_model
 
-__all__ = ["parse_pose", "pose_target"]
+__all__ = ["clean_number", "format_pose_coordinates", "independent_values", "load_model", "parse_pose", "pose_dict", "pose_target"]
 
 _SIX_DOF = COORDINATE_NAMES[:6]
 
@@ -52,51 +52,49 @@ def parse_pose(text: str) -> dict[str, float]:
     return values
 
 
-def pose_target(mechanism: Mechanism, values: dict[str, float] | None) -> Pose | dict[str, float] | None:
-    """The assembly target of ``--pose`` values; missing coordinates take their home values.
-
-    A 6-DOF robot takes ``x y z roll pitch yaw`` (a :class:`Pose`); a robot with fewer DOFs
-    takes its independent coordinates (a mapping). ``None`` (no ``--pose``) is the home pose.
+def pose_target(mechanism: Mechanism, values: dict[str, float] | None) -> dict[str, float] | None:
+    """The assembly target of ``--pose`` values: the coordinates given (the assembly takes the
+    home values of those left out, as the API does). ``None`` (no ``--pose``) is the home pose.
 
     Raises:
-        InvalidArgumentError: a coordinate the robot is not placed by.
+        InvalidArgumentError: a coordinate the robot is not placed by (named in ``--pose``'s terms).
     """
     if values is None:
         return None
     spec = mechanism.spec
-    home = pose_coordinates(mechanism.home.pose, spec.tool_point)
     if spec.independent_coordinates is None:
         allowed, what = _SIX_DOF, "a 6-DOF robot: --pose takes"
     else:
         allowed, what = tuple(spec.independent_coordinates), f"a {len(spec.independent_coordinates)}-DOF robot: --pose takes its independent coordinates"
     extra = [name for name in values if name not in allowed]
     if extra:
-        raise InvalidArgumentError(f"{spec.name} is {what} {', '.join(allowed)}; got {', '.join(extra)}")
-    full = {name: values.get(name, home[name]) for name in allowed}
-    if spec.independent_coordinates is None:
-        return Pose.from_vector([full[name] for name in _SIX_DOF])
-    return full
+        raise InvalidArgumentError(f"{spec.name} is {what} {', '.join(allowed)}; got {', '.join(extra)}", field="--pose", value=extra[0])
+    return values
 
 
-def _clean(value: float) -> float:
+def clean_number(value: float) -> float:
     """Round-off (|v| < 1e-12, and -0) printed as 0."""
     return 0.0 if abs(value) < 1e-12 else float(value)
 
 
-def _fmt_coordinates(values: dict[str, float]) -> str:
-    return ", ".join(f"{k}={_clean(v):.6g}" for k, v in values.items())
+def format_pose_coordinates(values: dict[str, float]) -> str:
+    """``name=value, ...`` with round-off printed as 0 (m, rad)."""
+    return ", ".join(f"{k}={clean_number(v):.6g}" for k, v in values.items())
 
 
-def _pose_dict(mechanism: Mechanism, model) -> dict[str, float]:
+def pose_dict(mechanism: Mechanism, model) -> dict[str, float]:
+    """Every pose coordinate of ``model``'s configuration (platform and tool point; m, rad)."""
     return pose_coordinates(model.configuration.pose, mechanism.spec.tool_point)
 
 
-def _independent(mechanism: Mechanism, pose: dict[str, float]) -> dict[str, float]:
+def independent_values(mechanism: Mechanism, pose: dict[str, float]) -> dict[str, float]:
+    """The coordinates of ``pose`` that place ``mechanism`` (its independent ones, or the six)."""
     names = mechanism.spec.independent_coordinates or _SIX_DOF
     return {name: pose[name] for name in names}
 
 
-def _load(args) -> tuple[Mechanism, object]:
+def load_model(args) -> tuple[Mechanism, object]:
+    """The robot of ``ROBOT`` and its overall model at ``--pose`` (``--rows``, ``--metric``)."""
     values = parse_pose(args.pose) if args.pose is not None else None
     mechanism = load_robot(args.robot)
     target = pose_target(mechanism, values)

@@ -68,10 +68,10 @@ def parse_load(text: str) -> np.ndarray:
 
 def stiffness_report(mechanism, model, kind: str) -> dict:
     """Everything ``spm-vib stiffness`` prints, JSON-ready (``null`` = infinite stiffness)."""
-    from .common import _independent, _pose_dict
+    from .common import independent_values, pose_dict
 
     result = tool_stiffness(model, model=kind)
-    pose = _pose_dict(mechanism, model)
+    pose = pose_dict(mechanism, model)
 
     def principal(p):
         return {"stiffness": [_json_number(v) for v in p.values], "directions": p.directions.T.tolist()}
@@ -80,7 +80,7 @@ def stiffness_report(mechanism, model, kind: str) -> dict:
         "robot": mechanism.name,
         "model": kind,
         "pose": pose,
-        "independent_coordinates": _independent(mechanism, pose),
+        "independent_coordinates": independent_values(mechanism, pose),
         "frame": "robot axes at the tool point",
         "tool_point_platform_frame_m": result.point.point.tolist(),
         "tool_point_world_m": result.point.world.tolist(),
@@ -106,9 +106,9 @@ def _fmt_stiffness(value: float | None, unit: str) -> str:
 
 def run_stiffness(args: argparse.Namespace) -> int:
     """``spm-vib stiffness``."""
-    from .common import _fmt_coordinates, _load
+    from .common import format_pose_coordinates, load_model
 
-    mechanism, model = _load(args)
+    mechanism, model = load_model(args)
     report = stiffness_report(mechanism, model, args.model)
     if args.json:
         print(json.dumps(report, indent=2))
@@ -116,7 +116,7 @@ def run_stiffness(args: argparse.Namespace) -> int:
     print(
         f"{report['robot']}: {report['model']} model, stiffness at the tool point {np.round(report['tool_point_platform_frame_m'], 6).tolist()} m (platform frame)"
     )
-    print(f"pose: {_fmt_coordinates(report['independent_coordinates'])}")
+    print(f"pose: {format_pose_coordinates(report['independent_coordinates'])}")
     print("frame: robot axes at the tool point; order about_x about_y about_z along_x along_y along_z")
     print("deflection u = [rotation (rad); translation (m)], load L = [moment (N m); force (N)], u = C L, L = K u")
     if report["rank"] < 6:
@@ -147,13 +147,13 @@ def _frf(args, outputs) -> int:
     """``spm-vib frf``; its files go through ``outputs`` (checked first, written atomically)."""
     from ..base.finite import require_finite
     from ..display.outputs import FIGURE_SUFFIXES
-    from .common import _load
+    from .common import load_model
 
     csv_target = outputs.request("--csv", args.csv) if args.csv else None
     png_target = outputs.request("--png", args.png, FIGURE_SUFFIXES) if args.png else None
     if args.points < 2:
         raise InvalidArgumentError(f"--points must be at least 2, got {args.points}")
-    mechanism, model = _load(args)
+    mechanism, model = load_model(args)
     structural = model.structural(args.model)
     frequencies = frequency_axis(structural.damped_modes(), args.fmin, args.fmax, args.points)
     response = frequency_response(model, input=args.input, output=args.output, frf_kind=args.frf_kind, model=args.model, frequency_hz=frequencies)
@@ -221,14 +221,14 @@ def print_energy(report: dict) -> None:
 def run_sensitivity(args: argparse.Namespace) -> int:
     """``spm-vib sensitivity``."""
     from ..description.builder import ROBOT_NAMES
-    from .common import _fmt_coordinates, _independent, _load, _pose_dict
+    from .common import format_pose_coordinates, independent_values, load_model, pose_dict
 
-    mechanism, model = _load(args)
+    mechanism, model = load_model(args)
     bundled = args.robot in ROBOT_NAMES
     if args.parameter and not bundled:
         raise InvalidArgumentError(f"--parameter needs a bundled robot ({', '.join(ROBOT_NAMES)}), got {args.robot!r}")
     result = sensitivity(model, model=args.model, builder=args.robot if bundled and not args.no_builder else None, parameters=args.parameter or None)
-    pose = _independent(mechanism, _pose_dict(mechanism, model))
+    pose = independent_values(mechanism, pose_dict(mechanism, model))
     if args.json:
         print(
             json.dumps(
@@ -251,7 +251,7 @@ def run_sensitivity(args: argparse.Namespace) -> int:
         )
         return 0
     n = result.frequencies_hz.size
-    print(f"{mechanism.name}: {args.model} model, pose {_fmt_coordinates(pose)}")
+    print(f"{mechanism.name}: {args.model} model, pose {format_pose_coordinates(pose)}")
     print(f"frequencies (Hz): {', '.join(f'{f:.4f}' for f in result.frequencies_hz)}")
     if result.repeated:
         print(f"repeated modes: {', '.join('-'.join(str(i + 1) for i in c) for c in result.repeated)} (one-sided derivatives for an increase)")
@@ -286,7 +286,7 @@ def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
     from ..base.finite import require_finite
     from ..base.pose import pose_coordinates
     from ..vibration.model import vibration_model
-    from .common import _fmt_coordinates
+    from .common import format_pose_coordinates
 
     load = parse_load(args.load)
     names = list(mechanism.spec.independent_coordinates or ("x", "y", "z", "roll", "pitch", "yaw"))
@@ -323,8 +323,8 @@ def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
     finite = np.flatnonzero(np.isfinite(values))
     if finite.size:
         low, high = finite[np.argmin(values[finite])], finite[np.argmax(values[finite])]
-        print(f"  smallest {values[low]:.6e} {unit} at {_fmt_coordinates({n: coordinates[n][low] for n in names})}")
-        print(f"  largest  {values[high]:.6e} {unit} at {_fmt_coordinates({n: coordinates[n][high] for n in names})}")
+        print(f"  smallest {values[low]:.6e} {unit} at {format_pose_coordinates({n: coordinates[n][low] for n in names})}")
+        print(f"  largest  {values[high]:.6e} {unit} at {format_pose_coordinates({n: coordinates[n][high] for n in names})}")
     written = []
     if args.out:
         path = Path(args.out)
