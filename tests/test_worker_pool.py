@@ -106,7 +106,7 @@ def test_a_pool_that_lost_a_worker_while_idle_is_replaced():
 
 
 def test_a_worker_lost_during_a_call_is_a_worker_error_and_the_next_call_works():
-    with pytest.raises(WorkerError, match="worker process .* ended before it returned") as caught:
+    with pytest.raises(WorkerError, match=r"^worker \d \(process \d+\) of the 2-process pool ended before it returned its poses \(exit code 3\)") as caught:
         with kept_pool(2) as pool:
             pool.submit(os._exit, 3).result()
     assert isinstance(caught.value, SpmVibError)
@@ -126,7 +126,7 @@ def test_a_worker_lost_during_a_sweep_is_named_as_the_pools():
 
     killer = threading.Thread(target=kill_once_borrowed, daemon=True)
     killer.start()
-    with pytest.raises(WorkerError, match=r"^a worker process of the 2-process pool ended before it returned its poses"):
+    with pytest.raises(WorkerError, match=rf"^worker \d \(process {victim}\) of the 2-process pool ended before it returned its poses \(killed by SIGKILL\)"):
         sweep_poses(tricept, targets, progress=False, workers=2)
     killer.join()
 
