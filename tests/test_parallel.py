@@ -327,7 +327,7 @@ def test_targets_that_do_not_pickle_give_on_workers_what_they_give_here():
     assert "tool_x=an int of 16610 bits is not a finite number" in here.reasons[first + 10]
     assert "'_Axis.tool_x', '_Axis.tool_y' is none of them" in here.reasons[first + 7]
     assert "tool_x=Reading(nan) is not a finite number" in here.reasons[first + 11]
-    assert "_LabelledPose(position=array([0.   , 0.   , 0.888]), rpy=array([0.   , 0.   , 0.001]), label='not reachable')" in here.reasons[first + 13]
+    assert "the requested pose Pose(x=0, y=0, z=0.888, roll=0, pitch=0, yaw=0.001) is not reachable" in here.reasons[first + 13]
     assert "tool_x=<function" in here.reasons[first + 2] and here.coordinates["tool_x"][first + 3] == 0.01
     _same(sweep_poses(tricept, targets, progress=False, workers=2), here)
     with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as executor:

@@ -37,6 +37,7 @@ __all__ = [
     "NEWTON_TOLERANCE",
     "RESIDUAL_TOLERANCE",
     "AssemblyStack",
+    "CheckedTargets",
     "ClosureState",
     "ClosureSystem",
     "Configuration",
@@ -45,6 +46,7 @@ __all__ = [
     "assemble_stack",
     "check_target",
     "check_targets",
+    "checked_targets",
     "closure_equations",
     "closure_system",
     "home_configuration",
@@ -297,6 +299,46 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
     values = every[:, columns]
     values[[f is not None for f in failures]] = np.nan
     return values, failures
+
+
+@dataclass(frozen=True)
+class CheckedTargets:
+    """Targets that :func:`check_targets` passed, as plain numbers (what a sweep sends to its
+    workers: each is assembled as the target it was made of).
+
+    Attributes:
+        values: (N, k) the coordinates of :func:`target_coordinate_names` (m, rad).
+        poses: (N, 6) ``x y z roll pitch yaw`` (m, rad) of each target given as a :class:`Pose`;
+            NaN rows for those given as mappings.
+    """
+
+    values: np.ndarray
+    poses: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+    def take(self, index: np.ndarray | Sequence[int]) -> CheckedTargets:
+        """The targets at ``index``, in its order."""
+        index = np.asarray(index, dtype=int)
+        return CheckedTargets(self.values[index], self.poses[index])
+
+
+def checked_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[CheckedTargets, list[AssemblyError | None]]:
+    """:func:`check_targets`, with the pose of every target given as a :class:`Pose`: every
+    target as plain numbers (NaN where it failed), and per target ``None`` or its error."""
+    values, failures = check_targets(mechanism, targets)
+    poses = np.full((len(targets), 6), np.nan)
+    rows = [i for i, (target, failure) in enumerate(zip(targets, failures)) if failure is None and isinstance(target, Pose)]
+    if rows:  # as one array: a copy per target would cost a sweep's caller 1 us a pose
+        poses[rows] = np.concatenate([[targets[i].position for i in rows], [targets[i].rpy for i in rows]], axis=1)
+    return CheckedTargets(values, poses), failures
+
+
+def _checked(mechanism: Mechanism, targets: Sequence[Target] | CheckedTargets) -> tuple[CheckedTargets, list[AssemblyError | None]]:
+    if isinstance(targets, CheckedTargets):
+        return targets, [None] * len(targets)
+    return checked_targets(mechanism, target_list(targets))
 
 
 def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> tuple[np.ndarray, np.ndarray | None]:
@@ -631,7 +673,7 @@ def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.n
     return assemble_stack(mechanism, [target], initial_q).configuration(0)
 
 
-def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: np.ndarray | None = None) -> AssemblyStack:
+def assemble_stack(mechanism: Mechanism, targets: Sequence[Target] | CheckedTargets, initial_q: np.ndarray | None = None) -> AssemblyStack:
     """Assemble ``mechanism`` at every target at once (the Newton iterations of all targets as
     array operations).
 
@@ -640,15 +682,21 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     the others.
 
     Args:
-        targets: :class:`Pose` objects or mappings of the independent coordinates.
+        targets: :class:`Pose` objects or mappings of the independent coordinates, or
+            :class:`CheckedTargets` (already checked, as a sweep's workers receive them).
         initial_q: (N, nq) starting configurations; default the home configuration (or, before
             home is known, :func:`initial_guess`) for all.
     """
     check_mechanism(mechanism)
+    return _assemble(mechanism, *_checked(mechanism, targets), initial_q)
+
+
+def _assemble(mechanism: Mechanism, checked: CheckedTargets, failures: list[AssemblyError | None], initial_q: np.ndarray | None) -> AssemblyStack:
+    """:func:`assemble_stack` of targets already checked (``failures``: those that failed, which
+    are not assembled)."""
     spec = mechanism.spec
-    targets = target_list(targets)
-    n = len(targets)
-    values, failures = check_targets(mechanism, targets)
+    n = len(checked)
+    values = checked.values
     names = target_coordinate_names(mechanism)
     six_dof = spec.independent_coordinates is None
     q = np.empty((n, mechanism.model.nq))
@@ -689,8 +737,9 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target], initial_q: n
     if not six_dof:
         for k in good:
             i = index[k]
-            if failures[i] is None and isinstance(targets[i], Pose):
-                failures[i] = _dependent_coordinates_failure(mechanism, targets[i], rotations[i], positions[i], label(k))
+            if failures[i] is None and not np.isnan(checked.poses[i, 0]):
+                requested = trusted_pose(checked.poses[i, :3], checked.poses[i, 3:])
+                failures[i] = _dependent_coordinates_failure(mechanism, requested, rotations[i], positions[i], label(k))
     for k in range(len(index)):  # every failure of a solved pose names it as requested
         failure = failures[index[k]]
         if failure is not None and failure.pose is None:
@@ -724,7 +773,7 @@ def _checked_start(mechanism: Mechanism, initial_q: object, n: int) -> np.ndarra
     return q
 
 
-def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target]) -> AssemblyStack:
+def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target] | CheckedTargets) -> AssemblyStack:
     """:func:`assemble_stack` from home, then continuation: a target that is unreachable from
     home is started again from the configuration of the nearest target already assembled (in
     the requested coordinates, m and rad alike), as long as that assembles more of them. A
@@ -733,7 +782,9 @@ def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target]) ->
     For a grid or a trajectory this closes poses that a start from home misses (a far corner
     of the workspace), and gives the same configuration where both starts reach one.
     """
-    stack = assemble_stack(mechanism, targets)
+    check_mechanism(mechanism)
+    checked, failures = _checked(mechanism, targets)
+    stack = _assemble(mechanism, checked, failures, None)
     keys = stack.coordinates
     q, failures = stack.q.copy(), list(stack.failures)
     rotations, positions, residuals = stack.platform_rotations.copy(), stack.platform_positions.copy(), stack.closure_residuals.copy()
@@ -745,7 +796,7 @@ def assemble_from_neighbours(mechanism: Mechanism, targets: Sequence[Target]) ->
         solved_index, retry_index = np.flatnonzero(solved), np.flatnonzero(retry)
         distances = np.sum((keys[retry_index, None, :] - keys[None, solved_index, :]) ** 2, axis=2)
         starts = q[solved_index[np.argmin(distances, axis=1)]]
-        again = assemble_stack(mechanism, [targets[i] for i in retry_index], starts)
+        again = _assemble(mechanism, checked.take(retry_index), [None] * len(retry_index), starts)
         closed = np.flatnonzero(again.ok)
         if not closed.size:
             break
