@@ -13,6 +13,7 @@ import collections
 import copy
 import dataclasses
 import enum
+import io
 import multiprocessing
 import os
 import pickle
@@ -20,7 +21,7 @@ import signal
 import threading
 import time
 import types
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -227,25 +228,40 @@ def test_poses_travel_to_workers_unchanged():
             back.position[0] = 0.0
 
 
-def test_a_chunk_of_targets_travels_to_workers_unchanged():
-    """A chunk as a pool sends it: Poses (packed as one array) come back as a list of Poses with
-    the same values, bit for bit, read-only; a chunk of Poses and dicts of numbers comes back
-    equal to the list it was."""
-    from spm_vib.base.pose import Pose
-    from spm_vib.sweeps.transport import ChunkTargets
+class _Recording:
+    """A client that runs each task in this process, from the pickle it would send, and keeps
+    the classes that pickle names."""
 
-    rng = np.random.default_rng(12)
-    poses = [Pose.from_vector(values) for values in rng.uniform(-3.0, 3.0, size=(50, 6))]
-    back = pickle.loads(pickle.dumps(ChunkTargets(poses)))
-    assert type(back) is list and len(back) == len(poses)
-    for pose, travelled in zip(poses, back):
-        assert type(travelled) is Pose and repr(travelled) == repr(pose) and np.array_equal(travelled.vector(), pose.vector())
-        assert travelled.position.shape == travelled.rpy.shape == (3,)
-        with pytest.raises(ValueError, match="read-only"):
-            travelled.rpy[1] = 0.0
-    for chunk in ([{"tool_x": 0.1, "tool_y": -0.2, "tool_z": 1.2}], [poses[0], {"x": 1.0, "y": 2}], []):
-        back = pickle.loads(pickle.dumps(ChunkTargets(chunk)))
-        assert type(back) is list and repr(back) == repr(chunk)
+    def __init__(self) -> None:
+        self.classes: set[str] = set()
+
+    def submit(self, fn, *args):
+        blob = pickle.dumps((fn, args))
+        recording = self
+
+        class Classes(pickle.Unpickler):
+            def find_class(self, module, name):
+                recording.classes.add(f"{module}.{name}")
+                return super().find_class(module, name)
+
+        fn, args = Classes(io.BytesIO(blob)).load()
+        future = Future()
+        future.set_result(fn(*args))
+        return future
+
+
+def test_workers_receive_plain_numbers_and_the_robots_description():
+    """What a sweep sends is numpy arrays, bytes, strings and spm_vib's own records: no target
+    object, none of a user's classes, no Pinocchio model; and it gives the one-worker result."""
+    tricept = robot("tricept")
+    targets = [t for t, _ in sample_targets(tricept, CHUNK_SIZE + 20, seed=5)]
+    targets[3:3] = _odd_targets()
+    client = _Recording()
+    _same(sweep_poses(tricept, targets, progress=False, client=client), sweep_poses(tricept, targets, progress=False))
+    roots = {name.split(".")[0] for name in client.classes}
+    assert roots <= {"spm_vib", "numpy", "builtins", "copyreg", "_codecs"}, roots
+    assert {"spm_vib.mechanism.assembly.CheckedTargets", "spm_vib.sweeps.transport.RobotDescription"} <= client.classes
+    assert not any(name.startswith(("spm_vib.base.pose", "spm_vib.description")) for name in client.classes)
 
 
 class _Axis(str, enum.Enum):
@@ -335,11 +351,11 @@ def test_targets_that_do_not_pickle_give_on_workers_what_they_give_here():
 
 
 def _robots_from(blobs: list[bytes], answer) -> None:
-    """In a forked child: the ids of the robots these pickles give (tickets turned into robots)."""
-    from spm_vib.sweeps.transport import RobotTicket
+    """In a forked child: the ids of the robots these pickles give (descriptions turned into robots)."""
+    from spm_vib.sweeps.transport import RobotDescription
 
     loaded = [pickle.loads(blob) for blob in blobs]
-    answer.send([id(item.mechanism() if isinstance(item, RobotTicket) else item) for item in loaded])
+    answer.send([id(item.mechanism() if isinstance(item, RobotDescription) else item) for item in loaded])
 
 
 def _in_forked_child(blobs: list[bytes]) -> list[int]:
@@ -353,24 +369,23 @@ def _in_forked_child(blobs: list[bytes]) -> list[int]:
     return ids
 
 
-def test_a_shared_robot_is_what_a_forked_worker_takes_and_copies_are_new():
-    """After ``share_with_forked_workers`` (which a local pool calls before it forks), a worker
-    forked from this process takes the very robot (its tables built) from each of its tickets.
-    A pickled or deep-copied robot is a new one (same spec and home, its own Pinocchio model),
-    here, and in a forked child too, shared or not."""
+def test_a_described_robot_is_what_a_forked_worker_takes_and_copies_are_new():
+    """A worker forked after a sweep described its robot (as a local pool's are) takes the very
+    robot (its tables built) for each copy of the description; one forked from a process that
+    never had the robot builds it once. A pickled or deep-copied robot is a new one (same spec
+    and home, its own Pinocchio model), here, and in a forked child too."""
     from spm_vib.mechanism.loading import load_robot
-    from spm_vib.sweeps.transport import RobotTicket, share_with_forked_workers
+    from spm_vib.sweeps import transport
 
     shared, other = load_robot("tricept"), load_robot("gough_stewart")
-    shared.home  # noqa: B018 - assembled before it is shared, as a sweep's robot is
-    share_with_forked_workers(shared)
-    ticket = pickle.dumps(RobotTicket.of(shared))
+    description = pickle.dumps(transport.RobotDescription.of(shared))
     robot_itself = pickle.dumps(shared)
-    first, second, plain, plain_again = _in_forked_child([ticket, ticket, robot_itself, robot_itself])
+    first, second, plain, plain_again = _in_forked_child([description, description, robot_itself, robot_itself])
     assert first == second == id(shared) and len({plain, plain_again, id(shared)}) == 3
-    other_ticket = pickle.dumps(RobotTicket.of(other))
-    first, second = _in_forked_child([other_ticket, other_ticket])
-    assert first == second != id(other)  # built once in the child, from its URDF
+    other_description = transport.RobotDescription.of(other)
+    del transport._KNOWN[other_description.key]  # as in a process that never swept it
+    first, second = _in_forked_child([pickle.dumps(other_description)] * 2)
+    assert first == second != id(other)  # built once in the child, from its spec and URDF
     for original in (shared, other):
         for duplicate in (pickle.loads(pickle.dumps(original)), copy.deepcopy(original)):
             assert duplicate is not original and duplicate.model is not original.model

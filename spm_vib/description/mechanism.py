@@ -352,7 +352,7 @@ class Mechanism:
         """Pickled as its spec, URDF and cached home (for process pools and clusters); the
         Pinocchio model is rebuilt from the URDF on the other side, so a copy (``pickle``,
         ``copy.deepcopy``) is a new robot. Sweeps send a robot to their workers by
-        :class:`spm_vib.sweeps.transport.RobotTicket`, which a worker builds once."""
+        :class:`spm_vib.sweeps.transport.RobotDescription`, which a worker builds once."""
         return (rebuilt_mechanism, (self.spec, self.urdf_xml, self._urdf_source, self._home))
 
     @classmethod

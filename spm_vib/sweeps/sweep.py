@@ -42,9 +42,17 @@ from ..base.errors import (
     shown,
 )
 from ..base.finite import finite_number
-from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates
+from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates, trusted_pose
 from ..description.mechanism import Mechanism, check_mechanism, check_unedited
-from ..mechanism.assembly import Target, assemble_from_neighbours, home_configuration, target_list
+from ..mechanism.assembly import (
+    CheckedTargets,
+    Target,
+    assemble_from_neighbours,
+    checked_targets,
+    home_configuration,
+    target_coordinate_names,
+    target_list,
+)
 from ..mechanism.kinematics import METRICS
 from ..mechanism.loading import load_description
 from ..mechanism.wrench_system import ROW_KINDS
@@ -53,7 +61,7 @@ from ..vibration.model import MODEL_KINDS, vibration_model, vibration_model_stac
 from ..vibration.modes import undamped_modes_stack
 from ..vibration.vri import VriArray, VriOptions, free_vri_stack
 from .allocator import keep_freed_memory
-from .transport import ChunkTargets, RobotTicket, share_with_forked_workers
+from .transport import RobotDescription
 from .worker_pool import check_workers, kept_pool, lost_worker
 
 __all__ = [
@@ -415,8 +423,8 @@ class _Progress:
 
 
 def _requested_coordinates(mechanism: Mechanism, target: Target) -> dict[str, float]:
-    """The coordinates a target asks for (NaN for a value that is not a number; none for a
-    target that is neither a Pose nor a mapping, which the assembly then rejects)."""
+    """The coordinates a target that failed its check asks for (NaN for a value that is not a
+    number; none for a target that is neither a Pose nor a mapping)."""
     if isinstance(target, Pose):
         return pose_coordinates(target, mechanism.spec.tool_point)
     if not isinstance(target, Mapping):
@@ -452,19 +460,27 @@ class _SweepArrays:
             vri=np.full((n_poses, len(DIRECTION_NAMES)), np.nan),
         )
 
-    def put(self, start: int, chunk: _SweepArrays) -> None:
-        """Copy ``chunk`` into poses ``start ..``."""
-        stop = start + chunk.ok.size
+    def put(self, index: np.ndarray, chunk: _SweepArrays) -> None:
+        """Copy ``chunk`` into poses ``index`` (in order)."""
         for name, values in chunk.coordinates.items():
-            self.coordinates[name][start:stop] = values
-        self.ok[start:stop] = chunk.ok
-        self.reasons[start:stop] = chunk.reasons
-        self.error_types[start:stop] = chunk.error_types
-        self.frequencies[start:stop] = chunk.frequencies
-        self.vri[start:stop] = chunk.vri
+            self.coordinates[name][index] = values
+        self.ok[index] = chunk.ok
+        for i, reason, error_type in zip(index.tolist(), chunk.reasons, chunk.error_types):
+            self.reasons[i], self.error_types[i] = reason, error_type
+        self.frequencies[index] = chunk.frequencies
+        self.vri[index] = chunk.vri
+
+    def fail(self, i: int, failure: Exception, requested: Mapping[str, float]) -> None:
+        """Record pose ``i`` as not evaluated: why, and the ``requested`` coordinates."""
+        self.reasons[i] = str(failure) or type(failure).__name__
+        self.error_types[i] = type(failure).__name__
+        for name, value in requested.items():
+            if name in self.coordinates:
+                self.coordinates[name][i] = value
 
 
-#: Poses per chunk: the unit of work of a sweep, evaluated as one stack. Every assembly of a
+#: Poses per chunk: the unit of work of a sweep, the targets of a chunk that pass their check
+#: (in the caller, :func:`_job`) evaluated as one stack. Every assembly of a
 #: chunk starts from home, and a pose unreachable from there from the nearest pose of the chunk
 #: that assembled (:func:`~spm_vib.mechanism.assembly.assemble_from_neighbours`), so the results do not
 #: depend on how many workers share the chunks (they are bit-identical for any ``workers``).
@@ -473,9 +489,9 @@ class _SweepArrays:
 CHUNK_SIZE = 1024
 
 
-def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, options: dict[str, Any], bar: _Progress | None = None) -> _SweepArrays:
-    """The vibration model, modes and free-vibration VRI at every target of one chunk, as one
-    stack (:func:`~spm_vib.vibration.model.vibration_model_stack`,
+def _sweep_chunk(mechanism: Mechanism, targets: CheckedTargets, n_modes: int, options: dict[str, Any], bar: _Progress | None = None) -> _SweepArrays:
+    """The vibration model, modes and free-vibration VRI at every target of one chunk (checked
+    already), as one stack (:func:`~spm_vib.vibration.model.vibration_model_stack`,
     :func:`~spm_vib.vibration.modes.undamped_modes_stack`, :func:`~spm_vib.vibration.vri.free_vri_stack`).
     Each pose's reason is the first failure on its way (assembly, model, modes, VRI)."""
     keep_freed_memory()  # in every process that runs chunks: their arrays are reused, not page-faulted in again
@@ -507,14 +523,19 @@ def _sweep_chunk(mechanism: Mechanism, targets: Sequence[Target], n_modes: int, 
             out.coordinates[name][ok] = reached[:, k]
     for i, failure in enumerate(failures):
         if failure is not None:
-            out.reasons[i] = str(failure) or type(failure).__name__
-            out.error_types[i] = type(failure).__name__
-            for name, value in _requested_coordinates(mechanism, targets[i]).items():
-                if name in out.coordinates:
-                    out.coordinates[name][i] = value
+            out.fail(i, failure, _checked_coordinates(mechanism, targets, i))
     if bar is not None:
         bar.update(out.ok)
     return out
+
+
+def _checked_coordinates(mechanism: Mechanism, targets: CheckedTargets, i: int) -> dict[str, float]:
+    """The coordinates target ``i`` (checked) asks for: those of its pose if it was a Pose, else
+    its independent coordinates."""
+    pose = targets.poses[i]
+    if not np.isnan(pose[0]):
+        return pose_coordinates(trusted_pose(pose[:3], pose[3:]), mechanism.spec.tool_point)
+    return dict(zip(target_coordinate_names(mechanism), targets.values[i].tolist()))
 
 
 def _reached_coordinates(mechanism: Mechanism, rotations: np.ndarray, positions: np.ndarray) -> np.ndarray:
@@ -552,21 +573,28 @@ def _check_workers(workers: Any, client: Any) -> int:
 
 @dataclass
 class _Job:
-    """One robot's sweep: its targets and options, and the arrays its chunks fill in pose order."""
+    """One robot's sweep: its robot's description, its targets (as given, and checked) and
+    options, and the arrays its chunks fill in pose order (the targets that failed their check
+    filled in already)."""
 
     mechanism: Mechanism
+    robot: RobotDescription
     targets: list
+    checked: CheckedTargets
+    valid: np.ndarray
     n_modes: int
     options: dict[str, Any]
     out: _SweepArrays
 
     @property
-    def starts(self) -> range:
-        """The first pose of each chunk."""
-        return range(0, len(self.targets), CHUNK_SIZE)
+    def starts(self) -> list[int]:
+        """The first pose of each chunk that has a target to evaluate."""
+        return [start for start in range(0, len(self.targets), CHUNK_SIZE) if self.valid[start : start + CHUNK_SIZE].any()]
 
-    def chunk(self, start: int) -> list:
-        return self.targets[start : start + CHUNK_SIZE]
+    def chunk(self, start: int) -> tuple[np.ndarray, CheckedTargets]:
+        """The poses of the chunk at ``start`` to evaluate, and their targets."""
+        index = start + np.flatnonzero(self.valid[start : start + CHUNK_SIZE])
+        return index, self.checked.take(index)
 
     def result(self) -> SweepResult:
         settings: VriOptions = self.options["vri"]
@@ -598,15 +626,25 @@ def _options(model: str, rows: str, metric: str, settings: VriOptions) -> dict[s
 
 
 def _job(mechanism: Mechanism, targets: Iterable[Target], options: dict[str, Any]) -> _Job:
-    """The sweep of ``targets`` with :func:`_options` ``options``."""
+    """The sweep of ``targets`` with :func:`_options` ``options``: every target checked here,
+    once, and those that fail recorded with their reasons, so that what goes to a worker is
+    plain numbers and the robot's immutable description."""
     check_unedited(check_mechanism(mechanism))
+    robot = RobotDescription.of(mechanism)
     targets = target_list(targets)
     model = options["model"]
-    n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=home_configuration(mechanism)).compliant().n
-    return _Job(mechanism, targets, n_modes, options, _SweepArrays.empty(len(targets), n_modes))
+    home = home_configuration(mechanism)  # every chunk's assemblies start from it, here as on the workers, which assemble it too
+    n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=home).compliant().n
+    checked, failures = checked_targets(mechanism, targets)
+    out = _SweepArrays.empty(len(targets), n_modes)
+    for i, failure in enumerate(failures):
+        if failure is not None:
+            out.fail(i, failure, _requested_coordinates(mechanism, targets[i]))
+    valid = np.array([failure is None for failure in failures], dtype=bool)
+    return _Job(mechanism, robot, targets, checked, valid, n_modes, options, out)
 
 
-def _runs_of_chunks(jobs: Sequence[_Job], n_runs: int | None) -> list[tuple[_Job, range]]:
+def _runs_of_chunks(jobs: Sequence[_Job], n_runs: int | None) -> list[tuple[_Job, Sequence[int]]]:
     """The jobs' chunks as runs of a job's consecutive chunks, the unit of work sent out: one
     run per chunk (``n_runs=None``), or about ``n_runs`` in all, shared among the jobs in
     proportion to their chunks, each job's runs as even as they can be (no worker then waits
@@ -640,16 +678,17 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
     """Evaluate every chunk of every job, here (one worker), in the kept process pool of
     ``workers`` (:mod:`spm_vib.sweeps.worker_pool`) or on ``client``; results are written in pose
     order whatever order the chunks finish in."""
+    for job in jobs:
+        bar.update(np.zeros(np.count_nonzero(~job.valid), dtype=bool))  # the targets that failed their check
     if client is None and (workers == 1 or sum(len(job.starts) for job in jobs) <= 1):
         for job in jobs:
             for start in job.starts:
-                job.out.put(start, _sweep_chunk(job.mechanism, job.chunk(start), job.n_modes, job.options, bar))
+                index, targets = job.chunk(start)
+                job.out.put(index, _sweep_chunk(job.mechanism, targets, job.n_modes, job.options, bar))
         return
     with ExitStack() as stack:
         n_runs, local = None, client is None  # a client's cluster balances chunk by chunk
         if local:
-            for job in jobs:
-                share_with_forked_workers(job.mechanism)
             client = stack.enter_context(kept_pool(workers))
             n_runs = TASKS_PER_WORKER * workers
         runs = _runs_of_chunks(jobs, n_runs)
@@ -659,7 +698,7 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
                 futures.append(_submitted(client, local, job, run))
             for (job, run), future in zip(runs, futures):
                 for start, chunk in zip(run, future.result()):
-                    job.out.put(start, chunk)
+                    job.out.put(job.chunk(start)[0], chunk)
                     bar.update(chunk.ok)
         except Exception as error:
             if not local and _is_lost_worker(error):  # the kept pool makes its own a WorkerError
@@ -671,11 +710,11 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
                     future.cancel()
 
 
-def _submitted(client: Executor, local: bool, job: _Job, run: range) -> Any:
+def _submitted(client: Executor, local: bool, job: _Job, run: Sequence[int]) -> Any:
     """The future of ``run`` of ``job``'s chunks on ``client``; a client that refuses work (shut
     down, closed) or returns no future is an :class:`InvalidArgumentError` naming it, one that
     has lost a worker a :class:`~spm_vib.base.errors.WorkerError`."""
-    task = (_sweep_task, RobotTicket.of(job.mechanism), [ChunkTargets(job.chunk(s)) for s in run], job.n_modes, job.options)
+    task = (_sweep_task, job.robot, [job.chunk(start)[1] for start in run], job.n_modes, job.options)
     if local:
         return client.submit(*task)
     try:
@@ -695,7 +734,7 @@ def _submitted(client: Executor, local: bool, job: _Job, run: range) -> Any:
 TASKS_PER_WORKER = 8
 
 
-def _sweep_task(robot: RobotTicket, chunks: Sequence[Sequence[Target]], n_modes: int, options: dict[str, Any]) -> list[_SweepArrays]:
+def _sweep_task(robot: RobotDescription, chunks: Sequence[CheckedTargets], n_modes: int, options: dict[str, Any]) -> list[_SweepArrays]:
     """:func:`_sweep_chunk` of each chunk of a run, in order (the unit of work sent to a worker)."""
     mechanism = robot.mechanism()
     return [_sweep_chunk(mechanism, chunk, n_modes, options) for chunk in chunks]
