@@ -233,3 +233,18 @@ def test_every_subpackage_is_installed():
     source = repository / "spm_vib"
     folders = {".".join(["spm_vib", *init.parent.relative_to(source).parts]) for init in source.rglob("__init__.py")}
     assert folders <= listed, f"not in pyproject [tool.setuptools] packages: {sorted(folders - listed)}"
+
+
+def test_no_module_reads_a_pools_private_state():
+    """No module of spm_vib reads ``._processes`` or ``._broken`` (``concurrent.futures``'
+    private process table and broken flag): whether a pool is alive or broken is asked of
+    public objects. Checked on the parsed source (Attribute nodes), and the check on a line
+    that does read them (a test of the test)."""
+    private = {"_processes", "_broken"}
+
+    def reads(tree: ast.AST) -> list[str]:
+        return [f"line {node.lineno}: .{node.attr}" for node in ast.walk(tree) if isinstance(node, ast.Attribute) and node.attr in private]
+
+    assert reads(ast.parse("alive = executor._processes\nbroken = getattr(pool, 'x') or pool._broken")) == ["line 1: ._processes", "line 2: ._broken"]
+    found = {str(p.relative_to(PACKAGE)): reads(ast.parse(p.read_text(encoding="utf-8"))) for p in sorted(PACKAGE.rglob("*.py"))}
+    assert not {path: lines for path, lines in found.items() if lines}
