@@ -183,7 +183,7 @@ class WorkerPool(Executor):
             self._wake_writer.close()
             return
         self._wake()
-        if wait and thread is not None and thread is not threading.current_thread():
+        if wait and thread is not threading.current_thread():
             thread.join()
 
     def end_now(self) -> None:
