@@ -17,6 +17,7 @@ import io
 import multiprocessing
 import os
 import pickle
+import re
 import signal
 import threading
 import time
@@ -94,7 +95,7 @@ def test_a_dask_worker_killed_under_a_sweep_is_a_worker_error_and_a_closed_clien
         distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
         distributed.Client(cluster) as client,
     ):
-        (pid,) = client.run(os.getpid).values()
+        ((address, pid),) = client.run(os.getpid).items()
 
         def kill_when_busy():
             while not any(client.processing().values()):
@@ -103,7 +104,7 @@ def test_a_dask_worker_killed_under_a_sweep_is_a_worker_error_and_a_closed_clien
 
         killer = threading.Thread(target=kill_when_busy, daemon=True)
         killer.start()
-        with pytest.raises(WorkerError, match=r"of the client \(Client\) ended before it returned its poses"):
+        with pytest.raises(WorkerError, match=rf"^worker {re.escape(address)} of the client \(Client\) ended before it returned its poses"):
             sweep_poses(tricept, targets, progress=False, client=client)
         killer.join()
     with pytest.raises(InvalidArgumentError, match=r"^the client \(Client\) takes no work: ClosedClientError"):

@@ -670,8 +670,11 @@ def _is_lost_worker(error: Exception) -> bool:
     return isinstance(error, BrokenProcessPool) or (kind.__name__ == "KilledWorker" and kind.__module__.startswith("distributed"))
 
 
-def _lost_client_worker(client: Executor) -> WorkerError:
-    return lost_worker(f"the client ({type(client).__name__})")
+def _lost_client_worker(client: Executor, error: Exception) -> WorkerError:
+    """The error for ``client``'s lost worker, named where the client names it (Dask's
+    ``KilledWorker.last_worker``; a ``concurrent.futures`` pool does not say which it was)."""
+    address = getattr(getattr(error, "last_worker", None), "address", None)
+    return lost_worker(f"the client ({type(client).__name__})", f"worker {address}" if isinstance(address, str) else "a worker process")
 
 
 def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Executor | None) -> None:
@@ -702,11 +705,11 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
                     bar.update(chunk.ok)
         except Exception as error:
             if not local and _is_lost_worker(error):  # the kept pool makes its own a WorkerError
-                raise _lost_client_worker(client) from None
+                raise _lost_client_worker(client, error) from None
             raise
         finally:
-            if not local:  # after a failure or an interrupt the rest is not wanted (the kept pool
-                for future in futures:  # ends its own: a future cancelled here could break it)
+            if not local:  # after a failure or an interrupt the rest is not wanted (the kept
+                for future in futures:  # pool ends its own workers at once)
                     future.cancel()
 
 
@@ -721,7 +724,7 @@ def _submitted(client: Executor, local: bool, job: _Job, run: Sequence[int]) -> 
         future = client.submit(*task)
     except Exception as error:  # concurrent.futures' RuntimeError once shut down, Dask's ClosedClientError, ...
         if _is_lost_worker(error):  # a process pool that lost a worker before this sweep
-            raise _lost_client_worker(client) from None
+            raise _lost_client_worker(client, error) from None
         raise InvalidArgumentError(f"the client ({type(client).__name__}) takes no work: {type(error).__name__}: {error}") from error
     if not (callable(getattr(future, "result", None)) and callable(getattr(future, "cancel", None))):
         raise InvalidArgumentError(f"the client's submit must return a future (with result() and cancel()), got {type(future).__name__}")
