@@ -471,6 +471,6 @@ def close_workers() -> None:
     with _lock:
         _stop_idle_timer()
         pool, _kept = _kept, None
-        idle = pool is not None and not pool.users
-    if idle:
-        pool.executor.shutdown(wait=True)
+        idle = pool if pool is not None and not pool.users else None
+    if idle is not None:
+        idle.executor.shutdown(wait=True)
