@@ -18,6 +18,7 @@ __all__ = [
     "FileFormatError",
     "ImplausibleValueError",
     "InvalidArgumentError",
+    "MissingDependencyError",
     "ModelError",
     "NonFiniteResultError",
     "OutputPathError",
@@ -212,6 +213,11 @@ class WorkerError(SpmVibError):
     """A worker process of a sweep's local pool or of its client (a process pool, a Dask cluster)
     ended before it returned its chunks (killed, say by the system when memory ran out); the
     sweep returns nothing rather than part of its poses."""
+
+
+class MissingDependencyError(SpmVibError):
+    """A feature needs a package of one of spm_vib's optional extras that is not installed; the
+    message names the extra (``pip install "spm_vib[viewer]"``)."""
 
 
 class OutputPathError(SpmVibError):

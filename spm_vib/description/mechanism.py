@@ -9,7 +9,6 @@ model offers.
 from __future__ import annotations
 
 import hashlib
-import io
 import pickle
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,7 +18,6 @@ import numpy as np
 import pinocchio as pin
 
 from ..base.errors import DescriptionError, InvalidArgumentError, ModelError
-from ..base.interrupts import interrupt_held
 from .parser_output import captured_output
 from .plausibility import check_clearances
 from .spec import ChainSpec, ClosureSpec, RobotSpec, WrenchSpec
@@ -250,13 +248,9 @@ def _unit_vector(vector: tuple[float, ...]) -> np.ndarray:
 def _load_urdf(urdf_xml: str, source: str) -> pin.Model:
     """Pinocchio's model of a URDF already checked by :func:`~.urdf_check.check_urdf`; what the
     parsers print is captured and, on failure, folded into the one-line message."""
-    with interrupt_held():  # trimesh, which it imports, would swallow a Ctrl-C
-        import yourdfpy  # imported here: it pulls in trimesh, slow to import for every CLI call
-
     failure = None
     with captured_output() as output:
         try:
-            yourdfpy.URDF.load(io.BytesIO(urdf_xml.encode()), build_scene_graph=False, load_meshes=False)
             model = pin.buildModelFromXML(urdf_xml)
         except Exception as error:  # noqa: BLE001 - the parsers raise bare ValueError, RuntimeError, XMLSyntaxError, KeyError...
             failure = error

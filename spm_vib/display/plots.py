@@ -11,12 +11,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 
 from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import InvalidArgumentError
+from ..base.extras import require_extra
 from .outputs import FIGURE_SUFFIXES
+
+require_extra("plots", "drawing figures")
+from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402 - after the check that it is installed
+from matplotlib.figure import Figure  # noqa: E402
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

@@ -37,6 +37,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..base.errors import DescriptionError
+from ..base.extras import require_extra
 from ..base.interrupts import interrupt_held
 from ..description.mechanism import Mechanism
 
@@ -137,6 +138,7 @@ def resolve_mesh_path(filename: str, urdf_path: Path | None) -> tuple[Path | Non
 def _meshcat_geometry() -> ModuleType:
     import warnings
 
+    require_extra("viewer", "the meshcat viewer")
     with warnings.catch_warnings():  # meshcat's server module imports the deprecated zmq.eventloop.ioloop
         warnings.simplefilter("ignore", DeprecationWarning)
         import meshcat.geometry

@@ -45,6 +45,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..base.errors import InvalidArgumentError
+from ..base.extras import require_extra
 from ..base.options import ModelKind
 from ..base.pose import Pose
 from ..description.mechanism import Chain, Mechanism
@@ -52,6 +53,7 @@ from ..mechanism.assembly import Configuration, platform_configuration
 from ..vibration.model import MODEL_KINDS, VibrationModel
 from .urdf_visuals import Visual, mechanism_visuals
 
+require_extra("viewer", "the meshcat viewer")
 with warnings.catch_warnings():  # meshcat's server module imports the deprecated zmq.eventloop.ioloop
     warnings.simplefilter("ignore", DeprecationWarning)
     import meshcat
