@@ -40,6 +40,8 @@ from spm_vib.sweeps.sweep import (
     workspace_grid,
 )
 
+pytestmark = pytest.mark.slow  # process pools, spawned interpreters, Dask clusters
+
 
 def _same(a, b) -> None:
     assert np.array_equal(a.ok, b.ok)
@@ -73,6 +75,7 @@ def test_any_executor_with_submit(targets, one_worker):
         _same(sweep_poses(robot("tricept"), targets, progress=False, client=executor), one_worker)
 
 
+@pytest.mark.dask
 def test_dask_local_cluster_equals_one_process(targets, one_worker):
     import distributed  # a test dependency (pyproject [test]): missing, the test fails rather than skips
 
@@ -84,6 +87,7 @@ def test_dask_local_cluster_equals_one_process(targets, one_worker):
         _same(a, b)
 
 
+@pytest.mark.dask
 def test_a_dask_worker_killed_under_a_sweep_is_a_worker_error_and_a_closed_client_takes_no_work():
     import dask
     import distributed

@@ -32,6 +32,8 @@ from spm_vib.sweeps import worker_pool
 from spm_vib.sweeps.sweep import CHUNK_SIZE, sweep_poses, workspace_grid
 from spm_vib.sweeps.worker_pool import close_workers, kept_pool
 
+pytestmark = pytest.mark.slow  # starts, kills and waits for worker processes
+
 #: Seconds a test waits for a process to end or a pool to notice it before it fails.
 PATIENCE = 30.0
 
