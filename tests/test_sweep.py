@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import json
 import math
 
 import numpy as np
@@ -23,7 +24,7 @@ from spm_vib import (
     load_description,
     vibration_model,
 )
-from spm_vib.base.errors import InvalidArgumentError
+from spm_vib.base.errors import InvalidArgumentError, SpmVibError
 from spm_vib.base.pose import COORDINATE_NAMES
 from spm_vib.description.builder import build_robot
 from spm_vib.sweeps.sweep import DesignSweep, SweepResult, sweep_design, sweep_poses, workspace_grid
@@ -372,3 +373,28 @@ def test_api_calls_given_no_mechanism_say_how_to_load_one():
             call()
     with pytest.raises(InvalidArgumentError, match=message + "NoneType$"):
         spm_vib.mechanism_kinematics(None, None)
+
+
+@pytest.mark.slow  # starts two worker processes
+def test_a_sweep_keeps_each_failures_type_and_fields_on_any_number_of_workers(tmp_path):
+    """Each failed pose's error, rebuilt by SweepResult.error, is the one-pose API's: same type,
+    message and fields, from this process, from two workers and from a saved file."""
+    from spm_vib.mechanism.assembly import assemble
+
+    mechanism = robot("tricept")
+    targets = [{"tool_z": 9.0}, {"tool_x": 0.0, "tool_y": 0.0, "tool_z": 1.2}, {"bogus": 1.0}, {"tool_x": float("nan")}]
+    expected = {}
+    for i, target in enumerate(targets):
+        try:
+            assemble(mechanism, target)
+        except SpmVibError as error:
+            expected[i] = error
+    assert sorted(expected) == [0, 2, 3]
+    here = sweep_poses(mechanism, targets, progress=False)
+    for result in (here, sweep_poses(mechanism, targets, progress=False, workers=2), SweepResult.load_npz(here.save(tmp_path / "sweep.npz"))):
+        for i, error in expected.items():
+            got = result.error(i)
+            assert type(got) is type(error) and str(got) == str(error), (i, got, error)
+            # as JSON, where a NaN value equals itself
+            assert got.fields and json.dumps(got.fields, sort_keys=True) == json.dumps(error.fields, sort_keys=True), (i, got.fields, error.fields)
+        assert result.error(1) is None

@@ -28,8 +28,10 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from ..base import errors
 from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import (
+    ERROR_FIELDS,
     AssemblyError,
     DescriptionError,
     InvalidArgumentError,
@@ -217,6 +219,8 @@ class SweepResult:
         ok: per pose, True if the model was evaluated.
         reasons: per pose, the error message ('' if ok).
         error_types: per pose, the class name of the error ('' if ok).
+        error_fields: per pose, the error's fields (:data:`~spm_vib.base.errors.ERROR_FIELDS`
+            that are set; ``{}`` if ok); :meth:`error` rebuilds the error itself.
         frequencies_hz: natural frequencies (n_poses x n_modes, Hz, ascending); NaN rows
             where not ok: always select with ``ok``.
         vri: local free-vibration VRI per direction, a :class:`~spm_vib.vibration.vri.VriArray` (n_poses x 6, columns in
@@ -233,6 +237,7 @@ class SweepResult:
     vri: VriArray
     mode_shape_normalisation: str
     error_types: list[str] = field(default_factory=list)
+    error_fields: list[dict[str, Any]] = field(default_factory=list)
     robot: str = ""
     model: str = "overall"
     rows: str = "paper"
@@ -245,6 +250,8 @@ class SweepResult:
         object.__setattr__(self, "vri", VriArray(self.vri))  # as one pose's VRI is: indexed by direction name too
         if not self.error_types:
             object.__setattr__(self, "error_types", ["" if ok else "SpmVibError" for ok in self.ok])
+        if not self.error_fields:
+            object.__setattr__(self, "error_fields", [{} for _ in self.ok])
 
     @property
     def n_poses(self) -> int:
@@ -276,6 +283,19 @@ class SweepResult:
             best = int(ok[np.argmax(self.vri[ok, column])])
             result[name] = (float(self.vri[best, column]), best)
         return result
+
+    def error(self, i: int) -> SpmVibError | None:
+        """The error of pose ``i`` (``None`` if it is ok): its type, message and fields, as the
+        one-pose API raises it."""
+        if self.ok[i]:
+            return None
+        cls = getattr(errors, self.error_types[i], None)
+        cls = cls if isinstance(cls, type) and issubclass(cls, SpmVibError) else SpmVibError
+        error = cls.__new__(cls)
+        Exception.__init__(error, self.reasons[i])
+        for name in ERROR_FIELDS:
+            setattr(error, name, self.error_fields[i].get(name))
+        return error
 
     def failures(self) -> list[tuple[int, str]]:
         """``(pose index, reason)`` of every pose that is not ok."""
@@ -321,6 +341,7 @@ class SweepResult:
                 ok=np.asarray(self.ok, dtype=bool),
                 reasons=np.array(self.reasons, dtype=str),
                 error_types=np.array(self.error_types, dtype=str),
+                error_fields=np.array([json.dumps(f) for f in self.error_fields], dtype=str),
                 frequencies_hz=self.frequencies_hz,
                 vri=self.vri,
             )
@@ -367,6 +388,7 @@ class SweepResult:
                 ok=data["ok"].astype(bool),
                 reasons=[str(r) for r in data["reasons"]] if n else [],
                 error_types=[str(r) for r in data["error_types"]] if n else [],
+                error_fields=[json.loads(str(f)) for f in data["error_fields"]] if n and "error_fields" in data else [],
                 frequencies_hz=data["frequencies_hz"].copy(),
                 vri=data["vri"].copy(),
                 mode_shape_normalisation=metadata["mode_shape_normalisation"],
@@ -446,6 +468,7 @@ class _SweepArrays:
     ok: np.ndarray
     reasons: list[str]
     error_types: list[str]
+    error_fields: list[dict[str, Any]]
     frequencies: np.ndarray
     vri: np.ndarray
 
@@ -456,6 +479,7 @@ class _SweepArrays:
             ok=np.zeros(n_poses, dtype=bool),
             reasons=[""] * n_poses,
             error_types=[""] * n_poses,
+            error_fields=[{} for _ in range(n_poses)],
             frequencies=np.full((n_poses, n_modes), np.nan),
             vri=np.full((n_poses, len(DIRECTION_NAMES)), np.nan),
         )
@@ -465,8 +489,8 @@ class _SweepArrays:
         for name, values in chunk.coordinates.items():
             self.coordinates[name][index] = values
         self.ok[index] = chunk.ok
-        for i, reason, error_type in zip(index.tolist(), chunk.reasons, chunk.error_types):
-            self.reasons[i], self.error_types[i] = reason, error_type
+        for i, reason, error_type, fields in zip(index.tolist(), chunk.reasons, chunk.error_types, chunk.error_fields):
+            self.reasons[i], self.error_types[i], self.error_fields[i] = reason, error_type, fields
         self.frequencies[index] = chunk.frequencies
         self.vri[index] = chunk.vri
 
@@ -474,6 +498,7 @@ class _SweepArrays:
         """Record pose ``i`` as not evaluated: why, and the ``requested`` coordinates."""
         self.reasons[i] = str(failure) or type(failure).__name__
         self.error_types[i] = type(failure).__name__
+        self.error_fields[i] = _plain_fields(failure)
         for name, value in requested.items():
             if name in self.coordinates:
                 self.coordinates[name][i] = value
@@ -527,6 +552,20 @@ def _sweep_chunk(mechanism: Mechanism, targets: CheckedTargets, n_modes: int, op
     if bar is not None:
         bar.update(out.ok)
     return out
+
+
+def _plain_fields(failure: Exception) -> dict[str, Any]:
+    """The fields of ``failure`` as JSON-ready values (a value that is not one, by its repr)."""
+    if not isinstance(failure, SpmVibError):
+        return {}
+    plain = {}
+    for name, value in failure.fields.items():
+        try:
+            json.dumps(value)
+        except (TypeError, ValueError):
+            value = shown(value)
+        plain[name] = value
+    return plain
 
 
 def _checked_coordinates(mechanism: Mechanism, targets: CheckedTargets, i: int) -> dict[str, float]:
@@ -604,6 +643,7 @@ class _Job:
             ok=self.out.ok,
             reasons=self.out.reasons,
             error_types=self.out.error_types,
+            error_fields=self.out.error_fields,
             frequencies_hz=self.out.frequencies,
             vri=self.out.vri,
             mode_shape_normalisation=settings.normalisation,
