@@ -398,3 +398,54 @@ def test_a_sweep_keeps_each_failures_type_and_fields_on_any_number_of_workers(tm
             # as JSON, where a NaN value equals itself
             assert got.fields and json.dumps(got.fields, sort_keys=True) == json.dumps(error.fields, sort_keys=True), (i, got.fields, error.fields)
         assert result.error(1) is None
+
+
+def test_sweep_quantities_equal_the_statics_of_pinocchio_s_compliant_tree():
+    """A sweep's tool_deflection and min_translational_stiffness at a pose equal the static
+    deflections of the independent compliant Pinocchio tree (tests/_statics.py) under forces at
+    the tool: central differences of +-50 N along x, y and z (the Tricept, whose overall model
+    is its compliant one here, as the CLI's map test states). Relative 1e-6."""
+    from _statics import static_deflection
+
+    mechanism = robot("tricept")
+    targets, _ = workspace_grid(mechanism, 2)
+    load = np.array([0.0, 0.0, 0.0, 50.0, 0.0, 0.0])
+    result = sweep_poses(mechanism, targets[:2], quantities=("min_translational_stiffness", "tool_deflection"), load=load, progress=False)
+    assert result.ok.all() and set(result.quantities) == {"min_translational_stiffness", "tool_deflection"}
+    for i in range(2):
+        model = vibration_model(mechanism, targets[i], gravity=False)
+        tool = mechanism.spec.tool_point
+        compliance = np.empty((3, 3))
+        for k in range(3):
+            force = np.zeros(6)
+            force[3 + k] = 50.0
+            compliance[:, k] = 0.5 * (static_deflection(model, force, tool) - static_deflection(model, -force, tool))[3:6] / 50.0
+        compliance = 0.5 * (compliance + compliance.T)
+        assert result.quantities["tool_deflection"][i] == pytest.approx(np.linalg.norm(compliance @ load[3:6]), rel=1e-6)
+        assert result.quantities["min_translational_stiffness"][i] == pytest.approx(1.0 / np.linalg.eigvalsh(compliance).max(), rel=1e-6)
+
+
+def test_sweep_quantities_are_checked_and_travel_with_the_result(tmp_path):
+    mechanism = robot("tricept")
+    targets, _ = workspace_grid(mechanism, 2)
+    with pytest.raises(InvalidArgumentError, match="tool_deflection quantity needs load="):
+        sweep_poses(mechanism, targets, quantities=("tool_deflection",), progress=False)
+    with pytest.raises(InvalidArgumentError, match="quantity must be one of min_translational_stiffness, tool_deflection, got 'stiffness'"):
+        sweep_poses(mechanism, targets, quantities=("stiffness",), progress=False)
+    with pytest.raises(InvalidArgumentError, match="quantities must be a sequence of names"):
+        sweep_poses(mechanism, targets, quantities="tool_deflection", load=[0, 0, 0, 1, 0, 0], progress=False)
+    result = sweep_poses(mechanism, [*targets, {"tool_z": 9.0}], quantities=("tool_deflection",), load=[0, 0, 0, 0, 0, -100.0], progress=False)
+    assert np.isnan(result.quantities["tool_deflection"][-1]) and not result.ok[-1]
+    back = SweepResult.load_npz(result.save(tmp_path / "sweep.npz"))
+    np.testing.assert_array_equal(back.quantities["tool_deflection"], result.quantities["tool_deflection"])
+
+
+@pytest.mark.slow  # starts two worker processes
+def test_sweep_quantities_are_the_same_on_two_workers():
+    mechanism = robot("gough_stewart")
+    targets, _ = workspace_grid(mechanism, 3)
+    options = dict(quantities=("min_translational_stiffness", "tool_deflection"), load=[1.0, 0.0, 0.0, 0.0, 20.0, -100.0], progress=False)
+    one, two = sweep_poses(mechanism, targets, **options), sweep_poses(mechanism, targets, workers=2, **options)
+    for name in options["quantities"]:
+        np.testing.assert_array_equal(two.quantities[name], one.quantities[name])
+    assert one.ok.all()

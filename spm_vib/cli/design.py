@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..base.conventions import DIRECTION_NAMES
-from ..base.errors import InvalidArgumentError, SpmVibError
+from ..base.errors import InvalidArgumentError
 from ..vibration.frf import frequency_axis, frequency_response
 from ..vibration.modal_energy import modal_energy
 from ..vibration.sensitivity import sensitivity
@@ -273,73 +273,38 @@ def _tidy(value: float) -> float:
 # --- map --quantity --------------------------------------------------------------------------
 
 
-def run_quantity_map(args, mechanism, targets, axes, outputs=None) -> int:
-    """``spm-vib map --quantity min_translational_stiffness|tool_deflection``: pose by pose,
-    warm-started, a failed pose kept with its reason (NaN). ``outputs`` (an
-    :class:`~spm_vib.display.outputs.OutputFiles` whose ``--out``/``--png`` the caller has requested)
-    writes the files atomically."""
-    from ..display.outputs import OutputFiles
-
-    if outputs is None:
-        with OutputFiles() as own:
-            return run_quantity_map(args, mechanism, targets, axes, own)
-    from ..base.finite import require_finite
-    from ..base.pose import pose_coordinates
-    from ..vibration.model import vibration_model
+def run_quantity_map(args, mechanism, targets, axes, outputs) -> int:
+    """``spm-vib map --quantity min_translational_stiffness|tool_deflection``: the sweep of
+    :func:`~spm_vib.sweeps.sweep.sweep_poses` with that quantity (``--workers`` shared, a failed
+    pose kept with its reason), printed and written by the sweep's own writers; ``outputs`` (an
+    :class:`~spm_vib.display.outputs.OutputFiles` whose ``--out``/``--png`` the caller has
+    requested) writes the files atomically."""
+    from ..sweeps.sweep import QUANTITIES, sweep_poses
     from .common import format_pose_coordinates
 
     load = parse_load(args.load)
+    result = sweep_poses(mechanism, targets, model=args.model, rows=args.rows, metric=args.metric, quantities=(args.quantity,), load=load, workers=args.workers)
+    values, unit = result.quantities[args.quantity], QUANTITIES[args.quantity]
     names = list(mechanism.spec.independent_coordinates or ("x", "y", "z", "roll", "pitch", "yaw"))
-    values = np.full(len(targets), np.nan)
-    reasons = [""] * len(targets)
-    coordinates = {name: np.full(len(targets), np.nan) for name in names}
-    initial_q = None
-    for i, target in enumerate(targets):
-        try:
-            model = vibration_model(mechanism, target, rows=args.rows, initial_q=initial_q, metric=args.metric)
-            result = tool_stiffness(model, model=args.model)
-            value = (
-                result.min_translational_stiffness if args.quantity == "min_translational_stiffness" else float(np.linalg.norm(result.deflection(load)[3:6]))
-            )
-            require_finite(f"the {args.quantity}", value, "the load and the robot's stiffness")
-            values[i] = value
-        except SpmVibError as error:
-            reasons[i] = str(error) or type(error).__name__
-            continue
-        initial_q = model.configuration.q
-        reached = pose_coordinates(model.configuration.pose, mechanism.spec.tool_point)
-        for name in names:
-            coordinates[name][i] = reached[name]
     if args.quantity == "min_translational_stiffness":
-        label, unit = "smallest principal translational stiffness at the tool", "N/m"
+        label = "smallest principal translational stiffness at the tool"
     else:
-        label, unit = f"tool deflection |dp| under L = {_load_text(load)}", "m"
-    ok = np.isfinite(values) | np.isinf(values)
+        label = f"tool deflection |dp| under L = {_load_text(load)}"
     print(
-        f"{mechanism.name}: {label} ({args.model} model) on {' x '.join(str(a.size) for a in axes.values())} poses over {', '.join(axes)}; {int(np.sum(~ok))} failed"
+        f"{mechanism.name}: {label} ({args.model} model) on {' x '.join(str(a.size) for a in axes.values())} poses over {', '.join(axes)}; "
+        f"{result.n_poses - result.n_ok} failed"
     )
-    for i in np.flatnonzero(~ok)[:5]:
-        print(f"  failed pose {i}: {reasons[i]}")
-    finite = np.flatnonzero(np.isfinite(values))
-    if finite.size:
-        low, high = finite[np.argmin(values[finite])], finite[np.argmax(values[finite])]
-        print(f"  smallest {values[low]:.6e} {unit} at {format_pose_coordinates({n: coordinates[n][low] for n in names})}")
-        print(f"  largest  {values[high]:.6e} {unit} at {format_pose_coordinates({n: coordinates[n][high] for n in names})}")
+    for i, reason in result.failures()[:5]:
+        print(f"  failed pose {i}: {reason}")
+    ok = np.flatnonzero(result.ok)
+    if ok.size:
+        low, high = ok[np.argmin(values[ok])], ok[np.argmax(values[ok])]
+        print(f"  smallest {values[low]:.6e} {unit} at {format_pose_coordinates({n: result.coordinates[n][low] for n in names})}")
+        print(f"  largest  {values[high]:.6e} {unit} at {format_pose_coordinates({n: result.coordinates[n][high] for n in names})}")
     written = []
     if args.out:
-        path = Path(args.out)
-        staged = outputs.stage(path)
-        written.append(path)
-        column = f"{args.quantity}_{unit.replace('/', '_per_')}"
-        if path.suffix.lower() == ".npz":
-            with staged.open("wb") as handle:
-                np.savez(handle, values=values, ok=ok, reasons=np.array(reasons, dtype=str), load=load, **{f"coordinate_{n}": coordinates[n] for n in names})
-        else:
-            with staged.open("w", newline="", encoding="utf-8") as handle:
-                writer = csv.writer(handle)
-                writer.writerow([*names, "ok", "reason", column])
-                for i in range(len(targets)):
-                    writer.writerow([*(repr(float(coordinates[n][i])) for n in names), int(ok[i]), reasons[i], repr(float(values[i]))])
+        result.save(outputs.stage(Path(args.out)))
+        written.append(Path(args.out))
     if args.png:
         from ..display.plots import save_quantity_map
 

@@ -43,7 +43,8 @@ from ..base.errors import (
     check_choice,
     shown,
 )
-from ..base.finite import finite_number
+from ..base.finite import finite_number, finite_vector, require_finite
+from ..base.options import ModelKind
 from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates, trusted_pose
 from ..description.mechanism import Mechanism, check_mechanism, check_unedited
 from ..mechanism.assembly import (
@@ -59,8 +60,9 @@ from ..mechanism.kinematics import METRICS
 from ..mechanism.loading import load_description
 from ..mechanism.wrench_system import ROW_KINDS
 from ..numerics.rotations import rpy_from_rotation
-from ..vibration.model import MODEL_KINDS, vibration_model, vibration_model_stack
+from ..vibration.model import MODEL_KINDS, VibrationModel, vibration_model, vibration_model_stack
 from ..vibration.modes import undamped_modes_stack
+from ..vibration.tool_stiffness import tool_stiffness
 from ..vibration.vri import VriArray, VriOptions, free_vri_stack
 from .allocator import keep_freed_memory
 from .transport import RobotDescription
@@ -68,10 +70,12 @@ from .worker_pool import check_workers, kept_pool, lost_worker
 
 __all__ = [
     "CHUNK_SIZE",
+    "QUANTITIES",
     "DesignSweep",
     "Executor",
     "SweepResult",
     "grid_coordinates",
+    "pose_quantities",
     "sweep_design",
     "sweep_poses",
     "workspace_grid",
@@ -219,6 +223,8 @@ class SweepResult:
         ok: per pose, True if the model was evaluated.
         reasons: per pose, the error message ('' if ok).
         error_types: per pose, the class name of the error ('' if ok).
+        quantities: the designer outputs asked for (``quantities=`` of :func:`sweep_poses`), per
+            name an array over the poses in the unit of :data:`QUANTITIES` (NaN where not ok).
         error_fields: per pose, the error's fields (:data:`~spm_vib.base.errors.ERROR_FIELDS`
             that are set; ``{}`` if ok); :meth:`error` rebuilds the error itself.
         frequencies_hz: natural frequencies (n_poses x n_modes, Hz, ascending); NaN rows
@@ -238,6 +244,7 @@ class SweepResult:
     mode_shape_normalisation: str
     error_types: list[str] = field(default_factory=list)
     error_fields: list[dict[str, Any]] = field(default_factory=list)
+    quantities: dict[str, np.ndarray] = field(default_factory=dict)
     robot: str = ""
     model: str = "overall"
     rows: str = "paper"
@@ -344,11 +351,20 @@ class SweepResult:
                 error_fields=np.array([json.dumps(f) for f in self.error_fields], dtype=str),
                 frequencies_hz=self.frequencies_hz,
                 vri=self.vri,
+                **{f"quantity_{name}": values for name, values in self.quantities.items()},
             )
 
     def _save_csv(self, path: Path) -> None:
         n_modes = self.frequencies_hz.shape[1]
-        header = [*self.coordinates, "ok", "reason", "error_type", *(f"f{i + 1}_hz" for i in range(n_modes)), *(f"vri_{d}" for d in DIRECTION_NAMES)]
+        header = [
+            *self.coordinates,
+            "ok",
+            "reason",
+            "error_type",
+            *(f"f{i + 1}_hz" for i in range(n_modes)),
+            *(f"vri_{d}" for d in DIRECTION_NAMES),
+            *(f"{name}_{QUANTITIES[name].replace('/', '_per_')}" for name in self.quantities),
+        ]
         with path.open("w", newline="", encoding="utf-8") as handle:
             writer = csv.writer(handle)
             writer.writerow(header)
@@ -361,6 +377,7 @@ class SweepResult:
                         self.error_types[i],
                         *(repr(float(v)) for v in self.frequencies_hz[i]),
                         *(repr(float(v)) for v in self.vri[i]),
+                        *(repr(float(values[i])) for values in self.quantities.values()),
                     ]
                 )
 
@@ -391,6 +408,7 @@ class SweepResult:
                 error_fields=[json.loads(str(f)) for f in data["error_fields"]] if n and "error_fields" in data else [],
                 frequencies_hz=data["frequencies_hz"].copy(),
                 vri=data["vri"].copy(),
+                quantities={key.removeprefix("quantity_"): data[key].copy() for key in data.files if key.startswith("quantity_")},
                 mode_shape_normalisation=metadata["mode_shape_normalisation"],
                 robot=metadata["robot"],
                 model=metadata["model"],
@@ -471,9 +489,10 @@ class _SweepArrays:
     error_fields: list[dict[str, Any]]
     frequencies: np.ndarray
     vri: np.ndarray
+    quantities: dict[str, np.ndarray]
 
     @classmethod
-    def empty(cls, n_poses: int, n_modes: int) -> _SweepArrays:
+    def empty(cls, n_poses: int, n_modes: int, quantities: Sequence[str] = ()) -> _SweepArrays:
         return cls(
             coordinates={name: np.full(n_poses, np.nan) for name in COORDINATE_NAMES},
             ok=np.zeros(n_poses, dtype=bool),
@@ -482,6 +501,7 @@ class _SweepArrays:
             error_fields=[{} for _ in range(n_poses)],
             frequencies=np.full((n_poses, n_modes), np.nan),
             vri=np.full((n_poses, len(DIRECTION_NAMES)), np.nan),
+            quantities={name: np.full(n_poses, np.nan) for name in quantities},
         )
 
     def put(self, index: np.ndarray, chunk: _SweepArrays) -> None:
@@ -493,6 +513,8 @@ class _SweepArrays:
             self.reasons[i], self.error_types[i], self.error_fields[i] = reason, error_type, fields
         self.frequencies[index] = chunk.frequencies
         self.vri[index] = chunk.vri
+        for name, values in chunk.quantities.items():
+            self.quantities[name][index] = values
 
     def fail(self, i: int, failure: Exception, requested: Mapping[str, float]) -> None:
         """Record pose ``i`` as not evaluated: why, and the ``requested`` coordinates."""
@@ -513,6 +535,9 @@ class _SweepArrays:
 #: about 1 us per pose (256 made it 4), and a chunk's arrays stay within tens of MiB.
 CHUNK_SIZE = 1024
 
+#: The designer outputs a sweep can evaluate at every pose (``quantities=``), with their units.
+QUANTITIES: dict[str, str] = {"min_translational_stiffness": "N/m", "tool_deflection": "m"}
+
 
 def _sweep_chunk(mechanism: Mechanism, targets: CheckedTargets, n_modes: int, options: dict[str, Any], bar: _Progress | None = None) -> _SweepArrays:
     """The vibration model, modes and free-vibration VRI at every target of one chunk (checked
@@ -520,7 +545,7 @@ def _sweep_chunk(mechanism: Mechanism, targets: CheckedTargets, n_modes: int, op
     :func:`~spm_vib.vibration.modes.undamped_modes_stack`, :func:`~spm_vib.vibration.vri.free_vri_stack`).
     Each pose's reason is the first failure on its way (assembly, model, modes, VRI)."""
     keep_freed_memory()  # in every process that runs chunks: their arrays are reused, not page-faulted in again
-    out = _SweepArrays.empty(len(targets), n_modes)
+    out = _SweepArrays.empty(len(targets), n_modes, options["quantities"])
     settings: VriOptions = options["vri"]
     assembly = assemble_from_neighbours(mechanism, targets)
     models = vibration_model_stack(mechanism, assembly, rows=options["rows"], metric=options["metric"])
@@ -539,6 +564,12 @@ def _sweep_chunk(mechanism: Mechanism, targets: CheckedTargets, n_modes: int, op
         for i, (failure, structural_failure) in enumerate(zip(failures, structural.failures)):
             if failure is not None and structural_failure is None:  # the modes' or the VRI's: name the pose, as the one-pose API does
                 failures[i] = at_pose(failure, models.kinematics.label(int(models.kinematics_index[i])))
+        for i in np.flatnonzero([f is None for f in failures]) if options["quantities"] else ():
+            try:
+                for name, value in pose_quantities(models.at(int(i)), options["model"], options["quantities"], options["load"]).items():
+                    out.quantities[name][i] = value
+            except SpmVibError as error:
+                failures[i] = error
         ok = np.array([f is None for f in failures], dtype=bool)
         out.ok[:] = ok
         out.frequencies[ok] = modes.frequencies_hz[ok]
@@ -552,6 +583,26 @@ def _sweep_chunk(mechanism: Mechanism, targets: CheckedTargets, n_modes: int, op
     if bar is not None:
         bar.update(out.ok)
     return out
+
+
+def pose_quantities(vibration: VibrationModel, model: ModelKind, quantities: Sequence[str], load: np.ndarray | None) -> dict[str, float]:
+    """The designer outputs ``quantities`` (:data:`QUANTITIES`) of ``vibration.structural(model)``
+    at one pose, each a finite number in its unit.
+
+    Raises:
+        NonFiniteResultError: a quantity that is not finite (a rigid direction under the load).
+    """
+    stiffness = tool_stiffness(vibration, model=model)
+    values = {}
+    for name in quantities:
+        if name == "min_translational_stiffness":
+            value = stiffness.min_translational_stiffness
+        else:
+            assert load is not None, "checked by _options"
+            value = float(np.linalg.norm(stiffness.deflection(load)[3:6]))
+        require_finite(f"the {name}", value, "the load and the robot's stiffness")
+        values[name] = value
+    return values
 
 
 def _plain_fields(failure: Exception) -> dict[str, Any]:
@@ -644,6 +695,7 @@ class _Job:
             reasons=self.out.reasons,
             error_types=self.out.error_types,
             error_fields=self.out.error_fields,
+            quantities=self.out.quantities,
             frequencies_hz=self.out.frequencies,
             vri=self.out.vri,
             mode_shape_normalisation=settings.normalisation,
@@ -657,12 +709,21 @@ class _Job:
         )
 
 
-def _options(model: str, rows: str, metric: str, settings: VriOptions) -> dict[str, Any]:
+def _options(model: str, rows: str, metric: str, settings: VriOptions, quantities: Sequence[str] = (), load: Sequence[float] | None = None) -> dict[str, Any]:
     """A sweep's model options, checked (:func:`sweep_poses` gives their meaning)."""
     check_choice("model", model, MODEL_KINDS)
     check_choice("rows", rows, ROW_KINDS)
     check_choice("metric", metric, METRICS)
-    return {"model": model, "rows": rows, "metric": metric, "vri": settings}
+    if isinstance(quantities, str) or not all(isinstance(q, str) for q in quantities):
+        raise InvalidArgumentError(f"quantities must be a sequence of names ({', '.join(QUANTITIES)}), got {shown(quantities)}", field="quantities")
+    for quantity in quantities:
+        check_choice("quantity", quantity, tuple(QUANTITIES))
+    if "tool_deflection" in quantities and load is None:
+        raise InvalidArgumentError(
+            "the tool_deflection quantity needs load= (six numbers: moments about x, y, z in N m, forces along x, y, z in N)", field="load"
+        )
+    vector = None if load is None else finite_vector("load", load, 6, "N m and N")
+    return {"model": model, "rows": rows, "metric": metric, "vri": settings, "quantities": tuple(quantities), "load": vector}
 
 
 def _job(mechanism: Mechanism, targets: Iterable[Target], options: dict[str, Any]) -> _Job:
@@ -676,7 +737,7 @@ def _job(mechanism: Mechanism, targets: Iterable[Target], options: dict[str, Any
     home = home_configuration(mechanism)  # every chunk's assemblies start from it, here as on the workers, which assemble it too
     n_modes = {"overall": 6, "ideal": mechanism.spec.dof}.get(model) or vibration_model(mechanism, configuration=home).compliant().n
     checked, failures = checked_targets(mechanism, targets)
-    out = _SweepArrays.empty(len(targets), n_modes)
+    out = _SweepArrays.empty(len(targets), n_modes, options["quantities"])
     for i, failure in enumerate(failures):
         if failure is not None:
             out.fail(i, failure, _requested_coordinates(mechanism, targets[i]))
@@ -796,6 +857,8 @@ def sweep_poses(
     offset: str = "subtract",
     c1: float = 1.0,
     c2: float = 1.0,
+    quantities: Sequence[str] = (),
+    load: Sequence[float] | None = None,
     progress: bool | None = None,
     workers: int = 1,
     client: Executor | None = None,
@@ -819,6 +882,12 @@ def sweep_poses(
         gravity, clearance: include the static offset of gravity / clearance in the VRI.
         offset: ``"subtract"`` (Eq. 51 as printed) or ``"add"``.
         c1, c2: sizes of the initial displacement and velocity in the VRI.
+        quantities: designer outputs to evaluate at every pose too, names of :data:`QUANTITIES`
+            (``SweepResult.quantities``): ``"min_translational_stiffness"`` (N/m, the smallest
+            principal translational stiffness at the tool, :func:`~spm_vib.vibration.tool_stiffness.tool_stiffness`)
+            and ``"tool_deflection"`` (m, ``|dp|`` of the tool under ``load``).
+        load: the tool load of ``"tool_deflection"``: moments about x, y, z (N m) and forces
+            along x, y, z (N) at the tool point, robot axes.
         progress: show a progress bar; ``None``: only if stderr is a terminal.
         workers: processes to share the chunks (1: this process). The local pool is kept for
             the next sweep and ends after five idle minutes or at
@@ -839,7 +908,7 @@ def sweep_poses(
     workers = _check_workers(workers, client)
     show_bar = _shows_progress(progress)
     settings = VriOptions(c1=c1, c2=c2, gravity=gravity, clearance=clearance, offset=offset, normalisation=normalisation)
-    job = _job(mechanism, targets, _options(model, rows, metric, settings))
+    job = _job(mechanism, targets, _options(model, rows, metric, settings, quantities, load))
     bar = _Progress(len(job.targets), f"{mechanism.name} sweep", show_bar)
     try:
         _run_jobs([job], bar, workers, client)
@@ -952,7 +1021,7 @@ def sweep_design(
     if not callable(targets_fn):
         raise InvalidArgumentError(f"targets_fn must be a function of the rebuilt robot returning its targets, got {type(targets_fn).__name__}")
     settings = VriOptions(**{key: given.pop(key) for key in ("c1", "c2", "gravity", "clearance", "offset", "normalisation")})
-    options = _options(given["model"], given["rows"], given["metric"], settings)
+    options = _options(given["model"], given["rows"], given["metric"], settings, given["quantities"], given["load"])
     built = [_design_robot(name, parameter, value) for value in values]
     mechanisms = [m if isinstance(m, Mechanism) else None for m in built]
     failures = [None if isinstance(m, Mechanism) else m for m in built]
