@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import io
 import pickle
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -348,7 +349,7 @@ class Mechanism:
         spec's home pose (the description layer itself never assembles)."""
         self._home = configuration
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[Callable[[RobotSpec, str, str, Any], Mechanism], tuple[RobotSpec, str, str, Any]]:
         """Pickled as its spec, URDF and cached home (for process pools and clusters); the
         Pinocchio model is rebuilt from the URDF on the other side, so a copy (``pickle``,
         ``copy.deepcopy``) is a new robot. Sweeps send a robot to their workers by
@@ -460,7 +461,7 @@ class Mechanism:
             if self.model.frames[other].parentJoint != self.platform_joint_id:
                 raise DescriptionError(self._source, f"{field}.platform_frame", f"frame {spec.platform_frame!r} is not on the platform {self.spec.platform!r}")
         else:
-            other = self._frame(spec.link_frame, f"{field}.link_frame")
+            other = self._frame(spec.other_frame, f"{field}.link_frame")  # the link_frame, as platform_frame is None
             host = self.model.frames[other].parentJoint
             if host not in joint_ids:
                 owner = next((c.name for c in self.spec.chains if self.model.existJointName(self.joint_name(host)) and self.joint_name(host) in c.joints), None)
@@ -520,18 +521,24 @@ class Mechanism:
                 raise DescriptionError(self._source, f"{field}.link", f"link {spec.link!r} is not a link of chain {spec.chain!r}")
             link_position = chain.joint_ids.index(parent)
         direction = spec.direction
+        normal_to, normal_to_plane = direction.normal_to, direction.normal_to_plane
+        normal_field, plane_field = f"{field}.direction.normal_to", f"{field}.direction.normal_to_plane"
         return ResolvedWrench(
             spec=spec,
             chain=chain_index,
             joint_position=chain.spec.joints.index(spec.joint) if spec.joint is not None else None,
             link_position=link_position,
             axis_joint_id=self._joint(direction.along_joint, f"{field}.direction.along_joint") if direction.along_joint else None,
-            normal_joint_ids=tuple(self._joint(j, f"{field}.direction.normal_to") for j in direction.normal_to) if direction.normal_to else None,
+            normal_joint_ids=(self._joint(normal_to[0], normal_field), self._joint(normal_to[1], normal_field)) if normal_to else None,
             from_frame_id=self._frame(direction.from_frame, f"{field}.direction.from") if direction.from_frame else None,
             to_frame_id=self._frame(direction.to_frame, f"{field}.direction.to") if direction.to_frame else None,
             point_frame_id=self._frame(spec.point, f"{field}.point") if spec.point else None,
-            plane_frame_ids=tuple(self._frame(f, f"{field}.direction.normal_to_plane") for f in direction.normal_to_plane)
-            if direction.normal_to_plane
+            plane_frame_ids=(
+                self._frame(normal_to_plane[0], plane_field),
+                self._frame(normal_to_plane[1], plane_field),
+                self._frame(normal_to_plane[2], plane_field),
+            )
+            if normal_to_plane
             else None,
             vector_frame_id=self._frame(direction.frame, f"{field}.direction.frame") if direction.frame else None,
             vector=_unit_vector(direction.vector) if direction.vector is not None else None,
