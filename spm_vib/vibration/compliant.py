@@ -50,7 +50,7 @@ import numpy as np
 
 from ..base.conventions import RANK_RATIO
 from ..base.errors import ModelError, SpmVibError
-from ..description.mechanism import Mechanism
+from ..description.mechanism import Mechanism, ResolvedWrench
 from ..mechanism.assembly import home_configuration
 from ..mechanism.dynamics import body_gravity_force, body_mass_matrix
 from ..mechanism.kinematics import KinematicsStack, body_joints, kinematics_stack, point_velocity_maps
@@ -139,15 +139,18 @@ class _Topology:
         for n, wrench in enumerate(mechanism.wrenches):
             chain = mechanism.chains[wrench.chain]
             if wrench.spec.type == "joint":
+                assert wrench.joint_position is not None, "a joint wrench has its joint's place in the chain"
                 spring_columns.append(model.idx_vs[chain.joint_ids[wrench.joint_position]])
                 continue
             column = nv + virtual.index(n)
             spring_columns.append(column)
             if wrench.spec.kind == "actuation":
+                assert wrench.joint_position is not None, "an actuation wrench has its joint's place in the chain"
                 j = chain.joint_ids[wrench.joint_position]
                 joint_columns[descendants[:, j], column] = True
                 locked.append(model.idx_vs[j])
             else:
+                assert wrench.link_position is not None, "a constraint wrench has its link's place in the chain"
                 j = chain.joint_ids[wrench.link_position]
                 joint_columns[descendants[:, j] & (np.arange(model.njoints) != j), column] = True
                 frame_joint_columns[j, column] = True
@@ -181,7 +184,7 @@ class _Topology:
         self._home_size: int | None = None
 
     @staticmethod
-    def _axis_point(mechanism: Mechanism, wrench) -> int:
+    def _axis_point(mechanism: Mechanism, wrench: ResolvedWrench) -> int:
         """Where a couple's virtual revolute passes (an index into the frames' origins, then the
         joints' origins): the wrench's ``point`` frame; else for an actuation the actuated
         joint's origin; for a constraint the origin of the one joint that follows the link, else
@@ -194,7 +197,9 @@ class _Topology:
         model, chain = mechanism.model, mechanism.chains[wrench.chain]
         n_frames = len(model.frames)
         if wrench.spec.kind == "actuation":
+            assert wrench.joint_position is not None, "an actuation wrench has its joint's place in the chain"
             return n_frames + chain.joint_ids[wrench.joint_position]
+        assert wrench.link_position is not None, "a constraint wrench has its link's place in the chain"
         joint = chain.joint_ids[wrench.link_position]
         children = [j for j in chain.joint_ids if model.parents[j] == joint]
         if len(children) == 1:

@@ -383,11 +383,11 @@ def damped_modes(M: np.ndarray, K: np.ndarray, C: np.ndarray, modes: Modes) -> D
     if real.size:
         slots = np.repeat(free_modes, 2)
         slot_index, real_index = linear_sum_assignment(-affinity[np.ix_(slots, real)].T)
-        assigned: dict[int, list[complex]] = {int(m): [] for m in free_modes}
+        assigned: dict[int, list[float]] = {int(m): [] for m in free_modes}
         for r, slot in zip(slot_index, real_index):
             assigned[int(slots[slot])].append(eigenvalues[real[r]].real)
-        for mode, values in assigned.items():
-            pairs[mode] = sorted(values)
+        for mode, reals in assigned.items():
+            pairs[mode] = sorted(reals)
     product = np.real(pairs[:, 0] * pairs[:, 1])
     omega_n = np.sqrt(product)
     zeta = -np.real(pairs.sum(axis=1)) / (2.0 * omega_n)
