@@ -48,7 +48,7 @@ from ..base.errors import InvalidArgumentError
 from ..base.options import ModelKind
 from ..base.pose import Pose
 from ..description.mechanism import Chain, Mechanism
-from ..mechanism.assembly import Configuration, platform_configuration
+from ..mechanism.assembly import platform_configuration
 from ..vibration.model import MODEL_KINDS, VibrationModel
 from .urdf_visuals import Visual, mechanism_visuals
 
@@ -339,13 +339,6 @@ class RobotSketch:
 # --- the mode animation ------------------------------------------------------------------------
 
 
-def _robot(model: VibrationModel) -> tuple[Mechanism, Configuration]:
-    """The mechanism and configuration of ``model``: :func:`~spm_vib.vibration.model.vibration_model`
-    sets both (the fields default to ``None`` only because the dataclass inherits defaults)."""
-    assert model.mechanism is not None and model.configuration is not None, "a VibrationModel from vibration_model() has its mechanism and configuration"
-    return model.mechanism, model.configuration
-
-
 @dataclass(frozen=True)
 class ModeAnimation:
     """Frames of one mode's animation.
@@ -435,7 +428,7 @@ def mode_animation(
         raise InvalidArgumentError(f"amplitude must be a positive length (m), got {amplitude!r}")
     if n_frames < 4:
         raise InvalidArgumentError(f"n_frames must be at least 4, got {n_frames}")
-    mech, configuration = _robot(model)
+    mech, configuration = model.mechanism, model.configuration
     q_home = configuration.q
     sketch = sketch or RobotSketch(mech, q_home)
     shape = structural.basis @ modes.shapes[:, mode - 1]
@@ -446,7 +439,6 @@ def mode_animation(
         )
     shape = shape / norm
     kin = model.kinematics
-    assert kin is not None, "vibration_model() gives a model its kinematics"
     placement0 = kin.platform_placement
     com0 = np.array(kin.platform.com)
     v = kin.tree_velocity(shape)
@@ -509,7 +501,7 @@ def draw_mode(
     camera's orbit centre), the grid is hidden (the base plate is the ground), the world axes sit at the world
     origin and the background is white.
     """
-    mech, configuration = _robot(model)
+    mech, configuration = model.mechanism, model.configuration
     q_home = configuration.q
     sketch = sketch or RobotSketch(mech, q_home)
     lower, upper = sketch.bounding_box(q_home)
@@ -655,7 +647,7 @@ def show_mode(
     caption is a panel in front of the camera (:data:`HUD_CAPTION_PATH`; meshcat's own page
     carries no HTML of ours).
     """
-    mech, configuration = _robot(model)
+    mech, configuration = model.mechanism, model.configuration
     sketch = RobotSketch(mech, configuration.q, visuals)
     animation = mode_animation(model, mode, amplitude, model_kind, sketch=sketch)
     draw_mode(session.vis, model, animation, sketch)
@@ -685,7 +677,7 @@ def static_mode_html(
 ) -> tuple[str, ModeAnimation]:
     """Self-contained HTML (meshcat's ``static_html``, meshes embedded) playing the animation of
     ``mode``, with the caption (:attr:`ModeAnimation.caption`) in the element :data:`CAPTION_ID`."""
-    mech, configuration = _robot(model)
+    mech, configuration = model.mechanism, model.configuration
     sketch = RobotSketch(mech, configuration.q, visuals)
     animation = mode_animation(model, mode, amplitude, model_kind, sketch=sketch)
     with MeshcatSession() as session:

@@ -157,11 +157,13 @@ class StructuralModel:
         return vri.named(vri.forced_vri(modes, self.basis, amplitude, frequency, self.static_force(gravity=gravity, clearance=clearance)))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class VibrationModel(StructuralModel):
-    """The overall vibration model at one pose, with what it was built from.
+    """The overall vibration model at one pose, with what it was built from
+    (:meth:`ModelStack.at` makes it; its own fields are keyword-only).
 
     Attributes:
+        mechanism, configuration: the robot and its assembled configuration at the pose.
         J: deformation Jacobian (6 x 6), rows as in ``rows``.
         stiffness, damping, clearance: per wrench, in the spec's order.
         is_actuation: per wrench, True for actuation wrenches.
@@ -170,28 +172,26 @@ class VibrationModel(StructuralModel):
             compliant model is computed on that stack of one).
     """
 
-    mechanism: Mechanism | None = None
-    configuration: Configuration | None = None
+    mechanism: Mechanism
+    configuration: Configuration
     rows: Rows = "paper"
     metric: Metric = "mechanism"
-    J: np.ndarray | None = None
-    stiffness: np.ndarray | None = None
-    damping: np.ndarray | None = None
-    clearance: np.ndarray | None = None
-    is_actuation: np.ndarray | None = None
-    gravity: np.ndarray | None = None
-    kinematics_source: tuple[KinematicsStack, int] | None = None
+    J: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    clearance: np.ndarray
+    is_actuation: np.ndarray
+    gravity: np.ndarray
+    kinematics_source: tuple[KinematicsStack, int]
 
     @property
     def wrench_names(self) -> tuple[str, ...]:
         return tuple(w.name for w in self.mechanism.wrenches)
 
     @cached_property
-    def kinematics(self) -> MechanismKinematics | None:
+    def kinematics(self) -> MechanismKinematics:
         """The chain kinematics at this pose: row ``kinematics_source[1]`` of its stack, made
-        when first read (most callers read only the matrices); None without a source."""
-        if self.kinematics_source is None:
-            return None
+        when first read (most callers read only the matrices)."""
         stack, row = self.kinematics_source
         return stack.at(row)
 
