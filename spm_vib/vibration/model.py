@@ -32,6 +32,7 @@ from ..mechanism.wrench_system import deformation_jacobians, stiffness_failures
 from . import response, vri
 from .compliant import CompliantStack, compliant_stack
 from .modes import DampedModes, Modes, damped_modes, undamped_modes
+from .vri import VriArray
 
 __all__ = ["MODEL_KINDS", "ModelStack", "StructuralModel", "StructuralStack", "VibrationModel", "vibration_model", "vibration_model_stack"]
 
@@ -132,7 +133,7 @@ class StructuralModel:
         offset: Offset = "subtract",
         c1: float = 1.0,
         c2: float = 1.0,
-    ) -> vri.VriArray:
+    ) -> VriArray:
         """Local free-vibration VRI (Eq. 51-52) per platform direction, as a
         :class:`~spm_vib.vibration.vri.VriArray` (``about_x about_y about_z along_x along_y along_z``).
 
@@ -151,7 +152,7 @@ class StructuralModel:
 
     def forced_vri(
         self, amplitude: np.ndarray, frequency: float, *, gravity: bool = True, clearance: bool = True, normalisation: Normalisation = "unit"
-    ) -> vri.VriArray:
+    ) -> VriArray:
         """Local forced-vibration VRI (Eq. 54) for a generalised force amplitude at ``frequency`` (rad/s)."""
         modes = self.modes(normalisation=normalisation)
         return vri.named(vri.forced_vri(modes, self.basis, amplitude, frequency, self.static_force(gravity=gravity, clearance=clearance)))
@@ -225,7 +226,7 @@ class VibrationModel(StructuralModel):
             ModelError: as :meth:`compliant`.
         """
         stack, row = self.kinematics_source
-        parts = compliant_stack(stack.select([row]), self.stiffness, self.damping, self.clearance, self.gravity)
+        parts = compliant_stack(stack.select(np.array([row])), self.stiffness, self.damping, self.clearance, self.gravity)
         if parts.failures[0] is not None:
             raise parts.failures[0]
         return parts
@@ -256,7 +257,7 @@ def _ideal_parts(
     clearance: np.ndarray,
     is_actuation: np.ndarray,
     gravity_force: np.ndarray,
-) -> tuple[np.ndarray, ...]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The ideal model on the followable basis ``T`` (..., 6, d): ``T^T M T``, ``T^T K_act T``,
     ``T^T C_act T``, ``T``, ``T^T G g`` and ``T^T J_act^T diag(k) l`` (the actuation wrenches only)."""
     J_act = J[..., is_actuation, :]
@@ -329,13 +330,20 @@ class ModelStack:
         return len(self.failures)
 
     @property
+    def _kinematics(self) -> KinematicsStack:
+        """:attr:`kinematics`, read where a pose has assembled (the caller has checked)."""
+        assert self.kinematics is not None, "a stack with an assembled pose has the kinematics of its assembled poses"
+        return self.kinematics
+
+    @property
     def ok(self) -> np.ndarray:
         return np.array([f is None for f in self.failures], dtype=bool)
 
     def at(self, i: int) -> VibrationModel:
         """The :class:`VibrationModel` of pose ``i`` (raises its failure if it has one)."""
-        if self.failures[i] is not None:
-            raise self.failures[i]
+        failure = self.failures[i]
+        if failure is not None:
+            raise failure
         row = int(self.kinematics_index[i])
         return VibrationModel(
             kind="overall",
@@ -355,8 +363,8 @@ class ModelStack:
             clearance=self.clearance,
             is_actuation=self.is_actuation,
             gravity=self.gravity,
-            kinematics_source=(self.kinematics, row),
-            label=self.kinematics.label(row),
+            kinematics_source=(self._kinematics, row),
+            label=self._kinematics.label(row),
         )
 
     def structural(self, kind: ModelKind) -> StructuralStack:
@@ -379,16 +387,16 @@ class ModelStack:
             dof = self.mechanism.spec.dof
             T = np.full((n, 6, dof), np.nan)
             done = self.kinematics_index >= 0
-            basis, d = self.kinematics.followable if done.any() else (np.zeros((0, 6, dof)), np.zeros(0, dtype=int))
+            basis, d = self._kinematics.followable if done.any() else (np.zeros((0, 6, dof)), np.zeros(0, dtype=int))
             rows = self.kinematics_index[done]
             T[done] = basis[rows, :, :dof] if basis.shape[2] >= dof else np.nan
             for i in np.flatnonzero(done):
                 if failures[i] is None and d[self.kinematics_index[i]] != dof:
                     failures[i] = ModelError(
-                        f"{self.kinematics.label(int(self.kinematics_index[i]))}: the ideal model has {int(d[self.kinematics_index[i]])} coordinates here, not {dof} as at home"
+                        f"{self._kinematics.label(int(self.kinematics_index[i]))}: the ideal model has {int(d[self.kinematics_index[i]])} coordinates here, not {dof} as at home"
                     )
-            parts = _ideal_parts(T, self.M, self.J, self.stiffness, self.damping, self.clearance, self.is_actuation, self.gravity_force)
-            return StructuralStack("ideal", *parts, tuple(failures))
+            ideal = _ideal_parts(T, self.M, self.J, self.stiffness, self.damping, self.clearance, self.is_actuation, self.gravity_force)
+            return StructuralStack("ideal", *ideal, tuple(failures))
         parts = self.compliant_parts
         return StructuralStack("compliant", parts.M, parts.K, parts.C, parts.basis, parts.gravity_force, parts.clearance_force, parts.failures)
 
@@ -400,7 +408,7 @@ class ModelStack:
         done = np.flatnonzero(self.kinematics_index >= 0)
         if not done.size:
             return CompliantStack.empty(len(self.mechanism.wrenches), body_joints(self.mechanism).size).spread(done, self.failures)
-        parts = compliant_stack(self.kinematics, self.stiffness, self.damping, self.clearance, self.gravity, [self.failures[i] for i in done])
+        parts = compliant_stack(self._kinematics, self.stiffness, self.damping, self.clearance, self.gravity, [self.failures[i] for i in done])
         failures = list(self.failures)
         for k, i in enumerate(done):
             failures[i] = parts.failures[k]
@@ -496,7 +504,7 @@ def vibration_model_stack(
     mechanism: Mechanism,
     assembly: AssemblyStack,
     rows: Rows = "paper",
-    gravity: np.ndarray = GRAVITY,
+    gravity: bool | np.ndarray = GRAVITY,
     constraint_stiffness_scale: float = 1.0,
     metric: Metric = "mechanism",
 ) -> ModelStack:
@@ -514,11 +522,12 @@ def vibration_model_stack(
     done = np.flatnonzero(assembly.ok)
     m = len(mechanism.wrenches)
     kinematics = None
-    J_done, failures_done, M_done, G_done = np.zeros((0, m, 6)), (), np.zeros((0, 6, 6)), np.zeros((0, 6))
+    failures_done: tuple[SpmVibError | None, ...] = ()
+    J_done, M_done, G_done = np.zeros((0, m, 6)), np.zeros((0, 6, 6)), np.zeros((0, 6))
     if done.size:
         tree = tree_kinematics(mechanism)
         placements = tree.placements(assembly.q[done])
-        kinematics = kinematics_stack(mechanism, placements, tree.joint_screws(placements), metric, configurations=assembly.configurations(done))
+        kinematics = kinematics_stack(mechanism, placements, tree.joint_screws(placements), metric, configurations=assembly.configurations(done.tolist()))
         J_done, failures_done = deformation_jacobians(kinematics, rows)
         failures_done = stiffness_failures(kinematics, J_done, failures_done)
         M_done, G_done = mass_matrix(kinematics), gravity_vector(kinematics, gravity)
@@ -532,9 +541,9 @@ def vibration_model_stack(
         return full
 
     J = spread(J_done, (m, 6))
-    failures = list(assembly.failures)
-    for k, i in enumerate(done):
-        failures[i] = failures_done[k]
+    failures: list[SpmVibError | None] = list(assembly.failures)
+    for k, pose in enumerate(done):
+        failures[pose] = failures_done[k]
     index = np.full(n, -1)
     index[done] = np.arange(done.size)
     for i in range(n):
