@@ -23,6 +23,7 @@ from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import InvalidArgumentError, check_choice
 from ..base.options import FRF_KINDS, ModelKind
 from .model import VibrationModel
+from .modes import DampedModes
 from .tool_point import platform_point
 
 __all__ = ["FRF_KINDS", "FrequencyResponse", "frequency_axis", "frequency_response"]
@@ -63,7 +64,7 @@ class FrequencyResponse:
         return np.angle(self.values)
 
 
-def frequency_axis(damped_modes, f_min: float | None = None, f_max: float | None = None, n: int = 400, refine: int = 41) -> np.ndarray:
+def frequency_axis(damped_modes: DampedModes, f_min: float | None = None, f_max: float | None = None, n: int = 400, refine: int = 41) -> np.ndarray:
     """Frequencies (Hz): ``n`` log-spaced points from ``f_min`` (default a tenth of the lowest
     natural frequency) to ``f_max`` (default twice the highest), plus ``refine`` points over
     ``f_d (1 +- 3 zeta)`` around each under-damped mode's damped frequency ``f_d`` (the

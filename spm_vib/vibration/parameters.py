@@ -22,11 +22,13 @@ R_n^T R_n``) give a mode's spring deformation ``R_n phi``.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..base.options import ModelKind
+from ..mechanism.kinematics import Body
 from .model import VibrationModel
 
 __all__ = ["ParametrisedModel", "parametrised_model"]
@@ -100,7 +102,7 @@ def parametrised_model(vibration: VibrationModel, *, model: ModelKind = "overall
     """
     structural = vibration.structural(model)
     rigid = np.zeros(len(vibration.wrench_names), dtype=bool)
-    bodies = vibration.kinematics.bodies
+    bodies: Sequence[Body] = vibration.kinematics.bodies
     if model == "compliant":  # each body's twist per compliant coordinate
         parts = vibration.compliant_parts
         bodies = [dataclasses.replace(b, twist_map=twist_map) for b, twist_map in zip(bodies, parts.body_twist_maps[0])]
@@ -120,7 +122,6 @@ def parametrised_model(vibration: VibrationModel, *, model: ModelKind = "overall
     for b in bodies:
         root = _root(b.inertia)
         kinetic.append(np.vstack([root @ b.angular_map @ T, np.sqrt(b.mass) * b.com_velocity_map @ T]))
-    kinetic = np.array(kinetic)
     M_rest = structural.M - np.einsum("b,bij,bik->jk", masses, com_maps, com_maps)
     return ParametrisedModel(
         kind=model,
@@ -133,7 +134,7 @@ def parametrised_model(vibration: VibrationModel, *, model: ModelKind = "overall
         body_names=names,
         masses=masses,
         com_maps=com_maps,
-        kinetic_maps=kinetic,
+        kinetic_maps=np.array(kinetic),
         M_rest=M_rest,
         gravity=vibration.mechanism.robot_axes.T @ vibration.gravity,
         basis=structural.basis,

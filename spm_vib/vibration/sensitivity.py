@@ -36,11 +36,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from ..base.errors import InvalidArgumentError
 from ..base.options import ModelKind
+from ..mechanism.assembly import Target
 from .model import VibrationModel
 from .modes import REPEATED_TOLERANCE, undamped_modes
 from .parameters import ParametrisedModel, parametrised_model
@@ -132,7 +134,7 @@ def _eigenvalue_derivatives(phi: np.ndarray, w2: np.ndarray, dK: np.ndarray, dM:
     return result, splits
 
 
-def _vri(parts: ParametrisedModel, stiffness=None, damping=None, masses=None) -> np.ndarray:
+def _vri(parts: ParametrisedModel, stiffness: np.ndarray | None = None, damping: np.ndarray | None = None, masses: np.ndarray | None = None) -> np.ndarray:
     M, K, C = parts.matrices(stiffness, damping, masses)
     gravity, clearance = parts.static_forces(stiffness, masses)
     return free_vri(undamped_modes(M, K, C, "unit", parts.basis), parts.basis, static_force=gravity + clearance)
@@ -167,7 +169,7 @@ def _override(name: str, parameter: str, delta: float) -> tuple[dict, float]:
     return {head: float(value) + delta}, float(value)
 
 
-def _rebuilt_model(model, robot: str, overrides: dict):
+def _rebuilt_model(model: VibrationModel, robot: str, overrides: dict[str, Any]) -> VibrationModel:
     from ..base.pose import pose_coordinates
     from ..description.builder import build_robot
     from ..mechanism.loading import load_description
@@ -177,6 +179,7 @@ def _rebuilt_model(model, robot: str, overrides: dict):
     mech = load_description(built.urdf_xml, built.spec, source=f"{robot} ({overrides})")
     spec = model.mechanism.spec
     pose = model.configuration.pose
+    target: Target
     if spec.independent_coordinates is None:
         target = pose
     else:

@@ -16,12 +16,16 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from ..base.conventions import DIRECTION_NAMES, skew
 from ..base.errors import InvalidArgumentError
+
+if TYPE_CHECKING:
+    from .model import VibrationModel
 
 __all__ = ["PlatformPoint", "load_vector", "platform_point"]
 
@@ -47,7 +51,7 @@ class PlatformPoint:
         return self.A.T @ np.asarray(load, dtype=float)
 
 
-def platform_point(model, point: np.ndarray | None = None) -> PlatformPoint:
+def platform_point(model: VibrationModel, point: np.ndarray | None = None) -> PlatformPoint:
     """The point ``point`` (platform frame, m; default the spec's tool point) of ``model``'s platform.
 
     Args:
