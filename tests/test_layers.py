@@ -14,9 +14,9 @@ import ast
 import functools
 from pathlib import Path
 
-import spm_vib
-
-PACKAGE = Path(spm_vib.__file__).resolve().parent
+#: The package's source in this checkout (an installed copy also holds spm_vib.robots, the
+#: bundled robots' data, which pyproject maps in from robots/ and which holds no code).
+PACKAGE = Path(__file__).resolve().parents[1] / "spm_vib"
 
 #: The packages of spm_vib from the bottom up: a module may import modules of its own package
 #: or of a package below it, never above. A package not listed here fails the test until it
