@@ -130,6 +130,7 @@ def test_an_unknown_name_is_an_attribute_error():
         raise AssertionError("spm_vib.no_such_name did not raise AttributeError")
 
 
+@pytest.mark.slow
 def test_star_import_binds_every_public_name(tmp_path):
     code = "from spm_vib import *\nimport json, spm_vib\nprint(json.dumps({n: globals()[n] is getattr(spm_vib, n) for n in spm_vib.__all__ if n in globals()}))"
     result = _python(code, cwd=tmp_path)
@@ -203,6 +204,7 @@ def test_version_is_the_installed_packages_on_stdout(tmp_path):
     assert (result.returncode, result.stdout, result.stderr) == (0, f"spm-vib {version('spm_vib')}\n", "")
 
 
+@pytest.mark.slow
 def test_a_command_that_runs_imports_them(tmp_path):
     """The control: the probe sees the numerics once a command runs (an unknown robot: the
     command's module is imported, then the robot is looked up)."""
@@ -269,6 +271,7 @@ def _interrupted(marker: bytes, delay: float, cwd: Path) -> tuple[int, str, bool
     return proc.returncode, err.decode(errors="replace"), running
 
 
+@pytest.mark.slow
 def test_a_ctrl_c_at_any_moment_is_one_line_and_status_130(tmp_path):
     moments = [(b"started\n", delay) for delay in DELAYS_FROM_START_S] + [(b"working\n", delay) for delay in DELAYS_FROM_WORK_S]
     outcomes = {moment: _interrupted(*moment, tmp_path) for moment in moments}
@@ -279,6 +282,7 @@ def test_a_ctrl_c_at_any_moment_is_one_line_and_status_130(tmp_path):
         assert status == 130, (moment, status, err)
 
 
+@pytest.mark.slow
 def test_without_an_interrupt_the_same_run_ends_normally(tmp_path):
     """The control: the hook and the console script's text leave the run as it is."""
     result = subprocess.run(
