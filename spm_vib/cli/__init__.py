@@ -9,11 +9,12 @@ landed, it could end in a traceback from the import machinery, or be lost in one
 
 from __future__ import annotations
 
-import _signal  # what the signal module wraps, loaded with the interpreter: importing signal would be a first millisecond unheld
-
 TYPE_CHECKING = False  # as in spm_vib/__init__.py: typing is not imported for it
 if TYPE_CHECKING:
+    import signal as _signal  # typeshed has no stub for _signal; signal re-exports the getsignal, signal and SIGINT used here
     from collections.abc import Callable, Sequence
+else:
+    import _signal  # what the signal module wraps, loaded with the interpreter: importing signal would be a first millisecond unheld
 
 
 def _import_main() -> Callable[[Sequence[str] | None], int]:

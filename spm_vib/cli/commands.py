@@ -11,11 +11,14 @@ import math
 import signal
 import sys
 import time
+from types import FrameType
+from typing import TYPE_CHECKING, NoReturn
 
 import numpy as np
 
 from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import InvalidArgumentError, NonFiniteResultError
+from ..base.options import ModelKind, Normalisation
 from ..base.pose import COORDINATE_NAMES
 from ..checks.cross_checks import run_checks
 from ..description.mechanism import Mechanism
@@ -24,6 +27,9 @@ from ..mechanism.loading import load_robot
 from ..sweeps.worker_pool import check_workers
 from .common import clean_number, format_pose_coordinates, independent_values, load_model, pose_dict
 from .parser import PROG
+
+if TYPE_CHECKING:
+    from ..vibration.model import VibrationModel
 
 __all__ = [
     "dominant_directions",
@@ -82,7 +88,7 @@ def dominant_directions(shapes: np.ndarray, length: float) -> list[str]:
     return [DIRECTION_NAMES[int(np.argmax(column))] if np.max(column) > 1e-9 * largest else "internal" for column in scores.T]
 
 
-def metric_note(model) -> str | None:
+def metric_note(model: VibrationModel) -> str | None:
     """A line for outputs of the paper's world-origin metric, which depends on where the robot sits."""
     if model.metric == "world_origin":
         return "pseudo-inverse metric: world origin (the paper's literal form): this result depends on where the robot sits in the world"
@@ -92,7 +98,7 @@ def metric_note(model) -> str | None:
 # --- modes ---------------------------------------------------------------------------------
 
 
-def modes_report(mechanism: Mechanism, model, model_kind: str = "overall", normalisation: str = "unit") -> dict:
+def modes_report(mechanism: Mechanism, model: VibrationModel, model_kind: ModelKind = "overall", normalisation: Normalisation = "unit") -> dict:
     """Everything ``spm-vib modes`` prints, as JSON-ready data."""
     structural = model.structural(model_kind)
     modes = structural.modes(normalisation=normalisation)
@@ -190,7 +196,7 @@ def run_response(args: argparse.Namespace) -> int:
         return _response(args, outputs)
 
 
-def _response(args, outputs: OutputFiles) -> int:
+def _response(args: argparse.Namespace, outputs: OutputFiles) -> int:
     if args.frequency is not None and args.force is None:
         raise InvalidArgumentError("--frequency is only for a forced response (--force F --frequency HZ)")
     if args.force is not None and args.frequency is None:
@@ -220,6 +226,7 @@ def _response(args, outputs: OutputFiles) -> int:
             result = model.free_response(t, x0)
             title = f"{mechanism.name}: free response from x0 = [{', '.join(f'{v:.3g}' for v in x0)}]"
         else:
+            assert force is not None, "--free and --force are a required pair of exclusive options"
             result = model.forced_response(t, force, 2.0 * math.pi * args.frequency)
             title = f"{mechanism.name}: steady response to F = [{', '.join(f'{v:.3g}' for v in force)}] cos(2 pi {args.frequency:g} Hz t)"
     except NonFiniteResultError as error:
@@ -264,7 +271,7 @@ def run_map(args: argparse.Namespace) -> int:
         return _map(args, outputs)
 
 
-def _map(args, outputs: OutputFiles) -> int:
+def _map(args: argparse.Namespace, outputs: OutputFiles) -> int:
     from ..sweeps import sweep
     from ..sweeps.workload import plan_grid_sweep
 
@@ -333,7 +340,7 @@ def run_show(args: argparse.Namespace) -> int:
         return _show(args, outputs)
 
 
-def _show(args, outputs: OutputFiles) -> int:
+def _show(args: argparse.Namespace, outputs: OutputFiles) -> int:
     from ..display import viewer
 
     html_target = outputs.request("--html", args.html, (".html", ".htm")) if args.html is not None else None
@@ -351,7 +358,7 @@ def _show(args, outputs: OutputFiles) -> int:
         )
         return 0
 
-    def stop(signum, frame):  # SIGTERM like Ctrl-C: the meshcat server (own session) must not outlive us
+    def stop(signum: int, frame: FrameType | None) -> NoReturn:  # SIGTERM like Ctrl-C: the meshcat server (own session) must not outlive us
         raise KeyboardInterrupt
 
     try:
@@ -359,13 +366,15 @@ def _show(args, outputs: OutputFiles) -> int:
     except ValueError:  # not the main thread
         previous = None
     try:
-        return _serve(viewer, mechanism, model, args)
+        return _serve(mechanism, model, args)
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
 
 
-def _serve(viewer, mechanism: Mechanism, model, args) -> int:
+def _serve(mechanism: Mechanism, model: VibrationModel, args: argparse.Namespace) -> int:
+    from ..display import viewer  # imported already by _show
+
     with viewer.MeshcatSession() as session:
         animation = viewer.show_mode(session, model, args.mode, args.amplitude, args.model, not args.simple_shapes)
         print(f"meshcat: {session.url}", flush=True)
@@ -413,7 +422,7 @@ def run_wrenches(args: argparse.Namespace) -> int:
         return _wrenches(args, outputs)
 
 
-def _wrenches(args, outputs: OutputFiles) -> int:
+def _wrenches(args: argparse.Namespace, outputs: OutputFiles) -> int:
     from ..mechanism.wrench_derivation import derived_wrench_system, wrenches_yaml
 
     yaml_target = outputs.request("--yaml", args.yaml, (".yaml", ".yml")) if args.yaml is not None else None

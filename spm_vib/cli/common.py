@@ -5,13 +5,14 @@ neither imports the other).
 
 from __future__ import annotations
 
+import argparse
 import math
 
 from ..base.errors import InvalidArgumentError
 from ..base.pose import COORDINATE_NAMES, pose_coordinates
 from ..description.mechanism import Mechanism
 from ..mechanism.loading import load_robot
-from ..vibration.model import vibration_model
+from ..vibration.model import VibrationModel, vibration_model
 
 __all__ = ["clean_number", "format_pose_coordinates", "independent_values", "load_model", "parse_pose", "pose_dict", "pose_target"]
 
@@ -82,7 +83,7 @@ def format_pose_coordinates(values: dict[str, float]) -> str:
     return ", ".join(f"{k}={clean_number(v):.6g}" for k, v in values.items())
 
 
-def pose_dict(mechanism: Mechanism, model) -> dict[str, float]:
+def pose_dict(mechanism: Mechanism, model: VibrationModel) -> dict[str, float]:
     """Every pose coordinate of ``model``'s configuration (platform and tool point; m, rad)."""
     return pose_coordinates(model.configuration.pose, mechanism.spec.tool_point)
 
@@ -93,7 +94,7 @@ def independent_values(mechanism: Mechanism, pose: dict[str, float]) -> dict[str
     return {name: pose[name] for name in names}
 
 
-def load_model(args) -> tuple[Mechanism, object]:
+def load_model(args: argparse.Namespace) -> tuple[Mechanism, VibrationModel]:
     """The robot of ``ROBOT`` and its overall model at ``--pose`` (``--rows``, ``--metric``)."""
     values = parse_pose(args.pose) if args.pose is not None else None
     mechanism = load_robot(args.robot)

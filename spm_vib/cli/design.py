@@ -19,17 +19,27 @@ import argparse
 import csv
 import json
 import math
+from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import InvalidArgumentError
+from ..base.options import ModelKind
 from ..vibration.frf import frequency_axis, frequency_response
 from ..vibration.modal_energy import modal_energy
 from ..vibration.sensitivity import sensitivity
 from ..vibration.tool_point import load_vector
 from ..vibration.tool_stiffness import tool_stiffness
+
+if TYPE_CHECKING:
+    from ..description.mechanism import Mechanism
+    from ..display.outputs import OutputFiles
+    from ..mechanism.assembly import Target
+    from ..vibration.model import VibrationModel
+    from ..vibration.tool_stiffness import PrincipalStiffness
 
 __all__ = [
     "energy_report",
@@ -54,26 +64,28 @@ def parse_load(text: str) -> np.ndarray:
     Raises:
         InvalidArgumentError: malformed text, unknown component.
     """
-    components = {}
+    components: dict[str, str] = {}
     for item in text.split(","):
         name, sep, value = item.strip().partition("=")
         if not sep:
             raise InvalidArgumentError(f"bad --load {text!r}: expected name=value pairs, e.g. along_z=-100,about_x=2")
         components[name.strip()] = value.strip()
-    return load_vector(components)
+    # load_vector parses each value with float() and reports one that is not a number itself;
+    # its annotation (Mapping[str, float]) does not say it takes the strings of the command line.
+    return load_vector(cast("Mapping[str, float]", components))
 
 
 # --- stiffness ---------------------------------------------------------------------------
 
 
-def stiffness_report(mechanism, model, kind: str) -> dict:
+def stiffness_report(mechanism: Mechanism, model: VibrationModel, kind: ModelKind) -> dict:
     """Everything ``spm-vib stiffness`` prints, JSON-ready (``null`` = infinite stiffness)."""
     from .common import independent_values, pose_dict
 
     result = tool_stiffness(model, model=kind)
     pose = pose_dict(mechanism, model)
 
-    def principal(p):
+    def principal(p: PrincipalStiffness) -> dict[str, list]:
         return {"stiffness": [_json_number(v) for v in p.values], "directions": p.directions.T.tolist()}
 
     return {
@@ -143,7 +155,7 @@ def run_frf(args: argparse.Namespace) -> int:
         return _frf(args, outputs)
 
 
-def _frf(args, outputs) -> int:
+def _frf(args: argparse.Namespace, outputs: OutputFiles) -> int:
     """``spm-vib frf``; its files go through ``outputs`` (checked first, written atomically)."""
     from ..base.finite import require_finite
     from ..display.outputs import FIGURE_SUFFIXES
@@ -187,7 +199,7 @@ def _frf(args, outputs) -> int:
 # --- energy (modes --energy) -----------------------------------------------------------------
 
 
-def energy_report(model, kind: str) -> dict:
+def energy_report(model: VibrationModel, kind: ModelKind) -> dict:
     """Strain- and kinetic-energy shares per mode, JSON-ready."""
     energy = modal_energy(model, model=kind)
     return {
@@ -273,7 +285,7 @@ def _tidy(value: float) -> float:
 # --- map --quantity --------------------------------------------------------------------------
 
 
-def run_quantity_map(args, mechanism, targets, axes, outputs) -> int:
+def run_quantity_map(args: argparse.Namespace, mechanism: Mechanism, targets: list[Target], axes: dict[str, np.ndarray], outputs: OutputFiles) -> int:
     """``spm-vib map --quantity min_translational_stiffness|tool_deflection``: the sweep of
     :func:`~spm_vib.sweeps.sweep.sweep_poses` with that quantity (``--workers`` shared, a failed
     pose kept with its reason), printed and written by the sweep's own writers; ``outputs`` (an
@@ -283,7 +295,9 @@ def run_quantity_map(args, mechanism, targets, axes, outputs) -> int:
     from .common import format_pose_coordinates
 
     load = parse_load(args.load)
-    result = sweep_poses(mechanism, targets, model=args.model, rows=args.rows, metric=args.metric, quantities=(args.quantity,), load=load, workers=args.workers)
+    result = sweep_poses(
+        mechanism, targets, model=args.model, rows=args.rows, metric=args.metric, quantities=(args.quantity,), load=load.tolist(), workers=args.workers
+    )
     values, unit = result.quantities[args.quantity], QUANTITIES[args.quantity]
     names = list(mechanism.spec.independent_coordinates or ("x", "y", "z", "roll", "pitch", "yaw"))
     if args.quantity == "min_translational_stiffness":
