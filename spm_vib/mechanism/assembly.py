@@ -218,7 +218,7 @@ def _spec_workspace_bounds(mechanism: Mechanism) -> tuple[list[str], np.ndarray,
 _workspace_bounds = per_mechanism(_spec_workspace_bounds)
 
 
-def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.ndarray, list[AssemblyError | None]]:
+def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.ndarray, list[AssemblyError | InvalidArgumentError | None]]:
     """Validate targets as :func:`check_target` does, all at once.
 
     Returns:
@@ -229,7 +229,7 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
     needed = target_coordinate_names(mechanism)
     n = len(targets)
     every = np.full((n, len(COORDINATE_NAMES)), np.nan)  # all nine coordinates where the target gives them
-    failures: list[AssemblyError | None] = [None] * n
+    failures: list[AssemblyError | InvalidArgumentError | None] = [None] * n
     poses = [i for i, t in enumerate(targets) if type(t) is Pose or (type(t) is not dict and isinstance(t, Pose))]
     if poses:
         position = np.array([targets[i].position for i in poses])
@@ -324,7 +324,7 @@ class CheckedTargets:
         return CheckedTargets(self.values[index], self.poses[index])
 
 
-def checked_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[CheckedTargets, list[AssemblyError | None]]:
+def checked_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[CheckedTargets, list[AssemblyError | InvalidArgumentError | None]]:
     """:func:`check_targets`, with the pose of every target given as a :class:`Pose`: every
     target as plain numbers (NaN where it failed), and per target ``None`` or its error."""
     values, failures = check_targets(mechanism, targets)
@@ -335,7 +335,7 @@ def checked_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[Ch
     return CheckedTargets(values, poses), failures
 
 
-def _checked(mechanism: Mechanism, targets: Sequence[Target] | CheckedTargets) -> tuple[CheckedTargets, list[AssemblyError | None]]:
+def _checked(mechanism: Mechanism, targets: Sequence[Target] | CheckedTargets) -> tuple[CheckedTargets, list[AssemblyError | InvalidArgumentError | None]]:
     if isinstance(targets, CheckedTargets):
         return targets, [None] * len(targets)
     return checked_targets(mechanism, target_list(targets))
@@ -578,8 +578,9 @@ class AssemblyStack:
         q: (N, nq) configurations (rows of failed targets: where their solve stopped).
         platform_rotations, platform_positions: the platform frame in the world, (N, 3, 3), (N, 3) m.
         closure_residuals: (N, chains), each chain's largest closure error (m or rad).
-        failures: per target ``None``, or the :class:`~spm_vib.base.errors.AssemblyError` (not
-            raised) that :func:`assemble` raises for it.
+        failures: per target ``None``, or the error (not raised) that :func:`assemble` raises
+            for it: an :class:`~spm_vib.base.errors.AssemblyError`, or the
+            :class:`~spm_vib.base.errors.InvalidArgumentError` of a target refused as given.
     """
 
     mechanism: Mechanism
@@ -588,7 +589,7 @@ class AssemblyStack:
     platform_rotations: np.ndarray
     platform_positions: np.ndarray
     closure_residuals: np.ndarray
-    failures: tuple[AssemblyError | None, ...]
+    failures: tuple[AssemblyError | InvalidArgumentError | None, ...]
     _made: dict[int, Configuration] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
@@ -691,7 +692,9 @@ def assemble_stack(mechanism: Mechanism, targets: Sequence[Target] | CheckedTarg
     return _assemble(mechanism, *_checked(mechanism, targets), initial_q)
 
 
-def _assemble(mechanism: Mechanism, checked: CheckedTargets, failures: list[AssemblyError | None], initial_q: np.ndarray | None) -> AssemblyStack:
+def _assemble(
+    mechanism: Mechanism, checked: CheckedTargets, failures: list[AssemblyError | InvalidArgumentError | None], initial_q: np.ndarray | None
+) -> AssemblyStack:
     """:func:`assemble_stack` of targets already checked (``failures``: those that failed, which
     are not assembled)."""
     spec = mechanism.spec
