@@ -15,8 +15,9 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any, Generic, Literal, TypeVar, cast, overload
 
 import numpy as np
 import pinocchio as pin
@@ -191,7 +192,7 @@ def _home_coordinates(mechanism: Mechanism, names: Sequence[str]) -> dict[str, f
     return {name: home[name] for name in names}
 
 
-def target_list(targets: object) -> list:
+def target_list(targets: object) -> list[Target]:
     """``targets`` as a list; a single target given where a list is expected is refused."""
     if isinstance(targets, (Pose, Mapping, str, bytes)):
         raise InvalidArgumentError(f"targets must be a sequence of targets (Pose objects or mappings of coordinates), got one {type(targets).__name__}")
@@ -201,7 +202,8 @@ def target_list(targets: object) -> list:
             "for rows [x, y, z, roll, pitch, yaw] (m, rad) pass spm_vib.base.pose.poses_from_vectors(array)"
         )
     try:
-        return list(targets)
+        # any iterable: list() refuses the others (below); check_targets vets each entry
+        return list(cast("Iterable[Target]", targets))
     except TypeError:
         raise InvalidArgumentError(f"targets must be a sequence of targets (Pose objects or mappings of coordinates), got {type(targets).__name__}") from None
 
@@ -210,6 +212,7 @@ def _spec_workspace_bounds(mechanism: Mechanism) -> tuple[list[str], np.ndarray,
     """The spec's workspace box: its coordinates, their lower and upper bounds, and their
     columns in :data:`COORDINATE_NAMES`."""
     workspace = mechanism.spec.workspace
+    assert workspace is not None, "read only for a spec with a workspace"
     names = list(workspace)
     lower, upper = np.array([workspace[name] for name in names]).T
     return names, lower, upper, [COORDINATE_NAMES.index(name) for name in names]
@@ -230,16 +233,17 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
     n = len(targets)
     every = np.full((n, len(COORDINATE_NAMES)), np.nan)  # all nine coordinates where the target gives them
     failures: list[AssemblyError | InvalidArgumentError | None] = [None] * n
-    poses = [i for i, t in enumerate(targets) if type(t) is Pose or (type(t) is not dict and isinstance(t, Pose))]
-    if poses:
-        position = np.array([targets[i].position for i in poses])
-        rpy = np.array([targets[i].rpy for i in poses])
+    posed = [(i, t) for i, t in enumerate(targets) if type(t) is Pose or (type(t) is not dict and isinstance(t, Pose))]
+    if posed:
+        poses = [i for i, _ in posed]
+        position = np.array([t.position for _, t in posed])
+        rpy = np.array([t.rpy for _, t in posed])
         tool = position + rotation_from_rpy(rpy) @ np.asarray(spec.tool_point, dtype=float)
         every[poses] = np.concatenate([position, rpy, tool], axis=1)
     columns = [COORDINATE_NAMES.index(name) for name in needed]
     needed_set = set(needed)
     mapped: list[int] = []  # the mapping targets with the needed coordinates, and those mappings
-    mappings: list[Mapping] = []
+    mappings: list[Mapping[str, Any]] = []
     for i, target in enumerate(targets):
         if type(target) is Pose or (type(target) is not dict and isinstance(target, Pose)):
             continue
@@ -265,7 +269,7 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
         mapped.append(i)
         mappings.append(values)
     if mapped:
-        given = [[values[name] for name in needed] for values in mappings]
+        given: list[list[Any]] | np.ndarray = [[values[name] for name in needed] for values in mappings]
         usual = set(map(type, itertools.chain.from_iterable(given))) == {float}  # floats only: the array is exact
         if usual:
             given = np.array(given)
@@ -289,16 +293,16 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
         outside = (bounded < lower - 1e-12) | (bounded > upper + 1e-12)  # False where NaN (a failed target)
         for i, j in zip(*np.nonzero(outside)):  # per target, its coordinates in the workspace's order
             if failures[i] is None:
-                given = {k: float(every[i, COORDINATE_NAMES.index(k)]) for k in needed if not np.isnan(every[i, COORDINATE_NAMES.index(k)])}
+                requested = {k: float(every[i, COORDINATE_NAMES.index(k)]) for k in needed if not np.isnan(every[i, COORDINATE_NAMES.index(k)])}
                 failures[i] = PoseOutsideWorkspaceError(
-                    f"{spec.name}: pose ({format_coordinates(given)}) is outside the workspace: {names[j]}={bounded[i, j]:.6g} not in [{lower[j]:.6g}, {upper[j]:.6g}]",
+                    f"{spec.name}: pose ({format_coordinates(requested)}) is outside the workspace: {names[j]}={bounded[i, j]:.6g} not in [{lower[j]:.6g}, {upper[j]:.6g}]",
                     field=f"workspace.{names[j]}",
-                    pose=given,
+                    pose=requested,
                     value=float(bounded[i, j]),
                 )
-    values = every[:, columns]
-    values[[f is not None for f in failures]] = np.nan
-    return values, failures
+    coordinates = every[:, columns]
+    coordinates[[f is not None for f in failures]] = np.nan
+    return coordinates, failures
 
 
 @dataclass(frozen=True)
@@ -329,9 +333,9 @@ def checked_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[Ch
     target as plain numbers (NaN where it failed), and per target ``None`` or its error."""
     values, failures = check_targets(mechanism, targets)
     poses = np.full((len(targets), 6), np.nan)
-    rows = [i for i, (target, failure) in enumerate(zip(targets, failures)) if failure is None and isinstance(target, Pose)]
-    if rows:  # as one array: a copy per target would cost a sweep's caller 1 us a pose
-        poses[rows] = np.concatenate([[targets[i].position for i in rows], [targets[i].rpy for i in rows]], axis=1)
+    posed = [(i, target) for i, (target, failure) in enumerate(zip(targets, failures)) if failure is None and isinstance(target, Pose)]
+    if posed:  # as one array: a copy per target would cost a sweep's caller 1 us a pose
+        poses[[i for i, _ in posed]] = np.concatenate([[t.position for _, t in posed], [t.rpy for _, t in posed]], axis=1)
     return CheckedTargets(values, poses), failures
 
 
@@ -341,7 +345,15 @@ def _checked(mechanism: Mechanism, targets: Sequence[Target] | CheckedTargets) -
     return checked_targets(mechanism, target_list(targets))
 
 
-def closure_equations(closure: Closure, data: pin.Data, frame_jacobian=None) -> tuple[np.ndarray, np.ndarray | None]:
+@overload
+def closure_equations(closure: Closure, data: pin.Data, frame_jacobian: None = None) -> tuple[np.ndarray, None]: ...
+
+
+@overload
+def closure_equations(closure: Closure, data: pin.Data, frame_jacobian: Callable[[int], np.ndarray]) -> tuple[np.ndarray, np.ndarray]: ...
+
+
+def closure_equations(closure: Closure, data: pin.Data, frame_jacobian: Callable[[int], np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray | None]:
     """Residual (m, rad) of one closure at ``data``'s frame placements (a Pinocchio tree of one
     configuration, e.g. the compliant model's), and its Jacobian rows from
     ``frame_jacobian(frame_id)`` (6 x nv, ``LOCAL_WORLD_ALIGNED``) if given: the formulas of
@@ -380,8 +392,12 @@ class _AssemblyTables:
 _tables = per_mechanism(_AssemblyTables)
 
 
+#: The Jacobian of a :class:`ClosureState`: an array where it was asked for, else ``None``.
+_Jacobian = TypeVar("_Jacobian", bound="np.ndarray | None", covariant=True)
+
+
 @dataclass(frozen=True)
-class ClosureState:
+class ClosureState(Generic[_Jacobian]):
     """The assembly equations of N configurations.
 
     Attributes:
@@ -391,7 +407,7 @@ class ClosureState:
     """
 
     residual: np.ndarray
-    jacobian: np.ndarray | None
+    jacobian: _Jacobian
     chain_errors: np.ndarray
     platform_rotation: np.ndarray
     platform_position: np.ndarray
@@ -507,9 +523,9 @@ class ClosureSystem:
         groups = list(closure_layout)
         if self.coordinates:
             groups.append(self.coordinate_layout)
-        blocks: list[tuple[set, set]] = []
-        for rows, cols in groups:
-            rows, cols = set(rows.tolist()), set(cols.tolist())
+        blocks: list[tuple[set[int], set[int]]] = []
+        for group_rows, group_cols in groups:
+            rows, cols = set(group_rows.tolist()), set(group_cols.tolist())
             for block in [b for b in blocks if b[1] & cols]:
                 blocks.remove(block)
                 rows |= block[0]
@@ -523,7 +539,16 @@ class ClosureSystem:
             shapes.setdefault((len(rows), len(cols)), []).append((sorted(rows), sorted(cols)))
         return [(np.array([r for r, _ in members]), np.array([c for _, c in members])) for members in shapes.values()]
 
-    def evaluate(self, q: np.ndarray, targets: np.ndarray | None = None, with_jacobian: bool = True) -> ClosureState:
+    @overload
+    def evaluate(self, q: np.ndarray, targets: np.ndarray | None = None, with_jacobian: Literal[True] = True) -> ClosureState[np.ndarray]: ...
+
+    @overload
+    def evaluate(self, q: np.ndarray, targets: np.ndarray | None = None, *, with_jacobian: Literal[False]) -> ClosureState[None]: ...
+
+    @overload
+    def evaluate(self, q: np.ndarray, targets: np.ndarray | None = None, with_jacobian: bool = True) -> ClosureState[np.ndarray | None]: ...
+
+    def evaluate(self, q: np.ndarray, targets: np.ndarray | None = None, with_jacobian: bool = True) -> ClosureState[np.ndarray | None]:
         """The equations at configurations ``q`` (N, nq) for coordinate targets (N, len(coordinates)),
         by the compiled loop :func:`spm_vib.numerics.kernels.closure_system`."""
         q = self.tree._configurations(q)
@@ -555,7 +580,8 @@ class ClosureSystem:
         return ClosureState(residual, jacobian if with_jacobian else None, chain_errors, rotation, position)
 
 
-_closure_systems = per_mechanism(lambda mechanism: {})
+#: Per mechanism, its closure systems by (coordinates, platform_fixed).
+_closure_systems: Callable[[Mechanism], dict[tuple[tuple[str, ...], bool], ClosureSystem]] = per_mechanism(lambda mechanism: {})
 
 
 def closure_system(mechanism: Mechanism, coordinates: Sequence[str], platform_fixed: bool) -> ClosureSystem:
@@ -620,7 +646,7 @@ class AssemblyStack:
         state = closure_system(mechanism, (), platform_fixed=False).evaluate(q, None, with_jacobian=False)
         residuals, rotations, positions = state.chain_errors, state.platform_rotation, state.platform_position
         worst = np.max(residuals, axis=1, initial=0.0)
-        for k in np.flatnonzero(~(worst <= RESIDUAL_TOLERANCE)):
+        for k in np.flatnonzero(~(worst <= RESIDUAL_TOLERANCE)).tolist():
             raise AssemblyError(f"{mechanism.name}: configuration {k} does not close its chains (closure error {worst[k]:.3g}; assemble it first)")
         poses = [Pose(p.copy(), pin.rpy.matrixToRpy(R)) for R, p in zip(rotations, positions)]
         names = target_coordinate_names(mechanism)
@@ -634,15 +660,16 @@ class AssemblyStack:
     def configuration(self, i: int) -> Configuration:
         """The :class:`Configuration` of target ``i`` (raises its failure if it has one), made
         once: the model, its kinematics and the caller read the same object."""
-        if self.failures[i] is not None:
-            raise self.failures[i]
+        failure = self.failures[i]
+        if failure is not None:
+            raise failure
         if i not in self._made:
             pose = trusted_pose(self.platform_positions[i], pin.rpy.matrixToRpy(self.platform_rotations[i]))  # finite: from an assembled q
             self._made[i] = Configuration(q=self.q[i].copy(), pose=pose, closure_residuals=tuple(self.closure_residuals[i].tolist()))
         return self._made[i]
 
 
-class _Configurations(Sequence):
+class _Configurations(Sequence[Configuration]):
     """Configurations of an :class:`AssemblyStack`, each made when it is read."""
 
     def __init__(self, stack: AssemblyStack, index: np.ndarray) -> None:
@@ -651,7 +678,13 @@ class _Configurations(Sequence):
     def __len__(self) -> int:
         return self._index.size
 
-    def __getitem__(self, k):
+    @overload
+    def __getitem__(self, k: int) -> Configuration: ...
+
+    @overload
+    def __getitem__(self, k: slice) -> list[Configuration]: ...
+
+    def __getitem__(self, k: int | slice) -> Configuration | list[Configuration]:
         if isinstance(k, slice):
             return [self[j] for j in range(*k.indices(len(self)))]
         return self._stack.configuration(int(self._index[k]))
@@ -722,7 +755,7 @@ def _assemble(
     def label(k: int) -> str:
         return f"{spec.name} at ({format_coordinates(where(k))})"
 
-    for k in np.flatnonzero(~converged):
+    for k in np.flatnonzero(~converged).tolist():
         errors = state.chain_errors[k]
         worst = int(np.argmax(errors))
         failures[index[k]] = UnreachablePoseError(
@@ -735,10 +768,10 @@ def _assemble(
     good = np.flatnonzero(converged)
     if singular:
         good = good[[k not in singular for k in good]]
-    for k, error in _limit_failures(mechanism, q_active[good], lambda k: label(good[k])).items():
-        failures[index[good[k]]] = error
+    for k, limit_error in _limit_failures(mechanism, q_active[good], lambda k: label(good[k])).items():
+        failures[index[good[k]]] = limit_error
     if not six_dof:
-        for k in good:
+        for k in good.tolist():
             i = index[k]
             if failures[i] is None and not np.isnan(checked.poses[i, 0]):
                 requested = trusted_pose(checked.poses[i, :3], checked.poses[i, 3:])
@@ -848,14 +881,14 @@ def _rank_failures(
     the SVD decides only for the others (those not ``skipped``: certified, or not to be
     checked). ``label(k)``: the name of pose ``k`` in messages."""
     failures = {}
-    for k in np.flatnonzero(~skipped):
+    for k in np.flatnonzero(~skipped).tolist():
         singular_values = np.linalg.svd(jacobians[k], compute_uv=False)
         if singular_values[-1] < RANK_RATIO * singular_values[0] or jacobians.shape[1] < jacobians.shape[2]:
             _, _, vt = np.linalg.svd(jacobians[k])
             lost = np.zeros(mechanism.model.nv)
             lost[system.columns] = vt[-1]
             chain = max(mechanism.chains, key=lambda ch: np.linalg.norm(lost[list(ch.v_indices)]))
-            failures[int(k)] = SingularPoseError(
+            failures[k] = SingularPoseError(
                 f"{label(k)}: singular configuration (closure equations lose rank, smallest singular value "
                 f"{format_singular_value(singular_values[-1], singular_values[0])}); the lost motion is mostly in chain {chain.name!r}",
                 chain=chain.name,
@@ -870,10 +903,10 @@ def _limit_failures(mechanism: Mechanism, q: np.ndarray, label: Callable[[int], 
     values = q[:, tables.q_indices] if len(q) else np.zeros((0, tables.q_indices.size))
     outside = ~((tables.lower <= values) & (values <= tables.upper))
     failures = {}
-    for k in np.flatnonzero(np.any(outside, axis=1)):
+    for k in np.flatnonzero(np.any(outside, axis=1)).tolist():
         chain, joint_id, i = tables.limit_joints[int(np.argmax(outside[k]))]
         lower, upper = mechanism.model.lowerPositionLimit[i], mechanism.model.upperPositionLimit[i]
-        failures[int(k)] = UnreachablePoseError(
+        failures[k] = UnreachablePoseError(
             f"{label(k)}: chain {chain.name!r} needs joint {mechanism.joint_name(joint_id)!r} at {q[k, i]:.6g}, outside its range [{lower:.6g}, {upper:.6g}]",
             chain=chain.name,
             joint=mechanism.joint_name(joint_id),
@@ -891,7 +924,7 @@ def _dependent_coordinates_failure(mechanism: Mechanism, target: Pose, rotation:
     if np.max(error) <= 1e-9:
         return None
     return UnreachablePoseError(
-        f"{label}: the requested pose {target} is not reachable; its independent coordinates {', '.join(mechanism.spec.independent_coordinates)} give {reached}"
+        f"{label}: the requested pose {target} is not reachable; its independent coordinates {', '.join(target_coordinate_names(mechanism))} give {reached}"
     )
 
 
@@ -990,8 +1023,8 @@ def nearest_configuration(
         q = system.tree.integrate(q[None], dv[None])[0]
         if largest < 1e-12 and np.max(np.abs(residual)) < NEWTON_TOLERANCE:
             break
-    state = system.evaluate(q[None], targets, with_jacobian=False)
-    residual, chain_errors = state.residual[0], state.chain_errors[0]
+    final = system.evaluate(q[None], targets, with_jacobian=False)
+    residual, chain_errors = final.residual[0], final.chain_errors[0]
     if np.max(np.abs(residual)) > RESIDUAL_TOLERANCE:
         worst = int(np.argmax(chain_errors))
         raise UnreachablePoseError(
@@ -1006,5 +1039,5 @@ def nearest_configuration(
                 joint=name,
                 value=float(q[qi]),
             )
-    pose = Pose(state.platform_position[0].copy(), pin.rpy.matrixToRpy(state.platform_rotation[0]))
+    pose = Pose(final.platform_position[0].copy(), pin.rpy.matrixToRpy(final.platform_rotation[0]))
     return Configuration(q=q, pose=pose, closure_residuals=tuple(float(e) for e in chain_errors))
