@@ -349,7 +349,6 @@ class CompliantTree:
         rows: list[np.ndarray] = []
         for c in self.closures:
             _, closure_rows = closure_equations(c, data, jacobian)
-            assert closure_rows is not None, "closure_equations gives the rows when given the Jacobians"
             rows.append(closure_rows)
         for index in self.locked_v_indices:
             row = np.zeros((1, self.model.nv))

@@ -182,9 +182,7 @@ def _independent_coordinates(mechanism: Mechanism, q: np.ndarray, source: str) -
 
     # the closures' rows, then the rows of the six platform coordinates (the rates of x y z roll pitch yaw)
     system = closure_system(mechanism, COORDINATE_NAMES[:6], platform_fixed=False)
-    J = system.evaluate(q[None], np.zeros((1, 6)), with_jacobian=True).jacobian
-    assert J is not None, "evaluated with its Jacobian"
-    J = J[0]
+    J = system.evaluate(q[None], np.zeros((1, 6)), with_jacobian=True).jacobian[0]
     closures, coordinates = J[:-6], J[-6:]
     N = scipy.linalg.null_space(closures, rcond=1e-9)
     d = N.shape[1]

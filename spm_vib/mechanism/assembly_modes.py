@@ -159,9 +159,7 @@ def conditioning(mechanism: Mechanism, configuration: Configuration, kinematics:
     six_dof = spec.independent_coordinates is None
     coordinates = {} if six_dof else check_target(mechanism, configuration.pose)
     system = closure_system(mechanism, tuple(coordinates), platform_fixed=six_dof)
-    jacobian = system.evaluate(configuration.q[None], np.array([list(coordinates.values())], dtype=float), with_jacobian=True).jacobian
-    assert jacobian is not None, "evaluated with its Jacobian"
-    J = jacobian[0]
+    J = system.evaluate(configuration.q[None], np.array([list(coordinates.values())], dtype=float), with_jacobian=True).jacobian[0]
     row_scale = []
     for chain in mechanism.chains:
         for closure in chain.closures:
