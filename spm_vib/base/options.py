@@ -43,12 +43,12 @@ FrfKind = Literal["receptance", "accelerance"]
 #: How Eq. 51 combines the static offset with the free-vibration amplitude.
 Offset = Literal["subtract", "add"]
 
-MODEL_KINDS: tuple[str, ...] = get_args(ModelKind)
-ROW_KINDS: tuple[str, ...] = get_args(Rows)
-METRICS: tuple[str, ...] = get_args(Metric)
-NORMALISATIONS: tuple[str, ...] = get_args(Normalisation)
-OFFSET_MODES: tuple[str, ...] = get_args(Offset)
-FRF_KINDS: tuple[str, ...] = get_args(FrfKind)
+MODEL_KINDS: tuple[ModelKind, ...] = get_args(ModelKind)
+ROW_KINDS: tuple[Rows, ...] = get_args(Rows)
+METRICS: tuple[Metric, ...] = get_args(Metric)
+NORMALISATIONS: tuple[Normalisation, ...] = get_args(Normalisation)
+OFFSET_MODES: tuple[Offset, ...] = get_args(Offset)
+FRF_KINDS: tuple[FrfKind, ...] = get_args(FrfKind)
 
 #: Names of the six platform coordinates, in the order of ``q`` (paper Eq. 4); also the
 #: components of a tool load and the inputs and outputs of a frequency response. Here, not in

@@ -21,14 +21,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import cast
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..base.conventions import RANK_RATIO
 from ..base.errors import SpmVibError
-from ..base.options import ModelKind
 from ..description.mechanism import Mechanism
 from ..description.relocation import moved_mechanism, moved_pose, random_placement
 from ..mechanism.assembly import Configuration, home_configuration
@@ -164,7 +162,7 @@ def _invariance_checks(mechanism: Mechanism, model: VibrationModel, seed: int) -
     moved_model = vibration_model(moved, configuration=configuration, gravity=placement.rotation @ model.gravity, rows=model.rows, metric=model.metric)
     where = f"moved {np.linalg.norm(placement.translation):.3g} m and turned {np.degrees(_angle(placement.rotation)):.3g} deg"
     checks = []
-    for kind in cast("tuple[ModelKind, ...]", MODEL_KINDS):  # (typed tuple[str, ...] in base.options)
+    for kind in MODEL_KINDS:
         try:
             a, b = model.structural(kind), moved_model.structural(kind)
             frequencies = _relative(a.modes().omega, b.modes().omega)
