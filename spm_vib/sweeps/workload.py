@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Any
 
 from ..base.errors import WorkloadError
 from ..description.mechanism import Mechanism
@@ -69,7 +70,7 @@ def plan_grid_sweep(
     option: str = "--grid",
     allow_option: str = "--allow-long",
     workers: int = 1,
-    **sweep_options,
+    **sweep_options: Any,
 ) -> GridPlan:
     """Count and time an ``n``-per-axis grid sweep of ``mechanism``.
 
