@@ -20,6 +20,7 @@ import spm_vib
 from spm_vib.base.errors import AssemblyError, PoseOutsideWorkspaceError, SpmVibError
 from spm_vib.base.pose import COORDINATE_NAMES, Pose, pose_coordinates
 from spm_vib.mechanism.assembly import assemble, assemble_stack, check_target, check_targets, closure_system
+from spm_vib.vibration.model import vibration_model_stack
 
 RESIDUAL = 1e-10
 
@@ -188,7 +189,7 @@ def test_a_start_is_normalised_and_a_zero_quaternion_refused():
 def test_a_model_refuses_another_robots_assembly_and_an_open_configuration():
     tricept, gough = robot("tricept"), robot("gough_stewart")
     with pytest.raises(spm_vib.InvalidArgumentError, match="the assembly is of 'gough_stewart'"):
-        spm_vib.vibration.model.vibration_model_stack(tricept, assemble_stack(gough, [gough.spec.home_pose]))
+        vibration_model_stack(tricept, assemble_stack(gough, [gough.spec.home_pose]))
     with pytest.raises(spm_vib.InvalidArgumentError, match="not 19 finite values"):
         spm_vib.vibration_model(tricept, configuration=gough.home)
     opened = spm_vib.Configuration(q=tricept.home.q + 0.1, pose=tricept.home.pose, closure_residuals=tricept.home.closure_residuals)

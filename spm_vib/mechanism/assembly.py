@@ -699,8 +699,10 @@ def assemble(mechanism: Mechanism, target: Target | None = None, initial_q: np.n
             configuration (or, before home is known, :func:`initial_guess`).
 
     Raises:
+        InvalidArgumentError: a target that is no pose, names a coordinate the robot is not
+            placed by, or gives a value that is no finite number (``field`` names it).
         PoseOutsideWorkspaceError, UnreachablePoseError, SingularPoseError: naming the pose and,
-            where one is at fault, the chain and joint.
+            where one is at fault, the chain and joint (the ``pose``, ``chain``, ``joint`` fields).
     """
     check_mechanism(mechanism)
     target = mechanism.spec.home_pose if target is None else target

@@ -858,7 +858,7 @@ def sweep_poses(
     c1: float = 1.0,
     c2: float = 1.0,
     quantities: Sequence[str] = (),
-    load: Sequence[float] | None = None,
+    load: Sequence[float] | np.ndarray | None = None,
     progress: bool | None = None,
     workers: int = 1,
     client: Executor | None = None,
