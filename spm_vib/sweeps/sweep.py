@@ -44,7 +44,7 @@ from ..base.errors import (
     shown,
 )
 from ..base.finite import finite_number, finite_vector, require_finite
-from ..base.options import ModelKind
+from ..base.options import Metric, ModelKind, Normalisation, Offset, Rows
 from ..base.pose import COORDINATE_NAMES, Pose, pose_coordinates, trusted_pose
 from ..description.mechanism import Mechanism, check_mechanism, check_unedited
 from ..mechanism.assembly import (
@@ -165,13 +165,15 @@ def workspace_grid(mechanism: Mechanism, n: int, fixed: Mapping[str, float] | No
         raise InvalidArgumentError(f"n (points per axis) must be a positive integer, got {n!r}")
     spec = check_mechanism(mechanism).spec
     varied, held = grid_coordinates(mechanism, fixed)
+    workspace = spec.workspace
+    assert workspace is not None, "grid_coordinates refuses a robot without a workspace"
     if int(n) ** len(varied) > MAX_GRID_POSES:
         raise InvalidArgumentError(
             f"n={n}: a grid over {', '.join(varied)} would have {int(n) ** len(varied):.3g} poses, more than {MAX_GRID_POSES:,}; use a smaller n"
         )
     axes = {}
     for name in varied:
-        lower, upper = spec.workspace[name]
+        lower, upper = workspace[name]
         axes[name] = np.linspace(lower, upper, int(n)) if n > 1 else np.array([0.5 * (lower + upper)])
     names = tuple(spec.independent_coordinates or _SIX_DOF_COORDINATES)
     targets: list[Target] = []
@@ -306,7 +308,7 @@ class SweepResult:
 
     def failures(self) -> list[tuple[int, str]]:
         """``(pose index, reason)`` of every pose that is not ok."""
-        return [(i, self.reasons[i]) for i in np.flatnonzero(~self.ok)]
+        return [(i, self.reasons[i]) for i in np.flatnonzero(~self.ok).tolist()]
 
     # --- files ---
 
@@ -351,7 +353,7 @@ class SweepResult:
                 error_fields=np.array([json.dumps(f) for f in self.error_fields], dtype=str),
                 frequencies_hz=self.frequencies_hz,
                 vri=self.vri,
-                **{f"quantity_{name}": values for name, values in self.quantities.items()},
+                **{f"quantity_{name}": values for name, values in self.quantities.items()},  # type: ignore[arg-type]  # numpy's stub types **kwds by its allow_pickle
             )
 
     def _save_csv(self, path: Path) -> None:
@@ -563,8 +565,9 @@ def _sweep_chunk(mechanism: Mechanism, targets: CheckedTargets, n_modes: int, op
         failures = [f if f is not None else g if g is not None else h for f, g, h in zip(failures, modes.failures, local_vri.failures)]
         for i, (failure, structural_failure) in enumerate(zip(failures, structural.failures)):
             if failure is not None and structural_failure is None:  # the modes' or the VRI's: name the pose, as the one-pose API does
+                assert isinstance(failure, ModelError) and models.kinematics is not None, "the modes and the VRI fail with ModelErrors of assembled poses"
                 failures[i] = at_pose(failure, models.kinematics.label(int(models.kinematics_index[i])))
-        for i in np.flatnonzero([f is None for f in failures]) if options["quantities"] else ():
+        for i in np.flatnonzero([f is None for f in failures]).tolist() if options["quantities"] else ():
             try:
                 for name, value in pose_quantities(models.at(int(i)), options["model"], options["quantities"], options["load"]).items():
                     out.quantities[name][i] = value
@@ -697,7 +700,7 @@ class _Job:
             error_fields=self.out.error_fields,
             quantities=self.out.quantities,
             frequencies_hz=self.out.frequencies,
-            vri=self.out.vri,
+            vri=VriArray(self.out.vri),
             mode_shape_normalisation=settings.normalisation,
             robot=self.mechanism.name,
             model=self.options["model"],
@@ -709,7 +712,9 @@ class _Job:
         )
 
 
-def _options(model: str, rows: str, metric: str, settings: VriOptions, quantities: Sequence[str] = (), load: Sequence[float] | None = None) -> dict[str, Any]:
+def _options(
+    model: str, rows: str, metric: str, settings: VriOptions, quantities: Sequence[str] = (), load: Sequence[float] | np.ndarray | None = None
+) -> dict[str, Any]:
     """A sweep's model options, checked (:func:`sweep_poses` gives their meaning)."""
     check_choice("model", model, MODEL_KINDS)
     check_choice("rows", rows, ROW_KINDS)
@@ -751,7 +756,7 @@ def _runs_of_chunks(jobs: Sequence[_Job], n_runs: int | None) -> list[tuple[_Job
     proportion to their chunks, each job's runs as even as they can be (no worker then waits
     on a longer last one)."""
     total = sum(len(job.starts) for job in jobs)
-    runs = []
+    runs: list[tuple[_Job, Sequence[int]]] = []
     for job in jobs:
         starts = job.starts
         if not starts:
@@ -792,7 +797,7 @@ def _run_jobs(jobs: Sequence[_Job], bar: _Progress, workers: int, client: Execut
         return
     with ExitStack() as stack:
         n_runs, local = None, client is None  # a client's cluster balances chunk by chunk
-        if local:
+        if client is None:
             client = stack.enter_context(kept_pool(workers))
             n_runs = TASKS_PER_WORKER * workers
         runs = _runs_of_chunks(jobs, n_runs)
@@ -848,13 +853,13 @@ def sweep_poses(
     mechanism: Mechanism,
     targets: Iterable[Target],
     *,
-    model: str = "overall",
-    rows: str = "paper",
-    metric: str = "mechanism",
-    normalisation: str = "unit",
+    model: ModelKind = "overall",
+    rows: Rows = "paper",
+    metric: Metric = "mechanism",
+    normalisation: Normalisation = "unit",
     gravity: bool = True,
     clearance: bool = True,
-    offset: str = "subtract",
+    offset: Offset = "subtract",
     c1: float = 1.0,
     c2: float = 1.0,
     quantities: Sequence[str] = (),
@@ -1013,9 +1018,9 @@ def sweep_design(
     valid = [name for name in inspect.signature(sweep_poses).parameters if name not in ("mechanism", "targets")]
     if unknown := sorted(set(options_given) - set(valid)):
         raise InvalidArgumentError(f"unknown option {', '.join(unknown)} of sweep_design; valid: {', '.join(valid)}")
-    given = inspect.signature(sweep_poses).bind(None, (), **options_given)
-    given.apply_defaults()
-    given = dict(given.arguments)
+    bound = inspect.signature(sweep_poses).bind(None, (), **options_given)
+    bound.apply_defaults()
+    given = dict(bound.arguments)
     workers = _check_workers(given.pop("workers"), client := given.pop("client"))
     show_bar = _shows_progress(given["progress"])
     if not callable(targets_fn):
