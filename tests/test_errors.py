@@ -150,6 +150,7 @@ def test_a_duplicated_wrench(tmp_path):
 
     spec_path, error = _load_modified(tmp_path, "gough_stewart", mutate)
     _expect_description_error(error, spec_path, "wrenches[6]", "'leg1_again'", "'leg1_actuation'", "same wrench")
+    assert error.wrench == "leg1_again"
 
 
 def test_a_wrench_set_of_rank_five_names_the_free_motion(tmp_path):

@@ -221,6 +221,7 @@ def test_non_reciprocal_constraint_wrench_is_rejected():
     assert "'leg1_constraint'" in str(error)
     assert "'leg1_p'" in str(error)
     assert "not reciprocal" in str(error)
+    assert error.wrench == "leg1_constraint" and error.chain == "leg1" and abs(error.value) > 1e-6  # the fields name it too
 
 
 def test_actuation_wrench_doing_no_work_is_rejected():

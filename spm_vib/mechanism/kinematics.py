@@ -369,7 +369,11 @@ def _followable_basis(J_p: np.ndarray, projectors: Sequence[np.ndarray]) -> tupl
 
 
 def _singular(label: str, chain: Chain, smallest: float) -> SingularPoseError:
-    return SingularPoseError(f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {format_singular_value(smallest)})")
+    return SingularPoseError(
+        f"{label}: chain {chain.name!r} is singular (its screws lose rank; smallest singular value {format_singular_value(smallest)})",
+        chain=chain.name,
+        value=float(smallest),
+    )
 
 
 @dataclass

@@ -172,6 +172,8 @@ def _no_direction(mechanism: Mechanism, wrench: ResolvedWrench, where: str) -> D
         mechanism.spec.source,
         f"wrenches[{mechanism.wrenches.index(wrench)}].direction",
         f"wrench {wrench.name!r} has no direction (zero-length vector) at {where.removeprefix(mechanism.name + ' at ')}",
+        wrench=wrench.name,
+        chain=mechanism.chains[wrench.chain].name,
     )
 
 
@@ -249,7 +251,12 @@ def check_wrench_reciprocity(kinematics: MechanismKinematics) -> None:
             if abs(work) < 1e-6:
                 name = names[wrench.joint_position]
                 raise DescriptionError(
-                    mech.spec.source, field, f"actuation wrench {wrench.name!r} does no work on its locked {name} (reciprocal product {work:.3g})"
+                    mech.spec.source,
+                    field,
+                    f"actuation wrench {wrench.name!r} does no work on its locked {name} (reciprocal product {work:.3g})",
+                    wrench=wrench.name,
+                    chain=chain.chain.name,
+                    value=work,
                 )
             locked = scipy.linalg.null_space(row[None, :]) if theta.shape[1] > 1 else np.zeros((theta.shape[1], 0))
             theta, twists = theta @ locked, twists @ locked
@@ -261,6 +268,9 @@ def check_wrench_reciprocity(kinematics: MechanismKinematics) -> None:
                     mech.spec.source,
                     field,
                     f"wrench {wrench.name!r} is not reciprocal to {culprit} of chain {chain.chain.name!r} (reciprocal product {product:.3g})",
+                    wrench=wrench.name,
+                    chain=chain.chain.name,
+                    value=float(product),
                 )
 
 
@@ -278,6 +288,7 @@ def check_distinct_wrenches(kinematics: MechanismKinematics) -> None:
             mech.spec.source,
             f"wrenches[{names.index(b)}]",
             f"wrench {b!r} is the same wrench as {a!r} (same line and pitch): list it once, with the members combined in series or in parallel",
+            wrench=b,
         )
 
 
