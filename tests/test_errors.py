@@ -103,6 +103,7 @@ def test_joint_that_does_not_exist(tmp_path):
     spec_path, error = _load_modified(tmp_path, "rps2_ups2", mutate)
     # The message lists the joints the URDF has.
     _expect_description_error(error, spec_path, "chains[2].joints[0]", "'no_such_joint'", "leg3_r, leg3_p")
+    assert error.joint == "no_such_joint" and error.file == str(spec_path)
 
 
 def test_chain_that_is_not_a_branch_of_the_tree(tmp_path):
@@ -140,6 +141,7 @@ def test_an_actuated_joint_without_an_actuation_wrench(tmp_path):
 
     spec_path, error = _load_modified(tmp_path, "gough_stewart", mutate)
     _expect_description_error(error, spec_path, "chains[5].actuated", "'leg6_p'", "no actuation wrench")
+    assert (error.chain, error.joint) == ("leg6", "leg6_p")
 
 
 def test_a_duplicated_wrench(tmp_path):

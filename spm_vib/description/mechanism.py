@@ -386,11 +386,11 @@ class Mechanism:
 
     def _joint(self, name: str, field: str) -> int:
         if not self.model.existJointName(name):
-            raise DescriptionError(self._source, field, f"no joint {name!r} in the URDF; joints: {', '.join(list(self.model.names)[1:])}")
+            raise DescriptionError(self._source, field, f"no joint {name!r} in the URDF; joints: {', '.join(list(self.model.names)[1:])}", joint=name)
         joint_id = self.model.getJointId(name)
         joint = self.model.joints[joint_id]
         if joint.nq != 1 or joint.nv != 1 or not joint.shortname().startswith(ONE_DOF_JOINTS):
-            raise DescriptionError(self._source, field, f"joint {name!r} must be a revolute or prismatic joint, it is {joint.shortname()}")
+            raise DescriptionError(self._source, field, f"joint {name!r} must be a revolute or prismatic joint, it is {joint.shortname()}", joint=name)
         return joint_id
 
     def _add_tool_frame(self) -> int:
@@ -411,12 +411,17 @@ class Mechanism:
                     f"{field}.joints[{k}]",
                     f"chain {spec.name!r} is not a branch of the tree from the base: joint {joint_name!r} hangs from {listed}, "
                     "which is not listed before it in the chain",
+                    chain=spec.name,
+                    joint=joint_name,
                 )
             joint_ids.append(joint_id)
         if sum(self.model.parents[j] == 0 for j in joint_ids) != 1:
             roots = [self.joint_name(j) for j in joint_ids if self.model.parents[j] == 0]
             raise DescriptionError(
-                self._source, f"{field}.joints", f"chain {spec.name!r} must leave the base through one joint, it has {len(roots)}: {', '.join(roots)}"
+                self._source,
+                f"{field}.joints",
+                f"chain {spec.name!r} must leave the base through one joint, it has {len(roots)}: {', '.join(roots)}",
+                chain=spec.name,
             )
         supports = []
         for joint_id in joint_ids:
@@ -443,13 +448,16 @@ class Mechanism:
                 f"{field}.joints",
                 f"chain {spec.name!r} has an internal motion: {chain.n_joints} joints against {equations} closure equations leave it moving "
                 "with the platform held (e.g. a rod spinning between two spherical joints); replace a spherical joint by a universal joint",
+                chain=spec.name,
             )
         return chain
 
     def _resolve_closure(self, field: str, spec: ClosureSpec, chain: ChainSpec, joint_ids: list[int]) -> Closure:
         chain_frame = self._frame(spec.chain_frame, f"{field}.chain_frame")
         if self.model.frames[chain_frame].parentJoint not in joint_ids:
-            raise DescriptionError(self._source, f"{field}.chain_frame", f"frame {spec.chain_frame!r} is not on a link of chain {chain.name!r}")
+            raise DescriptionError(
+                self._source, f"{field}.chain_frame", f"frame {spec.chain_frame!r} is not on a link of chain {chain.name!r}", chain=chain.name
+            )
         if spec.platform_frame is not None:
             other = self._frame(spec.platform_frame, f"{field}.platform_frame")
             if self.model.frames[other].parentJoint != self.platform_joint_id:
@@ -460,7 +468,9 @@ class Mechanism:
             if host not in joint_ids:
                 owner = next((c.name for c in self.spec.chains if self.model.existJointName(self.joint_name(host)) and self.joint_name(host) in c.joints), None)
                 hint = f" (it is on chain {owner!r}: closures between chains are not supported; list both branches as one chain)" if owner else ""
-                raise DescriptionError(self._source, f"{field}.link_frame", f"frame {spec.link_frame!r} is not on a link of chain {chain.name!r}{hint}")
+                raise DescriptionError(
+                    self._source, f"{field}.link_frame", f"frame {spec.link_frame!r} is not on a link of chain {chain.name!r}{hint}", chain=chain.name
+                )
             if host == self.model.frames[chain_frame].parentJoint:
                 raise DescriptionError(self._source, f"{field}.link_frame", f"frames {spec.chain_frame!r} and {spec.link_frame!r} are on the same link")
         return Closure(spec=spec, chain_frame_id=chain_frame, other_frame_id=other, on_platform=spec.platform_frame is not None)
@@ -471,7 +481,11 @@ class Mechanism:
             for joint_id in chain.joint_ids:
                 if joint_id in seen:
                     raise DescriptionError(
-                        self._source, f"chains[{chain.index}].joints", f"joint {self.joint_name(joint_id)!r} is also in chain {seen[joint_id]!r}"
+                        self._source,
+                        f"chains[{chain.index}].joints",
+                        f"joint {self.joint_name(joint_id)!r} is also in chain {seen[joint_id]!r}",
+                        chain=chain.name,
+                        joint=self.joint_name(joint_id),
                     )
                 seen[joint_id] = chain.name
 
@@ -479,7 +493,9 @@ class Mechanism:
         in_chains = {j for c in self.chains for j in c.joint_ids} | {self.platform_joint_id}
         for joint_id in range(1, self.model.njoints):
             if joint_id not in in_chains:
-                raise DescriptionError(self._source, "chains", f"moving joint {self.joint_name(joint_id)!r} of the URDF is in no chain")
+                raise DescriptionError(
+                    self._source, "chains", f"moving joint {self.joint_name(joint_id)!r} of the URDF is in no chain", joint=self.joint_name(joint_id)
+                )
 
     def _check_every_actuator_has_a_wrench(self) -> None:
         for chain in self.chains:
@@ -490,6 +506,8 @@ class Mechanism:
                         f"chains[{chain.index}].actuated",
                         f"actuated joint {joint!r} of chain {chain.name!r} has no actuation wrench (a locked actuator needs its stiffness); "
                         "add a wrench with kind: actuation, joint: " + joint,
+                        chain=chain.name,
+                        joint=joint,
                     )
 
     def _characteristic_length(self) -> float:
@@ -512,7 +530,9 @@ class Mechanism:
             link_frame = self._frame(spec.link, f"{field}.link", pin.BODY)
             parent = self.model.frames[link_frame].parentJoint
             if parent not in chain.joint_ids:
-                raise DescriptionError(self._source, f"{field}.link", f"link {spec.link!r} is not a link of chain {spec.chain!r}")
+                raise DescriptionError(
+                    self._source, f"{field}.link", f"link {spec.link!r} is not a link of chain {spec.chain!r}", chain=spec.chain, wrench=spec.name
+                )
             link_position = chain.joint_ids.index(parent)
         direction = spec.direction
         normal_to, normal_to_plane = direction.normal_to, direction.normal_to_plane
