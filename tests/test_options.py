@@ -91,10 +91,15 @@ def test_no_command_offers_an_option_under_another_name_or_unlisted():
     assert not wrong, "\n".join(wrong)
 
 
+#: The one flag that does not spell its keyword: ``--set PATH=VALUE`` gives one entry of
+#: ``load_robot``'s ``parameters`` mapping per use (the issue's own names for both).
+FLAGS_OF_THEIR_OWN = {"parameters": "--set"}
+
+
 def test_the_flags_spell_the_keywords():
     for o in OPTIONS:
         if o.flag is not None:
-            assert o.flag == "--" + o.keyword.replace("_", "-"), o
+            assert o.flag == FLAGS_OF_THEIR_OWN.get(o.keyword, "--" + o.keyword.replace("_", "-")), o
 
 
 def test_the_docs_page_of_options_is_the_table():

@@ -93,7 +93,7 @@ def test_repeated_frequencies_get_the_one_sided_derivatives():
 @pytest.mark.slow
 def test_builder_parameter_derivatives_equal_a_wider_central_difference():
     model = spm_vib.vibration_model(spm_vib.load_robot("tricept"))
-    result = sensitivity(model, model="overall", builder="tricept", parameters=["platform_radius", "platform.mass"])
+    result = sensitivity(model, model="overall", builder="tricept", builder_parameters=["platform_radius", "platform.mass"])
 
     def evaluate(**overrides):
         built = build_robot("tricept", **overrides)

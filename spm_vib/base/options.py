@@ -81,8 +81,8 @@ class Option:
     commands: tuple[str, ...] = ()
 
     def help(self) -> str:
-        """The command line's help text: the meaning and the default."""
-        return f"{self.meaning} (default {self.default})"
+        """The command line's help text: the meaning and the default (if it has one)."""
+        return self.meaning if self.default is None else f"{self.meaning} (default {self.default})"
 
 
 _SWEEPS = ("sweeps.sweep.sweep_poses",)  # sweep_design passes its **sweep_kwargs on to sweep_poses
@@ -98,6 +98,15 @@ _VRI = ("vibration.model.StructuralModel.vri", *_SWEEPS)
 #: meanings (the docs' table of options is generated from it, and tests/test_options.py holds
 #: every entry point and command to it).
 OPTIONS: tuple[Option, ...] = (
+    Option(
+        "parameters",
+        "--set",
+        None,
+        "numbers of the description to set before it is read, by parameter path: wrenches.NAME.stiffness, .damping or .clearance "
+        "(spec units), wrenches.*.FIELD for every wrench; --set PATH=VALUE, repeatable (the API takes a mapping)",
+        api=("mechanism.loading.load_robot",),
+        commands=("modes", "response", "map", "show", "check", "wrenches", "stiffness", "frf", "sensitivity"),
+    ),
     Option(
         "model",
         "--model",

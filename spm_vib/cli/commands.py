@@ -23,9 +23,8 @@ from ..base.pose import COORDINATE_NAMES
 from ..checks.cross_checks import run_checks
 from ..description.mechanism import Mechanism
 from ..display.outputs import FIGURE_SUFFIXES, OutputFiles
-from ..mechanism.loading import load_robot
 from ..sweeps.worker_pool import check_workers
-from .common import clean_number, format_pose_coordinates, independent_values, load_model, pose_dict
+from .common import clean_number, format_pose_coordinates, independent_values, load_model, load_robot_of, pose_dict
 from .parser import PROG
 
 if TYPE_CHECKING:
@@ -280,7 +279,7 @@ def _map(args: argparse.Namespace, outputs: OutputFiles) -> int:
     if args.grid < 1:
         raise InvalidArgumentError(f"--grid (points per axis) must be a positive integer, got {args.grid}")
     check_workers(args.workers, "--workers (processes)")
-    mechanism = load_robot(args.robot)
+    mechanism = load_robot_of(args)
     options = {"model": args.model, "rows": args.rows, "metric": args.metric, "normalisation": args.normalisation}
     plan = plan_grid_sweep(mechanism, args.grid, allow_long=args.allow_long, workers=args.workers, **options)
     targets, axes = sweep.workspace_grid(mechanism, args.grid)
@@ -401,7 +400,7 @@ def _serve(mechanism: Mechanism, model: VibrationModel, args: argparse.Namespace
 
 def run_check(args: argparse.Namespace) -> int:
     """``spm-vib check``."""
-    mechanism = load_robot(args.robot)
+    mechanism = load_robot_of(args)
     checks = run_checks(mechanism)
     print(f"{mechanism.name}: cross-checks at the home pose")
     for check in checks:
@@ -426,7 +425,7 @@ def _wrenches(args: argparse.Namespace, outputs: OutputFiles) -> int:
     from ..mechanism.wrench_derivation import derived_wrench_system, wrenches_yaml
 
     yaml_target = outputs.request("--yaml", args.yaml, (".yaml", ".yml")) if args.yaml is not None else None
-    mechanism = load_robot(args.robot)
+    mechanism = load_robot_of(args)
     derived = derived_wrench_system(mechanism)
     print(f"{mechanism.name}: wrench systems at the home pose (unit wrenches [f; m] about the world origin)")
     for chain in derived:

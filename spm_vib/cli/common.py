@@ -14,7 +14,17 @@ from ..description.mechanism import Mechanism
 from ..mechanism.loading import load_robot
 from ..vibration.model import VibrationModel, vibration_model
 
-__all__ = ["clean_number", "format_pose_coordinates", "independent_values", "load_model", "parse_pose", "pose_dict", "pose_target"]
+__all__ = [
+    "clean_number",
+    "format_pose_coordinates",
+    "independent_values",
+    "load_model",
+    "load_robot_of",
+    "parameter_settings",
+    "parse_pose",
+    "pose_dict",
+    "pose_target",
+]
 
 _SIX_DOF = COORDINATE_NAMES[:6]
 
@@ -94,10 +104,38 @@ def independent_values(mechanism: Mechanism, pose: dict[str, float]) -> dict[str
     return {name: pose[name] for name in names}
 
 
+def parameter_settings(items: list[str] | None) -> dict[str, float] | None:
+    """The ``--set PATH=VALUE`` arguments as ``load_robot``'s ``parameters`` (``None`` if none).
+
+    Raises:
+        InvalidArgumentError: an item that is not ``PATH=VALUE`` with a finite number.
+    """
+    if not items:
+        return None
+    settings = {}
+    for item in items:
+        path, equals, text = item.partition("=")
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not equals or not path.strip() or not math.isfinite(value):
+            raise InvalidArgumentError(
+                f"bad --set {item!r}: give PATH=VALUE with a finite number, e.g. wrenches.leg1_actuation.stiffness=2e8", field="--set", value=item
+            )
+        settings[path.strip()] = value
+    return settings
+
+
+def load_robot_of(args: argparse.Namespace) -> Mechanism:
+    """The robot of ``ROBOT``, with the ``--set`` parameters set."""
+    return load_robot(args.robot, parameters=parameter_settings(getattr(args, "parameters", None)))
+
+
 def load_model(args: argparse.Namespace) -> tuple[Mechanism, VibrationModel]:
     """The robot of ``ROBOT`` and its overall model at ``--pose`` (``--rows``, ``--metric``)."""
     values = parse_pose(args.pose) if args.pose is not None else None
-    mechanism = load_robot(args.robot)
+    mechanism = load_robot_of(args)
     target = pose_target(mechanism, values)
     model = vibration_model(mechanism, target, rows=getattr(args, "rows", "paper"), metric=getattr(args, "metric", "mechanism"))
     return mechanism, model

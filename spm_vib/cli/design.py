@@ -239,7 +239,7 @@ def run_sensitivity(args: argparse.Namespace) -> int:
     bundled = args.robot in ROBOT_NAMES
     if args.parameter and not bundled:
         raise InvalidArgumentError(f"--parameter needs a bundled robot ({', '.join(ROBOT_NAMES)}), got {args.robot!r}")
-    result = sensitivity(model, model=args.model, builder=args.robot if bundled and not args.no_builder else None, parameters=args.parameter or None)
+    result = sensitivity(model, model=args.model, builder=args.robot if bundled and not args.no_builder else None, builder_parameters=args.parameter or None)
     pose = independent_values(mechanism, pose_dict(mechanism, model))
     if args.json:
         print(

@@ -86,6 +86,9 @@ def build_parser() -> argparse.ArgumentParser:
 def _robot(sub: argparse.ArgumentParser, pose: bool = True) -> None:
     """``ROBOT`` and, unless ``pose`` is false, ``--pose``."""
     sub.add_argument("robot", metavar="ROBOT", help=f"a bundled robot ({', '.join(bundled_robot_names())}) or the path of a spec file")
+    o = option("parameters")
+    assert o.flag is not None
+    sub.add_argument(o.flag, dest=o.keyword, action="append", default=o.default, metavar="PATH=VALUE", help=o.help())
     if pose:
         sub.add_argument("--pose", default=None, metavar="NAME=VALUE,...", help=_POSE_HELP)
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import pickle
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -351,11 +351,17 @@ class Mechanism:
         return (rebuilt_mechanism, (self.spec, self.urdf_xml, self._urdf_source, self._home))
 
     @classmethod
-    def from_spec_file(cls, spec_path: str | Path) -> Mechanism:
-        """Read the spec and its URDF (names resolved, nothing assembled)."""
-        from .spec import load_spec_file
+    def from_spec_file(cls, spec_path: str | Path, parameters: Mapping[str, Any] | None = None) -> Mechanism:
+        """Read the spec and its URDF (names resolved, nothing assembled), with the
+        ``parameters`` (:mod:`~spm_vib.description.parameter_paths`) set in the spec first."""
+        from .parameter_paths import apply_parameters
+        from .spec import load_spec_file, parse_spec
+        from .yaml_loader import load_yaml_file
 
-        spec = load_spec_file(spec_path)
+        if parameters:
+            spec = parse_spec(apply_parameters(load_yaml_file(spec_path), parameters, str(spec_path)), str(spec_path))
+        else:
+            spec = load_spec_file(spec_path)
         data = read_limited(spec.urdf_path, MAX_URDF_BYTES, spec.source, "urdf", what="URDF")
         return cls(spec, decode_utf8(data, str(spec.urdf_path), what="URDF"), str(spec.urdf_path))
 

@@ -9,6 +9,7 @@ names) and the algorithms (:mod:`spm_vib.mechanism.assembly`, :mod:`spm_vib.mech
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -37,8 +38,13 @@ def validated(mechanism: Mechanism) -> Mechanism:
     return mechanism
 
 
-def load_robot(name_or_path: str | Path) -> Mechanism:
+def load_robot(name_or_path: str | Path, *, parameters: Mapping[str, Any] | None = None) -> Mechanism:
     """Load a robot (bundled name or spec path), assemble it at home and check its wrenches.
+
+    Args:
+        parameters: numbers of the description to set first, by parameter path
+            (:mod:`spm_vib.description.parameter_paths`), e.g.
+            ``{"wrenches.leg1_actuation.stiffness": 2e8, "wrenches.*.damping": 0.0}``.
 
     Raises:
         InvalidArgumentError: neither a str nor a path.
@@ -48,7 +54,9 @@ def load_robot(name_or_path: str | Path) -> Mechanism:
     """
     if not isinstance(name_or_path, (str, os.PathLike)):
         raise InvalidArgumentError(f"a robot is a bundled name ({', '.join(bundled_robot_names())}) or a spec path, got {type(name_or_path).__name__}")
-    return validated(Mechanism.from_spec_file(robot_spec_path(name_or_path)))
+    if parameters is not None and not isinstance(parameters, Mapping):
+        raise InvalidArgumentError(f"parameters must be a mapping of parameter paths to values, got {type(parameters).__name__}", field="parameters")
+    return validated(Mechanism.from_spec_file(robot_spec_path(name_or_path), parameters))
 
 
 def load_description(urdf_xml: str, spec_data: dict[str, Any], source: str = "<in memory>") -> Mechanism:

@@ -48,7 +48,7 @@ from .modes import REPEATED_TOLERANCE, undamped_modes
 from .parameters import ParametrisedModel, parametrised_model
 from .vri import free_vri
 
-__all__ = ["BUILDER_STEP", "STEP", "Parameter", "Sensitivity", "builder_parameters", "sensitivity"]
+__all__ = ["BUILDER_STEP", "STEP", "Parameter", "Sensitivity", "builder_parameter_names", "sensitivity"]
 
 #: Relative step of the VRI's central differences in k, c, m.
 STEP = 1e-6
@@ -146,7 +146,7 @@ def _perturbed(values: np.ndarray, index: int, delta: float) -> np.ndarray:
     return values
 
 
-def builder_parameters(name: str) -> tuple[str, ...]:
+def builder_parameter_names(name: str) -> tuple[str, ...]:
     """The default builder parameters of bundled robot ``name``: its top-level numbers."""
     from ..description.builder import load_parameters
 
@@ -188,13 +188,16 @@ def _rebuilt_model(model: VibrationModel, robot: str, overrides: dict[str, Any])
     return vibration_model(mech, target, rows=model.rows, gravity=model.gravity, metric=model.metric)
 
 
-def sensitivity(vibration: VibrationModel, *, model: ModelKind = "overall", builder: str | None = None, parameters: Sequence[str] | None = None) -> Sensitivity:
+def sensitivity(
+    vibration: VibrationModel, *, model: ModelKind = "overall", builder: str | None = None, builder_parameters: Sequence[str] | None = None
+) -> Sensitivity:
     """Derivatives of the frequencies and the VRI of ``vibration.structural(model)`` (module docstring).
 
     Args:
         vibration: a :class:`~spm_vib.vibration.model.VibrationModel`.
         builder: the bundled robot to rebuild for builder parameters (``None``: none).
-        parameters: builder parameters (default :func:`builder_parameters` of ``builder``).
+        builder_parameters: the builder parameters to differentiate by (default every one of
+            ``builder``, :func:`builder_parameter_names`).
 
     Raises:
         InvalidArgumentError: unknown ``model``, builder robot or parameter.
@@ -243,7 +246,7 @@ def sensitivity(vibration: VibrationModel, *, model: ModelKind = "overall", buil
         splits += [name] if split else []
     d_frequency = [d / (2.0 * modes.omega) / (2.0 * np.pi) for d in d_w2]
     if builder is not None:
-        for parameter in parameters if parameters is not None else builder_parameters(builder):
+        for parameter in builder_parameters if builder_parameters is not None else builder_parameter_names(builder):
             _, value = _override(builder, parameter, 0.0)
             h = BUILDER_STEP * abs(value) if value != 0.0 else BUILDER_STEP
             sides = [_rebuilt_model(vibration, builder, _override(builder, parameter, s * h)[0]).structural(model) for s in (1.0, -1.0)]
