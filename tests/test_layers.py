@@ -42,10 +42,18 @@ def _module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
+def _source(node: ast.ImportFrom, name: str, path: Path) -> str:
+    """The absolute module a ``from ... import`` of module ``name`` (file ``path``) imports from."""
+    if not node.level:
+        return node.module or ""
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    base = package.split(".")
+    return ".".join(base[: len(base) - node.level + 1] + ([node.module] if node.module else []))
+
+
 def _imports(path: Path, name: str, typing_too: bool = False) -> set[str]:
     """The spm_vib modules ``path`` imports (relative imports resolved); with ``typing_too``
     also those imported only under ``if TYPE_CHECKING:``."""
-    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found = set()
     tree = ast.parse(path.read_text(encoding="utf-8"))
     typing_only = {  # ``if TYPE_CHECKING:`` imports are for type checkers, never run
@@ -60,12 +68,7 @@ def _imports(path: Path, name: str, typing_too: bool = False) -> set[str]:
         if isinstance(node, ast.Import):
             found |= {alias.name for alias in node.names if alias.name.split(".")[0] == "spm_vib"}
         elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[: len(base) - node.level + 1]
-                target = ".".join(base + ([node.module] if node.module else []))
-            else:
-                target = node.module or ""
+            target = _source(node, name, path)
             if target.split(".")[0] != "spm_vib":
                 continue
             for alias in node.names:  # ``from . import vri`` imports a module
@@ -216,16 +219,11 @@ def test_no_import_time_hook_table():
 
 def _private_imports(tree: ast.Module, name: str, path: Path) -> list[str]:
     """``from <another spm_vib module> import _name`` statements of a module (dunders aside)."""
-    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found = []
     for node in ast.walk(tree):
         if not isinstance(node, ast.ImportFrom):
             continue
-        if node.level:
-            base = package.split(".")
-            source = ".".join(base[: len(base) - node.level + 1] + ([node.module] if node.module else []))
-        else:
-            source = node.module or ""
+        source = _source(node, name, path)
         if source.split(".")[0] != "spm_vib" or source == name:
             continue
         found += [f"line {node.lineno}: {alias.name} from {source}" for alias in node.names if alias.name.startswith("_") and not alias.name.startswith("__")]
