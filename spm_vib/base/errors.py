@@ -9,6 +9,7 @@ type, message and fields (sweeps return the failures of their workers so).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 __all__ = [
@@ -92,11 +93,22 @@ class SpmVibError(Exception):
         """The fields of :data:`ERROR_FIELDS` that are set."""
         return {name: getattr(self, name) for name in ERROR_FIELDS if getattr(self, name, None) is not None}
 
+    @classmethod
+    def rebuilt(cls, message: str, fields: Mapping[str, Any] | None = None) -> SpmVibError:
+        """An error of this type with ``message`` and ``fields`` (:data:`ERROR_FIELDS`; missing
+        ones ``None``), whatever this type's constructor takes: what an unpickled error and a
+        saved sweep's failure (:meth:`~spm_vib.sweeps.sweep.SweepResult.error`) are made of."""
+        error = cls.__new__(cls)
+        Exception.__init__(error, message)
+        for name in ERROR_FIELDS:
+            setattr(error, name, (fields or {}).get(name))
+        return error
+
     def __reduce__(self) -> tuple[Any, ...]:
         state = dict(self.__dict__)
         if not _plain(state.get("value")):
             state["value"] = shown(state["value"])
-        return (_restored, (type(self), self.args), state)
+        return (type(self).rebuilt, (self.message,), state)
 
 
 def _plain(value: object) -> bool:
@@ -104,13 +116,6 @@ def _plain(value: object) -> bool:
     if isinstance(value, (list, tuple)):
         return all(_plain(v) for v in value)
     return value is None or isinstance(value, (bool, int, float, complex, str, bytes))
-
-
-def _restored(cls: type[SpmVibError], args: tuple[Any, ...]) -> SpmVibError:
-    """An unpickled error: its type and message; pickle then sets its fields."""
-    error = cls.__new__(cls)
-    Exception.__init__(error, *args)
-    return error
 
 
 class DescriptionError(SpmVibError):

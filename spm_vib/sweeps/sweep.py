@@ -31,7 +31,6 @@ import numpy as np
 from ..base import errors
 from ..base.conventions import DIRECTION_NAMES
 from ..base.errors import (
-    ERROR_FIELDS,
     AssemblyError,
     DescriptionError,
     InvalidArgumentError,
@@ -300,11 +299,7 @@ class SweepResult:
             return None
         cls = getattr(errors, self.error_types[i], None)
         cls = cls if isinstance(cls, type) and issubclass(cls, SpmVibError) else SpmVibError
-        error = cls.__new__(cls)
-        Exception.__init__(error, self.reasons[i])
-        for name in ERROR_FIELDS:
-            setattr(error, name, self.error_fields[i].get(name))
-        return error
+        return cls.rebuilt(self.reasons[i], self.error_fields[i])
 
     def failures(self) -> list[tuple[int, str]]:
         """``(pose index, reason)`` of every pose that is not ok."""
