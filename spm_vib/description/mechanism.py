@@ -354,14 +354,9 @@ class Mechanism:
     def from_spec_file(cls, spec_path: str | Path, parameters: Mapping[str, Any] | None = None) -> Mechanism:
         """Read the spec and its URDF (names resolved, nothing assembled), with the
         ``parameters`` (:mod:`~spm_vib.description.parameter_paths`) set in the spec first."""
-        from .parameter_paths import apply_parameters
-        from .spec import load_spec_file, parse_spec
-        from .yaml_loader import load_yaml_file
+        from .spec import load_spec_file
 
-        if parameters:
-            spec = parse_spec(apply_parameters(load_yaml_file(spec_path), parameters, str(spec_path)), str(spec_path))
-        else:
-            spec = load_spec_file(spec_path)
+        spec = load_spec_file(spec_path, parameters)
         data = read_limited(spec.urdf_path, MAX_URDF_BYTES, spec.source, "urdf", what="URDF")
         return cls(spec, decode_utf8(data, str(spec.urdf_path), what="URDF"), str(spec.urdf_path))
 

@@ -26,6 +26,7 @@ import numpy as np
 
 from ..base.errors import DescriptionError, UnknownKeyError
 from ..base.pose import COORDINATE_NAMES, Pose
+from .parameter_paths import apply_parameters
 from .plausibility import check_wrench_numbers
 from .yaml_loader import load_yaml_file
 
@@ -523,11 +524,13 @@ def parse_spec(data: Any, source: str) -> RobotSpec:
     return spec
 
 
-def load_spec_file(path: str | Path) -> RobotSpec:
-    """Read and validate a spec YAML file.
+def load_spec_file(path: str | Path, parameters: Mapping[str, Any] | None = None) -> RobotSpec:
+    """Read and validate a spec YAML file, with the ``parameters``
+    (:mod:`~spm_vib.description.parameter_paths`) set in it first.
 
     Raises:
         DescriptionError: the file is missing, too large, not UTF-8, not strict YAML (see
             :mod:`spm_vib.description.yaml_loader`), or a field is invalid.
     """
-    return parse_spec(load_yaml_file(path), str(path))
+    data = load_yaml_file(path)
+    return parse_spec(apply_parameters(data, parameters, str(path)) if parameters else data, str(path))
