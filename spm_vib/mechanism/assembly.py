@@ -244,6 +244,7 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
     needed_set = set(needed)
     mapped: list[int] = []  # the mapping targets with the needed coordinates, and those mappings
     mappings: list[Mapping[str, Any]] = []
+    home: dict[str, float] | None = None  # the needed coordinates at home, read once if a mapping leaves some out
     for i, target in enumerate(targets):
         if type(target) is Pose or (type(target) is not dict and isinstance(target, Pose)):
             continue
@@ -265,7 +266,8 @@ def check_targets(mechanism: Mechanism, targets: Sequence[Target]) -> tuple[np.n
                     value=unknown[0],
                 )
                 continue
-            values = {**_home_coordinates(mechanism, needed), **values}  # coordinates left out stay at home
+            home = _home_coordinates(mechanism, needed) if home is None else home
+            values = {**home, **values}  # coordinates left out stay at home
         mapped.append(i)
         mappings.append(values)
     if mapped:
