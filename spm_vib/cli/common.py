@@ -32,6 +32,14 @@ _SIX_DOF = COORDINATE_NAMES[:6]
 # --- pose arguments ------------------------------------------------------------------------
 
 
+def _number(text: str) -> float:
+    """``float(text)``, or NaN for a text that is no number (its caller names the argument)."""
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
 def parse_pose(text: str) -> dict[str, float]:
     """``"x=0.01,y=0,z=0.8"`` -> ``{"x": 0.01, "y": 0.0, "z": 0.8}`` (names of :data:`COORDINATE_NAMES`).
 
@@ -53,10 +61,7 @@ def parse_pose(text: str) -> dict[str, float]:
             raise InvalidArgumentError(f"bad --pose {text!r}: unknown coordinate {name[:40]!r}; coordinates: {', '.join(COORDINATE_NAMES)}")
         if name in values:
             raise InvalidArgumentError(f"bad --pose {text!r}: {name} is given twice")
-        try:
-            number = float(value)
-        except ValueError:
-            number = math.nan
+        number = _number(value)
         if not math.isfinite(number):
             raise InvalidArgumentError(f"bad --pose {text!r}: {name}={value.strip()[:40]!r} is not a finite number")
         values[name] = number
@@ -115,10 +120,7 @@ def parameter_settings(items: list[str] | None) -> dict[str, float] | None:
     settings = {}
     for item in items:
         path, equals, text = item.partition("=")
-        try:
-            value = float(text)
-        except ValueError:
-            value = math.nan
+        value = _number(text)
         if not equals or not path.strip() or not math.isfinite(value):
             raise InvalidArgumentError(
                 f"bad --set {item!r}: give PATH=VALUE with a finite number, e.g. wrenches.leg1_actuation.stiffness=2e8", field="--set", value=item
